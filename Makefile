@@ -1,0 +1,23 @@
+PYTHON ?= python3.11
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+
+.PHONY: install test lint serve evaluate clean
+
+install:
+	@command -v $(PYTHON) >/dev/null || { echo "$(PYTHON) not found: install Python 3.11 (apt-get install python3.11 python3.11-venv)"; exit 1; }
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install --quiet --upgrade pip setuptools wheel
+	bash tools/install_pracmln.sh $(VENV)
+	$(BIN)/pip install --quiet -e '.[dev]'
+	@command -v java >/dev/null || { echo; echo "No Java runtime on PATH: HermiT (the OWL reasoner) needs one."; echo "Install it with:  sudo apt-get install default-jre-headless"; echo; exit 1; }
+	@echo "affordance-irl installed in $(VENV) (java: $$(java -version 2>&1 | head -n 1))"
+
+test:
+	$(BIN)/python -m pytest -q
+
+lint:
+	$(BIN)/ruff check service irl ontology mln_rules tests
+
+clean:
+	rm -rf $(VENV) .pytest_cache build *.egg-info
