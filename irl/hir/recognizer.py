@@ -1,0 +1,111 @@
+"""Ranking intents for one demonstration (the HIR's last step), with ties kept as ties.
+
+Two rankings over the same learned reward weights:
+
+- ``likelihood``: the posterior over intents, uniform prior, from the log-likelihood of the
+  demonstration's state-action pairs under each intent's Boltzmann policy (eq. 6-7);
+- ``ahp``: the paper's section 5.4, ``R_i = sum_j a_ij w_j`` with ``a_ij`` from the intents'
+  weights and ``w_j`` from the demonstration's own MLIRL weights (:func:`irl.hir.ahp.rank`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from irl.camdp import CAMDP
+from irl.hir import ahp
+from irl.mlirl import log_likelihood
+
+TIE_RTOL = 1e-6
+
+
+@dataclass(frozen=True)
+class Ranking:
+    """Intents best first with their scores; ``ties`` groups intents whose scores are equal
+    within ``TIE_RTOL`` (a tie at the top means the demonstration does not decide)."""
+
+    method: str
+    ranked: tuple[tuple[str, float], ...]
+    ties: tuple[tuple[str, ...], ...]
+    drivers: tuple[tuple[str, float], ...]  # criterion -> contribution to the top score
+    details: dict = field(default_factory=dict, compare=False)
+
+    @property
+    def best(self) -> tuple[str, ...]:
+        """The intent ranked first, or all intents tied for first place."""
+        top = self.ranked[0][0]
+        return next((group for group in self.ties if top in group), (top,))
+
+    @property
+    def scores(self) -> dict[str, float]:
+        return dict(self.ranked)
+
+
+def tie_groups(names: Sequence[str], scores: np.ndarray) -> tuple[tuple[str, ...], ...]:
+    """Groups (of two or more) of names whose scores are equal within ``TIE_RTOL``."""
+    order = np.argsort(-scores, kind="stable")
+    scale = max(1.0, float(np.abs(scores).max()))
+    groups: list[list[str]] = []
+    for prev, cur in zip(order[:-1], order[1:], strict=True):
+        if abs(scores[prev] - scores[cur]) <= TIE_RTOL * scale:
+            if groups and groups[-1][-1] == names[prev]:
+                groups[-1].append(names[cur])
+            else:
+                groups.append([names[prev], names[cur]])
+    return tuple(tuple(g) for g in groups)
+
+
+def _ranking(method: str, names: Sequence[str], scores: np.ndarray, drivers, details) -> Ranking:
+    order = np.argsort(-scores, kind="stable")
+    ranked = tuple((names[i], float(scores[i])) for i in order)
+    return Ranking(method, ranked, tie_groups(names, scores), drivers, details)
+
+
+def _top_drivers(names: Sequence[str], contributions: np.ndarray, k: int = 5):
+    order = np.argsort(-np.abs(contributions), kind="stable")[:k]
+    return tuple((names[i], float(contributions[i])) for i in order if contributions[i] != 0)
+
+
+def rank_by_likelihood(
+    mdp: CAMDP,
+    demo: Sequence[tuple[int, int]],
+    weights: Mapping[str, np.ndarray],
+    beta: float,
+) -> Ranking:
+    """Posterior over intents; drivers are the features whose reward under the winning
+    intent most separates it from the runner-up along the demonstration."""
+    intents = list(weights)
+    ll = np.array([log_likelihood(mdp, [demo], weights[i], beta) for i in intents])
+    posterior = np.exp(ll - ll.max())
+    posterior /= posterior.sum()
+    order = np.argsort(-ll, kind="stable")
+    s, a = np.asarray(demo, dtype=np.int64).reshape(-1, 2).T
+    visited = mdp.features[s, a].sum(axis=0)
+    top = weights[intents[order[0]]]
+    runner = weights[intents[order[1]]] if len(intents) > 1 else np.zeros_like(top)
+    drivers = _top_drivers(mdp.feature_names, visited * (top - runner))
+    details = {"log_likelihood": dict(zip(intents, ll.tolist(), strict=True))}
+    return _ranking("likelihood", intents, posterior, drivers, details)
+
+
+def rank_by_ahp(
+    weights: Mapping[str, np.ndarray],
+    observed_weights: np.ndarray,
+    criteria: Sequence[str],
+) -> Ranking:
+    """AHP scores; drivers are ``a_top,j * w_j``, the criteria's shares of the top score."""
+    intents = list(weights)
+    result = ahp.rank(np.array([weights[i] for i in intents]), observed_weights, intents,
+                      criteria)
+    best = int(np.argmax(result.scores))
+    contributions = result.local_priorities[best] * result.criteria_weights
+    details = {
+        "criteria_weights": dict(zip(criteria, result.criteria_weights.tolist(), strict=True)),
+        "consistency_ratios": result.consistency_ratios,
+        "inconsistent": result.inconsistent,
+    }
+    return _ranking("ahp", intents, result.scores, _top_drivers(criteria, contributions),
+                    details)

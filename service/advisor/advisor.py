@@ -1,0 +1,198 @@
+"""The Advisor: the four advices of the paper (section 5.2.1) behind one object.
+
+- State advice As: the QDC vocabulary and region boundaries SCAE abstracts with.
+- Action advice Aa: MLN marginals of a segment's base action and of each object's affordance.
+- Reward advice Ar: one-shot initial reward weights from an intent's first trajectory.
+- Intent advice Ai: the AHP pairwise judgements of intents under each affordance criterion.
+
+It is the only part of the system that reaches the ontology (owlready2/HermiT) and the MLN
+engine (pracmln); SCAE and the learner ask it.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from irl.camdp import CAMDP
+from irl.hir import ahp
+from mln_rules import RULES_DIR
+from service.advisor import mln_evidence as ev
+from service.advisor.mln_engine import MLNEngine
+from service.advisor.ontology import ObjectKnowledge, OntologyKB
+from service.scae.qdc import DEFAULT_BOUNDARIES, QDCBoundaries
+from service.scae.summary import SegmentSummary
+from service.vocabulary import QDC
+
+
+@dataclass(frozen=True)
+class StateAdvice:
+    vocabulary: tuple[str, ...]
+    boundaries: QDCBoundaries
+
+    def as_dict(self) -> dict:
+        return {"vocabulary": list(self.vocabulary), "boundaries": self.boundaries.as_dict()}
+
+
+@dataclass(frozen=True)
+class ActionAdvice:
+    action_marginals: dict[str, float]
+    affordance_marginals: dict[str, dict[str, float]]
+    seconds: float
+    cached: bool
+
+    @property
+    def action(self) -> str:
+        return max(self.action_marginals, key=self.action_marginals.__getitem__)
+
+    def activated(self) -> dict[str, str]:
+        """Each object's most probable affordance."""
+        return {o: max(m, key=m.__getitem__) for o, m in self.affordance_marginals.items()}
+
+
+@dataclass(frozen=True)
+class IntentAdvice:
+    intents: tuple[str, ...]
+    criteria: tuple[str, ...]
+    pairwise: dict[str, np.ndarray]  # criterion -> intents x intents Saaty matrix
+    priorities: np.ndarray  # intents x criteria (a_ij)
+    consistency_ratios: dict[str, float]
+
+    def as_dict(self) -> dict:
+        return {
+            "intents": list(self.intents),
+            "criteria": list(self.criteria),
+            "pairwise": {c: m.round(4).tolist() for c, m in self.pairwise.items()},
+            "priorities": {
+                i: dict(zip(self.criteria, row.round(6).tolist(), strict=True))
+                for i, row in zip(self.intents, self.priorities, strict=True)
+            },
+            "consistency_ratios": self.consistency_ratios,
+            "inconsistent": [c for c, cr in self.consistency_ratios.items() if cr > 0.1],
+        }
+
+
+class Advisor:
+    def __init__(
+        self,
+        ontology: OntologyKB,
+        action_engine: MLNEngine,
+        affordance_engine: MLNEngine,
+        boundaries: Mapping[str, QDCBoundaries] | None = None,
+    ) -> None:
+        self.ontology = ontology
+        self.action_engine = action_engine
+        self.affordance_engine = affordance_engine
+        self.boundaries = dict(boundaries or DEFAULT_BOUNDARIES)
+        self._properties: dict[str, list[str]] = {}
+
+    @classmethod
+    def load(
+        cls,
+        *,
+        extra_owl: Sequence[str | Path] = (),
+        rules_dir: str | Path | None = None,
+        time_limit_s: float = 10.0,
+    ) -> Advisor:
+        """The ontology reasoned once with HermiT and the learned MLNs from ``rules_dir``."""
+        rules = Path(rules_dir) if rules_dir else RULES_DIR
+        engines = []
+        for name in ("action", "affordance"):
+            path = rules / f"{name}.learned.mln"
+            if not path.exists():
+                raise FileNotFoundError(
+                    f"{path} is missing: learn it with `affirl learn-mln DATA --out {rules}`"
+                )
+            engines.append(MLNEngine.from_file(path, time_limit_s=time_limit_s))
+        return cls(OntologyKB.load(extra_owl), *engines)
+
+    # -- As ---------------------------------------------------------------------------------
+    def state_advice(self, unit: str = "m") -> StateAdvice:
+        if unit not in self.boundaries:
+            known = sorted(self.boundaries)
+            raise ValueError(f"no QDC boundaries for unit {unit!r}; known: {known}")
+        return StateAdvice(QDC, self.boundaries[unit])
+
+    # -- background knowledge ---------------------------------------------------------------
+    def object_knowledge(self, object_type: str) -> ObjectKnowledge:
+        return self.ontology.object(object_type)
+
+    def properties(self, object_type: str) -> list[str]:
+        """O-PrO facts of a type as MLN constants (memoised: the ontology is fixed)."""
+        if object_type not in self._properties:
+            self._properties[object_type] = ev.property_constants(
+                self.ontology.object(object_type).facts()
+            )
+        return self._properties[object_type]
+
+    # -- Aa ---------------------------------------------------------------------------------
+    def action_advice(
+        self,
+        objects: Mapping[str, str],
+        summary: SegmentSummary,
+        previous_action: str | None = None,
+    ) -> ActionAdvice:
+        """MLN marginals for the segment's base action, then for each object's affordance
+        given the most probable action (a cascade keeps each ground network small enough for
+        exact inference)."""
+        began = time.perf_counter()
+        props = {o: self.properties(t) for o, t in objects.items()}
+        literals, domains = ev.action_evidence(summary.objects, props, previous_action)
+        result = self.action_engine.infer(literals, ["action"], domains)
+        actions = ev.action_marginals(result.marginals)
+        best = max(actions, key=actions.__getitem__)
+        cached = result.cached
+        affordances = {}
+        for obj, obj_summary in summary.objects.items():
+            literals, domains = ev.affordance_evidence(obj_summary, props[obj], best)
+            res = self.affordance_engine.infer(literals, ["affordance"], domains)
+            affordances[obj] = ev.affordance_marginals(res.marginals)
+            cached = cached and res.cached
+        return ActionAdvice(actions, affordances, time.perf_counter() - began, cached)
+
+    # -- Ar ---------------------------------------------------------------------------------
+    @staticmethod
+    def reward_advice(
+        mdp: CAMDP, first_trajectory: Sequence[tuple[int, int]], unsought: float = -0.5
+    ) -> np.ndarray:
+        """One-shot initial reward weights from an intent's first trajectory.
+
+        An affordance feature the demonstrated actions activate gets how much more they
+        activate it than the actions the demonstrator could have taken instead, averaged over
+        the trajectory's states and scaled to a largest magnitude of 1 (the direction of
+        steepest ascent of the trajectory's likelihood at zero reward). A feature the
+        trajectory never activates gets ``unsought``: what the demonstrator did not seek, they
+        are advised not to value, so evidence of it later counts against the intent.
+        """
+        n_features = mdp.features.shape[-1]
+        if not first_trajectory:
+            return np.zeros(n_features)
+        s, a = np.asarray(first_trajectory).T
+        demonstrated = mdp.features[s, a]
+        w0 = (demonstrated - mdp.features[s].mean(axis=1)).mean(axis=0)
+        scale = np.abs(w0).max()
+        if scale > 0:
+            w0 = w0 / scale
+        return np.where(demonstrated.sum(axis=0) > 0, w0, unsought)
+
+    # -- Ai ---------------------------------------------------------------------------------
+    @staticmethod
+    def intent_advice(
+        weights: Mapping[str, np.ndarray], criteria: Sequence[str]
+    ) -> IntentAdvice:
+        """Saaty pairwise comparisons of the intents under each criterion (affordance
+        feature), from the intents' learned reward weights."""
+        intents = tuple(weights)
+        table = np.array([weights[i] for i in intents])
+        pairwise, priorities, ratios = {}, [], {}
+        for j, criterion in enumerate(criteria):
+            matrix = ahp.saaty_pairwise(table[:, j])
+            pairwise[criterion] = matrix
+            priorities.append(ahp.priorities(matrix)[0])
+            ratios[criterion] = float(ahp.consistency_ratio(matrix))
+        return IntentAdvice(intents, tuple(criteria), pairwise, np.array(priorities).T, ratios)
+

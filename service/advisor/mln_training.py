@@ -1,0 +1,103 @@
+"""Learn the MLN weights from labelled segments (``affirl learn-mln``).
+
+Each labelled segment of a demonstration that also carries per-frame relations gives one
+training database of the action network (all objects' relations in the segment, the previous
+segment's action, the true action) and one of the affordance network per object whose
+affordance is labelled (CAD-120 labels object 1 only).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from mln_rules import RULES_DIR
+from service.advisor import mln_evidence as ev
+from service.advisor.mln_engine import learn_weights
+from service.demonstration import Demonstration
+from service.scae.summary import RelationTracks, summarise
+
+
+@dataclass
+class TrainingSet:
+    action: list[list[str]]
+    affordance: list[list[str]]
+    domains: dict[str, dict[str, list[str]]]  # network -> domain -> constants
+    n_demonstrations: int
+
+
+def _positive(literals: Sequence[str]) -> list[str]:
+    # Learning databases are closed-world: what is not stated true is false.
+    return [lit for lit in literals if not lit.startswith("!")]
+
+
+def training_set(
+    demos: Sequence[Demonstration], properties: Callable[[str], list[str]]
+) -> TrainingSet:
+    """Training databases from the demonstrations that have both relations and segments."""
+    action_dbs: list[list[str]] = []
+    affordance_dbs: list[list[str]] = []
+    domain_props: set[str] = set()
+    used = max_objects = 0
+    for demo in demos:
+        if not (demo.relations and demo.segments):
+            continue
+        used += 1
+        max_objects = max(max_objects, len(demo.objects))
+        tracks = RelationTracks.from_relations(demo.relations, demo.object_ids)
+        props = {o.id: properties(o.type) for o in demo.objects}
+        domain_props |= {p for ps in props.values() for p in ps}
+        previous = None
+        for seg in demo.segments:
+            window = tracks.window(seg.start, seg.end)
+            if len(window.frames) == 0:
+                previous = seg.action
+                continue
+            summary = summarise(window)
+            literals, _ = ev.action_evidence(summary.objects, props, previous)
+            action_dbs.append(
+                _positive(literals) + [f"action({ev.ACTION_CONSTANTS[seg.action]})"]
+            )
+            for obj, label in seg.affordances.items():
+                literals, _ = ev.affordance_evidence(summary.objects[obj], props[obj], seg.action)
+                affordance_dbs.append(
+                    _positive(literals)
+                    + [f"affordance({ev.FOCUS_OBJECT},{ev.AFFORDANCE_CONSTANTS[label]})"]
+                )
+            previous = seg.action
+    properties_domain = {"property": sorted(domain_props)}
+    domains = {
+        "action": ev.base_domains("action") | properties_domain
+        | {"obj": [f"Obj{i + 1}" for i in range(max_objects)]},
+        "affordance": ev.base_domains("affordance") | properties_domain
+        | {"obj": [ev.FOCUS_OBJECT]},
+    }
+    return TrainingSet(action_dbs, affordance_dbs, domains, used)
+
+
+def learn(
+    demos: Sequence[Demonstration],
+    properties: Callable[[str], list[str]],
+    out_dir: str | Path = RULES_DIR,
+    templates_dir: str | Path = RULES_DIR,
+) -> dict[str, Path]:
+    """Learn both networks and write ``action.learned.mln`` and ``affordance.learned.mln``."""
+    data = training_set(demos, properties)
+    if not data.action:
+        raise ValueError(
+            "no labelled segments with per-frame relations to learn from: the MLN needs "
+            "demonstrations that carry both `segments` and `relations`"
+        )
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    written = {}
+    for name, dbs in (("action", data.action), ("affordance", data.affordance)):
+        text = learn_weights(Path(templates_dir) / f"{name}.mln", dbs, data.domains[name])
+        path = out / f"{name}.learned.mln"
+        path.write_text(
+            f"// learned from {len(dbs)} labelled segments of {data.n_demonstrations} "
+            f"demonstrations\n{text}"
+        )
+        written[name] = path
+    return written

@@ -1,0 +1,197 @@
+"""Episode generation (paper section 5.2.2, phase 2): symbolic trajectories -> CA-MDP\\R.
+
+Each step of a symbolic trajectory becomes a ``(state, action)`` pair of the conceptually
+abstracted MDP and its reward features phi(s, a) come from the affordances the action
+activates. Two things are kept that plain affordance counts lose, because they are what
+tells some intents apart (stacking from unstacking, microwaving from taking food):
+
+- the *role* of the object: the demonstration's key object (its first object, the one
+  CAD-120 labels) or another object;
+- the *order*: whether another object had already been put in place (placing makes the
+  contact between objects that ends a manipulation) when the affordance activated.
+
+Affordance pairs that imply each other (pourto/pourable, scrubber/scrubbable, the paper's
+assumption 1) and base actions whose object is not among the tracked ones (moving while the
+key object stays stationary) activate the implied affordance on an anonymous other object.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Hashable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from irl.camdp import CAMDP
+from service.scae.trajectory import SymbolicStep, SymbolicTrajectory
+from service.vocabulary import ACTIONS, REWARD_AFFORDANCES
+
+# The affordance a base action activates on the object it acts on.
+CANONICAL_AFFORDANCE: dict[str, str | None] = {
+    "reaching": "reachable", "moving": "movable", "pouring": "pourto", "drinking": "drinkable",
+    "opening": "openable", "placing": "placeable", "closing": "closeable",
+    "scrubbing": "scrubber", "eating": None, "null": None,
+}
+COMPLEMENT: dict[str, str] = {
+    "pourable": "pourto", "pourto": "pourable", "scrubbable": "scrubber", "scrubber": "scrubbable",
+}
+ANONYMOUS = "?"
+END_ACTION = "null"
+KEY, OTHER = "key", "other"
+
+
+@dataclass(frozen=True)
+class Activation:
+    role: str  # KEY or OTHER
+    affordance: str
+    after_other_placed: bool
+
+
+@dataclass(frozen=True)
+class FeatureSpace:
+    """Reward features: affordances, optionally split by object role and order."""
+
+    affordances: tuple[str, ...] = REWARD_AFFORDANCES
+    ordered: bool = True
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        if not self.ordered:
+            return self.affordances
+        return tuple(
+            f"{role}:{aff}{'|after' if after else ''}"
+            for role in (KEY, OTHER) for after in (False, True) for aff in self.affordances
+        )
+
+    def name(self, activation: Activation) -> str | None:
+        if activation.affordance not in self.affordances:
+            return None
+        if not self.ordered:
+            return activation.affordance
+        suffix = "|after" if activation.after_other_placed else ""
+        return f"{activation.role}:{activation.affordance}{suffix}"
+
+    def vector(self, activations: Sequence[Activation]) -> np.ndarray:
+        index = {n: i for i, n in enumerate(self.names)}
+        phi = np.zeros(len(index))
+        for act in activations:
+            name = self.name(act)
+            if name is not None:
+                phi[index[name]] += 1.0
+        return phi
+
+    def affordance_of(self, feature: str) -> str:
+        """The affordance a feature name is about (``key:movable|after`` -> ``movable``)."""
+        return feature.split(":")[-1].split("|")[0]
+
+
+@dataclass(frozen=True)
+class EpisodeState:
+    """A CA-MDP state: SCAE's symbolic state plus what the trajectory has done so far.
+
+    ``progress`` is the set of features activated so far (sorted) and ``repeat`` counts
+    earlier visits of the same situation in this trajectory, so a repeated cycle (pouring
+    twice) is a new state and transitions stay deterministic.
+    """
+
+    summary: Hashable
+    previous_action: str | None
+    progress: tuple[str, ...]
+    repeat: int
+    focus: str  # object the previous activation was on (alternatives act on it)
+    focus_after: bool
+
+
+def step_activations(step: SymbolicStep) -> list[tuple[str, str]]:
+    """(object, affordance) pairs a step activates, implied ones included."""
+    pairs = [(o, a) for o, a in step.affordances.items() if a != "stationary"]
+    present = {a for _, a in pairs}
+    for _, aff in list(pairs):
+        implied = COMPLEMENT.get(aff)
+        if implied and implied not in present:
+            pairs.append((ANONYMOUS, implied))
+            present.add(implied)
+    canonical = CANONICAL_AFFORDANCE[step.action]
+    if canonical and canonical not in present:
+        pairs.append((ANONYMOUS, canonical))
+    return pairs
+
+
+def _steps(
+    trajectory: SymbolicTrajectory, space: FeatureSpace
+) -> list[tuple[EpisodeState, str, np.ndarray]]:
+    key_object = next(iter(trajectory.objects), None)
+    placed: set[str] = set()
+    seen: dict[tuple, int] = {}
+    progress: set[str] = set()
+    focus, previous = key_object or ANONYMOUS, None
+    out = []
+
+    def role(obj: str) -> str:
+        return KEY if obj == key_object else OTHER
+
+    for step in trajectory.steps:
+        focus_after = bool(placed - {focus})
+        situation = (step.summary.key() if step.summary else None, previous,
+                     tuple(sorted(progress)), focus, focus_after)
+        repeat = seen.get(situation, 0)
+        seen[situation] = repeat + 1
+        state = EpisodeState(situation[0], previous, situation[2], repeat, role(focus),
+                             focus_after)
+        pairs = step_activations(step)
+        acts = [Activation(role(o), a, bool(placed - {o})) for o, a in pairs]
+        phi = space.vector(acts)
+        out.append((state, step.action, phi))
+        progress |= {n for n in map(space.name, acts) if n}
+        placed |= {o for o, a in pairs if a == "placeable"}
+        if pairs:
+            focus = pairs[0][0]
+        previous = step.action
+    if out:
+        # The end of a demonstration is a choice too: the demonstrator stops (does nothing
+        # more) where another intent would go on, e.g. arranging vs unstacking.
+        focus_after = bool(placed - {focus})
+        end = EpisodeState(None, previous, tuple(sorted(progress)), 0, role(focus), focus_after)
+        out.append((end, END_ACTION, space.vector([])))
+    return out
+
+
+@dataclass
+class Episodes:
+    """The CA-MDP of a set of trajectories and each trajectory's (state, action) indices."""
+
+    mdp: CAMDP
+    demos: list[list[tuple[int, int]]]
+    space: FeatureSpace
+
+
+def build_episodes(
+    trajectories: Sequence[SymbolicTrajectory],
+    space: FeatureSpace,
+    gamma: float = 0.9,
+    actions: Sequence[str] = ACTIONS,
+) -> Episodes:
+    """CA-MDP\\R over the trajectories' states: observed transitions, the observed
+    activations as features of the demonstrated actions, and for every other action the
+    affordance it would activate on the object in focus."""
+    observed: dict[tuple[EpisodeState, str], np.ndarray] = {}
+    steps_of: list[list[tuple]] = []
+    for trajectory in trajectories:
+        steps = _steps(trajectory, space)
+        for state, action, phi in steps:
+            observed.setdefault((state, action), phi)
+        next_states = [s for s, _, _ in steps[1:]] + [None]
+        steps_of.append([(s, a, n) for (s, a, _), n in zip(steps, next_states, strict=True)])
+
+    def feature_fn(state: EpisodeState, action: str) -> np.ndarray:
+        if (state, action) in observed:
+            return observed[(state, action)]
+        canonical = CANONICAL_AFFORDANCE[action]
+        if canonical is None:
+            return np.zeros(len(space.names))
+        return space.vector([Activation(state.focus, canonical, state.focus_after)])
+
+    mdp = CAMDP.from_trajectories(
+        [t for t in steps_of if t], tuple(actions), feature_fn, space.names, gamma=gamma
+    )
+    return Episodes(mdp, [mdp.encode(t) for t in steps_of], space)

@@ -1,0 +1,132 @@
+"""The Human Intent Recognizer: per-intent MLIRL reward weights, then a ranking.
+
+An estimator in scikit-learn's style: parameters in ``__init__``, ``fit`` on symbolic
+trajectories (SCAE's output) labelled with intents, ``predict``/``rank`` on new ones. It
+gets the Reward advice (MLIRL's starting point) and the Intent advice (AHP's pairwise
+judgements) from the Advisor; everything numerical happens in ``irl``.
+"""
+
+from __future__ import annotations
+
+import time
+from collections import defaultdict
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from irl.hir.recognizer import Ranking, rank_by_ahp, rank_by_likelihood
+from irl.mlirl import MLIRL
+from service.advisor.advisor import Advisor, IntentAdvice
+from service.episodes import Episodes, FeatureSpace, build_episodes
+from service.scae.trajectory import SymbolicTrajectory
+
+METHODS = ("likelihood", "ahp")
+
+
+@dataclass(frozen=True)
+class Recognition:
+    ranking: Ranking
+    trajectory: SymbolicTrajectory
+    reward_weights: dict[str, float]  # the demonstration's own MLIRL weights
+    seconds: float
+
+    @property
+    def intent(self) -> str:
+        return self.ranking.ranked[0][0]
+
+
+class IntentRecognizer:
+    """Learn one affordance-weighted reward per intent; rank intents for new trajectories.
+
+    Parameters:
+        method: ``likelihood`` (posterior under each intent's Boltzmann policy) or ``ahp``.
+        beta: Boltzmann temperature of the demonstrator model (eq. 6).
+        gamma: discount of the CA-MDP.
+        l2: ridge penalty pulling the weights towards the Reward advice (keeps features that
+            few demonstrations touch near their advised value).
+        features: the reward feature space (affordances, by role and order by default).
+    """
+
+    def __init__(
+        self,
+        *,
+        method: str = "likelihood",
+        beta: float = 2.0,
+        gamma: float = 0.9,
+        l2: float = 0.1,
+        features: FeatureSpace | None = None,
+        tol: float = 1e-6,
+        max_iter: int = 200,
+        random_state: int = 0,
+    ) -> None:
+        self.method = method
+        self.beta = beta
+        self.gamma = gamma
+        self.l2 = l2
+        self.features = features
+        self.tol = tol
+        self.max_iter = max_iter
+        self.random_state = random_state
+
+    @property
+    def space(self) -> FeatureSpace:
+        return self.features or FeatureSpace()
+
+    def _learner(self) -> MLIRL:
+        return MLIRL(beta=self.beta, gamma=self.gamma, l2=self.l2, tol=self.tol,
+                     max_iter=self.max_iter, random_state=self.random_state)
+
+    def _fit_weights(self, episodes: Episodes) -> np.ndarray:
+        demos = [d for d in episodes.demos if d]
+        w0 = Advisor.reward_advice(episodes.mdp, demos[0])
+        return self._learner().fit(episodes.mdp, demos, w0=w0).weights_
+
+    def fit(
+        self, trajectories: Sequence[SymbolicTrajectory], intents: Sequence[str]
+    ) -> IntentRecognizer:
+        if self.method not in METHODS:
+            raise ValueError(f"unknown method {self.method!r}; use one of {METHODS}")
+        if len(trajectories) != len(intents):
+            raise ValueError("need one intent label per trajectory")
+        by_intent: dict[str, list[SymbolicTrajectory]] = defaultdict(list)
+        for trajectory, intent in zip(trajectories, intents, strict=True):
+            if trajectory.steps:
+                by_intent[intent].append(trajectory)
+        if not by_intent:
+            raise ValueError("no trajectory with steps to learn from")
+        self.weights_: dict[str, np.ndarray] = {}
+        self.training_summary_: dict[str, dict] = {}
+        for intent in sorted(by_intent):
+            episodes = build_episodes(by_intent[intent], self.space, self.gamma)
+            self.weights_[intent] = self._fit_weights(episodes)
+            self.training_summary_[intent] = {
+                "demonstrations": len(by_intent[intent]),
+                "states": episodes.mdp.n_states,
+                "steps": sum(len(d) for d in episodes.demos),
+            }
+        self.feature_names_ = self.space.names
+        self.intent_advice_: IntentAdvice = Advisor.intent_advice(self.weights_,
+                                                                  self.feature_names_)
+        return self
+
+    def rank(self, trajectory: SymbolicTrajectory, method: str | None = None) -> Recognition:
+        method = method or self.method
+        if method not in METHODS:
+            raise ValueError(f"unknown method {method!r}; use one of {METHODS}")
+        if not trajectory.steps:
+            raise ValueError(f"trajectory of {trajectory.demonstration_id!r} has no steps")
+        began = time.perf_counter()
+        # The reward is over features, so the MDP this demonstration needs is built on the fly.
+        episodes = build_episodes([trajectory], self.space, self.gamma)
+        own = self._fit_weights(episodes)
+        if method == "likelihood":
+            ranking = rank_by_likelihood(episodes.mdp, episodes.demos[0], self.weights_,
+                                         self.beta)
+        else:
+            ranking = rank_by_ahp(self.weights_, own, self.feature_names_)
+        weights = dict(zip(self.feature_names_, own.round(6).tolist(), strict=True))
+        return Recognition(ranking, trajectory, weights, time.perf_counter() - began)
+
+    def predict(self, trajectories: Sequence[SymbolicTrajectory]) -> list[str]:
+        return [self.rank(t).intent for t in trajectories]

@@ -1,0 +1,102 @@
+"""The Symbolic Conceptual Abstraction Engine (paper section 3.1.1 and 5.2.2).
+
+SCAE turns a demonstration into a symbolic trajectory: metric frames become QDC relations
+(with the Advisor's State advice), relations become symbolic states (maximal runs of
+unchanged hand-object and object-object relations), and each state gets its base action and
+activated affordances, from the labels at the symbolic level or from the Advisor's Action
+advice otherwise. SCAE never talks to pracmln or the ontology directly.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from service.demonstration import Demonstration, RelationFrame
+from service.scae.qdc import abstract_frames
+from service.scae.summary import RelationTracks, segment_spans, summarise
+from service.scae.trajectory import Level, SymbolicStep, SymbolicTrajectory
+
+if TYPE_CHECKING:
+    from service.advisor.advisor import Advisor
+
+DEFAULT_MIN_DURATION = 10  # frames (a third of a second at CAD-120's 30 Hz)
+
+
+class LevelUnavailable(ValueError):
+    """The demonstration lacks the part the requested level needs."""
+
+
+class SCAE:
+    def __init__(self, advisor: Advisor, *, min_duration: int = DEFAULT_MIN_DURATION) -> None:
+        if min_duration < 1:
+            raise ValueError("min_duration must be at least 1 frame")
+        self.advisor = advisor
+        self.min_duration = min_duration
+
+    @staticmethod
+    def best_level(demo: Demonstration) -> Level:
+        """The most abstract level the demonstration carries."""
+        if demo.segments:
+            return "symbolic"
+        return "qualitative" if demo.relations else "metric"
+
+    def relations(self, demo: Demonstration) -> list[RelationFrame]:
+        """Per-frame QDC relations: given, or abstracted from the metric frames."""
+        if demo.relations:
+            return list(demo.relations)
+        if demo.frames:
+            boundaries = self.advisor.state_advice(demo.units).boundaries
+            return abstract_frames(demo.frames, demo.object_ids, boundaries)
+        raise LevelUnavailable(f"demonstration {demo.id!r} has neither relations nor frames")
+
+    def trajectory(self, demo: Demonstration, level: Level | None = None) -> SymbolicTrajectory:
+        """The symbolic trajectory of ``demo`` at ``level`` (default: the best it has).
+
+        ``symbolic`` uses the labelled segments only; ``qualitative`` uses only the per-frame
+        relations; ``metric`` only the frames. Below the symbolic level no label is read.
+        """
+        level = level or self.best_level(demo)
+        if level == "symbolic":
+            if not demo.segments:
+                raise LevelUnavailable(f"demonstration {demo.id!r} has no labelled segments")
+            steps = tuple(
+                SymbolicStep(s.start, s.end, s.action, dict(s.affordances), "label")
+                for s in demo.segments
+            )
+            return SymbolicTrajectory(demo.id, level, demo.object_types, steps, demo.intent)
+        if level == "qualitative":
+            if not demo.relations:
+                raise LevelUnavailable(f"demonstration {demo.id!r} has no per-frame relations")
+            relations = list(demo.relations)
+        elif level == "metric":
+            if not demo.frames:
+                raise LevelUnavailable(f"demonstration {demo.id!r} has no metric frames")
+            boundaries = self.advisor.state_advice(demo.units).boundaries
+            relations = abstract_frames(demo.frames, demo.object_ids, boundaries)
+        else:
+            raise ValueError(f"unknown level {level!r}; use symbolic, qualitative or metric")
+        return SymbolicTrajectory(
+            demo.id, level, demo.object_types, self._infer_steps(demo, relations), demo.intent
+        )
+
+    def segment(self, demo: Demonstration, relations: list[RelationFrame]) -> list[tuple[int, int]]:
+        tracks = RelationTracks.from_relations(relations, demo.object_ids)
+        return segment_spans(tracks, self.min_duration)
+
+    def _infer_steps(
+        self, demo: Demonstration, relations: list[RelationFrame]
+    ) -> tuple[SymbolicStep, ...]:
+        tracks = RelationTracks.from_relations(relations, demo.object_ids)
+        steps: list[SymbolicStep] = []
+        previous: str | None = None
+        for start, end in segment_spans(tracks, self.min_duration):
+            summary = summarise(tracks.window(start, end))
+            advice = self.advisor.action_advice(demo.object_types, summary, previous)
+            steps.append(
+                SymbolicStep(
+                    start, end, advice.action, advice.activated(), "inference", summary,
+                    advice.action_marginals, advice.affordance_marginals,
+                )
+            )
+            previous = advice.action
+        return tuple(steps)

@@ -1,0 +1,164 @@
+"""Context-dependent summaries of qualitative relations (paper section 3.1.1).
+
+Per frame, what matters for manipulation is how close the nearest hand is to each object, how
+close the head is (eating, drinking) and which objects touch each other. Taking the nearer of
+the two hands makes the summary the same for left- and right-handed demonstrators. A segment's
+summary adds how those relations change across it: approach, retreat, contact made or broken.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from itertools import combinations
+
+import numpy as np
+
+from service.demonstration import RelationFrame
+from service.vocabulary import HANDS, QDC
+
+FAR = len(QDC) - 1
+TOUCH = 0
+
+
+@dataclass(frozen=True)
+class RelationTracks:
+    """Per-frame QDC ranks (0 = touch ... 3 = far) of the summarised relations.
+
+    ``hand[t, i]`` nearest hand to object i, ``head[t, i]`` head to object i,
+    ``between[t, k]`` object pair k (in ``pairs`` order). Untracked relations are far.
+    """
+
+    frames: np.ndarray
+    objects: tuple[str, ...]
+    pairs: tuple[tuple[str, str], ...]
+    hand: np.ndarray
+    head: np.ndarray
+    between: np.ndarray
+
+    @classmethod
+    def from_relations(
+        cls, relations: Sequence[RelationFrame], objects: Sequence[str]
+    ) -> RelationTracks:
+        rank = {label: i for i, label in enumerate(QDC)}
+        pairs = tuple(combinations(objects, 2))
+        n, m = len(relations), len(objects)
+        hand = np.full((n, m), FAR, dtype=np.int8)
+        head = np.full((n, m), FAR, dtype=np.int8)
+        between = np.full((n, len(pairs)), FAR, dtype=np.int8)
+        for t, rel in enumerate(relations):
+            lookup = {}
+            for key, label in rel.pairs.items():
+                a, b = key.split("|")
+                lookup[(a, b)] = lookup[(b, a)] = rank[label]
+            for i, obj in enumerate(objects):
+                hand[t, i] = min((lookup.get((h, obj), FAR) for h in HANDS), default=FAR)
+                head[t, i] = lookup.get(("head", obj), FAR)
+            for k, pair in enumerate(pairs):
+                between[t, k] = lookup.get(pair, FAR)
+        frames = np.array([r.frame for r in relations], dtype=np.int64)
+        return cls(frames, tuple(objects), pairs, hand, head, between)
+
+    def key_matrix(self) -> np.ndarray:
+        """The relations whose changes delimit symbolic states: hand-object and object-object."""
+        return np.concatenate([self.hand, self.between], axis=1)
+
+    def window(self, start: int, end: int) -> RelationTracks:
+        """The frames in [start, end] (frame numbers, inclusive)."""
+        keep = (self.frames >= start) & (self.frames <= end)
+        return RelationTracks(self.frames[keep], self.objects, self.pairs, self.hand[keep],
+                              self.head[keep], self.between[keep])
+
+
+@dataclass(frozen=True)
+class ObjectSummary:
+    """What one object's relations did across a segment (QDC names)."""
+
+    hand_nearest: str
+    hand_start: str
+    hand_end: str
+    head_nearest: str
+    hand_contact_made: bool
+    hand_contact_broken: bool
+    approached: bool
+    retreated: bool
+    touches_object: bool
+    object_contact_made: bool
+    object_contact_broken: bool
+
+
+@dataclass(frozen=True)
+class SegmentSummary:
+    start: int
+    end: int
+    objects: dict[str, ObjectSummary]
+
+    def key(self) -> tuple:
+        """A canonical, hashable form: equal summaries are the same symbolic state."""
+        return tuple(sorted((o, tuple(vars(s).values())) for o, s in self.objects.items()))
+
+
+def summarise(tracks: RelationTracks) -> SegmentSummary:
+    """Summarise a window of relation tracks (at least one frame)."""
+    if len(tracks.frames) == 0:
+        raise ValueError("cannot summarise a segment without relation frames")
+    objects = {}
+    for i, obj in enumerate(tracks.objects):
+        hand = tracks.hand[:, i]
+        involved = [k for k, pair in enumerate(tracks.pairs) if obj in pair]
+        touching = (tracks.between[:, involved] == TOUCH).any(axis=1) if involved else \
+            np.zeros(len(hand), dtype=bool)
+        objects[obj] = ObjectSummary(
+            hand_nearest=QDC[int(hand.min())],
+            hand_start=QDC[int(hand[0])],
+            hand_end=QDC[int(hand[-1])],
+            head_nearest=QDC[int(tracks.head[:, i].min())],
+            hand_contact_made=bool(hand[0] != TOUCH and (hand[1:] == TOUCH).any()),
+            hand_contact_broken=bool(hand[0] == TOUCH and (hand[1:] != TOUCH).any()),
+            approached=bool(hand[-1] < hand[0]),
+            retreated=bool(hand[-1] > hand[0]),
+            touches_object=bool(touching.mean() >= 0.5),
+            object_contact_made=bool(not touching[0] and touching[-1]),
+            object_contact_broken=bool(touching[0] and not touching[-1]),
+        )
+    return SegmentSummary(int(tracks.frames[0]), int(tracks.frames[-1]), objects)
+
+
+def segment_spans(tracks: RelationTracks, min_duration: int) -> list[tuple[int, int]]:
+    """Symbolic states as maximal runs of unchanged hand-object and object-object relations.
+
+    Flicker is removed first: in each relation track a run shorter than ``min_duration``
+    frames takes the value of the run before it. Runs shorter than ``min_duration`` left after
+    that (changes in different tracks a few frames apart) join the previous state.
+    """
+    keys = tracks.key_matrix().copy()
+    n = len(tracks.frames)
+    if n == 0:
+        return []
+    for column in keys.T:
+        _suppress_short_runs(column, min_duration)
+    change = np.flatnonzero((keys[1:] != keys[:-1]).any(axis=1)) + 1
+    starts = [0, *change.tolist()]
+    ends = [*(change - 1).tolist(), n - 1]
+    spans: list[list[int]] = []
+    for s, e in zip(starts, ends, strict=True):
+        if spans and e - s + 1 < min_duration:
+            spans[-1][1] = e
+        else:
+            spans.append([s, e])
+    if len(spans) > 1 and spans[0][1] - spans[0][0] + 1 < min_duration:
+        spans[1][0] = spans[0][0]
+        spans.pop(0)
+    return [(int(tracks.frames[s]), int(tracks.frames[e])) for s, e in spans]
+
+
+def _suppress_short_runs(column: np.ndarray, min_duration: int) -> None:
+    """In place: runs shorter than ``min_duration`` take the preceding run's value."""
+    n = len(column)
+    bounds = np.flatnonzero(np.diff(column)) + 1
+    starts = np.concatenate([[0], bounds])
+    ends = np.concatenate([bounds, [n]])
+    for k, (s, e) in enumerate(zip(starts, ends, strict=True)):
+        if e - s < min_duration and n > min_duration:
+            column[s:e] = column[s - 1] if s > 0 else column[e] if k + 1 < len(starts) else \
+                column[s]
