@@ -17,12 +17,13 @@ key object stays stationary) activate the implied affordance on an anonymous oth
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Hashable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from irl.camdp import CAMDP
+from irl.camdp import CAMDP, TransitionConflictWarning
 from service.scae.trajectory import SymbolicStep, SymbolicTrajectory
 from service.vocabulary import ACTIONS, REWARD_AFFORDANCES
 
@@ -191,7 +192,12 @@ def build_episodes(
             return np.zeros(len(space.names))
         return space.vector([Activation(state.focus, canonical, state.focus_after)])
 
-    mdp = CAMDP.from_trajectories(
-        [t for t in steps_of if t], tuple(actions), feature_fn, space.names, gamma=gamma
-    )
+    with warnings.catch_warnings():
+        # With base actions as the action set, the same action in the same state can
+        # activate different affordances in different demonstrations; the first is kept and
+        # the count stays in mdp.n_conflicts.
+        warnings.simplefilter("ignore", TransitionConflictWarning)
+        mdp = CAMDP.from_trajectories(
+            [t for t in steps_of if t], tuple(actions), feature_fn, space.names, gamma=gamma
+        )
     return Episodes(mdp, [mdp.encode(t) for t in steps_of], space)

@@ -130,3 +130,33 @@ class IntentRecognizer:
 
     def predict(self, trajectories: Sequence[SymbolicTrajectory]) -> list[str]:
         return [self.rank(t).intent for t in trajectories]
+
+    # -- persistence ------------------------------------------------------------------------
+    def get_params(self) -> dict:
+        return {"method": self.method, "beta": self.beta, "gamma": self.gamma, "l2": self.l2,
+                "tol": self.tol, "max_iter": self.max_iter, "random_state": self.random_state,
+                "features": {"affordances": list(self.space.affordances),
+                             "ordered": self.space.ordered}}
+
+    def to_dict(self) -> dict:
+        """Parameters and fitted weights as plain JSON-ready data."""
+        return {
+            "params": self.get_params(),
+            "weights": {i: w.tolist() for i, w in self.weights_.items()},
+            "feature_names": list(self.feature_names_),
+            "training": self.training_summary_,
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict) -> IntentRecognizer:
+        params = dict(data["params"])
+        features = params.pop("features")
+        model = cls(features=FeatureSpace(tuple(features["affordances"]), features["ordered"]),
+                    **params)
+        model.feature_names_ = tuple(data["feature_names"])
+        if model.feature_names_ != model.space.names:
+            raise ValueError("stored feature names do not match the stored feature space")
+        model.weights_ = {i: np.asarray(w, dtype=float) for i, w in data["weights"].items()}
+        model.training_summary_ = data.get("training", {})
+        model.intent_advice_ = Advisor.intent_advice(model.weights_, model.feature_names_)
+        return model

@@ -89,6 +89,7 @@ class Advisor:
         self.affordance_engine = affordance_engine
         self.boundaries = dict(boundaries or DEFAULT_BOUNDARIES)
         self._properties: dict[str, list[str]] = {}
+        self.action_mass_floor = 0.1
 
     @classmethod
     def load(
@@ -122,11 +123,9 @@ class Advisor:
         return self.ontology.object(object_type)
 
     def properties(self, object_type: str) -> list[str]:
-        """O-PrO facts of a type as MLN constants (memoised: the ontology is fixed)."""
+        """A type's inferred O-PrO classes as MLN constants (memoised: the ontology is fixed)."""
         if object_type not in self._properties:
-            self._properties[object_type] = ev.property_constants(
-                self.ontology.object(object_type).facts()
-            )
+            self._properties[object_type] = ev.object_properties(self.ontology, object_type)
         return self._properties[object_type]
 
     # -- Aa ---------------------------------------------------------------------------------
@@ -137,21 +136,29 @@ class Advisor:
         previous_action: str | None = None,
     ) -> ActionAdvice:
         """MLN marginals for the segment's base action, then for each object's affordance
-        given the most probable action (a cascade keeps each ground network small enough for
-        exact inference)."""
+        given the action (a cascade: each ground network stays small enough for exact
+        inference)."""
         began = time.perf_counter()
         props = {o: self.properties(t) for o, t in objects.items()}
         literals, domains = ev.action_evidence(summary.objects, props, previous_action)
         result = self.action_engine.infer(literals, ["action"], domains)
         actions = ev.action_marginals(result.marginals)
-        best = max(actions, key=actions.__getitem__)
+        # Affordances are conditioned on each action that is not negligible and mixed by
+        # its probability, so an uncertain action makes uncertain affordances.
+        likely = {a: p for a, p in actions.items() if p >= self.action_mass_floor}
+        likely = likely or {max(actions, key=actions.__getitem__): 1.0}
+        total = sum(likely.values())
         cached = result.cached
         affordances = {}
         for obj, obj_summary in summary.objects.items():
-            literals, domains = ev.affordance_evidence(obj_summary, props[obj], best)
-            res = self.affordance_engine.infer(literals, ["affordance"], domains)
-            affordances[obj] = ev.affordance_marginals(res.marginals)
-            cached = cached and res.cached
+            mixed: dict[str, float] = {}
+            for action, p in likely.items():
+                literals, domains = ev.affordance_evidence(obj_summary, props[obj], action)
+                res = self.affordance_engine.infer(literals, ["affordance"], domains)
+                cached = cached and res.cached
+                for aff, q in ev.affordance_marginals(res.marginals).items():
+                    mixed[aff] = mixed.get(aff, 0.0) + p / total * q
+            affordances[obj] = mixed
         return ActionAdvice(actions, affordances, time.perf_counter() - began, cached)
 
     # -- Ar ---------------------------------------------------------------------------------

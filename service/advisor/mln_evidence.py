@@ -2,8 +2,8 @@
 
 pracmln constants start with a capital letter and identifiers are bare words, so every
 symbol is mapped to a CamelCase constant here: objects by position (``Obj1``...), QDC labels
-(``Touch``), actions (``Reaching``), affordances (``Movable``), O-PrO facts
-(``WeightLight``, ``ClassContainer``, ``PartLidDetachable``). Two networks share the evidence
+(``Touch``), actions (``Reaching``), affordances (``Movable``), inferred O-PrO classes
+(``ClassContainer``). Two networks share the evidence
 predicates: ``action.mln`` relates all objects of a segment to its base action;
 ``affordance.mln`` relates one object (always the constant ``Obj``) and the segment's action
 to that object's affordance.
@@ -14,6 +14,7 @@ from __future__ import annotations
 import re
 from collections.abc import Iterable, Mapping, Sequence
 
+from service.advisor.ontology import OntologyKB
 from service.scae.summary import ObjectSummary
 from service.vocabulary import ACTIONS, AFFORDANCES, QDC
 
@@ -36,9 +37,19 @@ CONSTANT_ACTIONS = {c: a for a, c in ACTION_CONSTANTS.items()}
 CONSTANT_AFFORDANCES = {c: f for f, c in AFFORDANCE_CONSTANTS.items()}
 
 
-def property_constants(facts: Iterable[tuple[str, str]]) -> list[str]:
-    """O-PrO (property, value) facts as constants: ("weight", "light") -> "WeightLight"."""
-    return sorted({constant(prop) + constant(value) for prop, value in facts})
+def property_constants(inferred_classes: Iterable[str]) -> list[str]:
+    """O-PrO classes HermiT inferred for a type, as constants: Container -> ClassContainer.
+
+    Only inferred (defined) classes are evidence: they are what the ontology concludes from
+    an object's volume, weight, shape, concavity and parts, so the rules learned over them
+    carry over to object types never seen in training, unlike the asserted type itself.
+    """
+    return sorted({"Class" + constant(c) for c in inferred_classes})
+
+
+def object_properties(ontology: OntologyKB, object_type: str) -> list[str]:
+    """The property constants of an object type (see :func:`property_constants`)."""
+    return property_constants(ontology.object(object_type).inferred_classes)
 
 
 def object_literals(obj: str, summary: ObjectSummary, properties: Sequence[str]) -> list[str]:

@@ -81,6 +81,8 @@ def learn(
     properties: Callable[[str], list[str]],
     out_dir: str | Path = RULES_DIR,
     templates_dir: str | Path = RULES_DIR,
+    prior_stdev: float = 2.0,
+    max_iter: int = 150,
 ) -> dict[str, Path]:
     """Learn both networks and write ``action.learned.mln`` and ``affordance.learned.mln``."""
     data = training_set(demos, properties)
@@ -93,7 +95,12 @@ def learn(
     out.mkdir(parents=True, exist_ok=True)
     written = {}
     for name, dbs in (("action", data.action), ("affordance", data.affordance)):
-        text = learn_weights(Path(templates_dir) / f"{name}.mln", dbs, data.domains[name])
+        # Discriminative pseudo-likelihood of the query predicate only: the evidence is
+        # always given at inference, and modelling it too costs pracmln an order of
+        # magnitude more. The Gaussian prior keeps weights finite on separable data.
+        text = learn_weights(Path(templates_dir) / f"{name}.mln", dbs, data.domains[name],
+                             method="DBPLL_CG", qpreds=[name], prior_stdev=prior_stdev,
+                             maxiter=max_iter, gtol=1e-3)
         path = out / f"{name}.learned.mln"
         path.write_text(
             f"// learned from {len(dbs)} labelled segments of {data.n_demonstrations} "

@@ -27,7 +27,12 @@ class LevelUnavailable(ValueError):
 
 
 class SCAE:
-    def __init__(self, advisor: Advisor, *, min_duration: int = DEFAULT_MIN_DURATION) -> None:
+    """Demonstrations -> symbolic trajectories. Without an Advisor only the symbolic level
+    (labels) is available."""
+
+    def __init__(
+        self, advisor: Advisor | None = None, *, min_duration: int = DEFAULT_MIN_DURATION
+    ) -> None:
         if min_duration < 1:
             raise ValueError("min_duration must be at least 1 frame")
         self.advisor = advisor
@@ -40,14 +45,26 @@ class SCAE:
             return "symbolic"
         return "qualitative" if demo.relations else "metric"
 
-    def relations(self, demo: Demonstration) -> list[RelationFrame]:
-        """Per-frame QDC relations: given, or abstracted from the metric frames."""
-        if demo.relations:
+    def relations(self, demo: Demonstration, level: Level = "qualitative") -> list[RelationFrame]:
+        """Per-frame QDC relations: the demonstration's own (``qualitative``) or abstracted
+        from its metric frames with the State advice's boundaries (``metric``)."""
+        if level == "qualitative":
+            if not demo.relations:
+                raise LevelUnavailable(f"demonstration {demo.id!r} has no per-frame relations")
             return list(demo.relations)
-        if demo.frames:
+        if level == "metric":
+            if not demo.frames:
+                raise LevelUnavailable(f"demonstration {demo.id!r} has no metric frames")
+            if self.advisor is None:
+                raise LevelUnavailable("abstracting metric frames needs the Advisor's State advice")
             boundaries = self.advisor.state_advice(demo.units).boundaries
             return abstract_frames(demo.frames, demo.object_ids, boundaries)
-        raise LevelUnavailable(f"demonstration {demo.id!r} has neither relations nor frames")
+        raise ValueError(f"unknown level {level!r}; use symbolic, qualitative or metric")
+
+    def segment(self, demo: Demonstration, relations: list[RelationFrame]) -> list[tuple[int, int]]:
+        """The symbolic states (frame spans) of a relation stream."""
+        tracks = RelationTracks.from_relations(relations, demo.object_ids)
+        return segment_spans(tracks, self.min_duration)
 
     def trajectory(self, demo: Demonstration, level: Level | None = None) -> SymbolicTrajectory:
         """The symbolic trajectory of ``demo`` at ``level`` (default: the best it has).
@@ -63,29 +80,15 @@ class SCAE:
                 SymbolicStep(s.start, s.end, s.action, dict(s.affordances), "label")
                 for s in demo.segments
             )
-            return SymbolicTrajectory(demo.id, level, demo.object_types, steps, demo.intent)
-        if level == "qualitative":
-            if not demo.relations:
-                raise LevelUnavailable(f"demonstration {demo.id!r} has no per-frame relations")
-            relations = list(demo.relations)
-        elif level == "metric":
-            if not demo.frames:
-                raise LevelUnavailable(f"demonstration {demo.id!r} has no metric frames")
-            boundaries = self.advisor.state_advice(demo.units).boundaries
-            relations = abstract_frames(demo.frames, demo.object_ids, boundaries)
         else:
-            raise ValueError(f"unknown level {level!r}; use symbolic, qualitative or metric")
-        return SymbolicTrajectory(
-            demo.id, level, demo.object_types, self._infer_steps(demo, relations), demo.intent
-        )
-
-    def segment(self, demo: Demonstration, relations: list[RelationFrame]) -> list[tuple[int, int]]:
-        tracks = RelationTracks.from_relations(relations, demo.object_ids)
-        return segment_spans(tracks, self.min_duration)
+            steps = self._infer_steps(demo, self.relations(demo, level))
+        return SymbolicTrajectory(demo.id, level, demo.object_types, steps, demo.intent)
 
     def _infer_steps(
         self, demo: Demonstration, relations: list[RelationFrame]
     ) -> tuple[SymbolicStep, ...]:
+        if self.advisor is None:
+            raise LevelUnavailable("below the symbolic level SCAE needs an Advisor")
         tracks = RelationTracks.from_relations(relations, demo.object_ids)
         steps: list[SymbolicStep] = []
         previous: str | None = None

@@ -1,0 +1,181 @@
+"""``affirl``: the command line of affordance-irl."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import warnings
+from collections.abc import Sequence
+from pathlib import Path
+
+from service.scae.trajectory import LEVELS
+
+DESCRIPTION = """\
+affordance-irl: recognise the intent behind a human-object demonstration.
+
+A demonstration (demonstration/v1 JSON, or a CAD-120 annotation folder) goes through SCAE
+(qualitative abstraction and segmentation), the Advisor (O-PrO ontology reasoned by HermiT,
+MLN inference with pracmln) and an extended MLIRL agent whose per-intent reward weights over
+object affordances rank the intents.
+"""
+
+
+def _load(path: Path, strict: bool):
+    from service.data.loaders import detect_and_load
+
+    report = detect_and_load(path, strict=strict)
+    for issue in report.issues:
+        print(f"warning: {issue}", file=sys.stderr)
+    if not report.demonstrations:
+        raise SystemExit(f"error: no demonstration could be loaded from {path}")
+    return report
+
+
+def _is_synthetic(path: Path) -> bool:
+    return any((p / "SYNTHETIC.md").exists() for p in (path, *path.parents))
+
+
+def cmd_evaluate(args: argparse.Namespace) -> int:
+    from service.evaluation import evaluate, write_json
+
+    report = _load(args.data, args.strict)
+    result = evaluate(
+        report.demonstrations, protocol=args.protocol, level=args.level, method=args.method,
+        mln_folds=args.mln_folds, progress=not args.quiet, synthetic=_is_synthetic(args.data),
+    )
+    print(result.table())
+    if args.json:
+        write_json(result, args.json)
+        print(f"wrote {args.json}")
+    if args.plots:
+        from service.plots import evaluation_plots
+
+        for path in evaluation_plots(result, args.plots):
+            print(f"wrote {path}")
+    return 0
+
+
+def cmd_learn_mln(args: argparse.Namespace) -> int:
+    from functools import partial
+
+    from service.advisor.mln_evidence import object_properties
+    from service.advisor.mln_training import learn
+    from service.advisor.ontology import OntologyKB
+
+    report = _load(args.data, args.strict)
+    ontology = OntologyKB.load(args.owl)
+    written = learn(report.demonstrations, partial(object_properties, ontology), args.out)
+    for name, path in written.items():
+        print(f"wrote {name} network: {path}")
+    return 0
+
+
+def cmd_trajectory(args: argparse.Namespace) -> int:
+    from service.advisor.advisor import Advisor
+    from service.demonstration import Demonstration
+    from service.scae.engine import SCAE
+
+    demo = Demonstration.model_validate_json(args.file.read_text())
+    level = args.level or SCAE.best_level(demo)
+    advisor = None if level == "symbolic" else Advisor.load(extra_owl=args.owl)
+    trajectory = SCAE(advisor).trajectory(demo, level)
+    if args.json:
+        print(json.dumps(trajectory.to_dict(), indent=2, default=str))
+        return 0
+    print(f"{demo.id}: {len(trajectory.steps)} steps at the {level} level")
+    for step in trajectory.steps:
+        affordances = ", ".join(f"{o}={a}" for o, a in step.affordances.items())
+        print(f"  {step.start:>5}-{step.end:<5} {step.action:<10} {affordances}  ({step.source})")
+    return 0
+
+
+def cmd_synth(args: argparse.Namespace) -> int:
+    from service.data.synth import generate
+
+    files = generate(args.out, subjects=args.subjects, videos_per_intent=args.videos_per_intent,
+                     seed=args.seed, left_handed=args.left_handed)
+    print(f"wrote {len(files)} SYNTHETIC files under {args.out} (seed {args.seed}); "
+          "never mix them with results on real data")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="affirl", description=DESCRIPTION,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    def data_arg(p: argparse.ArgumentParser) -> None:
+        p.add_argument("data", type=Path, metavar="DATA",
+                       help="a folder of demonstration/v1 JSON files (searched recursively) "
+                            "or a CAD-120 annotation root (SubjectN_annotations folders)")
+        p.add_argument("--strict", action="store_true",
+                       help="stop at the first malformed file instead of reporting and skipping")
+
+    ev = sub.add_parser("evaluate", help="cross-validated intent recognition accuracy",
+                        description="Train per-intent rewards on all subjects but one, test on "
+                                    "that one (loso), for every subject; prints a table.")
+    data_arg(ev)
+    ev.add_argument("--protocol", choices=["loso", "lodo"], default="loso",
+                    help="leave one subject out (falls back to lodo for a single subject) or "
+                         "leave one demonstration out")
+    ev.add_argument("--level", choices=LEVELS, default="symbolic",
+                    help="symbolic: labelled segments; qualitative: per-frame relations only; "
+                         "metric: positions only")
+    ev.add_argument("--method", choices=["likelihood", "ahp"], default="likelihood",
+                    help="ranking: posterior under each intent's policy, or the paper's AHP")
+    ev.add_argument("--json", type=Path, metavar="OUT.json", help="write the results here")
+    ev.add_argument("--plots", type=Path, metavar="DIR",
+                    help="write reward-weight, intent-score and confusion PNGs here")
+    ev.add_argument("--mln-folds", type=int, default=5,
+                    help="under lodo, learn the MLN this many times, each on the other groups")
+    ev.add_argument("--quiet", action="store_true", help="no progress bars")
+    ev.set_defaults(func=cmd_evaluate)
+
+    lm = sub.add_parser("learn-mln", help="learn the MLN weights from labelled segments",
+                        description="Learn action.learned.mln and affordance.learned.mln with "
+                                    "pracmln from demonstrations that carry both segments and "
+                                    "relations.")
+    data_arg(lm)
+    lm.add_argument("--out", type=Path, default=None,
+                    help="output folder (default: the package's mln_rules/)")
+    lm.add_argument("--owl", type=Path, action="append", default=[],
+                    help="an extra OWL file with more object types (repeatable)")
+    lm.set_defaults(func=cmd_learn_mln)
+
+    tr = sub.add_parser("trajectory", help="show the symbolic trajectory of a demonstration")
+    tr.add_argument("file", type=Path, help="a demonstration/v1 JSON file")
+    tr.add_argument("--level", choices=LEVELS, help="default: the most abstract one present")
+    tr.add_argument("--owl", type=Path, action="append", default=[],
+                    help="an extra OWL file with more object types (repeatable)")
+    tr.add_argument("--json", action="store_true", help="print JSON")
+    tr.set_defaults(func=cmd_trajectory)
+
+    sy = sub.add_parser("synth", help="generate SYNTHETIC demonstrations (CAD-120 layout)",
+                        description="Synthetic skeletons and object tracks following each "
+                                    "intent's sub-activity script; labelled synthetic.")
+    sy.add_argument("out", type=Path, help="output folder (new or already synthetic)")
+    sy.add_argument("--subjects", nargs="+", default=["Synth1", "Synth2"])
+    sy.add_argument("--left-handed", nargs="*", default=["Synth2"])
+    sy.add_argument("--videos-per-intent", type=int, default=3)
+    sy.add_argument("--seed", type=int, default=0)
+    sy.set_defaults(func=cmd_synth)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    warnings.filterwarnings("ignore", category=DeprecationWarning)
+    args = build_parser().parse_args(argv)
+    if getattr(args, "out", None) is None and args.command == "learn-mln":
+        from mln_rules import RULES_DIR
+
+        args.out = RULES_DIR
+    try:
+        return args.func(args)
+    except (ValueError, FileNotFoundError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

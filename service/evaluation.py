@@ -1,0 +1,249 @@
+"""The evaluation harness (``affirl evaluate``): cross-validated intent recognition.
+
+Protocols: ``loso`` trains on every subject but one and tests on that one, for each subject;
+with a single subject it falls back to leave-one-demonstration-out (``lodo``) and says so.
+
+Levels: ``symbolic`` reads the ground-truth segments and labels (the paper's assumptions
+2-4); ``qualitative`` reads only the per-frame relations and ``metric`` only the frames:
+SCAE segments them and the MLN infers actions and affordances. Below the symbolic level the
+MLN of a fold is learned from labelled segments of that fold's training demonstrations only
+(under ``lodo``, from the other ``mln_folds`` groups of them, so a test demonstration's labels
+are never read and the MLN is learned a handful of times rather than once per video).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tempfile
+from collections import Counter, defaultdict
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass, field
+from functools import partial
+from pathlib import Path
+
+from tqdm import tqdm
+
+from mln_rules import RULES_DIR
+from service.advisor.advisor import Advisor
+from service.advisor.mln_engine import MLNEngine
+from service.advisor.mln_evidence import object_properties
+from service.advisor.mln_training import learn
+from service.advisor.ontology import OntologyKB
+from service.demonstration import Demonstration
+from service.models import LEVEL_PARTS, eligible
+from service.recognizer import IntentRecognizer
+from service.scae.engine import SCAE
+from service.scae.trajectory import LEVELS, SymbolicTrajectory
+
+PROTOCOLS = ("loso", "lodo")
+
+
+@dataclass
+class Prediction:
+    id: str
+    subject: str
+    intent: str
+    predicted: str
+    tied_with: list[str]
+    correct: bool
+    scores: dict[str, float]
+
+
+@dataclass
+class EvaluationResult:
+    protocol: str
+    level: str
+    method: str
+    n: int
+    skipped: int
+    accuracy: float
+    per_intent: dict[str, dict[str, int]]
+    confusion: dict[str, dict[str, int]]
+    folds: list[dict]
+    predictions: list[Prediction] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+    synthetic: bool = False
+    intent_weights: dict[str, dict[str, float]] = field(default_factory=dict)
+
+    def to_json(self) -> dict:
+        return asdict(self)
+
+    def table(self) -> str:
+        """A plain-text report: per-intent accuracy and the folds."""
+        tag = " [SYNTHETIC DATA]" if self.synthetic else ""
+        lines = [
+            f"{self.protocol} / {self.level} / {self.method}{tag}: "
+            f"{sum(p['correct'] for p in self.per_intent.values())}/{self.n} correct "
+            f"= {100 * self.accuracy:.1f}%  (skipped {self.skipped})",
+            f"{'intent':<22}{'n':>4}{'correct':>9}",
+        ]
+        for intent, row in sorted(self.per_intent.items()):
+            lines.append(f"{intent:<22}{row['n']:>4}{row['correct']:>9}")
+        lines += [f"note: {n}" for n in self.notes]
+        return "\n".join(lines)
+
+
+def folds_of(demos: Sequence[Demonstration], protocol: str) -> tuple[str, list[list[int]]]:
+    """The protocol actually used and the test indices of each fold."""
+    if protocol not in PROTOCOLS:
+        raise ValueError(f"unknown protocol {protocol!r}; use one of {PROTOCOLS}")
+    subjects = sorted({d.subject or "unknown" for d in demos})
+    if protocol == "loso" and len(subjects) > 1:
+        return "loso", [[i for i, d in enumerate(demos) if (d.subject or "unknown") == s]
+                        for s in subjects]
+    return "lodo", [[i] for i in range(len(demos))]
+
+
+def _mln_cache_dir() -> Path:
+    base = os.environ.get("AFFIRL_CACHE") or Path.home() / ".cache" / "affordance-irl"
+    return Path(base) / "mln"
+
+
+def learned_advisor(
+    ontology: OntologyKB, training: Sequence[Demonstration], cache: bool = True
+) -> Advisor:
+    """An Advisor whose MLNs are learned from ``training``'s labelled segments (cached on disk
+    by the training set's content, so the same fold is learned once)."""
+    digest = hashlib.sha256()
+    for demo in sorted(training, key=lambda d: d.id):
+        digest.update(demo.model_dump_json(include={"id", "objects", "segments",
+                                                    "relations"}).encode())
+    for name in ("action", "affordance"):
+        digest.update((RULES_DIR / f"{name}.mln").read_bytes())
+    folder = _mln_cache_dir() / digest.hexdigest()[:20]
+    if not (cache and (folder / "affordance.learned.mln").exists()):
+        work = Path(tempfile.mkdtemp(prefix="mln-", dir=_ensure(folder.parent)))
+        learn(training, partial(object_properties, ontology), out_dir=work)
+        if folder.exists():
+            for f in work.iterdir():
+                f.unlink()
+            work.rmdir()
+        else:
+            work.rename(folder)
+    return Advisor(
+        ontology,
+        MLNEngine.from_file(folder / "action.learned.mln"),
+        MLNEngine.from_file(folder / "affordance.learned.mln"),
+    )
+
+
+def _ensure(path: Path) -> Path:
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+def evaluate(
+    demos: Sequence[Demonstration],
+    *,
+    protocol: str = "loso",
+    level: str = "symbolic",
+    method: str = "likelihood",
+    ontology: OntologyKB | None = None,
+    mln_folds: int = 5,
+    recognizer: Callable[[], IntentRecognizer] | None = None,
+    progress: bool = True,
+    synthetic: bool = False,
+) -> EvaluationResult:
+    """Cross-validated recognition accuracy of ``method`` at ``level``."""
+    if level not in LEVELS:
+        raise ValueError(f"unknown level {level!r}; use one of {LEVELS}")
+    make = recognizer or (lambda: IntentRecognizer(method=method))
+    usable = [d for d in demos if eligible(d, level)]
+    skipped = len(demos) - len(usable)
+    notes = []
+    if skipped:
+        notes.append(f"{skipped} demonstrations lack an intent or the {LEVEL_PARTS[level]} the "
+                     f"{level} level needs and were skipped")
+    used, folds = folds_of(usable, protocol)
+    if used != protocol:
+        notes.append("a single subject: leave-one-demonstration-out instead of "
+                     "leave-one-subject-out")
+    trajectories = _trajectories(usable, folds, used, level, ontology, mln_folds, progress)
+    predictions: list[Prediction] = []
+    fold_rows = []
+    bar = tqdm(total=len(usable), desc=f"{used}/{level}/{method}", disable=not progress,
+               unit="demo")
+    for k, test in enumerate(folds):
+        test_set = set(test)
+        train = [i for i in range(len(usable)) if i not in test_set]
+        model = make().fit([trajectories[k][i] for i in train], [usable[i].intent for i in train])
+        correct = 0
+        for i in test:
+            ranking = model.rank(trajectories[k][i], method).ranking
+            best = ranking.best
+            predicted = ranking.ranked[0][0]
+            ok = best == (usable[i].intent,)
+            correct += ok
+            predictions.append(Prediction(
+                usable[i].id, usable[i].subject or "unknown", usable[i].intent, predicted,
+                [b for b in best if b != predicted], ok, ranking.scores))
+            bar.update()
+        fold_rows.append({"test": usable[test[0]].subject if used == "loso" else usable[test[0]].id,
+                          "n": len(test), "accuracy": correct / len(test)})
+    bar.close()
+    # The rewards to show: each intent learned from all the evaluated demonstrations.
+    final = make().fit(trajectories[0], [d.intent for d in usable])
+    return _summarise(used, level, method, predictions, fold_rows, skipped, notes, synthetic,
+                      final)
+
+
+def _trajectories(
+    usable: Sequence[Demonstration],
+    folds: list[list[int]],
+    protocol: str,
+    level: str,
+    ontology: OntologyKB | None,
+    mln_folds: int,
+    progress: bool,
+) -> list[list[SymbolicTrajectory]]:
+    """Per fold, the symbolic trajectory of every usable demonstration at ``level``."""
+    if level == "symbolic":
+        scae = SCAE()  # labels only: no advice needed
+        shared = [scae.trajectory(d, "symbolic") for d in usable]
+        return [shared] * len(folds)
+    ontology = ontology or OntologyKB.load()
+    # Each fold's MLN is learned from a group of training demonstrations: the other subjects
+    # (loso), or the other `mln_folds` groups of demonstrations (lodo).
+    if protocol == "loso":
+        groups = folds
+    else:
+        n_groups = max(2, min(mln_folds, len(usable)))
+        groups = [list(range(g, len(usable), n_groups)) for g in range(n_groups)]
+    group_of = {i: g for g, members in enumerate(groups) for i in members}
+    per_group: dict[int, list[SymbolicTrajectory]] = {}
+    for g, members in enumerate(tqdm(groups, desc=f"MLN per fold ({level})",
+                                     disable=not progress, unit="fold")):
+        held_out = set(members)
+        advisor = learned_advisor(ontology, [usable[i] for i in range(len(usable))
+                                             if i not in held_out])
+        scae = SCAE(advisor)
+        per_group[g] = [scae.trajectory(d.without_labels(), level) for d in usable]
+    return [per_group[group_of[fold[0]]] for fold in folds]
+
+
+def _summarise(protocol, level, method, predictions, folds, skipped, notes, synthetic, model):
+    per_intent: dict[str, dict[str, int]] = defaultdict(lambda: {"n": 0, "correct": 0})
+    confusion: dict[str, Counter] = defaultdict(Counter)
+    for p in predictions:
+        per_intent[p.intent]["n"] += 1
+        per_intent[p.intent]["correct"] += int(p.correct)
+        label = "tie:" + "+".join(sorted([p.predicted, *p.tied_with])) if p.tied_with \
+            else p.predicted
+        confusion[p.intent][label] += 1
+    n = len(predictions)
+    weights = {}
+    if model is not None:
+        weights = {i: dict(zip(model.feature_names_, w.round(4).tolist(), strict=True))
+                   for i, w in model.weights_.items()}
+    return EvaluationResult(
+        protocol, level, method, n, skipped,
+        sum(p.correct for p in predictions) / n if n else 0.0,
+        dict(per_intent), {t: dict(c) for t, c in confusion.items()}, folds, predictions,
+        notes, synthetic, weights,
+    )
+
+
+def write_json(result: EvaluationResult, path: str | Path) -> None:
+    Path(path).write_text(json.dumps(result.to_json(), indent=2))

@@ -1,0 +1,131 @@
+"""Intent models: one fitted recognizer per abstraction level, trained from demonstrations.
+
+A demonstration is recognised at the most abstract level it carries, by the recognizer
+trained at that level, so trajectories built from labels are compared with labels and those
+built by SCAE and the MLN with the same (a metric demonstration, whose relations SCAE
+computes, uses the qualitative recognizer when the model has no metric one).
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+from service.advisor.advisor import Advisor
+from service.demonstration import Demonstration
+from service.recognizer import IntentRecognizer, Recognition
+from service.scae.engine import SCAE
+from service.scae.trajectory import LEVELS
+
+LEVEL_PARTS = {"symbolic": "segments", "qualitative": "relations", "metric": "frames"}
+FALLBACK = {"metric": ("metric", "qualitative"), "qualitative": ("qualitative",),
+            "symbolic": ("symbolic",)}
+FORMAT = "intent-model/v1"
+
+
+def eligible(demo: Demonstration, level: str) -> bool:
+    """A labelled demonstration that carries what ``level`` needs."""
+    return bool(demo.intent) and bool(getattr(demo, LEVEL_PARTS[level]))
+
+
+class ModelLevelUnavailable(ValueError):
+    pass
+
+
+@dataclass
+class IntentModel:
+    id: str
+    recognizers: dict[str, IntentRecognizer]
+    training: dict = field(default_factory=dict)
+    description: str = ""
+    created: str = field(default_factory=lambda: dt.datetime.now(dt.UTC).isoformat())
+
+    @property
+    def intents(self) -> list[str]:
+        return sorted({i for r in self.recognizers.values() for i in r.weights_})
+
+    def level_for(self, demo: Demonstration, level: str | None = None) -> tuple[str, str]:
+        """(demonstration level, recognizer level) used for ``demo``."""
+        level = level or SCAE.best_level(demo)
+        for candidate in FALLBACK[level]:
+            if candidate in self.recognizers:
+                return level, candidate
+        raise ModelLevelUnavailable(
+            f"model {self.id!r} has no recognizer for the {level} level (it has "
+            f"{', '.join(sorted(self.recognizers)) or 'none'})"
+        )
+
+    def recognize(
+        self, demo: Demonstration, scae: SCAE, *, method: str | None = None,
+        level: str | None = None,
+    ) -> Recognition:
+        demo_level, model_level = self.level_for(demo, level)
+        trajectory = scae.trajectory(demo, demo_level)
+        return self.recognizers[model_level].rank(trajectory, method)
+
+    def to_dict(self) -> dict:
+        return {
+            "format": FORMAT,
+            "id": self.id,
+            "created": self.created,
+            "description": self.description,
+            "training": self.training,
+            "levels": {lv: r.to_dict() for lv, r in self.recognizers.items()},
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict) -> IntentModel:
+        if data.get("format") != FORMAT:
+            raise ValueError(f"not an {FORMAT} document (format: {data.get('format')!r})")
+        unknown = set(data["levels"]) - set(LEVELS)
+        if unknown:
+            raise ValueError(f"unknown levels {sorted(unknown)} in model {data.get('id')!r}")
+        return cls(
+            id=data["id"],
+            recognizers={lv: IntentRecognizer.from_dict(r) for lv, r in data["levels"].items()},
+            training=data.get("training", {}),
+            description=data.get("description", ""),
+            created=data.get("created", ""),
+        )
+
+
+def train_model(
+    demos: Sequence[Demonstration],
+    advisor: Advisor | None,
+    *,
+    model_id: str,
+    levels: Sequence[str] = LEVELS,
+    description: str = "",
+    recognizer: Callable[[], IntentRecognizer] = IntentRecognizer,
+    progress: Callable[[str], None] | None = None,
+) -> IntentModel:
+    """Fit a recognizer at every requested level the demonstrations support.
+
+    Without an Advisor only the symbolic level can be trained. Below the symbolic level the
+    training trajectories come from SCAE and the Advisor's MLN, as at recognition time.
+    """
+    scae = SCAE(advisor)
+    recognizers, summary = {}, {"demonstrations": len(demos), "levels": {}}
+    for level in levels:
+        usable = [d for d in demos if eligible(d, level)]
+        if not usable or (level != "symbolic" and advisor is None):
+            continue
+        if progress:
+            progress(f"training the {level} level on {len(usable)} demonstrations")
+        trajectories = [
+            scae.trajectory(d if level == "symbolic" else d.without_labels(), level)
+            for d in usable
+        ]
+        recognizers[level] = recognizer().fit(trajectories, [d.intent for d in usable])
+        summary["levels"][level] = {
+            "demonstrations": len(usable),
+            "intents": sorted({d.intent for d in usable}),
+            "subjects": sorted({d.subject or "unknown" for d in usable}),
+        }
+    if not recognizers:
+        raise ValueError(
+            "nothing to train: the demonstrations need intent labels and segments (symbolic), "
+            "relations (qualitative) or frames (metric)"
+        )
+    return IntentModel(model_id, recognizers, summary, description)

@@ -1,0 +1,112 @@
+"""The Advisor with real engines: HermiT-reasoned O-PrO and pracmln learning and inference."""
+
+from collections import Counter
+from functools import partial
+
+import numpy as np
+import pytest
+
+from service.advisor.advisor import Advisor
+from service.advisor.mln_engine import MLNEngine
+from service.advisor.mln_evidence import object_properties
+from service.advisor.mln_training import learn
+from service.advisor.ontology import UnknownObjectType
+from service.episodes import FeatureSpace, build_episodes
+from service.scae.engine import SCAE
+from service.scae.summary import RelationTracks, summarise
+
+
+@pytest.fixture(scope="module")
+def split(sample):
+    labelled = [d for d in sample if d.relations and d.segments]
+    return labelled[0::2], labelled[1::2]
+
+
+@pytest.fixture(scope="module")
+def advisor(split, ontology, tmp_path_factory):
+    """MLNs learned by pracmln from half of the real sample's labelled videos."""
+    out = tmp_path_factory.mktemp("mln")
+    learn(split[0], partial(object_properties, ontology), out_dir=out)
+    return Advisor(ontology, MLNEngine.from_file(out / "action.learned.mln"),
+                   MLNEngine.from_file(out / "affordance.learned.mln"))
+
+
+def test_inferred_actions_and_affordances_beat_the_majority_class(advisor, split):
+    train, test = split
+    train_actions = Counter(s.action for d in train for s in d.segments)
+    train_affordances = Counter(s.affordances["o1"] for d in train for s in d.segments)
+    truth, guesses = [], []
+    for demo in test:
+        tracks = RelationTracks.from_relations(demo.relations, demo.object_ids)
+        previous = None
+        for seg in demo.segments:
+            advice = advisor.action_advice(demo.object_types,
+                                           summarise(tracks.window(seg.start, seg.end)),
+                                           previous)
+            truth.append((seg.action, seg.affordances["o1"]))
+            guesses.append((advice.action, advice.activated()["o1"]))
+            previous = advice.action
+    n = len(truth)
+    action_acc = sum(t[0] == g[0] for t, g in zip(truth, guesses, strict=True)) / n
+    affordance_acc = sum(t[1] == g[1] for t, g in zip(truth, guesses, strict=True)) / n
+    majority_action = sum(t[0] == train_actions.most_common(1)[0][0] for t in truth) / n
+    majority_affordance = sum(t[1] == train_affordances.most_common(1)[0][0] for t in truth) / n
+    print(f"action {action_acc:.3f} (majority {majority_action:.3f}), "
+          f"o1 affordance {affordance_acc:.3f} (majority {majority_affordance:.3f}), n={n}")
+    assert action_acc >= majority_action + 0.2
+    assert affordance_acc >= majority_affordance + 0.05
+
+
+def test_action_advice_is_a_distribution_and_cached(advisor, sample):
+    demo = next(d for d in sample if d.id == "1204142055")
+    tracks = RelationTracks.from_relations(demo.relations, demo.object_ids)
+    summary = summarise(tracks.window(20, 85))
+    first = advisor.action_advice(demo.object_types, summary, None)
+    again = advisor.action_advice(demo.object_types, summary, None)
+    assert sum(first.action_marginals.values()) == pytest.approx(1.0, abs=1e-6)
+    for marginals in first.affordance_marginals.values():
+        assert sum(marginals.values()) == pytest.approx(1.0, abs=1e-6)
+    assert again.cached and again.action_marginals == first.action_marginals
+
+
+def test_qualitative_trajectory_is_inferred_without_labels(advisor, split):
+    demo = split[1][0].without_labels()
+    trajectory = SCAE(advisor).trajectory(demo)
+    assert trajectory.level == "qualitative" and trajectory.steps
+    assert all(s.source == "inference" and s.action_marginals for s in trajectory.steps)
+    assert all(set(s.affordances) == set(demo.object_ids) for s in trajectory.steps)
+
+
+def test_unknown_object_type_lists_the_known_ones(advisor):
+    with pytest.raises(UnknownObjectType) as info:
+        advisor.object_knowledge("teapot")
+    assert "teapot" in str(info.value) and "microwave" in str(info.value)
+
+
+def test_state_advice_has_boundaries_per_unit(advisor):
+    for unit in ("m", "mm", "px"):
+        advice = advisor.state_advice(unit)
+        assert advice.vocabulary == ("touch", "near", "medium", "far")
+        assert advice.boundaries.unit == unit
+    with pytest.raises(ValueError, match="known"):
+        advisor.state_advice("furlong")
+
+
+def test_reward_advice_points_at_what_the_first_demonstration_did(sample):
+    demo = next(d for d in sample if d.intent == "picking_objects")
+    space = FeatureSpace()
+    episodes = build_episodes([SCAE().trajectory(demo)], space)
+    w0 = Advisor.reward_advice(episodes.mdp, episodes.demos[0])
+    named = dict(zip(space.names, w0, strict=True))
+    assert named["key:movable"] > 0 and named["key:reachable"] > 0
+    assert named["key:pourto"] < 0  # never sought
+    assert np.abs(w0).max() == pytest.approx(1.0)
+
+
+def test_intent_advice_gives_reciprocal_saaty_matrices():
+    weights = {"a": np.array([1.0, 0.0]), "b": np.array([0.0, 1.0]), "c": np.array([0.5, 0.5])}
+    advice = Advisor.intent_advice(weights, ["f1", "f2"])
+    for matrix in advice.pairwise.values():
+        np.testing.assert_allclose(matrix * matrix.T, 1.0)
+        assert matrix.max() <= 9.0
+    assert advice.priorities[0, 0] > advice.priorities[2, 0] > advice.priorities[1, 0]

@@ -1,0 +1,51 @@
+import json
+import shutil
+import subprocess
+import sys
+
+from service.cli import main
+from service.data import SAMPLE_DEMOS
+
+
+def test_help_explains_every_command(capsys):
+    for command in ([], ["evaluate"], ["learn-mln"], ["trajectory"], ["synth"]):
+        try:
+            main([*command, "--help"])
+        except SystemExit as exc:
+            assert exc.code == 0
+        out = capsys.readouterr().out
+        assert "usage: affirl" in out
+
+
+def test_console_script_runs():
+    out = subprocess.run([sys.executable, "-m", "service.cli", "--help"], capture_output=True,
+                         text=True, check=True).stdout
+    assert "evaluate" in out and "synth" in out
+
+
+def test_trajectory_of_a_labelled_demonstration(capsys):
+    assert main(["trajectory", str(SAMPLE_DEMOS / "1204144410.json")]) == 0
+    out = capsys.readouterr().out
+    assert "11 steps at the symbolic level" in out and "placing" in out
+
+
+def test_evaluate_writes_json_and_prints_a_table(tmp_path, capsys):
+    data = tmp_path / "demos"
+    data.mkdir()
+    for name in ("0510175829", "0510175855", "0510175921", "1204144410", "1204144736",
+                 "1204145234"):
+        shutil.copy(SAMPLE_DEMOS / f"{name}.json", data)
+    out = tmp_path / "out.json"
+    assert main(["evaluate", str(data), "--level", "symbolic", "--json", str(out),
+                 "--quiet"]) == 0
+    printed = capsys.readouterr().out
+    result = json.loads(out.read_text())
+    assert result["n"] == 6 and f"{result['n']}" in printed
+    assert "picking_objects" in printed
+
+
+def test_evaluate_reports_an_empty_folder(tmp_path, capsys):
+    try:
+        main(["evaluate", str(tmp_path), "--quiet"])
+    except SystemExit as exc:
+        assert "no demonstration could be loaded" in str(exc)

@@ -1,0 +1,64 @@
+import math
+
+import pytest
+from pydantic import ValidationError
+
+from service.demonstration import Demonstration
+
+BASE = {"schema": "demonstration/v1", "id": "d1", "objects": [{"id": "o1", "type": "bowl"}]}
+
+
+def make(**parts):
+    return Demonstration.model_validate({**BASE, **parts})
+
+
+def fault(**parts) -> str:
+    with pytest.raises(ValidationError) as info:
+        make(**parts)
+    return str(info.value)
+
+
+def test_sample_validates_whole(sample):
+    assert len(sample) == 31
+    d = next(d for d in sample if d.id == "1204142055")
+    assert d.levels == ["qualitative", "symbolic"]
+    assert len(d.segments) == 12 and len(d.relations) == 520
+
+
+def test_cleaning_alias_is_normalised_not_dropped():
+    d = make(segments=[{"start": 1, "end": 5, "action": "cleaning",
+                        "affordances": {"o1": "cleanable"}}])
+    assert d.segments[0].action == "scrubbing"
+    assert d.segments[0].affordances == {"o1": "scrubbable"}
+
+
+@pytest.mark.parametrize(
+    "parts, expected",
+    [
+        ({}, "empty"),
+        ({"objects": [{"id": "o1", "type": "bowl"}, {"id": "o1", "type": "cup"}],
+          "segments": [{"start": 0, "end": 1, "action": "null"}]}, "objects[1].id: duplicate"),
+        ({"relations": [{"frame": 1, "pairs": {"head|o9": "near"}}]}, "unknown entity 'o9'"),
+        ({"relations": [{"frame": 1, "pairs": {"head|o1": "close"}}]}, "outside the QDC"),
+        ({"relations": [{"frame": 2, "pairs": {}}, {"frame": 2, "pairs": {}}]},
+         "relations[1].frame: frames must increase"),
+        ({"segments": [{"start": 0, "end": 10, "action": "null"},
+                       {"start": 5, "end": 20, "action": "null"}]}, "segments[1]: overlaps"),
+        ({"relations": [{"frame": 1, "pairs": {}}, {"frame": 9, "pairs": {}}],
+          "segments": [{"start": 1, "end": 30, "action": "null"}]}, "outside the recorded"),
+        ({"segments": [{"start": 0, "end": 1, "action": "juggling"}]}, "unknown action"),
+        ({"frames": [{"frame": 1, "joints": {"head": [0.0, math.nan, 1.0]}}]}, "finite"),
+        ({"frames": [{"frame": 1, "joints": {"head": [0.0, math.inf, 1.0]}}]}, "finite"),
+        ({"frames": [{"frame": 1, "objects": {"o2": [0.0, 0.0, 1.0]}}]}, "unknown object id"),
+        ({"segments": [{"start": 0, "end": 1, "action": "null", "extra": 1}]}, "extra"),
+    ],
+)
+def test_faults_name_the_field_and_reason(parts, expected):
+    assert expected in fault(**parts)
+
+
+def test_without_labels_drops_only_labels(sample):
+    d = next(d for d in sample if d.relations and d.segments)
+    bare = d.without_labels()
+    assert bare.intent is None and bare.segments is None
+    assert bare.relations == d.relations and bare.objects == d.objects

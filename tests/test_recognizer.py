@@ -1,0 +1,68 @@
+import numpy as np
+import pytest
+
+from service.recognizer import IntentRecognizer
+from service.scae.engine import SCAE
+
+
+@pytest.fixture(scope="module")
+def labelled(sample):
+    demos = [d for d in sample if d.segments]
+    return [SCAE().trajectory(d) for d in demos], [d.intent for d in demos]
+
+
+@pytest.mark.parametrize("method", ["likelihood", "ahp"])
+def test_recognises_training_demonstrations(labelled, method):
+    trajectories, intents = labelled
+    model = IntentRecognizer(method=method).fit(trajectories, intents)
+    predicted = model.predict(trajectories)
+    assert np.mean([p == t for p, t in zip(predicted, intents, strict=True)]) >= 0.75
+
+
+def test_leave_one_out_symbolic_accuracy_reaches_the_target(labelled):
+    """The issue's target (>= 97%) on the real sample, leaving each demonstration out."""
+    trajectories, intents = labelled
+    correct = 0
+    for i in range(len(trajectories)):
+        model = IntentRecognizer().fit(trajectories[:i] + trajectories[i + 1:],
+                                       intents[:i] + intents[i + 1:])
+        correct += model.rank(trajectories[i]).ranking.best == (intents[i],)
+    assert correct / len(trajectories) >= 0.97
+
+
+def test_result_explains_itself(labelled):
+    trajectories, intents = labelled
+    model = IntentRecognizer().fit(trajectories, intents)
+    result = model.rank(trajectories[0])
+    assert result.ranking.ranked[0][0] == result.intent
+    assert abs(sum(result.ranking.scores.values()) - 1) < 1e-9  # a posterior
+    assert set(result.reward_weights) == set(model.feature_names_)
+    assert result.ranking.drivers and all(f in model.feature_names_
+                                          for f, _ in result.ranking.drivers)
+
+
+def test_identical_intents_are_reported_as_a_tie(labelled):
+    trajectories, intents = labelled
+    picks = [t for t, i in zip(trajectories, intents, strict=True) if i == "picking_objects"]
+    model = IntentRecognizer().fit(picks + picks, ["a"] * len(picks) + ["b"] * len(picks))
+    ranking = model.rank(picks[0]).ranking
+    assert set(ranking.best) == {"a", "b"}
+    assert ("a", "b") in ranking.ties
+
+
+def test_fit_is_deterministic_and_round_trips(labelled):
+    trajectories, intents = labelled
+    a = IntentRecognizer().fit(trajectories, intents)
+    b = IntentRecognizer().fit(trajectories, intents)
+    for intent in a.weights_:
+        np.testing.assert_array_equal(a.weights_[intent], b.weights_[intent])
+    restored = IntentRecognizer.from_dict(a.to_dict())
+    assert restored.rank(trajectories[3]).ranking == a.rank(trajectories[3]).ranking
+
+
+def test_bad_parameters_are_refused(labelled):
+    trajectories, intents = labelled
+    with pytest.raises(ValueError, match="unknown method"):
+        IntentRecognizer(method="vote").fit(trajectories, intents)
+    with pytest.raises(ValueError, match="one intent label per trajectory"):
+        IntentRecognizer().fit(trajectories, intents[:-1])
