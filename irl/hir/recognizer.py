@@ -96,16 +96,23 @@ def rank_by_ahp(
     observed_weights: np.ndarray,
     criteria: Sequence[str],
 ) -> Ranking:
-    """AHP scores; drivers are ``a_top,j * w_j``, the criteria's shares of the top score."""
+    """AHP scores over the criteria the demonstration values (positive own weight); drivers
+    are ``a_top,j * w_j``, the criteria's shares of the top score."""
     intents = list(weights)
-    result = ahp.rank(np.array([weights[i] for i in intents]), observed_weights, intents,
-                      criteria)
+    # The decision's criteria are the affordance features the demonstration itself values;
+    # the many it does not would otherwise share the criteria weight and credit the intents
+    # that seek what this demonstrator avoided.
+    chosen = np.flatnonzero(np.asarray(observed_weights) > 0)
+    if chosen.size == 0:
+        chosen = np.arange(len(criteria))
+    names = [criteria[j] for j in chosen]
+    table = np.array([weights[i] for i in intents])[:, chosen]
+    result = ahp.rank(table, np.asarray(observed_weights)[chosen], intents, names)
     best = int(np.argmax(result.scores))
     contributions = result.local_priorities[best] * result.criteria_weights
     details = {
-        "criteria_weights": dict(zip(criteria, result.criteria_weights.tolist(), strict=True)),
+        "criteria_weights": dict(zip(names, result.criteria_weights.tolist(), strict=True)),
         "consistency_ratios": result.consistency_ratios,
         "inconsistent": result.inconsistent,
     }
-    return _ranking("ahp", intents, result.scores, _top_drivers(criteria, contributions),
-                    details)
+    return _ranking("ahp", intents, result.scores, _top_drivers(names, contributions), details)
