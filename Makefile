@@ -2,7 +2,7 @@ PYTHON ?= python3.11
 VENV   ?= .venv
 BIN    := $(VENV)/bin
 
-.PHONY: install test lint serve evaluate clean
+.PHONY: install test lint serve clean clients
 
 install:
 	@command -v $(PYTHON) >/dev/null || { echo "$(PYTHON) not found: install Python 3.11 (apt-get install python3.11 python3.11-venv)"; exit 1; }
@@ -10,11 +10,21 @@ install:
 	$(BIN)/pip install --quiet --upgrade pip setuptools wheel
 	bash tools/install_pracmln.sh $(VENV)
 	$(BIN)/pip install --quiet -e '.[dev]'
+	# the generated client declares httpx<0.29 but works with the service's httpx
+	$(BIN)/pip install --quiet --no-deps ./clients/python
+	@if command -v npm >/dev/null; then npm ci --prefix clients/typescript --no-audit --no-fund; \
+	 else echo "npm not found: the TypeScript client test will be skipped"; fi
 	@command -v java >/dev/null || { echo; echo "No Java runtime on PATH: HermiT (the OWL reasoner) needs one."; echo "Install it with:  sudo apt-get install default-jre-headless"; echo; exit 1; }
 	@echo "affordance-irl installed in $(VENV) (java: $$(java -version 2>&1 | head -n 1))"
 
 test:
 	$(BIN)/python -m pytest -q
+
+serve:
+	$(BIN)/affirl serve
+
+clients:
+	VENV=$(VENV) bash clients/generate.sh
 
 lint:
 	$(BIN)/ruff check service irl ontology mln_rules tests

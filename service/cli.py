@@ -160,6 +160,10 @@ def build_parser() -> argparse.ArgumentParser:
     sy.add_argument("--videos-per-intent", type=int, default=3)
     sy.add_argument("--seed", type=int, default=0)
     sy.set_defaults(func=cmd_synth)
+
+    from service.api.cli_commands import register
+
+    register(sub)  # serve, recognize, openapi
     return parser
 
 

@@ -46,6 +46,7 @@ class Activation:
     role: str  # KEY or OTHER
     affordance: str
     after_other_placed: bool
+    weight: float = 1.0  # the MLN's probability for inferred affordances
 
 
 @dataclass(frozen=True)
@@ -78,7 +79,7 @@ class FeatureSpace:
         for act in activations:
             name = self.name(act)
             if name is not None:
-                phi[index[name]] += 1.0
+                phi[index[name]] += act.weight
         return phi
 
     def affordance_of(self, feature: str) -> str:
@@ -118,6 +119,20 @@ def step_activations(step: SymbolicStep) -> list[tuple[str, str]]:
     return pairs
 
 
+def _soft(step: SymbolicStep, acts: list[Activation], role, placed: set[str]) -> list[Activation]:
+    """Inferred affordances as expected activations: each object contributes every
+    affordance with the MLN's probability, so an uncertain inference is not rounded to its
+    most probable label (mostly ``stationary``) and lost."""
+    implied = [a for a, (o, _) in zip(acts, step_activations(step), strict=True)
+               if o == ANONYMOUS]
+    soft = [
+        Activation(role(obj), aff, bool(placed - {obj}), p)
+        for obj, marginals in step.affordance_marginals.items()
+        for aff, p in marginals.items() if aff != "stationary" and p > 0
+    ]
+    return soft + implied
+
+
 def _steps(
     trajectory: SymbolicTrajectory, space: FeatureSpace
 ) -> list[tuple[EpisodeState, str, np.ndarray]]:
@@ -141,7 +156,7 @@ def _steps(
                              focus_after)
         pairs = step_activations(step)
         acts = [Activation(role(o), a, bool(placed - {o})) for o, a in pairs]
-        phi = space.vector(acts)
+        phi = space.vector(_soft(step, acts, role, placed) if step.affordance_marginals else acts)
         out.append((state, step.action, phi))
         progress |= {n for n in map(space.name, acts) if n}
         placed |= {o for o, a in pairs if a == "placeable"}

@@ -108,8 +108,10 @@ def learned_advisor(
     by the training set's content, so the same fold is learned once)."""
     digest = hashlib.sha256()
     for demo in sorted(training, key=lambda d: d.id):
-        digest.update(demo.model_dump_json(include={"id", "objects", "segments",
-                                                    "relations"}).encode())
+        parts = {"id", "objects", "segments", "relations"}
+        if demo.frames:
+            parts |= {"units", "frames"}
+        digest.update(demo.model_dump_json(include=parts).encode())
     for name in ("action", "affordance"):
         digest.update((RULES_DIR / f"{name}.mln").read_bytes())
     folder = _mln_cache_dir() / digest.hexdigest()[:20]
@@ -156,6 +158,11 @@ def evaluate(
     if skipped:
         notes.append(f"{skipped} demonstrations lack an intent or the {LEVEL_PARTS[level]} the "
                      f"{level} level needs and were skipped")
+    if len(usable) < 2:
+        raise ValueError(
+            f"{len(usable)} of {len(demos)} demonstrations carry an intent and the "
+            f"{LEVEL_PARTS[level]} the {level} level needs: nothing to cross-validate"
+        )
     used, folds = folds_of(usable, protocol)
     if used != protocol:
         notes.append("a single subject: leave-one-demonstration-out instead of "

@@ -12,9 +12,11 @@ import time
 from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
+from irl.camdp import CAMDP
 from irl.hir.recognizer import Ranking, rank_by_ahp, rank_by_likelihood
 from irl.mlirl import MLIRL
 from service.advisor.advisor import Advisor, IntentAdvice
@@ -22,6 +24,11 @@ from service.episodes import Episodes, FeatureSpace, build_episodes
 from service.scae.trajectory import SymbolicTrajectory
 
 METHODS = ("likelihood", "ahp")
+
+
+class RewardAdvisor(Protocol):
+    def reward_advice(self, mdp: CAMDP, first_trajectory: Sequence[tuple[int, int]]
+                      ) -> np.ndarray: ...
 
 
 @dataclass(frozen=True)
@@ -46,6 +53,9 @@ class IntentRecognizer:
         l2: ridge penalty pulling the weights towards the Reward advice (keeps features that
             few demonstrations touch near their advised value).
         features: the reward feature space (affordances, by role and order by default).
+        reward_advisor: what gives the Reward advice (anything with the signature of
+            :meth:`Advisor.reward_advice`, e.g. a remote Advisor's client); default: the
+            in-process Advisor.
     """
 
     def __init__(
@@ -59,6 +69,7 @@ class IntentRecognizer:
         tol: float = 1e-6,
         max_iter: int = 200,
         random_state: int = 0,
+        reward_advisor: RewardAdvisor | None = None,
     ) -> None:
         self.method = method
         self.beta = beta
@@ -68,6 +79,7 @@ class IntentRecognizer:
         self.tol = tol
         self.max_iter = max_iter
         self.random_state = random_state
+        self.reward_advisor = reward_advisor
 
     @property
     def space(self) -> FeatureSpace:
@@ -79,7 +91,7 @@ class IntentRecognizer:
 
     def _fit_weights(self, episodes: Episodes) -> np.ndarray:
         demos = [d for d in episodes.demos if d]
-        w0 = Advisor.reward_advice(episodes.mdp, demos[0])
+        w0 = (self.reward_advisor or Advisor).reward_advice(episodes.mdp, demos[0])
         return self._learner().fit(episodes.mdp, demos, w0=w0).weights_
 
     def fit(

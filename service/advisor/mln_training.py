@@ -1,6 +1,7 @@
 """Learn the MLN weights from labelled segments (``affirl learn-mln``).
 
-Each labelled segment of a demonstration that also carries per-frame relations gives one
+Each labelled segment of a demonstration that also carries per-frame relations (given, or
+abstracted from its metric frames) gives one
 training database of the action network (all objects' relations in the segment, the previous
 segment's action, the true action) and one of the affordance network per object whose
 affordance is labelled (CAD-120 labels object 1 only).
@@ -8,14 +9,15 @@ affordance is labelled (CAD-120 labels object 1 only).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 from mln_rules import RULES_DIR
 from service.advisor import mln_evidence as ev
 from service.advisor.mln_engine import learn_weights
-from service.demonstration import Demonstration
+from service.demonstration import Demonstration, RelationFrame
+from service.scae.qdc import DEFAULT_BOUNDARIES, QDCBoundaries, abstract_frames
 from service.scae.summary import RelationTracks, summarise
 
 
@@ -32,20 +34,34 @@ def _positive(literals: Sequence[str]) -> list[str]:
     return [lit for lit in literals if not lit.startswith("!")]
 
 
+def _relations(
+    demo: Demonstration, boundaries: Mapping[str, QDCBoundaries]
+) -> list[RelationFrame] | None:
+    """The demonstration's relations, or those SCAE abstracts from its metric frames."""
+    if demo.relations:
+        return list(demo.relations)
+    if demo.frames:
+        return abstract_frames(demo.frames, demo.object_ids, boundaries[demo.units])
+    return None
+
+
 def training_set(
-    demos: Sequence[Demonstration], properties: Callable[[str], list[str]]
+    demos: Sequence[Demonstration],
+    properties: Callable[[str], list[str]],
+    boundaries: Mapping[str, QDCBoundaries] = DEFAULT_BOUNDARIES,
 ) -> TrainingSet:
-    """Training databases from the demonstrations that have both relations and segments."""
+    """Training databases from the labelled demonstrations that have relations or frames."""
     action_dbs: list[list[str]] = []
     affordance_dbs: list[list[str]] = []
     domain_props: set[str] = set()
     used = max_objects = 0
     for demo in demos:
-        if not (demo.relations and demo.segments):
+        relations = _relations(demo, boundaries) if demo.segments else None
+        if not relations:
             continue
         used += 1
         max_objects = max(max_objects, len(demo.objects))
-        tracks = RelationTracks.from_relations(demo.relations, demo.object_ids)
+        tracks = RelationTracks.from_relations(relations, demo.object_ids)
         props = {o.id: properties(o.type) for o in demo.objects}
         domain_props |= {p for ps in props.values() for p in ps}
         previous = None
@@ -89,7 +105,7 @@ def learn(
     if not data.action:
         raise ValueError(
             "no labelled segments with per-frame relations to learn from: the MLN needs "
-            "demonstrations that carry both `segments` and `relations`"
+            "demonstrations that carry `segments` and `relations` (or metric `frames`)"
         )
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

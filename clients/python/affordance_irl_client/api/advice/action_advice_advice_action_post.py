@@ -1,0 +1,219 @@
+from http import HTTPStatus
+from typing import Any
+
+import httpx
+
+from ... import errors
+from ...client import AuthenticatedClient, Client
+from ...models.action_advice_request import ActionAdviceRequest
+from ...models.action_advice_response import ActionAdviceResponse
+from ...models.problem_details import ProblemDetails
+from ...types import Response
+
+
+def _get_kwargs(
+    *,
+    body: ActionAdviceRequest,
+) -> dict[str, Any]:
+    headers: dict[str, Any] = {}
+
+    _kwargs: dict[str, Any] = {
+        "method": "post",
+        "url": "/advice/action",
+    }
+
+    _kwargs["json"] = body.to_dict()
+
+    headers["Content-Type"] = "application/json"
+
+    _kwargs["headers"] = headers
+    return _kwargs
+
+
+def _parse_response(
+    *, client: AuthenticatedClient | Client, response: httpx.Response
+) -> ActionAdviceResponse | ProblemDetails | None:
+    if response.status_code == 200:
+        response_200 = ActionAdviceResponse.from_dict(response.json())
+
+        return response_200
+
+    if response.status_code == 401:
+        response_401 = ProblemDetails.from_dict(response.json())
+
+        return response_401
+
+    if response.status_code == 404:
+        response_404 = ProblemDetails.from_dict(response.json())
+
+        return response_404
+
+    if response.status_code == 413:
+        response_413 = ProblemDetails.from_dict(response.json())
+
+        return response_413
+
+    if response.status_code == 415:
+        response_415 = ProblemDetails.from_dict(response.json())
+
+        return response_415
+
+    if response.status_code == 422:
+        response_422 = ProblemDetails.from_dict(response.json())
+
+        return response_422
+
+    if response.status_code == 503:
+        response_503 = ProblemDetails.from_dict(response.json())
+
+        return response_503
+
+    if client.raise_on_unexpected_status:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    else:
+        return None
+
+
+def _build_response(
+    *, client: AuthenticatedClient | Client, response: httpx.Response
+) -> Response[ActionAdviceResponse | ProblemDetails]:
+    return Response(
+        status_code=HTTPStatus(response.status_code),
+        content=response.content,
+        headers=response.headers,
+        parsed=_parse_response(client=client, response=response),
+    )
+
+
+def sync_detailed(
+    *,
+    client: AuthenticatedClient,
+    body: ActionAdviceRequest,
+) -> Response[ActionAdviceResponse | ProblemDetails]:
+    """Action advice: MLN marginals of a segment's action and affordances
+
+     The base action of one segment and each object's affordance, as MLN marginals.
+
+    Give the segment's objects (id -> type) and exactly one of: its per-frame QDC
+    ``relations``, its metric ``frames`` (+ ``units``), or an SCAE ``summary``.
+
+    Args:
+        body (ActionAdviceRequest): One segment: its objects and exactly one of its per-frame
+            relations, its metric frames
+            (abstracted with the State advice for ``units``) or an SCAE summary of it.
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        Response[ActionAdviceResponse | ProblemDetails]
+    """
+
+    kwargs = _get_kwargs(
+        body=body,
+    )
+
+    response = client.get_httpx_client().request(
+        **kwargs,
+    )
+
+    return _build_response(client=client, response=response)
+
+
+def sync(
+    *,
+    client: AuthenticatedClient,
+    body: ActionAdviceRequest,
+) -> ActionAdviceResponse | ProblemDetails | None:
+    """Action advice: MLN marginals of a segment's action and affordances
+
+     The base action of one segment and each object's affordance, as MLN marginals.
+
+    Give the segment's objects (id -> type) and exactly one of: its per-frame QDC
+    ``relations``, its metric ``frames`` (+ ``units``), or an SCAE ``summary``.
+
+    Args:
+        body (ActionAdviceRequest): One segment: its objects and exactly one of its per-frame
+            relations, its metric frames
+            (abstracted with the State advice for ``units``) or an SCAE summary of it.
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        ActionAdviceResponse | ProblemDetails
+    """
+
+    return sync_detailed(
+        client=client,
+        body=body,
+    ).parsed
+
+
+async def asyncio_detailed(
+    *,
+    client: AuthenticatedClient,
+    body: ActionAdviceRequest,
+) -> Response[ActionAdviceResponse | ProblemDetails]:
+    """Action advice: MLN marginals of a segment's action and affordances
+
+     The base action of one segment and each object's affordance, as MLN marginals.
+
+    Give the segment's objects (id -> type) and exactly one of: its per-frame QDC
+    ``relations``, its metric ``frames`` (+ ``units``), or an SCAE ``summary``.
+
+    Args:
+        body (ActionAdviceRequest): One segment: its objects and exactly one of its per-frame
+            relations, its metric frames
+            (abstracted with the State advice for ``units``) or an SCAE summary of it.
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        Response[ActionAdviceResponse | ProblemDetails]
+    """
+
+    kwargs = _get_kwargs(
+        body=body,
+    )
+
+    response = await client.get_async_httpx_client().request(**kwargs)
+
+    return _build_response(client=client, response=response)
+
+
+async def asyncio(
+    *,
+    client: AuthenticatedClient,
+    body: ActionAdviceRequest,
+) -> ActionAdviceResponse | ProblemDetails | None:
+    """Action advice: MLN marginals of a segment's action and affordances
+
+     The base action of one segment and each object's affordance, as MLN marginals.
+
+    Give the segment's objects (id -> type) and exactly one of: its per-frame QDC
+    ``relations``, its metric ``frames`` (+ ``units``), or an SCAE ``summary``.
+
+    Args:
+        body (ActionAdviceRequest): One segment: its objects and exactly one of its per-frame
+            relations, its metric frames
+            (abstracted with the State advice for ``units``) or an SCAE summary of it.
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        ActionAdviceResponse | ProblemDetails
+    """
+
+    return (
+        await asyncio_detailed(
+            client=client,
+            body=body,
+        )
+    ).parsed

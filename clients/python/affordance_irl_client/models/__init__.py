@@ -1,0 +1,219 @@
+"""Contains all the data models used in inputs/outputs"""
+
+from .action_advice_request import ActionAdviceRequest
+from .action_advice_request_objects import ActionAdviceRequestObjects
+from .action_advice_request_units import ActionAdviceRequestUnits
+from .action_advice_response import ActionAdviceResponse
+from .action_advice_response_action_marginals import ActionAdviceResponseActionMarginals
+from .action_advice_response_affordance_marginals import ActionAdviceResponseAffordanceMarginals
+from .action_advice_response_affordance_marginals_additional_property import (
+    ActionAdviceResponseAffordanceMarginalsAdditionalProperty,
+)
+from .action_advice_response_affordances import ActionAdviceResponseAffordances
+from .action_advice_response_segment import ActionAdviceResponseSegment
+from .action_advice_response_summary import ActionAdviceResponseSummary
+from .action_advice_response_summary_additional_property import ActionAdviceResponseSummaryAdditionalProperty
+from .boundaries import Boundaries
+from .demo_object import DemoObject
+from .demonstration import Demonstration
+from .demonstration_units import DemonstrationUnits
+from .driver import Driver
+from .episode import Episode
+from .episode_step import EpisodeStep
+from .field_error import FieldError
+from .health import Health
+from .http_validation_error import HTTPValidationError
+from .intent_advice_of_model_advice_intent_get_level_type_0 import IntentAdviceOfModelAdviceIntentGetLevelType0
+from .intent_advice_out import IntentAdviceOut
+from .intent_advice_out_consistency_ratios import IntentAdviceOutConsistencyRatios
+from .intent_advice_out_pairwise import IntentAdviceOutPairwise
+from .intent_advice_out_priorities import IntentAdviceOutPriorities
+from .intent_advice_out_priorities_additional_property import IntentAdviceOutPrioritiesAdditionalProperty
+from .intent_advice_request import IntentAdviceRequest
+from .intent_advice_request_weights import IntentAdviceRequestWeights
+from .intent_advice_response import IntentAdviceResponse
+from .intent_advice_response_levels import IntentAdviceResponseLevels
+from .job_out import JobOut
+from .job_out_error_type_0 import JobOutErrorType0
+from .job_out_result_type_0 import JobOutResultType0
+from .job_out_state import JobOutState
+from .level_detail import LevelDetail
+from .level_detail_training import LevelDetailTraining
+from .level_detail_weights import LevelDetailWeights
+from .level_detail_weights_additional_property import LevelDetailWeightsAdditionalProperty
+from .metric_frame import MetricFrame
+from .metric_frame_joints import MetricFrameJoints
+from .metric_frame_objects import MetricFrameObjects
+from .model_detail import ModelDetail
+from .model_detail_levels import ModelDetailLevels
+from .model_detail_training import ModelDetailTraining
+from .model_list import ModelList
+from .model_summary import ModelSummary
+from .object_knowledge_out import ObjectKnowledgeOut
+from .object_knowledge_out_parts import ObjectKnowledgeOutParts
+from .object_summary_in import ObjectSummaryIn
+from .object_summary_in_hand_end import ObjectSummaryInHandEnd
+from .object_summary_in_hand_nearest import ObjectSummaryInHandNearest
+from .object_summary_in_hand_start import ObjectSummaryInHandStart
+from .object_summary_in_head_nearest import ObjectSummaryInHeadNearest
+from .object_types import ObjectTypes
+from .problem_details import ProblemDetails
+from .ranked_intent import RankedIntent
+from .ready import Ready
+from .ready_checks import ReadyChecks
+from .recognize_recognize_post_level_type_0 import RecognizeRecognizePostLevelType0
+from .recognize_recognize_post_method_type_0 import RecognizeRecognizePostMethodType0
+from .recognize_request import RecognizeRequest
+from .recognize_request_level_type_0 import RecognizeRequestLevelType0
+from .recognize_request_method_type_0 import RecognizeRequestMethodType0
+from .recognize_response import RecognizeResponse
+from .recognize_response_details import RecognizeResponseDetails
+from .recognize_response_level import RecognizeResponseLevel
+from .recognize_response_method import RecognizeResponseMethod
+from .recognize_response_model_level import RecognizeResponseModelLevel
+from .recognize_response_reward_weights import RecognizeResponseRewardWeights
+from .relation_frame import RelationFrame
+from .relation_frame_pairs import RelationFramePairs
+from .reward_advice_request import RewardAdviceRequest
+from .reward_advice_request_level_type_0 import RewardAdviceRequestLevelType0
+from .reward_advice_response import RewardAdviceResponse
+from .reward_advice_response_weights import RewardAdviceResponseWeights
+from .reward_png_models_model_id_reward_png_get_level_type_0 import RewardPngModelsModelIdRewardPngGetLevelType0
+from .segment import Segment
+from .segment_affordances import SegmentAffordances
+from .segment_summary_in import SegmentSummaryIn
+from .segment_summary_in_objects import SegmentSummaryInObjects
+from .span import Span
+from .state_advice_response import StateAdviceResponse
+from .state_advice_response_units import StateAdviceResponseUnits
+from .state_request import StateRequest
+from .state_request_objects import StateRequestObjects
+from .state_request_units import StateRequestUnits
+from .state_response import StateResponse
+from .step_out import StepOut
+from .step_out_action_marginals_type_0 import StepOutActionMarginalsType0
+from .step_out_affordance_marginals_type_0 import StepOutAffordanceMarginalsType0
+from .step_out_affordance_marginals_type_0_additional_property import StepOutAffordanceMarginalsType0AdditionalProperty
+from .step_out_affordances import StepOutAffordances
+from .step_out_source import StepOutSource
+from .step_out_summary_type_0 import StepOutSummaryType0
+from .step_out_summary_type_0_additional_property import StepOutSummaryType0AdditionalProperty
+from .stored_info import StoredInfo
+from .timing import Timing
+from .train_request import TrainRequest
+from .train_request_levels_type_0_item import TrainRequestLevelsType0Item
+from .train_request_method import TrainRequestMethod
+from .trajectory_out import TrajectoryOut
+from .trajectory_out_level import TrajectoryOutLevel
+from .trajectory_out_objects import TrajectoryOutObjects
+from .validation_error import ValidationError
+from .validation_error_context import ValidationErrorContext
+
+__all__ = (
+    "ActionAdviceRequest",
+    "ActionAdviceRequestObjects",
+    "ActionAdviceRequestUnits",
+    "ActionAdviceResponse",
+    "ActionAdviceResponseActionMarginals",
+    "ActionAdviceResponseAffordanceMarginals",
+    "ActionAdviceResponseAffordanceMarginalsAdditionalProperty",
+    "ActionAdviceResponseAffordances",
+    "ActionAdviceResponseSegment",
+    "ActionAdviceResponseSummary",
+    "ActionAdviceResponseSummaryAdditionalProperty",
+    "Boundaries",
+    "Demonstration",
+    "DemonstrationUnits",
+    "DemoObject",
+    "Driver",
+    "Episode",
+    "EpisodeStep",
+    "FieldError",
+    "Health",
+    "HTTPValidationError",
+    "IntentAdviceOfModelAdviceIntentGetLevelType0",
+    "IntentAdviceOut",
+    "IntentAdviceOutConsistencyRatios",
+    "IntentAdviceOutPairwise",
+    "IntentAdviceOutPriorities",
+    "IntentAdviceOutPrioritiesAdditionalProperty",
+    "IntentAdviceRequest",
+    "IntentAdviceRequestWeights",
+    "IntentAdviceResponse",
+    "IntentAdviceResponseLevels",
+    "JobOut",
+    "JobOutErrorType0",
+    "JobOutResultType0",
+    "JobOutState",
+    "LevelDetail",
+    "LevelDetailTraining",
+    "LevelDetailWeights",
+    "LevelDetailWeightsAdditionalProperty",
+    "MetricFrame",
+    "MetricFrameJoints",
+    "MetricFrameObjects",
+    "ModelDetail",
+    "ModelDetailLevels",
+    "ModelDetailTraining",
+    "ModelList",
+    "ModelSummary",
+    "ObjectKnowledgeOut",
+    "ObjectKnowledgeOutParts",
+    "ObjectSummaryIn",
+    "ObjectSummaryInHandEnd",
+    "ObjectSummaryInHandNearest",
+    "ObjectSummaryInHandStart",
+    "ObjectSummaryInHeadNearest",
+    "ObjectTypes",
+    "ProblemDetails",
+    "RankedIntent",
+    "Ready",
+    "ReadyChecks",
+    "RecognizeRecognizePostLevelType0",
+    "RecognizeRecognizePostMethodType0",
+    "RecognizeRequest",
+    "RecognizeRequestLevelType0",
+    "RecognizeRequestMethodType0",
+    "RecognizeResponse",
+    "RecognizeResponseDetails",
+    "RecognizeResponseLevel",
+    "RecognizeResponseMethod",
+    "RecognizeResponseModelLevel",
+    "RecognizeResponseRewardWeights",
+    "RelationFrame",
+    "RelationFramePairs",
+    "RewardAdviceRequest",
+    "RewardAdviceRequestLevelType0",
+    "RewardAdviceResponse",
+    "RewardAdviceResponseWeights",
+    "RewardPngModelsModelIdRewardPngGetLevelType0",
+    "Segment",
+    "SegmentAffordances",
+    "SegmentSummaryIn",
+    "SegmentSummaryInObjects",
+    "Span",
+    "StateAdviceResponse",
+    "StateAdviceResponseUnits",
+    "StateRequest",
+    "StateRequestObjects",
+    "StateRequestUnits",
+    "StateResponse",
+    "StepOut",
+    "StepOutActionMarginalsType0",
+    "StepOutAffordanceMarginalsType0",
+    "StepOutAffordanceMarginalsType0AdditionalProperty",
+    "StepOutAffordances",
+    "StepOutSource",
+    "StepOutSummaryType0",
+    "StepOutSummaryType0AdditionalProperty",
+    "StoredInfo",
+    "Timing",
+    "TrainRequest",
+    "TrainRequestLevelsType0Item",
+    "TrainRequestMethod",
+    "TrajectoryOut",
+    "TrajectoryOutLevel",
+    "TrajectoryOutObjects",
+    "ValidationError",
+    "ValidationErrorContext",
+)

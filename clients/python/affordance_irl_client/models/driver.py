@@ -1,0 +1,77 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, TypeVar
+
+from attrs import define as _attrs_define
+from attrs import field as _attrs_field
+
+T = TypeVar("T", bound="Driver")
+
+
+@_attrs_define
+class Driver:
+    """
+    Attributes:
+        feature (str): reward feature, e.g. key:movable|after
+        affordance (str):
+        contribution (float):
+    """
+
+    feature: str
+    affordance: str
+    contribution: float
+    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        feature = self.feature
+
+        affordance = self.affordance
+
+        contribution = self.contribution
+
+        field_dict: dict[str, Any] = {}
+        field_dict.update(self.additional_properties)
+        field_dict.update(
+            {
+                "feature": feature,
+                "affordance": affordance,
+                "contribution": contribution,
+            }
+        )
+
+        return field_dict
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        d = dict(src_dict)
+        feature = d.pop("feature")
+
+        affordance = d.pop("affordance")
+
+        contribution = d.pop("contribution")
+
+        driver = cls(
+            feature=feature,
+            affordance=affordance,
+            contribution=contribution,
+        )
+
+        driver.additional_properties = d
+        return driver
+
+    @property
+    def additional_keys(self) -> list[str]:
+        return list(self.additional_properties.keys())
+
+    def __getitem__(self, key: str) -> Any:
+        return self.additional_properties[key]
+
+    def __setitem__(self, key: str, value: Any) -> None:
+        self.additional_properties[key] = value
+
+    def __delitem__(self, key: str) -> None:
+        del self.additional_properties[key]
+
+    def __contains__(self, key: str) -> bool:
+        return key in self.additional_properties

@@ -1,0 +1,239 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any, TypeVar, cast
+
+from attrs import define as _attrs_define
+from attrs import field as _attrs_field
+
+from ..models.recognize_response_level import RecognizeResponseLevel
+from ..models.recognize_response_method import RecognizeResponseMethod
+from ..models.recognize_response_model_level import RecognizeResponseModelLevel
+from ..types import UNSET, Unset
+
+if TYPE_CHECKING:
+    from ..models.driver import Driver
+    from ..models.ranked_intent import RankedIntent
+    from ..models.recognize_response_details import RecognizeResponseDetails
+    from ..models.recognize_response_reward_weights import RecognizeResponseRewardWeights
+    from ..models.timing import Timing
+    from ..models.trajectory_out import TrajectoryOut
+
+
+T = TypeVar("T", bound="RecognizeResponse")
+
+
+@_attrs_define
+class RecognizeResponse:
+    """
+    Attributes:
+        demonstration_id (str):
+        model (str):
+        method (RecognizeResponseMethod):
+        level (RecognizeResponseLevel): level of the demonstration the trajectory was built at
+        model_level (RecognizeResponseModelLevel): level of the model's recognizer that ranked it
+        intent (str): the intent ranked first
+        best (list[str]): every intent tied for first place
+        decided (bool): false when several intents tie for first place
+        ranking (list[RankedIntent]):
+        ties (list[list[str]]):
+        drivers (list[Driver]): the features that drove the decision
+        reward_weights (RecognizeResponseRewardWeights): the demonstration's own MLIRL reward weights, by feature
+        trajectory (TrajectoryOut):
+        details (RecognizeResponseDetails): likelihood: log-likelihoods; ahp: criteria weights, consistency ratios
+        timing (Timing):
+        labelled_intent (None | str | Unset): the demonstration's own intent label, echoed; never used
+    """
+
+    demonstration_id: str
+    model: str
+    method: RecognizeResponseMethod
+    level: RecognizeResponseLevel
+    model_level: RecognizeResponseModelLevel
+    intent: str
+    best: list[str]
+    decided: bool
+    ranking: list[RankedIntent]
+    ties: list[list[str]]
+    drivers: list[Driver]
+    reward_weights: RecognizeResponseRewardWeights
+    trajectory: TrajectoryOut
+    details: RecognizeResponseDetails
+    timing: Timing
+    labelled_intent: None | str | Unset = UNSET
+    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        demonstration_id = self.demonstration_id
+
+        model = self.model
+
+        method = self.method.value
+
+        level = self.level.value
+
+        model_level = self.model_level.value
+
+        intent = self.intent
+
+        best = self.best
+
+        decided = self.decided
+
+        ranking = []
+        for ranking_item_data in self.ranking:
+            ranking_item = ranking_item_data.to_dict()
+            ranking.append(ranking_item)
+
+        ties = []
+        for ties_item_data in self.ties:
+            ties_item = ties_item_data
+
+            ties.append(ties_item)
+
+        drivers = []
+        for drivers_item_data in self.drivers:
+            drivers_item = drivers_item_data.to_dict()
+            drivers.append(drivers_item)
+
+        reward_weights = self.reward_weights.to_dict()
+
+        trajectory = self.trajectory.to_dict()
+
+        details = self.details.to_dict()
+
+        timing = self.timing.to_dict()
+
+        labelled_intent: None | str | Unset
+        if isinstance(self.labelled_intent, Unset):
+            labelled_intent = UNSET
+        else:
+            labelled_intent = self.labelled_intent
+
+        field_dict: dict[str, Any] = {}
+        field_dict.update(self.additional_properties)
+        field_dict.update(
+            {
+                "demonstration_id": demonstration_id,
+                "model": model,
+                "method": method,
+                "level": level,
+                "model_level": model_level,
+                "intent": intent,
+                "best": best,
+                "decided": decided,
+                "ranking": ranking,
+                "ties": ties,
+                "drivers": drivers,
+                "reward_weights": reward_weights,
+                "trajectory": trajectory,
+                "details": details,
+                "timing": timing,
+            }
+        )
+        if labelled_intent is not UNSET:
+            field_dict["labelled_intent"] = labelled_intent
+
+        return field_dict
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.driver import Driver  # noqa: PLC0415
+        from ..models.ranked_intent import RankedIntent  # noqa: PLC0415
+        from ..models.recognize_response_details import RecognizeResponseDetails  # noqa: PLC0415
+        from ..models.recognize_response_reward_weights import RecognizeResponseRewardWeights  # noqa: PLC0415
+        from ..models.timing import Timing  # noqa: PLC0415
+        from ..models.trajectory_out import TrajectoryOut  # noqa: PLC0415
+
+        d = dict(src_dict)
+        demonstration_id = d.pop("demonstration_id")
+
+        model = d.pop("model")
+
+        method = RecognizeResponseMethod(d.pop("method"))
+
+        level = RecognizeResponseLevel(d.pop("level"))
+
+        model_level = RecognizeResponseModelLevel(d.pop("model_level"))
+
+        intent = d.pop("intent")
+
+        best = cast(list[str], d.pop("best"))
+
+        decided = d.pop("decided")
+
+        ranking = []
+        _ranking = d.pop("ranking")
+        for ranking_item_data in _ranking:
+            ranking_item = RankedIntent.from_dict(ranking_item_data)
+
+            ranking.append(ranking_item)
+
+        ties = []
+        _ties = d.pop("ties")
+        for ties_item_data in _ties:
+            ties_item = cast(list[str], ties_item_data)
+
+            ties.append(ties_item)
+
+        drivers = []
+        _drivers = d.pop("drivers")
+        for drivers_item_data in _drivers:
+            drivers_item = Driver.from_dict(drivers_item_data)
+
+            drivers.append(drivers_item)
+
+        reward_weights = RecognizeResponseRewardWeights.from_dict(d.pop("reward_weights"))
+
+        trajectory = TrajectoryOut.from_dict(d.pop("trajectory"))
+
+        details = RecognizeResponseDetails.from_dict(d.pop("details"))
+
+        timing = Timing.from_dict(d.pop("timing"))
+
+        def _parse_labelled_intent(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        labelled_intent = _parse_labelled_intent(d.pop("labelled_intent", UNSET))
+
+        recognize_response = cls(
+            demonstration_id=demonstration_id,
+            model=model,
+            method=method,
+            level=level,
+            model_level=model_level,
+            intent=intent,
+            best=best,
+            decided=decided,
+            ranking=ranking,
+            ties=ties,
+            drivers=drivers,
+            reward_weights=reward_weights,
+            trajectory=trajectory,
+            details=details,
+            timing=timing,
+            labelled_intent=labelled_intent,
+        )
+
+        recognize_response.additional_properties = d
+        return recognize_response
+
+    @property
+    def additional_keys(self) -> list[str]:
+        return list(self.additional_properties.keys())
+
+    def __getitem__(self, key: str) -> Any:
+        return self.additional_properties[key]
+
+    def __setitem__(self, key: str, value: Any) -> None:
+        self.additional_properties[key] = value
+
+    def __delitem__(self, key: str) -> None:
+        del self.additional_properties[key]
+
+    def __contains__(self, key: str) -> bool:
+        return key in self.additional_properties

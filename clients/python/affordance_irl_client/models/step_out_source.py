@@ -1,0 +1,9 @@
+from enum import StrEnum
+
+
+class StepOutSource(StrEnum):
+    INFERENCE = "inference"
+    LABEL = "label"
+
+    def __str__(self) -> str:
+        return str(self.value)

@@ -1,0 +1,142 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any, TypeVar, cast
+
+from attrs import define as _attrs_define
+
+from ..models.train_request_levels_type_0_item import TrainRequestLevelsType0Item
+from ..models.train_request_method import TrainRequestMethod
+from ..types import UNSET, Unset
+
+if TYPE_CHECKING:
+    from ..models.demonstration import Demonstration
+
+
+T = TypeVar("T", bound="TrainRequest")
+
+
+@_attrs_define
+class TrainRequest:
+    """
+    Attributes:
+        id (str):
+        demonstrations (list[Demonstration]):
+        levels (list[TrainRequestLevelsType0Item] | None | Unset): levels to train (default: every level the
+            demonstrations carry)
+        description (str | Unset):  Default: ''.
+        method (TrainRequestMethod | Unset): the model's default ranking method Default: TrainRequestMethod.AHP.
+        replace (bool | Unset): replace a stored model with the same id Default: False.
+    """
+
+    id: str
+    demonstrations: list[Demonstration]
+    levels: list[TrainRequestLevelsType0Item] | None | Unset = UNSET
+    description: str | Unset = ""
+    method: TrainRequestMethod | Unset = TrainRequestMethod.AHP
+    replace: bool | Unset = False
+
+    def to_dict(self) -> dict[str, Any]:
+        id = self.id
+
+        demonstrations = []
+        for demonstrations_item_data in self.demonstrations:
+            demonstrations_item = demonstrations_item_data.to_dict()
+            demonstrations.append(demonstrations_item)
+
+        levels: list[str] | None | Unset
+        if isinstance(self.levels, Unset):
+            levels = UNSET
+        elif isinstance(self.levels, list):
+            levels = []
+            for levels_type_0_item_data in self.levels:
+                levels_type_0_item = levels_type_0_item_data.value
+                levels.append(levels_type_0_item)
+
+        else:
+            levels = self.levels
+
+        description = self.description
+
+        method: str | Unset = UNSET
+        if not isinstance(self.method, Unset):
+            method = self.method.value
+
+        replace = self.replace
+
+        field_dict: dict[str, Any] = {}
+
+        field_dict.update(
+            {
+                "id": id,
+                "demonstrations": demonstrations,
+            }
+        )
+        if levels is not UNSET:
+            field_dict["levels"] = levels
+        if description is not UNSET:
+            field_dict["description"] = description
+        if method is not UNSET:
+            field_dict["method"] = method
+        if replace is not UNSET:
+            field_dict["replace"] = replace
+
+        return field_dict
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.demonstration import Demonstration  # noqa: PLC0415
+
+        d = dict(src_dict)
+        id = d.pop("id")
+
+        demonstrations = []
+        _demonstrations = d.pop("demonstrations")
+        for demonstrations_item_data in _demonstrations:
+            demonstrations_item = Demonstration.from_dict(demonstrations_item_data)
+
+            demonstrations.append(demonstrations_item)
+
+        def _parse_levels(data: object) -> list[TrainRequestLevelsType0Item] | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, list):
+                    raise TypeError()
+                levels_type_0 = []
+                _levels_type_0 = data
+                for levels_type_0_item_data in _levels_type_0:
+                    levels_type_0_item = TrainRequestLevelsType0Item(levels_type_0_item_data)
+
+                    levels_type_0.append(levels_type_0_item)
+
+                return levels_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(list[TrainRequestLevelsType0Item] | None | Unset, data)
+
+        levels = _parse_levels(d.pop("levels", UNSET))
+
+        description = d.pop("description", UNSET)
+
+        _method = d.pop("method", UNSET)
+        method: TrainRequestMethod | Unset
+        if isinstance(_method, Unset):
+            method = UNSET
+        else:
+            method = TrainRequestMethod(_method)
+
+        replace = d.pop("replace", UNSET)
+
+        train_request = cls(
+            id=id,
+            demonstrations=demonstrations,
+            levels=levels,
+            description=description,
+            method=method,
+            replace=replace,
+        )
+
+        return train_request

@@ -1,0 +1,90 @@
+"""The FastAPI application factory.
+
+``create_app`` only wires things together (no I/O): the backend starts in the app's
+lifespan, so building the app for ``affirl openapi`` or a test costs nothing, and
+``/health`` answers as soon as uvicorn listens while the Advisor and the default model load
+in the background (``/ready`` says when they are there).
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
+
+from fastapi import FastAPI
+
+from service.api import problems
+from service.api.backend import Backend
+from service.api.routers import advice, health, jobs, models, ontology, recognize
+from service.api.routers.health import VERSION
+from service.api.settings import Settings
+
+DESCRIPTION = """\
+Recognise the intent behind a human-object demonstration (demonstration/v1) and ask the
+Advisor (O-PrO reasoned by HermiT, Markov logic with pracmln) for state, action, reward and
+intent advice.
+
+Every error is `application/problem+json` (RFC 9457) with field paths. Writes
+(`POST`/`DELETE /models`) need the `X-API-Key` header equal to the server's
+`AFFIRL_API_KEY`; reads are open unless `AFFIRL_READ_KEY` is set.
+"""
+
+TAGS = [
+    {"name": "recognition", "description": "Intents of demonstrations"},
+    {"name": "advice", "description": "The Advisor's state, action, reward and intent advice"},
+    {"name": "ontology", "description": "O-PrO object knowledge"},
+    {"name": "models", "description": "Intent models and their training jobs"},
+    {"name": "health", "description": "Liveness and readiness"},
+]
+
+
+def create_app(settings: Settings | None = None, *, backend: Backend | None = None) -> FastAPI:
+    """The affirl API for ``settings`` (default: from the environment)."""
+    settings = settings or (backend.settings if backend else Settings.from_env())
+    backend = backend or Backend(settings)
+
+    @asynccontextmanager
+    async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        backend.start()
+        try:
+            yield
+        finally:
+            backend.close()
+
+    app = FastAPI(title="affordance-irl", version=VERSION, description=DESCRIPTION,
+                  openapi_tags=TAGS, lifespan=lifespan)
+    app.router.route_class = problems.ProblemRoute
+    app.state.settings = settings
+    app.state.backend = backend
+    problems.install(app)
+    app.add_middleware(problems.RequestGuard, max_body=settings.max_body)
+    for module in (recognize, advice, ontology, models, jobs, health):
+        app.include_router(module.router)
+    _problem_media_types(app)
+    return app
+
+
+def _problem_media_types(app: FastAPI) -> None:
+    """Errors are documented as ``application/problem+json`` only: FastAPI also lists
+    ``application/json`` for a response declared with a model, which would be untrue."""
+    generate = app.openapi
+
+    def openapi() -> dict:
+        if app.openapi_schema is None:
+            schema = generate()
+            for operations in schema.get("paths", {}).values():
+                for operation in operations.values():
+                    for response in operation.get("responses", {}).values():
+                        content = response.get("content", {})
+                        if problems.PROBLEM_JSON in content:
+                            content.pop("application/json", None)
+        return app.openapi_schema
+
+    app.openapi = openapi  # type: ignore[method-assign]
+
+
+def create_app_from_env() -> FastAPI:
+    """For ``uvicorn --factory`` (several workers rebuild the settings from the environment)."""
+    logging.basicConfig(level=logging.INFO)
+    return create_app(Settings.from_env())

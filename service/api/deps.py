@@ -1,0 +1,83 @@
+"""FastAPI dependencies: the settings, the backend and the API-key checks.
+
+Writes (``POST``/``DELETE /models``) need ``X-API-Key`` equal to ``AFFIRL_API_KEY``; with no
+key configured they are refused with a problem that says how to enable them. Reads are open
+unless ``AFFIRL_READ_KEY`` is set; then they need that key (or the write key).
+"""
+
+from __future__ import annotations
+
+import hmac
+from typing import Annotated
+
+from fastapi import Depends, Request, Security
+from fastapi.security import APIKeyHeader
+
+from service.api.backend import Backend
+from service.api.problems import Forbidden, Unauthorized
+from service.api.settings import Settings
+
+API_KEY_HEADER = "X-API-Key"
+
+# auto_error=False: a missing key is reported by our own problem documents, not FastAPI's.
+api_key = APIKeyHeader(name=API_KEY_HEADER, auto_error=False,
+                       description="AFFIRL_API_KEY for writes; AFFIRL_READ_KEY (when set) "
+                                   "or the write key for reads")
+
+
+def get_settings(request: Request) -> Settings:
+    return request.app.state.settings
+
+
+def get_backend(request: Request) -> Backend:
+    return request.app.state.backend
+
+
+SettingsDep = Annotated[Settings, Depends(get_settings)]
+BackendDep = Annotated[Backend, Depends(get_backend)]
+
+
+def _matches(given: str | None, *secrets: str | None) -> bool:
+    if not given:
+        return False
+    # compare_digest on every configured secret: timing does not reveal which one matched.
+    results = [hmac.compare_digest(given.encode(), s.encode()) for s in secrets if s]
+    return any(results)
+
+
+_HINT = {"WWW-Authenticate": f'APIKey header="{API_KEY_HEADER}"'}
+
+
+def require_write_key(
+    settings: SettingsDep, key: Annotated[str | None, Security(api_key)] = None
+) -> None:
+    if not settings.writes_enabled:
+        raise Forbidden(
+            "writes are disabled on this server: start it with the environment variable "
+            "AFFIRL_API_KEY set to a secret, and send that secret in the X-API-Key header",
+            title="Writes disabled", slug="writes-disabled",
+        )
+    assert settings.api_key is not None
+    if not _matches(key, settings.api_key.get_secret_value()):
+        raise Unauthorized(
+            "this request changes stored models: send the server's AFFIRL_API_KEY in the "
+            "X-API-Key header" if not key else "the X-API-Key header does not match "
+            "AFFIRL_API_KEY", headers=_HINT,
+        )
+
+
+def require_read_key(
+    settings: SettingsDep, key: Annotated[str | None, Security(api_key)] = None
+) -> None:
+    if settings.read_key is None or not settings.read_key.get_secret_value():
+        return
+    write = settings.api_key.get_secret_value() if settings.api_key else None
+    if not _matches(key, settings.read_key.get_secret_value(), write):
+        raise Unauthorized(
+            "reads are keyed on this server: send AFFIRL_READ_KEY (or the write key) in the "
+            "X-API-Key header", headers=_HINT,
+        )
+
+
+WriteKey = Depends(require_write_key)
+ReadKey = Depends(require_read_key)

@@ -1,0 +1,469 @@
+"""The service's error boundary: every failure leaves as RFC 9457 ``application/problem+json``.
+
+Three layers, outermost first:
+
+- :class:`RequestGuard`, an ASGI middleware, refuses bodies over the size limit (by
+  ``Content-Length`` and by the bytes actually streamed, before anything parses them) and
+  bodies that are not JSON;
+- :class:`ProblemRoute` parses JSON bodies itself so that inputs Python's parser rejects with
+  something other than ``JSONDecodeError`` (nesting deeper than the recursion limit, integers
+  with thousands of digits, invalid UTF-8) become 422 instead of FastAPI's generic 400;
+- :func:`install` registers one handler per exception family: our :class:`Problem` types,
+  HTTP errors, request and pydantic validation errors (with the field path of every fault),
+  unknown object types (404 naming the known ones), MLN time-outs (503 + ``Retry-After``),
+  ``ValueError`` from the domain code (422) and, as a last resort that tests check is never
+  reached, anything else (500, logged with an incident id).
+"""
+
+from __future__ import annotations
+
+import http
+import json
+import logging
+import math
+import re
+import uuid
+from collections.abc import Callable, Iterable, Sequence
+from typing import Any
+
+from fastapi import FastAPI, Request
+from fastapi.exceptions import RequestValidationError
+from fastapi.routing import APIRoute
+from pydantic import ValidationError
+from starlette.exceptions import HTTPException as StarletteHTTPException
+from starlette.responses import JSONResponse, Response
+from starlette.types import ASGIApp, Message, Receive, Scope, Send
+
+from service.advisor.mln_engine import InferenceTimeout
+from service.advisor.ontology import UnknownObjectType
+
+log = logging.getLogger("affirl.api")
+
+PROBLEM_JSON = "application/problem+json"
+PROBLEM_BASE = "https://affordance-irl.org/problems/"
+MAX_ERRORS = 50  # per response: a body with 10 000 bad frames should not become a 10 MB answer
+
+
+# --------------------------------------------------------------------------------------------
+# problem types raised by the service's own code
+
+
+class Problem(Exception):
+    """An error with an HTTP status; ``extensions`` become extra members of the problem."""
+
+    status = 500
+    title = "Internal server error"
+    slug = "internal"
+
+    def __init__(
+        self,
+        detail: str,
+        *,
+        status: int | None = None,
+        title: str | None = None,
+        slug: str | None = None,
+        headers: dict[str, str] | None = None,
+        **extensions: Any,
+    ) -> None:
+        super().__init__(detail)
+        self.detail = detail
+        self.status = status or self.status
+        self.title = title or self.title
+        self.slug = slug or self.slug
+        self.headers = headers or {}
+        self.extensions = extensions
+
+
+class InvalidInput(Problem):
+    status, title, slug = 422, "Invalid request", "validation"
+
+
+class NotFound(Problem):
+    """A model, job or object type that does not exist; ``known`` lists the ones that do."""
+
+    status, title, slug = 404, "Not found", "not-found"
+
+
+class Conflict(Problem):
+    status, title, slug = 409, "Conflict", "conflict"
+
+
+class PayloadTooLarge(Problem):
+    status, title, slug = 413, "Content too large", "too-large"
+
+
+class Unauthorized(Problem):
+    status, title, slug = 401, "API key required", "unauthorized"
+
+
+class Forbidden(Problem):
+    status, title, slug = 403, "Forbidden", "forbidden"
+
+
+class Unavailable(Problem):
+    """Temporarily unable to answer (loading, training, a time limit); ``retry_after`` s."""
+
+    status, title, slug = 503, "Service unavailable", "unavailable"
+
+    def __init__(self, detail: str, *, retry_after: int | None = 5, **kw: Any) -> None:
+        headers = {"Retry-After": str(retry_after)} if retry_after is not None else {}
+        super().__init__(detail, headers=headers, retry_after=retry_after, **kw)
+
+
+def unknown(kind: str, name: str, known: Iterable[str], field: str | None = None) -> NotFound:
+    """404 for an unknown ``kind`` (model, job, object type), naming the known ones."""
+    known = sorted(known)
+    listed = ", ".join(known) if known else "none"
+    where = f"{field}: " if field else ""
+    return NotFound(f"{where}unknown {kind} {name!r}; known: {listed}", known=known,
+                    **({"field": field} if field else {}))
+
+
+# --------------------------------------------------------------------------------------------
+# rendering
+
+
+def _finite(value: Any) -> Any:
+    """JSON has no NaN or infinity: non-finite floats become null (recursively)."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_finite(v) for v in value]
+    return value
+
+
+class SafeJSONResponse(JSONResponse):
+    """A JSON response that never fails on a non-finite float (it would otherwise be a 500)."""
+
+    def render(self, content: Any) -> bytes:
+        return json.dumps(_finite(content), ensure_ascii=False, allow_nan=False,
+                          separators=(",", ":")).encode("utf-8")
+
+
+def problem_response(
+    status: int,
+    detail: str,
+    *,
+    title: str | None = None,
+    slug: str | None = None,
+    instance: str | None = None,
+    headers: dict[str, str] | None = None,
+    **extensions: Any,
+) -> Response:
+    body = {
+        "type": PROBLEM_BASE + slug if slug else "about:blank",
+        "title": title or _phrase(status),
+        "status": status,
+        "detail": detail,
+    }
+    if instance:
+        body["instance"] = instance
+    body.update({k: v for k, v in extensions.items() if v is not None})
+    return SafeJSONResponse(body, status_code=status, headers=headers, media_type=PROBLEM_JSON)
+
+
+def _phrase(status: int) -> str:
+    try:
+        return http.HTTPStatus(status).phrase
+    except ValueError:
+        return "Error"
+
+
+# --------------------------------------------------------------------------------------------
+# validation errors -> field paths
+
+_IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+# "objects[1].id: duplicate id" -- the model validators of demonstration/v1 prefix each fault
+# with the path of the field it is about; those paths are moved into the error's field.
+_PATH_PREFIX = re.compile(
+    r"^([A-Za-z_]\w*(?:\[(?:\d+|'[^']*'|\"[^\"]*\")\]|\.[A-Za-z_]\w*)*): (.+)$", re.S
+)
+_PATH_PART = re.compile(r"\[(\d+)\]|\['([^']*)'\]|\[\"([^\"]*)\"\]|\.?([A-Za-z_]\w*)")
+
+
+def format_loc(loc: Sequence[str | int]) -> str:
+    """``("body", "frames", 0, "joints", "head", 0)`` -> ``body.frames[0].joints.head[0]``."""
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        elif _IDENT.match(part):
+            out += f".{part}" if out else part
+        else:
+            out += f"[{json.dumps(part)}]"
+    return out
+
+
+def json_pointer(loc: Sequence[str | int]) -> str:
+    """RFC 6901 pointer into the request body (the leading ``body`` is dropped)."""
+    parts = list(loc[1:] if loc and loc[0] == "body" else loc)
+    return "".join("/" + str(p).replace("~", "~0").replace("/", "~1") for p in parts)
+
+
+def _parse_path(text: str) -> list[str | int]:
+    parts: list[str | int] = []
+    for m in _PATH_PART.finditer(text):
+        index, single, double, name = m.groups()
+        if index is not None:
+            parts.append(int(index))
+        else:
+            parts.append(single if single is not None else double if double is not None
+                         else name)
+    return parts
+
+
+def _scalar_input(value: Any) -> Any:
+    if isinstance(value, float) and not math.isfinite(value):
+        return str(value).replace("nan", "NaN").replace("inf", "Infinity")
+    if isinstance(value, bool | int | float) or value is None:
+        return value
+    if isinstance(value, str) and len(value) <= 80:
+        return value
+    return None  # large or structured inputs are not echoed back
+
+
+def field_errors(
+    errors: Iterable[dict[str, Any]], prefix: Sequence[str | int] = ()
+) -> list[dict[str, Any]]:
+    """pydantic error dicts -> ``{field, pointer, reason, type[, input]}`` (at most MAX_ERRORS).
+
+    A model-level ``value_error`` that joins several faults, each prefixed with its path (as
+    demonstration/v1 does), becomes one error per fault at that path.
+    """
+    out: list[dict[str, Any]] = []
+    for err in errors:
+        loc = (*prefix, *err.get("loc", ()))
+        message = str(err.get("msg", ""))
+        kind = str(err.get("type", "value_error"))
+        if kind == "json_invalid":
+            ctx = err.get("ctx") or {}
+            message = f"invalid JSON: {ctx.get('error', message)}"
+            loc = loc[:1]
+        pieces: list[tuple[tuple[str | int, ...], str]] = [(tuple(loc), message)]
+        if kind == "value_error":
+            message = message.removeprefix("Value error, ")
+            pieces = []
+            for piece in message.split("; "):
+                m = _PATH_PREFIX.match(piece)
+                if m:
+                    pieces.append(((*loc, *_parse_path(m.group(1))), m.group(2)))
+                else:
+                    pieces.append((tuple(loc), piece))
+        for where, reason in pieces:
+            entry = {"field": format_loc(where) or "body", "pointer": json_pointer(where),
+                     "reason": reason, "type": kind}
+            scalar = _scalar_input(err.get("input"))
+            if scalar is not None and kind != "json_invalid":
+                entry["input"] = scalar
+            out.append(entry)
+            if len(out) >= MAX_ERRORS:
+                return out
+    return out
+
+
+def validation_problem(errors: list[dict[str, Any]], instance: str | None = None) -> Response:
+    shown = "; ".join(f"{e['field']}: {e['reason']}" for e in errors[:3])
+    more = f" (and {len(errors) - 3} more)" if len(errors) > 3 else ""
+    count = f"{len(errors)} problem{'s' if len(errors) != 1 else ''}"
+    return problem_response(
+        422, f"{count} in the request: {shown}{more}", title="Invalid request",
+        slug="validation", instance=instance, errors=errors,
+    )
+
+
+def invalid_from(exc: ValidationError, prefix: Sequence[str | int] = ("body",)) -> InvalidInput:
+    """A pydantic error raised while building domain objects from a request, as a 422."""
+    errors = field_errors(exc.errors(include_url=False), prefix)
+    shown = "; ".join(f"{e['field']}: {e['reason']}" for e in errors[:3])
+    return InvalidInput(f"{len(errors)} problem(s) in the request: {shown}", errors=errors)
+
+
+# --------------------------------------------------------------------------------------------
+# JSON parsing
+
+
+class _ProblemRequest(Request):
+    """Parses the body with :func:`json.loads` and reports every parse failure as a
+    ``JSONDecodeError`` (which FastAPI turns into a 422 validation error)."""
+
+    async def json(self) -> Any:
+        if not hasattr(self, "_json"):
+            body = await self.body()
+            try:
+                self._json = json.loads(body)
+            except json.JSONDecodeError:
+                raise
+            except RecursionError:
+                raise json.JSONDecodeError(
+                    "the JSON is nested too deeply for this service", _text(body), 0
+                ) from None
+            except ValueError as exc:  # invalid UTF-8, integers over 4300 digits
+                raise json.JSONDecodeError(str(exc), _text(body), 0) from None
+        return self._json
+
+
+def _text(body: bytes) -> str:
+    return body[:200].decode("utf-8", errors="replace")
+
+
+class ProblemRoute(APIRoute):
+    """The route class of every router: bodies are parsed by :class:`_ProblemRequest`."""
+
+    def get_route_handler(self) -> Callable:
+        handler = super().get_route_handler()
+
+        async def route_handler(request: Request) -> Response:
+            return await handler(_ProblemRequest(request.scope, request.receive))
+
+        return route_handler
+
+
+# --------------------------------------------------------------------------------------------
+# request guard (size, media type)
+
+
+class RequestGuard:
+    """Pure ASGI middleware: 413 for bodies over ``max_body`` bytes, 415 for non-JSON bodies.
+
+    The whole body is buffered (it is parsed whole anyway) so the limit holds for chunked
+    uploads without a ``Content-Length``, and the app only ever sees complete bodies. curl's
+    ``-d @file`` sends ``application/x-www-form-urlencoded``; since this API has no form
+    endpoints such a body, or one without a content type, is read as JSON.
+    """
+
+    def __init__(self, app: ASGIApp, max_body: int) -> None:
+        self.app = app
+        self.max_body = max_body
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        headers = dict(scope.get("headers") or [])
+        instance = scope.get("path")
+        declared = headers.get(b"content-length")
+        if declared is not None:
+            try:
+                size = int(declared)
+            except ValueError:
+                await problem_response(400, "Content-Length is not a number",
+                                       instance=instance)(scope, receive, send)
+                return
+            if size > self.max_body:
+                await self._too_large(size, instance)(scope, receive, send)
+                return
+        chunks, total = [], 0
+        while True:
+            message = await receive()
+            if message["type"] == "http.disconnect":
+                return
+            chunk = message.get("body", b"")
+            total += len(chunk)
+            if total > self.max_body:
+                await self._too_large(None, instance)(scope, receive, send)
+                return
+            chunks.append(chunk)
+            if not message.get("more_body", False):
+                break
+        body = b"".join(chunks)
+        if body:
+            kind = headers.get(b"content-type", b"").split(b";")[0].strip().lower()
+            if kind in (b"", b"application/x-www-form-urlencoded"):
+                scope = dict(scope)
+                scope["headers"] = [
+                    (k, v) for k, v in scope.get("headers", []) if k != b"content-type"
+                ] + [(b"content-type", b"application/json")]
+            elif not (kind == b"application/json" or kind.endswith(b"+json")):
+                await problem_response(
+                    415, f"request bodies must be JSON (application/json), not "
+                         f"{kind.decode('latin-1')}", title="Unsupported media type",
+                    slug="media-type", instance=instance,
+                )(scope, receive, send)
+                return
+        replayed = False
+
+        async def replay() -> Message:
+            nonlocal replayed
+            if not replayed:
+                replayed = True
+                return {"type": "http.request", "body": body, "more_body": False}
+            return await receive()
+
+        await self.app(scope, replay, send)
+
+    def _too_large(self, size: int | None, instance: str | None) -> Response:
+        what = f"{size} bytes" if size is not None else "more than that"
+        return problem_response(
+            413, f"the request body is {what}; the limit is {self.max_body} bytes "
+                 "(AFFIRL_MAX_BODY)", title="Content too large", slug="too-large",
+            instance=instance,
+            limit=self.max_body, **({"size": size} if size is not None else {}),
+        )
+
+
+# --------------------------------------------------------------------------------------------
+# exception handlers
+
+
+def install(app: FastAPI) -> None:
+    """Register the handlers that turn every exception into a problem response."""
+
+    @app.exception_handler(Problem)
+    async def _problem(request: Request, exc: Problem) -> Response:
+        return problem_response(exc.status, exc.detail, title=exc.title, slug=exc.slug,
+                                instance=request.url.path, headers=exc.headers,
+                                **exc.extensions)
+
+    @app.exception_handler(StarletteHTTPException)
+    async def _http(request: Request, exc: StarletteHTTPException) -> Response:
+        detail = exc.detail if isinstance(exc.detail, str) else json.dumps(exc.detail)
+        if exc.status_code == 404 and detail == "Not Found":
+            detail = f"no endpoint at {request.url.path}; see /docs for the API"
+        elif exc.status_code == 405:
+            detail = f"{request.method} is not allowed on {request.url.path}"
+        return problem_response(exc.status_code, detail, instance=request.url.path,
+                                headers=dict(exc.headers or {}))
+
+    @app.exception_handler(RequestValidationError)
+    async def _request_validation(request: Request, exc: RequestValidationError) -> Response:
+        return validation_problem(field_errors(exc.errors()), request.url.path)
+
+    @app.exception_handler(ValidationError)
+    async def _validation(request: Request, exc: ValidationError) -> Response:
+        return validation_problem(field_errors(exc.errors(include_url=False), ("body",)),
+                                  request.url.path)
+
+    @app.exception_handler(UnknownObjectType)
+    async def _unknown_object(request: Request, exc: UnknownObjectType) -> Response:
+        return problem_response(404, str(exc), title="Not found", slug="not-found",
+                                instance=request.url.path, known=exc.known)
+
+    @app.exception_handler(InferenceTimeout)
+    async def _timeout(request: Request, exc: InferenceTimeout) -> Response:
+        retry = max(1, math.ceil(exc.limit_s))
+        return problem_response(503, str(exc), title="Inference time limit exceeded",
+                                slug="inference-timeout", instance=request.url.path,
+                                headers={"Retry-After": str(retry)}, retry_after=retry)
+
+    @app.exception_handler(ValueError)
+    async def _value(request: Request, exc: ValueError) -> Response:
+        return problem_response(422, str(exc) or type(exc).__name__, title="Invalid request",
+                                slug="validation", instance=request.url.path)
+
+    @app.exception_handler(RecursionError)
+    async def _recursion(request: Request, exc: RecursionError) -> Response:
+        return problem_response(422, "the input is nested too deeply", title="Invalid request",
+                                slug="validation", instance=request.url.path)
+
+    @app.exception_handler(Exception)
+    async def _unexpected(request: Request, exc: Exception) -> Response:
+        incident = uuid.uuid4().hex[:12]
+        log.exception("unexpected error (incident %s) on %s %s", incident, request.method,
+                      request.url.path)
+        return problem_response(
+            500, f"an unexpected error occurred (incident {incident}); it is logged with "
+                 "that id for the operators", slug="internal",
+            instance=request.url.path, incident=incident,
+        )

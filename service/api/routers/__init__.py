@@ -1,0 +1,30 @@
+"""The API's routers, one per resource family (FastAPI's "bigger applications" layout)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from service.api.problems import PROBLEM_JSON
+from service.api.schemas import ProblemDetails
+
+_WHY = {
+    401: "API key missing or wrong",
+    403: "writes disabled (AFFIRL_API_KEY unset)",
+    404: "unknown model, job or object type (the known ones are listed)",
+    409: "conflict with the stored models",
+    413: "body, frames or objects over the limits",
+    415: "the body is not JSON",
+    422: "invalid request (field paths in errors)",
+    503: "Advisor or default model not ready, or inference over its time limit "
+         "(see Retry-After)",
+}
+
+
+def problems(*statuses: int) -> dict[int | str, dict[str, Any]]:
+    """OpenAPI ``responses`` for the given error statuses, all problem+json."""
+    return {
+        status: {"model": ProblemDetails, "description": _WHY.get(status, "error"),
+                 "content": {PROBLEM_JSON: {"schema": {"$ref": "#/components/schemas/"
+                                                                 "ProblemDetails"}}}}
+        for status in statuses
+    }

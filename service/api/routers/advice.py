@@ -1,0 +1,80 @@
+"""``/advice/*``: the Advisor's four advices (state, action, reward, intent)."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from fastapi import APIRouter, Query
+
+from service.api.deps import BackendDep, ReadKey
+from service.api.problems import ProblemRoute
+from service.api.routers import problems
+from service.api.schemas import (
+    ActionAdviceRequest,
+    ActionAdviceResponse,
+    IntentAdviceOut,
+    IntentAdviceRequest,
+    IntentAdviceResponse,
+    Level,
+    ModelId,
+    RewardAdviceRequest,
+    RewardAdviceResponse,
+    StateAdviceResponse,
+    StateRequest,
+    StateResponse,
+)
+
+router = APIRouter(prefix="/advice", tags=["advice"], route_class=ProblemRoute,
+                   dependencies=[ReadKey], responses=problems(401, 413, 415, 422, 503))
+
+
+@router.post("/action", response_model=ActionAdviceResponse, responses=problems(404),
+             summary="Action advice: MLN marginals of a segment's action and affordances")
+def action_advice(body: ActionAdviceRequest, backend: BackendDep) -> ActionAdviceResponse:
+    """The base action of one segment and each object's affordance, as MLN marginals.
+
+    Give the segment's objects (id -> type) and exactly one of: its per-frame QDC
+    ``relations``, its metric ``frames`` (+ ``units``), or an SCAE ``summary``.
+    """
+    return backend.action_advice(body)
+
+
+@router.get("/state", response_model=StateAdviceResponse,
+            summary="State advice: the QDC vocabulary and region boundaries")
+def state_advice(backend: BackendDep) -> StateAdviceResponse:
+    """The QDC relations, nearest first, and their upper bounds for every unit."""
+    return backend.state_advice()
+
+
+@router.post("/state", response_model=StateResponse,
+             summary="Metric frames -> per-frame relations and symbolic segmentation")
+def state(body: StateRequest, backend: BackendDep) -> StateResponse:
+    """Abstract metric frames into QDC relations and segment them into symbolic states."""
+    return backend.state(body)
+
+
+@router.post("/reward", response_model=RewardAdviceResponse, responses=problems(404),
+             summary="Reward advice: one-shot initial reward weights")
+def reward_advice(body: RewardAdviceRequest, backend: BackendDep) -> RewardAdviceResponse:
+    """Initial reward weights for demonstrations of one intent, from the first trajectory.
+
+    The learner's form sends an ``episode`` (the CA-MDP features along a trajectory).
+    """
+    return backend.reward_advice(body)
+
+
+@router.get("/intent", response_model=IntentAdviceResponse, responses=problems(404),
+            summary="Intent advice of a model: AHP matrices, priorities, consistency")
+def intent_advice_of_model(
+    backend: BackendDep,
+    model: Annotated[ModelId, Query(description="model id")] = "default",
+    level: Annotated[Level | None, Query(description="one level (default: all)")] = None,
+) -> IntentAdviceResponse:
+    return backend.intent_advice_for(model, level)
+
+
+@router.post("/intent", response_model=IntentAdviceOut,
+             summary="Intent advice for given reward weights")
+def intent_advice(body: IntentAdviceRequest, backend: BackendDep) -> IntentAdviceOut:
+    """Saaty pairwise comparisons of intents under each criterion, from their weights."""
+    return backend.intent_advice(body)

@@ -1,0 +1,36 @@
+"""``POST /recognize``: the intent behind a demonstration."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from fastapi import APIRouter, Query
+
+from service.api.deps import BackendDep, ReadKey
+from service.api.problems import ProblemRoute
+from service.api.routers import problems
+from service.api.schemas import Level, Method, ModelId, RecognizeRequest, RecognizeResponse
+
+router = APIRouter(tags=["recognition"], route_class=ProblemRoute, dependencies=[ReadKey],
+                   responses=problems(401, 413, 415, 422))
+
+
+@router.post("/recognize", response_model=RecognizeResponse, responses=problems(404, 503),
+             summary="Recognise the intent of a demonstration")
+def recognize(
+    body: RecognizeRequest,
+    backend: BackendDep,
+    model: Annotated[ModelId | None, Query(description="used when the body has none")] = None,
+    method: Annotated[Method | None, Query(description="used when the body has none")] = None,
+    level: Annotated[Level | None, Query(description="used when the body has none")] = None,
+) -> RecognizeResponse:
+    """Rank the intents of a model for a demonstration/v1 (any level).
+
+    The body is ``{"demonstration": {...}, "model": ..., "method": ..., "level": ...}`` or a
+    bare demonstration/v1 document (``curl -d @demo.json``), options then in the query
+    string. The demonstration's own ``intent`` label is echoed, never used.
+    """
+    options = {"model": model, "method": method, "level": level}
+    missing = {k: v for k, v in options.items() if v is not None and getattr(body, k) is None}
+    # Sync handler on purpose: the work is CPU-bound and runs in FastAPI's thread pool.
+    return backend.recognize(body.model_copy(update=missing) if missing else body)

@@ -1,0 +1,153 @@
+"""Service settings, read from ``AFFIRL_*`` environment variables (command-line options win).
+
+pydantic-settings is not a dependency of the project, so :meth:`Settings.from_env` maps the
+variables onto a plain pydantic model itself; the model still validates every value and names
+the variable in its error, so a typo in the environment stops the server at start with a
+reason instead of surfacing later.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Annotated, Any
+
+from pydantic import BaseModel, ConfigDict, Field, SecretStr, ValidationError, field_validator
+
+from service.scae.trajectory import LEVELS
+
+ENV_PREFIX = "AFFIRL_"
+MB = 1024 * 1024
+
+
+def default_models_dir() -> Path:
+    """``$XDG_DATA_HOME/affordance-irl/models`` (``~/.local/share/...`` when unset)."""
+    base = os.environ.get("XDG_DATA_HOME") or Path.home() / ".local" / "share"
+    return Path(base) / "affordance-irl" / "models"
+
+
+class Settings(BaseModel):
+    """Everything the service needs to start; immutable once built."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    host: str = Field("127.0.0.1", description="interface to listen on (AFFIRL_HOST)")
+    port: Annotated[int, Field(ge=0, le=65535)] = Field(8000, description="AFFIRL_PORT")
+    workers: Annotated[int, Field(ge=1, le=64)] = Field(
+        1, description="uvicorn worker processes (AFFIRL_WORKERS); they share the model store"
+    )
+    models: Path = Field(default_factory=default_models_dir,
+                         description="model store directory (AFFIRL_MODELS)")
+    api_key: SecretStr | None = Field(
+        None, description="key for writes, sent as X-API-Key (AFFIRL_API_KEY); unset: no writes"
+    )
+    read_key: SecretStr | None = Field(
+        None, description="when set, reads need X-API-Key equal to it or to the write key "
+                          "(AFFIRL_READ_KEY)"
+    )
+    advisor_url: str | None = Field(
+        None, description="base URL of another affirl service whose /advice/* and /ontology/* "
+                          "endpoints act as the Advisor (AFFIRL_ADVISOR_URL); unset: in-process"
+    )
+    advisor_key: SecretStr | None = Field(
+        None, description="X-API-Key sent to the remote Advisor when its reads are keyed "
+                          "(AFFIRL_ADVISOR_KEY)"
+    )
+    max_body: Annotated[int, Field(ge=1024)] = Field(
+        10 * MB, description="largest request body in bytes (AFFIRL_MAX_BODY)"
+    )
+    max_frames: Annotated[int, Field(ge=1)] = Field(
+        20_000, description="most metric frames, relation frames or segments in one "
+                            "demonstration or advice request (AFFIRL_MAX_FRAMES)"
+    )
+    max_objects: Annotated[int, Field(ge=1)] = Field(
+        10, description="most objects in one demonstration or advice request "
+                        "(AFFIRL_MAX_OBJECTS)"
+    )
+    inference_timeout: Annotated[float, Field(gt=0)] = Field(
+        10.0, description="seconds one MLN query (or the wait for the Advisor) may take before "
+                          "the request answers 503 (AFFIRL_INFERENCE_TIMEOUT)"
+    )
+    default_levels: tuple[str, ...] = Field(
+        ("symbolic", "qualitative"),
+        description="levels of the default model trained from the bundled sample "
+                    "(AFFIRL_DEFAULT_LEVELS, comma separated; empty: no default model)",
+    )
+    rules_dir: Path | None = Field(
+        None, description="folder with action.learned.mln and affordance.learned.mln "
+                          "(AFFIRL_RULES_DIR); unset: the package's mln_rules/"
+    )
+    advisor_timeout: Annotated[float, Field(gt=0)] = Field(
+        60.0, description="HTTP timeout in seconds for calls to a remote Advisor "
+                          "(AFFIRL_ADVISOR_TIMEOUT)"
+    )
+
+    @field_validator("default_levels", mode="before")
+    @classmethod
+    def _split_levels(cls, value: Any) -> Any:
+        if isinstance(value, str):
+            value = [v.strip() for v in value.split(",") if v.strip()]
+        if value is not None and not isinstance(value, str):
+            if "none" in value:
+                return ()
+            unknown = [v for v in value if v not in LEVELS]
+            if unknown:
+                raise ValueError(f"unknown levels {unknown}; use some of {', '.join(LEVELS)}")
+            # Training order matters for progress messages only; keep the canonical one.
+            return tuple(lv for lv in LEVELS if lv in value)
+        return value
+
+    @field_validator("advisor_url")
+    @classmethod
+    def _url(cls, value: str | None) -> str | None:
+        if value in (None, ""):
+            return None
+        if not value.startswith(("http://", "https://")):
+            raise ValueError(f"advisor URL {value!r} must start with http:// or https://")
+        return value.rstrip("/")
+
+    @field_validator("models", "rules_dir")
+    @classmethod
+    def _expand(cls, value: Path | None) -> Path | None:
+        return value.expanduser() if value is not None else None
+
+    @classmethod
+    def from_env(cls, environ: Mapping[str, str] | None = None, **overrides: Any) -> Settings:
+        """Settings from ``AFFIRL_<FIELD>`` variables; ``overrides`` (not None) take precedence.
+
+        Raises ValueError naming the variable for a value that does not validate.
+        """
+        environ = os.environ if environ is None else environ
+        values: dict[str, Any] = {}
+        for name in cls.model_fields:
+            raw = environ.get(ENV_PREFIX + name.upper())
+            if raw is not None and (raw != "" or name in {"default_levels"}):
+                values[name] = raw
+        values.update({k: v for k, v in overrides.items() if v is not None})
+        try:
+            return cls(**values)
+        except ValidationError as exc:
+            faults = "; ".join(
+                f"{ENV_PREFIX}{'.'.join(map(str, e['loc'])).upper()}: {e['msg']}"
+                for e in exc.errors(include_url=False)
+            )
+            raise ValueError(f"invalid settings: {faults}") from None
+
+    def to_env(self) -> dict[str, str]:
+        """The environment that rebuilds these settings (for uvicorn worker processes)."""
+        env: dict[str, str] = {}
+        for name in type(self).model_fields:
+            value = getattr(self, name)
+            if value is None:
+                continue
+            if isinstance(value, SecretStr):
+                value = value.get_secret_value()
+            elif isinstance(value, tuple):
+                value = ",".join(value) if value else "none"
+            env[ENV_PREFIX + name.upper()] = str(value)
+        return env
+
+    @property
+    def writes_enabled(self) -> bool:
+        return self.api_key is not None and bool(self.api_key.get_secret_value())

@@ -1,0 +1,168 @@
+"""The generated clients against the live service.
+
+One ``affirl serve`` per module (uvicorn subprocess on a free loopback port, a temporary model
+store, a symbolic-only default model so it is ready in seconds). It serves the committed
+OpenAPI document, and answers the same calls through the Python client (clients/python) and
+the TypeScript client (clients/typescript, run with node).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import httpx
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+CLIENTS = REPO / "clients"
+TS = CLIENTS / "typescript"
+DEMO = REPO / "service" / "data" / "cad120" / "demos" / "1204144410.json"
+KEY = "clients-test-key"
+REGENERATE = "run `make clients` (clients/generate.sh) and commit the result"
+
+
+def free_port() -> int:
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
+
+
+@pytest.fixture(scope="module")
+def service(tmp_path_factory) -> str:
+    """Base URL of a running service whose default model is there (``/ready`` answered 200)."""
+    tmp = tmp_path_factory.mktemp("clients")
+    port = free_port()
+    url = f"http://127.0.0.1:{port}"
+    log = tmp / "serve.log"
+    env = {**os.environ, "AFFIRL_API_KEY": KEY, "PYTHONWARNINGS": "ignore"}
+    # The module form of `affirl serve`: it works without the console script on PATH.
+    with open(log, "wb") as out:
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "service.api.cli_commands", "serve", "--port", str(port),
+             "--models", str(tmp / "models"), "--default-levels", "symbolic",
+             "--log-level", "warning"],
+            cwd=REPO, env=env, stdout=out, stderr=subprocess.STDOUT,
+        )
+    try:
+        deadline = time.monotonic() + 120
+        while True:
+            if proc.poll() is not None:
+                pytest.fail(f"affirl serve exited ({proc.returncode}):\n{log.read_text()[-3000:]}")
+            try:
+                if httpx.get(f"{url}/ready", timeout=5).status_code == 200:
+                    break
+            except httpx.HTTPError:
+                pass  # not listening yet
+            if time.monotonic() > deadline:
+                pytest.fail(f"affirl serve not ready after 120 s:\n{log.read_text()[-3000:]}")
+            time.sleep(0.25)
+        yield url
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(15)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait(5)
+
+
+def test_served_document_is_the_committed_one(service: str) -> None:
+    committed = json.loads((CLIENTS / "openapi.json").read_text(encoding="utf-8"))
+    served = httpx.get(f"{service}/openapi.json", timeout=30).raise_for_status().json()
+    if served != committed:
+        paths = sorted(set(served.get("paths", {})) ^ set(committed.get("paths", {})))
+        schemas = sorted(set(served.get("components", {}).get("schemas", {}))
+                         ^ set(committed.get("components", {}).get("schemas", {})))
+        pytest.fail("the served OpenAPI document differs from clients/openapi.json "
+                    f"(paths only in one: {paths}; schemas only in one: {schemas}): {REGENERATE}")
+
+
+def test_committed_clients_cover_the_document() -> None:
+    """Both generated clients were generated from the committed document (cheap checks)."""
+    document = json.loads((CLIENTS / "openapi.json").read_text(encoding="utf-8"))
+    operations = [(path, method) for path, ops in document["paths"].items() for method in ops]
+    modules = [p for p in (CLIENTS / "python" / "affordance_irl_client" / "api").rglob("*.py")
+               if p.name != "__init__.py"]
+    assert len(modules) == len(operations), f"clients/python is stale: {REGENERATE}"
+    types = (TS / "src" / "schema.d.ts").read_text(encoding="utf-8")
+    missing = [path for path in document["paths"] if f'"{path}": {{' not in types]
+    assert not missing, f"clients/typescript/src/schema.d.ts lacks {missing}: {REGENERATE}"
+
+
+def test_python_client(service: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.syspath_prepend(str(CLIENTS / "python"))
+    from affordance_irl_client import AuthenticatedClient, Client
+    from affordance_irl_client.api.advice import state_advice_advice_state_get
+    from affordance_irl_client.api.health import health_health_get, ready_ready_get
+    from affordance_irl_client.api.recognition import recognize_recognize_post
+    from affordance_irl_client.models import (
+        Health,
+        ProblemDetails,
+        Ready,
+        RecognizeRequest,
+        RecognizeResponse,
+        StateAdviceResponse,
+    )
+
+    with Client(base_url=service, timeout=httpx.Timeout(120)) as open_client:
+        health = health_health_get.sync(client=open_client)
+        assert isinstance(health, Health) and health.version
+        ready = ready_ready_get.sync(client=open_client)
+        assert isinstance(ready, Ready) and ready.ready
+
+    # The key is for writes; reads accept it too (and need it when AFFIRL_READ_KEY is set).
+    with AuthenticatedClient(base_url=service, token=KEY, prefix="", auth_header_name="X-API-Key",
+                             timeout=httpx.Timeout(120)) as client:
+        state = state_advice_advice_state_get.sync(client=client)
+        assert isinstance(state, StateAdviceResponse), state
+        assert state.vocabulary and state.units.additional_properties
+
+        document = json.loads(DEMO.read_text(encoding="utf-8"))
+        body = RecognizeRequest.from_dict({"demonstration": document})
+        response = recognize_recognize_post.sync_detailed(client=client, body=body)
+        answer = response.parsed
+        assert not isinstance(answer, ProblemDetails), answer
+        assert isinstance(answer, RecognizeResponse), response.content[:500]
+        assert answer.demonstration_id == document["id"]
+        ranking = [(r.intent, r.rank, r.score) for r in answer.ranking]
+        assert len(ranking) > 1, ranking
+        assert ranking[0][1] == 1 and [r[1] for r in ranking] == sorted(r[1] for r in ranking)
+        assert answer.intent == ranking[0][0] and answer.intent in answer.best
+        assert answer.trajectory.steps, "the symbolic trajectory comes back"
+
+        # Problems parse too: an unknown model is a 404 naming the known ones.
+        missing = recognize_recognize_post.sync_detailed(
+            client=client, body=RecognizeRequest.from_dict(
+                {"demonstration": document, "model": "no-such-model"}))
+        assert missing.status_code == 404, missing.content[:500]
+        assert isinstance(missing.parsed, ProblemDetails) and missing.parsed.detail
+
+
+def test_typescript_client(service: str) -> None:
+    node = shutil.which("node")
+    if node is None:
+        pytest.skip("node is not on PATH (Node 20 runs the TypeScript client)")
+    if not (TS / "node_modules").is_dir():
+        pytest.skip("clients/typescript/node_modules is missing: run `make install` "
+                    "(npm ci --prefix clients/typescript)")
+    # Build src/index.ts into dist/ (what `npm run build` does), then run the live test on it.
+    build = subprocess.run([node, "node_modules/typescript/bin/tsc", "-p", "."], cwd=TS,
+                           capture_output=True, text=True, timeout=120)
+    assert build.returncode == 0, f"tsc failed:\n{build.stdout}\n{build.stderr}"
+    shutil.copy(TS / "src" / "schema.d.ts", TS / "dist" / "schema.d.ts")
+    env = {**os.environ, "AFFIRL_URL": service, "AFFIRL_API_KEY": KEY, "AFFIRL_DEMO": str(DEMO)}
+    run = subprocess.run([node, "--test", "test/live.test.mjs"], cwd=TS, env=env,
+                         capture_output=True, text=True, timeout=120)
+    output = f"{run.stdout}\n{run.stderr}"
+    assert run.returncode == 0, f"node --test failed:\n{output}"
+    counts = dict(re.findall(r"^# (pass|fail|skipped) (\d+)$", run.stdout, re.MULTILINE))
+    assert counts.get("fail") == "0" and counts.get("skipped") == "0", output
+    assert int(counts.get("pass", 0)) >= 4, output

@@ -1,0 +1,435 @@
+"""HTTP integration tests: the real service (uvicorn subprocesses on free loopback ports,
+real HermiT, real pracmln), driven over raw HTTP with httpx.
+
+One server per module on a temporary model store, with a symbolic-only default model (the
+full default, qualitative included, takes minutes to train); one test trains a qualitative
+model on a few demonstrations and the others reuse it. Further servers are started for
+restart persistence, several workers, and a learner that uses a separate Advisor service.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import os
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+from concurrent.futures import ThreadPoolExecutor
+from functools import partial
+from pathlib import Path
+
+import httpx
+import pytest
+
+from mln_rules import RULES_DIR
+from service.data import SAMPLE_DEMOS
+
+REPO = Path(__file__).resolve().parents[2]
+KEY = "integration-key"
+HEADERS = {"X-API-Key": KEY}
+DEMOS = {p.stem: json.loads(p.read_text()) for p in sorted(SAMPLE_DEMOS.glob("*.json"))}
+MAX_BODY = 4 * 1024 * 1024
+MAX_FRAMES = 2000
+
+# One demonstration per intent of the sample that carries labelled segments.
+SYMBOLIC = {
+    "arranging_objects": "0510175554", "picking_objects": "0510175921",
+    "taking_food": "0510180342", "cleaning_objects": "0510181310",
+    "making_cereal": "1204142227", "taking_medicine": "1204143959",
+    "stacking_objects": "1204144736", "unstacking_objects": "1204145630",
+    "microwaving_food": "1204150828",
+}
+# The qualitative model: one training and one test demonstration (relations) per intent.
+QUALITATIVE_TRAIN = ["0510180218", "0510181236", "1204142055", "0510182019"]
+QUALITATIVE_TEST = {"taking_food": "0510180342", "cleaning_objects": "0510181415",
+                    "making_cereal": "1204142500", "having_meal": "0510182137"}
+
+
+def learned_rules() -> Path:
+    """The package's learned MLNs, or (while they are not there yet) a quick set learned from
+    three sample demonstrations into a cache folder shared by the test modules."""
+    if all((RULES_DIR / f"{n}.learned.mln").exists() for n in ("action", "affordance")):
+        return RULES_DIR
+    cache = Path(tempfile.gettempdir()) / "affirl-test-rules"
+    if not all((cache / f"{n}.learned.mln").exists() for n in ("action", "affordance")):
+        from service.advisor.mln_evidence import object_properties
+        from service.advisor.mln_training import learn
+        from service.advisor.ontology import OntologyKB
+        from service.data.loaders import load_demonstrations
+
+        demos = [d for d in load_demonstrations(SAMPLE_DEMOS).demonstrations
+                 if d.id in ("0510175411", "0510180218", "1204142055")]
+        tmp = Path(tempfile.mkdtemp(prefix="affirl-rules-"))
+        learn(demos, partial(object_properties, OntologyKB.load()), tmp)
+        cache.mkdir(exist_ok=True)
+        for name in ("action", "affordance"):
+            (tmp / f"{name}.learned.mln").replace(cache / f"{name}.learned.mln")
+    return cache
+
+
+def free_port() -> int:
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
+
+
+class Server:
+    """``affirl serve`` in a subprocess (through ``python -m service.api.cli_commands``)."""
+
+    def __init__(self, store: Path, log: Path, *args: str, levels: str = "symbolic",
+                 env: dict[str, str] | None = None) -> None:
+        self.port = free_port()
+        self.url = f"http://127.0.0.1:{self.port}"
+        self.log = log
+        environ = {**os.environ, "AFFIRL_API_KEY": KEY, "AFFIRL_RULES_DIR": str(learned_rules()),
+                   "AFFIRL_MAX_BODY": str(MAX_BODY), "AFFIRL_MAX_FRAMES": str(MAX_FRAMES),
+                   "PYTHONWARNINGS": "ignore", **(env or {})}
+        with open(log, "ab") as out:
+            self.proc = subprocess.Popen(
+                [sys.executable, "-m", "service.api.cli_commands", "serve",
+                 "--port", str(self.port), "--models", str(store), "--default-levels", levels,
+                 "--log-level", "warning", *args],
+                cwd=REPO, env=environ, stdout=out, stderr=subprocess.STDOUT,
+            )
+        self.http = httpx.Client(base_url=self.url, timeout=120)
+
+    def wait_ready(self, timeout: float = 120.0) -> dict:
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if self.proc.poll() is not None:
+                raise AssertionError(f"server exited ({self.proc.returncode}):\n{self.tail()}")
+            try:
+                r = self.http.get("/ready")
+                if r.status_code == 200:
+                    return r.json()
+            except httpx.HTTPError:
+                pass
+            time.sleep(0.25)
+        raise AssertionError(f"server not ready after {timeout} s:\n{self.tail()}")
+
+    def tail(self) -> str:
+        return self.log.read_text(errors="replace")[-3000:]
+
+    def stop(self) -> None:
+        self.http.close()
+        if self.proc.poll() is None:
+            self.proc.terminate()
+            try:
+                self.proc.wait(15)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait(5)
+
+
+@pytest.fixture(scope="module")
+def store(tmp_path_factory) -> Path:
+    return tmp_path_factory.mktemp("store")
+
+
+@pytest.fixture(scope="module")
+def server(store: Path, tmp_path_factory):
+    """The main server; a holder so the restart test can replace it for later tests."""
+    holder = {"server": Server(store, tmp_path_factory.mktemp("logs") / "main.log")}
+    holder["server"].wait_ready()
+    yield holder
+    holder["server"].stop()
+
+
+@pytest.fixture(scope="module")
+def qualitative_model(server) -> dict:
+    """A model trained over HTTP at the qualitative level (SCAE + the MLN), once."""
+    http = server["server"].http
+    body = {"id": "qual", "levels": ["qualitative"], "method": "likelihood",
+            "demonstrations": [DEMOS[i] for i in QUALITATIVE_TRAIN],
+            "description": "four intents, relations only"}
+    r = http.post("/models", json=body, headers=HEADERS)
+    assert r.status_code == 202, r.text
+    job = wait_job(http, r.json())
+    assert job["state"] == "succeeded", job
+    return job
+
+
+def wait_job(http: httpx.Client, job: dict, timeout: float = 180.0) -> dict:
+    deadline = time.monotonic() + timeout
+    seen = {job["state"]}
+    while job["state"] in ("queued", "running"):
+        assert time.monotonic() < deadline, job
+        time.sleep(0.2)
+        job = http.get(f"/jobs/{job['id']}").json()
+        seen.add(job["state"])
+    return job
+
+
+def stable(answer: dict) -> dict:
+    """An answer without what legitimately varies between runs (timings)."""
+    answer = copy.deepcopy(answer)
+    answer.pop("timing", None)
+    answer.pop("seconds", None)
+    answer.pop("cached", None)
+    return answer
+
+
+def recognize(http: httpx.Client, demo_id: str, **options) -> dict:
+    r = http.post("/recognize", json={"demonstration": DEMOS[demo_id], **options})
+    assert r.status_code == 200, r.text
+    return r.json()
+
+
+# --------------------------------------------------------------------------------------------
+
+
+def test_health_ready_docs_and_openapi(server) -> None:
+    http = server["server"].http
+    assert http.get("/health").json()["status"] == "ok"
+    checks = http.get("/ready").json()["checks"]
+    assert checks["advisor"]["ontology"]["reasoned"] and checks["advisor"]["mln"]["loaded"]
+    assert checks["default_model"]["present"]
+    assert "swagger" in http.get("/docs").text.lower()
+    assert "/recognize" in http.get("/openapi.json").json()["paths"]
+
+
+def test_recognize_every_intent_at_the_symbolic_level(server) -> None:
+    http = server["server"].http
+    correct = 0
+    for intent, demo_id in SYMBOLIC.items():
+        answer = recognize(http, demo_id, method="likelihood")
+        assert answer["level"] == "symbolic" and answer["labelled_intent"] == intent
+        assert {s["source"] for s in answer["trajectory"]["steps"]} == {"label"}
+        assert len(answer["ranking"]) == 9 and answer["reward_weights"]
+        correct += answer["intent"] == intent
+    # The default model was trained on these demonstrations: all but one come back right.
+    assert correct >= len(SYMBOLIC) - 1
+    ahp = recognize(http, SYMBOLIC["making_cereal"])  # the default model's method
+    assert ahp["method"] == "ahp" and "consistency_ratios" in ahp["details"]
+
+
+def test_curl_style_bare_demonstration(server) -> None:
+    path = SAMPLE_DEMOS / f"{SYMBOLIC['making_cereal']}.json"
+    r = httpx.post(server["server"].url + "/recognize?method=likelihood",
+                   content=path.read_bytes(),
+                   headers={"content-type": "application/x-www-form-urlencoded"})
+    assert r.status_code == 200 and r.json()["intent"] == "making_cereal"
+
+
+def test_train_a_qualitative_model_and_recognise_with_it(server, qualitative_model) -> None:
+    http = server["server"].http
+    assert qualitative_model["result"]["levels"] == ["qualitative"]
+    assert any("qualitative" in p for p in qualitative_model["progress"])
+    detail = http.get("/models/qual").json()
+    assert detail["intents"] == sorted(QUALITATIVE_TEST)
+    correct = 0
+    for intent, demo_id in QUALITATIVE_TEST.items():
+        answer = recognize(http, demo_id, model="qual", level="qualitative")
+        assert answer["level"] == answer["model_level"] == "qualitative"
+        steps = answer["trajectory"]["steps"]
+        assert steps and {s["source"] for s in steps} == {"inference"}
+        assert all(s["action_marginals"] and s["affordance_marginals"] for s in steps)
+        correct += answer["intent"] == intent
+    assert correct >= len(QUALITATIVE_TEST) - 1
+    # A relations-only demonstration goes to the qualitative level by itself.
+    assert recognize(http, "0510182057", model="qual")["level"] == "qualitative"
+    png = http.get("/models/qual/reward.png")
+    assert png.status_code == 200 and png.content[:4] == b"\x89PNG"
+
+
+def test_advice_endpoints(server, qualitative_model) -> None:
+    http = server["server"].http
+    demo = DEMOS["1204142055"]
+    objects = {o["id"]: o["type"] for o in demo["objects"]}
+    segment = demo["segments"][2]
+    relations = [f for f in demo["relations"] if segment["start"] <= f["frame"] <= segment["end"]]
+    action = http.post("/advice/action", json={"objects": objects, "relations": relations,
+                                               "previous_action": demo["segments"][1]["action"]})
+    assert action.status_code == 200, action.text
+    advice = action.json()
+    assert advice["action"] in advice["action_marginals"]
+    assert set(advice["affordances"]) == set(objects)
+    state = http.get("/advice/state").json()
+    assert state["vocabulary"] == ["touch", "near", "medium", "far"] and "px" in state["units"]
+    frames = [{"frame": i, "joints": {"right_hand": [400 - 12 * i, 200, 0], "head": [0, 0, 0]},
+               "objects": {"o1": [50, 200, 0]}} for i in range(40)]
+    segmented = http.post("/advice/state", json={"objects": {"o1": "cup"}, "frames": frames,
+                                                 "units": "px", "min_duration": 5}).json()
+    assert len(segmented["relations"]) == 40 and len(segmented["segments"]) >= 2
+    reward = http.post("/advice/reward", json={
+        "demonstrations": [DEMOS[i] for i in ("1204142055", "1204142227")]}).json()
+    assert reward["demonstrations"] == 2 and max(reward["weights"].values()) == 1.0
+    qualitative_reward = http.post("/advice/reward", json={
+        "demonstrations": [DEMOS["0510182019"]], "level": "qualitative"})
+    assert qualitative_reward.status_code == 200, qualitative_reward.text
+    intent = http.get("/advice/intent", params={"model": "qual"}).json()
+    level = intent["levels"]["qualitative"]
+    assert level["intents"] == sorted(QUALITATIVE_TEST) and level["consistency_ratios"]
+    assert len(level["pairwise"][level["criteria"][0]]) == len(QUALITATIVE_TEST)
+    types = http.get("/ontology/objects").json()
+    assert "microwave" in types["types"] and types["reasoned"]
+    bowl = http.get("/ontology/objects/bowl").json()
+    assert "Container" in bowl["inferred_classes"] and bowl["asserted_classes"]
+
+
+def _nan_body() -> bytes:
+    demo = copy.deepcopy(DEMOS[SYMBOLIC["making_cereal"]])
+    demo["segments"] = None
+    demo["relations"] = None
+    demo["frames"] = [{"frame": 0, "joints": {"head": [0.0, 1.0, 2.0]}}]
+    text = json.dumps({"demonstration": demo})
+    return text.replace("[0.0, 1.0, 2.0]", "[NaN, 1.0, 2.0]").encode()
+
+
+def _spoon() -> dict:
+    demo = copy.deepcopy(DEMOS["0510182019"])
+    demo["objects"][0]["type"] = "spoon"
+    return {"demonstration": demo, "model": "qual"}
+
+
+BAD = [
+    # (name, method, path, request kwargs, status, text in the detail)
+    ("schema fault", "post", "/recognize",
+     {"json": {"demonstration": {**DEMOS["0510175411"], "objects": []}}}, 422,
+     "body.demonstration.objects"),
+    ("NaN coordinate (JSON token NaN)", "post", "/recognize",
+     {"content": _nan_body(), "headers": {"content-type": "application/json"}}, 422,
+     "body.demonstration.frames[0].joints.head[0]: Input should be a finite number"),
+    ("unknown field", "post", "/recognize",
+     {"json": {"demonstration": {**DEMOS["0510175411"], "colour": "red"}}}, 422,
+     "body.demonstration.colour: Extra inputs are not permitted"),
+    ("unknown model", "post", "/recognize",
+     {"json": {"demonstration": DEMOS["0510175411"], "model": "nope"}}, 404,
+     "unknown model 'nope'; known: default, qual"),
+    ("unknown object type", "post", "/recognize", {"json": _spoon()}, 404,
+     "unknown object type 'spoon'; known: book, bowl"),
+    ("body over the limit", "post", "/recognize",
+     {"content": b" " * (MAX_BODY + 1), "headers": {"content-type": "application/json"}}, 413,
+     f"the limit is {MAX_BODY} bytes"),
+    ("too many frames", "post", "/recognize",
+     {"json": {"demonstration": {**DEMOS["0510182019"], "relations": [
+         {"frame": i, "pairs": {}} for i in range(MAX_FRAMES + 1)]}}}, 413,
+     f"has {MAX_FRAMES + 1} relations; the limit is {MAX_FRAMES}"),
+    ("deeply nested JSON", "post", "/recognize",
+     {"content": b'{"demonstration": ' + b"[" * 50_000,
+      "headers": {"content-type": "application/json"}}, 422, "nested too deeply"),
+    ("not JSON", "post", "/recognize",
+     {"content": b"<xml/>", "headers": {"content-type": "application/xml"}}, 415, "JSON"),
+    ("write without a key", "post", "/models", {"json": {"id": "x"}}, 401, "X-API-Key"),
+    ("delete the default model", "delete", "/models/default", {"headers": HEADERS}, 409,
+     "cannot be deleted"),
+    ("unknown job", "get", "/jobs/" + "0" * 32, {}, 404, "unknown job"),
+]
+
+
+def test_bad_inputs_table(server, qualitative_model) -> None:
+    http = server["server"].http
+    before = http.get("/models").json()
+    for name, method, path, kwargs, status, text in BAD:
+        r = http.request(method.upper(), path, **kwargs)
+        assert r.status_code == status, (name, r.text)
+        assert r.headers["content-type"].startswith("application/problem+json"), name
+        assert text in r.json()["detail"], (name, r.json())
+    assert http.get("/models").json() == before  # failed requests changed nothing stored
+
+
+def test_parallel_requests_match_sequential(server, qualitative_model) -> None:
+    demo = DEMOS["1204142055"]
+    objects = {o["id"]: o["type"] for o in demo["objects"]}
+    calls = [("/recognize", {"demonstration": DEMOS[SYMBOLIC[i]]}) for i in
+             ("taking_food", "stacking_objects", "microwaving_food")]
+    calls += [("/recognize", {"demonstration": DEMOS[d], "model": "qual",
+                              "level": "qualitative"}) for d in ("0510180342", "1204142500")]
+    calls += [("/advice/action", {"objects": objects, "relations": demo["relations"][i:i + 40]})
+              for i in (0, 100, 200)]
+
+    def call(item):
+        path, body = item
+        r = httpx.post(server["server"].url + path, json=body, timeout=180)
+        assert r.status_code == 200, r.text
+        return stable(r.json())
+
+    sequential = [call(c) for c in calls]
+    with ThreadPoolExecutor(max_workers=len(calls)) as pool:
+        parallel = list(pool.map(call, calls * 2))
+    assert parallel == sequential * 2
+
+
+def test_restart_serves_what_was_stored(server, qualitative_model, store: Path,
+                                        tmp_path: Path) -> None:
+    old = server["server"]
+    models = old.http.get("/models").json()
+    answers = [stable(recognize(old.http, "0510182137", model="qual")),
+               stable(recognize(old.http, SYMBOLIC["taking_food"]))]
+    old.stop()
+    new = Server(store, tmp_path / "restarted.log")
+    server["server"] = new
+    began = time.monotonic()
+    ready = new.wait_ready()
+    assert ready["checks"]["default_model"]["state"] == "ready"
+    assert not ready["checks"]["default_model"].get("progress")  # loaded, not retrained
+    assert time.monotonic() - began < 60
+    assert new.http.get("/models").json() == models
+    assert [stable(recognize(new.http, "0510182137", model="qual")),
+            stable(recognize(new.http, SYMBOLIC["taking_food"]))] == answers
+
+
+def test_several_workers_share_the_store(server, qualitative_model, store: Path,
+                                         tmp_path: Path) -> None:
+    """Two uvicorn workers: a model trained through one is served by both, and the job can
+    be polled through either."""
+    multi = Server(store, tmp_path / "workers.log", "--workers", "2")
+    try:
+        multi.wait_ready()
+        body = {"id": "by-workers", "levels": ["symbolic"], "method": "likelihood",
+                "demonstrations": [DEMOS[SYMBOLIC[i]] for i in ("taking_food", "making_cereal")]}
+        r = multi.http.post("/models", json=body, headers=HEADERS)
+        assert r.status_code == 202, r.text
+        # New connections are spread over the workers by the kernel.
+        job = r.json()
+        deadline = time.monotonic() + 60
+        while job["state"] in ("queued", "running"):
+            assert time.monotonic() < deadline, job
+            time.sleep(0.2)
+            job = httpx.get(f"{multi.url}/jobs/{job['id']}").json()
+        assert job["state"] == "succeeded", job
+        for _ in range(6):
+            r = httpx.get(f"{multi.url}/models/by-workers")
+            assert r.status_code == 200, r.text
+        assert "by-workers" in [m["id"] for m in server["server"].http.get("/models").json()
+                                ["models"]]
+        assert multi.http.delete("/models/by-workers", headers=HEADERS).status_code == 204
+    finally:
+        multi.stop()
+
+
+def test_a_separate_advisor_service_gives_the_same_answers(server, qualitative_model,
+                                                           tmp_path: Path) -> None:
+    """A learner whose backend calls a second service's /advice endpoints (--advisor-url)
+    trains the same model and recognises the same way as the in-process one."""
+    advisor = Server(tmp_path / "advisor-store", tmp_path / "advisor.log", levels="none")
+    try:
+        advisor.wait_ready()
+        learner = Server(tmp_path / "learner-store", tmp_path / "learner.log",
+                         "--advisor-url", advisor.url)
+        try:
+            ready = learner.wait_ready()
+            assert ready["checks"]["advisor"]["kind"] == f"remote {advisor.url}"
+            body = {"id": "qual", "levels": ["qualitative"], "method": "likelihood",
+                    "demonstrations": [DEMOS[i] for i in QUALITATIVE_TRAIN],
+                    "description": "four intents, relations only"}
+            r = learner.http.post("/models", json=body, headers=HEADERS)
+            assert r.status_code == 202, r.text
+            assert wait_job(learner.http, r.json())["state"] == "succeeded"
+            local = server["server"].http
+            assert learner.http.get("/models/qual").json()["levels"] == \
+                local.get("/models/qual").json()["levels"]
+            for demo_id in ("0510180342", "0510182137"):
+                assert stable(recognize(learner.http, demo_id, model="qual")) == \
+                    stable(recognize(local, demo_id, model="qual"))
+            assert stable(recognize(learner.http, SYMBOLIC["making_cereal"])) == \
+                stable(recognize(local, SYMBOLIC["making_cereal"]))
+            spoon = learner.http.post("/recognize", json=_spoon())
+            assert spoon.status_code == 404 and "bowl" in spoon.json()["detail"]
+        finally:
+            learner.stop()
+    finally:
+        advisor.stop()
