@@ -100,6 +100,26 @@ def cmd_synth(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_bench(args: argparse.Namespace) -> int:
+    from dataclasses import asdict
+
+    from service.advisor.advisor import Advisor
+    from service.bench import mln_query_costs, ratio
+    from service.data import SAMPLE_DEMOS
+    from service.data.loaders import load_demonstrations
+
+    advisor = Advisor.load()
+    timings = mln_query_costs(advisor, load_demonstrations(SAMPLE_DEMOS).demonstrations,
+                              limit=args.segments)
+    for timing in timings:
+        print(timing.row())
+    print(f"cached / cold speed-up: {ratio(*timings):.0f}x")
+    if args.json:
+        args.json.write_text(json.dumps([asdict(t) for t in timings], indent=2))
+        print(f"wrote {args.json}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="affirl", description=DESCRIPTION,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -122,8 +142,9 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--level", choices=LEVELS, default="symbolic",
                     help="symbolic: labelled segments; qualitative: per-frame relations only; "
                          "metric: positions only")
-    ev.add_argument("--method", choices=["likelihood", "ahp"], default="likelihood",
-                    help="ranking: posterior under each intent's policy, or the paper's AHP")
+    ev.add_argument("--method", choices=["likelihood", "ahp", "nn"], default="likelihood",
+                    help="ranking: posterior under each intent's policy, or the paper's AHP; "
+                         "nn is a baseline (1-nearest-neighbour over label sequences)")
     ev.add_argument("--json", type=Path, metavar="OUT.json", help="write the results here")
     ev.add_argument("--plots", type=Path, metavar="DIR",
                     help="write reward-weight, intent-score and confusion PNGs here")
@@ -161,6 +182,14 @@ def build_parser() -> argparse.ArgumentParser:
     sy.add_argument("--seed", type=int, default=0)
     sy.set_defaults(func=cmd_synth)
 
+    be = sub.add_parser("bench", help="MLN query cost, cold and cached, on the bundled sample",
+                        description="Action advice on real segment summaries of the bundled "
+                                    "sample, with empty MLN caches and again cached: medians "
+                                    "and spreads measured in one run.")
+    be.add_argument("--segments", type=int, default=60, help="how many segments to time")
+    be.add_argument("--json", type=Path, metavar="OUT.json", help="write the figures here")
+    be.set_defaults(func=cmd_bench)
+
     from service.api.cli_commands import register
 
     register(sub)  # serve, recognize, openapi
@@ -169,6 +198,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     warnings.filterwarnings("ignore", category=DeprecationWarning)
+    # MLIRL reports a Boltzmann backup that stopped short of its tolerance; the fit goes on
+    # from the last iterate, and a terminal full of them helps nobody.
+    from irl.mlirl import ValueIterationWarning
+
+    warnings.filterwarnings("ignore", category=ValueIterationWarning)
     args = build_parser().parse_args(argv)
     if getattr(args, "out", None) is None and args.command == "learn-mln":
         from mln_rules import RULES_DIR

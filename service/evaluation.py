@@ -31,6 +31,7 @@ from service.advisor.mln_engine import MLNEngine
 from service.advisor.mln_evidence import object_properties
 from service.advisor.mln_training import learn
 from service.advisor.ontology import OntologyKB
+from service.baselines import NearestNeighbour
 from service.demonstration import Demonstration
 from service.models import LEVEL_PARTS, eligible
 from service.recognizer import IntentRecognizer
@@ -151,6 +152,8 @@ def evaluate(
     """Cross-validated recognition accuracy of ``method`` at ``level``."""
     if level not in LEVELS:
         raise ValueError(f"unknown level {level!r}; use one of {LEVELS}")
+    if recognizer is None and method == "nn":
+        recognizer = NearestNeighbour  # a baseline, not the paper's method
     make = recognizer or (lambda: IntentRecognizer(method=method))
     usable = [d for d in demos if eligible(d, level)]
     skipped = len(demos) - len(usable)
@@ -191,7 +194,7 @@ def evaluate(
                           "n": len(test), "accuracy": correct / len(test)})
     bar.close()
     # The rewards to show: each intent learned from all the evaluated demonstrations.
-    final = make().fit(trajectories[0], [d.intent for d in usable])
+    final = IntentRecognizer().fit(trajectories[0], [d.intent for d in usable])
     return _summarise(used, level, method, predictions, fold_rows, skipped, notes, synthetic,
                       final)
 

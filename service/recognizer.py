@@ -70,6 +70,7 @@ class IntentRecognizer:
         max_iter: int = 200,
         random_state: int = 0,
         reward_advisor: RewardAdvisor | None = None,
+        backup: str = "boltzmann",
     ) -> None:
         self.method = method
         self.beta = beta
@@ -80,6 +81,7 @@ class IntentRecognizer:
         self.max_iter = max_iter
         self.random_state = random_state
         self.reward_advisor = reward_advisor
+        self.backup = backup
 
     @property
     def space(self) -> FeatureSpace:
@@ -87,7 +89,8 @@ class IntentRecognizer:
 
     def _learner(self) -> MLIRL:
         return MLIRL(beta=self.beta, gamma=self.gamma, l2=self.l2, tol=self.tol,
-                     max_iter=self.max_iter, random_state=self.random_state)
+                     max_iter=self.max_iter, random_state=self.random_state,
+                     backup=self.backup)
 
     def _fit_weights(self, episodes: Episodes) -> np.ndarray:
         demos = [d for d in episodes.demos if d]
@@ -134,7 +137,7 @@ class IntentRecognizer:
         own = self._fit_weights(episodes)
         if method == "likelihood":
             ranking = rank_by_likelihood(episodes.mdp, episodes.demos[0], self.weights_,
-                                         self.beta)
+                                         self.beta, self.backup)
         else:
             ranking = rank_by_ahp(self.weights_, own, self.feature_names_)
         weights = dict(zip(self.feature_names_, own.round(6).tolist(), strict=True))
@@ -147,6 +150,7 @@ class IntentRecognizer:
     def get_params(self) -> dict:
         return {"method": self.method, "beta": self.beta, "gamma": self.gamma, "l2": self.l2,
                 "tol": self.tol, "max_iter": self.max_iter, "random_state": self.random_state,
+                "backup": self.backup,
                 "features": {"affordances": list(self.space.affordances),
                              "ordered": self.space.ordered}}
 

@@ -8,7 +8,8 @@ from service.data import SAMPLE_DEMOS
 
 
 def test_help_explains_every_command(capsys):
-    for command in ([], ["evaluate"], ["learn-mln"], ["trajectory"], ["synth"]):
+    for command in ([], ["evaluate"], ["learn-mln"], ["trajectory"], ["synth"], ["bench"],
+                    ["serve"], ["recognize"], ["openapi"]):
         try:
             main([*command, "--help"])
         except SystemExit as exc:
@@ -42,6 +43,14 @@ def test_evaluate_writes_json_and_prints_a_table(tmp_path, capsys):
     result = json.loads(out.read_text())
     assert result["n"] == 6 and f"{result['n']}" in printed
     assert "picking_objects" in printed
+
+
+def test_bench_times_cold_and_cached_mln_queries(tmp_path, capsys):
+    out = tmp_path / "bench.json"
+    assert main(["bench", "--segments", "4", "--json", str(out)]) == 0
+    cold, cached = json.loads(out.read_text())
+    assert cold["n"] == cached["n"] == 4
+    assert cached["median_s"] < cold["median_s"]
 
 
 def test_evaluate_reports_an_empty_folder(tmp_path, capsys):

@@ -17,7 +17,7 @@ import numpy as np
 
 from irl.camdp import CAMDP
 from irl.hir import ahp
-from irl.mlirl import log_likelihood
+from irl.mlirl import Backup, log_likelihood
 
 TIE_RTOL = 1e-6
 
@@ -58,10 +58,13 @@ def tie_groups(names: Sequence[str], scores: np.ndarray) -> tuple[tuple[str, ...
     return tuple(tuple(g) for g in groups)
 
 
-def _ranking(method: str, names: Sequence[str], scores: np.ndarray, drivers, details) -> Ranking:
+def make_ranking(
+    method: str, names: Sequence[str], scores: np.ndarray, drivers=(), details=None
+) -> Ranking:
+    """A ranking of ``names`` by ``scores`` (higher is better), ties grouped."""
     order = np.argsort(-scores, kind="stable")
     ranked = tuple((names[i], float(scores[i])) for i in order)
-    return Ranking(method, ranked, tie_groups(names, scores), drivers, details)
+    return Ranking(method, ranked, tie_groups(names, scores), tuple(drivers), details or {})
 
 
 def _top_drivers(names: Sequence[str], contributions: np.ndarray, k: int = 5):
@@ -74,11 +77,13 @@ def rank_by_likelihood(
     demo: Sequence[tuple[int, int]],
     weights: Mapping[str, np.ndarray],
     beta: float,
+    backup: Backup = "boltzmann",
 ) -> Ranking:
     """Posterior over intents; drivers are the features whose reward under the winning
     intent most separates it from the runner-up along the demonstration."""
     intents = list(weights)
-    ll = np.array([log_likelihood(mdp, [demo], weights[i], beta) for i in intents])
+    ll = np.array([log_likelihood(mdp, [demo], weights[i], beta, backup=backup)
+                   for i in intents])
     posterior = np.exp(ll - ll.max())
     posterior /= posterior.sum()
     order = np.argsort(-ll, kind="stable")
@@ -88,7 +93,7 @@ def rank_by_likelihood(
     runner = weights[intents[order[1]]] if len(intents) > 1 else np.zeros_like(top)
     drivers = _top_drivers(mdp.feature_names, visited * (top - runner))
     details = {"log_likelihood": dict(zip(intents, ll.tolist(), strict=True))}
-    return _ranking("likelihood", intents, posterior, drivers, details)
+    return make_ranking("likelihood", intents, posterior, drivers, details)
 
 
 def rank_by_ahp(
@@ -115,4 +120,4 @@ def rank_by_ahp(
         "consistency_ratios": result.consistency_ratios,
         "inconsistent": result.inconsistent,
     }
-    return _ranking("ahp", intents, result.scores, _top_drivers(names, contributions), details)
+    return make_ranking("ahp", intents, result.scores, _top_drivers(names, contributions), details)
