@@ -12,10 +12,8 @@ import copy
 import functools
 import json
 import random
-import tempfile
 import threading
 import time
-from functools import partial
 from pathlib import Path
 
 import httpx
@@ -27,10 +25,10 @@ from service.advisor.mln_engine import InferenceTimeout
 from service.api import schemas
 from service.api.app import create_app
 from service.api.backend import Backend, FairLock, InProcessAdvisor, RemoteAdvisor
-from service.api.cli_commands import build_parser
 from service.api.problems import PROBLEM_JSON, format_loc, json_pointer
 from service.api.settings import Settings
 from service.api.store import ModelStore
+from service.cli import build_parser
 from service.data import SAMPLE_DEMOS
 from service.models import IntentModel, train_model
 from service.scae.summary import RelationTracks, summarise
@@ -40,28 +38,6 @@ DEMOS = {p.stem: json.loads(p.read_text()) for p in sorted(SAMPLE_DEMOS.glob("*.
 SYMBOLIC = "0510180218"  # taking_food: segments + relations, microwave and cup
 LABELS_ONLY = "0510175431"  # arranging_objects: segments only
 RELATIONS_ONLY = "0510182019"  # having_meal: relations only
-
-
-def learned_rules() -> Path:
-    """The package's learned MLNs, or (while they are not there yet) a quick set learned from
-    three sample demonstrations into a cache folder shared by the test modules."""
-    if all((RULES_DIR / f"{n}.learned.mln").exists() for n in ("action", "affordance")):
-        return RULES_DIR
-    cache = Path(tempfile.gettempdir()) / "affirl-test-rules"
-    if not all((cache / f"{n}.learned.mln").exists() for n in ("action", "affordance")):
-        from service.advisor.mln_evidence import object_properties
-        from service.advisor.mln_training import learn
-        from service.advisor.ontology import OntologyKB
-        from service.data.loaders import load_demonstrations
-
-        demos = [d for d in load_demonstrations(SAMPLE_DEMOS).demonstrations
-                 if d.id in ("0510175411", "0510180218", "1204142055")]
-        tmp = Path(tempfile.mkdtemp(prefix="affirl-rules-"))
-        learn(demos, partial(object_properties, OntologyKB.load()), tmp)
-        cache.mkdir(exist_ok=True)
-        for name in ("action", "affordance"):
-            (tmp / f"{name}.learned.mln").replace(cache / f"{name}.learned.mln")
-    return cache
 
 
 def wait_ready(client: TestClient, timeout: float = 120.0) -> dict:
@@ -76,7 +52,7 @@ def wait_ready(client: TestClient, timeout: float = 120.0) -> dict:
 
 def settings(tmp: Path, **kw) -> Settings:
     base = {"models": tmp, "default_levels": ("symbolic",), "api_key": KEY,
-            "rules_dir": learned_rules(), "max_body": 2 * 1024 * 1024, "max_frames": 1000,
+            "rules_dir": RULES_DIR, "max_body": 2 * 1024 * 1024, "max_frames": 1000,
             "max_objects": 4}
     return Settings(**{**base, **kw})
 
@@ -723,7 +699,7 @@ def test_cli_recognize_in_process(client: TestClient, tmp_path: Path, monkeypatc
     path = tmp_path / "demo.json"
     path.write_text(json.dumps(DEMOS[SYMBOLIC]))
     monkeypatch.setenv("AFFIRL_DEFAULT_LEVELS", "symbolic")
-    monkeypatch.setenv("AFFIRL_RULES_DIR", str(learned_rules()))
+    monkeypatch.setenv("AFFIRL_RULES_DIR", str(RULES_DIR))
     store = client.app.state.settings.models
     args = build_parser().parse_args(["recognize", str(path), "--models", str(store),
                                       "--method", "likelihood", "--json"])

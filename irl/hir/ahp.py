@@ -171,6 +171,18 @@ class AHPResult:
         return self.ranking[0][0]
 
 
+def local_priorities(
+    alternative_weights: np.ndarray, scale: int = 9
+) -> tuple[np.ndarray, list[np.ndarray]]:
+    """``a_ij`` (n_alt, n_crit): each criterion's priority vector over the alternatives, from
+    the pairwise matrix of their weights on it (also returned, one per criterion)."""
+    aw = np.asarray(alternative_weights, dtype=np.float64)
+    matrices = [saaty_pairwise(aw[:, j], scale) for j in range(aw.shape[1])]
+    # n_crit small eigenproblems: nothing to vectorise
+    local = np.array([priorities(m)[0] for m in matrices]).T.reshape(aw.shape)
+    return local, matrices
+
+
 def rank(
     alternative_weights: np.ndarray,
     observed_weights: np.ndarray,
@@ -210,12 +222,8 @@ def rank(
     if len(set(alternatives)) != n_alt:
         raise ValueError("alternative names must be unique")
 
-    local = np.empty((n_alt, n_crit))
-    crs: dict[str, float] = {}
-    for j, name in enumerate(criteria):  # n_crit small eigenproblems: nothing to vectorise
-        matrix = saaty_pairwise(aw[:, j], scale)
-        local[:, j], _ = priorities(matrix)
-        crs[name] = consistency_ratio(matrix)
+    local, matrices = local_priorities(aw, scale)
+    crs = {name: consistency_ratio(m) for name, m in zip(criteria, matrices, strict=True)}
     criteria_matrix = saaty_pairwise(ow, scale)
     w, _ = priorities(criteria_matrix)
     crs[CRITERIA_KEY] = consistency_ratio(criteria_matrix)

@@ -194,12 +194,8 @@ class Advisor:
         """Saaty pairwise comparisons of the intents under each criterion (affordance
         feature), from the intents' learned reward weights."""
         intents = tuple(weights)
-        table = np.array([weights[i] for i in intents])
-        pairwise, priorities, ratios = {}, [], {}
-        for j, criterion in enumerate(criteria):
-            matrix = ahp.saaty_pairwise(table[:, j])
-            pairwise[criterion] = matrix
-            priorities.append(ahp.priorities(matrix)[0])
-            ratios[criterion] = float(ahp.consistency_ratio(matrix))
-        return IntentAdvice(intents, tuple(criteria), pairwise, np.array(priorities).T, ratios)
+        local, matrices = ahp.local_priorities(np.array([weights[i] for i in intents]))
+        pairwise = dict(zip(criteria, matrices, strict=True))
+        ratios = {c: float(ahp.consistency_ratio(m)) for c, m in pairwise.items()}
+        return IntentAdvice(intents, tuple(criteria), pairwise, local, ratios)
 

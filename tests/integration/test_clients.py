@@ -46,7 +46,7 @@ def service(tmp_path_factory) -> str:
     # The module form of `affirl serve`: it works without the console script on PATH.
     with open(log, "wb") as out:
         proc = subprocess.Popen(
-            [sys.executable, "-m", "service.api.cli_commands", "serve", "--port", str(port),
+            [sys.executable, "-m", "service.cli", "serve", "--port", str(port),
              "--models", str(tmp / "models"), "--default-levels", "symbolic",
              "--log-level", "warning"],
             cwd=REPO, env=env, stdout=out, stderr=subprocess.STDOUT,

@@ -15,10 +15,8 @@ import os
 import socket
 import subprocess
 import sys
-import tempfile
 import time
 from concurrent.futures import ThreadPoolExecutor
-from functools import partial
 from pathlib import Path
 
 import httpx
@@ -48,28 +46,6 @@ QUALITATIVE_TEST = {"taking_food": "0510180342", "cleaning_objects": "0510181415
                     "making_cereal": "1204142500", "having_meal": "0510182137"}
 
 
-def learned_rules() -> Path:
-    """The package's learned MLNs, or (while they are not there yet) a quick set learned from
-    three sample demonstrations into a cache folder shared by the test modules."""
-    if all((RULES_DIR / f"{n}.learned.mln").exists() for n in ("action", "affordance")):
-        return RULES_DIR
-    cache = Path(tempfile.gettempdir()) / "affirl-test-rules"
-    if not all((cache / f"{n}.learned.mln").exists() for n in ("action", "affordance")):
-        from service.advisor.mln_evidence import object_properties
-        from service.advisor.mln_training import learn
-        from service.advisor.ontology import OntologyKB
-        from service.data.loaders import load_demonstrations
-
-        demos = [d for d in load_demonstrations(SAMPLE_DEMOS).demonstrations
-                 if d.id in ("0510175411", "0510180218", "1204142055")]
-        tmp = Path(tempfile.mkdtemp(prefix="affirl-rules-"))
-        learn(demos, partial(object_properties, OntologyKB.load()), tmp)
-        cache.mkdir(exist_ok=True)
-        for name in ("action", "affordance"):
-            (tmp / f"{name}.learned.mln").replace(cache / f"{name}.learned.mln")
-    return cache
-
-
 def free_port() -> int:
     with socket.socket() as sock:
         sock.bind(("127.0.0.1", 0))
@@ -77,19 +53,19 @@ def free_port() -> int:
 
 
 class Server:
-    """``affirl serve`` in a subprocess (through ``python -m service.api.cli_commands``)."""
+    """``affirl serve`` in a subprocess (through ``python -m service.cli``)."""
 
     def __init__(self, store: Path, log: Path, *args: str, levels: str = "symbolic",
                  env: dict[str, str] | None = None) -> None:
         self.port = free_port()
         self.url = f"http://127.0.0.1:{self.port}"
         self.log = log
-        environ = {**os.environ, "AFFIRL_API_KEY": KEY, "AFFIRL_RULES_DIR": str(learned_rules()),
+        environ = {**os.environ, "AFFIRL_API_KEY": KEY, "AFFIRL_RULES_DIR": str(RULES_DIR),
                    "AFFIRL_MAX_BODY": str(MAX_BODY), "AFFIRL_MAX_FRAMES": str(MAX_FRAMES),
                    "PYTHONWARNINGS": "ignore", **(env or {})}
         with open(log, "ab") as out:
             self.proc = subprocess.Popen(
-                [sys.executable, "-m", "service.api.cli_commands", "serve",
+                [sys.executable, "-m", "service.cli", "serve",
                  "--port", str(self.port), "--models", str(store), "--default-levels", levels,
                  "--log-level", "warning", *args],
                 cwd=REPO, env=environ, stdout=out, stderr=subprocess.STDOUT,
