@@ -16,6 +16,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import shutil
 import tempfile
 from collections import Counter, defaultdict
 from collections.abc import Callable, Sequence
@@ -102,11 +103,9 @@ def _mln_cache_dir() -> Path:
     return Path(base) / "mln"
 
 
-def learned_advisor(
-    ontology: OntologyKB, training: Sequence[Demonstration], cache: bool = True
-) -> Advisor:
+def learned_advisor(ontology: OntologyKB, training: Sequence[Demonstration]) -> Advisor:
     """An Advisor whose MLNs are learned from ``training``'s labelled segments (cached on disk
-    by the training set's content, so the same fold is learned once)."""
+    by the training set's content and the rule templates, so the same fold is learned once)."""
     digest = hashlib.sha256()
     for demo in sorted(training, key=lambda d: d.id):
         parts = {"id", "objects", "segments", "relations"}
@@ -116,13 +115,13 @@ def learned_advisor(
     for name in ("action", "affordance"):
         digest.update((RULES_DIR / f"{name}.mln").read_bytes())
     folder = _mln_cache_dir() / digest.hexdigest()[:20]
-    if not (cache and (folder / "affordance.learned.mln").exists()):
-        work = Path(tempfile.mkdtemp(prefix="mln-", dir=_ensure(folder.parent)))
+    if not (folder / "affordance.learned.mln").exists():
+        # learned into a fresh folder and renamed, so a cache entry is always complete
+        folder.parent.mkdir(parents=True, exist_ok=True)
+        work = Path(tempfile.mkdtemp(prefix="mln-", dir=folder.parent))
         learn(training, partial(object_properties, ontology), out_dir=work)
-        if folder.exists():
-            for f in work.iterdir():
-                f.unlink()
-            work.rmdir()
+        if folder.exists():  # another run finished the same fold first
+            shutil.rmtree(work)
         else:
             work.rename(folder)
     return Advisor(
@@ -130,11 +129,6 @@ def learned_advisor(
         MLNEngine.from_file(folder / "action.learned.mln"),
         MLNEngine.from_file(folder / "affordance.learned.mln"),
     )
-
-
-def _ensure(path: Path) -> Path:
-    path.mkdir(parents=True, exist_ok=True)
-    return path
 
 
 def evaluate(
