@@ -48,7 +48,7 @@ def intent_scores(result: EvaluationResult, path: Path) -> Path:
     """Stacked intent scores of every test demonstration, grouped by true intent (Figure 8)."""
     preds = sorted(result.predictions, key=lambda p: (p.intent, p.id))
     intents = sorted({i for p in preds for i in p.scores})
-    fig, ax = plt.subplots(figsize=(max(8, 0.32 * len(preds)), 5))
+    fig, ax = plt.subplots(figsize=(max(8, 0.32 * len(preds)) + 2.5, 5))
     bottom = np.zeros(len(preds))
     cmap = plt.get_cmap("tab10")
     for k, intent in enumerate(intents):
@@ -58,7 +58,7 @@ def intent_scores(result: EvaluationResult, path: Path) -> Path:
     ax.set_xticks(range(len(preds)), [f"{p.intent} {p.id}" + ("" if p.correct else " ✗")
                                       for p in preds], rotation=90, fontsize=6)
     ax.set_ylabel("score")
-    ax.legend(fontsize=7, ncol=2, loc="upper right")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.set_title(_title(result, "Intent scores per demonstration"))
     fig.tight_layout()
     fig.savefig(path, dpi=110)
