@@ -8,7 +8,8 @@
 # schema. The server is stopped on exit; the exit status is non-zero on any failure.
 #
 # Knobs (environment): VENV (default .venv), FUZZ_EXAMPLES (per operation, default 25),
-# FUZZ_MAX_TIME (seconds for the whole run, default 300), FUZZ_SEED (reproduce a run),
+# FUZZ_MAX_TIME (hard limit in seconds for the schemathesis run, default 600; reaching it
+# is a failure), FUZZ_SEED (reproduce a run),
 # FUZZ_REPORT_DIR (keep schemathesis' JUnit/NDJSON reports there; default: discarded).
 set -euo pipefail
 
@@ -16,7 +17,7 @@ cd "$(dirname "$0")/.."
 VENV=${VENV:-.venv}
 BIN=$VENV/bin
 EXAMPLES=${FUZZ_EXAMPLES:-25}
-MAX_TIME=${FUZZ_MAX_TIME:-300}
+MAX_TIME=${FUZZ_MAX_TIME:-600}
 READY_TIMEOUT=${FUZZ_READY_TIMEOUT:-300}
 
 for tool in "$BIN/affirl" "$BIN/st" "$BIN/python"; do
@@ -67,7 +68,6 @@ args=(
     --checks not_a_server_error,response_schema_conformance,status_code_conformance,content_type_conformance
     --phases examples,coverage,fuzzing
     --max-examples "$EXAMPLES"
-    --max-time "$MAX_TIME"
     --request-timeout 60
     --workers 1
     --header "X-API-Key: $KEY"
@@ -81,7 +81,10 @@ fi
 
 start=$SECONDS
 rc=0
-"$BIN/st" "${args[@]}" || rc=$?
+# Not st's --max-time: with it, fuzzing repeats until the time is spent. The run is bounded
+# by --max-examples; timeout only stops a run that hangs (SIGINT: st still prints a summary).
+timeout -s INT -k 15 "$MAX_TIME" "$BIN/st" "${args[@]}" || rc=$?
+[[ $rc -eq 124 ]] && echo "fuzz: schemathesis stopped after ${MAX_TIME}s" >&2
 echo "fuzz: schemathesis finished in $((SECONDS - start))s with exit status $rc" >&2
 kill -0 "$SERVER_PID" 2>/dev/null || { echo "fuzz: the server died during the run" >&2; rc=1; }
 exit "$rc"

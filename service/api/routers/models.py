@@ -38,14 +38,14 @@ def list_models(backend: BackendDep) -> ModelList:
 
 
 @router.get("/{model_id}", response_model=ModelDetail, dependencies=[ReadKey],
-            responses=problems(404), summary="A model's intents, weights and training data")
+            responses=problems(404, 422), summary="A model's intents, weights and training data")
 def model_detail(model_id: ModelPath, backend: BackendDep) -> ModelDetail:
     return backend.model_detail(model_id)
 
 
 @router.get("/{model_id}/reward.png", dependencies=[ReadKey], response_class=Response,
             responses={200: {"content": {"image/png": {}}, "description": "PNG bar charts"},
-                       **problems(404)},
+                       **problems(404, 422)},
             summary="Plot of the model's reward weights")
 def reward_png(
     model_id: ModelPath, backend: BackendDep,
@@ -55,7 +55,7 @@ def reward_png(
 
 
 @router.delete("/{model_id}", status_code=status.HTTP_204_NO_CONTENT, response_class=Response,
-               dependencies=[WriteKey], responses=problems(403, 404, 409),
+               dependencies=[WriteKey], responses=problems(403, 404, 409, 422),
                summary="Delete a stored model (not the default one)")
 def delete_model(model_id: ModelPath, backend: BackendDep) -> Response:
     backend.delete_model(model_id)

@@ -21,7 +21,7 @@ def object_types(backend: BackendDep) -> ObjectTypes:
 
 
 @router.get("/objects/{object_type}", response_model=ObjectKnowledgeOut,
-            responses=problems(404), summary="Properties and classes of an object type")
+            responses=problems(404, 422), summary="Properties and classes of an object type")
 def object_knowledge(
     object_type: Annotated[str, Path(max_length=64)], backend: BackendDep
 ) -> ObjectKnowledgeOut:

@@ -22,7 +22,6 @@ from .episode import Episode
 from .episode_step import EpisodeStep
 from .field_error import FieldError
 from .health import Health
-from .http_validation_error import HTTPValidationError
 from .intent_advice_of_model_advice_intent_get_level_type_0 import IntentAdviceOfModelAdviceIntentGetLevelType0
 from .intent_advice_out import IntentAdviceOut
 from .intent_advice_out_consistency_ratios import IntentAdviceOutConsistencyRatios
@@ -106,8 +105,6 @@ from .train_request_method import TrainRequestMethod
 from .trajectory_out import TrajectoryOut
 from .trajectory_out_level import TrajectoryOutLevel
 from .trajectory_out_objects import TrajectoryOutObjects
-from .validation_error import ValidationError
-from .validation_error_context import ValidationErrorContext
 
 __all__ = (
     "ActionAdviceRequest",
@@ -130,7 +127,6 @@ __all__ = (
     "EpisodeStep",
     "FieldError",
     "Health",
-    "HTTPValidationError",
     "IntentAdviceOfModelAdviceIntentGetLevelType0",
     "IntentAdviceOut",
     "IntentAdviceOutConsistencyRatios",
@@ -214,6 +210,4 @@ __all__ = (
     "TrajectoryOut",
     "TrajectoryOutLevel",
     "TrajectoryOutObjects",
-    "ValidationError",
-    "ValidationErrorContext",
 )

@@ -6,7 +6,6 @@ import httpx
 
 from ... import errors
 from ...client import AuthenticatedClient, Client
-from ...models.http_validation_error import HTTPValidationError
 from ...models.job_out import JobOut
 from ...models.problem_details import ProblemDetails
 from ...types import Response
@@ -28,7 +27,7 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> HTTPValidationError | JobOut | ProblemDetails | None:
+) -> JobOut | ProblemDetails | None:
     if response.status_code == 200:
         response_200 = JobOut.from_dict(response.json())
 
@@ -45,7 +44,7 @@ def _parse_response(
         return response_404
 
     if response.status_code == 422:
-        response_422 = HTTPValidationError.from_dict(response.json())
+        response_422 = ProblemDetails.from_dict(response.json())
 
         return response_422
 
@@ -62,7 +61,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[HTTPValidationError | JobOut | ProblemDetails]:
+) -> Response[JobOut | ProblemDetails]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -75,7 +74,7 @@ def sync_detailed(
     job_id: str,
     *,
     client: AuthenticatedClient,
-) -> Response[HTTPValidationError | JobOut | ProblemDetails]:
+) -> Response[JobOut | ProblemDetails]:
     """State, progress and error of a job
 
      ``queued`` -> ``running`` -> ``succeeded`` (``result`` links the model) or ``failed``
@@ -89,7 +88,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[HTTPValidationError | JobOut | ProblemDetails]
+        Response[JobOut | ProblemDetails]
     """
 
     kwargs = _get_kwargs(
@@ -107,7 +106,7 @@ def sync(
     job_id: str,
     *,
     client: AuthenticatedClient,
-) -> HTTPValidationError | JobOut | ProblemDetails | None:
+) -> JobOut | ProblemDetails | None:
     """State, progress and error of a job
 
      ``queued`` -> ``running`` -> ``succeeded`` (``result`` links the model) or ``failed``
@@ -121,7 +120,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        HTTPValidationError | JobOut | ProblemDetails
+        JobOut | ProblemDetails
     """
 
     return sync_detailed(
@@ -134,7 +133,7 @@ async def asyncio_detailed(
     job_id: str,
     *,
     client: AuthenticatedClient,
-) -> Response[HTTPValidationError | JobOut | ProblemDetails]:
+) -> Response[JobOut | ProblemDetails]:
     """State, progress and error of a job
 
      ``queued`` -> ``running`` -> ``succeeded`` (``result`` links the model) or ``failed``
@@ -148,7 +147,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[HTTPValidationError | JobOut | ProblemDetails]
+        Response[JobOut | ProblemDetails]
     """
 
     kwargs = _get_kwargs(
@@ -164,7 +163,7 @@ async def asyncio(
     job_id: str,
     *,
     client: AuthenticatedClient,
-) -> HTTPValidationError | JobOut | ProblemDetails | None:
+) -> JobOut | ProblemDetails | None:
     """State, progress and error of a job
 
      ``queued`` -> ``running`` -> ``succeeded`` (``result`` links the model) or ``failed``
@@ -178,7 +177,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        HTTPValidationError | JobOut | ProblemDetails
+        JobOut | ProblemDetails
     """
 
     return (

@@ -6,7 +6,6 @@ import httpx
 
 from ... import errors
 from ...client import AuthenticatedClient, Client
-from ...models.http_validation_error import HTTPValidationError
 from ...models.model_detail import ModelDetail
 from ...models.problem_details import ProblemDetails
 from ...types import Response
@@ -28,7 +27,7 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> HTTPValidationError | ModelDetail | ProblemDetails | None:
+) -> ModelDetail | ProblemDetails | None:
     if response.status_code == 200:
         response_200 = ModelDetail.from_dict(response.json())
 
@@ -45,7 +44,7 @@ def _parse_response(
         return response_404
 
     if response.status_code == 422:
-        response_422 = HTTPValidationError.from_dict(response.json())
+        response_422 = ProblemDetails.from_dict(response.json())
 
         return response_422
 
@@ -62,7 +61,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[HTTPValidationError | ModelDetail | ProblemDetails]:
+) -> Response[ModelDetail | ProblemDetails]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -75,7 +74,7 @@ def sync_detailed(
     model_id: str,
     *,
     client: AuthenticatedClient,
-) -> Response[HTTPValidationError | ModelDetail | ProblemDetails]:
+) -> Response[ModelDetail | ProblemDetails]:
     """A model's intents, weights and training data
 
     Args:
@@ -86,7 +85,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[HTTPValidationError | ModelDetail | ProblemDetails]
+        Response[ModelDetail | ProblemDetails]
     """
 
     kwargs = _get_kwargs(
@@ -104,7 +103,7 @@ def sync(
     model_id: str,
     *,
     client: AuthenticatedClient,
-) -> HTTPValidationError | ModelDetail | ProblemDetails | None:
+) -> ModelDetail | ProblemDetails | None:
     """A model's intents, weights and training data
 
     Args:
@@ -115,7 +114,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        HTTPValidationError | ModelDetail | ProblemDetails
+        ModelDetail | ProblemDetails
     """
 
     return sync_detailed(
@@ -128,7 +127,7 @@ async def asyncio_detailed(
     model_id: str,
     *,
     client: AuthenticatedClient,
-) -> Response[HTTPValidationError | ModelDetail | ProblemDetails]:
+) -> Response[ModelDetail | ProblemDetails]:
     """A model's intents, weights and training data
 
     Args:
@@ -139,7 +138,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[HTTPValidationError | ModelDetail | ProblemDetails]
+        Response[ModelDetail | ProblemDetails]
     """
 
     kwargs = _get_kwargs(
@@ -155,7 +154,7 @@ async def asyncio(
     model_id: str,
     *,
     client: AuthenticatedClient,
-) -> HTTPValidationError | ModelDetail | ProblemDetails | None:
+) -> ModelDetail | ProblemDetails | None:
     """A model's intents, weights and training data
 
     Args:
@@ -166,7 +165,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        HTTPValidationError | ModelDetail | ProblemDetails
+        ModelDetail | ProblemDetails
     """
 
     return (

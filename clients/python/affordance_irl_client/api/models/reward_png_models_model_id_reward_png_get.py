@@ -6,7 +6,6 @@ import httpx
 
 from ... import errors
 from ...client import AuthenticatedClient, Client
-from ...models.http_validation_error import HTTPValidationError
 from ...models.problem_details import ProblemDetails
 from ...models.reward_png_models_model_id_reward_png_get_level_type_0 import (
     RewardPngModelsModelIdRewardPngGetLevelType0,
@@ -44,9 +43,7 @@ def _get_kwargs(
     return _kwargs
 
 
-def _parse_response(
-    *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> HTTPValidationError | ProblemDetails | None:
+def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> ProblemDetails | None:
     if response.status_code == 401:
         response_401 = ProblemDetails.from_dict(response.json())
 
@@ -58,7 +55,7 @@ def _parse_response(
         return response_404
 
     if response.status_code == 422:
-        response_422 = HTTPValidationError.from_dict(response.json())
+        response_422 = ProblemDetails.from_dict(response.json())
 
         return response_422
 
@@ -73,9 +70,7 @@ def _parse_response(
         return None
 
 
-def _build_response(
-    *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[HTTPValidationError | ProblemDetails]:
+def _build_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Response[ProblemDetails]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -89,7 +84,7 @@ def sync_detailed(
     *,
     client: AuthenticatedClient,
     level: None | RewardPngModelsModelIdRewardPngGetLevelType0 | Unset = UNSET,
-) -> Response[HTTPValidationError | ProblemDetails]:
+) -> Response[ProblemDetails]:
     """Plot of the model's reward weights
 
     Args:
@@ -102,7 +97,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[HTTPValidationError | ProblemDetails]
+        Response[ProblemDetails]
     """
 
     kwargs = _get_kwargs(
@@ -122,7 +117,7 @@ def sync(
     *,
     client: AuthenticatedClient,
     level: None | RewardPngModelsModelIdRewardPngGetLevelType0 | Unset = UNSET,
-) -> HTTPValidationError | ProblemDetails | None:
+) -> ProblemDetails | None:
     """Plot of the model's reward weights
 
     Args:
@@ -135,7 +130,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        HTTPValidationError | ProblemDetails
+        ProblemDetails
     """
 
     return sync_detailed(
@@ -150,7 +145,7 @@ async def asyncio_detailed(
     *,
     client: AuthenticatedClient,
     level: None | RewardPngModelsModelIdRewardPngGetLevelType0 | Unset = UNSET,
-) -> Response[HTTPValidationError | ProblemDetails]:
+) -> Response[ProblemDetails]:
     """Plot of the model's reward weights
 
     Args:
@@ -163,7 +158,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[HTTPValidationError | ProblemDetails]
+        Response[ProblemDetails]
     """
 
     kwargs = _get_kwargs(
@@ -181,7 +176,7 @@ async def asyncio(
     *,
     client: AuthenticatedClient,
     level: None | RewardPngModelsModelIdRewardPngGetLevelType0 | Unset = UNSET,
-) -> HTTPValidationError | ProblemDetails | None:
+) -> ProblemDetails | None:
     """Plot of the model's reward weights
 
     Args:
@@ -194,7 +189,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        HTTPValidationError | ProblemDetails
+        ProblemDetails
     """
 
     return (

@@ -6,7 +6,6 @@ import httpx
 
 from ... import errors
 from ...client import AuthenticatedClient, Client
-from ...models.http_validation_error import HTTPValidationError
 from ...models.object_knowledge_out import ObjectKnowledgeOut
 from ...models.problem_details import ProblemDetails
 from ...types import Response
@@ -28,7 +27,7 @@ def _get_kwargs(
 
 def _parse_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> HTTPValidationError | ObjectKnowledgeOut | ProblemDetails | None:
+) -> ObjectKnowledgeOut | ProblemDetails | None:
     if response.status_code == 200:
         response_200 = ObjectKnowledgeOut.from_dict(response.json())
 
@@ -45,7 +44,7 @@ def _parse_response(
         return response_404
 
     if response.status_code == 422:
-        response_422 = HTTPValidationError.from_dict(response.json())
+        response_422 = ProblemDetails.from_dict(response.json())
 
         return response_422
 
@@ -62,7 +61,7 @@ def _parse_response(
 
 def _build_response(
     *, client: AuthenticatedClient | Client, response: httpx.Response
-) -> Response[HTTPValidationError | ObjectKnowledgeOut | ProblemDetails]:
+) -> Response[ObjectKnowledgeOut | ProblemDetails]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -75,7 +74,7 @@ def sync_detailed(
     object_type: str,
     *,
     client: AuthenticatedClient,
-) -> Response[HTTPValidationError | ObjectKnowledgeOut | ProblemDetails]:
+) -> Response[ObjectKnowledgeOut | ProblemDetails]:
     """Properties and classes of an object type
 
      O-PrO's values, parts, asserted classes and the classes HermiT inferred.
@@ -88,7 +87,7 @@ def sync_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[HTTPValidationError | ObjectKnowledgeOut | ProblemDetails]
+        Response[ObjectKnowledgeOut | ProblemDetails]
     """
 
     kwargs = _get_kwargs(
@@ -106,7 +105,7 @@ def sync(
     object_type: str,
     *,
     client: AuthenticatedClient,
-) -> HTTPValidationError | ObjectKnowledgeOut | ProblemDetails | None:
+) -> ObjectKnowledgeOut | ProblemDetails | None:
     """Properties and classes of an object type
 
      O-PrO's values, parts, asserted classes and the classes HermiT inferred.
@@ -119,7 +118,7 @@ def sync(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        HTTPValidationError | ObjectKnowledgeOut | ProblemDetails
+        ObjectKnowledgeOut | ProblemDetails
     """
 
     return sync_detailed(
@@ -132,7 +131,7 @@ async def asyncio_detailed(
     object_type: str,
     *,
     client: AuthenticatedClient,
-) -> Response[HTTPValidationError | ObjectKnowledgeOut | ProblemDetails]:
+) -> Response[ObjectKnowledgeOut | ProblemDetails]:
     """Properties and classes of an object type
 
      O-PrO's values, parts, asserted classes and the classes HermiT inferred.
@@ -145,7 +144,7 @@ async def asyncio_detailed(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[HTTPValidationError | ObjectKnowledgeOut | ProblemDetails]
+        Response[ObjectKnowledgeOut | ProblemDetails]
     """
 
     kwargs = _get_kwargs(
@@ -161,7 +160,7 @@ async def asyncio(
     object_type: str,
     *,
     client: AuthenticatedClient,
-) -> HTTPValidationError | ObjectKnowledgeOut | ProblemDetails | None:
+) -> ObjectKnowledgeOut | ProblemDetails | None:
     """Properties and classes of an object type
 
      O-PrO's values, parts, asserted classes and the classes HermiT inferred.
@@ -174,7 +173,7 @@ async def asyncio(
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        HTTPValidationError | ObjectKnowledgeOut | ProblemDetails
+        ObjectKnowledgeOut | ProblemDetails
     """
 
     return (
