@@ -2,7 +2,7 @@ PYTHON ?= python3.11
 VENV   ?= .venv
 BIN    := $(VENV)/bin
 
-.PHONY: install test lint serve clean clients
+.PHONY: install test lint serve clean clients fuzz bench
 
 install:
 	@command -v $(PYTHON) >/dev/null || { echo "$(PYTHON) not found: install Python 3.11 (apt-get install python3.11 python3.11-venv)"; exit 1; }
@@ -25,6 +25,12 @@ serve:
 
 clients:
 	VENV=$(VENV) bash clients/generate.sh
+
+fuzz:
+	VENV=$(VENV) bash tools/fuzz.sh
+
+bench:
+	$(BIN)/affirl bench --json bench.json
 
 lint:
 	$(BIN)/ruff check service irl ontology mln_rules tests

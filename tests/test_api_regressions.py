@@ -92,3 +92,26 @@ def test_no_error_response_is_documented_as_plain_json(app) -> None:
                                  f"{sorted(response.get('content', {}))}")
     assert not wrong, wrong
     assert "HTTPValidationError" not in app.openapi()["components"]["schemas"]
+
+
+# Fault 2 (ST205 Allow header mismatch, found with FUZZ_CHECKS=all): a 405 named only the
+# methods of the first route on the path (Starlette's router), e.g. "Allow: POST" for
+# /models, which also answers GET.
+ALLOW = [
+    ("/models", "GET, POST"),
+    ("/models/some-model", "DELETE, GET"),
+    ("/advice/intent", "GET, POST"),
+    ("/advice/state", "GET, POST"),
+    ("/health", "GET"),
+]
+
+
+@pytest.mark.parametrize(("url", "allow"), ALLOW, ids=[u for u, _ in ALLOW])
+def test_405_allow_lists_every_method_of_the_resource(
+    client: TestClient, url: str, allow: str
+) -> None:
+    r = client.request("PATCH", url)
+    assert r.status_code == 405, r.text
+    assert r.headers["content-type"].startswith(PROBLEM_JSON)
+    assert r.headers["allow"] == allow
+    ProblemDetails.model_validate(r.json())

@@ -9,16 +9,18 @@
 #
 # Knobs (environment): VENV (default .venv), FUZZ_EXAMPLES (per operation, default 25),
 # FUZZ_MAX_TIME (hard limit in seconds for the schemathesis run, default 600; reaching it
-# is a failure), FUZZ_SEED (reproduce a run),
-# FUZZ_REPORT_DIR (keep schemathesis' JUnit/NDJSON reports there; default: discarded).
+# is a failure), FUZZ_SEED (reproduce a run), FUZZ_CHECKS (schemathesis checks, comma
+# separated; e.g. all), FUZZ_REPORT_DIR (keep the JUnit and NDJSON reports there).
 set -euo pipefail
 
+REPORT_DIR=${FUZZ_REPORT_DIR:+$(realpath -m "$FUZZ_REPORT_DIR")}
 cd "$(dirname "$0")/.."
 VENV=${VENV:-.venv}
-BIN=$VENV/bin
+BIN=$(realpath -m "$VENV")/bin
 EXAMPLES=${FUZZ_EXAMPLES:-25}
 MAX_TIME=${FUZZ_MAX_TIME:-600}
 READY_TIMEOUT=${FUZZ_READY_TIMEOUT:-300}
+CHECKS=${FUZZ_CHECKS:-not_a_server_error,response_schema_conformance,status_code_conformance,content_type_conformance}
 
 for tool in "$BIN/affirl" "$BIN/st" "$BIN/python"; do
     [[ -x $tool ]] || { echo "fuzz: $tool missing: run make install" >&2; exit 2; }
@@ -65,7 +67,7 @@ echo "fuzz: ready after ${SECONDS}s; schemathesis, $EXAMPLES examples per operat
 
 args=(
     run "$BASE/openapi.json"
-    --checks not_a_server_error,response_schema_conformance,status_code_conformance,content_type_conformance
+    --checks "$CHECKS"
     --phases examples,coverage,fuzzing
     --max-examples "$EXAMPLES"
     --request-timeout 60
@@ -75,15 +77,17 @@ args=(
     --no-color
 )
 [[ -n ${FUZZ_SEED:-} ]] && args+=(--seed "$FUZZ_SEED")
-if [[ -n ${FUZZ_REPORT_DIR:-} ]]; then
-    args+=(--report junit,ndjson --report-dir "$FUZZ_REPORT_DIR")
+if [[ -n $REPORT_DIR ]]; then
+    args+=(--report junit,ndjson --report-dir "$REPORT_DIR")
 fi
 
 start=$SECONDS
 rc=0
 # Not st's --max-time: with it, fuzzing repeats until the time is spent. The run is bounded
 # by --max-examples; timeout only stops a run that hangs (SIGINT: st still prints a summary).
-timeout -s INT -k 15 "$MAX_TIME" "$BIN/st" "${args[@]}" || rc=$?
+# st runs in the temporary folder: its .schemathesis/ and .hypothesis/ caches stay out of
+# the repo.
+(cd "$WORK" && timeout -s INT -k 15 "$MAX_TIME" "$BIN/st" "${args[@]}") || rc=$?
 [[ $rc -eq 124 ]] && echo "fuzz: schemathesis stopped after ${MAX_TIME}s" >&2
 echo "fuzz: schemathesis finished in $((SECONDS - start))s with exit status $rc" >&2
 kill -0 "$SERVER_PID" 2>/dev/null || { echo "fuzz: the server died during the run" >&2; rc=1; }

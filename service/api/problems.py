@@ -407,6 +407,27 @@ class RequestGuard:
 # exception handlers
 
 
+_HTTP_METHODS = {"get", "put", "post", "delete", "options", "head", "patch", "trace"}
+
+
+def allowed_methods(request: Request) -> list[str]:
+    """The methods the OpenAPI document lists for the request's path, sorted (empty when no
+    documented path matches). Read from the document because FastAPI keeps included routers
+    in private wrappers; the document is what clients (and schemathesis) hold us to."""
+    app = request.app
+    table = getattr(app.state, "allowed_methods", None)
+    if table is None:
+        table = []
+        for template, operations in app.openapi().get("paths", {}).items():
+            pattern = "".join("[^/]+" if part.startswith("{") else re.escape(part)
+                              for part in re.split(r"(\{[^/}]+\})", template))
+            table.append((re.compile(pattern + r"\Z"),
+                          sorted(m.upper() for m in operations if m in _HTTP_METHODS)))
+        app.state.allowed_methods = table
+    path = request.url.path
+    return next((methods for regex, methods in table if regex.match(path)), [])
+
+
 def install(app: FastAPI) -> None:
     """Register the handlers that turn every exception into a problem response."""
 
@@ -421,10 +442,16 @@ def install(app: FastAPI) -> None:
         detail = exc.detail if isinstance(exc.detail, str) else json.dumps(exc.detail)
         if exc.status_code == 404 and detail == "Not Found":
             detail = f"no endpoint at {request.url.path}; see /docs for the API"
-        elif exc.status_code == 405:
+        headers = dict(exc.headers or {})
+        if exc.status_code == 405:
             detail = f"{request.method} is not allowed on {request.url.path}"
+            # Starlette names only the methods of the first route on the path; Allow must
+            # list every method the resource supports (RFC 9110), e.g. GET and POST /models.
+            allowed = allowed_methods(request)
+            if allowed:
+                headers["Allow"] = ", ".join(allowed)
         return problem_response(exc.status_code, detail, instance=request.url.path,
-                                headers=dict(exc.headers or {}))
+                                headers=headers)
 
     @app.exception_handler(RequestValidationError)
     async def _request_validation(request: Request, exc: RequestValidationError) -> Response:
