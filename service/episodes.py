@@ -20,6 +20,7 @@ from __future__ import annotations
 import warnings
 from collections.abc import Hashable, Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -56,7 +57,7 @@ class FeatureSpace:
     affordances: tuple[str, ...] = REWARD_AFFORDANCES
     ordered: bool = True
 
-    @property
+    @cached_property
     def names(self) -> tuple[str, ...]:
         if not self.ordered:
             return self.affordances
@@ -73,8 +74,12 @@ class FeatureSpace:
         suffix = "|after" if activation.after_other_placed else ""
         return f"{activation.role}:{activation.affordance}{suffix}"
 
+    @cached_property
+    def index(self) -> dict[str, int]:
+        return {n: i for i, n in enumerate(self.names)}
+
     def vector(self, activations: Sequence[Activation]) -> np.ndarray:
-        index = {n: i for i, n in enumerate(self.names)}
+        index = self.index
         phi = np.zeros(len(index))
         for act in activations:
             name = self.name(act)
