@@ -1,25 +1,6 @@
 """Human intent recognition ``H_a``: AHP over learned reward weights (paper section 5.4)."""
 
-from irl.hir.ahp import (
-    CR_THRESHOLD,
-    CRITERIA_KEY,
-    RANDOM_INDEX,
-    AHPResult,
-    consistency_ratio,
-    priorities,
-    random_index,
-    rank,
-    saaty_pairwise,
-)
+from irl.hir import ahp
+from irl.hir.ahp import *  # noqa: F403  (the AHP functions are the package's API)
 
-__all__ = [
-    "CR_THRESHOLD",
-    "CRITERIA_KEY",
-    "RANDOM_INDEX",
-    "AHPResult",
-    "consistency_ratio",
-    "priorities",
-    "random_index",
-    "rank",
-    "saaty_pairwise",
-]
+__all__ = list(ahp.__all__)

@@ -29,6 +29,7 @@ __all__ = [
     "RANDOM_INDEX",
     "AHPResult",
     "consistency_ratio",
+    "local_priorities",
     "priorities",
     "random_index",
     "rank",
