@@ -12,16 +12,12 @@ import json
 import os
 import re
 import shutil
-import socket
 import subprocess
-import sys
-import time
-from pathlib import Path
 
 import httpx
 import pytest
+from live import REPO, Server
 
-REPO = Path(__file__).resolve().parents[2]
 CLIENTS = REPO / "clients"
 TS = CLIENTS / "typescript"
 DEMO = REPO / "service" / "data" / "cad120" / "demos" / "1204144410.json"
@@ -29,49 +25,16 @@ KEY = "clients-test-key"
 REGENERATE = "run `make clients` (clients/generate.sh) and commit the result"
 
 
-def free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
-
-
 @pytest.fixture(scope="module")
 def service(tmp_path_factory) -> str:
     """Base URL of a running service whose default model is there (``/ready`` answered 200)."""
     tmp = tmp_path_factory.mktemp("clients")
-    port = free_port()
-    url = f"http://127.0.0.1:{port}"
-    log = tmp / "serve.log"
-    env = {**os.environ, "AFFIRL_API_KEY": KEY, "PYTHONWARNINGS": "ignore"}
-    # The module form of `affirl serve`: it works without the console script on PATH.
-    with open(log, "wb") as out:
-        proc = subprocess.Popen(
-            [sys.executable, "-m", "service.cli", "serve", "--port", str(port),
-             "--models", str(tmp / "models"), "--default-levels", "symbolic",
-             "--log-level", "warning"],
-            cwd=REPO, env=env, stdout=out, stderr=subprocess.STDOUT,
-        )
+    server = Server(tmp / "models", tmp / "serve.log", key=KEY)
     try:
-        deadline = time.monotonic() + 120
-        while True:
-            if proc.poll() is not None:
-                pytest.fail(f"affirl serve exited ({proc.returncode}):\n{log.read_text()[-3000:]}")
-            try:
-                if httpx.get(f"{url}/ready", timeout=5).status_code == 200:
-                    break
-            except httpx.HTTPError:
-                pass  # not listening yet
-            if time.monotonic() > deadline:
-                pytest.fail(f"affirl serve not ready after 120 s:\n{log.read_text()[-3000:]}")
-            time.sleep(0.25)
-        yield url
+        server.wait_ready()
+        yield server.url
     finally:
-        proc.terminate()
-        try:
-            proc.wait(15)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait(5)
+        server.stop()
 
 
 def test_served_document_is_the_committed_one(service: str) -> None:

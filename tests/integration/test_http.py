@@ -11,21 +11,16 @@ from __future__ import annotations
 
 import copy
 import json
-import os
-import socket
-import subprocess
-import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import httpx
 import pytest
+from live import Server, stable, wait_job
 
-from mln_rules import RULES_DIR
 from service.data import SAMPLE_DEMOS
 
-REPO = Path(__file__).resolve().parents[2]
 KEY = "integration-key"
 HEADERS = {"X-API-Key": KEY}
 DEMOS = {p.stem: json.loads(p.read_text()) for p in sorted(SAMPLE_DEMOS.glob("*.json"))}
@@ -46,58 +41,10 @@ QUALITATIVE_TEST = {"taking_food": "0510180342", "cleaning_objects": "0510181415
                     "making_cereal": "1204142500", "having_meal": "0510182137"}
 
 
-def free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
-
-
-class Server:
-    """``affirl serve`` in a subprocess (through ``python -m service.cli``)."""
-
-    def __init__(self, store: Path, log: Path, *args: str, levels: str = "symbolic",
-                 env: dict[str, str] | None = None) -> None:
-        self.port = free_port()
-        self.url = f"http://127.0.0.1:{self.port}"
-        self.log = log
-        environ = {**os.environ, "AFFIRL_API_KEY": KEY, "AFFIRL_RULES_DIR": str(RULES_DIR),
-                   "AFFIRL_MAX_BODY": str(MAX_BODY), "AFFIRL_MAX_FRAMES": str(MAX_FRAMES),
-                   "PYTHONWARNINGS": "ignore", **(env or {})}
-        with open(log, "ab") as out:
-            self.proc = subprocess.Popen(
-                [sys.executable, "-m", "service.cli", "serve",
-                 "--port", str(self.port), "--models", str(store), "--default-levels", levels,
-                 "--log-level", "warning", *args],
-                cwd=REPO, env=environ, stdout=out, stderr=subprocess.STDOUT,
-            )
-        self.http = httpx.Client(base_url=self.url, timeout=120)
-
-    def wait_ready(self, timeout: float = 120.0) -> dict:
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            if self.proc.poll() is not None:
-                raise AssertionError(f"server exited ({self.proc.returncode}):\n{self.tail()}")
-            try:
-                r = self.http.get("/ready")
-                if r.status_code == 200:
-                    return r.json()
-            except httpx.HTTPError:
-                pass
-            time.sleep(0.25)
-        raise AssertionError(f"server not ready after {timeout} s:\n{self.tail()}")
-
-    def tail(self) -> str:
-        return self.log.read_text(errors="replace")[-3000:]
-
-    def stop(self) -> None:
-        self.http.close()
-        if self.proc.poll() is None:
-            self.proc.terminate()
-            try:
-                self.proc.wait(15)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait(5)
+def server_at(store: Path, log: Path, *args: str, **kwargs) -> Server:
+    """A server with this module's key and small limits (so the limit tests stay small)."""
+    limits = {"AFFIRL_MAX_BODY": str(MAX_BODY), "AFFIRL_MAX_FRAMES": str(MAX_FRAMES)}
+    return Server(store, log, *args, key=KEY, env=limits, **kwargs)
 
 
 @pytest.fixture(scope="module")
@@ -108,7 +55,7 @@ def store(tmp_path_factory) -> Path:
 @pytest.fixture(scope="module")
 def server(store: Path, tmp_path_factory):
     """The main server; a holder so the restart test can replace it for later tests."""
-    holder = {"server": Server(store, tmp_path_factory.mktemp("logs") / "main.log")}
+    holder = {"server": server_at(store, tmp_path_factory.mktemp("logs") / "main.log")}
     holder["server"].wait_ready()
     yield holder
     holder["server"].stop()
@@ -126,26 +73,6 @@ def qualitative_model(server) -> dict:
     job = wait_job(http, r.json())
     assert job["state"] == "succeeded", job
     return job
-
-
-def wait_job(http: httpx.Client, job: dict, timeout: float = 180.0) -> dict:
-    deadline = time.monotonic() + timeout
-    seen = {job["state"]}
-    while job["state"] in ("queued", "running"):
-        assert time.monotonic() < deadline, job
-        time.sleep(0.2)
-        job = http.get(f"/jobs/{job['id']}").json()
-        seen.add(job["state"])
-    return job
-
-
-def stable(answer: dict) -> dict:
-    """An answer without what legitimately varies between runs (timings)."""
-    answer = copy.deepcopy(answer)
-    answer.pop("timing", None)
-    answer.pop("seconds", None)
-    answer.pop("cached", None)
-    return answer
 
 
 def recognize(http: httpx.Client, demo_id: str, **options) -> dict:
@@ -336,7 +263,7 @@ def test_restart_serves_what_was_stored(server, qualitative_model, store: Path,
     answers = [stable(recognize(old.http, "0510182137", model="qual")),
                stable(recognize(old.http, SYMBOLIC["taking_food"]))]
     old.stop()
-    new = Server(store, tmp_path / "restarted.log")
+    new = server_at(store, tmp_path / "restarted.log")
     server["server"] = new
     began = time.monotonic()
     ready = new.wait_ready()
@@ -352,7 +279,7 @@ def test_several_workers_share_the_store(server, qualitative_model, store: Path,
                                          tmp_path: Path) -> None:
     """Two uvicorn workers: a model trained through one is served by both, and the job can
     be polled through either."""
-    multi = Server(store, tmp_path / "workers.log", "--workers", "2")
+    multi = server_at(store, tmp_path / "workers.log", "--workers", "2")
     try:
         multi.wait_ready()
         body = {"id": "by-workers", "levels": ["symbolic"], "method": "likelihood",
@@ -381,10 +308,10 @@ def test_a_separate_advisor_service_gives_the_same_answers(server, qualitative_m
                                                            tmp_path: Path) -> None:
     """A learner whose backend calls a second service's /advice endpoints (--advisor-url)
     trains the same model and recognises the same way as the in-process one."""
-    advisor = Server(tmp_path / "advisor-store", tmp_path / "advisor.log", levels="none")
+    advisor = server_at(tmp_path / "advisor-store", tmp_path / "advisor.log", levels="none")
     try:
         advisor.wait_ready()
-        learner = Server(tmp_path / "learner-store", tmp_path / "learner.log",
+        learner = server_at(tmp_path / "learner-store", tmp_path / "learner.log",
                          "--advisor-url", advisor.url)
         try:
             ready = learner.wait_ready()
