@@ -394,9 +394,9 @@ class RequestGuard:
         await self.app(scope, replay, send)
 
     def _too_large(self, size: int | None, instance: str | None) -> Response:
-        what = f"{size} bytes" if size is not None else "more than that"
+        what = f"is {size} bytes" if size is not None else "(sent without Content-Length) ran over"
         return problem_response(
-            413, f"the request body is {what}; the limit is {self.max_body} bytes "
+            413, f"the request body {what}; the limit is {self.max_body} bytes "
                  "(AFFIRL_MAX_BODY)", title="Content too large", slug="too-large",
             instance=instance,
             limit=self.max_body, **({"size": size} if size is not None else {}),

@@ -14,6 +14,9 @@ At start the store serves exactly the models the manifest lists whose file exist
 the manifest's checksum and parses as an ``intent-model/v1``; any other entry is refused,
 logged and reported by :meth:`ModelStore.listing` as unavailable, without affecting the rest.
 
+Crash-safety tests hold a write half done with ``AFFIRL_FAILPOINT=<name>:<seconds>`` (names:
+``store.model-file``, ``store.manifest``) and kill the service there with SIGKILL.
+
 Several uvicorn workers may share one store: writes take an exclusive ``flock`` on
 ``.lock`` and re-read the manifest from disk, and readers reload it when its ``stat``
 changes, so every worker serves what the last writer stored.
@@ -31,6 +34,7 @@ import os
 import re
 import tempfile
 import threading
+import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -45,13 +49,30 @@ FORMAT = "model-store/v1"
 MODEL_ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.\-]{0,63}$")
 _MODEL_FILE = re.compile(r"^(?P<id>.+)\.(?P<digest>[0-9a-f]{16})\.json$")
 _TMP_PREFIX = ".tmp-"
+FAILPOINT_ENV = "AFFIRL_FAILPOINT"
 
 
-def atomic_write(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` so that readers see the old file or the whole new one."""
+def _hold_at(failpoint: str) -> None:
+    """Sleep when ``$AFFIRL_FAILPOINT`` is ``<failpoint>:<seconds>`` (a crash-test hook)."""
+    name, _, seconds = os.environ.get(FAILPOINT_ENV, "").partition(":")
+    if name == failpoint:
+        log.warning("failpoint %s: holding the write for %s s", failpoint, seconds)
+        time.sleep(float(seconds or 0))
+
+
+def atomic_write(path: Path, data: bytes, failpoint: str | None = None) -> None:
+    """Write ``data`` to ``path`` so that readers see the old file or the whole new one.
+
+    ``failpoint`` names the point half-way through the write where a crash test may hold it.
+    """
     fd, tmp = tempfile.mkstemp(prefix=_TMP_PREFIX, suffix=".part", dir=path.parent)
     try:
         with os.fdopen(fd, "wb") as handle:
+            if failpoint is not None:
+                handle.write(data[: len(data) // 2])
+                handle.flush()
+                _hold_at(failpoint)
+                data = data[len(data) // 2:]
             handle.write(data)
             handle.flush()
             os.fsync(handle.fileno())
@@ -167,7 +188,7 @@ class ModelStore:
         name = f"{model.id}.{digest[:16]}.json"
         with self._exclusive():
             entries = self._read_manifest_strict()
-            atomic_write(self.root / name, payload)
+            atomic_write(self.root / name, payload, failpoint="store.model-file")
             entry = Entry(model.id, name, digest, len(payload),
                           dt.datetime.now(dt.UTC).isoformat(timespec="seconds"))
             previous = entries.get(model.id)
@@ -241,7 +262,8 @@ class ModelStore:
     def _write_manifest(self, entries: dict[str, Entry]) -> None:
         doc = {"format": FORMAT,
                "models": {mid: entries[mid].as_dict() for mid in sorted(entries)}}
-        atomic_write(self.manifest_path, json.dumps(doc, indent=1).encode("utf-8"))
+        atomic_write(self.manifest_path, json.dumps(doc, indent=1).encode("utf-8"),
+                     failpoint="store.manifest")
 
     def _reload(self) -> bool:
         """Serve what the manifest lists; False when the manifest itself is unreadable."""

@@ -1,0 +1,283 @@
+"""Hardening against the live service (issue 5): limits in bounded memory, load while a model
+trains, SIGKILL while a model is being stored, corrupted model files.
+
+Every server here runs with the service's default limits (10 MB bodies, 20,000 frames), a
+symbolic-only default model and its own model store.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import httpx
+import pytest
+from live import Server, stable, wait_job
+
+from service.data import SAMPLE_DEMOS
+
+KEY = "hardening-key"
+HEADERS = {"X-API-Key": KEY}
+DEMOS = {p.stem: json.loads(p.read_text()) for p in sorted(SAMPLE_DEMOS.glob("*.json"))}
+MB = 1024 * 1024
+DEFAULT_MAX_BODY = 10 * MB
+DEFAULT_MAX_FRAMES = 20_000
+
+
+def train(http: httpx.Client, model_id: str, demo_ids: list[str], levels: list[str],
+          replace: bool = False) -> dict:
+    body = {"id": model_id, "levels": levels, "method": "likelihood", "replace": replace,
+            "demonstrations": [DEMOS[i] for i in demo_ids]}
+    r = http.post("/models", json=body, headers=HEADERS)
+    assert r.status_code == 202, r.text
+    return r.json()
+
+
+def trained(http: httpx.Client, model_id: str, demo_ids: list[str], replace: bool = False) -> None:
+    job = wait_job(http, train(http, model_id, demo_ids, ["symbolic"], replace))
+    assert job["state"] == "succeeded", job
+
+
+def recognize(http: httpx.Client, demo_id: str, **options) -> httpx.Response:
+    return http.post("/recognize", json={"demonstration": DEMOS[demo_id], **options})
+
+
+@pytest.fixture(scope="module")
+def served(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("hardening")
+    server = Server(tmp / "store", tmp / "serve.log", key=KEY)
+    server.wait_ready()
+    yield server
+    server.stop()
+
+
+# -- limits -----------------------------------------------------------------------------------
+
+
+class PeakRSS:
+    """Samples the server's resident set size every few milliseconds while in the block."""
+
+    def __init__(self, server: Server) -> None:
+        self.server, self.peak, self._stop = server, 0, threading.Event()
+        self._thread = threading.Thread(target=self._sample, daemon=True)
+
+    def _sample(self) -> None:
+        while not self._stop.is_set():
+            self.peak = max(self.peak, self.server.rss_bytes())
+            time.sleep(0.005)
+
+    def __enter__(self) -> PeakRSS:
+        self.baseline = self.server.rss_bytes()
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self._stop.set()
+        self._thread.join()
+
+
+def _relations_only(frames: int) -> bytes:
+    demo = {"id": "long", "objects": [{"id": "o1", "type": "cup"}],
+            "relations": [{"frame": i, "pairs": {}} for i in range(1, frames + 1)]}
+    return json.dumps({"demonstration": demo}, separators=(",", ":")).encode()
+
+
+def _nan_coordinates() -> bytes:
+    frames = [{"frame": 0, "joints": {"head": [0.0, 1.0, 2.0]}, "objects": {"o1": [1, 2, 3]}}]
+    text = json.dumps({"demonstration": {"id": "nan", "objects": [{"id": "o1", "type": "cup"}],
+                                         "frames": frames}})
+    return text.replace("[0.0, 1.0, 2.0]", "[NaN, 1.0, 2.0]").encode()
+
+
+def _chunks(data: bytes, size: int = 1 << 16):
+    for start in range(0, len(data), size):
+        yield data[start:start + size]
+
+
+FIFTY_MB = b'{"demonstration": "' + b"x" * (50 * MB) + b'"}'
+LIMITS = [
+    # (name, body, status, text in the detail)
+    ("a 50 MB body", FIFTY_MB, 413, f"is {len(FIFTY_MB)} bytes; the limit is {DEFAULT_MAX_BODY}"),
+    ("a 50 MB body streamed without Content-Length", _chunks(FIFTY_MB), 413,
+     "ran over; the limit is"),
+    ("a demonstration with a million frames", _relations_only(1_000_000), 413,
+     f"the limit is {DEFAULT_MAX_BODY} bytes"),
+    ("more frames than the limit, in a body under it", _relations_only(DEFAULT_MAX_FRAMES + 1),
+     413, f"has {DEFAULT_MAX_FRAMES + 1} relations; the limit is {DEFAULT_MAX_FRAMES}"),
+    ("deeply nested JSON", b'{"demonstration": ' + b"[" * 100_000 + b"]" * 100_000 + b"}",
+     422, "nested too deeply"),
+    ("an unknown field", json.dumps({"demonstration": {**DEMOS["0510175411"], "colour": 1}}),
+     422, "body.demonstration.colour: Extra inputs are not permitted"),
+    ("a wrong type", json.dumps({"demonstration": {**DEMOS["0510175411"], "objects": "cup"}}),
+     422, "body.demonstration.objects"),
+    ("NaN in coordinates", _nan_coordinates(), 422,
+     "body.demonstration.frames[0].joints.head[0]: Input should be a finite number"),
+]
+
+
+def test_limits_answer_their_4xx_in_bounded_memory(served: Server) -> None:
+    before = served.http.get("/models").json()
+    with PeakRSS(served) as rss:
+        for name, body, status, text in LIMITS:
+            # A hung or crashed server fails this through the timeout, not a timed assertion.
+            r = served.http.post("/recognize", content=body, timeout=60,
+                                 headers={"content-type": "application/json"})
+            assert r.status_code == status, (name, r.text[:500])
+            assert r.headers["content-type"].startswith("application/problem+json"), name
+            assert text in r.json()["detail"], (name, r.json()["detail"])
+    # A server that read the 50 MB bodies whole, or parsed the million frames, would grow by
+    # hundreds of MB; refusing them needs at most one body-limit's worth of buffer.
+    assert rss.peak - rss.baseline < 6 * DEFAULT_MAX_BODY, (rss.baseline, rss.peak)
+    assert served.http.get("/models").json() == before
+    assert recognize(served.http, "1204142227").status_code == 200
+
+
+# -- load while training -------------------------------------------------------------------
+
+
+def test_concurrent_requests_while_a_model_trains(served: Server) -> None:
+    """/recognize and /advice/action from 8 clients while a qualitative model trains (which
+    needs the same Advisor): every answer arrives and equals the one given at rest."""
+    demo = DEMOS["1204142055"]
+    objects = {o["id"]: o["type"] for o in demo["objects"]}
+    calls = [("/recognize", {"demonstration": DEMOS[d]})
+             for d in ("0510180342", "1204144736", "1204150828", "1204142227")]
+    calls += [("/advice/action", {"objects": objects, "relations": demo["relations"][i:i + 40]})
+              for i in (0, 60, 120, 180)]
+    url = served.url
+
+    def call(item: tuple[str, dict]) -> dict:
+        path, body = item
+        r = httpx.post(url + path, json=body, timeout=120)
+        assert r.status_code == 200, (path, r.text[:500])
+        return stable(r.json())
+
+    at_rest = [call(c) for c in calls]
+    job = train(served.http, "under-load", ["0510180218", "0510181236", "1204142055"],
+                ["qualitative"])
+    rounds, answered = 0, 0
+    with ThreadPoolExecutor(max_workers=8) as pool:
+        # Rounds go on while the job runs (at least one; bounded so a stuck job cannot hang).
+        while rounds == 0 or (job["state"] in ("queued", "running") and rounds < 30):
+            running = served.http.get(f"/jobs/{job['id']}").json()
+            answers = list(pool.map(call, calls * 2))
+            assert answers == at_rest * 2
+            answered += len(answers)
+            rounds += 1
+            job = served.http.get(f"/jobs/{job['id']}").json()
+            if rounds == 1:
+                assert running["state"] in ("queued", "running"), "the job ended before the load"
+    assert answered == rounds * 2 * len(calls)
+    job = wait_job(served.http, job)
+    assert job["state"] == "succeeded", job
+    r = recognize(served.http, "0510180342", model="under-load", level="qualitative")
+    assert r.status_code == 200, r.text
+
+
+# -- crash safety ------------------------------------------------------------------------------
+
+
+def _files(store: Path) -> set[str]:
+    return {p.name for p in store.iterdir() if p.is_file() and not p.name.endswith(".lock")}
+
+
+def _listed_files(store: Path) -> set[str]:
+    manifest = json.loads((store / "manifest.json").read_text())
+    return {"manifest.json"} | {e["file"] for e in manifest["models"].values()}
+
+
+@pytest.mark.parametrize("failpoint", ["store.model-file", "store.manifest"])
+def test_sigkill_while_storing_keeps_the_last_complete_models(tmp_path: Path,
+                                                              failpoint: str) -> None:
+    store, logs = tmp_path / "store", tmp_path
+    first = Server(store, logs / "first.log", key=KEY)
+    try:
+        first.wait_ready()
+        trained(first.http, "m", ["0510180342", "1204142227"])
+        stored = first.http.get("/models").json()
+        detail = first.http.get("/models/m").json()
+        answer = stable(recognize(first.http, "1204144736", model="m").json())
+    finally:
+        first.stop()
+
+    # Replace m, and SIGKILL the service half-way through writing the new model file (or the
+    # manifest that would list it).
+    crashing = Server(store, logs / "crashing.log", key=KEY,
+                      env={"AFFIRL_FAILPOINT": f"{failpoint}:300"})
+    try:
+        crashing.wait_ready()
+        job = train(crashing.http, "m", ["0510180342", "1204142227", "1204144736"],
+                    ["symbolic"], replace=True)
+        deadline = time.monotonic() + 120
+        while f"failpoint {failpoint}" not in crashing.tail():
+            assert time.monotonic() < deadline and crashing.proc.poll() is None, crashing.tail()
+            time.sleep(0.05)
+        assert crashing.http.get(f"/jobs/{job['id']}").json()["state"] == "running"
+    finally:
+        crashing.kill()
+    assert any(name.endswith(".part") for name in _files(store))  # a half-written file
+
+    restarted = Server(store, logs / "restarted.log", key=KEY)
+    try:
+        restarted.wait_ready()
+        assert restarted.http.get("/models").json() == stored
+        assert all(m["available"] for m in stored["models"])
+        assert restarted.http.get("/models/m").json() == detail
+        assert stable(recognize(restarted.http, "1204144736", model="m").json()) == answer
+        assert _files(store) == _listed_files(store)  # the half-written file was removed
+        killed = restarted.http.get(f"/jobs/{job['id']}").json()
+        assert killed["state"] == "failed" and "nothing was stored" in killed["error"]["detail"]
+        # The store is not wedged: the same replacement now goes through.
+        trained(restarted.http, "m", ["0510180342", "1204142227", "1204144736"], replace=True)
+        assert len(restarted.http.get("/models/m").json()["intents"]) == 3
+    finally:
+        restarted.stop()
+
+
+def test_a_corrupted_model_file_is_refused_alone(tmp_path: Path) -> None:
+    store = tmp_path / "store"
+    first = Server(store, tmp_path / "first.log", key=KEY)
+    try:
+        first.wait_ready()
+        for model_id in ("flipped", "not-json", "intact"):
+            trained(first.http, model_id, ["0510180342", "1204142227"])
+        intact = stable(recognize(first.http, "1204142227", model="intact").json())
+    finally:
+        first.stop()
+
+    manifest = json.loads((store / "manifest.json").read_text())
+    flipped = store / manifest["models"]["flipped"]["file"]
+    data = bytearray(flipped.read_bytes())
+    data[len(data) // 2] ^= 0x01  # one bit, as a failing disk would
+    flipped.write_bytes(bytes(data))
+    # A file edited by hand with its checksum updated to match: it must still not be served.
+    not_json = store / manifest["models"]["not-json"]["file"]
+    text = not_json.read_bytes()[:500]
+    not_json.write_bytes(text)
+    manifest["models"]["not-json"].update(sha256=hashlib.sha256(text).hexdigest(),
+                                          bytes=len(text))
+    (store / "manifest.json").write_text(json.dumps(manifest))
+
+    server = Server(store, tmp_path / "second.log", key=KEY)
+    try:
+        server.wait_ready()
+        listed = {m["id"]: m for m in server.http.get("/models").json()["models"]}
+        assert listed["default"]["available"] and listed["intact"]["available"]
+        assert not listed["flipped"]["available"] and "checksum" in listed["flipped"]["error"]
+        assert not listed["not-json"]["available"] and "not JSON" in listed["not-json"]["error"]
+        for model_id, reason in (("flipped", "checksum"), ("not-json", "not JSON")):
+            r = recognize(server.http, "1204142227", model=model_id)
+            assert r.status_code == 404, r.text
+            assert f"model '{model_id}' is stored but refused" in r.json()["detail"]
+            assert reason in r.json()["detail"]
+        assert stable(recognize(server.http, "1204142227", model="intact").json()) == intact
+        assert recognize(server.http, "1204142227").status_code == 200
+        # Training the refused model again repairs it.
+        trained(server.http, "flipped", ["0510180342", "1204142227"], replace=True)
+        assert recognize(server.http, "1204142227", model="flipped").status_code == 200
+    finally:
+        server.stop()
