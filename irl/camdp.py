@@ -24,6 +24,7 @@ from __future__ import annotations
 import warnings
 from collections.abc import Callable, Hashable, Iterable, Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -131,6 +132,36 @@ class CAMDP:
     @property
     def n_features(self) -> int:
         return len(self.feature_names)
+
+    @cached_property
+    def levels(self) -> tuple[np.ndarray, ...] | None:
+        """The states grouped by height (the longest path to leaving the MDP): every
+        successor of a state lies in an earlier group. ``None`` when the transition graph has
+        a cycle. Demonstrations rarely revisit a symbolic state, and on an acyclic CA-MDP
+        one backward pass over these groups gives the exact soft values."""
+        n_s = self.n_states
+        successors = [sorted({int(t) for t in row if t >= 0}) for row in self.next_state]
+        predecessors: list[list[int]] = [[] for _ in range(n_s)]
+        for s, succ in enumerate(successors):
+            for t in succ:
+                predecessors[t].append(s)
+        pending = [len(succ) for succ in successors]
+        height = np.zeros(n_s, dtype=np.int64)
+        ready = [s for s in range(n_s) if pending[s] == 0]
+        done = 0
+        while ready:
+            s = ready.pop()
+            done += 1
+            for p in predecessors[s]:
+                height[p] = max(height[p], height[s] + 1)
+                pending[p] -= 1
+                if pending[p] == 0:
+                    ready.append(p)
+        if done < n_s:
+            return None
+        order = np.argsort(height, kind="stable")
+        bounds = np.flatnonzero(np.diff(height[order])) + 1
+        return tuple(np.split(order, bounds))
 
     # ---------------------------------------------------------------- lookups
     def state_index(self, state: Hashable) -> int:

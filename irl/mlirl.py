@@ -81,6 +81,9 @@ NEWTON_MAX_ITER = 50
 NEWTON_TRIES = 5
 #: Smallest sweep damping factor (reached by halving when sweeps stall).
 MIN_DAMPING = 1.0 / 64
+#: Up to this many states ``I - dB/dV`` is solved dense: building a sparse matrix and its LU
+#: costs more than a dense LAPACK solve on the CA-MDPs of a few demonstrations (tens of states).
+DENSE_MAX_STATES = 400
 
 Backup = Literal["boltzmann", "logsumexp"]
 
@@ -165,25 +168,43 @@ class _Backup:
             v = _logsumexp_rows(self.beta * q) / self.beta
         return q, pi, v
 
+    def backward_pass(self, levels: Sequence[np.ndarray]) -> np.ndarray:
+        """The exact fixed point of an acyclic CA-MDP: each group's values from the groups
+        after it (its successors), once, in order. Returns the padded ``V``."""
+        v_ext = np.zeros(self.n_s + 1)
+        for group in levels:
+            q = self.r[group] + self.gamma * v_ext[self.nxt[group]]
+            if self.kind == "boltzmann":
+                v_ext[group] = np.einsum("sa,sa->s", _softmax_rows(self.beta * q), q)
+            else:
+                v_ext[group] = _logsumexp_rows(self.beta * q) / self.beta
+        return v_ext
+
     def dv_dq(self, q: np.ndarray, pi: np.ndarray, v: np.ndarray) -> np.ndarray:
         """``d B(V)(s) / d Q(s, a)``: ``pi (1 + beta (Q - V))`` (Boltzmann) or ``pi``."""
         if self.kind == "boltzmann":
             return pi * (1.0 + self.beta * (q - v[:, None]))
         return pi
 
-    def i_minus_jacobian(self, d: np.ndarray) -> sparse.csc_matrix:
-        """``I - dB/dV`` with ``dB(V)(s)/dV(s') = gamma sum_{a: next(s,a)=s'} d(s, a)``."""
-        jac = sparse.csr_matrix(
-            (self.gamma * d[self.live], (self.rows, self.cols)), shape=(self.n_s, self.n_s)
-        )
-        return sparse.csc_matrix(sparse.identity(self.n_s, format="csr") - jac)
+    def i_minus_jacobian(self, d: np.ndarray) -> np.ndarray | sparse.csc_matrix:
+        """``I - dB/dV`` with ``dB(V)(s)/dV(s') = gamma sum_{a: next(s,a)=s'} d(s, a)``,
+        dense up to ``DENSE_MAX_STATES`` states and sparse above."""
+        n = self.n_s
+        weights = self.gamma * d[self.live]
+        if n <= DENSE_MAX_STATES:
+            jac = np.bincount(self.rows * n + self.cols, weights, minlength=n * n)
+            return np.eye(n) - jac.reshape(n, n)
+        jac = sparse.csr_matrix((weights, (self.rows, self.cols)), shape=(n, n))
+        return sparse.csc_matrix(sparse.identity(n, format="csr") - jac)
 
 
-def _linear_solve(a: sparse.csc_matrix, b: np.ndarray) -> np.ndarray:
+def _linear_solve(a: np.ndarray | sparse.csc_matrix, b: np.ndarray) -> np.ndarray:
+    dense = isinstance(a, np.ndarray)
     try:
-        return splu(a).solve(b)
-    except RuntimeError:  # exactly singular: a bifurcation of the Boltzmann fixed point
-        return np.linalg.lstsq(a.toarray(), b, rcond=None)[0]
+        return np.linalg.solve(a, b) if dense else splu(a).solve(b)
+    except (RuntimeError, np.linalg.LinAlgError):
+        # exactly singular: a bifurcation of the Boltzmann fixed point
+        return np.linalg.lstsq(a if dense else a.toarray(), b, rcond=None)[0]
 
 
 def _rel(x: np.ndarray, scale: np.ndarray) -> float:
@@ -281,7 +302,9 @@ def soft_value_iteration(
 ) -> SoftSolution:
     """Solve eqs. 5-6 for ``w`` (and dQ/dw when ``grad``), vectorised over states/actions.
 
-    The fixed point ``V = B(V)`` is found by
+    On an acyclic CA-MDP (``mdp.levels``, the usual case: demonstrations rarely revisit a
+    symbolic state) the fixed point is unique and one backward pass over the states, each
+    after its successors, gives it exactly. Otherwise ``V = B(V)`` is found by
 
     1. sweeps ``V <- V + alpha (B(V) - V)`` from ``v0`` (or 0), ``alpha = 1`` (plain value
        iteration, contracting at the rate ``gamma`` for a contraction).  When the residual has
@@ -328,7 +351,13 @@ def soft_value_iteration(
     if v0 is not None:
         v_ext[:n_s] = np.asarray(v0, dtype=np.float64).reshape(n_s)
 
-    n_iter, n_newton, residual, (v_ext, q, pi, bv) = _fixed_point(op, v_ext, vi_tol, vi_max_iter)
+    if mdp.levels is not None:  # acyclic: exact in one backward pass, v0 not needed
+        v_ext = op.backward_pass(mdp.levels)
+        q, pi, bv = op(v_ext)
+        n_iter, n_newton, residual = len(mdp.levels), 0, _rel(bv - v_ext[:n_s], bv)
+    else:
+        n_iter, n_newton, residual, (v_ext, q, pi, bv) = _fixed_point(
+            op, v_ext, vi_tol, vi_max_iter)
     if residual > vi_tol and v0 is not None:
         # a warm start can sit in the basin of a cycle of the Boltzmann mean: retry cold
         cold = _fixed_point(op, np.zeros(n_s + 1), vi_tol, vi_max_iter)

@@ -9,6 +9,7 @@ import warnings
 from collections.abc import Sequence
 from pathlib import Path
 
+from service.bench import PARTS
 from service.scae.trajectory import LEVELS
 
 DESCRIPTION = """\
@@ -101,21 +102,17 @@ def cmd_synth(args: argparse.Namespace) -> int:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    from dataclasses import asdict
-
-    from service.advisor.advisor import Advisor
-    from service.bench import mln_query_costs, ratio
+    from service.bench import Options, run
     from service.data import SAMPLE_DEMOS
     from service.data.loaders import load_demonstrations
 
-    advisor = Advisor.load()
-    timings = mln_query_costs(advisor, load_demonstrations(SAMPLE_DEMOS).demonstrations,
-                              limit=args.segments)
-    for timing in timings:
-        print(timing.row())
-    print(f"cached / cold speed-up: {ratio(*timings):.0f}x")
+    options = Options(rounds=args.rounds, cold_rounds=args.cold_rounds,
+                      segments=args.segments, naive_queries=args.naive_queries,
+                      seconds=args.seconds, clients=args.clients, workers=args.workers,
+                      parts=args.only or PARTS)
+    report = run(load_demonstrations(SAMPLE_DEMOS).demonstrations, options)
     if args.json:
-        args.json.write_text(json.dumps([asdict(t) for t in timings], indent=2))
+        args.json.write_text(json.dumps(report, indent=2))
         print(f"wrote {args.json}")
     return 0
 
@@ -182,12 +179,27 @@ def build_parser() -> argparse.ArgumentParser:
     sy.add_argument("--seed", type=int, default=0)
     sy.set_defaults(func=cmd_synth)
 
-    be = sub.add_parser("bench", help="MLN query cost, cold and cached, on the bundled sample",
-                        description="Action advice on real segment summaries of the bundled "
-                                    "sample, with empty MLN caches and again cached: medians "
-                                    "and spreads measured in one run.")
-    be.add_argument("--segments", type=int, default=60, help="how many segments to time")
+    be = sub.add_parser(
+        "bench", help="latency, MLN, training and throughput benchmarks on the bundled sample",
+        description="Measures, side by side in one run on this machine: /recognize latency "
+                    "in-process and over HTTP against a real `affirl serve` (warm, and cold with "
+                    "the MLN cache off); MLN queries through the adapter cold and cached beside "
+                    "naive pracmln; training every sample intent with MLIRL beside irl-maxent; "
+                    "throughput of several workers under concurrent clients with peak RSS. "
+                    "Prints a table with the targets and writes the figures as JSON.")
     be.add_argument("--json", type=Path, metavar="OUT.json", help="write the figures here")
+    be.add_argument("--only", nargs="+", choices=PARTS, metavar="PART",
+                    help=f"run only these parts ({', '.join(PARTS)}; default: all)")
+    be.add_argument("--rounds", type=int, default=5,
+                    help="warm passes over the sample demonstrations (default 5)")
+    be.add_argument("--cold-rounds", type=int, default=1,
+                    help="cold passes (each request infers afresh; default 1)")
+    be.add_argument("--segments", type=int, default=40, help="segments for the MLN timings")
+    be.add_argument("--naive-queries", type=int, default=10,
+                    help="naive pracmln queries to time (seconds each; default 10)")
+    be.add_argument("--seconds", type=float, default=20.0, help="throughput duration (20)")
+    be.add_argument("--clients", type=int, default=32, help="concurrent clients (32)")
+    be.add_argument("--workers", type=int, default=2, help="uvicorn workers (2)")
     be.set_defaults(func=cmd_bench)
 
     from service.api.cli_commands import register
@@ -197,6 +209,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    from service.runtime import single_threaded_blas
+
+    single_threaded_blas()
     warnings.filterwarnings("ignore", category=DeprecationWarning)
     # MLIRL reports a Boltzmann backup that stopped short of its tolerance; the fit goes on
     # from the last iterate, and a terminal full of them helps nobody.

@@ -8,6 +8,9 @@ import pytest
 
 from service.data import SAMPLE_DEMOS
 from service.demonstration import Demonstration
+from service.runtime import single_threaded_blas
+
+single_threaded_blas()  # as every entry point of the product does
 
 
 @pytest.fixture(scope="session")

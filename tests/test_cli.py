@@ -45,12 +45,20 @@ def test_evaluate_writes_json_and_prints_a_table(tmp_path, capsys):
     assert "picking_objects" in printed
 
 
-def test_bench_times_cold_and_cached_mln_queries(tmp_path, capsys):
+def test_bench_mln_part_writes_timings_ratios_and_targets(tmp_path, capsys):
     out = tmp_path / "bench.json"
-    assert main(["bench", "--segments", "4", "--json", str(out)]) == 0
-    cold, cached = json.loads(out.read_text())
-    assert cold["n"] == cached["n"] == 4
+    assert main(["bench", "--only", "mln", "--segments", "4", "--naive-queries", "1",
+                 "--json", str(out)]) == 0
+    report = json.loads(out.read_text())
+    timings = {t["name"]: t for t in report["mln"]["timings"]}
+    cold, cached = timings["action query, adapter cold"], timings["action query, adapter cached"]
+    assert cold["n"] == cached["n"] == 4 and timings[
+        "action query, naive pracmln (MLNQuery, MC-SAT)"]["n"] == 1
     assert cached["median_s"] < cold["median_s"]
+    assert report["mln"]["ratios"]["adapter cold / adapter cached"] > 1
+    [target] = report["targets"]
+    assert target["name"] == "cached MLN query vs naive pracmln" and "met" in target
+    assert "targets" in capsys.readouterr().out
 
 
 def test_evaluate_reports_an_empty_folder(tmp_path, capsys):

@@ -45,6 +45,17 @@ def random_mdp(
     )
 
 
+def acyclic_mdp(n_s: int, n_a: int, n_k: int, seed: int) -> CAMDP:
+    """Random MDP whose successors always have a higher index (a DAG), as demonstrations
+    that never revisit a state give."""
+    rng = np.random.default_rng(seed)
+    nxt = np.array([[rng.integers(s + 1, n_s + 1) for _ in range(n_a)] for s in range(n_s)])
+    nxt[nxt == n_s] = -1
+    phi = (rng.random((n_s, n_a, n_k)) < 0.4).astype(float)
+    return CAMDP(tuple(f"s{i}" for i in range(n_s)), tuple(f"a{j}" for j in range(n_a)), nxt,
+                 phi, tuple(f"f{k}" for k in range(n_k)), 0.9)
+
+
 def bellman_residual(mdp: CAMDP, w: np.ndarray, beta: float, backup: Backup) -> float:
     sol = soft_value_iteration(mdp, w, beta, backup=backup, grad=False)
     v_ext = np.append(sol.v, 0.0)
@@ -121,6 +132,36 @@ def test_gradient_matches_central_differences(backup: Backup, seed: int) -> None
             for e in np.eye(4)
         ]
     )
+    assert np.max(np.abs(grad - fd)) <= 1e-5 * np.max(np.abs(fd))
+
+
+def test_acyclic_levels_order_every_successor_first() -> None:
+    mdp = acyclic_mdp(12, 3, 4, seed=0)
+    seen: set[int] = set()
+    for group in mdp.levels:
+        assert all(t in seen for s in group for t in mdp.next_state[s] if t >= 0)
+        seen.update(group.tolist())
+    assert seen == set(range(12))
+    assert random_mdp(10, 3, 4, seed=0).levels is None  # uniform successors: cycles
+
+
+@pytest.mark.parametrize("backup", ["boltzmann", "logsumexp"])
+def test_backward_pass_on_a_dag_equals_value_iteration(backup: Backup) -> None:
+    mdp = acyclic_mdp(15, 4, 5, seed=3)
+    w = np.random.default_rng(3).normal(size=5)
+    exact = soft_value_iteration(mdp, w, 2.0, backup=backup)
+    iterated_mdp = acyclic_mdp(15, 4, 5, seed=3)
+    iterated_mdp.__dict__["levels"] = None  # as if it had a cycle: the iterative solver
+    iterated = soft_value_iteration(iterated_mdp, w, 2.0, backup=backup)
+    assert exact.converged and exact.n_newton == 0 and exact.n_iter == len(mdp.levels)
+    np.testing.assert_allclose(exact.v, iterated.v, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(exact.dq, iterated.dq, rtol=1e-7, atol=1e-7)
+    demos = sample_demos(mdp, w, 2.0, 6, 8, random_state=1)
+    ll, grad = log_likelihood_and_grad(mdp, demos, w, 2.0, backup=backup)
+    h = 1e-5
+    fd = np.array([(log_likelihood(mdp, demos, w + h * e, 2.0, backup=backup)
+                    - log_likelihood(mdp, demos, w - h * e, 2.0, backup=backup)) / (2 * h)
+                   for e in np.eye(5)])
     assert np.max(np.abs(grad - fd)) <= 1e-5 * np.max(np.abs(fd))
 
 
@@ -269,3 +310,16 @@ def test_no_warnings_in_ordinary_fit(world: tuple[CAMDP, list]) -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         MLIRL(backup="logsumexp").fit(mdp, demos)
+
+
+def test_sparse_and_dense_solves_agree(monkeypatch) -> None:
+    """Large CA-MDPs are solved with sparse LU, small ones dense: the same numbers."""
+    import irl.mlirl as mlirl
+
+    mdp = random_mdp(30, 3, 4, seed=5)
+    w = np.random.default_rng(5).normal(size=4)
+    dense = soft_value_iteration(mdp, w, 1.5)
+    monkeypatch.setattr(mlirl, "DENSE_MAX_STATES", 0)
+    sparse = soft_value_iteration(mdp, w, 1.5)
+    np.testing.assert_allclose(dense.v, sparse.v, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(dense.dq, sparse.dq, rtol=1e-7, atol=1e-7)

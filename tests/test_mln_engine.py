@@ -154,6 +154,31 @@ def test_cache_hits_for_same_evidence_in_any_order() -> None:
     assert engine.infer(["touch(O1)"], TOY_QUERIES).marginals
 
 
+def test_a_request_repeated_as_sent_skips_canonicalisation(monkeypatch) -> None:
+    engine = MLNEngine(TOY)
+    calls = []
+    canonicalize = engine._canonicalize
+    monkeypatch.setattr(engine, "_canonicalize", lambda *a: calls.append(a) or canonicalize(*a))
+    first = engine.infer(TOY_EVIDENCE, TOY_QUERIES)
+    again = engine.infer(list(TOY_EVIDENCE), list(TOY_QUERIES))
+    assert len(calls) == 1 and again.cached and again.marginals == first.marginals
+    engine.infer(list(reversed(TOY_EVIDENCE)), TOY_QUERIES)  # another form: validated once
+    assert len(calls) == 2
+    for _ in range(2):  # a bad request is never remembered: refused every time
+        with pytest.raises(MLNInputError):
+            engine.infer(["touch(O1"], TOY_QUERIES)
+    engine.cache_clear()
+    assert engine.infer(TOY_EVIDENCE, TOY_QUERIES).cached is False
+
+
+def test_naive_pracmln_query_answers_the_same_question() -> None:
+    exact = MLNEngine(TOY).infer(TOY_EVIDENCE, TOY_QUERIES).marginals
+    naive = MLNEngine(TOY).naive_infer(TOY_EVIDENCE, TOY_QUERIES)
+    assert set(naive) == set(exact)
+    for atom, p in exact.items():
+        assert naive[atom] == pytest.approx(p, abs=0.1), atom
+
+
 def test_cache_is_lru_bounded() -> None:
     engine = MLNEngine(TOY, cache_size=2)
     for ev in (["touch(O1)"], ["touch(O2)"], ["light(O1)"]):

@@ -98,8 +98,10 @@ class Advisor:
         extra_owl: Sequence[str | Path] = (),
         rules_dir: str | Path | None = None,
         time_limit_s: float = 10.0,
+        cache_size: int = 4096,
     ) -> Advisor:
-        """The ontology reasoned once with HermiT and the learned MLNs from ``rules_dir``."""
+        """The ontology reasoned once with HermiT and the learned MLNs from ``rules_dir``;
+        each MLN keeps the answers of its last ``cache_size`` distinct queries."""
         rules = Path(rules_dir) if rules_dir else RULES_DIR
         engines = []
         for name in ("action", "affordance"):
@@ -108,7 +110,8 @@ class Advisor:
                 raise FileNotFoundError(
                     f"{path} is missing: learn it with `affirl learn-mln DATA --out {rules}`"
                 )
-            engines.append(MLNEngine.from_file(path, time_limit_s=time_limit_s))
+            engines.append(MLNEngine.from_file(path, time_limit_s=time_limit_s,
+                                               cache_size=cache_size))
         return cls(OntologyKB.load(extra_owl), *engines)
 
     # -- As ---------------------------------------------------------------------------------

@@ -235,6 +235,7 @@ class MLNEngine:
             mln = _parse_mln(text, grammar, logic, str(searchpath))
         self._model = _Model(mln, grammar)
         self._cache: OrderedDict[tuple[Any, ...], InferenceResult] = OrderedDict()
+        self._canonical_keys: OrderedDict[tuple[Any, ...], tuple[Any, ...]] = OrderedDict()
         self._cache_lock = threading.Lock()
         # Guarded by PRACMLN_LOCK, like everything that touches pracmln objects.
         self._materialized_cache: OrderedDict[Any, tuple[Any, list[Any]]] = OrderedDict()
@@ -300,13 +301,23 @@ class MLNEngine:
         takes longer than ``time_limit_s``.
         """
         start = time.perf_counter()
-        req = self._canonicalize(evidence, queries, domains)
-        hit = self._cache_get(req.key)
+        evidence, queries = tuple(evidence), tuple(queries)
+        # Validating and canonicalising the literals costs more than a cache hit, and the same
+        # request as sent repeats as often as its canonical form: look that up first.
+        raw = (evidence, queries,
+               tuple((d, tuple(v)) for d, v in sorted((domains or {}).items())))
+        with self._cache_lock:
+            key = self._canonical_keys.get(raw)
+        req = None if key is not None else self._canonicalize(evidence, queries, domains)
+        hit = self._cache_get(key if req is None else req.key)
         if hit is not None:
+            if req is not None:
+                self._remember_key(raw, req.key)
             return replace(
                 hit, marginals=dict(hit.marginals), cached=True,
                 seconds=time.perf_counter() - start,
             )
+        req = req or self._canonicalize(evidence, queries, domains)
         n_worlds = self._count_worlds(req)
         method = self._method_for(n_worlds)
         marginals = self._run_with_limit(req, method, n_worlds, start)
@@ -315,7 +326,32 @@ class MLNEngine:
             cached=False, n_worlds=n_worlds,
         )
         self._cache_put(req.key, result)
+        self._remember_key(raw, req.key)
         return replace(result, marginals=dict(marginals))
+
+    def naive_infer(
+        self,
+        evidence: Iterable[str],
+        queries: Sequence[str],
+        domains: Mapping[str, Sequence[str]] | None = None,
+    ) -> dict[str, float]:
+        """The same query the way pracmln's documentation runs one, for benchmarks: a fresh
+        ``MLNQuery`` with its default MC-SAT (500 steps) every call; no planning between
+        enumeration and sampling, no materialised-MLN reuse, no cache, no time limit."""
+        req = self._canonicalize(evidence, queries, domains)
+        with pc.PRACMLN_LOCK:
+            db = pc.Database(self._model.mln)
+            for dom, values in req.extra_domains:
+                db.domain({dom: list(values)})
+            for atom, truth in req.evidence:
+                db.add(atom, 1 if truth else 0)
+            pc.seed(self.seed)
+            query = pc.MLNQuery(mln=self._model.mln, db=db, method="MC-SAT",
+                                queries=list(req.queries), cw=True, multicore=False,
+                                verbose=False)
+            results = query.run().results
+        return {str(atom): float(p) for atom, p in sorted(results.items())
+                if atom.split("(", 1)[0] in req.queries or atom in req.query_atoms}
 
     def cache_info(self) -> CacheInfo:
         with self._cache_lock:
@@ -324,6 +360,7 @@ class MLNEngine:
     def cache_clear(self) -> None:
         with self._cache_lock:
             self._cache.clear()
+            self._canonical_keys.clear()
             self._hits = self._misses = 0
 
     # ----------------------------------------------------------------------------------------
@@ -686,6 +723,14 @@ class MLNEngine:
             self._cache.move_to_end(key)
             self._hits += 1
             return result
+
+    def _remember_key(self, raw: tuple[Any, ...], key: tuple[Any, ...]) -> None:
+        if self.cache_size == 0:
+            return
+        with self._cache_lock:
+            self._canonical_keys[raw] = key
+            while len(self._canonical_keys) > self.cache_size:
+                self._canonical_keys.popitem(last=False)
 
     def _cache_put(self, key: tuple[Any, ...], result: InferenceResult) -> None:
         if self.cache_size == 0:

@@ -92,6 +92,7 @@ from service.demonstration import Demonstration, RelationFrame
 from service.episodes import FeatureSpace, build_episodes
 from service.models import IntentModel, ModelLevelUnavailable, eligible, train_model
 from service.recognizer import IntentRecognizer
+from service.runtime import single_threaded_blas
 from service.scae.engine import SCAE
 from service.scae.qdc import QDCBoundaries, abstract_frames
 from service.scae.summary import ObjectSummary, RelationTracks, SegmentSummary, summarise
@@ -206,7 +207,8 @@ class InProcessAdvisor:
     def __init__(self, settings: Settings, loader: Callable[[], Advisor] | None = None) -> None:
         self._settings = settings
         self._loader = loader or (lambda: Advisor.load(rules_dir=settings.rules_dir,
-                                                       time_limit_s=settings.inference_timeout))
+                                                       time_limit_s=settings.inference_timeout,
+                                                       cache_size=settings.mln_cache))
         self._advisor: Advisor | None = None
         self._error: str | None = None
         self._done = threading.Event()
@@ -673,6 +675,7 @@ class Backend:
     # -- lifecycle --------------------------------------------------------------------------
     def start(self, *, background: bool = True) -> None:
         """Open the store; load the Advisor and the default model (in a thread, or here)."""
+        single_threaded_blas()
         self._store = ModelStore(self.settings.models, self._load_model)
         self._jobs = JobManager(self.settings.models / "jobs")
         self.advisor.start()

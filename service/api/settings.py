@@ -69,6 +69,10 @@ class Settings(BaseModel):
         10.0, description="seconds one MLN query (or the wait for the Advisor) may take before "
                           "the request answers 503 (AFFIRL_INFERENCE_TIMEOUT)"
     )
+    mln_cache: Annotated[int, Field(ge=0)] = Field(
+        4096, description="MLN answers kept per network, by canonical evidence "
+                          "(AFFIRL_MLN_CACHE); 0: every query is inferred afresh"
+    )
     default_levels: tuple[str, ...] = Field(
         ("symbolic", "qualitative"),
         description="levels of the default model trained from the bundled sample "

@@ -1,0 +1,211 @@
+"""Benchmarks (``affirl bench``): medians and spreads measured side by side in one run, in one
+process tree on this machine, and the issue's targets beside them.
+
+Parts (each can be run alone with ``--only``): ``recognize`` (``/recognize`` in-process and
+over HTTP, warm and cold), ``mln`` (MLN queries through the adapter, cold and cached, beside
+naive pracmln), ``training`` (MLIRL beside irl-maxent), ``throughput`` (several workers,
+concurrent clients, peak RSS).
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import sys
+import tempfile
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+from service.demonstration import Demonstration
+
+from .timing import Timing, ratio
+
+PARTS = ("recognize", "mln", "training", "throughput")
+
+
+@dataclass
+class Options:
+    rounds: int = 5
+    cold_rounds: int = 1
+    segments: int = 40
+    naive_queries: int = 10
+    seconds: float = 20.0
+    clients: int = 32
+    workers: int = 2
+    parts: Sequence[str] = PARTS
+
+
+@dataclass(frozen=True)
+class Target:
+    name: str
+    value: float
+    limit: float
+    unit: str
+    at_most: bool = True
+
+    @property
+    def met(self) -> bool:
+        return self.value <= self.limit if self.at_most else self.value >= self.limit
+
+    def row(self) -> str:
+        sign = "<=" if self.at_most else ">="
+        verdict = "met" if self.met else "MISSED"
+        return (f"{self.name:<52}{self.value:>10.2f} {self.unit:<6} target {sign} "
+                f"{self.limit:g} {self.unit}: {verdict}")
+
+
+def _ms(t: Timing, attr: str = "median_s") -> float:
+    return 1e3 * getattr(t, attr)
+
+
+def run(demos: Sequence[Demonstration], options: Options,
+        say: Callable[[str], None] = print) -> dict[str, Any]:
+    """Run the chosen parts; returns the figures (also printed through ``say``)."""
+    report: dict[str, Any] = {
+        "machine": {"cpus": os.cpu_count(), "python": sys.version.split()[0],
+                    "platform": platform.platform()},
+        "options": {k: list(v) if k == "parts" else v for k, v in asdict(options).items()},
+    }
+    targets: list[Target] = []
+    with tempfile.TemporaryDirectory(prefix="affirl-bench-") as tmp:
+        work = Path(tmp)
+        if "recognize" in options.parts or "throughput" in options.parts:
+            _prepare_store(work, say)
+        if "recognize" in options.parts:
+            report["recognize"], found = _recognize(demos, work, options, say)
+            targets += found
+        if "mln" in options.parts:
+            report["mln"], found = _mln(demos, options, say)
+            targets += found
+        if "training" in options.parts:
+            report["training"], found = _training(demos, say)
+            targets += found
+        if "throughput" in options.parts:
+            report["throughput"], found = _throughput(demos, work, options, say)
+            targets += found
+    say("\ntargets")
+    for target in targets:
+        say("  " + target.row())
+    report["targets"] = [{**asdict(t), "met": t.met} for t in targets]
+    return report
+
+
+def _settings(store: Path, **overrides: Any):
+    from service.api.settings import Settings
+
+    return Settings(models=store, **overrides)
+
+
+def _prepare_store(work: Path, say: Callable[[str], None]) -> None:
+    """The default model (both levels) trained once into the benchmark's store."""
+    from service.api.backend import Backend
+
+    say("training the default model (symbolic and qualitative) into a temporary store ...")
+    backend = Backend(_settings(work / "store"))
+    backend.start(background=False)
+    backend.close()
+
+
+def _recognize(demos, work: Path, options: Options, say) -> tuple[dict, list[Target]]:
+    from service.api.backend import Backend
+
+    from . import recognition as rec
+
+    payloads = {level: rec.bodies(demos, level) for level in rec.LEVEL_PART}
+    timings: list[Timing] = []
+    say("/recognize in-process ...")
+    for cache, warm in ((None, True), (0, False)):
+        backend = Backend(_settings(work / "store",
+                                    **({} if cache is None else {"mln_cache": cache})))
+        backend.start(background=False)
+        try:
+            for level in (rec.LEVEL_PART if warm else ["qualitative"]):
+                timings.append(rec.in_process(backend, level, payloads[level],
+                                              options.rounds if warm else options.cold_rounds,
+                                              warm=warm))
+        finally:
+            backend.close()
+    say("/recognize over HTTP (affirl serve on loopback) ...")
+    for env, warm in (({}, True), ({"AFFIRL_MLN_CACHE": "0"}, False)):
+        server = rec.start_server(work / "store", work / "serve.log", env=env)
+        try:
+            for level in (rec.LEVEL_PART if warm else ["qualitative"]):
+                timings.append(rec.over_http(server, level, payloads[level],
+                                             options.rounds if warm else options.cold_rounds,
+                                             warm=warm))
+        finally:
+            server.stop()
+    for t in timings:
+        say("  " + t.row())
+    by_name = {t.name: t for t in timings}
+    targets = []
+    for level in rec.LEVEL_PART:
+        warm_http = by_name[f"HTTP {level} (warm)"]
+        targets += [Target(f"HTTP {level} warm p50", _ms(warm_http), 20, "ms"),
+                    Target(f"HTTP {level} warm p99", _ms(warm_http, "p99_s"), 100, "ms")]
+    targets.append(Target("HTTP qualitative cold p50",
+                          _ms(by_name["HTTP qualitative (cold, MLN cache off)"]), 1000, "ms"))
+    overhead = {level: ratio(by_name[f"HTTP {level} (warm)"],
+                             by_name[f"in-process {level} (warm)"]) for level in rec.LEVEL_PART}
+    return {"timings": [t.as_dict() for t in timings], "http_over_in_process": overhead}, targets
+
+
+def _mln(demos, options: Options, say) -> tuple[dict, list[Target]]:
+    from service.advisor.advisor import Advisor
+
+    from . import mln
+
+    say("MLN queries (adapter cold and cached, naive pracmln) ...")
+    advisor = Advisor.load()
+    segs = mln.segments(demos, options.segments)
+    advice = mln.action_advice_costs(advisor, segs)
+    cold, cached, naive = mln.action_query_costs(advisor, segs, options.naive_queries)
+    for t in (*advice, cold, cached, naive):
+        say("  " + t.row())
+    ratios = {"naive / adapter cached": ratio(naive, cached),
+              "naive / adapter cold": ratio(naive, cold),
+              "adapter cold / adapter cached": ratio(cold, cached),
+              "action advice cold / cached": ratio(*advice)}
+    for name, value in ratios.items():
+        say(f"  {name}: {value:,.0f}x")
+    return ({"timings": [t.as_dict() for t in (*advice, cold, cached, naive)],
+             "ratios": ratios},
+            [Target("cached MLN query vs naive pracmln", ratios["naive / adapter cached"],
+                    1000, "x", at_most=False)])
+
+
+def _training(demos, say) -> tuple[list[dict], list[Target]]:
+    from .training import compare
+
+    results = compare(demos, progress=lambda m: say(m))
+    for r in results:
+        say("  " + r.row())
+    ours = results[0]
+    return ([{"learner": r.learner, "training": r.training.as_dict(), "correct": r.correct,
+              "n": r.n, "accuracy": r.correct / r.n} for r in results],
+            [Target("training all sample intents (MLIRL)", ours.training.median_s, 10, "s")])
+
+
+def _throughput(demos, work: Path, options: Options, say) -> tuple[dict, list[Target]]:
+    from . import recognition as rec
+
+    say(f"throughput: {options.workers} workers, {options.clients} clients, "
+        f"{options.seconds:g} s ...")
+    payloads = [b for level in rec.LEVEL_PART for b in rec.bodies(demos, level)]
+    server = rec.start_server(work / "store", work / "throughput.log", workers=options.workers)
+    try:
+        result = rec.throughput(server, options.workers, payloads, options.clients,
+                                options.seconds)
+    finally:
+        server.stop()
+    for row in result.rows():
+        say("  " + row)
+    targets = [Target("throughput", result.requests_per_s, 100, "req/s", at_most=False),
+               Target("errors under load", result.errors, 0, "")]
+    targets += [Target(f"peak RSS, {name}", mb, 600, "MB") for name, mb in
+                result.peak_rss_mb.items()]
+    out = asdict(result)
+    out["latency"] = result.latency.as_dict()
+    return out, targets

@@ -1,0 +1,147 @@
+"""``/recognize`` latency: in-process (the backend's own call, no HTTP) and over HTTP against
+a real ``affirl serve`` on loopback, warm and cold (MLN cache off), and throughput with
+several workers and concurrent clients."""
+
+from __future__ import annotations
+
+import json
+import threading
+import time
+from collections import Counter
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import httpx
+
+from service.api import schemas as s
+from service.api.backend import Backend
+from service.demonstration import Demonstration
+
+from .serving import LocalServer
+from .timing import Timing
+
+#: The parts of a demonstration each benchmarked level reads.
+LEVEL_PART = {"symbolic": "segments", "qualitative": "relations"}
+
+
+def bodies(demos: Sequence[Demonstration], level: str) -> list[bytes]:
+    """One ``/recognize`` body per demonstration that carries what ``level`` needs."""
+    part = LEVEL_PART[level]
+    return [json.dumps({"demonstration": d.model_dump(mode="json", exclude_none=True),
+                        "level": level}).encode()
+            for d in demos if getattr(d, part)]
+
+
+def _rounds(items: Sequence, call: Callable, rounds: int) -> list[float]:
+    samples = []
+    for _ in range(rounds):
+        for item in items:
+            began = time.perf_counter()
+            call(item)
+            samples.append(time.perf_counter() - began)
+    return samples
+
+
+def in_process(backend: Backend, level: str, payloads: Sequence[bytes], rounds: int,
+               warm: bool = True) -> Timing:
+    """``Backend.recognize`` on validated requests (what a route handler calls)."""
+    requests = [s.RecognizeRequest.model_validate_json(p) for p in payloads]
+    if warm:
+        _rounds(requests, backend.recognize, 1)
+    state = "warm" if warm else "cold, MLN cache off"
+    return Timing.of(f"in-process {level} ({state})",
+                     _rounds(requests, backend.recognize, rounds))
+
+
+def over_http(server: LocalServer, level: str, payloads: Sequence[bytes], rounds: int,
+              warm: bool = True) -> Timing:
+    """POST /recognize on one keep-alive connection; every answer must be 200."""
+    def post(body: bytes) -> None:
+        r = server.http.post("/recognize", content=body,
+                             headers={"content-type": "application/json"})
+        if r.status_code != 200:
+            raise RuntimeError(f"/recognize answered {r.status_code}: {r.text[:300]}")
+
+    if warm:
+        _rounds(payloads, post, 1)
+    state = "warm" if warm else "cold, MLN cache off"
+    return Timing.of(f"HTTP {level} ({state})", _rounds(payloads, post, rounds))
+
+
+@dataclass
+class Throughput:
+    workers: int
+    clients: int
+    seconds: float
+    requests: int
+    errors: int
+    requests_per_s: float
+    latency: Timing
+    peak_rss_mb: dict[str, float]
+    statuses: dict[str, int] = field(default_factory=dict)
+
+    def rows(self) -> list[str]:
+        rss = ", ".join(f"{k} {v:.0f} MB" for k, v in self.peak_rss_mb.items())
+        return [f"throughput, {self.workers} workers x {self.clients} clients, "
+                f"{self.seconds:.0f} s: {self.requests_per_s:.1f} requests/s, "
+                f"{self.requests} requests, {self.errors} errors",
+                self.latency.row(), f"peak RSS: {rss}"]
+
+
+def throughput(server: LocalServer, workers: int, payloads: Sequence[bytes], clients: int,
+               seconds: float, max_requests: int = 100_000) -> Throughput:
+    """``clients`` threads posting the payloads round-robin for ``seconds`` (or until
+    ``max_requests``), after a warm-up that fills every worker's caches."""
+    stop = threading.Event()
+    lock = threading.Lock()
+    latencies: list[float] = []
+    statuses: Counter[str] = Counter()
+
+    def client(offset: int, deadline: float, record: bool) -> None:
+        with httpx.Client(base_url=server.url, timeout=60) as http:
+            i = offset
+            while not stop.is_set() and time.monotonic() < deadline:
+                body = payloads[i % len(payloads)]
+                i += 1
+                began = time.perf_counter()
+                try:
+                    status = str(http.post("/recognize", content=body, headers={
+                        "content-type": "application/json"}).status_code)
+                except httpx.HTTPError as exc:
+                    status = type(exc).__name__
+                spent = time.perf_counter() - began
+                if record:
+                    with lock:
+                        latencies.append(spent)
+                        statuses[status] += 1
+                        if len(latencies) >= max_requests:
+                            stop.set()
+
+    def run(n: int, duration: float, record: bool) -> float:
+        deadline = time.monotonic() + duration
+        threads = [threading.Thread(target=client, args=(k, deadline, record))
+                   for k in range(n)]
+        began = time.perf_counter()
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        return time.perf_counter() - began
+
+    run(2 * workers, max(5.0, seconds / 4), record=False)  # warm every worker's caches
+    elapsed = run(clients, seconds, record=True)
+    rss = {f"worker {k + 1}": v / 1e6
+           for k, v in enumerate(server.peak_rss_bytes().values())}
+    errors = sum(n for code, n in statuses.items() if code != "200")
+    return Throughput(workers, clients, elapsed, len(latencies), errors,
+                      len(latencies) / elapsed, Timing.of("latency under load", latencies),
+                      rss, dict(statuses))
+
+
+def start_server(store: Path, log: Path, *, workers: int = 1,
+                 env: dict[str, str] | None = None) -> LocalServer:
+    server = LocalServer(store, log, "--workers", str(workers), levels="symbolic,qualitative",
+                         env=env)
+    server.wait_ready()
+    return server
