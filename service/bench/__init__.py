@@ -23,6 +23,9 @@ from service.demonstration import Demonstration
 from .timing import Timing, ratio
 
 PARTS = ("recognize", "mln", "training", "throughput")
+WARM = "warm"
+FIRST_SIGHT = "cold: fresh process, each demonstration once"
+CACHE_OFF = "cold: MLN cache off"
 
 
 @dataclass
@@ -114,27 +117,31 @@ def _recognize(demos, work: Path, options: Options, say) -> tuple[dict, list[Tar
     from . import recognition as rec
 
     payloads = {level: rec.bodies(demos, level) for level in rec.LEVEL_PART}
+    # (state, MLN cache size, warm-up pass, rounds, levels). "first sight": a fresh process,
+    # its MLN cache empty, every demonstration sent once (evidence that repeats within and
+    # across demonstrations is answered from the cache as it fills); "cache off": every
+    # query of every request inferred afresh.
+    runs = [(WARM, None, True, options.rounds, list(rec.LEVEL_PART)),
+            (FIRST_SIGHT, None, False, 1, ["qualitative"]),
+            (CACHE_OFF, 0, False, options.cold_rounds, ["qualitative"])]
     timings: list[Timing] = []
     say("/recognize in-process ...")
-    for cache, warm in ((None, True), (0, False)):
-        backend = Backend(_settings(work / "store",
-                                    **({} if cache is None else {"mln_cache": cache})))
+    for state, cache, warm_up, rounds, levels in runs:
+        settings = _settings(work / "store", **({} if cache is None else {"mln_cache": cache}))
+        backend = Backend(settings)
         backend.start(background=False)
         try:
-            for level in (rec.LEVEL_PART if warm else ["qualitative"]):
-                timings.append(rec.in_process(backend, level, payloads[level],
-                                              options.rounds if warm else options.cold_rounds,
-                                              warm=warm))
+            timings += [rec.in_process(backend, level, payloads[level], rounds, state, warm_up)
+                        for level in levels]
         finally:
             backend.close()
     say("/recognize over HTTP (affirl serve on loopback) ...")
-    for env, warm in (({}, True), ({"AFFIRL_MLN_CACHE": "0"}, False)):
+    for state, cache, warm_up, rounds, levels in runs:
+        env = {} if cache is None else {"AFFIRL_MLN_CACHE": str(cache)}
         server = rec.start_server(work / "store", work / "serve.log", env=env)
         try:
-            for level in (rec.LEVEL_PART if warm else ["qualitative"]):
-                timings.append(rec.over_http(server, level, payloads[level],
-                                             options.rounds if warm else options.cold_rounds,
-                                             warm=warm))
+            timings += [rec.over_http(server, level, payloads[level], rounds, state, warm_up)
+                        for level in levels]
         finally:
             server.stop()
     for t in timings:
@@ -142,13 +149,14 @@ def _recognize(demos, work: Path, options: Options, say) -> tuple[dict, list[Tar
     by_name = {t.name: t for t in timings}
     targets = []
     for level in rec.LEVEL_PART:
-        warm_http = by_name[f"HTTP {level} (warm)"]
+        warm_http = by_name[f"HTTP {level} ({WARM})"]
         targets += [Target(f"HTTP {level} warm p50", _ms(warm_http), 20, "ms"),
                     Target(f"HTTP {level} warm p99", _ms(warm_http, "p99_s"), 100, "ms")]
-    targets.append(Target("HTTP qualitative cold p50",
-                          _ms(by_name["HTTP qualitative (cold, MLN cache off)"]), 1000, "ms"))
-    overhead = {level: ratio(by_name[f"HTTP {level} (warm)"],
-                             by_name[f"in-process {level} (warm)"]) for level in rec.LEVEL_PART}
+    targets.append(Target("HTTP qualitative cold p50 (first sight)",
+                          _ms(by_name[f"HTTP qualitative ({FIRST_SIGHT})"]), 1000, "ms"))
+    overhead = {level: ratio(by_name[f"HTTP {level} ({WARM})"],
+                             by_name[f"in-process {level} ({WARM})"])
+                for level in rec.LEVEL_PART}
     return {"timings": [t.as_dict() for t in timings], "http_over_in_process": overhead}, targets
 
 

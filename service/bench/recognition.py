@@ -44,18 +44,17 @@ def _rounds(items: Sequence, call: Callable, rounds: int) -> list[float]:
 
 
 def in_process(backend: Backend, level: str, payloads: Sequence[bytes], rounds: int,
-               warm: bool = True) -> Timing:
+               state: str, warm_up: bool) -> Timing:
     """``Backend.recognize`` on validated requests (what a route handler calls)."""
     requests = [s.RecognizeRequest.model_validate_json(p) for p in payloads]
-    if warm:
+    if warm_up:
         _rounds(requests, backend.recognize, 1)
-    state = "warm" if warm else "cold, MLN cache off"
     return Timing.of(f"in-process {level} ({state})",
                      _rounds(requests, backend.recognize, rounds))
 
 
 def over_http(server: LocalServer, level: str, payloads: Sequence[bytes], rounds: int,
-              warm: bool = True) -> Timing:
+              state: str, warm_up: bool) -> Timing:
     """POST /recognize on one keep-alive connection; every answer must be 200."""
     def post(body: bytes) -> None:
         r = server.http.post("/recognize", content=body,
@@ -63,9 +62,8 @@ def over_http(server: LocalServer, level: str, payloads: Sequence[bytes], rounds
         if r.status_code != 200:
             raise RuntimeError(f"/recognize answered {r.status_code}: {r.text[:300]}")
 
-    if warm:
+    if warm_up:
         _rounds(payloads, post, 1)
-    state = "warm" if warm else "cold, MLN cache off"
     return Timing.of(f"HTTP {level} ({state})", _rounds(payloads, post, rounds))
 
 

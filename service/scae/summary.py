@@ -43,19 +43,38 @@ class RelationTracks:
         rank = {label: i for i, label in enumerate(QDC)}
         pairs = tuple(combinations(objects, 2))
         n, m = len(relations), len(objects)
-        hand = np.full((n, m), FAR, dtype=np.int8)
-        head = np.full((n, m), FAR, dtype=np.int8)
-        between = np.full((n, len(pairs)), FAR, dtype=np.int8)
+        tracks = {"hand": np.full((n, m), FAR, dtype=np.int8),
+                  "head": np.full((n, m), FAR, dtype=np.int8),
+                  "between": np.full((n, len(pairs)), FAR, dtype=np.int8)}
+        column = {o: i for i, o in enumerate(objects)}
+        pair_column = {frozenset(pair): k for k, pair in enumerate(pairs)}
+
+        def target(key: str) -> tuple[str, int] | None:
+            a, _, b = key.partition("|")
+            for x, y in ((a, b), (b, a)):
+                if y in column and (x in HANDS or x == "head"):
+                    return ("hand" if x in HANDS else "head"), column[y]
+            k = pair_column.get(frozenset((a, b)))
+            return None if k is None else ("between", k)
+
+        # Keys repeat in every frame: each is resolved once; the ranks are written at the end
+        # (the nearer of the two hands wins, hence minimum).
+        targets: dict[str, tuple[str, int] | None] = {}
+        cells: dict[str, tuple[list[int], list[int], list[int]]] = {
+            name: ([], [], []) for name in tracks}
         for t, rel in enumerate(relations):
-            lookup = {}
             for key, label in rel.pairs.items():
-                a, b = key.split("|")
-                lookup[(a, b)] = lookup[(b, a)] = rank[label]
-            for i, obj in enumerate(objects):
-                hand[t, i] = min((lookup.get((h, obj), FAR) for h in HANDS), default=FAR)
-                head[t, i] = lookup.get(("head", obj), FAR)
-            for k, pair in enumerate(pairs):
-                between[t, k] = lookup.get(pair, FAR)
+                if key not in targets:
+                    targets[key] = target(key)
+                found = targets[key]
+                if found is not None:
+                    rows, cols, ranks = cells[found[0]]
+                    rows.append(t)
+                    cols.append(found[1])
+                    ranks.append(rank[label])
+        for name, (rows, cols, ranks) in cells.items():
+            np.minimum.at(tracks[name], (rows, cols), np.asarray(ranks, dtype=np.int8))
+        hand, head, between = tracks["hand"], tracks["head"], tracks["between"]
         frames = np.array([r.frame for r in relations], dtype=np.int64)
         return cls(frames, tuple(objects), pairs, hand, head, between)
 
