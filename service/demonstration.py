@@ -148,18 +148,21 @@ class Demonstration(_Strict):
                         f"{frames[i - 1].frame})"
                     )
                     break
+        first_seen: dict[str, int] = {}  # the same keys recur in every frame: check each once
         for i, rel in enumerate(self.relations or []):
             for key in rel.pairs:
-                parts = key.split("|")
-                if len(parts) != 2 or parts[0] == parts[1]:
-                    yield f"relations[{i}].pairs[{key!r}]: a pair key is 'A|B' with A != B"
-                    continue
-                for part in parts:
-                    if part not in entities:
-                        yield (
-                            f"relations[{i}].pairs[{key!r}]: unknown entity {part!r} "
-                            f"(objects: {', '.join(ids)}; or a joint name)"
-                        )
+                first_seen.setdefault(key, i)
+        for key, i in first_seen.items():
+            parts = key.split("|")
+            if len(parts) != 2 or parts[0] == parts[1]:
+                yield f"relations[{i}].pairs[{key!r}]: a pair key is 'A|B' with A != B"
+                continue
+            for part in parts:
+                if part not in entities:
+                    yield (
+                        f"relations[{i}].pairs[{key!r}]: unknown entity {part!r} "
+                        f"(objects: {', '.join(ids)}; or a joint name)"
+                    )
         for i, fr in enumerate(self.frames or []):
             for oid in fr.objects:
                 if oid not in seen:

@@ -62,3 +62,11 @@ def test_without_labels_drops_only_labels(sample):
     bare = d.without_labels()
     assert bare.intent is None and bare.segments is None
     assert bare.relations == d.relations and bare.objects == d.objects
+
+
+def test_a_bad_pair_key_in_every_frame_is_reported_once_at_its_first_frame():
+    relations = [{"frame": i, "pairs": {"left_hand|o1": "far", "spoon|o1": "near"}}
+                 for i in range(500)]
+    message = fault(relations=relations)
+    assert message.count("unknown entity 'spoon'") == 1
+    assert "relations[0].pairs['spoon|o1']" in message
