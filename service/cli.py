@@ -43,6 +43,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     result = evaluate(
         report.demonstrations, protocol=args.protocol, level=args.level, method=args.method,
         mln_folds=args.mln_folds, progress=not args.quiet, synthetic=_is_synthetic(args.data),
+        cross_fit=args.cross_fit,
     )
     print(result.table())
     if args.json:
@@ -150,6 +151,9 @@ def build_parser() -> argparse.ArgumentParser:
                     help="write reward-weight, intent-score and confusion PNGs here")
     ev.add_argument("--mln-folds", type=int, default=5,
                     help="under lodo, learn the MLN this many times, each on the other groups")
+    ev.add_argument("--cross-fit", action="store_true",
+                    help="below the symbolic level, infer each training demonstration with an "
+                         "MLN that did not see its labels either (an MLN per pair of folds)")
     ev.add_argument("--quiet", action="store_true", help="no progress bars")
     ev.set_defaults(func=cmd_evaluate)
 

@@ -142,8 +142,14 @@ def evaluate(
     recognizer: Callable[[], IntentRecognizer] | None = None,
     progress: bool = True,
     synthetic: bool = False,
+    cross_fit: bool = False,
 ) -> EvaluationResult:
-    """Cross-validated recognition accuracy of ``method`` at ``level``."""
+    """Cross-validated recognition accuracy of ``method`` at ``level``.
+
+    ``cross_fit``: below the symbolic level, infer each training demonstration's trajectory
+    with an MLN that did not see its labels either (one more MLN per pair of groups), so the
+    recognizer learns from trajectories as noisy as the test one's.
+    """
     if level not in LEVELS:
         raise ValueError(f"unknown level {level!r}; use one of {LEVELS}")
     if recognizer is None and method == "nn":
@@ -164,7 +170,8 @@ def evaluate(
     if used != protocol:
         notes.append("a single subject: leave-one-demonstration-out instead of "
                      "leave-one-subject-out")
-    trajectories = _trajectories(usable, folds, used, level, ontology, mln_folds, progress)
+    trajectories = _trajectories(usable, folds, used, level, ontology, mln_folds, progress,
+                                 cross_fit)
     predictions: list[Prediction] = []
     fold_rows = []
     bar = tqdm(total=len(usable), desc=f"{used}/{level}/{method}", disable=not progress,
@@ -201,6 +208,7 @@ def _trajectories(
     ontology: OntologyKB | None,
     mln_folds: int,
     progress: bool,
+    cross_fit: bool = False,
 ) -> list[list[SymbolicTrajectory]]:
     """Per fold, the symbolic trajectory of every usable demonstration at ``level``."""
     if level == "symbolic":
@@ -216,14 +224,36 @@ def _trajectories(
         n_groups = max(2, min(mln_folds, len(usable)))
         groups = [list(range(g, len(usable), n_groups)) for g in range(n_groups)]
     group_of = {i: g for g, members in enumerate(groups) for i in members}
+    cross_fit = cross_fit and len(groups) >= 3  # two groups leave nothing to cross-fit on
+    advisors: dict[frozenset[int], SCAE | None] = {}
+
+    def scae_without(held_out: frozenset[int]) -> SCAE | None:
+        """SCAE with the MLN learned on every group but ``held_out`` (memoised; None when
+        that leaves no labelled segment to learn from)."""
+        if held_out not in advisors:
+            excluded = {i for g in held_out for i in groups[g]}
+            try:
+                advisors[held_out] = SCAE(learned_advisor(
+                    ontology, [usable[i] for i in range(len(usable)) if i not in excluded]))
+            except ValueError:
+                advisors[held_out] = None
+        return advisors[held_out]
+
     per_group: dict[int, list[SymbolicTrajectory]] = {}
-    for g, members in enumerate(tqdm(groups, desc=f"MLN per fold ({level})",
-                                     disable=not progress, unit="fold")):
-        held_out = set(members)
-        advisor = learned_advisor(ontology, [usable[i] for i in range(len(usable))
-                                             if i not in held_out])
-        scae = SCAE(advisor)
-        per_group[g] = [scae.trajectory(d.without_labels(), level) for d in usable]
+    for g in tqdm(range(len(groups)), desc=f"MLN per fold ({level})", disable=not progress,
+                  unit="fold"):
+        # The test group's demonstrations are inferred by the MLN learned without them. So
+        # that the recognizer learns from trajectories as noisy as those it is tested on,
+        # each training demonstration is inferred by an MLN that did not see its labels
+        # either (learned without its own group and the test group); with cross_fit=False,
+        # or if nothing is left to learn from, by the test group's MLN, which saw them.
+        own = scae_without(frozenset({g}))
+        if own is None:
+            raise ValueError("no labelled segments with relations to learn the MLN from")
+        per_group[g] = []
+        for i, d in enumerate(usable):
+            scae = scae_without(frozenset({g, group_of[i]})) if cross_fit else None
+            per_group[g].append((scae or own).trajectory(d.without_labels(), level))
     return [per_group[group_of[fold[0]]] for fold in folds]
 
 
