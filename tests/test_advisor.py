@@ -31,21 +31,27 @@ def advisor(split, ontology, tmp_path_factory):
                    MLNEngine.from_file(out / "affordance.learned.mln"))
 
 
+def _overlapping(demo, start, end):
+    """The labelled segment overlapping frames [start, end] most (None if none does)."""
+    seg = max(demo.segments, key=lambda s: min(end, s.end) - max(start, s.start))
+    return seg if min(end, seg.end) >= max(start, seg.start) else None
+
+
 def test_inferred_actions_and_affordances_beat_the_majority_class(advisor, split):
+    """Held-out accuracy on the segments recognition uses: SCAE's symbolic states, each
+    scored against the labelled segment it overlaps most."""
     train, test = split
     train_actions = Counter(s.action for d in train for s in d.segments)
     train_affordances = Counter(s.affordances["o1"] for d in train for s in d.segments)
     truth, guesses = [], []
+    scae = SCAE(advisor)
     for demo in test:
-        tracks = RelationTracks.from_relations(demo.relations, demo.object_ids)
-        previous = None
-        for seg in demo.segments:
-            advice = advisor.action_advice(demo.object_types,
-                                           summarise(tracks.window(seg.start, seg.end)),
-                                           previous)
+        for step in scae.trajectory(demo.without_labels(), "qualitative").steps:
+            seg = _overlapping(demo, step.start, step.end)
+            if seg is None:
+                continue
             truth.append((seg.action, seg.affordances["o1"]))
-            guesses.append((advice.action, advice.activated()["o1"]))
-            previous = advice.action
+            guesses.append((step.action, step.affordances["o1"]))
     n = len(truth)
     action_acc = sum(t[0] == g[0] for t, g in zip(truth, guesses, strict=True)) / n
     affordance_acc = sum(t[1] == g[1] for t, g in zip(truth, guesses, strict=True)) / n

@@ -1,10 +1,15 @@
 """Learn the MLN weights from labelled segments (``affirl learn-mln``).
 
-Each labelled segment of a demonstration that also carries per-frame relations (given, or
-abstracted from its metric frames) gives one
-training database of the action network (all objects' relations in the segment, the previous
-segment's action, the true action) and one of the affordance network per object whose
-affordance is labelled (CAD-120 labels object 1 only).
+The networks are asked, at recognition time, about SCAE's symbolic states (runs of unchanged
+relations), which rarely contain a relation change and do not line up with the labelled
+segments; learned from the labelled segments alone, they classify those states little better
+than chance. So they learn from both: SCAE's states of each demonstration that carries
+labelled segments and per-frame relations (given, or abstracted from its metric frames),
+each labelled with the action and affordances of the labelled segment it overlaps most, and
+the labelled segments themselves. Every state or segment is summarised with the frame before
+it (how it was entered: approach, contact made...) and gives one training database of the
+action network (all objects' relations, the previous action, the action) and one of the
+affordance network per object whose affordance is labelled (CAD-120 labels object 1 only).
 """
 
 from __future__ import annotations
@@ -18,7 +23,14 @@ from service.advisor import mln_evidence as ev
 from service.advisor.mln_engine import learn_weights
 from service.demonstration import Demonstration, RelationFrame
 from service.scae.qdc import DEFAULT_BOUNDARIES, QDCBoundaries, abstract_frames
-from service.scae.summary import RelationTracks, summarise
+from service.scae.engine import DEFAULT_MIN_DURATION
+from service.scae.summary import RelationTracks, segment_spans, span_summaries
+
+# What the training databases are made of; part of the learned-MLN cache key (evaluation).
+TRAINING_STATES = "both"  # "scae", "labelled" (the ground-truth segments) or "both"
+EVIDENCE_VERSION = f"{TRAINING_STATES}-states/entry-1"
+STATE_NAMES = {"scae": "SCAE states", "labelled": "labelled segments",
+               "both": "SCAE states and labelled segments"}
 
 
 @dataclass
@@ -45,10 +57,22 @@ def _relations(
     return None
 
 
+def _labelled(demo: Demonstration, start: int, end: int):
+    """The labelled segment overlapping frames [start, end] most (None if none does)."""
+    best, overlap = None, 0
+    for seg in demo.segments:
+        n = min(end, seg.end) - max(start, seg.start) + 1
+        if n > overlap:
+            best, overlap = seg, n
+    return best
+
+
 def training_set(
     demos: Sequence[Demonstration],
     properties: Callable[[str], list[str]],
     boundaries: Mapping[str, QDCBoundaries] = DEFAULT_BOUNDARIES,
+    min_duration: int = DEFAULT_MIN_DURATION,
+    states: str = TRAINING_STATES,
 ) -> TrainingSet:
     """Training databases from the labelled demonstrations that have relations or frames."""
     action_dbs: list[list[str]] = []
@@ -64,24 +88,29 @@ def training_set(
         tracks = RelationTracks.from_relations(relations, demo.object_ids)
         props = {o.id: properties(o.type) for o in demo.objects}
         domain_props |= {p for ps in props.values() for p in ps}
-        previous = None
-        for seg in demo.segments:
-            window = tracks.window(seg.start, seg.end)
-            if len(window.frames) == 0:
-                previous = seg.action
-                continue
-            summary = summarise(window)
-            literals, _ = ev.action_evidence(summary.objects, props, previous)
-            action_dbs.append(
-                _positive(literals) + [f"action({ev.ACTION_CONSTANTS[seg.action]})"]
-            )
-            for obj, label in seg.affordances.items():
-                literals, _ = ev.affordance_evidence(summary.objects[obj], props[obj], seg.action)
-                affordance_dbs.append(
-                    _positive(literals)
-                    + [f"affordance({ev.FOCUS_OBJECT},{ev.AFFORDANCE_CONSTANTS[label]})"]
+        chains = []  # (spans, their labelled segments), one per segmentation learned from
+        if states in ("scae", "both"):
+            spans = segment_spans(tracks, min_duration)
+            chains.append((spans, [_labelled(demo, start, end) for start, end in spans]))
+        if states in ("labelled", "both"):
+            chains.append(([(seg.start, seg.end) for seg in demo.segments], demo.segments))
+        for spans, labels in chains:
+            previous = None
+            for seg, summary in zip(labels, span_summaries(tracks, spans), strict=True):
+                if seg is None or summary is None:
+                    continue
+                literals, _ = ev.action_evidence(summary.objects, props, previous)
+                action_dbs.append(
+                    _positive(literals) + [f"action({ev.ACTION_CONSTANTS[seg.action]})"]
                 )
-            previous = seg.action
+                for obj, label in seg.affordances.items():
+                    literals, _ = ev.affordance_evidence(summary.objects[obj], props[obj],
+                                                         seg.action)
+                    affordance_dbs.append(
+                        _positive(literals)
+                        + [f"affordance({ev.FOCUS_OBJECT},{ev.AFFORDANCE_CONSTANTS[label]})"]
+                    )
+                previous = seg.action
     properties_domain = {"property": sorted(domain_props)}
     domains = {
         "action": ev.base_domains("action") | properties_domain
@@ -119,8 +148,8 @@ def learn(
                              maxiter=max_iter, gtol=1e-3)
         path = out / f"{name}.learned.mln"
         path.write_text(
-            f"// learned from {len(dbs)} labelled segments of {data.n_demonstrations} "
-            f"demonstrations\n{text}"
+            f"// learned from {len(dbs)} databases ({STATE_NAMES[TRAINING_STATES]}) of "
+            f"{data.n_demonstrations} labelled demonstrations\n{text}"
         )
         written[name] = path
     return written

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 
 from service.demonstration import Demonstration, RelationFrame
 from service.scae.qdc import abstract_frames
-from service.scae.summary import RelationTracks, segment_spans, summarise
+from service.scae.summary import RelationTracks, segment_spans, span_summaries
 from service.scae.trajectory import Level, SymbolicStep, SymbolicTrajectory
 
 if TYPE_CHECKING:
@@ -92,8 +92,8 @@ class SCAE:
         tracks = RelationTracks.from_relations(relations, demo.object_ids)
         steps: list[SymbolicStep] = []
         previous: str | None = None
-        for start, end in segment_spans(tracks, self.min_duration):
-            summary = summarise(tracks.window(start, end))
+        spans = segment_spans(tracks, self.min_duration)
+        for (start, end), summary in zip(spans, span_summaries(tracks, spans), strict=True):
             advice = self.advisor.action_advice(demo.object_types, summary, previous)
             steps.append(
                 SymbolicStep(

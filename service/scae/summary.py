@@ -98,9 +98,14 @@ class SegmentSummary:
         return tuple(sorted((o, tuple(vars(s).values())) for o, s in self.objects.items()))
 
 
-def summarise(tracks: RelationTracks) -> SegmentSummary:
-    """Summarise a window of relation tracks (at least one frame)."""
-    if len(tracks.frames) == 0:
+def summarise(tracks: RelationTracks, lead: int = 0) -> SegmentSummary:
+    """Summarise a window of relation tracks (at least one frame after ``lead``).
+
+    The first ``lead`` frames are the end of the previous segment: they only serve as the
+    "before" of the changes (approach, contact made...), so a segment whose relations are
+    constant, as SCAE's are, still tells how it was entered.
+    """
+    if len(tracks.frames) <= lead:
         raise ValueError("cannot summarise a segment without relation frames")
     objects = {}
     for i, obj in enumerate(tracks.objects):
@@ -108,20 +113,44 @@ def summarise(tracks: RelationTracks) -> SegmentSummary:
         involved = [k for k, pair in enumerate(tracks.pairs) if obj in pair]
         touching = (tracks.between[:, involved] == TOUCH).any(axis=1) if involved else \
             np.zeros(len(hand), dtype=bool)
+        own = slice(lead, None)
         objects[obj] = ObjectSummary(
-            hand_nearest=QDC[int(hand.min())],
+            hand_nearest=QDC[int(hand[own].min())],
             hand_start=QDC[int(hand[0])],
             hand_end=QDC[int(hand[-1])],
-            head_nearest=QDC[int(tracks.head[:, i].min())],
+            head_nearest=QDC[int(tracks.head[own, i].min())],
             hand_contact_made=bool(hand[0] != TOUCH and (hand[1:] == TOUCH).any()),
             hand_contact_broken=bool(hand[0] == TOUCH and (hand[1:] != TOUCH).any()),
             approached=bool(hand[-1] < hand[0]),
             retreated=bool(hand[-1] > hand[0]),
-            touches_object=bool(touching.mean() >= 0.5),
+            touches_object=bool(touching[own].mean() >= 0.5),
             object_contact_made=bool(not touching[0] and touching[-1]),
             object_contact_broken=bool(touching[0] and not touching[-1]),
         )
-    return SegmentSummary(int(tracks.frames[0]), int(tracks.frames[-1]), objects)
+    return SegmentSummary(int(tracks.frames[lead]), int(tracks.frames[-1]), objects)
+
+
+def span_summaries(
+    tracks: RelationTracks, spans: Sequence[tuple[int, int]], entry_frames: int = 1
+) -> list[SegmentSummary | None]:
+    """The summary of each span (frame numbers, inclusive), each with the last
+    ``entry_frames`` frames before it as the "before" of its changes (see :func:`summarise`).
+    None for a span without relation frames."""
+    out: list[SegmentSummary | None] = []
+    for start, end in spans:
+        inside = (tracks.frames >= start) & (tracks.frames <= end)
+        if not inside.any():
+            out.append(None)
+            continue
+        first = int(np.argmax(inside))
+        lead = min(entry_frames, first)
+        keep = np.zeros_like(inside)
+        keep[first - lead:] = True
+        keep &= tracks.frames <= end
+        window = RelationTracks(tracks.frames[keep], tracks.objects, tracks.pairs,
+                                tracks.hand[keep], tracks.head[keep], tracks.between[keep])
+        out.append(summarise(window, lead))
+    return out
 
 
 def segment_spans(tracks: RelationTracks, min_duration: int) -> list[tuple[int, int]]:
