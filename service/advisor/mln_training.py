@@ -22,8 +22,8 @@ from mln_rules import RULES_DIR
 from service.advisor import mln_evidence as ev
 from service.advisor.mln_engine import learn_weights
 from service.demonstration import Demonstration, RelationFrame
-from service.scae.qdc import DEFAULT_BOUNDARIES, QDCBoundaries, abstract_frames
 from service.scae.engine import DEFAULT_MIN_DURATION
+from service.scae.qdc import DEFAULT_BOUNDARIES, QDCBoundaries, abstract_frames
 from service.scae.summary import RelationTracks, segment_spans, span_summaries
 
 # What the training databases are made of; part of the learned-MLN cache key (evaluation).
