@@ -10,20 +10,23 @@ from collections.abc import Callable, Sequence
 from service.advisor import mln_evidence as ev
 from service.advisor.advisor import Advisor
 from service.demonstration import Demonstration
-from service.scae.summary import RelationTracks, SegmentSummary, segment_spans, summarise
+from service.scae.engine import DEFAULT_MIN_DURATION
+from service.scae.summary import RelationTracks, SegmentSummary, segment_spans, span_summaries
 
 from .timing import Timing
 
 
 def segments(demos: Sequence[Demonstration], limit: int) -> list[tuple[dict, SegmentSummary]]:
-    """The first ``limit`` SCAE segments (objects and summary) of the demonstrations."""
+    """The first ``limit`` SCAE segments (objects and summary, as recognition summarises
+    them) of the demonstrations."""
     out = []
     for demo in demos:
         if not demo.relations:
             continue
         tracks = RelationTracks.from_relations(demo.relations, demo.object_ids)
-        for start, end in segment_spans(tracks, 10):
-            out.append((demo.object_types, summarise(tracks.window(start, end))))
+        spans = segment_spans(tracks, DEFAULT_MIN_DURATION)
+        out += [(demo.object_types, summary) for summary in span_summaries(tracks, spans)
+                if summary is not None]
     return out[:limit]
 
 
