@@ -139,7 +139,9 @@ class IntentRecognizer:
             ranking = rank_by_likelihood(episodes.mdp, episodes.demos[0], self.weights_,
                                          self.beta, self.backup)
         else:
-            ranking = rank_by_ahp(self.weights_, own, self.feature_names_)
+            advice = self.intent_advice_
+            ranking = rank_by_ahp(self.weights_, own, self.feature_names_,
+                                  advice.priorities, advice.consistency_ratios)
         weights = dict(zip(self.feature_names_, own.round(6).tolist(), strict=True))
         return Recognition(ranking, trajectory, weights, time.perf_counter() - began)
 

@@ -125,3 +125,19 @@ def test_rank_validates_inputs() -> None:
         rank(PROFILES, np.ones(5), INTENTS[:2], CRITERIA)
     with pytest.raises(ValueError, match="unique"):
         rank(PROFILES, np.ones(5), INTENTS, ("a", "a", "b", "c", "d"))
+
+
+def test_ahp_ranking_with_the_models_precomputed_priorities_is_the_same() -> None:
+    from irl.hir.ahp import consistency_ratio, local_priorities
+    from irl.hir.recognizer import rank_by_ahp
+
+    rng = np.random.default_rng(4)
+    names = [f"f{k}" for k in range(6)]
+    weights = {f"intent{i}": rng.normal(size=6) for i in range(4)}
+    local, matrices = local_priorities(np.array(list(weights.values())))
+    ratios = {n: consistency_ratio(m) for n, m in zip(names, matrices, strict=True)}
+    for _ in range(5):
+        own = rng.normal(size=6)
+        fresh = rank_by_ahp(weights, own, names)
+        known = rank_by_ahp(weights, own, names, local, ratios)
+        assert known.ranked == fresh.ranked and known.details == fresh.details

@@ -18,7 +18,7 @@ index ``RI``; ``CR <= 0.1`` is acceptable.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -190,6 +190,8 @@ def rank(
     alternatives: Sequence[str],
     criteria: Sequence[str],
     scale: int = 9,
+    local: np.ndarray | None = None,
+    ratios: Mapping[str, float] | None = None,
 ) -> AHPResult:
     """Rank alternatives (intents) for an observed demonstration by AHP (paper section 5.4).
 
@@ -199,6 +201,9 @@ def rank(
         observed_weights: ``(n_crit,)``: ``W_A`` learned from the observed demonstration.
         alternatives: ``n_alt`` names; criteria: ``n_crit`` names.
         scale: top of the comparison scale used by :func:`saaty_pairwise`.
+        local, ratios: the alternatives' local priorities and each criterion's consistency
+            ratio when already known (:func:`local_priorities` of ``alternative_weights``:
+            they depend on the known intents only, not on the observed demonstration).
 
     Steps: for each criterion ``j`` the pairwise matrix of the alternatives on column ``j``
     gives ``a_.j`` (its priority vector); the pairwise matrix of the criteria on
@@ -223,8 +228,12 @@ def rank(
     if len(set(alternatives)) != n_alt:
         raise ValueError("alternative names must be unique")
 
-    local, matrices = local_priorities(aw, scale)
-    crs = {name: consistency_ratio(m) for name, m in zip(criteria, matrices, strict=True)}
+    if local is None or ratios is None:
+        local, matrices = local_priorities(aw, scale)
+        ratios = {name: consistency_ratio(m) for name, m in zip(criteria, matrices, strict=True)}
+    elif local.shape != aw.shape:
+        raise ValueError(f"local priorities have shape {local.shape}, expected {aw.shape}")
+    crs = {name: float(ratios[name]) for name in criteria}
     criteria_matrix = saaty_pairwise(ow, scale)
     w, _ = priorities(criteria_matrix)
     crs[CRITERIA_KEY] = consistency_ratio(criteria_matrix)

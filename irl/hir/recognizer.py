@@ -100,9 +100,13 @@ def rank_by_ahp(
     weights: Mapping[str, np.ndarray],
     observed_weights: np.ndarray,
     criteria: Sequence[str],
+    local: np.ndarray | None = None,
+    ratios: Mapping[str, float] | None = None,
 ) -> Ranking:
     """AHP scores over the criteria the demonstration values (positive own weight); drivers
-    are ``a_top,j * w_j``, the criteria's shares of the top score."""
+    are ``a_top,j * w_j``, the criteria's shares of the top score. ``local`` and ``ratios``:
+    the intents' local priorities over all criteria and the criteria's consistency ratios,
+    when already known (they do not depend on the demonstration)."""
     intents = list(weights)
     # The decision's criteria are the affordance features the demonstration itself values;
     # the many it does not would otherwise share the criteria weight and credit the intents
@@ -112,7 +116,9 @@ def rank_by_ahp(
         chosen = np.arange(len(criteria))
     names = [criteria[j] for j in chosen]
     table = np.array([weights[i] for i in intents])[:, chosen]
-    result = ahp.rank(table, np.asarray(observed_weights)[chosen], intents, names)
+    known = local is not None and ratios is not None
+    result = ahp.rank(table, np.asarray(observed_weights)[chosen], intents, names,
+                      local=local[:, chosen] if known else None, ratios=ratios if known else None)
     best = int(np.argmax(result.scores))
     contributions = result.local_priorities[best] * result.criteria_weights
     details = {

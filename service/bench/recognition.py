@@ -9,6 +9,7 @@ import threading
 import time
 from collections import Counter
 from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -127,7 +128,7 @@ def throughput(server: LocalServer, workers: int, payloads: Sequence[bytes], cli
             t.join()
         return time.perf_counter() - began
 
-    run(2 * workers, max(5.0, seconds / 4), record=False)  # warm every worker's caches
+    _warm_up(server, payloads, workers)
     elapsed = run(clients, seconds, record=True)
     rss = {f"worker {k + 1}": v / 1e6
            for k, v in enumerate(server.peak_rss_bytes().values())}
@@ -135,6 +136,25 @@ def throughput(server: LocalServer, workers: int, payloads: Sequence[bytes], cli
     return Throughput(workers, clients, elapsed, len(latencies), errors,
                       len(latencies) / elapsed, Timing.of("latency under load", latencies),
                       rss, dict(statuses))
+
+
+def _warm_up(server: LocalServer, payloads: Sequence[bytes], workers: int,
+             fast_s: float = 0.5, limit_s: float = 300.0) -> None:
+    """Rounds of every payload from ``2 * workers`` concurrent clients, each request on a new
+    connection (so every worker gets its share), until ``2 * workers`` rounds in a row need
+    no MLN inference (no request slower than ``fast_s``), or ``limit_s`` passes."""
+    def post(body: bytes) -> float:
+        began = time.perf_counter()
+        httpx.post(server.url + "/recognize", content=body, timeout=120,
+                   headers={"content-type": "application/json"})
+        return time.perf_counter() - began
+
+    deadline = time.monotonic() + limit_s
+    quiet_rounds = 0
+    with ThreadPoolExecutor(max_workers=2 * workers) as pool:
+        while quiet_rounds < 2 * workers and time.monotonic() < deadline:
+            slowest = max(pool.map(post, payloads))
+            quiet_rounds = quiet_rounds + 1 if slowest < fast_s else 0
 
 
 def start_server(store: Path, log: Path, *, workers: int = 1,
