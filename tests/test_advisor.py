@@ -73,6 +73,14 @@ def test_action_advice_is_a_distribution_and_cached(advisor, sample):
     for marginals in first.affordance_marginals.values():
         assert sum(marginals.values()) == pytest.approx(1.0, abs=1e-6)
     assert again.cached and again.action_marginals == first.action_marginals
+    # A cached advice is a copy: changing it changes nothing cached.
+    again.action_marginals.clear()
+    next(iter(again.affordance_marginals.values())).clear()
+    third = advisor.action_advice(demo.object_types, summary, None)
+    assert third.action_marginals == first.action_marginals
+    assert third.affordance_marginals == first.affordance_marginals
+    advisor.cache_clear()
+    assert not advisor.action_advice(demo.object_types, summary, None).cached
 
 
 def test_qualitative_trajectory_is_inferred_without_labels(advisor, split):

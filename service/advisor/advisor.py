@@ -11,9 +11,11 @@ engine (pracmln); SCAE and the learner ask it.
 
 from __future__ import annotations
 
+import threading
 import time
+from collections import OrderedDict
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -90,6 +92,10 @@ class Advisor:
         self.boundaries = dict(boundaries or DEFAULT_BOUNDARIES)
         self._properties: dict[str, list[str]] = {}
         self.action_mass_floor = 0.1
+        # Whole Action advices by canonical segment: qualitative abstraction makes the same
+        # (objects, summary, previous action) recur across segments and demonstrations.
+        self._advice: OrderedDict[tuple, ActionAdvice] = OrderedDict()
+        self._advice_lock = threading.Lock()
 
     @classmethod
     def load(
@@ -142,6 +148,28 @@ class Advisor:
         given the action (a cascade: each ground network stays small enough for exact
         inference)."""
         began = time.perf_counter()
+        key = (tuple(sorted(objects.items())), summary.key(), previous_action)
+        with self._advice_lock:
+            hit = self._advice.get(key)
+            if hit is not None:
+                self._advice.move_to_end(key)
+        if hit is not None:  # copies: a caller may change what it gets
+            return replace(hit, action_marginals=dict(hit.action_marginals),
+                           affordance_marginals={o: dict(m) for o, m in
+                                                 hit.affordance_marginals.items()},
+                           seconds=time.perf_counter() - began, cached=True)
+        advice = self._infer_action_advice(objects, summary, previous_action, began)
+        if self.action_engine.cache_size:
+            with self._advice_lock:
+                self._advice[key] = advice
+                while len(self._advice) > self.action_engine.cache_size:
+                    self._advice.popitem(last=False)
+        return replace(advice, action_marginals=dict(advice.action_marginals),
+                       affordance_marginals={o: dict(m) for o, m in
+                                             advice.affordance_marginals.items()})
+
+    def _infer_action_advice(self, objects: Mapping[str, str], summary: SegmentSummary,
+                             previous_action: str | None, began: float) -> ActionAdvice:
         props = {o: self.properties(t) for o, t in objects.items()}
         literals, domains = ev.action_evidence(summary.objects, props, previous_action)
         result = self.action_engine.infer(literals, ["action"], domains)
@@ -163,6 +191,13 @@ class Advisor:
                     mixed[aff] = mixed.get(aff, 0.0) + p / total * q
             affordances[obj] = mixed
         return ActionAdvice(actions, affordances, time.perf_counter() - began, cached)
+
+    def cache_clear(self) -> None:
+        """Forget cached Action advices and MLN answers."""
+        with self._advice_lock:
+            self._advice.clear()
+        self.action_engine.cache_clear()
+        self.affordance_engine.cache_clear()
 
     # -- Ar ---------------------------------------------------------------------------------
     @staticmethod

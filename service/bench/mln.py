@@ -46,14 +46,10 @@ def action_advice_costs(advisor: Advisor, segs: Sequence[tuple[dict, SegmentSumm
                         ) -> list[Timing]:
     """The whole Action advice (an action query, then the affordance queries of every
     object), cold (empty caches) and cached (the same evidence again)."""
-    def clear() -> None:
-        advisor.action_engine.cache_clear()
-        advisor.affordance_engine.cache_clear()
-
     def advise(seg: tuple[dict, SegmentSummary]) -> None:
         advisor.action_advice(*seg)
 
-    cold = _times(segs, advise, clear)
+    cold = _times(segs, advise, advisor.cache_clear)
     _times(segs, advise)  # fill the caches
     return [Timing.of("action advice, cold (MLN caches empty)", cold),
             Timing.of("action advice, cached", _times(segs, advise))]
