@@ -30,7 +30,7 @@ from mln_rules import RULES_DIR
 from service.advisor.advisor import Advisor
 from service.advisor.mln_engine import MLNEngine
 from service.advisor.mln_evidence import object_properties
-from service.advisor.mln_training import EVIDENCE_VERSION, learn
+from service.advisor.mln_training import evidence_version, learn
 from service.advisor.ontology import OntologyKB
 from service.baselines import NearestNeighbour
 from service.demonstration import Demonstration
@@ -114,7 +114,7 @@ def learned_advisor(ontology: OntologyKB, training: Sequence[Demonstration]) -> 
         digest.update(demo.model_dump_json(include=parts).encode())
     for name in ("action", "affordance"):
         digest.update((RULES_DIR / f"{name}.mln").read_bytes())
-    digest.update(EVIDENCE_VERSION.encode())
+    digest.update(evidence_version().encode())
     folder = _mln_cache_dir() / digest.hexdigest()[:20]
     if not (folder / "affordance.learned.mln").exists():
         # learned into a fresh folder and renamed, so a cache entry is always complete

@@ -14,6 +14,9 @@ affordance network per object whose affordance is labelled (CAD-120 labels objec
 
 from __future__ import annotations
 
+import hashlib
+import inspect
+import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,15 +25,24 @@ from mln_rules import RULES_DIR
 from service.advisor import mln_evidence as ev
 from service.advisor.mln_engine import learn_weights
 from service.demonstration import Demonstration, RelationFrame
+from service.scae import summary as _summary
 from service.scae.engine import DEFAULT_MIN_DURATION
 from service.scae.qdc import DEFAULT_BOUNDARIES, QDCBoundaries, abstract_frames
 from service.scae.summary import RelationTracks, segment_spans, span_summaries
 
-# What the training databases are made of; part of the learned-MLN cache key (evaluation).
 TRAINING_STATES = "both"  # "scae", "labelled" (the ground-truth segments) or "both"
-EVIDENCE_VERSION = f"{TRAINING_STATES}-states/entry-1"
 STATE_NAMES = {"scae": "SCAE states", "labelled": "labelled segments",
                "both": "SCAE states and labelled segments"}
+
+
+def evidence_version() -> str:
+    """What turns demonstrations into training databases (the states used and the source of
+    the code that summarises them and writes their evidence), for the learned-MLN cache key:
+    changing that code cannot silently reuse MLNs learned from the old evidence."""
+    digest = hashlib.sha256(TRAINING_STATES.encode())
+    for module in (ev, _summary, sys.modules[__name__]):
+        digest.update(inspect.getsource(module).encode())
+    return digest.hexdigest()[:16]
 
 
 @dataclass

@@ -16,11 +16,14 @@ import tempfile
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from service.demonstration import Demonstration
 
 from .timing import Timing, ratio
+
+if TYPE_CHECKING:
+    from service.api.settings import Settings
 
 PARTS = ("recognize", "mln", "training", "throughput")
 WARM = "warm"
@@ -55,7 +58,7 @@ class Target:
     def row(self) -> str:
         sign = "<=" if self.at_most else ">="
         verdict = "met" if self.met else "MISSED"
-        return (f"{self.name:<52}{self.value:>10.2f} {self.unit:<6} target {sign} "
+        return (f"{self.name:<64}{self.value:>10.2f} {self.unit:<6} target {sign} "
                 f"{self.limit:g} {self.unit}: {verdict}")
 
 
@@ -95,7 +98,7 @@ def run(demos: Sequence[Demonstration], options: Options,
     return report
 
 
-def _settings(store: Path, **overrides: Any):
+def _settings(store: Path, **overrides: Any) -> Settings:
     from service.api.settings import Settings
 
     return Settings(models=store, **overrides)

@@ -30,7 +30,7 @@ class Timing:
 
     def row(self) -> str:
         ms = lambda s: f"{1e3 * s:.3f}"  # noqa: E731
-        return (f"{self.name:<52}p50 {ms(self.median_s):>9} ms  p99 {ms(self.p99_s):>9} ms  "
+        return (f"{self.name:<72}p50 {ms(self.median_s):>9} ms  p99 {ms(self.p99_s):>9} ms  "
                 f"[p10 {ms(self.p10_s)}, p90 {ms(self.p90_s)}]  n={self.n}")
 
     def as_dict(self) -> dict:

@@ -26,7 +26,7 @@ class TrainingResult:
     n: int
 
     def row(self) -> str:
-        return (f"{self.training.row()}\n{'':<52}leave-one-out accuracy "
+        return (f"{self.training.row()}\n{'':<72}leave-one-out accuracy "
                 f"{self.correct}/{self.n} = {100 * self.correct / self.n:.1f}%")
 
 
