@@ -51,6 +51,13 @@ class ActionAdvice:
     def action(self) -> str:
         return max(self.action_marginals, key=self.action_marginals.__getitem__)
 
+    def copy(self, **changes: object) -> ActionAdvice:
+        """A copy with its own marginal dicts (cached advices are shared; callers may change
+        what they get)."""
+        return replace(self, action_marginals=dict(self.action_marginals),
+                       affordance_marginals={o: dict(m) for o, m in
+                                             self.affordance_marginals.items()}, **changes)
+
     def activated(self) -> dict[str, str]:
         """Each object's most probable affordance."""
         return {o: max(m, key=m.__getitem__) for o, m in self.affordance_marginals.items()}
@@ -153,20 +160,15 @@ class Advisor:
             hit = self._advice.get(key)
             if hit is not None:
                 self._advice.move_to_end(key)
-        if hit is not None:  # copies: a caller may change what it gets
-            return replace(hit, action_marginals=dict(hit.action_marginals),
-                           affordance_marginals={o: dict(m) for o, m in
-                                                 hit.affordance_marginals.items()},
-                           seconds=time.perf_counter() - began, cached=True)
+        if hit is not None:
+            return hit.copy(seconds=time.perf_counter() - began, cached=True)
         advice = self._infer_action_advice(objects, summary, previous_action, began)
         if self.action_engine.cache_size:
             with self._advice_lock:
                 self._advice[key] = advice
                 while len(self._advice) > self.action_engine.cache_size:
                     self._advice.popitem(last=False)
-        return replace(advice, action_marginals=dict(advice.action_marginals),
-                       affordance_marginals={o: dict(m) for o, m in
-                                             advice.affordance_marginals.items()})
+        return advice.copy()
 
     def _infer_action_advice(self, objects: Mapping[str, str], summary: SegmentSummary,
                              previous_action: str | None, began: float) -> ActionAdvice:

@@ -4,8 +4,7 @@ of pracmln (a fresh ``MLNQuery`` with default MC-SAT per query)."""
 
 from __future__ import annotations
 
-import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 
 from service.advisor import mln_evidence as ev
 from service.advisor.advisor import Advisor
@@ -13,7 +12,7 @@ from service.demonstration import Demonstration
 from service.scae.engine import DEFAULT_MIN_DURATION
 from service.scae.summary import RelationTracks, SegmentSummary, segment_spans, span_summaries
 
-from .timing import Timing
+from .timing import Timing, durations
 
 
 def segments(demos: Sequence[Demonstration], limit: int) -> list[tuple[dict, SegmentSummary]]:
@@ -30,18 +29,6 @@ def segments(demos: Sequence[Demonstration], limit: int) -> list[tuple[dict, Seg
     return out[:limit]
 
 
-def _times(items: Sequence, call: Callable, before: Callable[[], None] | None = None
-           ) -> list[float]:
-    samples = []
-    for item in items:
-        if before is not None:
-            before()
-        began = time.perf_counter()
-        call(item)
-        samples.append(time.perf_counter() - began)
-    return samples
-
-
 def action_advice_costs(advisor: Advisor, segs: Sequence[tuple[dict, SegmentSummary]]
                         ) -> list[Timing]:
     """The whole Action advice (an action query, then the affordance queries of every
@@ -49,10 +36,10 @@ def action_advice_costs(advisor: Advisor, segs: Sequence[tuple[dict, SegmentSumm
     def advise(seg: tuple[dict, SegmentSummary]) -> None:
         advisor.action_advice(*seg)
 
-    cold = _times(segs, advise, advisor.cache_clear)
-    _times(segs, advise)  # fill the caches
+    cold = durations(segs, advise, before=advisor.cache_clear)
+    durations(segs, advise)  # fill the caches
     return [Timing.of("action advice, cold (MLN caches empty)", cold),
-            Timing.of("action advice, cached", _times(segs, advise))]
+            Timing.of("action advice, cached", durations(segs, advise))]
 
 
 def action_query_costs(advisor: Advisor, segs: Sequence[tuple[dict, SegmentSummary]],
@@ -68,10 +55,10 @@ def action_query_costs(advisor: Advisor, segs: Sequence[tuple[dict, SegmentSumma
     def adapter(item: tuple) -> None:
         engine.infer(item[0], ["action"], item[1])
 
-    cold = _times(evidence, adapter, engine.cache_clear)
-    _times(evidence, adapter)
-    cached = _times(evidence, adapter)
-    naive = _times(evidence[:naive_limit],
+    cold = durations(evidence, adapter, before=engine.cache_clear)
+    durations(evidence, adapter)
+    cached = durations(evidence, adapter)
+    naive = durations(evidence[:naive_limit],
                    lambda item: engine.naive_infer(item[0], ["action"], item[1]))
     return [Timing.of("action query, adapter cold", cold),
             Timing.of("action query, adapter cached", cached),

@@ -20,7 +20,7 @@ from service.api.backend import Backend
 from service.demonstration import Demonstration
 
 from .serving import LocalServer
-from .timing import Timing
+from .timing import Timing, durations
 
 #: The parts of a demonstration each benchmarked level reads.
 LEVEL_PART = {"symbolic": "segments", "qualitative": "relations"}
@@ -34,24 +34,18 @@ def bodies(demos: Sequence[Demonstration], level: str) -> list[bytes]:
             for d in demos if getattr(d, part)]
 
 
-def _rounds(items: Sequence, call: Callable, rounds: int) -> list[float]:
-    samples = []
-    for _ in range(rounds):
-        for item in items:
-            began = time.perf_counter()
-            call(item)
-            samples.append(time.perf_counter() - began)
-    return samples
+def _timed(name: str, call: Callable, items: Sequence, rounds: int, warm_up: bool) -> Timing:
+    if warm_up:
+        durations(items, call)
+    return Timing.of(name, durations(items, call, rounds))
 
 
 def in_process(backend: Backend, level: str, payloads: Sequence[bytes], rounds: int,
                state: str, warm_up: bool) -> Timing:
     """``Backend.recognize`` on validated requests (what a route handler calls)."""
     requests = [s.RecognizeRequest.model_validate_json(p) for p in payloads]
-    if warm_up:
-        _rounds(requests, backend.recognize, 1)
-    return Timing.of(f"in-process {level} ({state})",
-                     _rounds(requests, backend.recognize, rounds))
+    return _timed(f"in-process {level} ({state})", backend.recognize, requests, rounds,
+                  warm_up)
 
 
 def over_http(server: LocalServer, level: str, payloads: Sequence[bytes], rounds: int,
@@ -63,9 +57,7 @@ def over_http(server: LocalServer, level: str, payloads: Sequence[bytes], rounds
         if r.status_code != 200:
             raise RuntimeError(f"/recognize answered {r.status_code}: {r.text[:300]}")
 
-    if warm_up:
-        _rounds(payloads, post, 1)
-    return Timing.of(f"HTTP {level} ({state})", _rounds(payloads, post, rounds))
+    return _timed(f"HTTP {level} ({state})", post, payloads, rounds, warm_up)
 
 
 @dataclass

@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import statistics
-from collections.abc import Sequence
+import time
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
 
 
@@ -40,3 +41,18 @@ class Timing:
 def ratio(slow: Timing, fast: Timing) -> float:
     """How many times faster ``fast`` is, by medians."""
     return slow.median_s / fast.median_s if fast.median_s else float("inf")
+
+
+def durations(items: Sequence, call: Callable, rounds: int = 1,
+              before: Callable[[], None] | None = None) -> list[float]:
+    """Seconds of ``call(item)`` for every item, ``rounds`` times; ``before`` runs untimed
+    ahead of each call (e.g. to empty a cache)."""
+    samples = []
+    for _ in range(rounds):
+        for item in items:
+            if before is not None:
+                before()
+            began = time.perf_counter()
+            call(item)
+            samples.append(time.perf_counter() - began)
+    return samples
