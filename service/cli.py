@@ -44,7 +44,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     result = evaluate(
         report.demonstrations, protocol=args.protocol, level=args.level, method=args.method,
         mln_folds=args.mln_folds, progress=not args.quiet, synthetic=_is_synthetic(args.data),
-        cross_fit=args.cross_fit,
+        cross_fit=args.cross_fit, jobs=args.jobs,
     )
     print(result.table())
     if args.json:
@@ -151,6 +151,9 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--cross-fit", action="store_true",
                     help="below the symbolic level, infer each training demonstration with an "
                          "MLN that did not see its labels either (an MLN per pair of folds)")
+    ev.add_argument("--jobs", type=int, metavar="N",
+                    help="below the symbolic level, learn N folds' MLNs at once, each in its own "
+                         "process (default: one per CPU; 1: one after the other)")
     ev.add_argument("--quiet", action="store_true", help="no progress bars")
     ev.set_defaults(func=cmd_evaluate)
 

@@ -13,6 +13,7 @@ are never read and the MLN is learned a handful of times rather than once per vi
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
@@ -20,8 +21,10 @@ import shutil
 import tempfile
 from collections import Counter, defaultdict
 from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, field
 from functools import partial
+from multiprocessing import get_context
 from pathlib import Path
 
 from tqdm import tqdm
@@ -36,6 +39,7 @@ from service.baselines import NearestNeighbour
 from service.demonstration import Demonstration
 from service.models import LEVEL_PARTS, eligible
 from service.recognizer import IntentRecognizer
+from service.runtime import single_threaded_blas
 from service.scae.engine import SCAE
 from service.scae.trajectory import LEVELS, SymbolicTrajectory
 
@@ -103,9 +107,9 @@ def _mln_cache_dir() -> Path:
     return Path(base) / "mln"
 
 
-def learned_advisor(ontology: OntologyKB, training: Sequence[Demonstration]) -> Advisor:
-    """An Advisor whose MLNs are learned from ``training``'s labelled segments (cached on disk
-    by the training set's content and the rule templates, so the same fold is learned once)."""
+def _fold_folder(training: Sequence[Demonstration]) -> Path:
+    """Where the MLNs learned from ``training`` are cached: keyed by the training set's
+    content, the rule templates and the source of the evidence code."""
     digest = hashlib.sha256()
     for demo in sorted(training, key=lambda d: d.id):
         parts = {"id", "objects", "segments", "relations"}
@@ -115,16 +119,60 @@ def learned_advisor(ontology: OntologyKB, training: Sequence[Demonstration]) -> 
     for name in ("action", "affordance"):
         digest.update((RULES_DIR / f"{name}.mln").read_bytes())
     digest.update(evidence_version().encode())
-    folder = _mln_cache_dir() / digest.hexdigest()[:20]
+    return _mln_cache_dir() / digest.hexdigest()[:20]
+
+
+def _learn_fold(training: Sequence[Demonstration], properties: Callable[[str], list[str]],
+                folder: Path) -> None:
+    """Learn both MLNs into a fresh folder and rename it to ``folder``, so a cache entry is
+    always complete (another process may finish the same fold first)."""
+    folder.parent.mkdir(parents=True, exist_ok=True)
+    work = Path(tempfile.mkdtemp(prefix="mln-", dir=folder.parent))
+    learn(training, properties, out_dir=work)
+    if folder.exists():
+        shutil.rmtree(work)
+    else:
+        work.rename(folder)
+
+
+def _learn_fold_quietly(training: Sequence[Demonstration], properties: dict[str, list[str]],
+                        folder: Path) -> None:
+    """:func:`_learn_fold` in a worker process: a fold without labelled segments to learn
+    from is left for the caller, which reports it."""
+    single_threaded_blas()
+    with contextlib.suppress(ValueError):
+        _learn_fold(training, properties.__getitem__, folder)
+
+
+def learn_folds(ontology: OntologyKB, trainings: Sequence[Sequence[Demonstration]],
+                jobs: int, progress: bool = True) -> None:
+    """Learn, ``jobs`` at a time, the MLNs of the training sets not cached yet (each is an
+    independent pracmln run of several minutes)."""
+    missing = {}
+    for training in trainings:
+        folder = _fold_folder(training)
+        if not (folder / "affordance.learned.mln").exists():
+            missing[folder] = training
+    if jobs < 2 or len(missing) < 2:
+        return  # learned one after the other, when first asked for
+    types = {o.type for training in missing.values() for d in training for o in d.objects}
+    properties = {t: object_properties(ontology, t) for t in sorted(types)}
+    # spawn: the worker starts clean, not as a copy of this process's threads and Java bridge
+    with ProcessPoolExecutor(min(jobs, len(missing)), mp_context=get_context("spawn")) as pool:
+        futures = [pool.submit(_learn_fold_quietly, training, properties, folder)
+                   for folder, training in missing.items()]
+        for future in tqdm(as_completed(futures), total=len(futures), unit="MLN",
+                           desc=f"learning MLNs ({min(jobs, len(missing))} at a time)",
+                           disable=not progress):
+            future.result()
+
+
+def learned_advisor(ontology: OntologyKB, training: Sequence[Demonstration]) -> Advisor:
+    """An Advisor whose MLNs are learned from ``training``'s labelled segments (cached on disk,
+    see :func:`_fold_folder`, so the same fold is learned once)."""
+    folder = _fold_folder(training)
     if not (folder / "affordance.learned.mln").exists():
-        # learned into a fresh folder and renamed, so a cache entry is always complete
-        folder.parent.mkdir(parents=True, exist_ok=True)
-        work = Path(tempfile.mkdtemp(prefix="mln-", dir=folder.parent))
-        learn(training, partial(object_properties, ontology), out_dir=work)
-        if folder.exists():  # another run finished the same fold first
-            shutil.rmtree(work)
-        else:
-            work.rename(folder)
+        _learn_fold(training, partial(object_properties, ontology), folder)
     return Advisor(
         ontology,
         MLNEngine.from_file(folder / "action.learned.mln"),
@@ -144,8 +192,12 @@ def evaluate(
     progress: bool = True,
     synthetic: bool = False,
     cross_fit: bool = False,
+    jobs: int | None = None,
 ) -> EvaluationResult:
     """Cross-validated recognition accuracy of ``method`` at ``level``.
+
+    ``jobs``: below the symbolic level, how many folds' MLNs are learned at once, each in a
+    process of its own (default: one per CPU).
 
     ``cross_fit``: below the symbolic level, infer each training demonstration's trajectory
     with an MLN that did not see its labels either (one more MLN per pair of groups), so the
@@ -153,6 +205,8 @@ def evaluate(
     """
     if level not in LEVELS:
         raise ValueError(f"unknown level {level!r}; use one of {LEVELS}")
+    if jobs is not None and jobs < 1:
+        raise ValueError(f"jobs must be at least 1 (got {jobs}); 1 learns one MLN at a time")
     if recognizer is None and method == "nn":
         recognizer = NearestNeighbour  # a baseline, not the paper's method
     make = recognizer or (lambda: IntentRecognizer(method=method))
@@ -172,7 +226,7 @@ def evaluate(
         notes.append("a single subject: leave-one-demonstration-out instead of "
                      "leave-one-subject-out")
     trajectories = _trajectories(usable, folds, used, level, ontology, mln_folds, progress,
-                                 cross_fit)
+                                 cross_fit, jobs or os.cpu_count() or 1)
     predictions: list[Prediction] = []
     fold_rows = []
     bar = tqdm(total=len(usable), desc=f"{used}/{level}/{method}", disable=not progress,
@@ -210,6 +264,7 @@ def _trajectories(
     mln_folds: int,
     progress: bool,
     cross_fit: bool = False,
+    jobs: int = 1,
 ) -> list[list[SymbolicTrajectory]]:
     """Per fold, the symbolic trajectory of every usable demonstration at ``level``."""
     if level == "symbolic":
@@ -228,18 +283,23 @@ def _trajectories(
     cross_fit = cross_fit and len(groups) >= 3  # two groups leave nothing to cross-fit on
     advisors: dict[frozenset[int], SCAE | None] = {}
 
+    def training_without(held_out: frozenset[int]) -> list[Demonstration]:
+        return [d for i, d in enumerate(usable) if group_of[i] not in held_out]
+
     def scae_without(held_out: frozenset[int]) -> SCAE | None:
         """SCAE with the MLN learned on every group but ``held_out`` (memoised; None when
         that leaves no labelled segment to learn from)."""
         if held_out not in advisors:
-            excluded = {i for g in held_out for i in groups[g]}
             try:
-                advisors[held_out] = SCAE(learned_advisor(
-                    ontology, [usable[i] for i in range(len(usable)) if i not in excluded]))
+                advisors[held_out] = SCAE(learned_advisor(ontology, training_without(held_out)))
             except ValueError:
                 advisors[held_out] = None
         return advisors[held_out]
 
+    held_outs = [frozenset({g}) for g in range(len(groups))]
+    if cross_fit:
+        held_outs += [frozenset({g, h}) for g in range(len(groups)) for h in range(g)]
+    learn_folds(ontology, [training_without(h) for h in held_outs], jobs, progress)
     per_group: dict[int, list[SymbolicTrajectory]] = {}
     for g in tqdm(range(len(groups)), desc=f"MLN per fold ({level})", disable=not progress,
                   unit="fold"):

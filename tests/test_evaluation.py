@@ -1,7 +1,9 @@
 import json
+from functools import partial
 
 import pytest
 
+from service.advisor.mln_evidence import object_properties
 from service.evaluation import evaluate, folds_of, write_json
 from service.plots import evaluation_plots
 
@@ -50,6 +52,41 @@ def test_loso_folds_follow_subjects(sample):
         assert len({demos[i].subject for i in fold}) == 1
 
 
-def test_unknown_level_is_refused(sample):
+def test_unknown_level_and_no_jobs_are_refused(sample):
     with pytest.raises(ValueError, match="unknown level"):
         evaluate(sample, level="pixels", progress=False)
+    with pytest.raises(ValueError, match="jobs must be at least 1"):
+        evaluate(sample, level="qualitative", jobs=0, progress=False)
+
+
+def _head(demo, last_frame: int):
+    """The demonstration's first frames: a training set small enough to learn in seconds."""
+    return demo.model_copy(update={
+        "segments": [s for s in demo.segments if s.end <= last_frame],
+        "relations": [r for r in demo.relations if r.frame <= last_frame]})
+
+
+def test_folds_learned_in_parallel_are_those_learned_one_by_one(sample, ontology, tmp_path,
+                                                                monkeypatch):
+    import service.evaluation as evaluation
+
+    monkeypatch.setenv("AFFIRL_CACHE", str(tmp_path / "cache"))
+    labelled = [d for d in sample if d.segments and d.relations]
+    folds = [[_head(labelled[0], 120)], [_head(labelled[1], 120)]]
+    evaluation.learn_folds(ontology, folds, jobs=2, progress=False)
+    folders = [evaluation._fold_folder(f) for f in folds]
+    assert all((f / "action.learned.mln").exists() and (f / "affordance.learned.mln").exists()
+               for f in folders)
+    # the same fold learned here, in this process, gives the same networks
+    alone = tmp_path / "alone"
+    evaluation._learn_fold(folds[0], partial(object_properties, ontology), alone)
+    for name in ("action.learned.mln", "affordance.learned.mln"):
+        assert (alone / name).read_text() == (folders[0] / name).read_text()
+
+    # cached folds are not learned again
+    def no_learning(*args, **kwargs):
+        raise AssertionError("learned a cached fold again")
+
+    monkeypatch.setattr(evaluation, "_learn_fold", no_learning)
+    evaluation.learn_folds(ontology, folds, jobs=2, progress=False)
+    assert evaluation.learned_advisor(ontology, folds[1]) is not None
