@@ -122,6 +122,11 @@ def _fold_folder(training: Sequence[Demonstration]) -> Path:
     return _mln_cache_dir() / digest.hexdigest()[:20]
 
 
+def _is_learned(folder: Path) -> bool:
+    # a cache entry appears whole (see _learn_fold); the affordance network is written last
+    return (folder / "affordance.learned.mln").exists()
+
+
 def _learn_fold(training: Sequence[Demonstration], properties: Callable[[str], list[str]],
                 folder: Path) -> None:
     """Learn both MLNs into a fresh folder and rename it to ``folder``, so a cache entry is
@@ -151,7 +156,7 @@ def learn_folds(ontology: OntologyKB, trainings: Sequence[Sequence[Demonstration
     missing = {}
     for training in trainings:
         folder = _fold_folder(training)
-        if not (folder / "affordance.learned.mln").exists():
+        if not _is_learned(folder):
             missing[folder] = training
     if jobs < 2 or len(missing) < 2:
         return  # learned one after the other, when first asked for
@@ -171,7 +176,7 @@ def learned_advisor(ontology: OntologyKB, training: Sequence[Demonstration]) -> 
     """An Advisor whose MLNs are learned from ``training``'s labelled segments (cached on disk,
     see :func:`_fold_folder`, so the same fold is learned once)."""
     folder = _fold_folder(training)
-    if not (folder / "affordance.learned.mln").exists():
+    if not _is_learned(folder):
         _learn_fold(training, partial(object_properties, ontology), folder)
     return Advisor(
         ontology,

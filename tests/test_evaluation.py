@@ -3,6 +3,7 @@ from functools import partial
 
 import pytest
 
+from service import evaluation
 from service.advisor.mln_evidence import object_properties
 from service.evaluation import evaluate, folds_of, write_json
 from service.plots import evaluation_plots
@@ -68,8 +69,6 @@ def _head(demo, last_frame: int):
 
 def test_folds_learned_in_parallel_are_those_learned_one_by_one(sample, ontology, tmp_path,
                                                                 monkeypatch):
-    import service.evaluation as evaluation
-
     monkeypatch.setenv("AFFIRL_CACHE", str(tmp_path / "cache"))
     labelled = [d for d in sample if d.segments and d.relations]
     folds = [[_head(labelled[0], 120)], [_head(labelled[1], 120)]]
