@@ -6,7 +6,7 @@ from functools import partial
 import numpy as np
 import pytest
 
-from service.advisor.advisor import Advisor
+from service.advisor.advisor import Advisor, offered_only
 from service.advisor.mln_engine import MLNEngine
 from service.advisor.mln_evidence import object_properties
 from service.advisor.mln_training import learn
@@ -81,6 +81,29 @@ def test_action_advice_is_a_distribution_and_cached(advisor, sample):
     assert third.affordance_marginals == first.affordance_marginals
     advisor.cache_clear()
     assert not advisor.action_advice(demo.object_types, summary, None).cached
+
+
+def test_affordances_are_only_those_the_object_type_offers(advisor, sample):
+    demo = next(d for d in sample if d.intent == "cleaning_objects" and d.relations)
+    tracks = RelationTracks.from_relations(demo.relations, demo.object_ids)
+    for start in range(1, len(demo.relations) - 40, 40):
+        advice = advisor.action_advice(demo.object_types, summarise(tracks.window(start,
+                                                                                 start + 40)))
+        for obj, marginals in advice.affordance_marginals.items():
+            offered = advisor.object_knowledge(demo.object_types[obj]).affordances
+            assert sum(p for f, p in marginals.items() if f not in offered) == 0.0
+            assert sum(marginals.values()) == pytest.approx(1.0, abs=1e-6)
+
+
+def test_offered_only_conditions_on_the_ontology():
+    marginals = {"openable": 0.6, "movable": 0.3, "stationary": 0.1, "scrubber": 0.0}
+    cloth = frozenset({"movable", "stationary", "scrubber", "reachable"})
+    assert offered_only(marginals, cloth) == pytest.approx(
+        {"openable": 0.0, "movable": 0.75, "stationary": 0.25, "scrubber": 0.0})
+    assert offered_only(marginals, frozenset()) == marginals  # nothing known: unchanged
+    # Nothing offered kept any probability: uniform over what is offered.
+    assert offered_only({"openable": 1.0, "movable": 0.0}, frozenset({"movable"})) == {
+        "openable": 0.0, "movable": 1.0}
 
 
 def test_qualitative_trajectory_is_inferred_without_labels(advisor, split):

@@ -182,6 +182,27 @@ def test_without_reasoning_only_told_classes(told_kb: OntologyKB, kb: OntologyKB
     assert told_kb.sparql("SELECT ?x WHERE { ?x rdf:type opro:Container }") == []
 
 
+def test_affordances_follow_the_inferred_classes(kb: OntologyKB, told_kb: OntologyKB) -> None:
+    cloth, microwave = kb.object("cloth"), kb.object("microwave")
+    assert "scrubber" in cloth.affordances
+    assert {"openable", "closeable"}.isdisjoint(cloth.affordances)
+    assert {"openable", "containable", "scrubbable"} <= microwave.affordances
+    assert "movable" not in microwave.affordances
+    assert "drinkable" in kb.object("cup").affordances
+    # Every household object can be reached or left alone; the rest needs reasoning.
+    assert told_kb.object("cup").affordances == {"reachable", "stationary"}
+
+
+def test_unknown_affordance_in_an_extra_file_is_refused(tmp_path: Path) -> None:
+    extra = tmp_path / "spoon.owl"
+    extra.write_text(MUG_OWL.replace(
+        '<rdfs:subClassOf rdf:resource="http://affordance-irl.org/opro#Tableware"/>',
+        '<rdfs:subClassOf rdf:resource="http://affordance-irl.org/opro#Tableware"/>'
+        "<opro:affords>stirrable</opro:affords>"), encoding="utf-8")
+    with pytest.raises(ValueError, match=r"Mug> has opro:affords 'stirrable'.*known: reachable"):
+        OntologyKB.load([extra], reason=False)
+
+
 def test_extra_owl_file_is_merged(tmp_path: Path, kb: OntologyKB) -> None:
     extra = tmp_path / "mug.owl"
     extra.write_text(MUG_OWL, encoding="utf-8")
@@ -191,6 +212,7 @@ def test_extra_owl_file_is_merged(tmp_path: Path, kb: OntologyKB) -> None:
     assert mug.owl_class == "Mug"
     assert {"Mug", "Tableware", "HouseholdObject"} <= mug.asserted_classes
     assert {"Container", "Drinkware", "HandledThing"} <= mug.inferred_classes
+    assert {"drinkable", "containable", "movable"} <= mug.affordances
     assert mug.parts == {"handle": "immovable"}
     rows = merged.sparql("SELECT ?x WHERE { ?x rdf:type opro:Drinkware }")
     assert {r["x"] for r in rows} == {"http://example.org/mug#mug_instance", str(OPRO.cup_instance)}

@@ -85,6 +85,22 @@ class IntentAdvice:
         }
 
 
+def offered_only(marginals: Mapping[str, float], offered: frozenset[str]) -> dict[str, float]:
+    """An object's affordance marginals conditioned on what its type offers (O-PrO's
+    ``opro:affords``): a cloth is not openable, a microwave not movable, whatever the
+    relations look like. The affordance network has one query variable per object, so
+    conditioning its posterior on this hard knowledge is zeroing the rest and renormalising.
+    A type the ontology says nothing about (``offered`` empty) keeps the MLN's answer."""
+    if not offered:
+        return dict(marginals)
+    kept = {f: (p if f in offered else 0.0) for f, p in marginals.items()}
+    total = sum(kept.values())
+    if total <= 0:  # the MLN gave every offered affordance probability 0
+        kept = {f: float(f in offered) for f in marginals}
+        total = sum(kept.values()) or 1.0
+    return {f: p / total for f, p in kept.items()}
+
+
 class Advisor:
     def __init__(
         self,
@@ -153,7 +169,7 @@ class Advisor:
     ) -> ActionAdvice:
         """MLN marginals for the segment's base action, then for each object's affordance
         given the action (a cascade: each ground network stays small enough for exact
-        inference)."""
+        inference), restricted to the affordances O-PrO says the object's type offers."""
         began = time.perf_counter()
         key = (tuple(sorted(objects.items())), summary.key(), previous_action)
         with self._advice_lock:
@@ -173,6 +189,7 @@ class Advisor:
     def _infer_action_advice(self, objects: Mapping[str, str], summary: SegmentSummary,
                              previous_action: str | None, began: float) -> ActionAdvice:
         props = {o: self.properties(t) for o, t in objects.items()}
+        offered = {o: self.ontology.object(t).affordances for o, t in objects.items()}
         literals, domains = ev.action_evidence(summary.objects, props, previous_action)
         result = self.action_engine.infer(literals, ["action"], domains)
         actions = ev.action_marginals(result.marginals)
@@ -189,7 +206,8 @@ class Advisor:
                 literals, domains = ev.affordance_evidence(obj_summary, props[obj], action)
                 res = self.affordance_engine.infer(literals, ["affordance"], domains)
                 cached = cached and res.cached
-                for aff, q in ev.affordance_marginals(res.marginals).items():
+                marginals = offered_only(ev.affordance_marginals(res.marginals), offered[obj])
+                for aff, q in marginals.items():
                     mixed[aff] = mixed.get(aff, 0.0) + p / total * q
             affordances[obj] = mixed
         return ActionAdvice(actions, affordances, time.perf_counter() - began, cached)

@@ -35,6 +35,7 @@ import rdflib
 from rdflib.namespace import OWL, RDF, RDFS, XSD
 
 from ontology import OPRO_NAMESPACE, OPRO_PATH
+from service.vocabulary import AFFORDANCES, normalise_affordance
 
 __all__ = ["ObjectKnowledge", "OntologyKB", "UnknownObjectType", "PART_ATTACHMENTS"]
 
@@ -90,6 +91,8 @@ class ObjectKnowledge:
         inferred_classes: named classes entailed by the reasoner that were not asserted; empty
             when the knowledge base was loaded with ``reason=False``.
         classes: ``asserted_classes | inferred_classes``.
+        affordances: what the type offers: the ``opro:affords`` values of all its
+            :attr:`classes` (so a reasoned type offers more than its told classes say).
     """
 
     type: str
@@ -104,6 +107,7 @@ class ObjectKnowledge:
     asserted_classes: frozenset[str]
     inferred_classes: frozenset[str]
     classes: frozenset[str]
+    affordances: frozenset[str] = frozenset()
 
     def facts(self) -> list[tuple[str, str]]:
         """The knowledge as ``(property, value)`` pairs, in a fixed order.
@@ -428,6 +432,7 @@ def _extract_objects(
 ) -> dict[str, ObjectKnowledge]:
     object_part = world[OPRO_NAMESPACE + "ObjectPart"]
     value_props = [(fact, world[OPRO_NAMESPACE + prop]) for fact, prop in _VALUE_PROPERTIES]
+    affords = world[OPRO_NAMESPACE + "affords"]
     part_props = [(world[OPRO_NAMESPACE + p], kind) for p, kind in PART_ATTACHMENTS.items()]
 
     objects: dict[str, ObjectKnowledge] = {}
@@ -459,9 +464,30 @@ def _extract_objects(
             asserted_classes=asserted,
             inferred_classes=everything - asserted,
             classes=everything | asserted,
+            affordances=_affordances(ind, affords),
             **values,
         )
     return objects
+
+
+def _affordances(ind: owlready2.Thing, affords: owlready2.AnnotationPropertyClass | None
+                 ) -> frozenset[str]:
+    """The ``opro:affords`` values of every class of ``ind``, checked against the vocabulary."""
+    if affords is None:
+        return frozenset()
+    found: set[str] = set()
+    for cls in ind.INDIRECT_is_a:
+        if not isinstance(cls, owlready2.ThingClass):
+            continue
+        for value in affords[cls]:
+            name = normalise_affordance(str(value))
+            if name not in AFFORDANCES:
+                raise ValueError(
+                    f"class <{cls.iri}> has opro:affords {str(value)!r}, which is not an "
+                    f"affordance; known: {', '.join(AFFORDANCES)}"
+                )
+            found.add(name)
+    return frozenset(found)
 
 
 def _to_rdflib(world: owlready2.World, also: Sequence[owlready2.Thing] = ()) -> rdflib.Graph:
