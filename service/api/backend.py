@@ -196,6 +196,7 @@ def knowledge_dict(knowledge: Any, properties: Sequence[str]) -> dict[str, Any]:
         "asserted_classes": sorted(knowledge.asserted_classes),
         "inferred_classes": sorted(knowledge.inferred_classes),
         "mln_properties": list(properties),
+        "affordances": sorted(knowledge.affordances),
     }
 
 

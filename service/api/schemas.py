@@ -324,6 +324,9 @@ class ObjectKnowledgeOut(Response):
     asserted_classes: list[str]
     inferred_classes: list[str]
     mln_properties: list[str] = Field(description="the inferred classes as MLN evidence")
+    affordances: list[str] = Field(
+        description="what the type offers (opro:affords of its classes): the Action advice "
+                    "gives its objects no other affordance")
 
 
 # --------------------------------------------------------------------------------------------

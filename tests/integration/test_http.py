@@ -171,6 +171,7 @@ def test_advice_endpoints(server, qualitative_model) -> None:
     assert "microwave" in types["types"] and types["reasoned"]
     bowl = http.get("/ontology/objects/bowl").json()
     assert "Container" in bowl["inferred_classes"] and bowl["asserted_classes"]
+    assert "containable" in bowl["affordances"] and "openable" not in bowl["affordances"]
 
 
 def _nan_body() -> bytes:

@@ -144,7 +144,7 @@ export interface paths {
         };
         /**
          * Properties and classes of an object type
-         * @description O-PrO's values, parts, asserted classes and the classes HermiT inferred.
+         * @description O-PrO's values, parts, told and inferred classes, and the affordances they offer.
          */
         get: operations["object_knowledge_ontology_objects__object_type__get"];
         put?: never;
@@ -695,6 +695,11 @@ export interface components {
              * @description the inferred classes as MLN evidence
              */
             mln_properties: string[];
+            /**
+             * Affordances
+             * @description what the type offers (opro:affords of its classes): the Action advice gives its objects no other affordance
+             */
+            affordances: string[];
         };
         /**
          * ObjectSummaryIn

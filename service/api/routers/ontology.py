@@ -25,5 +25,5 @@ def object_types(backend: BackendDep) -> ObjectTypes:
 def object_knowledge(
     object_type: Annotated[str, Path(max_length=64)], backend: BackendDep
 ) -> ObjectKnowledgeOut:
-    """O-PrO's values, parts, asserted classes and the classes HermiT inferred."""
+    """O-PrO's values, parts, told and inferred classes, and the affordances they offer."""
     return backend.object_knowledge(object_type)

@@ -28,6 +28,8 @@ class ObjectKnowledgeOut:
         asserted_classes (list[str]):
         inferred_classes (list[str]):
         mln_properties (list[str]): the inferred classes as MLN evidence
+        affordances (list[str]): what the type offers (opro:affords of its classes): the Action advice gives its objects
+            no other affordance
     """
 
     type_: str
@@ -41,6 +43,7 @@ class ObjectKnowledgeOut:
     asserted_classes: list[str]
     inferred_classes: list[str]
     mln_properties: list[str]
+    affordances: list[str]
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -66,6 +69,8 @@ class ObjectKnowledgeOut:
 
         mln_properties = self.mln_properties
 
+        affordances = self.affordances
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -81,6 +86,7 @@ class ObjectKnowledgeOut:
                 "asserted_classes": asserted_classes,
                 "inferred_classes": inferred_classes,
                 "mln_properties": mln_properties,
+                "affordances": affordances,
             }
         )
 
@@ -113,6 +119,8 @@ class ObjectKnowledgeOut:
 
         mln_properties = cast(list[str], d.pop("mln_properties"))
 
+        affordances = cast(list[str], d.pop("affordances"))
+
         object_knowledge_out = cls(
             type_=type_,
             owl_class=owl_class,
@@ -125,6 +133,7 @@ class ObjectKnowledgeOut:
             asserted_classes=asserted_classes,
             inferred_classes=inferred_classes,
             mln_properties=mln_properties,
+            affordances=affordances,
         )
 
         object_knowledge_out.additional_properties = d

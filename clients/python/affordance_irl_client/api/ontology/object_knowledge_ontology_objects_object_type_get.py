@@ -77,7 +77,7 @@ def sync_detailed(
 ) -> Response[ObjectKnowledgeOut | ProblemDetails]:
     """Properties and classes of an object type
 
-     O-PrO's values, parts, asserted classes and the classes HermiT inferred.
+     O-PrO's values, parts, told and inferred classes, and the affordances they offer.
 
     Args:
         object_type (str):
@@ -108,7 +108,7 @@ def sync(
 ) -> ObjectKnowledgeOut | ProblemDetails | None:
     """Properties and classes of an object type
 
-     O-PrO's values, parts, asserted classes and the classes HermiT inferred.
+     O-PrO's values, parts, told and inferred classes, and the affordances they offer.
 
     Args:
         object_type (str):
@@ -134,7 +134,7 @@ async def asyncio_detailed(
 ) -> Response[ObjectKnowledgeOut | ProblemDetails]:
     """Properties and classes of an object type
 
-     O-PrO's values, parts, asserted classes and the classes HermiT inferred.
+     O-PrO's values, parts, told and inferred classes, and the affordances they offer.
 
     Args:
         object_type (str):
@@ -163,7 +163,7 @@ async def asyncio(
 ) -> ObjectKnowledgeOut | ProblemDetails | None:
     """Properties and classes of an object type
 
-     O-PrO's values, parts, asserted classes and the classes HermiT inferred.
+     O-PrO's values, parts, told and inferred classes, and the affordances they offer.
 
     Args:
         object_type (str):
