@@ -33,7 +33,7 @@ from mln_rules import RULES_DIR
 from service.advisor.advisor import Advisor
 from service.advisor.mln_engine import MLNEngine
 from service.advisor.mln_evidence import object_properties
-from service.advisor.mln_training import evidence_version, learn
+from service.advisor.mln_training import evidence_version, learn, unoffered_labels
 from service.advisor.ontology import OntologyKB
 from service.baselines import NearestNeighbour
 from service.demonstration import Demonstration
@@ -226,6 +226,13 @@ def evaluate(
             f"{len(usable)} of {len(demos)} demonstrations carry an intent and the "
             f"{LEVEL_PARTS[level]} the {level} level needs: nothing to cross-validate"
         )
+    if level != "symbolic":
+        ontology = ontology or OntologyKB.load()
+        unoffered = unoffered_labels(usable, lambda t: ontology.object(t).affordances)
+        if unoffered:
+            notes.append(f"{len(unoffered)} labelled affordances are ones O-PrO says the "
+                         f"object's type does not offer, so never inferred; first: "
+                         f"{unoffered[0]}")
     used, folds = folds_of(usable, protocol)
     if used != protocol:
         notes.append("a single subject: leave-one-demonstration-out instead of "

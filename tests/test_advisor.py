@@ -9,7 +9,7 @@ import pytest
 from service.advisor.advisor import Advisor, offered_only
 from service.advisor.mln_engine import MLNEngine
 from service.advisor.mln_evidence import object_properties
-from service.advisor.mln_training import learn
+from service.advisor.mln_training import learn, unoffered_labels
 from service.advisor.ontology import UnknownObjectType
 from service.episodes import FeatureSpace, build_episodes
 from service.scae.engine import SCAE
@@ -104,6 +104,20 @@ def test_offered_only_conditions_on_the_ontology():
     # Nothing offered kept any probability: uniform over what is offered.
     assert offered_only({"openable": 1.0, "movable": 0.0}, frozenset({"movable"})) == {
         "openable": 0.0, "movable": 1.0}
+
+
+def test_labels_the_ontology_rules_out_are_reported(sample, ontology):
+    def offered(object_type):
+        return ontology.object(object_type).affordances
+
+    assert unoffered_labels(sample, offered) == []  # the sample agrees with O-PrO
+    demo = next(d for d in sample if d.intent == "cleaning_objects" and d.segments)
+    segments = list(demo.segments)
+    segments[0] = segments[0].model_copy(update={"affordances": {"o1": "movable"}})
+    [problem] = unoffered_labels([demo.model_copy(update={"segments": segments})], offered)
+    assert problem.startswith(f"{demo.id} frames {segments[0].start}-{segments[0].end}: o1 "
+                              "(microwave) is labelled movable")
+    assert 'opro:affords "movable"' in problem
 
 
 def test_qualitative_trajectory_is_inferred_without_labels(advisor, split):
