@@ -61,14 +61,14 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
 def cmd_learn_mln(args: argparse.Namespace) -> int:
     from functools import partial
 
+    from service.advisor.advisor import unoffered_labels
     from service.advisor.mln_evidence import object_properties
-    from service.advisor.mln_training import learn, unoffered_labels
+    from service.advisor.mln_training import learn
     from service.advisor.ontology import OntologyKB
 
     report = _load(args.data, args.strict)
     ontology = OntologyKB.load(args.owl)
-    for problem in unoffered_labels(report.demonstrations,
-                                    lambda t: ontology.object(t).affordances):
+    for problem in unoffered_labels(report.demonstrations, ontology):
         print(f"warning: {problem}", file=sys.stderr)
     written = learn(report.demonstrations, partial(object_properties, ontology), args.out)
     for name, path in written.items():

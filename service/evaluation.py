@@ -30,10 +30,10 @@ from pathlib import Path
 from tqdm import tqdm
 
 from mln_rules import RULES_DIR
-from service.advisor.advisor import Advisor
+from service.advisor.advisor import Advisor, unoffered_labels
 from service.advisor.mln_engine import MLNEngine
 from service.advisor.mln_evidence import object_properties
-from service.advisor.mln_training import evidence_version, learn, unoffered_labels
+from service.advisor.mln_training import evidence_version, learn
 from service.advisor.ontology import OntologyKB
 from service.baselines import NearestNeighbour
 from service.demonstration import Demonstration
@@ -228,7 +228,7 @@ def evaluate(
         )
     if level != "symbolic":
         ontology = ontology or OntologyKB.load()
-        unoffered = unoffered_labels(usable, lambda t: ontology.object(t).affordances)
+        unoffered = unoffered_labels(usable, ontology)
         if unoffered:
             notes.append(f"{len(unoffered)} labelled affordances are ones O-PrO says the "
                          f"object's type does not offer, so never inferred; first: "

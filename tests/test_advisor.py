@@ -6,10 +6,10 @@ from functools import partial
 import numpy as np
 import pytest
 
-from service.advisor.advisor import Advisor, offered_only
+from service.advisor.advisor import Advisor, offered_only, unoffered_labels
 from service.advisor.mln_engine import MLNEngine
 from service.advisor.mln_evidence import object_properties
-from service.advisor.mln_training import learn, unoffered_labels
+from service.advisor.mln_training import learn
 from service.advisor.ontology import UnknownObjectType
 from service.episodes import FeatureSpace, build_episodes
 from service.scae.engine import SCAE
@@ -107,14 +107,11 @@ def test_offered_only_conditions_on_the_ontology():
 
 
 def test_labels_the_ontology_rules_out_are_reported(sample, ontology):
-    def offered(object_type):
-        return ontology.object(object_type).affordances
-
-    assert unoffered_labels(sample, offered) == []  # the sample agrees with O-PrO
+    assert unoffered_labels(sample, ontology) == []  # the sample agrees with O-PrO
     demo = next(d for d in sample if d.intent == "cleaning_objects" and d.segments)
     segments = list(demo.segments)
     segments[0] = segments[0].model_copy(update={"affordances": {"o1": "movable"}})
-    [problem] = unoffered_labels([demo.model_copy(update={"segments": segments})], offered)
+    [problem] = unoffered_labels([demo.model_copy(update={"segments": segments})], ontology)
     assert problem.startswith(f"{demo.id} frames {segments[0].start}-{segments[0].end}: o1 "
                               "(microwave) is labelled movable")
     assert 'opro:affords "movable"' in problem

@@ -26,6 +26,7 @@ from mln_rules import RULES_DIR
 from service.advisor import mln_evidence as ev
 from service.advisor.mln_engine import MLNEngine
 from service.advisor.ontology import ObjectKnowledge, OntologyKB
+from service.demonstration import Demonstration
 from service.scae.qdc import DEFAULT_BOUNDARIES, QDCBoundaries
 from service.scae.summary import SegmentSummary
 from service.vocabulary import QDC
@@ -99,6 +100,25 @@ def offered_only(marginals: Mapping[str, float], offered: frozenset[str]) -> dic
         kept = {f: float(f in offered) for f in marginals}
         total = sum(kept.values()) or 1.0
     return {f: p / total for f, p in kept.items()}
+
+
+def unoffered_labels(demos: Sequence[Demonstration], ontology: OntologyKB) -> list[str]:
+    """Labelled affordances that O-PrO says the object's type does not offer, one message
+    each: the MLN still learns from them, but :func:`offered_only` rules them out at every
+    inference, so the Advisor never gives them."""
+    problems = []
+    for demo in demos:
+        types = demo.object_types
+        for seg in demo.segments or []:
+            for obj, label in seg.affordances.items():
+                offered = ontology.object(types[obj]).affordances
+                if offered and label not in offered:
+                    problems.append(
+                        f"{demo.id} frames {seg.start}-{seg.end}: {obj} ({types[obj]}) is "
+                        f"labelled {label}, which O-PrO says a {types[obj]} does not offer; "
+                        f"the Advisor will not infer it (add opro:affords \"{label}\" to one "
+                        f"of its classes, e.g. in an extra OWL file)")
+    return problems
 
 
 class Advisor:

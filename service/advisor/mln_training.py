@@ -133,27 +133,6 @@ def training_set(
     return TrainingSet(action_dbs, affordance_dbs, domains, used)
 
 
-def unoffered_labels(
-    demos: Sequence[Demonstration], offered: Callable[[str], frozenset[str]]
-) -> list[str]:
-    """Labelled affordances that O-PrO says the object's type does not offer, one message
-    each. The networks still learn from them, but the Advisor conditions every inference on
-    the ontology (:func:`service.advisor.advisor.offered_only`), so it will never infer them."""
-    problems = []
-    for demo in demos:
-        types = demo.object_types
-        for seg in demo.segments or []:
-            for obj, label in seg.affordances.items():
-                have = offered(types[obj])
-                if have and label not in have:
-                    problems.append(
-                        f"{demo.id} frames {seg.start}-{seg.end}: {obj} ({types[obj]}) is "
-                        f"labelled {label}, which O-PrO says a {types[obj]} does not offer; "
-                        f"the Advisor will not infer it (add opro:affords \"{label}\" to one "
-                        f"of its classes, e.g. in an extra OWL file)")
-    return problems
-
-
 def learn(
     demos: Sequence[Demonstration],
     properties: Callable[[str], list[str]],
