@@ -66,3 +66,16 @@ def test_evaluate_reports_an_empty_folder(tmp_path, capsys):
         main(["evaluate", str(tmp_path), "--quiet"])
     except SystemExit as exc:
         assert "no demonstration could be loaded" in str(exc)
+
+
+def test_learn_mln_warns_about_labels_the_ontology_rules_out(tmp_path, capsys):
+    demo = json.loads((SAMPLE_DEMOS / "1204150645.json").read_text())  # microwave and box
+    demo["segments"][0]["affordances"] = {"o1": "movable"}  # a microwave is not movable
+    data = tmp_path / "demos"
+    data.mkdir()
+    (data / "demo.json").write_text(json.dumps(demo))
+    assert main(["learn-mln", str(data), "--out", str(tmp_path / "mln")]) == 0
+    captured = capsys.readouterr()
+    assert "warning: 1204150645 frames" in captured.err
+    assert "o1 (microwave) is labelled movable" in captured.err
+    assert (tmp_path / "mln" / "action.learned.mln").is_file()
