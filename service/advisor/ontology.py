@@ -107,7 +107,7 @@ class ObjectKnowledge:
     asserted_classes: frozenset[str]
     inferred_classes: frozenset[str]
     classes: frozenset[str]
-    affordances: frozenset[str] = frozenset()
+    affordances: frozenset[str]
 
     def facts(self) -> list[tuple[str, str]]:
         """The knowledge as ``(property, value)`` pairs, in a fixed order.
