@@ -283,7 +283,7 @@ def _trajectories(
         scae = SCAE()  # labels only: no advice needed
         shared = [scae.trajectory(d, "symbolic") for d in usable]
         return [shared] * len(folds)
-    ontology = ontology or OntologyKB.load()
+    assert ontology is not None, "below the symbolic level evaluate() loads the ontology"
     # Each fold's MLN is learned from a group of training demonstrations: the other subjects
     # (loso), or the other `mln_folds` groups of demonstrations (lodo).
     if protocol == "loso":
