@@ -112,6 +112,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
     options = Options(rounds=args.rounds, cold_rounds=args.cold_rounds,
                       segments=args.segments, naive_queries=args.naive_queries,
+                      learning_demos=args.learning_demos, learning_rounds=args.learning_rounds,
                       seconds=args.seconds, clients=args.clients, workers=args.workers,
                       parts=args.only or PARTS)
     report = run(load_demonstrations(SAMPLE_DEMOS).demonstrations, options)
@@ -194,7 +195,9 @@ def build_parser() -> argparse.ArgumentParser:
         description="Measures, side by side in one run on this machine: /recognize latency "
                     "in-process and over HTTP against a real `affirl serve` (warm, and cold with "
                     "the MLN cache off); MLN queries through the adapter cold and cached beside "
-                    "naive pracmln; training every sample intent with MLIRL beside irl-maxent; "
+                    "naive pracmln; MLN weight learning through the adapter beside "
+                    "pracmln's own MLN.learn; training every sample intent with MLIRL beside "
+                    "irl-maxent; "
                     "throughput of several workers under concurrent clients with peak RSS. "
                     "Prints a table with the targets and writes the figures as JSON.")
     be.add_argument("--json", type=Path, metavar="OUT.json", help="write the figures here")
@@ -207,6 +210,11 @@ def build_parser() -> argparse.ArgumentParser:
     be.add_argument("--segments", type=int, default=40, help="segments for the MLN timings")
     be.add_argument("--naive-queries", type=int, default=10,
                     help="naive pracmln queries to time (seconds each; default 10)")
+    be.add_argument("--learning-demos", type=int, default=4,
+                    help="labelled demonstrations whose databases the MLN learning timings "
+                         "learn from (default 4)")
+    be.add_argument("--learning-rounds", type=int, default=3,
+                    help="times each network is learned each way (default 3)")
     be.add_argument("--seconds", type=float, default=20.0, help="throughput duration (20)")
     be.add_argument("--clients", type=int, default=32, help="concurrent clients (32)")
     be.add_argument("--workers", type=int, default=2, help="uvicorn workers (2)")

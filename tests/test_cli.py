@@ -61,6 +61,18 @@ def test_bench_mln_part_writes_timings_ratios_and_targets(tmp_path, capsys):
     assert "targets" in capsys.readouterr().out
 
 
+def test_bench_mln_learning_part_times_both_ways_and_compares_the_weights(tmp_path, capsys):
+    out = tmp_path / "bench.json"
+    assert main(["bench", "--only", "mln-learning", "--learning-demos", "1",
+                 "--learning-rounds", "1", "--json", str(out)]) == 0
+    part = json.loads(out.read_text())["mln-learning"]
+    assert [t["n"] for t in part["timings"]] == [1, 1, 1, 1]
+    assert part["same_weights"] == {"action": True, "affordance": True}
+    assert all(n > 1 for n in part["databases"].values())
+    assert set(part["naive_over_adapter"]) == {"action", "affordance"}
+    assert "same weights: yes" in capsys.readouterr().out
+
+
 def test_evaluate_reports_an_empty_folder(tmp_path, capsys):
     try:
         main(["evaluate", str(tmp_path), "--quiet"])

@@ -379,6 +379,47 @@ def test_learned_weights_move_in_the_right_direction_and_load_back() -> None:
     assert marginals["does(Moving)"] > marginals["does(Placing)"]
 
 
+REPEATING_TEMPLATE = """
+action = {Reaching, Moving, Placing}
+touch(obj)
+light(obj)
+does(action!)
+0 touch(x) ^ light(x) ^ does(+a)
+0 touch(x) ^ does(+a)
+0 does(+a)
+"""
+
+
+def repeating_databases() -> list[list[str]]:
+    """Five kinds of example, repeated unevenly (as qualitative abstraction repeats them)."""
+    kinds = [
+        ["touch(O1)", "light(O1)", "does(Moving)"],
+        ["touch(O1)", "does(Placing)"],
+        ["touch(O2)", "light(O2)", "does(Moving)"],
+        ["light(O1)", "does(Reaching)"],
+        ["touch(O1)", "light(O1)", "does(Reaching)"],
+    ]
+    return [kinds[k] for k in (0, 0, 0, 1, 2, 0, 3, 3, 4, 1, 0, 2)]
+
+
+@pytest.mark.parametrize(("method", "opts"), [
+    ("BPLL", {}), ("DBPLL_CG", {"qpreds": ["does"]}), ("LL", {}),
+])
+def test_counted_learning_learns_what_pracmln_learns_from_every_database(
+    method: str, opts: dict
+) -> None:
+    domains = {"obj": ["O1", "O2"]}
+    dbs = repeating_databases()
+    counted = learn_weights(REPEATING_TEMPLATE, dbs, domains, method=method, prior_stdev=2.0,
+                            **opts)
+    naive = learn_weights(REPEATING_TEMPLATE, dbs, domains, method=method, prior_stdev=2.0,
+                          naive=True, **opts)
+    assert "databases=12 (5 distinct)" in counted.splitlines()[0]
+    assert counted.splitlines()[1:] == naive.splitlines()[1:]
+    weights = learned_weights(counted)
+    assert len(weights) == 3 * 3 and len(set(weights.values())) > 3
+
+
 def test_learning_methods_and_input_checks() -> None:
     domains = {"obj": ["O1", "O2"]}
     dbs = synthetic_databases()

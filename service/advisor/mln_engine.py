@@ -31,7 +31,7 @@ import os
 import re
 import threading
 import time
-from collections import OrderedDict
+from collections import Counter, OrderedDict
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -769,6 +769,7 @@ def learn_weights(
     grammar: str = "StandardGrammar",
     logic: str = "FirstOrderLogic",
     seed: int = 0,
+    naive: bool = False,
     **opts: Any,
 ) -> str:
     """Learn the weights of `template`'s formulas from training databases.
@@ -783,7 +784,9 @@ def learn_weights(
     `method` is one of :data:`LEARNING_METHODS`; discriminative ones (``DBPLL_CG``, ``DPLL``)
     need ``qpreds=[...]``. Other `opts` go to pracmln's learner (e.g. ``prior_stdev=2.0`` for
     a Gaussian prior, which keeps weights finite when a formula holds in every database;
-    ``maxiter``; ``gtol``). Deterministic for a given `seed`.
+    ``maxiter``; ``gtol``). Deterministic for a given `seed`. Equal databases are grounded
+    once and counted (the same objective); ``naive=True`` learns the way pracmln's
+    documentation does, ``MLN.learn`` over every database, for benchmarks and tests.
 
     Returns pracmln ``.mln`` text, with a header comment, that :class:`MLNEngine` loads.
     """
@@ -822,9 +825,13 @@ def learn_weights(
 
     params = {"multicore": False, "verbose": False, **opts}
     extra = {d: list(v) for d, v in (domains or {}).items()}
+    # Qualitative abstraction makes training databases repeat: each distinct one is grounded
+    # once and counted as often as it occurs (the same objective, see pracmln_compat).
+    distinct = Counter(map(tuple, checked))
+    groups = [(lits, 1) for lits in checked] if naive else list(distinct.items())
     with pc.PRACMLN_LOCK:
         dbs = []
-        for lits in checked:
+        for lits, _ in groups:
             db = pc.Database(model.mln)
             if extra:
                 db.domain(extra)
@@ -833,7 +840,10 @@ def learn_weights(
             dbs.append(db)
         pc.seed(seed)
         try:
-            learned = model.mln.learn(dbs, pc.LearningMethods.clazz(method_id), **params)
+            method_class = pc.LearningMethods.clazz(method_id)
+            learned = (model.mln.learn(dbs, method_class, **params) if naive else
+                       pc.learn_counted(model.mln, dbs, [n for _, n in groups], method_class,
+                                        **params))
         except pc.QueryCancelled:
             raise
         except Exception as exc:
@@ -851,6 +861,7 @@ def learn_weights(
     body = re.sub(r"\n{3,}", "\n\n", body)
     header = (
         f"// Learned by service.advisor.mln_engine.learn_weights: method={method_id}, "
-        f"databases={len(dbs)}, pracmln {pc.PRACMLN_VERSION}, seed={seed}\n"
+        f"databases={len(checked)} ({len(distinct)} distinct), pracmln {pc.PRACMLN_VERSION}, "
+        f"seed={seed}\n"
     )
     return header + body

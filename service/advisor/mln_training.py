@@ -133,6 +133,25 @@ def training_set(
     return TrainingSet(action_dbs, affordance_dbs, domains, used)
 
 
+def learn_network(
+    name: str,
+    databases: Sequence[Sequence[str]],
+    domains: Mapping[str, Sequence[str]],
+    templates_dir: str | Path = RULES_DIR,
+    prior_stdev: float = 2.0,
+    max_iter: int = 150,
+    *,
+    naive: bool = False,
+) -> str:
+    """The learned ``.mln`` text of one network (``action`` or ``affordance``)."""
+    # Discriminative pseudo-likelihood of the query predicate only: the evidence is always
+    # given at inference, and modelling it too costs pracmln an order of magnitude more. The
+    # Gaussian prior keeps weights finite on separable data.
+    return learn_weights(Path(templates_dir) / f"{name}.mln", databases, domains,
+                         method="DBPLL_CG", qpreds=[name], prior_stdev=prior_stdev,
+                         maxiter=max_iter, gtol=1e-3, naive=naive)
+
+
 def learn(
     demos: Sequence[Demonstration],
     properties: Callable[[str], list[str]],
@@ -152,12 +171,8 @@ def learn(
     out.mkdir(parents=True, exist_ok=True)
     written = {}
     for name, dbs in (("action", data.action), ("affordance", data.affordance)):
-        # Discriminative pseudo-likelihood of the query predicate only: the evidence is
-        # always given at inference, and modelling it too costs pracmln an order of
-        # magnitude more. The Gaussian prior keeps weights finite on separable data.
-        text = learn_weights(Path(templates_dir) / f"{name}.mln", dbs, data.domains[name],
-                             method="DBPLL_CG", qpreds=[name], prior_stdev=prior_stdev,
-                             maxiter=max_iter, gtol=1e-3)
+        text = learn_network(name, dbs, data.domains[name], templates_dir, prior_stdev,
+                             max_iter)
         path = out / f"{name}.learned.mln"
         path.write_text(
             f"// learned from {len(dbs)} databases ({STATE_NAMES[TRAINING_STATES]}) of "

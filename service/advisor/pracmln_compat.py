@@ -59,6 +59,13 @@ pracmln only from here. Importing this module applies the following workarounds,
    :func:`checkpoint`, which raises :class:`QueryCancelled` when the calling thread runs
    inside :func:`cancellation` and the event has been set. It derives from BaseException so
    pracmln's ``except Exception`` blocks do not swallow it.
+8. **Learning speed (same objective).** ``MLN.learn`` grounds every training database and
+   sums their pseudo-log-likelihoods and gradients in Python loops over every database,
+   variable, formula and value at every optimiser step, once per database even when
+   databases are equal, which qualitative abstraction makes common. :func:`learn_counted`
+   grounds each distinct database once, counts how often it occurs, and (for the BPLL family)
+   computes the objective and its gradient from the stacked sufficient statistics with sparse
+   matrix products; the Gaussian prior is added once, outside the sum, as before.
 
 pracmln keeps module-level state during inference (``exact.global_enumAsk``,
 ``fastconj.global_fastConjGrounding``) and the RNG above is shared, so it is not re-entrant:
@@ -91,6 +98,9 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import Any
 
+import numpy as np
+from scipy import sparse
+
 __all__ = [
     "MLN",
     "Database",
@@ -107,6 +117,7 @@ __all__ = [
     "cancellation",
     "check_hard_constraints",
     "checkpoint",
+    "learn_counted",
     "seed",
 ]
 
@@ -194,6 +205,8 @@ from pracmln.mln.grounding import fastconj as _fastconj  # noqa: E402
 from pracmln.mln.inference import mcsat as _mcsat  # noqa: E402
 from pracmln.mln.inference.exact import EnumerationAsk  # noqa: E402
 from pracmln.mln.inference.mcsat import MCSAT  # noqa: E402
+from pracmln.mln.learning import bpll as _bpll  # noqa: E402
+from pracmln.mln.learning.multidb import MultipleDatabaseLearner  # noqa: E402
 from pracmln.mln.methods import LearningMethods  # noqa: E402
 
 # Modules whose import is deferred elsewhere in pracmln; imported now so that the patches
@@ -564,3 +577,114 @@ def _apply_patches() -> None:
 _apply_patches()
 
 PRACMLN_VERSION: str = str(getattr(pracmln._version, "__version__", "unknown"))
+
+
+# --------------------------------------------------------------------------------------------
+# 8. repeated databases
+# --------------------------------------------------------------------------------------------
+
+
+class _CountedDatabaseLearner(MultipleDatabaseLearner):
+    """pracmln's multi-database learner over distinct databases, each counted as often as it
+    occurs, with the pseudo-likelihood of the BPLL family computed by sparse matrix products.
+
+    pracmln evaluates ``BPLL._f``/``_grad`` in Python loops over every database, variable,
+    formula and value at every optimiser step. The objective only needs each learner's
+    sufficient statistics (``_stat[formula][variable][value]``, how many groundings of a
+    formula a value of a variable makes true), so they are stacked once into a matrix ``N``
+    (a row per database, variable and value; a column per formula). Then, with ``c`` the
+    database counts, ``s = N w`` and ``p`` the softmax of ``s`` within each variable:
+    ``f = sum c log p[true value]`` and ``grad = N^T (c ([true value] - p))``, which is
+    pracmln's ``BPLL._pl``/``_f``/``_grad`` summed over the databases (``DPLL``, the
+    discriminative one, keeps only the query predicates' variables). Other learners and MLNs
+    with hard formulas fall back to pracmln's own code, weighted by the counts.
+    """
+
+    def __init__(self, mln: MLN, dbs: list[Database], counts: list[int], method: type,
+                 **params: Any) -> None:
+        self.counts = np.asarray(counts, dtype=float)
+        self._stacked: tuple | None = None
+        super().__init__(mln, dbs, method, **params)
+
+    def _prepare(self) -> None:
+        super()._prepare()
+        vectorised = all(type(lrn) in _PSEUDO_LIKELIHOOD for lrn in self.learners) and not any(
+            f.weight == HARD for f in self.mln.formulas)
+        self._stacked = self._stack() if vectorised else None
+
+    def _stack(self) -> tuple:
+        rows, cols, vals = [], [], []
+        row_weight, is_true, var_start = [], [], []
+        for count, learner in zip(self.counts, self.learners, strict=True):
+            epreds = set(learner.epreds) if isinstance(learner, _bpll.DPLL) else set()
+            first_row: dict[int, int] = {}
+            for var in learner.mrf.variables:
+                if var.predicate.name in epreds:
+                    continue
+                true_value = var.evidence_value_index()
+                if true_value is None:
+                    raise ValueError(f"training database has no value for {var}")
+                first_row[var.idx] = len(row_weight)
+                var_start.append(len(row_weight))
+                n_values = var.valuecount()
+                row_weight += [count] * n_values
+                is_true += [k == true_value for k in range(n_values)]
+            for fidx, by_var in learner._stat.items():
+                for varidx, n_true in by_var.items():
+                    if varidx in first_row:
+                        for k, n in enumerate(n_true):
+                            if n:
+                                rows.append(first_row[varidx] + k)
+                                cols.append(fidx)
+                                vals.append(n)
+        shape = (len(row_weight), len(self.mln.formulas))
+        matrix = sparse.csr_matrix((vals, (rows, cols)), shape=shape)
+        return matrix, np.asarray(row_weight), np.asarray(is_true), np.asarray(var_start)
+
+    def _log_p(self, w: Any) -> tuple[np.ndarray, np.ndarray]:
+        """Per-row log-probability and probability of each value given the others."""
+        matrix, _, _, var_start = self._stacked
+        s = matrix @ np.asarray(w, dtype=float)
+        top = np.maximum.reduceat(s, var_start)
+        sizes = np.diff(np.append(var_start, len(s)))
+        shifted = s - np.repeat(top, sizes)
+        log_z = np.log(np.add.reduceat(np.exp(shifted), var_start))
+        log_p = shifted - np.repeat(log_z, sizes)
+        return log_p, np.exp(log_p)
+
+    def _f(self, w: Any) -> float:
+        if self._stacked is None:
+            return sum(c * lrn._f(w) for c, lrn in zip(self.counts, self.learners, strict=True))
+        _, row_weight, is_true, _ = self._stacked
+        log_p, _ = self._log_p(w)
+        return float(np.sum(row_weight[is_true] * log_p[is_true]))
+
+    def _grad(self, w: Any) -> np.ndarray:
+        if self._stacked is None:
+            return sum(c * lrn._grad(w) for c, lrn in zip(self.counts, self.learners,
+                                                          strict=True))
+        matrix, row_weight, is_true, _ = self._stacked
+        _, p = self._log_p(w)
+        return matrix.T @ (row_weight * (is_true - p))
+
+    def _hessian(self, w: Any) -> Any:
+        return sum(c * lrn._hessian(w) for c, lrn in zip(self.counts, self.learners,
+                                                         strict=True))
+
+
+#: Learners whose objective is ``BPLL._f``/``_grad`` over their sufficient statistics.
+_PSEUDO_LIKELIHOOD = (_bpll.BPLL, _bpll.BPLL_CG, _bpll.DPLL, _bpll.DBPLL_CG)
+
+
+def learn_counted(mln: MLN, dbs: list[Database], counts: list[int], method: type,
+                  **params: Any) -> MLN:
+    """``mln.learn(dbs repeated by counts, method)`` grounding each database once.
+
+    What ``MLN.learn`` does for several databases, minus what this project never uses
+    (database files, probability constraints): materialise the MLN over the databases, run
+    the learner, return the materialised MLN with the learned weights.
+    """
+    learned = mln.materialize(*dbs)
+    learned.weights = _CountedDatabaseLearner(learned, dbs, counts, method, **params).run(
+        **params)
+    return learned

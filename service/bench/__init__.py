@@ -3,7 +3,8 @@ process tree on this machine, and the issue's targets beside them.
 
 Parts (each can be run alone with ``--only``): ``recognize`` (``/recognize`` in-process and
 over HTTP, warm and cold), ``mln`` (MLN queries through the adapter, cold and cached, beside
-naive pracmln), ``training`` (MLIRL beside irl-maxent), ``throughput`` (several workers,
+naive pracmln), ``mln-learning`` (MLN weight learning through the adapter beside pracmln's
+own), ``training`` (MLIRL beside irl-maxent), ``throughput`` (several workers,
 concurrent clients, peak RSS).
 """
 
@@ -25,7 +26,7 @@ from .timing import Timing, ratio
 if TYPE_CHECKING:
     from service.api.settings import Settings
 
-PARTS = ("recognize", "mln", "training", "throughput")
+PARTS = ("recognize", "mln", "mln-learning", "training", "throughput")
 WARM = "warm"
 FIRST_SIGHT = "cold: fresh process, each demonstration once"
 CACHE_OFF = "cold: MLN cache off"
@@ -37,6 +38,8 @@ class Options:
     cold_rounds: int = 1
     segments: int = 40
     naive_queries: int = 10
+    learning_demos: int = 4
+    learning_rounds: int = 3
     seconds: float = 20.0
     clients: int = 32
     workers: int = 2
@@ -84,6 +87,9 @@ def run(demos: Sequence[Demonstration], options: Options,
             targets += found
         if "mln" in options.parts:
             report["mln"], found = _mln(demos, options, say)
+            targets += found
+        if "mln-learning" in options.parts:
+            report["mln-learning"], found = _mln_learning(demos, options, say)
             targets += found
         if "training" in options.parts:
             report["training"], found = _training(demos, say)
@@ -185,6 +191,25 @@ def _mln(demos, options: Options, say) -> tuple[dict, list[Target]]:
              "ratios": ratios},
             [Target("cached MLN query vs naive pracmln", ratios["naive / adapter cached"],
                     1000, "x", at_most=False)])
+
+
+def _mln_learning(demos, options: Options, say) -> tuple[dict, list[Target]]:
+    from service.advisor.advisor import Advisor
+
+    from . import mln
+
+    say(f"MLN weight learning ({options.learning_demos} labelled demonstrations, "
+        f"{options.learning_rounds} rounds each way) ...")
+    timings, same, sizes = mln.learning_costs(Advisor.load(), demos, options.learning_demos,
+                                              options.learning_rounds)
+    for t in timings:
+        say("  " + t.row())
+    ratios = {name: ratio(timings[2 * i + 1], timings[2 * i]) for i, name in enumerate(same)}
+    for name, value in ratios.items():
+        say(f"  {name} network ({sizes[name]} databases): naive / adapter {value:,.1f}x, "
+            f"same weights: {'yes' if same[name] else 'NO'}")
+    return ({"timings": [t.as_dict() for t in timings], "naive_over_adapter": ratios,
+             "same_weights": same, "databases": sizes}, [])
 
 
 def _training(demos, say) -> tuple[list[dict], list[Target]]:

@@ -1,12 +1,17 @@
-"""MLN query costs on real segment summaries of the bundled sample: the Action advice cold
-and cached, and single action queries through the adapter (cold, cached) beside the naive use
-of pracmln (a fresh ``MLNQuery`` with default MC-SAT per query)."""
+"""MLN costs on the bundled sample. Queries, on real segment summaries: the Action advice
+cold and cached, and single action queries through the adapter (cold, cached) beside the
+naive use of pracmln (a fresh ``MLNQuery`` with default MC-SAT per query). Weight learning, on
+the training databases ``affirl learn-mln`` builds: the adapter's (equal databases grounded
+once and counted, the pseudo-likelihood vectorised) beside pracmln's own ``MLN.learn``."""
 
 from __future__ import annotations
 
+import time
 from collections.abc import Sequence
+from functools import partial
 
 from service.advisor import mln_evidence as ev
+from service.advisor import mln_training
 from service.advisor.advisor import Advisor
 from service.demonstration import Demonstration
 from service.scae.engine import DEFAULT_MIN_DURATION
@@ -63,3 +68,27 @@ def action_query_costs(advisor: Advisor, segs: Sequence[tuple[dict, SegmentSumma
     return [Timing.of("action query, adapter cold", cold),
             Timing.of("action query, adapter cached", cached),
             Timing.of("action query, naive pracmln (MLNQuery, MC-SAT)", naive)]
+
+
+def learning_costs(advisor: Advisor, demos: Sequence[Demonstration], n_demos: int,
+                   rounds: int) -> tuple[list[Timing], dict[str, bool], dict[str, int]]:
+    """Learning each network from the training databases of the first ``n_demos`` labelled
+    demonstrations with relations, ``rounds`` times each way. Returns the timings, whether
+    both ways learned the same weights, and the number of databases per network."""
+    labelled = [d for d in demos if d.segments and d.relations][:n_demos]
+    data = mln_training.training_set(labelled, partial(ev.object_properties, advisor.ontology))
+    timings, same, sizes = [], {}, {}
+    for name, dbs in (("action", data.action), ("affordance", data.affordance)):
+        texts: dict[bool, str] = {}
+        for naive, how in ((False, "adapter"), (True, "naive pracmln (MLN.learn)")):
+            samples = []
+            for _ in range(rounds):
+                began = time.perf_counter()
+                texts[naive] = mln_training.learn_network(name, dbs, data.domains[name],
+                                                          naive=naive)
+                samples.append(time.perf_counter() - began)
+            timings.append(Timing.of(f"learn {name} network, {how}", samples))
+        # The first line names the method and counts databases; the weights follow it.
+        same[name] = texts[False].split("\n", 1)[1] == texts[True].split("\n", 1)[1]
+        sizes[name] = len(dbs)
+    return timings, same, sizes
