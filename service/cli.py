@@ -40,11 +40,23 @@ def _is_synthetic(path: Path) -> bool:
 def cmd_evaluate(args: argparse.Namespace) -> int:
     from service.evaluation import evaluate, write_json
 
+    recognizer = None
+    if args.contact_events:
+        from functools import partial
+
+        from service.episodes import CONTACT_EVENTS, FeatureSpace
+        from service.recognizer import IntentRecognizer
+
+        if args.method == "nn":
+            raise SystemExit("error: --contact-events adds reward features; the nn baseline "
+                             "has none (use --method likelihood or ahp)")
+        recognizer = partial(IntentRecognizer, method=args.method,
+                             features=FeatureSpace(events=CONTACT_EVENTS))
     report = _load(args.data, args.strict)
     result = evaluate(
         report.demonstrations, protocol=args.protocol, level=args.level, method=args.method,
-        mln_folds=args.mln_folds, progress=not args.quiet, synthetic=_is_synthetic(args.data),
-        cross_fit=args.cross_fit, jobs=args.jobs,
+        mln_folds=args.mln_folds, recognizer=recognizer, progress=not args.quiet,
+        synthetic=_is_synthetic(args.data), cross_fit=args.cross_fit, jobs=args.jobs,
     )
     print(result.table())
     if args.json:
@@ -155,6 +167,10 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--cross-fit", action="store_true",
                     help="below the symbolic level, infer each training demonstration with an "
                          "MLN that did not see its labels either (an MLN per pair of folds)")
+    ev.add_argument("--contact-events", action="store_true",
+                    help="below the symbolic level, also reward the contacts between objects "
+                         "SCAE sees made and broken (and those at the end); off by default: it "
+                         "helped on synthetic data, not on the real sample (see the README)")
     ev.add_argument("--jobs", type=int, metavar="N",
                     help="below the symbolic level, learn N folds' MLNs at once, each in its own "
                          "process (default: one per CPU; 1: one after the other)")

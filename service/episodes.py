@@ -10,6 +10,15 @@ tells some intents apart (stacking from unstacking, microwaving from taking food
 - the *order*: whether another object had already been put in place (placing makes the
   contact between objects that ends a manipulation) when the affordance activated.
 
+Below the symbolic level SCAE also observes, without the MLN's help, when contacts between
+objects are made and broken and whether objects touch when the demonstration ends. With
+``FeatureSpace(events=CONTACT_EVENTS)`` (``affirl evaluate --contact-events``) these *contact
+events* are features of their own (by role and order as well: whether a contact had already
+been made earlier), since their order is what separates stacking from unstacking, whose
+affordances can be the same. Labels carry no relations, so at the symbolic level they stay 0.
+They are off by default: on synthetic data they help much, on the real sample's relations
+they did not (README, "Results").
+
 Affordance pairs that imply each other (pourto/pourable, scrubber/scrubbable, the paper's
 assumption 1) and base actions whose object is not among the tracked ones (moving while the
 key object stays stationary) activate the implied affordance on an anonymous other object.
@@ -25,6 +34,7 @@ from functools import cached_property
 import numpy as np
 
 from irl.camdp import CAMDP, TransitionConflictWarning
+from service.scae.summary import SegmentSummary
 from service.scae.trajectory import SymbolicStep, SymbolicTrajectory
 from service.vocabulary import ACTIONS, REWARD_AFFORDANCES
 
@@ -40,6 +50,8 @@ COMPLEMENT: dict[str, str] = {
 ANONYMOUS = "?"
 END_ACTION = "null"
 KEY, OTHER = "key", "other"
+CONTACT_MADE, CONTACT_BROKEN, IN_CONTACT_AT_END = "contact_made", "contact_broken", "contact_at_end"
+CONTACT_EVENTS: tuple[str, ...] = (CONTACT_MADE, CONTACT_BROKEN, IN_CONTACT_AT_END)
 
 
 @dataclass(frozen=True)
@@ -52,22 +64,29 @@ class Activation:
 
 @dataclass(frozen=True)
 class FeatureSpace:
-    """Reward features: affordances, optionally split by object role and order."""
+    """Reward features: affordances (and, if asked for, contact events), optionally split by
+    object role and order."""
 
     affordances: tuple[str, ...] = REWARD_AFFORDANCES
     ordered: bool = True
+    events: tuple[str, ...] = ()
+
+    @cached_property
+    def kinds(self) -> tuple[str, ...]:
+        """What a feature counts, before role and order: an affordance or a contact event."""
+        return self.affordances + self.events
 
     @cached_property
     def names(self) -> tuple[str, ...]:
         if not self.ordered:
-            return self.affordances
+            return self.kinds
         return tuple(
-            f"{role}:{aff}{'|after' if after else ''}"
-            for role in (KEY, OTHER) for after in (False, True) for aff in self.affordances
+            f"{role}:{kind}{'|after' if after else ''}"
+            for role in (KEY, OTHER) for after in (False, True) for kind in self.kinds
         )
 
     def name(self, activation: Activation) -> str | None:
-        if activation.affordance not in self.affordances:
+        if activation.affordance not in self.kinds:
             return None
         if not self.ordered:
             return activation.affordance
@@ -88,7 +107,8 @@ class FeatureSpace:
         return phi
 
     def affordance_of(self, feature: str) -> str:
-        """The affordance a feature name is about (``key:movable|after`` -> ``movable``)."""
+        """The affordance (or contact event) a feature name is about (``key:movable|after`` ->
+        ``movable``)."""
         return feature.split(":")[-1].split("|")[0]
 
 
@@ -138,6 +158,25 @@ def _soft(step: SymbolicStep, acts: list[Activation], role, placed: set[str]) ->
     return soft + implied
 
 
+def contact_events(
+    summary: SegmentSummary | None, key_object: str | None, made_before: bool, *,
+    at_end: bool = False
+) -> list[Activation]:
+    """The contacts between objects a state makes and breaks (or, ``at_end``, those holding
+    when the demonstration ends), on the key object's contacts or only on others'."""
+    if summary is None:
+        return []
+    flags = [(IN_CONTACT_AT_END, "touches_object")] if at_end else \
+        [(CONTACT_MADE, "object_contact_made"), (CONTACT_BROKEN, "object_contact_broken")]
+    out = []
+    for event, flag in flags:
+        key = key_object in summary.objects and getattr(summary.objects[key_object], flag)
+        other = any(getattr(s, flag) for o, s in summary.objects.items() if o != key_object)
+        if key or other:
+            out.append(Activation(KEY if key else OTHER, event, made_before))
+    return out
+
+
 def _steps(
     trajectory: SymbolicTrajectory, space: FeatureSpace
 ) -> list[tuple[EpisodeState, str, np.ndarray]]:
@@ -145,6 +184,7 @@ def _steps(
     placed: set[str] = set()
     seen: dict[tuple, int] = {}
     progress: set[str] = set()
+    contact_made = False
     focus, previous = key_object or ANONYMOUS, None
     out = []
 
@@ -161,9 +201,12 @@ def _steps(
                              focus_after)
         pairs = step_activations(step)
         acts = [Activation(role(o), a, bool(placed - {o})) for o, a in pairs]
-        phi = space.vector(_soft(step, acts, role, placed) if step.affordance_marginals else acts)
+        contacts = contact_events(step.summary, key_object, contact_made)
+        phi = space.vector(
+            (_soft(step, acts, role, placed) if step.affordance_marginals else acts) + contacts)
         out.append((state, step.action, phi))
-        progress |= {n for n in map(space.name, acts) if n}
+        progress |= {n for n in map(space.name, acts + contacts) if n}
+        contact_made |= any(c.affordance == CONTACT_MADE for c in contacts)
         placed |= {o for o, a in pairs if a == "placeable"}
         if pairs:
             focus = pairs[0][0]
@@ -173,7 +216,9 @@ def _steps(
         # more) where another intent would go on, e.g. arranging vs unstacking.
         focus_after = bool(placed - {focus})
         end = EpisodeState(None, previous, tuple(sorted(progress)), 0, role(focus), focus_after)
-        out.append((end, END_ACTION, space.vector([])))
+        last = trajectory.steps[-1].summary
+        out.append((end, END_ACTION,
+                    space.vector(contact_events(last, key_object, contact_made, at_end=True))))
     return out
 
 

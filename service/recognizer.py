@@ -154,7 +154,8 @@ class IntentRecognizer:
                 "tol": self.tol, "max_iter": self.max_iter, "random_state": self.random_state,
                 "backup": self.backup,
                 "features": {"affordances": list(self.space.affordances),
-                             "ordered": self.space.ordered}}
+                             "ordered": self.space.ordered,
+                             "events": list(self.space.events)}}
 
     def to_dict(self) -> dict:
         """Parameters and fitted weights as plain JSON-ready data."""
@@ -169,8 +170,10 @@ class IntentRecognizer:
     def from_dict(cls, data: dict) -> IntentRecognizer:
         params = dict(data["params"])
         features = params.pop("features")
-        model = cls(features=FeatureSpace(tuple(features["affordances"]), features["ordered"]),
-                    **params)
+        # models stored before contact events could be features have none
+        space = FeatureSpace(tuple(features["affordances"]), features["ordered"],
+                             tuple(features.get("events", ())))
+        model = cls(features=space, **params)
         model.feature_names_ = tuple(data["feature_names"])
         if model.feature_names_ != model.space.names:
             raise ValueError("stored feature names do not match the stored feature space")

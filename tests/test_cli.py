@@ -3,6 +3,8 @@ import shutil
 import subprocess
 import sys
 
+import pytest
+
 from service.cli import main
 from service.data import SAMPLE_DEMOS
 
@@ -43,6 +45,30 @@ def test_evaluate_writes_json_and_prints_a_table(tmp_path, capsys):
     result = json.loads(out.read_text())
     assert result["n"] == 6 and f"{result['n']}" in printed
     assert "picking_objects" in printed
+
+
+def test_evaluate_contact_events_reach_the_recognizer(monkeypatch):
+    from service import evaluation
+    from service.episodes import CONTACT_EVENTS
+
+    seen = {}
+
+    def fake_evaluate(demos, **kwargs):
+        seen.update(kwargs)
+        raise SystemExit(0)
+
+    monkeypatch.setattr(evaluation, "evaluate", fake_evaluate)
+    data = str(SAMPLE_DEMOS / "1204144410.json")
+    with pytest.raises(SystemExit):
+        main(["evaluate", data, "--contact-events", "--method", "ahp", "--quiet"])
+    model = seen["recognizer"]()
+    assert model.method == "ahp" and model.space.events == CONTACT_EVENTS
+    with pytest.raises(SystemExit, match="nn baseline"):
+        main(["evaluate", data, "--contact-events", "--method", "nn"])
+    seen.clear()
+    with pytest.raises(SystemExit):
+        main(["evaluate", data, "--quiet"])
+    assert seen["recognizer"] is None  # evaluate()'s own default
 
 
 def test_bench_mln_part_writes_timings_ratios_and_targets(tmp_path, capsys):

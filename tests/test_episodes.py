@@ -2,13 +2,15 @@ import numpy as np
 
 from service.episodes import (
     ANONYMOUS,
+    CONTACT_EVENTS,
     END_ACTION,
     FeatureSpace,
     build_episodes,
     step_activations,
 )
 from service.scae.engine import SCAE
-from service.scae.trajectory import SymbolicStep
+from service.scae.summary import ObjectSummary, SegmentSummary
+from service.scae.trajectory import SymbolicStep, SymbolicTrajectory
 from service.vocabulary import REWARD_AFFORDANCES
 
 
@@ -65,3 +67,42 @@ def test_alternatives_activate_the_canonical_affordance(sample):
     opening = mdp.features[s0, mdp.action_index("opening")]
     assert opening[space.names.index("key:openable")] == 1.0
     assert mdp.next_state[s0, mdp.action_index("opening")] == -1  # never observed
+
+
+def _contacts(start: int, **flags: bool) -> SegmentSummary:
+    """Two objects whose hand relations stay the same; only their contact with each other
+    changes as ``flags`` say."""
+    def obj() -> ObjectSummary:
+        return ObjectSummary("near", "near", "near", "far", False, False, False, False,
+                             flags.get("touches_object", False),
+                             flags.get("object_contact_made", False),
+                             flags.get("object_contact_broken", False))
+    return SegmentSummary(start, start + 9, {"o1": obj(), "o2": obj()})
+
+
+def _visited(trajectory: SymbolicTrajectory, space: FeatureSpace) -> dict[str, float]:
+    episodes = build_episodes([trajectory], space)
+    s, a = np.array(episodes.demos[0]).T
+    return {n: v for n, v in zip(space.names, episodes.mdp.features[s, a].sum(axis=0),
+                                 strict=True) if v}
+
+
+def test_contact_events_are_reward_features_only_when_asked_for():
+    def trajectory(*summaries: SegmentSummary) -> SymbolicTrajectory:
+        steps = tuple(SymbolicStep(s.start, s.end, "moving", {"o1": "stationary"}, "inference",
+                                   summary=s) for s in summaries)
+        return SymbolicTrajectory("t", "qualitative", {"o1": "plate", "o2": "plate"}, steps)
+
+    stack = trajectory(_contacts(0), _contacts(10, object_contact_made=True,
+                                               touches_object=True))
+    unstack = trajectory(_contacts(0, object_contact_broken=True), _contacts(10))
+    events = FeatureSpace(events=CONTACT_EVENTS)
+    assert len(events.names) == 4 * (len(REWARD_AFFORDANCES) + len(CONTACT_EVENTS))
+    made, broken = _visited(stack, events), _visited(unstack, events)
+    # the key object (o1) takes part in the contact: its role is "key"; the contact holds at
+    # the end of the stack, after one was made
+    assert {"key:contact_made", "key:contact_at_end|after"} <= set(made)
+    assert "key:contact_broken" in broken and not any("made" in n or "end" in n for n in broken)
+    # by default the same trajectories differ in nothing: contacts are not features
+    assert _visited(stack, FeatureSpace()) == _visited(unstack, FeatureSpace())
+    assert FeatureSpace().names == FeatureSpace(events=()).names

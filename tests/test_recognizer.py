@@ -1,6 +1,7 @@
 import numpy as np
 import pytest
 
+from service.episodes import CONTACT_EVENTS, FeatureSpace
 from service.recognizer import IntentRecognizer
 from service.scae.engine import SCAE
 
@@ -58,6 +59,13 @@ def test_fit_is_deterministic_and_round_trips(labelled):
         np.testing.assert_array_equal(a.weights_[intent], b.weights_[intent])
     restored = IntentRecognizer.from_dict(a.to_dict())
     assert restored.rank(trajectories[3]).ranking == a.rank(trajectories[3]).ranking
+    with_events = IntentRecognizer(features=FeatureSpace(events=CONTACT_EVENTS)).fit(
+        trajectories[:6], intents[:6])
+    assert IntentRecognizer.from_dict(with_events.to_dict()).space == with_events.space
+    # a model stored before contact events could be features still loads, without them
+    stored = a.to_dict()
+    del stored["params"]["features"]["events"]
+    assert IntentRecognizer.from_dict(stored).space == a.space
 
 
 def test_bad_parameters_are_refused(labelled):
