@@ -6,7 +6,6 @@ once and counted, the pseudo-likelihood vectorised) beside pracmln's own ``MLN.l
 
 from __future__ import annotations
 
-import time
 from collections.abc import Sequence
 from functools import partial
 
@@ -70,6 +69,11 @@ def action_query_costs(advisor: Advisor, segs: Sequence[tuple[dict, SegmentSumma
             Timing.of("action query, naive pracmln (MLNQuery, MC-SAT)", naive)]
 
 
+def _learn_into(texts: dict[bool, str], name: str, dbs: list[list[str]], domains: dict,
+                naive: bool) -> None:
+    texts[naive] = mln_training.learn_network(name, dbs, domains, naive=naive)
+
+
 def learning_costs(advisor: Advisor, demos: Sequence[Demonstration], n_demos: int,
                    rounds: int) -> tuple[list[Timing], dict[str, bool], dict[str, int]]:
     """Learning each network from the training databases of the first ``n_demos`` labelled
@@ -80,14 +84,10 @@ def learning_costs(advisor: Advisor, demos: Sequence[Demonstration], n_demos: in
     timings, same, sizes = [], {}, {}
     for name, dbs in (("action", data.action), ("affordance", data.affordance)):
         texts: dict[bool, str] = {}
+        learn = partial(_learn_into, texts, name, dbs, data.domains[name])
         for naive, how in ((False, "adapter"), (True, "naive pracmln (MLN.learn)")):
-            samples = []
-            for _ in range(rounds):
-                began = time.perf_counter()
-                texts[naive] = mln_training.learn_network(name, dbs, data.domains[name],
-                                                          naive=naive)
-                samples.append(time.perf_counter() - began)
-            timings.append(Timing.of(f"learn {name} network, {how}", samples))
+            timings.append(Timing.of(f"learn {name} network, {how}",
+                                     durations([naive] * rounds, learn)))
         # The first line names the method and counts databases; the weights follow it.
         same[name] = texts[False].split("\n", 1)[1] == texts[True].split("\n", 1)[1]
         sizes[name] = len(dbs)
