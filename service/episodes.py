@@ -17,7 +17,7 @@ events* are features of their own (by role and order as well: whether a contact 
 been made earlier), since their order is what separates stacking from unstacking, whose
 affordances can be the same. Labels carry no relations, so at the symbolic level they stay 0.
 They are off by default: on synthetic data they help much, on the real sample's relations
-they did not (README, "Results").
+they did not (README, "Evaluation on the bundled sample").
 
 Affordance pairs that imply each other (pourto/pourable, scrubber/scrubbable, the paper's
 assumption 1) and base actions whose object is not among the tracked ones (moving while the
