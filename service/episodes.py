@@ -201,7 +201,8 @@ def _steps(
                              focus_after)
         pairs = step_activations(step)
         acts = [Activation(role(o), a, bool(placed - {o})) for o, a in pairs]
-        contacts = contact_events(step.summary, key_object, contact_made)
+        contacts = (contact_events(step.summary, key_object, contact_made) if space.events
+                    else [])
         phi = space.vector(
             (_soft(step, acts, role, placed) if step.affordance_marginals else acts) + contacts)
         out.append((state, step.action, phi))
@@ -217,8 +218,9 @@ def _steps(
         focus_after = bool(placed - {focus})
         end = EpisodeState(None, previous, tuple(sorted(progress)), 0, role(focus), focus_after)
         last = trajectory.steps[-1].summary
-        out.append((end, END_ACTION,
-                    space.vector(contact_events(last, key_object, contact_made, at_end=True))))
+        at_end = contact_events(last, key_object, contact_made, at_end=True) if space.events \
+            else []
+        out.append((end, END_ACTION, space.vector(at_end)))
     return out
 
 

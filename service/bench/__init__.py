@@ -200,16 +200,18 @@ def _mln_learning(demos, options: Options, say) -> tuple[dict, list[Target]]:
 
     say(f"MLN weight learning ({options.learning_demos} labelled demonstrations, "
         f"{options.learning_rounds} rounds each way) ...")
-    timings, same, sizes = mln.learning_costs(Advisor.load(), demos, options.learning_demos,
-                                              options.learning_rounds)
+    costs = mln.learning_costs(Advisor.load(), demos, options.learning_demos,
+                               options.learning_rounds)
+    timings = [t for c in costs for t in (c.adapter, c.naive)]
     for t in timings:
         say("  " + t.row())
-    ratios = {name: ratio(timings[2 * i + 1], timings[2 * i]) for i, name in enumerate(same)}
-    for name, value in ratios.items():
-        say(f"  {name} network ({sizes[name]} databases): naive / adapter {value:,.1f}x, "
-            f"same weights: {'yes' if same[name] else 'NO'}")
+    ratios = {c.network: ratio(c.naive, c.adapter) for c in costs}
+    for c in costs:
+        say(f"  {c.network} network ({c.databases} databases): naive / adapter "
+            f"{ratios[c.network]:,.1f}x, same weights: {'yes' if c.same_weights else 'NO'}")
     return ({"timings": [t.as_dict() for t in timings], "naive_over_adapter": ratios,
-             "same_weights": same, "databases": sizes}, [])
+             "same_weights": {c.network: c.same_weights for c in costs},
+             "databases": {c.network: c.databases for c in costs}}, [])
 
 
 def _training(demos, say) -> tuple[list[dict], list[Target]]:

@@ -7,6 +7,7 @@ once and counted, the pseudo-likelihood vectorised) beside pracmln's own ``MLN.l
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 from functools import partial
 
 from service.advisor import mln_evidence as ev
@@ -74,21 +75,32 @@ def _learn_into(texts: dict[bool, str], name: str, dbs: list[list[str]], domains
     texts[naive] = mln_training.learn_network(name, dbs, domains, naive=naive)
 
 
+@dataclass(frozen=True)
+class LearningCost:
+    """One network learned both ways from the same databases."""
+
+    network: str
+    databases: int
+    adapter: Timing
+    naive: Timing
+    same_weights: bool
+
+
 def learning_costs(advisor: Advisor, demos: Sequence[Demonstration], n_demos: int,
-                   rounds: int) -> tuple[list[Timing], dict[str, bool], dict[str, int]]:
+                   rounds: int) -> list[LearningCost]:
     """Learning each network from the training databases of the first ``n_demos`` labelled
-    demonstrations with relations, ``rounds`` times each way. Returns the timings, whether
-    both ways learned the same weights, and the number of databases per network."""
+    demonstrations with relations, ``rounds`` times each way."""
     labelled = [d for d in demos if d.segments and d.relations][:n_demos]
     data = mln_training.training_set(labelled, partial(ev.object_properties, advisor.ontology))
-    timings, same, sizes = [], {}, {}
+    costs = []
     for name, dbs in (("action", data.action), ("affordance", data.affordance)):
         texts: dict[bool, str] = {}
         learn = partial(_learn_into, texts, name, dbs, data.domains[name])
-        for naive, how in ((False, "adapter"), (True, "naive pracmln (MLN.learn)")):
-            timings.append(Timing.of(f"learn {name} network, {how}",
-                                     durations([naive] * rounds, learn)))
+        adapter, naive = (Timing.of(f"learn {name} network, {how}",
+                                    durations([flag] * rounds, learn))
+                          for flag, how in ((False, "adapter"),
+                                            (True, "naive pracmln (MLN.learn)")))
         # The first line names the method and counts databases; the weights follow it.
-        same[name] = texts[False].split("\n", 1)[1] == texts[True].split("\n", 1)[1]
-        sizes[name] = len(dbs)
-    return timings, same, sizes
+        same = texts[False].split("\n", 1)[1] == texts[True].split("\n", 1)[1]
+        costs.append(LearningCost(name, len(dbs), adapter, naive, same))
+    return costs
