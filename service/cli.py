@@ -41,17 +41,17 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     from service.evaluation import evaluate, write_json
 
     recognizer = None
-    if args.contact_events:
+    if args.no_contact_events:
         from functools import partial
 
-        from service.episodes import CONTACT_EVENTS, FeatureSpace
+        from service.episodes import FeatureSpace
         from service.recognizer import IntentRecognizer
 
         if args.method == "nn":
-            raise SystemExit("error: --contact-events adds reward features; the nn baseline "
-                             "has none (use --method likelihood or ahp)")
+            raise SystemExit("error: --no-contact-events drops reward features; the nn "
+                             "baseline has none (use --method likelihood or ahp)")
         recognizer = partial(IntentRecognizer, method=args.method,
-                             features=FeatureSpace(events=CONTACT_EVENTS))
+                             features=FeatureSpace(events=()))
     report = _load(args.data, args.strict)
     result = evaluate(
         report.demonstrations, protocol=args.protocol, level=args.level, method=args.method,
@@ -167,10 +167,11 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--cross-fit", action="store_true",
                     help="below the symbolic level, infer each training demonstration with an "
                          "MLN that did not see its labels either (an MLN per pair of folds)")
-    ev.add_argument("--contact-events", action="store_true",
-                    help="below the symbolic level, also reward the contacts between objects "
-                         "SCAE sees made and broken (and those at the end); off by default: it "
-                         "helped on synthetic data, not on the real sample (see the README)")
+    ev.add_argument("--no-contact-events", action="store_true",
+                    help="below the symbolic level, reward affordances only, not also the "
+                         "contacts between objects SCAE sees made and broken (and those at the "
+                         "end); with one training demonstration per intent they cost accuracy "
+                         "on the real sample, with two they gain (see the README)")
     ev.add_argument("--jobs", type=int, metavar="N",
                     help="below the symbolic level, learn N folds' MLNs at once, each in its own "
                          "process (default: one per CPU; 1: one after the other)")

@@ -11,13 +11,15 @@ tells some intents apart (stacking from unstacking, microwaving from taking food
   contact between objects that ends a manipulation) when the affordance activated.
 
 Below the symbolic level SCAE also observes, without the MLN's help, when contacts between
-objects are made and broken and whether objects touch when the demonstration ends. With
-``FeatureSpace(events=CONTACT_EVENTS)`` (``affirl evaluate --contact-events``) these *contact
-events* are features of their own (by role and order as well: whether a contact had already
-been made earlier), since their order is what separates stacking from unstacking, whose
-affordances can be the same. Labels carry no relations, so at the symbolic level they stay 0.
-They are off by default: on synthetic data they help much, on the real sample's relations
-they did not (README, "Evaluation on the bundled sample").
+objects are made and broken and whether objects touch when the demonstration ends. These
+*contact events* are features of their own (by role and order as well: whether a contact had
+already been made earlier), since their order is what separates stacking from unstacking,
+whose affordances can be the same, and microwaving food (the food goes in and stays) from
+taking food (it comes out). Labels carry no relations, so a feature space for trajectories
+without relations has none (:func:`space_for`). ``FeatureSpace(events=())`` (``affirl evaluate
+--no-contact-events``) leaves them out: with a single demonstration per intent they cost
+accuracy on the real sample's relations, with two they gain (README, "Evaluation on the
+bundled sample").
 
 Affordance pairs that imply each other (pourto/pourable, scrubber/scrubbable, the paper's
 assumption 1) and base actions whose object is not among the tracked ones (moving while the
@@ -28,7 +30,7 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Hashable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 
 import numpy as np
@@ -64,12 +66,12 @@ class Activation:
 
 @dataclass(frozen=True)
 class FeatureSpace:
-    """Reward features: affordances (and, if asked for, contact events), optionally split by
-    object role and order."""
+    """Reward features: affordances and contact events, optionally split by object role and
+    order."""
 
     affordances: tuple[str, ...] = REWARD_AFFORDANCES
     ordered: bool = True
-    events: tuple[str, ...] = ()
+    events: tuple[str, ...] = CONTACT_EVENTS
 
     @cached_property
     def kinds(self) -> tuple[str, ...]:
@@ -160,21 +162,28 @@ def _soft(step: SymbolicStep, acts: list[Activation], role, placed: set[str]) ->
 
 def contact_events(
     summary: SegmentSummary | None, key_object: str | None, made_before: bool, *,
-    at_end: bool = False
+    previous: SegmentSummary | None = None, at_end: bool = False
 ) -> list[Activation]:
     """The contacts between objects a state makes and breaks (or, ``at_end``, those holding
-    when the demonstration ends), on the key object's contacts or only on others'."""
+    when the demonstration ends), on the key object's contacts or only on others'.
+
+    A state's contact is whether the object touches another for most of the state; a contact
+    is made (broken) where it holds in this state and not in the ``previous`` one (or the
+    reverse). Comparing whole states, not the frames at their edges, keeps the events when a
+    state's edge and a contact's change are a few frames apart (SCAE cuts states where any
+    relation changes, after removing flicker). The first state makes and breaks nothing."""
     if summary is None:
         return []
-    flags = [(IN_CONTACT_AT_END, "touches_object")] if at_end else \
-        [(CONTACT_MADE, "object_contact_made"), (CONTACT_BROKEN, "object_contact_broken")]
-    out = []
-    for event, flag in flags:
-        key = key_object in summary.objects and getattr(summary.objects[key_object], flag)
-        other = any(getattr(s, flag) for o, s in summary.objects.items() if o != key_object)
-        if key or other:
-            out.append(Activation(KEY if key else OTHER, event, made_before))
-    return out
+    touching = {o for o, s in summary.objects.items() if s.touches_object}
+    if at_end:
+        changed = {IN_CONTACT_AT_END: touching}
+    elif previous is None:
+        return []
+    else:
+        before = {o for o, s in previous.objects.items() if s.touches_object}
+        changed = {CONTACT_MADE: touching - before, CONTACT_BROKEN: before - touching}
+    return [Activation(KEY if key_object in objects else OTHER, event, made_before)
+            for event, objects in changed.items() if objects]
 
 
 def _steps(
@@ -186,6 +195,7 @@ def _steps(
     progress: set[str] = set()
     contact_made = False
     focus, previous = key_object or ANONYMOUS, None
+    before: SegmentSummary | None = None
     out = []
 
     def role(obj: str) -> str:
@@ -201,8 +211,8 @@ def _steps(
                              focus_after)
         pairs = step_activations(step)
         acts = [Activation(role(o), a, bool(placed - {o})) for o, a in pairs]
-        contacts = (contact_events(step.summary, key_object, contact_made) if space.events
-                    else [])
+        contacts = (contact_events(step.summary, key_object, contact_made, previous=before)
+                    if space.events else [])
         phi = space.vector(
             (_soft(step, acts, role, placed) if step.affordance_marginals else acts) + contacts)
         out.append((state, step.action, phi))
@@ -212,6 +222,7 @@ def _steps(
         if pairs:
             focus = pairs[0][0]
         previous = step.action
+        before = step.summary
     if out:
         # The end of a demonstration is a choice too: the demonstrator stops (does nothing
         # more) where another intent would go on, e.g. arranging vs unstacking.
@@ -222,6 +233,14 @@ def _steps(
             else []
         out.append((end, END_ACTION, space.vector(at_end)))
     return out
+
+
+def space_for(trajectories: Sequence[SymbolicTrajectory], space: FeatureSpace) -> FeatureSpace:
+    """``space`` as it applies to ``trajectories``: without contact events when no step has
+    relations to see them in (labelled segments only), where they would always be 0."""
+    if space.events and not any(step.summary for t in trajectories for step in t.steps):
+        return replace(space, events=())
+    return space
 
 
 @dataclass

@@ -261,8 +261,11 @@ def evaluate(
         fold_rows.append({"test": usable[test[0]].subject if used == "loso" else usable[test[0]].id,
                           "n": len(test), "accuracy": correct / len(test)})
     bar.close()
-    # The rewards to show: each intent learned from all the evaluated demonstrations.
-    final = IntentRecognizer().fit(trajectories[0], [d.intent for d in usable])
+    # The rewards to show: each intent learned from all the evaluated demonstrations (by the
+    # evaluated recognizer; a baseline learns none, so the default one shows them).
+    shown = make()
+    final = (shown if isinstance(shown, IntentRecognizer) else IntentRecognizer()).fit(
+        trajectories[0], [d.intent for d in usable])
     return _summarise(used, level, method, predictions, fold_rows, skipped, notes, synthetic,
                       final)
 

@@ -20,7 +20,7 @@ from irl.camdp import CAMDP
 from irl.hir.recognizer import Ranking, rank_by_ahp, rank_by_likelihood
 from irl.mlirl import MLIRL
 from service.advisor.advisor import Advisor, IntentAdvice
-from service.episodes import Episodes, FeatureSpace, build_episodes
+from service.episodes import Episodes, FeatureSpace, build_episodes, space_for
 from service.scae.trajectory import SymbolicTrajectory
 
 METHODS = ("likelihood", "ahp")
@@ -52,7 +52,9 @@ class IntentRecognizer:
         gamma: discount of the CA-MDP.
         l2: ridge penalty pulling the weights towards the Reward advice (keeps features that
             few demonstrations touch near their advised value).
-        features: the reward feature space (affordances, by role and order by default).
+        features: the reward feature space (affordances and contact events, by role and
+            order, by default); fitted on trajectories without relations (labels only) it
+            has no contact events (``space_``).
         reward_advisor: what gives the Reward advice (anything with the signature of
             :meth:`Advisor.reward_advice`, e.g. a remote Advisor's client); default: the
             in-process Advisor.
@@ -83,10 +85,6 @@ class IntentRecognizer:
         self.reward_advisor = reward_advisor
         self.backup = backup
 
-    @property
-    def space(self) -> FeatureSpace:
-        return self.features or FeatureSpace()
-
     def _learner(self) -> MLIRL:
         return MLIRL(beta=self.beta, gamma=self.gamma, l2=self.l2, tol=self.tol,
                      max_iter=self.max_iter, random_state=self.random_state,
@@ -110,17 +108,19 @@ class IntentRecognizer:
                 by_intent[intent].append(trajectory)
         if not by_intent:
             raise ValueError("no trajectory with steps to learn from")
+        self.space_ = space_for([t for ts in by_intent.values() for t in ts],
+                                self.features or FeatureSpace())
         self.weights_: dict[str, np.ndarray] = {}
         self.training_summary_: dict[str, dict] = {}
         for intent in sorted(by_intent):
-            episodes = build_episodes(by_intent[intent], self.space, self.gamma)
+            episodes = build_episodes(by_intent[intent], self.space_, self.gamma)
             self.weights_[intent] = self._fit_weights(episodes)
             self.training_summary_[intent] = {
                 "demonstrations": len(by_intent[intent]),
                 "states": episodes.mdp.n_states,
                 "steps": sum(len(d) for d in episodes.demos),
             }
-        self.feature_names_ = self.space.names
+        self.feature_names_ = self.space_.names
         self.intent_advice_: IntentAdvice = Advisor.intent_advice(self.weights_,
                                                                   self.feature_names_)
         return self
@@ -133,7 +133,7 @@ class IntentRecognizer:
             raise ValueError(f"trajectory of {trajectory.demonstration_id!r} has no steps")
         began = time.perf_counter()
         # The reward is over features, so the MDP this demonstration needs is built on the fly.
-        episodes = build_episodes([trajectory], self.space, self.gamma)
+        episodes = build_episodes([trajectory], self.space_, self.gamma)
         own = self._fit_weights(episodes)
         if method == "likelihood":
             ranking = rank_by_likelihood(episodes.mdp, episodes.demos[0], self.weights_,
@@ -152,15 +152,16 @@ class IntentRecognizer:
     def get_params(self) -> dict:
         return {"method": self.method, "beta": self.beta, "gamma": self.gamma, "l2": self.l2,
                 "tol": self.tol, "max_iter": self.max_iter, "random_state": self.random_state,
-                "backup": self.backup,
-                "features": {"affordances": list(self.space.affordances),
-                             "ordered": self.space.ordered,
-                             "events": list(self.space.events)}}
+                "backup": self.backup, "features": self.features}
 
     def to_dict(self) -> dict:
-        """Parameters and fitted weights as plain JSON-ready data."""
+        """Parameters (the feature space as fitted) and fitted weights as plain JSON-ready
+        data."""
+        space = self.space_
+        features = {"affordances": list(space.affordances), "ordered": space.ordered,
+                    "events": list(space.events)}
         return {
-            "params": self.get_params(),
+            "params": self.get_params() | {"features": features},
             "weights": {i: w.tolist() for i, w in self.weights_.items()},
             "feature_names": list(self.feature_names_),
             "training": self.training_summary_,
@@ -174,8 +175,9 @@ class IntentRecognizer:
         space = FeatureSpace(tuple(features["affordances"]), features["ordered"],
                              tuple(features.get("events", ())))
         model = cls(features=space, **params)
+        model.space_ = space
         model.feature_names_ = tuple(data["feature_names"])
-        if model.feature_names_ != model.space.names:
+        if model.feature_names_ != space.names:
             raise ValueError("stored feature names do not match the stored feature space")
         model.weights_ = {i: np.asarray(w, dtype=float) for i, w in data["weights"].items()}
         model.training_summary_ = data.get("training", {})

@@ -544,7 +544,7 @@ def test_remote_advisor_gives_the_in_process_answers(client: TestClient) -> None
         from service.episodes import build_episodes
 
         trajectory = backend.scae.trajectory(demo, "symbolic")
-        episodes = build_episodes([trajectory], rec.space, rec.gamma)
+        episodes = build_episodes([trajectory], rec.space_, rec.gamma)
         walk = episodes.demos[0]
         assert (local.reward_advice(episodes.mdp, walk) ==
                 remote.reward_advice(episodes.mdp, walk)).all()

@@ -47,9 +47,8 @@ def test_evaluate_writes_json_and_prints_a_table(tmp_path, capsys):
     assert "picking_objects" in printed
 
 
-def test_evaluate_contact_events_reach_the_recognizer(monkeypatch):
+def test_evaluate_without_contact_events_reaches_the_recognizer(monkeypatch):
     from service import evaluation
-    from service.episodes import CONTACT_EVENTS
 
     seen = {}
 
@@ -60,11 +59,11 @@ def test_evaluate_contact_events_reach_the_recognizer(monkeypatch):
     monkeypatch.setattr(evaluation, "evaluate", fake_evaluate)
     data = str(SAMPLE_DEMOS / "1204144410.json")
     with pytest.raises(SystemExit):
-        main(["evaluate", data, "--contact-events", "--method", "ahp", "--quiet"])
+        main(["evaluate", data, "--no-contact-events", "--method", "ahp", "--quiet"])
     model = seen["recognizer"]()
-    assert model.method == "ahp" and model.space.events == CONTACT_EVENTS
+    assert model.method == "ahp" and model.features.events == ()
     with pytest.raises(SystemExit, match="nn baseline"):
-        main(["evaluate", data, "--contact-events", "--method", "nn"])
+        main(["evaluate", data, "--no-contact-events", "--method", "nn"])
     seen.clear()
     with pytest.raises(SystemExit):
         main(["evaluate", data, "--quiet"])

@@ -6,6 +6,7 @@ from service.episodes import (
     END_ACTION,
     FeatureSpace,
     build_episodes,
+    space_for,
     step_activations,
 )
 from service.scae.engine import SCAE
@@ -27,8 +28,8 @@ def test_activations_include_implied_affordances():
 
 
 def test_paper_feature_space_is_the_nine_affordances():
-    assert FeatureSpace(ordered=False).names == REWARD_AFFORDANCES
-    assert len(FeatureSpace().names) == 4 * len(REWARD_AFFORDANCES)
+    assert FeatureSpace(ordered=False, events=()).names == REWARD_AFFORDANCES
+    assert len(FeatureSpace(events=()).names) == 4 * len(REWARD_AFFORDANCES)
 
 
 def _features(demo, space):
@@ -69,14 +70,13 @@ def test_alternatives_activate_the_canonical_affordance(sample):
     assert mdp.next_state[s0, mdp.action_index("opening")] == -1  # never observed
 
 
-def _contacts(start: int, **flags: bool) -> SegmentSummary:
-    """Two objects whose hand relations stay the same; only their contact with each other
-    changes as ``flags`` say."""
+def _contacts(start: int, touching: bool) -> SegmentSummary:
+    """Two objects whose hand relations stay the same and that touch each other for most of
+    the state or not. No contact changes between the state's first and last frames (as when a
+    state's edge and a contact's change are a few frames apart): events must not need that."""
     def obj() -> ObjectSummary:
         return ObjectSummary("near", "near", "near", "far", False, False, False, False,
-                             flags.get("touches_object", False),
-                             flags.get("object_contact_made", False),
-                             flags.get("object_contact_broken", False))
+                             touching, False, False)
     return SegmentSummary(start, start + 9, {"o1": obj(), "o2": obj()})
 
 
@@ -87,22 +87,33 @@ def _visited(trajectory: SymbolicTrajectory, space: FeatureSpace) -> dict[str, f
                                  strict=True) if v}
 
 
-def test_contact_events_are_reward_features_only_when_asked_for():
+def test_contact_events_are_reward_features_made_and_broken_between_states():
     def trajectory(*summaries: SegmentSummary) -> SymbolicTrajectory:
         steps = tuple(SymbolicStep(s.start, s.end, "moving", {"o1": "stationary"}, "inference",
                                    summary=s) for s in summaries)
         return SymbolicTrajectory("t", "qualitative", {"o1": "plate", "o2": "plate"}, steps)
 
-    stack = trajectory(_contacts(0), _contacts(10, object_contact_made=True,
-                                               touches_object=True))
-    unstack = trajectory(_contacts(0, object_contact_broken=True), _contacts(10))
-    events = FeatureSpace(events=CONTACT_EVENTS)
-    assert len(events.names) == 4 * (len(REWARD_AFFORDANCES) + len(CONTACT_EVENTS))
-    made, broken = _visited(stack, events), _visited(unstack, events)
+    stack = trajectory(_contacts(0, False), _contacts(10, True))
+    unstack = trajectory(_contacts(0, True), _contacts(10, False))
+    space = FeatureSpace()
+    assert space.events == CONTACT_EVENTS
+    assert len(space.names) == 4 * (len(REWARD_AFFORDANCES) + len(CONTACT_EVENTS))
+    made, broken = _visited(stack, space), _visited(unstack, space)
     # the key object (o1) takes part in the contact: its role is "key"; the contact holds at
     # the end of the stack, after one was made
     assert {"key:contact_made", "key:contact_at_end|after"} <= set(made)
     assert "key:contact_broken" in broken and not any("made" in n or "end" in n for n in broken)
-    # by default the same trajectories differ in nothing: contacts are not features
-    assert _visited(stack, FeatureSpace()) == _visited(unstack, FeatureSpace())
-    assert FeatureSpace().names == FeatureSpace(events=()).names
+    # a contact that holds from the first state on is no event until the end
+    resting = _visited(trajectory(_contacts(0, True), _contacts(10, True)), space)
+    assert [n for n in resting if "contact" in n] == ["key:contact_at_end"]
+    # without contact events the same trajectories differ in nothing
+    affordances_only = FeatureSpace(events=())
+    assert _visited(stack, affordances_only) == _visited(unstack, affordances_only)
+
+
+def test_a_space_for_labelled_trajectories_has_no_contact_events(sample):
+    labelled = [SCAE().trajectory(d) for d in sample if d.segments][:3]
+    assert space_for(labelled, FeatureSpace()) == FeatureSpace(events=())
+    with_relations = SymbolicTrajectory("t", "qualitative", {"o1": "plate"}, (
+        SymbolicStep(0, 9, "moving", {"o1": "movable"}, "inference", summary=_contacts(0, True)),))
+    assert space_for([*labelled, with_relations], FeatureSpace()) == FeatureSpace()

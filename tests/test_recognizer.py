@@ -1,9 +1,12 @@
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
 from service.episodes import CONTACT_EVENTS, FeatureSpace
 from service.recognizer import IntentRecognizer
 from service.scae.engine import SCAE
+from service.scae.summary import ObjectSummary, SegmentSummary
 
 
 @pytest.fixture(scope="module")
@@ -59,13 +62,19 @@ def test_fit_is_deterministic_and_round_trips(labelled):
         np.testing.assert_array_equal(a.weights_[intent], b.weights_[intent])
     restored = IntentRecognizer.from_dict(a.to_dict())
     assert restored.rank(trajectories[3]).ranking == a.rank(trajectories[3]).ranking
-    with_events = IntentRecognizer(features=FeatureSpace(events=CONTACT_EVENTS)).fit(
-        trajectories[:6], intents[:6])
-    assert IntentRecognizer.from_dict(with_events.to_dict()).space == with_events.space
+    # labels carry no relations: a model fitted on them has no contact events
+    assert a.space_ == FeatureSpace(events=()) and restored.space_ == a.space_
+    observed = SegmentSummary(0, 9, {"o1": ObjectSummary(
+        "touch", "near", "touch", "far", True, False, True, False, True, True, False)})
+    with_relations = [replace(t, steps=tuple(replace(s, summary=observed) for s in t.steps))
+                      for t in trajectories[:6]]
+    with_events = IntentRecognizer().fit(with_relations, intents[:6])
+    assert with_events.space_.events == CONTACT_EVENTS
+    assert IntentRecognizer.from_dict(with_events.to_dict()).space_ == with_events.space_
     # a model stored before contact events could be features still loads, without them
     stored = a.to_dict()
     del stored["params"]["features"]["events"]
-    assert IntentRecognizer.from_dict(stored).space == a.space
+    assert IntentRecognizer.from_dict(stored).space_ == a.space_
 
 
 def test_bad_parameters_are_refused(labelled):

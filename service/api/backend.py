@@ -89,7 +89,7 @@ from service.api.problems import (
 from service.api.settings import Settings
 from service.api.store import ModelStore, atomic_write
 from service.demonstration import Demonstration, RelationFrame
-from service.episodes import FeatureSpace, build_episodes
+from service.episodes import FeatureSpace, build_episodes, space_for
 from service.models import IntentModel, ModelLevelUnavailable, eligible, train_model
 from service.recognizer import IntentRecognizer
 from service.runtime import single_threaded_blas
@@ -710,8 +710,11 @@ class Backend:
             recognizer.reward_advisor = self.advisor
         return model
 
-    def _recognizer_factory(self, method: str) -> Callable[[], IntentRecognizer]:
-        return lambda: IntentRecognizer(method=method, reward_advisor=self.advisor)
+    def _recognizer_factory(self, method: str, contact_events: bool = True
+                            ) -> Callable[[], IntentRecognizer]:
+        features = FeatureSpace() if contact_events else FeatureSpace(events=())
+        return lambda: IntentRecognizer(method=method, features=features,
+                                        reward_advisor=self.advisor)
 
     # -- the default model ------------------------------------------------------------------
     def _prepare(self) -> None:
@@ -762,10 +765,12 @@ class Backend:
             self.default.state = "ready"
 
     def _fingerprint(self, levels: Iterable[str]) -> str:
-        """What the default model was trained with beyond the (fixed) sample: the learned
-        MLNs when a level below the symbolic one is there. When they are re-learned, the
-        next start retrains the default model instead of serving a stale one."""
+        """What the default model was trained with beyond the (fixed) sample: the reward
+        feature space and, when a level below the symbolic one is there, the learned MLNs.
+        When one changes, the next start retrains the default model instead of serving a
+        stale one."""
         digest = hashlib.sha256(b"default-model/v1")
+        digest.update(repr(FeatureSpace()).encode())
         if any(lv != "symbolic" for lv in levels) and isinstance(self.advisor,
                                                                    InProcessAdvisor):
             rules = self.settings.rules_dir or RULES_DIR
@@ -910,7 +915,7 @@ class Backend:
             model = train_model(
                 req.demonstrations, self.advisor if needs_advisor else None,  # type: ignore
                 model_id=req.id, levels=list(usable), description=req.description,
-                recognizer=self._recognizer_factory(req.method),
+                recognizer=self._recognizer_factory(req.method, req.contact_events),
                 progress=lambda message: self.jobs.report(job, message),
             )
             entry = self.store.save(model)
@@ -1094,7 +1099,7 @@ class Backend:
                 self.check_object_types(demo, where)
                 demo = demo.without_labels()
             trajectories.append(self.scae.trajectory(demo, level))  # type: ignore[arg-type]
-        space = FeatureSpace()
+        space = space_for(trajectories, FeatureSpace())
         episodes = build_episodes(trajectories, space)
         walks = [d for d in episodes.demos if d]
         if not walks:

@@ -340,6 +340,10 @@ class TrainRequest(Request):
         None, description="levels to train (default: every level the demonstrations carry)")
     description: Annotated[str, Field(max_length=500)] = ""
     method: Method = Field("ahp", description="the model's default ranking method")
+    contact_events: bool = Field(
+        True, description="below the symbolic level, also reward the contacts between objects "
+        "SCAE sees made and broken and those holding at the end; with one demonstration per "
+        "intent they cost accuracy on real relations, with two they gain (README)")
     replace: bool = Field(False, description="replace a stored model with the same id")
 
 

@@ -176,6 +176,9 @@ def test_concurrent_requests_while_a_model_trains(served: Server) -> None:
     assert job["state"] == "succeeded", job
     r = recognize(served.http, "0510180342", model="under-load", level="qualitative")
     assert r.status_code == 200, r.text
+    # trained with the default features: contact events too
+    level = served.http.get("/models/under-load").json()["levels"]["qualitative"]
+    assert "key:contact_made" in level["feature_names"]
 
 
 # -- crash safety ------------------------------------------------------------------------------

@@ -65,7 +65,10 @@ def server(store: Path, tmp_path_factory):
 def qualitative_model(server) -> dict:
     """A model trained over HTTP at the qualitative level (SCAE + the MLN), once."""
     http = server["server"].http
+    # One demonstration per intent: the regime where the README measured that contact events
+    # cost accuracy, so this model leaves them out as the README advises.
     body = {"id": "qual", "levels": ["qualitative"], "method": "likelihood",
+            "contact_events": False,
             "demonstrations": [DEMOS[i] for i in QUALITATIVE_TRAIN],
             "description": "four intents, relations only"}
     r = http.post("/models", json=body, headers=HEADERS)
@@ -123,6 +126,7 @@ def test_train_a_qualitative_model_and_recognise_with_it(server, qualitative_mod
     assert any("qualitative" in p for p in qualitative_model["progress"])
     detail = http.get("/models/qual").json()
     assert detail["intents"] == sorted(QUALITATIVE_TEST)
+    assert not any("contact" in f for f in detail["levels"]["qualitative"]["feature_names"])
     correct = 0
     for intent, demo_id in QUALITATIVE_TEST.items():
         answer = recognize(http, demo_id, model="qual", level="qualitative")

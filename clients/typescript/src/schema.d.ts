@@ -1124,6 +1124,12 @@ export interface components {
              */
             method: "likelihood" | "ahp";
             /**
+             * Contact Events
+             * @description below the symbolic level, also reward the contacts between objects SCAE sees made and broken and those holding at the end; with one demonstration per intent they cost accuracy on real relations, with two they gain (README)
+             * @default true
+             */
+            contact_events: boolean;
+            /**
              * Replace
              * @description replace a stored model with the same id
              * @default false

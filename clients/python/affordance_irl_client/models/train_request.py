@@ -26,6 +26,9 @@ class TrainRequest:
             demonstrations carry)
         description (str | Unset):  Default: ''.
         method (TrainRequestMethod | Unset): the model's default ranking method Default: TrainRequestMethod.AHP.
+        contact_events (bool | Unset): below the symbolic level, also reward the contacts between objects SCAE sees made
+            and broken and those holding at the end; with one demonstration per intent they cost accuracy on real relations,
+            with two they gain (README) Default: True.
         replace (bool | Unset): replace a stored model with the same id Default: False.
     """
 
@@ -34,6 +37,7 @@ class TrainRequest:
     levels: list[TrainRequestLevelsType0Item] | None | Unset = UNSET
     description: str | Unset = ""
     method: TrainRequestMethod | Unset = TrainRequestMethod.AHP
+    contact_events: bool | Unset = True
     replace: bool | Unset = False
 
     def to_dict(self) -> dict[str, Any]:
@@ -62,6 +66,8 @@ class TrainRequest:
         if not isinstance(self.method, Unset):
             method = self.method.value
 
+        contact_events = self.contact_events
+
         replace = self.replace
 
         field_dict: dict[str, Any] = {}
@@ -78,6 +84,8 @@ class TrainRequest:
             field_dict["description"] = description
         if method is not UNSET:
             field_dict["method"] = method
+        if contact_events is not UNSET:
+            field_dict["contact_events"] = contact_events
         if replace is not UNSET:
             field_dict["replace"] = replace
 
@@ -128,6 +136,8 @@ class TrainRequest:
         else:
             method = TrainRequestMethod(_method)
 
+        contact_events = d.pop("contact_events", UNSET)
+
         replace = d.pop("replace", UNSET)
 
         train_request = cls(
@@ -136,6 +146,7 @@ class TrainRequest:
             levels=levels,
             description=description,
             method=method,
+            contact_events=contact_events,
             replace=replace,
         )
 
