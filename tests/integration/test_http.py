@@ -41,6 +41,16 @@ QUALITATIVE_TEST = {"taking_food": "0510180342", "cleaning_objects": "0510181415
                     "making_cereal": "1204142500", "having_meal": "0510182137"}
 
 
+
+def qualitative_request() -> dict:
+    """The qualitative model's training request. One demonstration per intent is the regime
+    where the README measured that contact events cost accuracy, so the model leaves them out
+    as the README advises."""
+    return {"id": "qual", "levels": ["qualitative"], "method": "likelihood",
+            "contact_events": False, "demonstrations": [DEMOS[i] for i in QUALITATIVE_TRAIN],
+            "description": "four intents, relations only"}
+
+
 def server_at(store: Path, log: Path, *args: str, **kwargs) -> Server:
     """A server with this module's key and small limits (so the limit tests stay small)."""
     limits = {"AFFIRL_MAX_BODY": str(MAX_BODY), "AFFIRL_MAX_FRAMES": str(MAX_FRAMES)}
@@ -65,13 +75,7 @@ def server(store: Path, tmp_path_factory):
 def qualitative_model(server) -> dict:
     """A model trained over HTTP at the qualitative level (SCAE + the MLN), once."""
     http = server["server"].http
-    # One demonstration per intent: the regime where the README measured that contact events
-    # cost accuracy, so this model leaves them out as the README advises.
-    body = {"id": "qual", "levels": ["qualitative"], "method": "likelihood",
-            "contact_events": False,
-            "demonstrations": [DEMOS[i] for i in QUALITATIVE_TRAIN],
-            "description": "four intents, relations only"}
-    r = http.post("/models", json=body, headers=HEADERS)
+    r = http.post("/models", json=qualitative_request(), headers=HEADERS)
     assert r.status_code == 202, r.text
     job = wait_job(http, r.json())
     assert job["state"] == "succeeded", job
@@ -321,10 +325,7 @@ def test_a_separate_advisor_service_gives_the_same_answers(server, qualitative_m
         try:
             ready = learner.wait_ready()
             assert ready["checks"]["advisor"]["kind"] == f"remote {advisor.url}"
-            body = {"id": "qual", "levels": ["qualitative"], "method": "likelihood",
-                    "demonstrations": [DEMOS[i] for i in QUALITATIVE_TRAIN],
-                    "description": "four intents, relations only"}
-            r = learner.http.post("/models", json=body, headers=HEADERS)
+            r = learner.http.post("/models", json=qualitative_request(), headers=HEADERS)
             assert r.status_code == 202, r.text
             assert wait_job(learner.http, r.json())["state"] == "succeeded"
             local = server["server"].http
