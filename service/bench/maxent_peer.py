@@ -20,7 +20,7 @@ from irl_maxent import optimizer as optim
 from irl_maxent.trajectory import Trajectory
 
 from irl.camdp import CAMDP
-from service.episodes import FeatureSpace, build_episodes
+from service.episodes import FeatureSpace, build_episodes, space_for
 from service.scae.trajectory import SymbolicTrajectory
 
 
@@ -70,10 +70,6 @@ class MaxEntRecognizer:
         self.eps = eps
         self.max_iter = max_iter
 
-    @property
-    def space(self) -> FeatureSpace:
-        return self.features or FeatureSpace()
-
     def _irl(self, mdp: CAMDP, demos: Sequence[Sequence[tuple[int, int]]]) -> np.ndarray:
         p, features, terminal = expand(mdp)
         trajectories = [_trajectory(mdp, d, terminal) for d in demos if d]
@@ -96,14 +92,17 @@ class MaxEntRecognizer:
         for trajectory, intent in zip(trajectories, intents, strict=True):
             if trajectory.steps:
                 by_intent[intent].append(trajectory)
+        # the recognizer's feature space for the same trajectories, so both learn on one
+        self.space_ = space_for([t for ts in by_intent.values() for t in ts],
+                                self.features or FeatureSpace())
         self.weights_ = {}
         for intent in sorted(by_intent):
-            episodes = build_episodes(by_intent[intent], self.space, self.gamma)
+            episodes = build_episodes(by_intent[intent], self.space_, self.gamma)
             self.weights_[intent] = self._irl(episodes.mdp, episodes.demos)
         return self
 
     def log_likelihoods(self, trajectory: SymbolicTrajectory) -> dict[str, float]:
-        episodes = build_episodes([trajectory], self.space, self.gamma)
+        episodes = build_episodes([trajectory], self.space_, self.gamma)
         mdp, demo = episodes.mdp, episodes.demos[0]
         p, features, terminal = expand(mdp)
         out = {}
