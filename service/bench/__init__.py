@@ -194,13 +194,13 @@ def _mln(demos, options: Options, say) -> tuple[dict, list[Target]]:
 
 
 def _mln_learning(demos, options: Options, say) -> tuple[dict, list[Target]]:
-    from service.advisor.advisor import Advisor
+    from service.advisor.ontology import OntologyKB
 
     from . import mln
 
     say(f"MLN weight learning ({options.learning_demos} labelled demonstrations, "
         f"{options.learning_rounds} rounds each way) ...")
-    costs = mln.learning_costs(Advisor.load(), demos, options.learning_demos,
+    costs = mln.learning_costs(OntologyKB.load(), demos, options.learning_demos,
                                options.learning_rounds)
     timings = [t for c in costs for t in (c.adapter, c.naive)]
     for t in timings:

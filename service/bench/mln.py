@@ -13,6 +13,7 @@ from functools import partial
 from service.advisor import mln_evidence as ev
 from service.advisor import mln_training
 from service.advisor.advisor import Advisor
+from service.advisor.ontology import OntologyKB
 from service.demonstration import Demonstration
 from service.scae.engine import DEFAULT_MIN_DURATION
 from service.scae.summary import RelationTracks, SegmentSummary, segment_spans, span_summaries
@@ -86,12 +87,12 @@ class LearningCost:
     same_weights: bool
 
 
-def learning_costs(advisor: Advisor, demos: Sequence[Demonstration], n_demos: int,
+def learning_costs(ontology: OntologyKB, demos: Sequence[Demonstration], n_demos: int,
                    rounds: int) -> list[LearningCost]:
     """Learning each network from the training databases of the first ``n_demos`` labelled
     demonstrations with relations, ``rounds`` times each way."""
     labelled = [d for d in demos if d.segments and d.relations][:n_demos]
-    data = mln_training.training_set(labelled, partial(ev.object_properties, advisor.ontology))
+    data = mln_training.training_set(labelled, partial(ev.object_properties, ontology))
     costs = []
     for name, dbs in (("action", data.action), ("affordance", data.affordance)):
         texts: dict[bool, str] = {}
