@@ -222,9 +222,12 @@ def evaluate(
         notes.append(f"{skipped} demonstrations lack an intent or the {LEVEL_PARTS[level]} the "
                      f"{level} level needs and were skipped")
     if len(usable) < 2:
+        elsewhere = [f"--level {other} ({n})" for other in LEVELS if other != level
+                     and (n := sum(eligible(d, other) for d in demos)) >= 2]
+        hint = f"; these could be evaluated with {' or '.join(elsewhere)}" if elsewhere else ""
         raise ValueError(
             f"{len(usable)} of {len(demos)} demonstrations carry an intent and the "
-            f"{LEVEL_PARTS[level]} the {level} level needs: nothing to cross-validate"
+            f"{LEVEL_PARTS[level]} the {level} level needs: nothing to cross-validate{hint}"
         )
     if level != "symbolic":
         ontology = ontology or OntologyKB.load()

@@ -60,6 +60,13 @@ def test_unknown_level_and_no_jobs_are_refused(sample):
         evaluate(sample, level="qualitative", jobs=0, progress=False)
 
 
+def test_a_level_the_data_lacks_names_the_levels_it_has(sample):
+    labels_only = [d.model_copy(update={"relations": []}) for d in sample]
+    with pytest.raises(ValueError, match=r"nothing to cross-validate; these could be "
+                                         r"evaluated with --level symbolic \(28\)$"):
+        evaluate(labels_only, level="qualitative", progress=False)
+
+
 def _head(demo, last_frame: int):
     """The demonstration's first frames: a training set small enough to learn in seconds."""
     return demo.model_copy(update={
