@@ -5,8 +5,10 @@ abstracted MDP and its reward features phi(s, a) come from the affordances the a
 activates. Two things are kept that plain affordance counts lose, because they are what
 tells some intents apart (stacking from unstacking, microwaving from taking food):
 
-- the *role* of the object: the demonstration's key object (its first object, the one
-  CAD-120 labels) or another object;
+- the *role* of the object: the demonstration's key object (the one CAD-120 labels and lists
+  first) or another object. Which object is the key is learned from the training
+  demonstrations' own convention, by object type (:class:`KeyObjects`), so a demonstration
+  whose objects are listed in another order is read the same way;
 - the *order*: whether another object had already been put in place (placing makes the
   contact between objects that ends a manipulation) when the affordance activated.
 
@@ -29,8 +31,8 @@ key object stays stationary) activate the implied affordance on an anonymous oth
 from __future__ import annotations
 
 import warnings
-from collections.abc import Hashable, Sequence
-from dataclasses import dataclass, replace
+from collections.abc import Hashable, Iterable, Mapping, Sequence
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 
 import numpy as np
@@ -115,6 +117,55 @@ class FeatureSpace:
 
 
 @dataclass(frozen=True)
+class KeyObjects:
+    """Which of a demonstration's objects is its key object, by object type.
+
+    CAD-120 lists the object an activity is about (the one it labels) first: the microwave
+    before the food, the bowl before the cereal box and the milk. ``strengths`` are that
+    convention learned from training demonstrations with several objects, as Bradley-Terry
+    log-strengths of the object types (each such demonstration: its first object's type
+    beats each other's). A demonstration's key object is its object of the strongest type;
+    ties, and types never seen (strength 0, where a type seen as often first as later is),
+    keep the order the demonstration lists them in; with no strengths, its first object."""
+
+    strengths: Mapping[str, float] = field(default_factory=dict)
+
+    @classmethod
+    def learn(cls, trajectories: Iterable[SymbolicTrajectory], *, tol: float = 1e-10,
+              max_iter: int = 1000) -> KeyObjects:
+        comparisons = [(types[0], other) for types in
+                       (list(t.objects.values()) for t in trajectories if len(t.objects) > 1)
+                       for other in types[1:] if other != types[0]]
+        names = sorted({t for pair in comparisons for t in pair})
+        if not names:
+            return cls()
+        index = {t: i for i, t in enumerate(names)}
+        n = len(names)
+        wins = np.zeros((n, n))
+        for winner, loser in comparisons:
+            wins[index[winner], index[loser]] += 1
+        games = wins + wins.T
+        # A win and a loss against a reference type of strength 1 keep a type that is always
+        # (or never) first finite, and put unseen types at the reference.
+        won = wins.sum(axis=1) + 1
+        strength = np.ones(n)
+        for _ in range(max_iter):  # Hunter's (2004) minorise-maximise iteration
+            pair = games / (strength[:, None] + strength[None, :])
+            updated = won / (pair.sum(axis=1) + 2 / (strength + 1))
+            done = np.max(np.abs(np.log(updated) - np.log(strength))) < tol
+            strength = updated
+            if done:
+                break
+        return cls({t: round(float(np.log(v)), 9) for t, v in zip(names, strength, strict=True)})
+
+    def of(self, trajectory: SymbolicTrajectory) -> str | None:
+        objects = list(trajectory.objects.items())
+        if not objects:
+            return None
+        return max(objects, key=lambda item: self.strengths.get(item[1], 0.0))[0]
+
+
+@dataclass(frozen=True)
 class EpisodeState:
     """A CA-MDP state: SCAE's symbolic state plus what the trajectory has done so far.
 
@@ -187,9 +238,8 @@ def contact_events(
 
 
 def _steps(
-    trajectory: SymbolicTrajectory, space: FeatureSpace
+    trajectory: SymbolicTrajectory, space: FeatureSpace, key_object: str | None
 ) -> list[tuple[EpisodeState, str, np.ndarray]]:
-    key_object = next(iter(trajectory.objects), None)
     placed: set[str] = set()
     seen: dict[tuple, int] = {}
     progress: set[str] = set()
@@ -257,14 +307,17 @@ def build_episodes(
     space: FeatureSpace,
     gamma: float = 0.9,
     actions: Sequence[str] = ACTIONS,
+    keys: KeyObjects | None = None,
 ) -> Episodes:
     """CA-MDP\\R over the trajectories' states: observed transitions, the observed
     activations as features of the demonstrated actions, and for every other action the
-    affordance it would activate on the object in focus."""
+    affordance it would activate on the object in focus. ``keys`` tells each trajectory's key
+    object (default: its first)."""
+    keys = keys or KeyObjects()
     observed: dict[tuple[EpisodeState, str], np.ndarray] = {}
     steps_of: list[list[tuple]] = []
     for trajectory in trajectories:
-        steps = _steps(trajectory, space)
+        steps = _steps(trajectory, space, keys.of(trajectory))
         for state, action, phi in steps:
             observed.setdefault((state, action), phi)
         next_states = [s for s, _, _ in steps[1:]] + [None]

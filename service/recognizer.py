@@ -20,7 +20,7 @@ from irl.camdp import CAMDP
 from irl.hir.recognizer import Ranking, rank_by_ahp, rank_by_likelihood
 from irl.mlirl import MLIRL
 from service.advisor.advisor import Advisor, IntentAdvice
-from service.episodes import Episodes, FeatureSpace, build_episodes, space_for
+from service.episodes import Episodes, FeatureSpace, KeyObjects, build_episodes, space_for
 from service.scae.trajectory import SymbolicTrajectory
 
 METHODS = ("likelihood", "ahp")
@@ -37,6 +37,7 @@ class Recognition:
     trajectory: SymbolicTrajectory
     reward_weights: dict[str, float]  # the demonstration's own MLIRL weights
     seconds: float
+    key_object: str | None  # the object the "key:" features are about
 
     @property
     def intent(self) -> str:
@@ -54,7 +55,10 @@ class IntentRecognizer:
             few demonstrations touch near their advised value).
         features: the reward feature space (affordances and contact events, by role and
             order, by default); fitted on trajectories without relations (labels only) it
-            has no contact events (``space_``).
+            has no contact events (``space_``). Which object is a demonstration's key object
+            is learned from the training demonstrations' order, by object type
+            (``key_objects_``), so recognition does not depend on the order a demonstration
+            lists its objects in.
         reward_advisor: what gives the Reward advice (anything with the signature of
             :meth:`Advisor.reward_advice`, e.g. a remote Advisor's client); default: the
             in-process Advisor.
@@ -108,12 +112,14 @@ class IntentRecognizer:
                 by_intent[intent].append(trajectory)
         if not by_intent:
             raise ValueError("no trajectory with steps to learn from")
-        self.space_ = space_for([t for ts in by_intent.values() for t in ts],
-                                self.features or FeatureSpace())
+        learned_from = [t for ts in by_intent.values() for t in ts]
+        self.space_ = space_for(learned_from, self.features or FeatureSpace())
+        self.key_objects_ = KeyObjects.learn(learned_from)
         self.weights_: dict[str, np.ndarray] = {}
         self.training_summary_: dict[str, dict] = {}
         for intent in sorted(by_intent):
-            episodes = build_episodes(by_intent[intent], self.space_, self.gamma)
+            episodes = build_episodes(by_intent[intent], self.space_, self.gamma,
+                                      keys=self.key_objects_)
             self.weights_[intent] = self._fit_weights(episodes)
             self.training_summary_[intent] = {
                 "demonstrations": len(by_intent[intent]),
@@ -133,7 +139,8 @@ class IntentRecognizer:
             raise ValueError(f"trajectory of {trajectory.demonstration_id!r} has no steps")
         began = time.perf_counter()
         # The reward is over features, so the MDP this demonstration needs is built on the fly.
-        episodes = build_episodes([trajectory], self.space_, self.gamma)
+        episodes = build_episodes([trajectory], self.space_, self.gamma,
+                                  keys=self.key_objects_)
         own = self._fit_weights(episodes)
         if method == "likelihood":
             ranking = rank_by_likelihood(episodes.mdp, episodes.demos[0], self.weights_,
@@ -143,7 +150,8 @@ class IntentRecognizer:
             ranking = rank_by_ahp(self.weights_, own, self.feature_names_,
                                   advice.priorities, advice.consistency_ratios)
         weights = dict(zip(self.feature_names_, own.round(6).tolist(), strict=True))
-        return Recognition(ranking, trajectory, weights, time.perf_counter() - began)
+        return Recognition(ranking, trajectory, weights, time.perf_counter() - began,
+                           self.key_objects_.of(trajectory))
 
     def predict(self, trajectories: Sequence[SymbolicTrajectory]) -> list[str]:
         return [self.rank(t).intent for t in trajectories]
@@ -164,6 +172,7 @@ class IntentRecognizer:
             "params": self.get_params() | {"features": features},
             "weights": {i: w.tolist() for i, w in self.weights_.items()},
             "feature_names": list(self.feature_names_),
+            "key_objects": dict(self.key_objects_.strengths),
             "training": self.training_summary_,
         }
 
@@ -181,5 +190,7 @@ class IntentRecognizer:
             raise ValueError("stored feature names do not match the stored feature space")
         model.weights_ = {i: np.asarray(w, dtype=float) for i, w in data["weights"].items()}
         model.training_summary_ = data.get("training", {})
+        # models stored before the key object was learned took each demonstration's first
+        model.key_objects_ = KeyObjects(dict(data.get("key_objects", {})))
         model.intent_advice_ = Advisor.intent_advice(model.weights_, model.feature_names_)
         return model

@@ -114,6 +114,18 @@ def test_the_intent_label_is_never_used(client: TestClient) -> None:
     assert answers[0] == answers[1] == answers[2]
 
 
+def test_the_order_of_the_objects_does_not_matter(client: TestClient) -> None:
+    demo = DEMOS[SYMBOLIC]
+    listed = client.post("/recognize", json=demo).json()
+    food_first = client.post("/recognize",
+                             json={**demo, "objects": demo["objects"][::-1]}).json()
+    microwave = next(o["id"] for o in demo["objects"] if o["type"] == "microwave")
+    assert listed["key_object"] == food_first["key_object"] == microwave
+    for answer in (listed, food_first):
+        answer["trajectory"].pop("objects")
+    assert _stable(food_first) == _stable(listed)
+
+
 def _stable(answer: dict) -> dict:
     """An answer without its timings (which differ from run to run)."""
     answer = copy.deepcopy(answer)
@@ -686,7 +698,9 @@ def test_cli_recognize_through_the_app(client: TestClient, tmp_path: Path, monke
     args = build_parser().parse_args(["recognize", str(path), "--server", "http://x",
                                       "--method", "likelihood"])
     assert args.func(args) == 0
-    assert "taking_food" in capsys.readouterr().out.splitlines()[0]
+    printed = capsys.readouterr().out.splitlines()
+    assert "taking_food" in printed[0]
+    assert "  key object (key:* features): o1 (microwave)" in printed
     args = build_parser().parse_args(["recognize", str(path), "--server", "http://x",
                                       "--model", "nope"])
     assert args.func(args) == 1

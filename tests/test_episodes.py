@@ -5,6 +5,7 @@ from service.episodes import (
     CONTACT_EVENTS,
     END_ACTION,
     FeatureSpace,
+    KeyObjects,
     build_episodes,
     space_for,
     step_activations,
@@ -117,3 +118,47 @@ def test_a_space_for_labelled_trajectories_has_no_contact_events(sample):
     with_relations = SymbolicTrajectory("t", "qualitative", {"o1": "plate"}, (
         SymbolicStep(0, 9, "moving", {"o1": "movable"}, "inference", summary=_contacts(0, True)),))
     assert space_for([*labelled, with_relations], FeatureSpace()) == FeatureSpace()
+
+
+def test_key_objects_are_learned_by_type_from_the_order_demonstrations_list_them_in():
+    def listing(*types):
+        return SymbolicTrajectory("t", "symbolic", {f"o{i + 1}": t for i, t in enumerate(types)},
+                                  (step("null"),))
+
+    keys = KeyObjects.learn([listing("microwave", "bowl"), listing("microwave", "cup"),
+                             listing("bowl", "box", "milk"), listing("bowl", "milk"),
+                             listing("cup")])
+    # a demonstration's one object says nothing of an order
+    assert set(keys.strengths) == {"microwave", "bowl", "cup", "box", "milk"}
+    strength = keys.strengths
+    # first where it is listed, though the bowl is listed after the microwave
+    assert strength["microwave"] > strength["bowl"] > 0 > strength["box"] > strength["milk"]
+    # lost once, like the box, but to a stronger type: a smaller loss of strength
+    assert strength["box"] < strength["cup"] < 0
+    assert keys.of(listing("cup", "microwave")) == "o2"
+    assert keys.of(listing("milk", "box", "bowl")) == "o3"
+    # one comparison against many: the types it never met are ordered through the others
+    assert keys.of(listing("box", "microwave")) == "o2"
+    # ties (objects of one type) and types never seen keep the order they are listed in
+    assert keys.of(listing("plate", "bowl")) == "o2" and keys.of(listing("plate", "milk")) == "o1"
+    assert keys.of(listing("bowl", "bowl")) == "o1"
+    assert KeyObjects().of(listing("cup", "microwave")) == "o1"
+    assert KeyObjects().of(SymbolicTrajectory("t", "symbolic", {}, ())) is None
+    assert KeyObjects.learn([listing("cup")]) == KeyObjects()
+
+
+def test_the_key_object_decides_the_role_of_its_features(sample):
+    demo = next(d for d in sample if d.intent == "taking_food")  # microwave, then the food
+    trajectory = SCAE().trajectory(demo)
+    space = FeatureSpace(events=())
+    listed = _visited_pairs(trajectory, space, KeyObjects())
+    food_first = _visited_pairs(trajectory, space, KeyObjects({demo.objects[1].type: 1.0}))
+    assert "key:openable" in listed and "other:openable" not in listed
+    assert "other:openable" in food_first and "key:openable" not in food_first
+
+
+def _visited_pairs(trajectory, space, keys):
+    episodes = build_episodes([trajectory], space, keys=keys)
+    s, a = np.array(episodes.demos[0]).T
+    visited = episodes.mdp.features[s, a].sum(axis=0)
+    return {n for n, v in zip(space.names, visited, strict=True) if v}

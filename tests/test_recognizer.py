@@ -77,6 +77,50 @@ def test_fit_is_deterministic_and_round_trips(labelled):
     assert IntentRecognizer.from_dict(stored).space_ == a.space_
 
 
+def _reversed_objects(trajectory):
+    return replace(trajectory, objects=dict(reversed(trajectory.objects.items())))
+
+
+@pytest.mark.parametrize("method", ["likelihood", "ahp"])
+def test_the_order_a_demonstration_lists_its_objects_in_does_not_matter(labelled, method):
+    trajectories, intents = labelled
+    model = IntentRecognizer(method=method).fit(trajectories, intents)
+    # the sample lists the microwave first (before the food, the cloth ...)
+    assert model.key_objects_.strengths["microwave"] > 0
+    several = [t for t in trajectories if len(t.objects) > 1]
+    assert len(several) >= 10
+    for trajectory in several:
+        given, listed_otherwise = model.rank(trajectory), model.rank(_reversed_objects(trajectory))
+        assert listed_otherwise.ranking.scores == pytest.approx(given.ranking.scores)
+        assert listed_otherwise.key_object == given.key_object == next(iter(trajectory.objects))
+    # the key objects are what a stored model keeps; one stored before them had none and took
+    # each demonstration's first object, as it still does
+    restored = IntentRecognizer.from_dict(model.to_dict())
+    assert restored.key_objects_ == model.key_objects_
+    stored = model.to_dict()
+    del stored["key_objects"]
+    old = IntentRecognizer.from_dict(stored)
+    microwave_last = next(_reversed_objects(t) for t in several if "microwave" in
+                          t.objects.values())
+    assert old.rank(microwave_last).key_object == next(iter(microwave_last.objects))
+
+
+def test_training_demonstrations_listed_in_another_order_teach_the_same(labelled):
+    trajectories, intents = labelled
+    model = IntentRecognizer().fit(trajectories, intents)
+    # one demonstration of each intent with several objects lists them the other way round
+    otherwise, first_of = [], set()
+    for trajectory, intent in zip(trajectories, intents, strict=True):
+        reverse = len(trajectory.objects) > 1 and intent not in first_of
+        first_of |= {intent} if reverse else set()
+        otherwise.append(_reversed_objects(trajectory) if reverse else trajectory)
+    assert len(first_of) >= 5
+    again = IntentRecognizer().fit(otherwise, intents)
+    assert all(again.key_objects_.of(t) == model.key_objects_.of(t) for t in otherwise)
+    for intent in model.weights_:
+        np.testing.assert_allclose(again.weights_[intent], model.weights_[intent])
+
+
 def test_bad_parameters_are_refused(labelled):
     trajectories, intents = labelled
     with pytest.raises(ValueError, match="unknown method"):

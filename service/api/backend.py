@@ -89,7 +89,7 @@ from service.api.problems import (
 from service.api.settings import Settings
 from service.api.store import ModelStore, atomic_write
 from service.demonstration import Demonstration, RelationFrame
-from service.episodes import FeatureSpace, build_episodes, space_for
+from service.episodes import FeatureSpace, KeyObjects, build_episodes, space_for
 from service.models import IntentModel, ModelLevelUnavailable, eligible, train_model
 from service.recognizer import IntentRecognizer
 from service.runtime import single_threaded_blas
@@ -768,8 +768,9 @@ class Backend:
         """What the default model was trained with beyond the (fixed) sample: the reward
         feature space and, when a level below the symbolic one is there, the learned MLNs.
         When one changes, the next start retrains the default model instead of serving a
-        stale one."""
-        digest = hashlib.sha256(b"default-model/v1")
+        stale one; so does a change of what a recognizer learns (the salt's version: v2
+        learns the key objects)."""
+        digest = hashlib.sha256(b"default-model/v2")
         digest.update(repr(FeatureSpace()).encode())
         if any(lv != "symbolic" for lv in levels) and isinstance(self.advisor,
                                                                    InProcessAdvisor):
@@ -990,7 +991,7 @@ class Backend:
             ties=[list(t) for t in ranking.ties],
             drivers=[s.Driver(feature=f, affordance=FeatureSpace().affordance_of(f),
                               contribution=c) for f, c in ranking.drivers],
-            reward_weights=recognition.reward_weights,
+            key_object=recognition.key_object, reward_weights=recognition.reward_weights,
             trajectory=trajectory_out(trajectory), details=_plain(ranking.details),
             labelled_intent=demo.intent,
             timing=s.Timing(total_ms=_ms(ranked - began), abstraction_ms=_ms(abstracted - began),
@@ -1100,7 +1101,7 @@ class Backend:
                 demo = demo.without_labels()
             trajectories.append(self.scae.trajectory(demo, level))  # type: ignore[arg-type]
         space = space_for(trajectories, FeatureSpace())
-        episodes = build_episodes(trajectories, space)
+        episodes = build_episodes(trajectories, space, keys=KeyObjects.learn(trajectories))
         walks = [d for d in episodes.demos if d]
         if not walks:
             raise InvalidInput("no demonstration gave a trajectory with steps")

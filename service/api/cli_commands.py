@@ -186,6 +186,10 @@ def _table(answer: dict) -> str:
         drivers = ", ".join(f"{d['feature']} ({d['contribution']:+.3f})"
                             for d in answer["drivers"])
         lines.append(f"  drivers: {drivers}")
+    if answer.get("key_object"):
+        key = answer["key_object"]
+        lines.append(f"  key object (key:* features): {key} "
+                     f"({answer['trajectory']['objects'].get(key, '?')})")
     lines.append(f"  {len(answer['trajectory']['steps'])} steps, "
                  f"{answer['timing']['total_ms']:.0f} ms")
     return "\n".join(lines)

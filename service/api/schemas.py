@@ -139,6 +139,10 @@ class RecognizeResponse(Response):
     ranking: list[RankedIntent]
     ties: list[list[str]]
     drivers: list[Driver] = Field(description="the features that drove the decision")
+    key_object: str | None = Field(
+        description="the object the key:* features are about: of the demonstration's objects, "
+                    "the one whose type the model's training demonstrations list first "
+                    "(ties: the first listed), so the order of the objects does not matter")
     reward_weights: dict[str, float] = Field(
         description="the demonstration's own MLIRL reward weights, by feature")
     trajectory: TrajectoryOut

@@ -20,7 +20,7 @@ from irl_maxent import optimizer as optim
 from irl_maxent.trajectory import Trajectory
 
 from irl.camdp import CAMDP
-from service.episodes import FeatureSpace, build_episodes, space_for
+from service.episodes import FeatureSpace, KeyObjects, build_episodes, space_for
 from service.scae.trajectory import SymbolicTrajectory
 
 
@@ -92,17 +92,21 @@ class MaxEntRecognizer:
         for trajectory, intent in zip(trajectories, intents, strict=True):
             if trajectory.steps:
                 by_intent[intent].append(trajectory)
-        # the recognizer's feature space for the same trajectories, so both learn on one
-        self.space_ = space_for([t for ts in by_intent.values() for t in ts],
-                                self.features or FeatureSpace())
+        # the recognizer's feature space and key objects for the same trajectories, so both
+        # learn on one
+        learned_from = [t for ts in by_intent.values() for t in ts]
+        self.space_ = space_for(learned_from, self.features or FeatureSpace())
+        self.key_objects_ = KeyObjects.learn(learned_from)
         self.weights_ = {}
         for intent in sorted(by_intent):
-            episodes = build_episodes(by_intent[intent], self.space_, self.gamma)
+            episodes = build_episodes(by_intent[intent], self.space_, self.gamma,
+                                      keys=self.key_objects_)
             self.weights_[intent] = self._irl(episodes.mdp, episodes.demos)
         return self
 
     def log_likelihoods(self, trajectory: SymbolicTrajectory) -> dict[str, float]:
-        episodes = build_episodes([trajectory], self.space_, self.gamma)
+        episodes = build_episodes([trajectory], self.space_, self.gamma,
+                                  keys=self.key_objects_)
         mdp, demo = episodes.mdp, episodes.demos[0]
         p, features, terminal = expand(mdp)
         out = {}

@@ -884,6 +884,11 @@ export interface components {
              */
             drivers: components["schemas"]["Driver"][];
             /**
+             * Key Object
+             * @description the object the key:* features are about: of the demonstration's objects, the one whose type the model's training demonstrations list first (ties: the first listed), so the order of the objects does not matter
+             */
+            key_object: string | null;
+            /**
              * Reward Weights
              * @description the demonstration's own MLIRL reward weights, by feature
              */

@@ -38,6 +38,9 @@ class RecognizeResponse:
         ranking (list[RankedIntent]):
         ties (list[list[str]]):
         drivers (list[Driver]): the features that drove the decision
+        key_object (None | str): the object the key:* features are about: of the demonstration's objects, the one whose
+            type the model's training demonstrations list first (ties: the first listed), so the order of the objects does
+            not matter
         reward_weights (RecognizeResponseRewardWeights): the demonstration's own MLIRL reward weights, by feature
         trajectory (TrajectoryOut):
         details (RecognizeResponseDetails): likelihood: log-likelihoods; ahp: criteria weights, consistency ratios
@@ -56,6 +59,7 @@ class RecognizeResponse:
     ranking: list[RankedIntent]
     ties: list[list[str]]
     drivers: list[Driver]
+    key_object: None | str
     reward_weights: RecognizeResponseRewardWeights
     trajectory: TrajectoryOut
     details: RecognizeResponseDetails
@@ -96,6 +100,9 @@ class RecognizeResponse:
             drivers_item = drivers_item_data.to_dict()
             drivers.append(drivers_item)
 
+        key_object: None | str
+        key_object = self.key_object
+
         reward_weights = self.reward_weights.to_dict()
 
         trajectory = self.trajectory.to_dict()
@@ -125,6 +132,7 @@ class RecognizeResponse:
                 "ranking": ranking,
                 "ties": ties,
                 "drivers": drivers,
+                "key_object": key_object,
                 "reward_weights": reward_weights,
                 "trajectory": trajectory,
                 "details": details,
@@ -183,6 +191,13 @@ class RecognizeResponse:
 
             drivers.append(drivers_item)
 
+        def _parse_key_object(data: object) -> None | str:
+            if data is None:
+                return data
+            return cast(None | str, data)
+
+        key_object = _parse_key_object(d.pop("key_object"))
+
         reward_weights = RecognizeResponseRewardWeights.from_dict(d.pop("reward_weights"))
 
         trajectory = TrajectoryOut.from_dict(d.pop("trajectory"))
@@ -212,6 +227,7 @@ class RecognizeResponse:
             ranking=ranking,
             ties=ties,
             drivers=drivers,
+            key_object=key_object,
             reward_weights=reward_weights,
             trajectory=trajectory,
             details=details,
