@@ -270,7 +270,10 @@ def _steps(
         contact_made |= any(c.affordance == CONTACT_MADE for c in contacts)
         placed |= {o for o, a in pairs if a == "placeable"}
         if pairs:
-            focus = pairs[0][0]
+            # the key object when it is acted on: the focus then does not depend on the
+            # order the step lists its objects' affordances in
+            objects = [o for o, _ in pairs]
+            focus = key_object if key_object in objects else objects[0]
         previous = step.action
         before = step.summary
     if out:

@@ -140,6 +140,19 @@ def test_train_a_qualitative_model_and_recognise_with_it(server, qualitative_mod
         assert all(s["action_marginals"] and s["affordance_marginals"] for s in steps)
         correct += answer["intent"] == intent
     assert correct >= len(QUALITATIVE_TEST) - 1
+    # Listing the objects the other way round changes nothing: the MLN's answers are the
+    # same and the key object is learned, not read from the order (the cleaning video: a
+    # training video lists the microwave before the cloth).
+    demo = DEMOS[QUALITATIVE_TEST["cleaning_objects"]]
+    answers = [http.post("/recognize", json={"demonstration": d, "model": "qual",
+                                              "level": "qualitative"}).json()
+               for d in (demo, {**demo, "objects": demo["objects"][::-1]})]
+    microwave = next(o["id"] for o in demo["objects"] if o["type"] == "microwave")
+    assert answers[0]["key_object"] == answers[1]["key_object"] == microwave
+    assert [r["intent"] for r in answers[1]["ranking"]] == \
+        [r["intent"] for r in answers[0]["ranking"]]
+    assert [r["score"] for r in answers[1]["ranking"]] == \
+        pytest.approx([r["score"] for r in answers[0]["ranking"]])
     # A relations-only demonstration goes to the qualitative level by itself.
     assert recognize(http, "0510182057", model="qual")["level"] == "qualitative"
     png = http.get("/models/qual/reward.png")
