@@ -125,6 +125,27 @@ def test_qualitative_trajectory_is_inferred_without_labels(advisor, split):
     assert all(set(s.affordances) == set(demo.object_ids) for s in trajectory.steps)
 
 
+def _with_a_bystander(demo, relation):
+    """The demonstration with a remote nobody takes, at ``relation`` to everything."""
+    others = ["head", "right_hand", "left_hand", *demo.object_ids]
+    return demo.model_copy(update={
+        "objects": [*demo.objects, demo.objects[0].model_copy(update={"id": "o9",
+                                                                      "type": "remote"})],
+        "relations": [r.model_copy(update={"pairs": r.pairs | {f"{e}|o9": relation
+                                                               for e in others}})
+                      for r in demo.relations]})
+
+
+@pytest.mark.parametrize("relation", ["far", "near"])
+def test_an_object_no_hand_takes_changes_nothing(advisor, split, relation):
+    demo = split[1][0].without_labels()
+    scae = SCAE(advisor)
+    alone, watched = (scae.trajectory(d, "qualitative")
+                      for d in (demo, _with_a_bystander(demo, relation)))
+    assert watched.untouched == ("o9",) and "o9" not in watched.objects
+    assert watched.steps == alone.steps and watched.objects == alone.objects
+
+
 def test_unknown_object_type_lists_the_known_ones(advisor):
     with pytest.raises(UnknownObjectType) as info:
         advisor.object_knowledge("teapot")

@@ -45,6 +45,27 @@ def test_segmentation_is_runs_of_unchanged_relations_without_flicker():
     assert spans == [(1, 32), (33, 62), (63, 77)]  # the 2-frame touch is flicker
 
 
+def test_objects_no_hand_takes_are_left_out_of_the_tracks():
+    def frame(i, **hand):
+        return RelationFrame(frame=i, pairs={f"right_hand|{o}": lab for o, lab in hand.items()}
+                             | {"o1|o2": "touch", "o2|o3": "touch"})
+
+    taken = [frame(i, o1="touch", o2="near", o3="near", o4="far") for i in range(12)]
+    passing = [frame(12 + i, o1="near", o2="touch" if i % 6 < 5 else "near", o3="far",
+                     o4="far") for i in range(30)]
+    tracks = RelationTracks.from_relations(taken + passing, ["o1", "o2", "o3", "o4"])
+    handled = tracks.handled(min_duration=10)
+    # o1 is held for 12 frames, o2 only touched 5 frames at a time (flicker) but stands on
+    # o1 throughout, o3 and o4 no hand takes and o3 only touches o2
+    assert handled.objects == ("o1", "o2") and handled.pairs == (("o1", "o2"),)
+    assert handled.hand.shape == (42, 2) and handled.between.shape == (42, 1)
+    np.testing.assert_array_equal(handled.hand, tracks.hand[:, :2])
+    assert tracks.handled(min_duration=13).objects == tracks.objects  # none taken
+    # with no object taken at all, nothing is left out
+    untaken = tracks.window(12, 41)
+    assert untaken.handled(min_duration=10) is untaken
+
+
 def test_summary_reports_changes_and_is_hand_invariant():
     labels = ["near"] * 5 + ["touch"] * 5
     left = summarise(_tracks(labels)).objects["o1"]

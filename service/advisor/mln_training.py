@@ -96,9 +96,10 @@ def training_set(
         if not relations:
             continue
         used += 1
-        max_objects = max(max_objects, len(demo.objects))
-        tracks = RelationTracks.from_relations(relations, demo.object_ids)
-        props = {o.id: properties(o.type) for o in demo.objects}
+        # the objects SCAE keeps at recognition (RelationTracks.handled)
+        tracks = RelationTracks.from_relations(relations, demo.object_ids).handled(min_duration)
+        max_objects = max(max_objects, len(tracks.objects))
+        props = {o.id: properties(o.type) for o in demo.objects if o.id in tracks.objects}
         domain_props |= {p for ps in props.values() for p in ps}
         chains = []  # (spans, their labelled segments), one per segmentation learned from
         if states in ("scae", "both"):
@@ -116,6 +117,8 @@ def training_set(
                     _positive(literals) + [f"action({ev.ACTION_CONSTANTS[seg.action]})"]
                 )
                 for obj, label in seg.affordances.items():
+                    if obj not in summary.objects:
+                        continue  # an object the activity does not handle
                     literals, _ = ev.affordance_evidence(summary.objects[obj], props[obj],
                                                          seg.action)
                     affordance_dbs.append(

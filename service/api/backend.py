@@ -1075,10 +1075,7 @@ class Backend:
         demo = self._advice_demo(dict(req.objects), frames=list(req.frames), units=req.units)
         boundaries = self.advisor.state_advice(req.units).boundaries
         relations = abstract_frames(demo.frames or [], demo.object_ids, boundaries)
-        tracks = RelationTracks.from_relations(relations, demo.object_ids)
-        from service.scae.summary import segment_spans
-
-        spans = segment_spans(tracks, req.min_duration)
+        spans = SCAE(min_duration=req.min_duration).segment(demo, relations)
         return s.StateResponse(units=req.units, boundaries=s.Boundaries(**boundaries.as_dict()),
                                relations=relations,
                                segments=[s.Span(start=a, end=b) for a, b in spans])
@@ -1195,7 +1192,8 @@ def trajectory_out(trajectory: SymbolicTrajectory) -> s.TrajectoryOut:
             if step.summary else None,
         ))
     return s.TrajectoryOut(demonstration_id=trajectory.demonstration_id,
-                           level=trajectory.level, objects=dict(trajectory.objects), steps=steps)
+                           level=trajectory.level, objects=dict(trajectory.objects),
+                           untouched=list(trajectory.untouched), steps=steps)
 
 
 def _plain(value: Any) -> Any:

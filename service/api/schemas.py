@@ -117,7 +117,12 @@ class StepOut(Response):
 class TrajectoryOut(Response):
     demonstration_id: str
     level: Level
-    objects: dict[str, str]
+    objects: dict[str, str] = Field(description="the objects the trajectory is about")
+    untouched: list[str] = Field(
+        description="objects of the demonstration the activity does not handle (below the "
+                    "symbolic level: no hand touches them, nor do they touch an object a hand "
+                    "touches, for SCAE's minimum duration): left out of the states and the "
+                    "features")
     steps: list[StepOut]
 
 

@@ -2,7 +2,8 @@
 
 SCAE turns a demonstration into a symbolic trajectory: metric frames become QDC relations
 (with the Advisor's State advice), relations become symbolic states (maximal runs of
-unchanged hand-object and object-object relations), and each state gets its base action and
+unchanged hand-object and object-object relations, over the objects the activity handles:
+one standing by is no part of it), and each state gets its base action and
 activated affordances, from the labels at the symbolic level or from the Advisor's Action
 advice otherwise. SCAE never talks to pracmln or the ontology directly.
 """
@@ -63,8 +64,12 @@ class SCAE:
 
     def segment(self, demo: Demonstration, relations: list[RelationFrame]) -> list[tuple[int, int]]:
         """The symbolic states (frame spans) of a relation stream."""
+        return segment_spans(self._handled(demo, relations), self.min_duration)
+
+    def _handled(self, demo: Demonstration, relations: list[RelationFrame]) -> RelationTracks:
+        """The relation tracks of the objects the activity handles (RelationTracks.handled)."""
         tracks = RelationTracks.from_relations(relations, demo.object_ids)
-        return segment_spans(tracks, self.min_duration)
+        return tracks.handled(self.min_duration)
 
     def trajectory(self, demo: Demonstration, level: Level | None = None) -> SymbolicTrajectory:
         """The symbolic trajectory of ``demo`` at ``level`` (default: the best it has).
@@ -80,21 +85,24 @@ class SCAE:
                 SymbolicStep(s.start, s.end, s.action, dict(s.affordances), "label")
                 for s in demo.segments
             )
-        else:
-            steps = self._infer_steps(demo, self.relations(demo, level))
-        return SymbolicTrajectory(demo.id, level, demo.object_types, steps, demo.intent)
-
-    def _infer_steps(
-        self, demo: Demonstration, relations: list[RelationFrame]
-    ) -> tuple[SymbolicStep, ...]:
+            return SymbolicTrajectory(demo.id, level, demo.object_types, steps, demo.intent)
+        relations = self.relations(demo, level)
         if self.advisor is None:
             raise LevelUnavailable("below the symbolic level SCAE needs an Advisor")
-        tracks = RelationTracks.from_relations(relations, demo.object_ids)
+        handled = self._handled(demo, relations)
+        objects = {o: demo.object_types[o] for o in handled.objects}
+        untouched = tuple(o for o in demo.object_ids if o not in objects)
+        return SymbolicTrajectory(demo.id, level, objects, self._infer_steps(objects, handled),
+                                  demo.intent, untouched)
+
+    def _infer_steps(
+        self, objects: dict[str, str], tracks: RelationTracks
+    ) -> tuple[SymbolicStep, ...]:
         steps: list[SymbolicStep] = []
         previous: str | None = None
         spans = segment_spans(tracks, self.min_duration)
         for (start, end), summary in zip(spans, span_summaries(tracks, spans), strict=True):
-            advice = self.advisor.action_advice(demo.object_types, summary, previous)
+            advice = self.advisor.action_advice(objects, summary, previous)
             steps.append(
                 SymbolicStep(
                     start, end, advice.action, advice.activated(), "inference", summary,

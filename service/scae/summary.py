@@ -82,6 +82,28 @@ class RelationTracks:
         """The relations whose changes delimit symbolic states: hand-object and object-object."""
         return np.concatenate([self.hand, self.between], axis=1)
 
+    def handled(self, min_duration: int) -> RelationTracks:
+        """The tracks of the objects the activity handles (all of them when it handles none):
+        those a hand touches for ``min_duration`` frames in a row at least, and those that
+        touch one of them as long (the plate a stack is built on). An object standing by is
+        not part of the activity: left in, its relations would cut states and add its evidence
+        to every action query (one far from everything changed most inferred actions of the
+        sample's videos)."""
+        def held(touching: np.ndarray) -> bool:
+            return _longest_run(touching) >= min_duration
+
+        taken = {o for o, column in zip(self.objects, (self.hand == TOUCH).T, strict=True)
+                 if held(column)}
+        keep = taken | {o for k, pair in enumerate(self.pairs) if set(pair) & taken
+                        and held(self.between[:, k] == TOUCH) for o in pair}
+        if not taken or len(keep) == len(self.objects):
+            return self
+        kept = [i for i, o in enumerate(self.objects) if o in keep]
+        columns = [k for k, (a, b) in enumerate(self.pairs) if a in keep and b in keep]
+        return RelationTracks(self.frames, tuple(self.objects[i] for i in kept),
+                              tuple(self.pairs[k] for k in columns), self.hand[:, kept],
+                              self.head[:, kept], self.between[:, columns])
+
     def window(self, start: int, end: int) -> RelationTracks:
         """The frames in [start, end] (frame numbers, inclusive)."""
         keep = (self.frames >= start) & (self.frames <= end)
@@ -198,6 +220,12 @@ def segment_spans(tracks: RelationTracks, min_duration: int) -> list[tuple[int, 
         spans[1][0] = spans[0][0]
         spans.pop(0)
     return [(int(tracks.frames[s]), int(tracks.frames[e])) for s, e in spans]
+
+
+def _longest_run(flags: np.ndarray) -> int:
+    """The length of the longest run of True in a boolean vector."""
+    edges = np.diff(np.concatenate([[0], flags.astype(np.int8), [0]]))
+    return int((np.flatnonzero(edges == -1) - np.flatnonzero(edges == 1)).max(initial=0))
 
 
 def _suppress_short_runs(column: np.ndarray, min_duration: int) -> None:

@@ -38,6 +38,9 @@ class SymbolicTrajectory:
     objects: dict[str, str]
     steps: tuple[SymbolicStep, ...]
     intent: str | None = field(default=None, compare=False)
+    # objects of the demonstration the activity does not handle (RelationTracks.handled),
+    # left out of ``objects`` and the states
+    untouched: tuple[str, ...] = ()
 
     @property
     def actions(self) -> list[str]:
@@ -49,6 +52,7 @@ class SymbolicTrajectory:
             "demonstration_id": self.demonstration_id,
             "level": self.level,
             "objects": dict(self.objects),
+            "untouched": list(self.untouched),
             "steps": [
                 {k: v for k, v in asdict(step).items() if v is not None} for step in self.steps
             ],

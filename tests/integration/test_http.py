@@ -153,6 +153,17 @@ def test_train_a_qualitative_model_and_recognise_with_it(server, qualitative_mod
         [r["intent"] for r in answers[0]["ranking"]]
     assert [r["score"] for r in answers[1]["ranking"]] == \
         pytest.approx([r["score"] for r in answers[0]["ranking"]])
+    # Nor does a remote standing by that no hand takes.
+    others = ["head", "right_hand", "left_hand", *(o["id"] for o in demo["objects"])]
+    watched = {**demo, "objects": [*demo["objects"], {"id": "o9", "type": "remote"}],
+               "relations": [{"frame": r["frame"],
+                              "pairs": r["pairs"] | {f"{e}|o9": "near" for e in others}}
+                             for r in demo["relations"]]}
+    bystander = http.post("/recognize", json={"demonstration": watched, "model": "qual",
+                                              "level": "qualitative"}).json()
+    assert bystander["trajectory"]["untouched"] == ["o9"]
+    assert bystander["trajectory"]["steps"] == answers[0]["trajectory"]["steps"]
+    assert bystander["ranking"] == answers[0]["ranking"]
     # A relations-only demonstration goes to the qualitative level by itself.
     assert recognize(http, "0510182057", model="qual")["level"] == "qualitative"
     png = http.get("/models/qual/reward.png")

@@ -1150,10 +1150,18 @@ export interface components {
              * @enum {string}
              */
             level: "symbolic" | "qualitative" | "metric";
-            /** Objects */
+            /**
+             * Objects
+             * @description the objects the trajectory is about
+             */
             objects: {
                 [key: string]: string;
             };
+            /**
+             * Untouched
+             * @description objects of the demonstration the activity does not handle (below the symbolic level: no hand touches them, nor do they touch an object a hand touches, for SCAE's minimum duration): left out of the states and the features
+             */
+            untouched: string[];
             /** Steps */
             steps: components["schemas"]["StepOut"][];
         };

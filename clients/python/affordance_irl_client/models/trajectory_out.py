@@ -1,7 +1,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
@@ -22,13 +22,17 @@ class TrajectoryOut:
     Attributes:
         demonstration_id (str):
         level (TrajectoryOutLevel):
-        objects (TrajectoryOutObjects):
+        objects (TrajectoryOutObjects): the objects the trajectory is about
+        untouched (list[str]): objects of the demonstration the activity does not handle (below the symbolic level: no
+            hand touches them, nor do they touch an object a hand touches, for SCAE's minimum duration): left out of the
+            states and the features
         steps (list[StepOut]):
     """
 
     demonstration_id: str
     level: TrajectoryOutLevel
     objects: TrajectoryOutObjects
+    untouched: list[str]
     steps: list[StepOut]
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -38,6 +42,8 @@ class TrajectoryOut:
         level = self.level.value
 
         objects = self.objects.to_dict()
+
+        untouched = self.untouched
 
         steps = []
         for steps_item_data in self.steps:
@@ -51,6 +57,7 @@ class TrajectoryOut:
                 "demonstration_id": demonstration_id,
                 "level": level,
                 "objects": objects,
+                "untouched": untouched,
                 "steps": steps,
             }
         )
@@ -69,6 +76,8 @@ class TrajectoryOut:
 
         objects = TrajectoryOutObjects.from_dict(d.pop("objects"))
 
+        untouched = cast(list[str], d.pop("untouched"))
+
         steps = []
         _steps = d.pop("steps")
         for steps_item_data in _steps:
@@ -80,6 +89,7 @@ class TrajectoryOut:
             demonstration_id=demonstration_id,
             level=level,
             objects=objects,
+            untouched=untouched,
             steps=steps,
         )
 

@@ -11,6 +11,8 @@ T = TypeVar("T", bound="TrajectoryOutObjects")
 
 @_attrs_define
 class TrajectoryOutObjects:
+    """the objects the trajectory is about"""
+
     additional_properties: dict[str, str] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
