@@ -296,6 +296,13 @@ def space_for(trajectories: Sequence[SymbolicTrajectory], space: FeatureSpace) -
     return space
 
 
+def fit_layout(trajectories: Sequence[SymbolicTrajectory], space: FeatureSpace
+               ) -> tuple[FeatureSpace, KeyObjects]:
+    """What a learner fits on its training trajectories besides the weights: the feature
+    space as it applies to them (:func:`space_for`) and their key objects' convention."""
+    return space_for(trajectories, space), KeyObjects.learn(trajectories)
+
+
 @dataclass
 class Episodes:
     """The CA-MDP of a set of trajectories and each trajectory's (state, action) indices."""

@@ -20,7 +20,7 @@ from irl.camdp import CAMDP
 from irl.hir.recognizer import Ranking, rank_by_ahp, rank_by_likelihood
 from irl.mlirl import MLIRL
 from service.advisor.advisor import Advisor, IntentAdvice
-from service.episodes import Episodes, FeatureSpace, KeyObjects, build_episodes, space_for
+from service.episodes import Episodes, FeatureSpace, KeyObjects, build_episodes, fit_layout
 from service.scae.trajectory import SymbolicTrajectory
 
 METHODS = ("likelihood", "ahp")
@@ -112,9 +112,8 @@ class IntentRecognizer:
                 by_intent[intent].append(trajectory)
         if not by_intent:
             raise ValueError("no trajectory with steps to learn from")
-        learned_from = [t for ts in by_intent.values() for t in ts]
-        self.space_ = space_for(learned_from, self.features or FeatureSpace())
-        self.key_objects_ = KeyObjects.learn(learned_from)
+        self.space_, self.key_objects_ = fit_layout(
+            [t for ts in by_intent.values() for t in ts], self.features or FeatureSpace())
         self.weights_: dict[str, np.ndarray] = {}
         self.training_summary_: dict[str, dict] = {}
         for intent in sorted(by_intent):

@@ -89,7 +89,7 @@ from service.api.problems import (
 from service.api.settings import Settings
 from service.api.store import ModelStore, atomic_write
 from service.demonstration import Demonstration, RelationFrame
-from service.episodes import FeatureSpace, KeyObjects, build_episodes, space_for
+from service.episodes import FeatureSpace, build_episodes, fit_layout
 from service.models import IntentModel, ModelLevelUnavailable, eligible, train_model
 from service.recognizer import IntentRecognizer
 from service.runtime import single_threaded_blas
@@ -1097,8 +1097,8 @@ class Backend:
                 self.check_object_types(demo, where)
                 demo = demo.without_labels()
             trajectories.append(self.scae.trajectory(demo, level))  # type: ignore[arg-type]
-        space = space_for(trajectories, FeatureSpace())
-        episodes = build_episodes(trajectories, space, keys=KeyObjects.learn(trajectories))
+        space, keys = fit_layout(trajectories, FeatureSpace())
+        episodes = build_episodes(trajectories, space, keys=keys)
         walks = [d for d in episodes.demos if d]
         if not walks:
             raise InvalidInput("no demonstration gave a trajectory with steps")

@@ -20,7 +20,7 @@ from irl_maxent import optimizer as optim
 from irl_maxent.trajectory import Trajectory
 
 from irl.camdp import CAMDP
-from service.episodes import FeatureSpace, KeyObjects, build_episodes, space_for
+from service.episodes import FeatureSpace, build_episodes, fit_layout
 from service.scae.trajectory import SymbolicTrajectory
 
 
@@ -94,9 +94,8 @@ class MaxEntRecognizer:
                 by_intent[intent].append(trajectory)
         # the recognizer's feature space and key objects for the same trajectories, so both
         # learn on one
-        learned_from = [t for ts in by_intent.values() for t in ts]
-        self.space_ = space_for(learned_from, self.features or FeatureSpace())
-        self.key_objects_ = KeyObjects.learn(learned_from)
+        self.space_, self.key_objects_ = fit_layout(
+            [t for ts in by_intent.values() for t in ts], self.features or FeatureSpace())
         self.weights_ = {}
         for intent in sorted(by_intent):
             episodes = build_episodes(by_intent[intent], self.space_, self.gamma,

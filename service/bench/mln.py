@@ -15,8 +15,8 @@ from service.advisor import mln_training
 from service.advisor.advisor import Advisor
 from service.advisor.ontology import OntologyKB
 from service.demonstration import Demonstration
-from service.scae.engine import DEFAULT_MIN_DURATION
-from service.scae.summary import RelationTracks, SegmentSummary, segment_spans, span_summaries
+from service.scae.engine import SCAE
+from service.scae.summary import SegmentSummary
 
 from .timing import Timing, durations
 
@@ -28,10 +28,8 @@ def segments(demos: Sequence[Demonstration], limit: int) -> list[tuple[dict, Seg
     for demo in demos:
         if not demo.relations:
             continue
-        tracks = RelationTracks.from_relations(demo.relations, demo.object_ids)
-        spans = segment_spans(tracks, DEFAULT_MIN_DURATION)
-        out += [(demo.object_types, summary) for summary in span_summaries(tracks, spans)
-                if summary is not None]
+        objects, summaries = SCAE().states(demo, list(demo.relations))
+        out += [(objects, summary) for summary in summaries]
     return out[:limit]
 
 

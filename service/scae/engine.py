@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 
 from service.demonstration import Demonstration, RelationFrame
 from service.scae.qdc import abstract_frames
-from service.scae.summary import RelationTracks, segment_spans, span_summaries
+from service.scae.summary import RelationTracks, SegmentSummary, segment_spans, span_summaries
 from service.scae.trajectory import Level, SymbolicStep, SymbolicTrajectory
 
 if TYPE_CHECKING:
@@ -66,6 +66,15 @@ class SCAE:
         """The symbolic states (frame spans) of a relation stream."""
         return segment_spans(self._handled(demo, relations), self.min_duration)
 
+    def states(self, demo: Demonstration, relations: list[RelationFrame]
+               ) -> tuple[dict[str, str], list[SegmentSummary]]:
+        """The objects the activity handles (id -> type) and the summaries of the symbolic
+        states over them, as recognition asks the Advisor about them."""
+        tracks = self._handled(demo, relations)
+        spans = segment_spans(tracks, self.min_duration)
+        summaries = [s for s in span_summaries(tracks, spans) if s is not None]
+        return {o: demo.object_types[o] for o in tracks.objects}, summaries
+
     def _handled(self, demo: Demonstration, relations: list[RelationFrame]) -> RelationTracks:
         """The relation tracks of the objects the activity handles (RelationTracks.handled)."""
         tracks = RelationTracks.from_relations(relations, demo.object_ids)
@@ -89,24 +98,22 @@ class SCAE:
         relations = self.relations(demo, level)
         if self.advisor is None:
             raise LevelUnavailable("below the symbolic level SCAE needs an Advisor")
-        handled = self._handled(demo, relations)
-        objects = {o: demo.object_types[o] for o in handled.objects}
+        objects, summaries = self.states(demo, relations)
         untouched = tuple(o for o in demo.object_ids if o not in objects)
-        return SymbolicTrajectory(demo.id, level, objects, self._infer_steps(objects, handled),
+        return SymbolicTrajectory(demo.id, level, objects, self._infer_steps(objects, summaries),
                                   demo.intent, untouched)
 
     def _infer_steps(
-        self, objects: dict[str, str], tracks: RelationTracks
+        self, objects: dict[str, str], summaries: list[SegmentSummary]
     ) -> tuple[SymbolicStep, ...]:
         steps: list[SymbolicStep] = []
         previous: str | None = None
-        spans = segment_spans(tracks, self.min_duration)
-        for (start, end), summary in zip(spans, span_summaries(tracks, spans), strict=True):
+        for summary in summaries:
             advice = self.advisor.action_advice(objects, summary, previous)
             steps.append(
                 SymbolicStep(
-                    start, end, advice.action, advice.activated(), "inference", summary,
-                    advice.action_marginals, advice.affordance_marginals,
+                    summary.start, summary.end, advice.action, advice.activated(),
+                    "inference", summary, advice.action_marginals, advice.affordance_marginals,
                 )
             )
             previous = advice.action
