@@ -141,8 +141,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     def data_arg(p: argparse.ArgumentParser) -> None:
         p.add_argument("data", type=Path, metavar="DATA",
-                       help="a folder of demonstration/v1 JSON files (searched recursively) "
-                            "or a CAD-120 annotation root (SubjectN_annotations folders)")
+                       help="a folder of demonstration/v1 JSON files (searched recursively), "
+                            "a CAD-120 annotation root (SubjectN_annotations folders), or a "
+                            "folder with both (each video's parts joined by its id)")
         p.add_argument("--strict", action="store_true",
                        help="stop at the first malformed file instead of reporting and skipping")
 

@@ -85,10 +85,65 @@ def test_cad120_root_of_subjects_and_subject_filter(tmp_path: Path) -> None:
 
 def test_detect_and_load() -> None:
     assert detect_and_load(SAMPLE_ANNOTATIONS).source == "cad120"
-    assert detect_and_load(SAMPLE_ROOT).source == "cad120"  # a child is *_annotations
     json_report = detect_and_load(SAMPLE_DEMOS)
     assert json_report.source == "demonstration/v1"
     assert len(json_report.demonstrations) == 31
+    # The sample's root holds both: the annotations and the files (with the relations).
+    joined = detect_and_load(SAMPLE_ROOT)
+    assert joined.source == "cad120+demonstration/v1" and joined.issues == []
+    assert joined.demonstrations == json_report.demonstrations  # the files say it all
+    assert joined.origins["0510175411"] == (SAMPLE_DEMOS / "0510175411.json", None)
+
+
+def _annotated_video(root: Path, file_part: dict) -> Path:
+    """An annotation root with the sample's picking videos and the file of one of them,
+    ``file_part`` replacing parts of that file (which has relations, 399 frames, and no
+    segments); returns the file's path."""
+    relations = [{"frame": f, "pairs": {"right_hand|o1": "near"}} for f in range(1, 400)]
+    shutil.copytree(SAMPLE_ANNOTATIONS / "picking_objects",
+                    root / "Subject1_annotations" / "picking_objects")
+    data = json.loads((SAMPLE_DEMOS / "0510175855.json").read_text()) | {
+        "segments": None, "relations": relations} | file_part
+    path = root / "demos" / "0510175855.json"
+    path.parent.mkdir()
+    path.write_text(json.dumps({k: v for k, v in data.items() if v is not None}))
+    return path
+
+
+def test_annotations_and_files_joined_by_video(tmp_path: Path) -> None:
+    _annotated_video(tmp_path, {"subject": None})
+    report = detect_and_load(tmp_path)
+    assert report.issues == []
+    by_id = {d.id: d for d in report.demonstrations}
+    assert len(by_id) == 3  # the file's video once, the two others from the annotations
+    labelled = {d.id: d for d in load_cad120(tmp_path).demonstrations}
+    joined = by_id["0510175855"]
+    assert joined.relations is not None and len(joined.relations) == 399  # the file's
+    assert joined.segments == labelled["0510175855"].segments  # the annotations'
+    assert joined.subject == "Subject1"
+    assert report.origins["0510175829"][0].name == "activityLabel.txt"
+
+
+def test_annotations_disagreeing_with_a_file_are_reported_and_not_used(tmp_path: Path) -> None:
+    path = _annotated_video(tmp_path, {"intent": "taking_food"})
+    report = detect_and_load(tmp_path)
+    demo = next(d for d in report.demonstrations if d.id == "0510175855")
+    assert demo.intent == "taking_food" and demo.segments is None  # the file alone
+    [issue] = report.issues
+    assert issue.path.name == "activityLabel.txt" and issue.line is not None
+    assert "intent is picking_objects" in issue.message and str(path) in issue.message
+    with pytest.raises(LoadError):
+        detect_and_load(tmp_path, strict=True)
+
+
+def test_annotations_that_do_not_fit_a_file_are_reported_and_not_used(tmp_path: Path) -> None:
+    short = [{"frame": f, "pairs": {"right_hand|o1": "near"}} for f in range(1, 50)]
+    _annotated_video(tmp_path, {"relations": short})  # the labelled segments end at 165
+    report = detect_and_load(tmp_path)
+    demo = next(d for d in report.demonstrations if d.id == "0510175855")
+    assert demo.segments is None and len(demo.relations or ()) == 49
+    [issue] = report.issues
+    assert issue.path.name == "activityLabel.txt" and "do not fit" in issue.message
 
 
 # -- faulty JSON folders --------------------------------------------------------------------

@@ -18,7 +18,7 @@ from __future__ import annotations
 import json
 import re
 from collections.abc import Iterable, Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from json.decoder import scanstring
 from pathlib import Path
 
@@ -97,7 +97,8 @@ class LoadReport:
 
     demonstrations: list[Demonstration]
     issues: list[LoadIssue]
-    source: str  # "demonstration/v1" | "cad120"
+    source: str  # "demonstration/v1" | "cad120" | "cad120+demonstration/v1"
+    origins: dict[str, tuple[Path, int | None]] = field(default_factory=dict)  # id -> where
 
 
 class LoadError(Exception):
@@ -170,7 +171,7 @@ def load_demonstrations(root: Path, *, strict: bool = False) -> LoadReport:
             continue
         first_seen[demo.id] = path
         demos.append(demo)
-    return LoadReport(demos, issues.items, SCHEMA)
+    return LoadReport(demos, issues.items, SCHEMA, {i: (p, None) for i, p in first_seen.items()})
 
 
 def _read_json_demo(path: Path, issues: _Issues) -> tuple[Demonstration, str] | None:
@@ -328,28 +329,85 @@ def load_cad120(
         issues.add(root, None, f"no CAD-120 annotation folder{wanted} (expected "
                                "SubjectN_annotations/<activity>/activityLabel.txt)")
     demos: list[Demonstration] = []
-    first_seen: dict[str, Path] = {}
+    first_seen: dict[str, tuple[Path, int]] = {}
     for sdir in subject_dirs:
         name = _subject_name(sdir)
         for label_file in sorted(sdir.glob("*/activityLabel.txt")):
             for demo, line in _load_activity(label_file.parent, name, issues):
                 if demo.id in first_seen:
                     issues.add(label_file, line, f"duplicate video id {demo.id!r} (already "
-                                                 f"loaded from {first_seen[demo.id]}); skipped")
+                                                 f"loaded from {first_seen[demo.id][0]}); "
+                                                 "skipped")
                     continue
-                first_seen[demo.id] = label_file
+                first_seen[demo.id] = (label_file, line)
                 demos.append(demo)
-    return LoadReport(demos, issues.items, CAD120_SOURCE)
+    return LoadReport(demos, issues.items, CAD120_SOURCE, dict(first_seen))
 
 
 def detect_and_load(root: Path, *, strict: bool = False) -> LoadReport:
     """Load ``root`` with the right loader: CAD-120 if it (or a child folder) is a
     ``*_annotations`` folder holding ``<activity>/activityLabel.txt`` files, else
-    ``demonstration/v1`` JSON."""
+    ``demonstration/v1`` JSON. A root with both (annotation folders beside demonstration/v1
+    files, as ``service/data/cad120/`` and the sample it comes from are laid out) loads both
+    and joins each video's parts (:func:`join_reports`)."""
     root = Path(root)
-    if _is_cad120_root(root):
-        return load_cad120(root, strict=strict)
-    return load_demonstrations(root, strict=strict)
+    if not _is_cad120_root(root):
+        return load_demonstrations(root, strict=strict)
+    annotations = load_cad120(root, strict=strict)
+    if not any(p.is_file() for p in root.rglob("*.json")):
+        return annotations
+    return join_reports(annotations, load_demonstrations(root, strict=strict), strict=strict)
+
+
+def join_reports(annotations: LoadReport, files: LoadReport, *, strict: bool = False
+                 ) -> LoadReport:
+    """The videos of a CAD-120 annotation root and of demonstration/v1 files, each once.
+
+    A video in both is its file's demonstration with what only the annotations have added
+    (intent, subject, labelled segments, the metric frames of the skeleton and object files):
+    CAD-120's annotations carry no relations, the sample's files do. Where the two disagree on
+    the intent, the subject or the objects, nothing of the annotations is added and the
+    disagreement is reported at the annotation's line."""
+    issues = _Issues(strict)
+    issues.items = [*annotations.issues, *files.issues]
+    labelled = {d.id: d for d in annotations.demonstrations}
+    origins = annotations.origins | files.origins
+    demos = []
+    for demo in files.demonstrations:
+        labels = labelled.pop(demo.id, None)
+        if labels is not None:
+            unknown = (Path(demo.id), None)  # a report built without origins
+            demo = _joined(demo, labels, files.origins.get(demo.id, unknown)[0],
+                           annotations.origins.get(demo.id, unknown), issues)
+        demos.append(demo)
+    demos += labelled.values()
+    return LoadReport(demos, issues.items, f"{CAD120_SOURCE}+{SCHEMA}", origins)
+
+
+def _joined(demo: Demonstration, labels: Demonstration, file: Path,
+            label_origin: tuple[Path, int | None], issues: _Issues) -> Demonstration:
+    """``demo`` (read from ``file``) with the parts only ``labels``, the same video's
+    annotations, have."""
+    for name in ("intent", "subject", "objects"):
+        mine, theirs = getattr(demo, name), getattr(labels, name)
+        if mine is not None and mine != theirs:
+            if name == "objects":
+                mine, theirs = ([f"{o.id}:{o.type}" for o in v] for v in (mine, theirs))
+            issues.add(*label_origin, f"video {demo.id}: the annotations' {name} is {theirs}, "
+                                      f"{file} says {mine}; only the file is used")
+            return demo
+    data = dict(demo) | {"intent": demo.intent or labels.intent,
+                         "subject": demo.subject or labels.subject,
+                         "segments": demo.segments or labels.segments}
+    if demo.frames is None and labels.frames is not None:
+        data |= {"frames": labels.frames, "units": labels.units}
+    try:
+        return Demonstration.model_validate(data)
+    except ValidationError as exc:
+        issues.add(*label_origin, f"video {demo.id}: the annotations do not fit {file} "
+                                  f"({exc.errors(include_url=False)[0]['msg']}); only the "
+                                  "file is used")
+        return demo
 
 
 def _is_cad120_root(root: Path) -> bool:
