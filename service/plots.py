@@ -21,27 +21,34 @@ def _title(result: EvaluationResult, what: str) -> str:
 
 def reward_weights(weights: Mapping[str, Mapping[str, float]], path: Path, title: str) -> Path:
     """One bar chart per intent of its reward weights over the features (paper Figure 4a)."""
+    fig = reward_weights_figure(weights, title)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def reward_weights_figure(weights: Mapping[str, Mapping[str, float]], title: str
+                          ) -> plt.Figure:
+    """The intents' charts one above the other on one feature axis, named once at the
+    bottom: a feature's weights line up across intents."""
     intents = sorted(weights)
     features = list(next(iter(weights.values()))) if weights else []
-    cols = 2
-    rows = max(1, -(-len(intents) // cols))
-    fig, axes = plt.subplots(rows, cols, figsize=(14, 2.6 * rows), squeeze=False, sharex=True)
+    rows = max(1, len(intents))
+    fig, axes = plt.subplots(rows, 1, figsize=(14, 1.7 * rows + 1.6), squeeze=False,
+                             sharex=True)
     x = np.arange(len(features))
-    for ax, intent in zip(axes.flat, intents, strict=False):
+    for ax, intent in zip(axes[:, 0], intents, strict=False):
         values = np.array([weights[intent][f] for f in features])
         ax.bar(x, values, color=np.where(values >= 0, "#2b7bba", "#c8553d"))
         ax.axhline(0, color="black", linewidth=0.6)
         ax.set_title(intent, fontsize=9)
         ax.tick_params(labelsize=7)
-    for ax in axes.flat[len(intents):]:
-        ax.axis("off")
-    for ax in axes[-1]:
-        ax.set_xticks(x, features, rotation=90, fontsize=6)
+        ax.grid(axis="x", color="#dddddd", linewidth=0.5)
+        ax.set_axisbelow(True)
+    axes[-1, 0].set_xticks(x, features, rotation=90, fontsize=6)
     fig.suptitle(title)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return fig
 
 
 def intent_scores(result: EvaluationResult, path: Path) -> Path:

@@ -6,7 +6,7 @@ import pytest
 from service import evaluation
 from service.advisor.mln_evidence import object_properties
 from service.evaluation import evaluate, folds_of, write_json
-from service.plots import evaluation_plots
+from service.plots import evaluation_plots, reward_weights_figure
 
 
 @pytest.fixture(scope="module")
@@ -43,6 +43,18 @@ def test_plots_are_written(result, tmp_path):
     paths = evaluation_plots(result, tmp_path)
     assert len(paths) == 3
     assert all(p.stat().st_size > 5000 and p.read_bytes()[:4] == b"\x89PNG" for p in paths)
+
+
+@pytest.mark.parametrize("n_intents", [1, 4, 7])
+def test_the_reward_charts_share_one_named_feature_axis(result, n_intents):
+    weights = dict(sorted(result.intent_weights.items())[:n_intents])
+    features = list(next(iter(weights.values())))
+    fig = reward_weights_figure(weights, "t")
+    assert [ax.get_title() for ax in fig.axes] == sorted(weights)
+    named = [ax for ax in fig.axes if [t.get_text() for t in ax.get_xticklabels()] == features
+             and ax.xaxis.get_tick_params()["labelbottom"]]
+    assert named == [fig.axes[-1]]  # every bar of a feature above its name at the bottom
+    assert all(ax.get_xlim() == fig.axes[-1].get_xlim() for ax in fig.axes)
 
 
 def test_loso_folds_follow_subjects(sample):
