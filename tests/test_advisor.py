@@ -6,6 +6,7 @@ from functools import partial
 import numpy as np
 import pytest
 
+from service.advisor import mln_evidence as ev
 from service.advisor.advisor import Advisor, offered_only, unoffered_labels
 from service.advisor.mln_engine import MLNEngine
 from service.advisor.mln_evidence import object_properties
@@ -93,6 +94,30 @@ def test_affordances_are_only_those_the_object_type_offers(advisor, sample):
             offered = advisor.object_knowledge(demo.object_types[obj]).affordances
             assert sum(p for f, p in marginals.items() if f not in offered) == 0.0
             assert sum(marginals.values()) == pytest.approx(1.0, abs=1e-6)
+
+
+def test_the_learned_networks_answer_as_pracmln_enumerates(advisor, split):
+    """The engines' compiled exact inference against pracmln's EnumerationAsk, on the
+    queries a held-out video's states make (actions, then affordances given each action)."""
+    demo = split[1][0]
+    plain = {name: MLNEngine(engine.text, compiled=False, cache_size=0)
+             for name, engine in (("action", advisor.action_engine),
+                                  ("affordance", advisor.affordance_engine))}
+    objects, summaries = SCAE().states(demo, list(demo.relations))
+    props = {o: advisor.properties(t) for o, t in objects.items()}
+    queries, previous = [], None
+    for summary in summaries:
+        queries.append(("action", *ev.action_evidence(summary.objects, props, previous)))
+        for obj, obj_summary in summary.objects.items():
+            queries += [("affordance", *ev.affordance_evidence(obj_summary, props[obj], a))
+                        for a in ("reaching", "opening", "null")]
+        previous = "moving"
+    engines = {"action": advisor.action_engine, "affordance": advisor.affordance_engine}
+    for name, literals, domains in queries:
+        got = engines[name].infer(literals, [name], domains).marginals
+        assert got == pytest.approx(plain[name].infer(literals, [name], domains).marginals,
+                                    abs=1e-12)
+    assert len(queries) > 20
 
 
 def test_offered_only_conditions_on_the_ontology():

@@ -128,6 +128,59 @@ def test_plan_counts_worlds_of_the_query_network() -> None:
     assert small.plan(TOY_EVIDENCE, TOY_QUERIES) == ("mc-sat", 12)
 
 
+# Conjunctions only, so the engine answers exactly from the network ground once
+# (CompiledNetwork); a mutex evidence predicate (its blocks stay open) and one no formula uses.
+CONJUNCTIONS = """
+action = {Reaching, Moving, Placing}
+obj = {O1, O2}
+side = {Left, Right}
+touch(obj)
+light(obj)
+unused(obj)
+does(action!)
+grasped(obj)
+hand(obj, side!)
+1.5 touch(x) ^ light(x) ^ does(Moving)
+0.8 touch(x) ^ grasped(x)
+-0.7 grasped(x) ^ does(Placing)
+0.4 does(Reaching)
+0.9 hand(x, Left) ^ !light(x) ^ does(Reaching)
+-1.1 !touch(x) ^ grasped(x)
+"""
+
+
+@pytest.mark.parametrize(("evidence", "queries", "domains"), [
+    ([], ["does", "grasped"], None),
+    (["touch(O1)", "light(O1)"], ["does", "grasped"], None),
+    (["touch(O1)", "!does(Placing)", "grasped(O2)"], ["does", "grasped"], None),
+    (["does(Moving)", "!grasped(O1)"], ["does", "grasped"], None),
+    (["hand(O1,Left)", "unused(O2)", "touch(O2)"], ["does"], None),
+    (["touch(O1)"], ["does(Moving)", "grasped(O2)"], None),
+    (["touch(O3)", "hand(O3,Right)"], ["grasped", "does"], {"obj": ["O3"]}),
+])
+def test_compiled_enumeration_gives_pracmln_s_marginals(monkeypatch, evidence, queries,
+                                                        domains) -> None:
+    expected = MLNEngine(CONJUNCTIONS, compiled=False).infer(evidence, queries, domains)
+    from service.advisor import pracmln_compat
+
+    def not_called(*args, **kwargs):
+        raise AssertionError("the compiled network should have answered")
+
+    monkeypatch.setattr(pracmln_compat, "EnumerationAsk", not_called)
+    got = MLNEngine(CONJUNCTIONS).infer(evidence, queries, domains)
+    assert got.method == expected.method == "enumeration"
+    assert got.n_worlds == expected.n_worlds
+    assert got.marginals.keys() == expected.marginals.keys()
+    assert got.marginals == pytest.approx(expected.marginals, abs=1e-12)
+
+
+def test_networks_the_compilation_does_not_cover_are_answered_by_pracmln() -> None:
+    # TWO_ATOMS has an implication: pracmln's EnumerationAsk answers (hand-checked above)
+    compiled, plain = MLNEngine(TWO_ATOMS), MLNEngine(TWO_ATOMS, compiled=False)
+    assert compiled.infer(["r(C)"], ["p", "q"]).marginals == plain.infer(["r(C)"],
+                                                                        ["p", "q"]).marginals
+
+
 # --------------------------------------------------------------------------------------------
 # cache
 # --------------------------------------------------------------------------------------------

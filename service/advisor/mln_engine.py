@@ -17,8 +17,10 @@ Semantics, in the terms of a query:
   query). A constant in evidence or queries must belong to the MLN's declared domain of its
   argument or to `domains`: a misspelt constant is an error, not a new object.
 
-Exact inference (pracmln's ``EnumerationAsk``) is used when the ground network has at most
-``max_enumeration_worlds`` possible worlds, bounded MC-SAT otherwise. Results are cached by a
+Exact inference, by enumerating the worlds, is used when the ground network has at most
+``max_enumeration_worlds`` possible worlds, bounded MC-SAT otherwise. The enumeration runs
+over the network pracmln grounds once per domain set (``CompiledNetwork``, vectorised), or is
+pracmln's ``EnumerationAsk`` for networks that are not conjunctions of literals. Results are cached by a
 canonical form of the request, and every query runs under a wall-clock limit.
 """
 
@@ -204,6 +206,7 @@ class MLNEngine:
         time_limit_s: float | None = 10.0,
         cache_size: int = 4096,
         seed: int = 0,
+        compiled: bool = True,
         grammar: str = "StandardGrammar",
         logic: str = "FirstOrderLogic",
         searchpath: str | os.PathLike[str] = ".",
@@ -215,6 +218,9 @@ class MLNEngine:
         1.5-2 s on a 4320-world network of ~1500; the largest marginal error against exact
         inference was ~0.05-0.09 on the toys (it shrinks roughly with the square root of the
         steps). `time_limit_s=None` disables the limit. `searchpath` resolves ``#include``.
+        `compiled` answers exact queries from the network grounded once per domain set
+        (:class:`pracmln_compat.CompiledNetwork`, the same marginals); False runs pracmln's
+        ``EnumerationAsk`` for each.
         """
         if isinstance(text, os.PathLike):
             path = Path(text)
@@ -230,6 +236,7 @@ class MLNEngine:
         self.time_limit_s = time_limit_s
         self.cache_size = int(cache_size)
         self.seed = int(seed)
+        self.compiled = bool(compiled)
         self.text = text
         with pc.PRACMLN_LOCK:
             mln = _parse_mln(text, grammar, logic, str(searchpath))
@@ -239,6 +246,7 @@ class MLNEngine:
         self._cache_lock = threading.Lock()
         # Guarded by PRACMLN_LOCK, like everything that touches pracmln objects.
         self._materialized_cache: OrderedDict[Any, tuple[Any, list[Any]]] = OrderedDict()
+        self._compiled_cache: OrderedDict[Any, pc.CompiledNetwork | None] = OrderedDict()
         self._hits = 0
         self._misses = 0
 
@@ -655,8 +663,17 @@ class MLNEngine:
         return box["result"]
 
     def _run_pracmln(self, req: _Request, method: Method) -> dict[str, float]:
-        """One pracmln inference; caller holds PRACMLN_LOCK."""
+        """One inference on pracmln's network (compiled when exact and possible); caller holds
+        PRACMLN_LOCK."""
         materialized = self._materialized(req.extra_domains)
+        network = (self._compiled(req.extra_domains, materialized)
+                   if method == "enumeration" and self.compiled else None)
+        if network is not None:
+            answer = network.marginals(
+                req.evidence, req.query_preds,
+                lambda atom: atom.split("(", 1)[0] in req.queries or atom in req.query_atoms)
+            if answer is not None:
+                return dict(sorted(answer.items()))
         # Built on the parsed MLN, not the materialized one: materialize() drops predicates
         # that no formula uses, and evidence on them must still be accepted.
         db = pc.Database(self._model.mln)
@@ -684,6 +701,20 @@ class MLNEngine:
             if name in req.queries or atom in req.query_atoms:
                 marginals[str(atom)] = float(p)
         return dict(sorted(marginals.items()))
+
+    def _compiled(self, extra_domains: tuple[tuple[str, tuple[str, ...]], ...],
+                  materialized: Any) -> pc.CompiledNetwork | None:
+        """The network over these domains, ground once (caller holds PRACMLN_LOCK)."""
+        if extra_domains not in self._compiled_cache:
+            db = pc.Database(self._model.mln)
+            for dom, values in extra_domains:
+                db.domain({dom: list(values)})
+            self._compiled_cache[extra_domains] = pc.CompiledNetwork.ground(materialized, db)
+            while len(self._compiled_cache) > _MATERIALIZED_CACHE_SIZE:
+                self._compiled_cache.popitem(last=False)
+        else:
+            self._compiled_cache.move_to_end(extra_domains)
+        return self._compiled_cache[extra_domains]
 
     def _materialized(self, extra_domains: tuple[tuple[str, tuple[str, ...]], ...]) -> Any:
         """The MLN materialised for these domains (caller holds PRACMLN_LOCK).
