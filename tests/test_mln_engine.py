@@ -174,11 +174,22 @@ def test_compiled_enumeration_gives_pracmln_s_marginals(monkeypatch, evidence, q
     assert got.marginals == pytest.approx(expected.marginals, abs=1e-12)
 
 
-def test_networks_the_compilation_does_not_cover_are_answered_by_pracmln() -> None:
+def test_networks_the_compilation_does_not_cover_are_answered_by_pracmln(monkeypatch) -> None:
     # TWO_ATOMS has an implication: pracmln's EnumerationAsk answers (hand-checked above)
     compiled, plain = MLNEngine(TWO_ATOMS), MLNEngine(TWO_ATOMS, compiled=False)
     assert compiled.infer(["r(C)"], ["p", "q"]).marginals == plain.infer(["r(C)"],
                                                                         ["p", "q"]).marginals
+    # so does pracmln when the worlds x ground formulas are too many to evaluate at once
+    from service.advisor import pracmln_compat
+
+    expected = MLNEngine(CONJUNCTIONS, compiled=False).infer([], ["does", "grasped"])
+    monkeypatch.setattr(pracmln_compat, "COMPILED_MAX_CELLS", 1)
+    calls = []
+    real = pracmln_compat.EnumerationAsk
+    monkeypatch.setattr(pracmln_compat, "EnumerationAsk",
+                        lambda *a, **k: calls.append(1) or real(*a, **k))
+    got = MLNEngine(CONJUNCTIONS).infer([], ["does", "grasped"])
+    assert calls and got.marginals == expected.marginals
 
 
 # --------------------------------------------------------------------------------------------

@@ -20,8 +20,8 @@ Semantics, in the terms of a query:
 Exact inference, by enumerating the worlds, is used when the ground network has at most
 ``max_enumeration_worlds`` possible worlds, bounded MC-SAT otherwise. The enumeration runs
 over the network pracmln grounds once per domain set (``CompiledNetwork``, vectorised), or is
-pracmln's ``EnumerationAsk`` for networks that are not conjunctions of literals. Results are cached by a
-canonical form of the request, and every query runs under a wall-clock limit.
+pracmln's ``EnumerationAsk`` for networks that are not conjunctions of literals. Results are
+cached by a canonical form of the request, and every query runs under a wall-clock limit.
 """
 
 from __future__ import annotations

@@ -778,9 +778,9 @@ class CompiledNetwork:
 
     def marginals(self, evidence: Iterable[tuple[str, bool]], query_predicates: frozenset[str],
                   wanted: Callable[[str], bool]) -> dict[str, float] | None:
-        """P(atom) of the ``wanted`` atoms given the evidence; None when there are too many
-        worlds to evaluate at once or the evidence leaves a mutex block no value (pracmln's
-        ``EnumerationAsk`` then answers, or says why it cannot)."""
+        """P(atom) of the ``wanted`` atoms given the evidence (which the engine has checked:
+        no mutex block with two values or none); None when there are too many worlds to
+        evaluate at once, for pracmln's ``EnumerationAsk`` to answer."""
         n = len(self.atoms)
         truth = np.full(n, -1, dtype=np.int8)
         for atom, value in evidence:
@@ -799,8 +799,6 @@ class CompiledNetwork:
                 truth[block] = np.where(values == 1, 1, 0)
                 continue
             allowed = [a for a, v in zip(block, values, strict=True) if v != 0]
-            if not allowed:
-                return None
             choices.append([([a], [b for b in block if b != a]) for a in allowed])
         for atom in np.flatnonzero((truth < 0) & ~self.in_block):
             choices.append([([], [int(atom)]), ([int(atom)], [])])
