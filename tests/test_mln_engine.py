@@ -484,6 +484,22 @@ def test_counted_learning_learns_what_pracmln_learns_from_every_database(
     assert len(weights) == 3 * 3 and len(set(weights.values())) > 3
 
 
+def test_discriminative_statistics_come_from_the_network_ground_once(monkeypatch) -> None:
+    from service.advisor import pracmln_compat
+
+    domains = {"obj": ["O1", "O2"]}
+    naive = learn_weights(REPEATING_TEMPLATE, repeating_databases(), domains,
+                          method="DBPLL_CG", qpreds=["does"], prior_stdev=2.0, naive=True)
+
+    def not_called(self):
+        raise AssertionError("pracmln's per-database grounding should not run")
+
+    monkeypatch.setattr(pracmln_compat.MultipleDatabaseLearner, "_prepare", not_called)
+    counted = learn_weights(REPEATING_TEMPLATE, repeating_databases(), domains,
+                            method="DBPLL_CG", qpreds=["does"], prior_stdev=2.0)
+    assert counted.splitlines()[1:] == naive.splitlines()[1:]
+
+
 def test_learning_methods_and_input_checks() -> None:
     domains = {"obj": ["O1", "O2"]}
     dbs = synthetic_databases()

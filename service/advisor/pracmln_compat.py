@@ -65,15 +65,18 @@ pracmln only from here. Importing this module applies the following workarounds,
    databases are equal, which qualitative abstraction makes common. :func:`learn_counted`
    grounds each distinct database once, counts how often it occurs, and (for the BPLL family)
    computes the objective and its gradient from the stacked sufficient statistics with sparse
-   matrix products; the Gaussian prior is added once, outside the sum, as before.
+   matrix products; the Gaussian prior is added once, outside the sum, as before. For the
+   discriminative learners the statistics come from the network all databases share, ground
+   once (:class:`CompiledNetwork`, below), instead of pracmln's grounder per database.
 9. **Inference speed (same marginals).** ``EnumerationAsk`` grounds the formulas anew for
    every query, with the evidence (most of a cold query's time), and then evaluates each
    ground formula in each world in Python. :class:`CompiledNetwork` grounds a network once
    per domain set, without evidence (pracmln's own grounding), keeps each ground formula
    that is a conjunction of literals as its positive and negative atoms, and evaluates all of
-   them in all the worlds the evidence leaves open with sparse matrix products. Networks with
+   them in all the worlds the evidence leaves open with sparse matrix products (and, for
+   learning, in the worlds where one query variable takes each of its values). Networks with
    other formulas, hard ones, or variables other than binary and mutex ones are not
-   compiled; the engine runs ``EnumerationAsk`` for them.
+   compiled; the engine runs ``EnumerationAsk`` (pracmln's learners) for them.
 
 pracmln keeps module-level state during inference (``exact.global_enumAsk``,
 ``fastconj.global_fastConjGrounding``) and the RNG above is shared, so it is not re-entrant:
@@ -102,7 +105,7 @@ import sys
 import threading
 import types
 import warnings
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from contextlib import contextmanager
 from typing import Any
 
@@ -618,17 +621,38 @@ class _CountedDatabaseLearner(MultipleDatabaseLearner):
         super().__init__(mln, dbs, method, **params)
 
     def _prepare(self) -> None:
-        super()._prepare()
         vectorised = all(type(lrn) in _PSEUDO_LIKELIHOOD for lrn in self.learners) and not any(
             f.weight == HARD for f in self.mln.formulas)
-        self._stacked = self._stack() if vectorised else None
+        network = self._network() if vectorised else None
+        if network is None:
+            super()._prepare()  # each learner grounds its database and counts its statistics
+        self._stacked = self._stack(network) if vectorised else None
 
-    def _stack(self) -> tuple:
+    def _network(self) -> CompiledNetwork | None:
+        """The network all databases share (the MLN is materialised over all of them), when
+        the statistics can come from it: discriminative learners (only the query
+        predicates' variables count) and databases that give every atom a value."""
+        if not all(isinstance(lrn, _bpll.DPLL) for lrn in self.learners) or any(
+                None in lrn.mrf.evidence for lrn in self.learners):
+            return None
+        domains = Database(self.mln)
+        for db in self.dbs:
+            for domain, values in db.domains.items():
+                domains.domain({domain: list(values)})
+        network = CompiledNetwork.ground(self.mln, domains)
+        atoms = {str(a) for lrn in self.learners for a in lrn.mrf.gndatoms}
+        return network if network is not None and atoms <= network.index.keys() else None
+
+    def _stack(self, network: CompiledNetwork | None) -> tuple:
+        """The stacked statistics: counted by pracmln's grounder for each learner, or, with
+        a ``network``, by evaluating its ground formulas (the same counts)."""
         rows, cols, vals = [], [], []
         row_weight, is_true, var_start = [], [], []
+        n_formulas = len(self.mln.formulas)
         for count, learner in zip(self.counts, self.learners, strict=True):
             epreds = set(learner.epreds) if isinstance(learner, _bpll.DPLL) else set()
             first_row: dict[int, int] = {}
+            kept = []
             for var in learner.mrf.variables:
                 if var.predicate.name in epreds:
                     continue
@@ -640,15 +664,29 @@ class _CountedDatabaseLearner(MultipleDatabaseLearner):
                 n_values = var.valuecount()
                 row_weight += [count] * n_values
                 is_true += [k == true_value for k in range(n_values)]
-            for fidx, by_var in learner._stat.items():
-                for varidx, n_true in by_var.items():
-                    if varidx in first_row:
-                        for k, n in enumerate(n_true):
-                            if n:
-                                rows.append(first_row[varidx] + k)
-                                cols.append(fidx)
-                                vals.append(n)
-        shape = (len(row_weight), len(self.mln.formulas))
+                kept.append(var)
+            if network is None:
+                for fidx, by_var in learner._stat.items():
+                    for varidx, n_true in by_var.items():
+                        if varidx in first_row:
+                            for k, n in enumerate(n_true):
+                                if n:
+                                    rows.append(first_row[varidx] + k)
+                                    cols.append(fidx)
+                                    vals.append(n)
+                continue
+            position = np.array([network.index[str(a)] for a in learner.mrf.gndatoms])
+            truth = np.zeros(len(network.atoms))
+            truth[position] = learner.mrf.evidence
+            for var in kept:
+                counts = network.value_counts(truth, position[[a.idx for a in var.gndatoms]],
+                                              [value for _, value in var.itervalues()],
+                                              n_formulas)
+                k, fidx = np.nonzero(counts)
+                rows += (first_row[var.idx] + k).tolist()
+                cols += fidx.tolist()
+                vals += counts[k, fidx].tolist()
+        shape = (len(row_weight), n_formulas)
         matrix = sparse.csr_matrix((vals, (rows, cols)), shape=shape)
         return matrix, np.asarray(row_weight), np.asarray(is_true), np.asarray(var_start)
 
@@ -720,7 +758,8 @@ class CompiledNetwork:
 
     def __init__(self, atoms: list[str], predicates: list[str], blocks: list[list[int]],
                  functional: frozenset[str], positive: sparse.csr_matrix,
-                 negative: sparse.csr_matrix, weights: np.ndarray) -> None:
+                 negative: sparse.csr_matrix, formulas: np.ndarray, weights: np.ndarray
+                 ) -> None:
         self.index = {a: i for i, a in enumerate(atoms)}
         self.atoms = atoms
         self.predicates = np.asarray(predicates)
@@ -733,6 +772,8 @@ class CompiledNetwork:
         self.positive_t = positive.T.tocsr()
         self.negative_t = negative.T.tocsr()
         self.n_positive = np.asarray(positive.sum(axis=1)).ravel()
+        self.literals = (positive + negative).tocsc()  # ground formula x atom, any sign
+        self.formulas = formulas  # the formula each ground formula grounds
         self.weights = weights
 
     @classmethod
@@ -752,17 +793,17 @@ class CompiledNetwork:
                 blocks.append([a.idx for a in var.gndatoms])
             elif type(var) is not BinaryVariable:
                 return None
-        rows, negated, columns, gf_weights = [], [], [], []
+        rows, negated, columns, gf_formulas = [], [], [], []
         for gf in mrf.itergroundings():
             literals = gf.children if isinstance(gf, Logic.Conjunction) else [gf]
             if not all(isinstance(lit, Logic.GroundLit) for lit in literals):
                 return None
             for lit in literals:
-                rows.append(len(gf_weights))
+                rows.append(len(gf_formulas))
                 negated.append(bool(lit.negated))
                 columns.append(lit.gndatom.idx)
-            gf_weights.append(weights[gf.idx])
-        shape = (len(gf_weights), len(mrf.gndatoms))
+            gf_formulas.append(gf.idx)
+        shape = (len(gf_formulas), len(mrf.gndatoms))
         rows_a, columns_a, negated_a = (np.asarray(x, dtype=np.int64) for x in
                                         (rows, columns, negated))
 
@@ -774,7 +815,8 @@ class CompiledNetwork:
                                if isinstance(p, FunctionalPredicate))
         return cls([str(a) for a in mrf.gndatoms], [a.predname for a in mrf.gndatoms], blocks,
                    functional, incidence(negated_a == 0), incidence(negated_a == 1),
-                   np.asarray(gf_weights))
+                   np.asarray(gf_formulas, dtype=np.int64),
+                   np.asarray([weights[f] for f in gf_formulas]))
 
     def marginals(self, evidence: Iterable[tuple[str, bool]], query_predicates: frozenset[str],
                   wanted: Callable[[str], bool]) -> dict[str, float] | None:
@@ -813,9 +855,25 @@ class CompiledNetwork:
                 rows = (np.arange(n_worlds) // repeat) % len(options) == k
                 worlds[np.ix_(rows, on)] = 1.0
                 worlds[np.ix_(rows, off)] = 0.0
-        true = ((worlds @ self.positive_t) == self.n_positive) & ((worlds @ self.negative_t) == 0)
-        score = true @ self.weights
+        score = self._true(worlds) @ self.weights
         p = np.exp(score - score.max())
         p /= p.sum()
         marginal = p @ worlds
         return {a: float(marginal[i]) for i, a in enumerate(self.atoms) if wanted(a)}
+
+    def _true(self, worlds: np.ndarray) -> np.ndarray:
+        """Which ground formulas (columns) hold in each world (rows of atom truth values)."""
+        return ((worlds @ self.positive_t) == self.n_positive) & ((worlds @ self.negative_t) == 0)
+
+    def value_counts(self, truth: np.ndarray, atoms: Sequence[int],
+                     values: Sequence[Sequence[int]], n_formulas: int) -> np.ndarray:
+        """BPLL's sufficient statistics of one variable (its ``atoms``): for each of its
+        ``values``, with every other atom as in ``truth``, how many ground formulas of each
+        formula that contain the variable hold (a values x formulas array)."""
+        worlds = np.tile(truth.astype(float), (len(values), 1))
+        worlds[:, atoms] = np.asarray(values, dtype=float)
+        involved = np.flatnonzero(np.asarray(self.literals[:, atoms].sum(axis=1)).ravel())
+        holds = self._true(worlds)[:, involved]
+        counts = np.zeros((len(values), n_formulas), dtype=np.int64)
+        np.add.at(counts.T, self.formulas[involved], holds.T)
+        return counts
