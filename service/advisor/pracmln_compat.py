@@ -610,8 +610,11 @@ class _CountedDatabaseLearner(MultipleDatabaseLearner):
     database counts, ``s = N w`` and ``p`` the softmax of ``s`` within each variable:
     ``f = sum c log p[true value]`` and ``grad = N^T (c ([true value] - p))``, which is
     pracmln's ``BPLL._pl``/``_f``/``_grad`` summed over the databases (``DPLL``, the
-    discriminative one, keeps only the query predicates' variables). Other learners and MLNs
-    with hard formulas fall back to pracmln's own code, weighted by the counts.
+    discriminative one, keeps only the query predicates' variables). For the discriminative
+    learners the statistics are evaluated on the network all databases share, ground once
+    (:meth:`CompiledNetwork.value_counts`), not by pracmln's grounder per database. Other
+    learners and MLNs with hard formulas fall back to pracmln's own code, weighted by the
+    counts.
     """
 
     def __init__(self, mln: MLN, dbs: list[Database], counts: list[int], method: type,
