@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import gc
+
 from threadpoolctl import threadpool_limits
 
 
@@ -15,3 +17,16 @@ def single_threaded_blas() -> None:
     with one. Concurrency comes from uvicorn workers and concurrent requests instead.
     """
     threadpool_limits(limits=1, user_api="blas")
+
+
+def freeze_loaded_objects() -> None:
+    """Exempt everything loaded so far from the cyclic garbage collector's scans.
+
+    What a service loads at start-up (the reasoned ontology, pracmln's parsed networks, the
+    models) lives as long as the process, and every full collection traversed all of it:
+    70-105 ms pauses, one or two in every 100-200 warm HTTP requests (the p99 of
+    ``/recognize``). Frozen, a full collection scans only what requests create (6-12 ms
+    here). Reference counting still frees frozen objects; only cycles among them stay.
+    """
+    gc.collect()
+    gc.freeze()

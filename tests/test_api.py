@@ -65,6 +65,30 @@ def client(tmp_path_factory) -> TestClient:
         yield c
 
 
+def test_a_started_service_leaves_what_it_loaded_out_of_garbage_collection(tmp_path) -> None:
+    """The loaded ontology, MLNs and models are frozen (service.runtime), so the collector's
+    full passes, which scanned them all in each of the slowest warm requests, skip them."""
+    import subprocess
+    import sys
+
+    script = (
+        "import gc, sys\n"
+        "from pathlib import Path\n"
+        "from service.api.backend import Backend\n"
+        "from service.api.settings import Settings\n"
+        "before = gc.get_freeze_count()\n"
+        "backend = Backend(Settings(models=Path(sys.argv[1]), default_levels=('symbolic',)))\n"
+        "backend.start(background=False)\n"
+        "backend.advisor.wait(120)\n"
+        "print(before, gc.get_freeze_count(), backend.advisor.status()['ready'])\n"
+        "backend.close()\n"
+    )
+    out = subprocess.run([sys.executable, "-c", script, str(tmp_path)], capture_output=True,
+                         text=True, timeout=300, check=True).stdout.split()
+    before, after, ready = int(out[0]), int(out[1]), out[2]
+    assert before == 0 and ready == "True" and after > 0
+
+
 def problem(r: httpx.Response, status: int) -> dict:
     assert r.status_code == status, r.text
     assert r.headers["content-type"].startswith(PROBLEM_JSON)

@@ -92,7 +92,7 @@ from service.demonstration import Demonstration, RelationFrame
 from service.episodes import FeatureSpace, build_episodes, fit_layout
 from service.models import IntentModel, ModelLevelUnavailable, eligible, train_model
 from service.recognizer import IntentRecognizer
-from service.runtime import single_threaded_blas
+from service.runtime import freeze_loaded_objects, single_threaded_blas
 from service.scae.engine import SCAE
 from service.scae.qdc import QDCBoundaries, abstract_frames
 from service.scae.summary import ObjectSummary, RelationTracks, SegmentSummary, summarise
@@ -228,6 +228,7 @@ class InProcessAdvisor:
         try:
             self._advisor = self._loader()
             log.info("Advisor loaded in %.1f s", time.perf_counter() - began)
+            freeze_loaded_objects()
         except Exception as exc:  # noqa: BLE001 - reported by /ready and every advice call
             self._error = f"{type(exc).__name__}: {exc}"
             log.error("the Advisor failed to load: %s", self._error)
@@ -726,6 +727,7 @@ class Backend:
         except Exception as exc:  # noqa: BLE001 - reported by /ready and /recognize
             log.exception("the default model could not be prepared")
             self.default.state, self.default.detail = "failed", f"{type(exc).__name__}: {exc}"
+        freeze_loaded_objects()
 
     def _ensure_default(self, levels: Sequence[str]) -> None:
         from service.data import SAMPLE_DEMOS
