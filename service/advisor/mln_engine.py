@@ -36,6 +36,7 @@ import time
 from collections import Counter, OrderedDict
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from pathlib import Path
 from typing import Any, Literal, NamedTuple
 
@@ -190,6 +191,34 @@ class _Model:
         return token[:1].islower() or token.startswith("+")
 
 
+def _database(mln: Any, extra_domains: tuple[tuple[str, tuple[str, ...]], ...],
+              evidence: Iterable[tuple[str, bool]] = ()) -> Any:
+    """A pracmln database of ``mln`` with these extra domain values and evidence. Built on the
+    parsed MLN, not a materialised one: materialize() drops predicates that no formula uses,
+    and evidence on them must still be accepted."""
+    db = pc.Database(mln)
+    for dom, values in extra_domains:
+        db.domain({dom: list(values)})
+    for atom, truth in evidence:
+        db.add(atom, 1 if truth else 0)
+    return db
+
+
+class _Materialized:
+    """The MLN materialised over the domains of an empty database, its weights' snapshot,
+    and, ground on first use, its network compiled for exact queries (caller holds
+    PRACMLN_LOCK)."""
+
+    def __init__(self, mln: Any, domains: Any) -> None:
+        self.mln = mln.materialize(domains)
+        self.weights = list(self.mln.weights)
+        self._domains = domains
+
+    @cached_property
+    def network(self) -> pc.CompiledNetwork | None:
+        return pc.CompiledNetwork.ground(self.mln, self._domains)
+
+
 class MLNEngine:
     """Inference over one MLN: exact when small enough, bounded MC-SAT otherwise, cached.
 
@@ -245,8 +274,7 @@ class MLNEngine:
         self._canonical_keys: OrderedDict[tuple[Any, ...], tuple[Any, ...]] = OrderedDict()
         self._cache_lock = threading.Lock()
         # Guarded by PRACMLN_LOCK, like everything that touches pracmln objects.
-        self._materialized_cache: OrderedDict[Any, tuple[Any, list[Any]]] = OrderedDict()
-        self._compiled_cache: OrderedDict[Any, pc.CompiledNetwork | None] = OrderedDict()
+        self._materialized_cache: OrderedDict[Any, _Materialized] = OrderedDict()
         self._hits = 0
         self._misses = 0
 
@@ -348,11 +376,7 @@ class MLNEngine:
         enumeration and sampling, no materialised-MLN reuse, no cache, no time limit."""
         req = self._canonicalize(evidence, queries, domains)
         with pc.PRACMLN_LOCK:
-            db = pc.Database(self._model.mln)
-            for dom, values in req.extra_domains:
-                db.domain({dom: list(values)})
-            for atom, truth in req.evidence:
-                db.add(atom, 1 if truth else 0)
+            db = _database(self._model.mln, req.extra_domains, req.evidence)
             pc.seed(self.seed)
             query = pc.MLNQuery(mln=self._model.mln, db=db, method="MC-SAT",
                                 queries=list(req.queries), cw=True, multicore=False,
@@ -666,24 +690,16 @@ class MLNEngine:
         """One inference on pracmln's network (compiled when exact and possible); caller holds
         PRACMLN_LOCK."""
         materialized = self._materialized(req.extra_domains)
-        network = (self._compiled(req.extra_domains, materialized)
-                   if method == "enumeration" and self.compiled else None)
-        if network is not None:
-            answer = network.marginals(
+        if method == "enumeration" and self.compiled and materialized.network is not None:
+            answer = materialized.network.marginals(
                 req.evidence, req.query_preds,
                 lambda atom: atom.split("(", 1)[0] in req.queries or atom in req.query_atoms)
             if answer is not None:
                 return dict(sorted(answer.items()))
-        # Built on the parsed MLN, not the materialized one: materialize() drops predicates
-        # that no formula uses, and evidence on them must still be accepted.
-        db = pc.Database(self._model.mln)
-        for dom, values in req.extra_domains:
-            db.domain({dom: list(values)})
-        for atom, truth in req.evidence:
-            db.add(atom, 1 if truth else 0)
+        db = _database(self._model.mln, req.extra_domains, req.evidence)
         # Seeded before grounding too: pracmln shuffles formulas into batches when grounding.
         pc.seed(self.seed)
-        mrf = materialized.ground(db)
+        mrf = materialized.mln.ground(db)
         pc.checkpoint()
         queries = list(req.queries)
         if method == "enumeration":
@@ -702,21 +718,8 @@ class MLNEngine:
                 marginals[str(atom)] = float(p)
         return dict(sorted(marginals.items()))
 
-    def _compiled(self, extra_domains: tuple[tuple[str, tuple[str, ...]], ...],
-                  materialized: Any) -> pc.CompiledNetwork | None:
-        """The network over these domains, ground once (caller holds PRACMLN_LOCK)."""
-        if extra_domains not in self._compiled_cache:
-            db = pc.Database(self._model.mln)
-            for dom, values in extra_domains:
-                db.domain({dom: list(values)})
-            self._compiled_cache[extra_domains] = pc.CompiledNetwork.ground(materialized, db)
-            while len(self._compiled_cache) > _MATERIALIZED_CACHE_SIZE:
-                self._compiled_cache.popitem(last=False)
-        else:
-            self._compiled_cache.move_to_end(extra_domains)
-        return self._compiled_cache[extra_domains]
-
-    def _materialized(self, extra_domains: tuple[tuple[str, tuple[str, ...]], ...]) -> Any:
+    def _materialized(self, extra_domains: tuple[tuple[str, tuple[str, ...]], ...]
+                      ) -> _Materialized:
         """The MLN materialised for these domains (caller holds PRACMLN_LOCK).
 
         Materialising (copying the MLN and expanding formula templates) costs about a third
@@ -727,19 +730,14 @@ class MLNEngine:
         """
         entry = self._materialized_cache.get(extra_domains)
         if entry is None:
-            db = pc.Database(self._model.mln)
-            for dom, values in extra_domains:
-                db.domain({dom: list(values)})
-            mln = self._model.mln.materialize(db)
-            entry = (mln, list(mln.weights))
+            entry = _Materialized(self._model.mln, _database(self._model.mln, extra_domains))
             self._materialized_cache[extra_domains] = entry
             while len(self._materialized_cache) > _MATERIALIZED_CACHE_SIZE:
                 self._materialized_cache.popitem(last=False)
         else:
             self._materialized_cache.move_to_end(extra_domains)
-        mln, weights = entry
-        mln.weights = list(weights)
-        return mln
+        entry.mln.weights = list(entry.weights)
+        return entry
 
     # ----------------------------------------------------------------------------------------
     # cache

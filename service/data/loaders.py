@@ -354,9 +354,10 @@ def detect_and_load(root: Path, *, strict: bool = False) -> LoadReport:
     if not _is_cad120_root(root):
         return load_demonstrations(root, strict=strict)
     annotations = load_cad120(root, strict=strict)
-    if not any(p.is_file() for p in root.rglob("*.json")):
+    files = load_demonstrations(root, strict=strict)
+    if not files.demonstrations and not files.issues:  # no demonstration/v1 file there
         return annotations
-    return join_reports(annotations, load_demonstrations(root, strict=strict), strict=strict)
+    return join_reports(annotations, files, strict=strict)
 
 
 def join_reports(annotations: LoadReport, files: LoadReport, *, strict: bool = False
