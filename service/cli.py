@@ -53,11 +53,17 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
         recognizer = partial(IntentRecognizer, method=args.method,
                              features=FeatureSpace(events=()))
     report = _load(args.data, args.strict)
-    result = evaluate(
-        report.demonstrations, protocol=args.protocol, level=args.level, method=args.method,
-        mln_folds=args.mln_folds, recognizer=recognizer, progress=not args.quiet,
-        synthetic=_is_synthetic(args.data), cross_fit=args.cross_fit, jobs=args.jobs,
-    )
+    train = _load(args.train, args.strict).demonstrations if args.train else None
+    synthetic = _is_synthetic(args.data) or bool(args.train and _is_synthetic(args.train))
+    try:
+        result = evaluate(
+            report.demonstrations, protocol=args.protocol, level=args.level,
+            method=args.method, mln_folds=args.mln_folds, recognizer=recognizer,
+            progress=not args.quiet, synthetic=synthetic, cross_fit=args.cross_fit,
+            jobs=args.jobs, train=train,
+        )
+    except ValueError as exc:
+        raise SystemExit(f"error: {exc}") from None
     print(result.table())
     if args.json:
         write_json(result, args.json)
@@ -147,10 +153,18 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("--strict", action="store_true",
                        help="stop at the first malformed file instead of reporting and skipping")
 
-    ev = sub.add_parser("evaluate", help="cross-validated intent recognition accuracy",
+    ev = sub.add_parser("evaluate", help="intent recognition accuracy across people",
                         description="Train per-intent rewards on all subjects but one, test on "
-                                    "that one (loso), for every subject; prints a table.")
+                                    "that one (loso), for every subject; or learn from TRAIN "
+                                    "and test on DATA (--train). Prints each fold beside the "
+                                    "plain nearest-neighbour baseline of the level on the same "
+                                    "folds (label bags at the symbolic level, relation "
+                                    "statistics by object type below it).")
     data_arg(ev)
+    ev.add_argument("--train", type=Path, metavar="TRAIN",
+                    help="learn from these demonstrations (a folder of demonstration/v1 files "
+                         "or a CAD-120 annotation root; the MLN too below the symbolic level) "
+                         "and test on DATA, instead of cross-validating DATA")
     ev.add_argument("--protocol", choices=["loso", "lodo"], default="loso",
                     help="leave one subject out (falls back to lodo for a single subject) or "
                          "leave one demonstration out")

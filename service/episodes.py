@@ -31,7 +31,7 @@ key object stays stationary) activate the implied affordance on an anonymous oth
 from __future__ import annotations
 
 import warnings
-from collections.abc import Hashable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Hashable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 
@@ -74,6 +74,24 @@ class FeatureSpace:
     affordances: tuple[str, ...] = REWARD_AFFORDANCES
     ordered: bool = True
     events: tuple[str, ...] = CONTACT_EVENTS
+    # Whether an affordance is rewarded by the O-PrO class of the object it activates on
+    # (``Cup:drinkable``), and the classes fitted (:func:`space_for`); without classes the
+    # roles are the key object and the others.
+    by_class: bool = True
+    classes: tuple[str, ...] = ()
+
+    @cached_property
+    def roles(self) -> tuple[str, ...]:
+        return (*self.classes, OTHER) if self.classes else (KEY, OTHER)
+
+    def role_of(self, obj: str, key_object: str | None, classes: Mapping[str, str]) -> str:
+        """What a feature calls ``obj``: its O-PrO class when the space has it (any other
+        object, the anonymous one of an implied affordance included, is ``other``), else
+        ``key`` or ``other``."""
+        if not self.classes:
+            return KEY if obj == key_object else OTHER
+        found = classes.get(obj)
+        return found if found in self.classes else OTHER
 
     @cached_property
     def kinds(self) -> tuple[str, ...]:
@@ -86,7 +104,7 @@ class FeatureSpace:
             return self.kinds
         return tuple(
             f"{role}:{kind}{'|after' if after else ''}"
-            for role in (KEY, OTHER) for after in (False, True) for kind in self.kinds
+            for role in self.roles for after in (False, True) for kind in self.kinds
         )
 
     def name(self, activation: Activation) -> str | None:
@@ -213,10 +231,12 @@ def _soft(step: SymbolicStep, acts: list[Activation], role, placed: set[str]) ->
 
 def contact_events(
     summary: SegmentSummary | None, key_object: str | None, made_before: bool, *,
-    previous: SegmentSummary | None = None, at_end: bool = False
+    previous: SegmentSummary | None = None, at_end: bool = False,
+    role: Callable[[str], str] | None = None,
 ) -> list[Activation]:
     """The contacts between objects a state makes and breaks (or, ``at_end``, those holding
-    when the demonstration ends), on the key object's contacts or only on others'.
+    when the demonstration ends), on the key object's contacts or only on others' (or, with
+    ``role``, one per role among the objects whose contact changed).
 
     A state's contact is whether the object touches another for most of the state; a contact
     is made (broken) where it holds in this state and not in the ``previous`` one (or the
@@ -233,8 +253,11 @@ def contact_events(
     else:
         before = {o for o, s in previous.objects.items() if s.touches_object}
         changed = {CONTACT_MADE: touching - before, CONTACT_BROKEN: before - touching}
-    return [Activation(KEY if key_object in objects else OTHER, event, made_before)
-            for event, objects in changed.items() if objects]
+    if role is None:
+        return [Activation(KEY if key_object in objects else OTHER, event, made_before)
+                for event, objects in changed.items() if objects]
+    return [Activation(r, event, made_before)
+            for event, objects in changed.items() for r in sorted({role(o) for o in objects})]
 
 
 def _steps(
@@ -249,7 +272,9 @@ def _steps(
     out = []
 
     def role(obj: str) -> str:
-        return KEY if obj == key_object else OTHER
+        return space.role_of(obj, key_object, trajectory.classes)
+
+    by_class = role if space.classes else None
 
     for step in trajectory.steps:
         focus_after = bool(placed - {focus})
@@ -261,7 +286,8 @@ def _steps(
                              focus_after)
         pairs = step_activations(step)
         acts = [Activation(role(o), a, bool(placed - {o})) for o, a in pairs]
-        contacts = (contact_events(step.summary, key_object, contact_made, previous=before)
+        contacts = (contact_events(step.summary, key_object, contact_made, previous=before,
+                                   role=by_class)
                     if space.events else [])
         phi = space.vector(
             (_soft(step, acts, role, placed) if step.affordance_marginals else acts) + contacts)
@@ -282,7 +308,8 @@ def _steps(
         focus_after = bool(placed - {focus})
         end = EpisodeState(None, previous, tuple(sorted(progress)), 0, role(focus), focus_after)
         last = trajectory.steps[-1].summary
-        at_end = contact_events(last, key_object, contact_made, at_end=True) if space.events \
+        at_end = contact_events(last, key_object, contact_made, at_end=True,
+                                role=by_class) if space.events \
             else []
         out.append((end, END_ACTION, space.vector(at_end)))
     return out
@@ -290,9 +317,14 @@ def _steps(
 
 def space_for(trajectories: Sequence[SymbolicTrajectory], space: FeatureSpace) -> FeatureSpace:
     """``space`` as it applies to ``trajectories``: without contact events when no step has
-    relations to see them in (labelled segments only), where they would always be 0."""
+    relations to see them in (labelled segments only), where they would always be 0; by the
+    O-PrO classes of the trajectories' objects when the space is ``by_class`` (by key and
+    other objects when no trajectory says its objects' classes)."""
     if space.events and not any(step.summary for t in trajectories for step in t.steps):
-        return replace(space, events=())
+        space = replace(space, events=())
+    if space.by_class:
+        classes = tuple(sorted({c for t in trajectories for c in t.classes.values()}))
+        space = replace(space, by_class=bool(classes), classes=classes)
     return space
 
 

@@ -35,7 +35,12 @@ from service.advisor.mln_engine import MLNEngine
 from service.advisor.mln_evidence import object_properties
 from service.advisor.mln_training import evidence_version, learn
 from service.advisor.ontology import OntologyKB
-from service.baselines import NearestNeighbour
+from service.baselines import (
+    CosineNearestNeighbour,
+    NearestNeighbour,
+    label_bag,
+    relation_bag,
+)
 from service.demonstration import Demonstration
 from service.models import LEVEL_PARTS, eligible
 from service.recognizer import IntentRecognizer
@@ -43,7 +48,11 @@ from service.runtime import single_threaded_blas
 from service.scae.engine import SCAE
 from service.scae.trajectory import LEVELS, SymbolicTrajectory
 
-PROTOCOLS = ("loso", "lodo")
+PROTOCOLS = ("loso", "lodo")  # and "split", with a training set of its own
+# the plain baseline every evaluation reports beside the method (service/baselines.py)
+BASELINES = {"symbolic": "1-NN over label bags",
+             "qualitative": "1-NN over relation statistics",
+             "metric": "1-NN over relation statistics (QDC of the frames)"}
 
 
 @dataclass
@@ -73,22 +82,43 @@ class EvaluationResult:
     synthetic: bool = False
     intent_weights: dict[str, dict[str, float]] = field(default_factory=dict)
 
-    def to_json(self) -> dict:
-        return asdict(self)
+    @property
+    def baseline(self) -> str:
+        return BASELINES[self.level]
+
+    @property
+    def baseline_accuracy(self) -> float:
+        return sum(f["baseline_correct"] for f in self.folds) / self.n if self.n else 0.0
 
     def table(self) -> str:
-        """A plain-text report: per-intent accuracy and the folds."""
+        """A plain-text report: the folds beside the baseline, then per-intent accuracy."""
         tag = " [SYNTHETIC DATA]" if self.synthetic else ""
+        correct = sum(p["correct"] for p in self.per_intent.values())
+        baseline = sum(f["baseline_correct"] for f in self.folds)
+
+        def cell(right: int, n: int) -> str:
+            return f"{right}/{n} = {100 * right / n:5.1f}%" if n else "-"
+
         lines = [
-            f"{self.protocol} / {self.level} / {self.method}{tag}: "
-            f"{sum(p['correct'] for p in self.per_intent.values())}/{self.n} correct "
-            f"= {100 * self.accuracy:.1f}%  (skipped {self.skipped})",
-            f"{'intent':<22}{'n':>4}{'correct':>9}",
+            f"{self.protocol} / {self.level} / {self.method}{tag}: {correct}/{self.n} correct "
+            f"= {100 * self.accuracy:.1f}%  (skipped {self.skipped}); baseline "
+            f"({self.baseline}): {baseline}/{self.n} = {100 * self.baseline_accuracy:.1f}%",
         ]
+        if self.protocol != "lodo":
+            lines.append(f"{'test':<12}{'trained on':<24}{self.method:>20}{'baseline':>20}")
+            for f in self.folds:
+                lines.append(f"{f['test']:<12}{'+'.join(f['train']):<24}"
+                             f"{cell(f['correct'], f['n']):>20}"
+                             f"{cell(f['baseline_correct'], f['n']):>20}")
+        lines.append(f"{'intent':<22}{'n':>4}{'correct':>9}")
         for intent, row in sorted(self.per_intent.items()):
             lines.append(f"{intent:<22}{row['n']:>4}{row['correct']:>9}")
         lines += [f"note: {n}" for n in self.notes]
         return "\n".join(lines)
+
+    def to_json(self) -> dict:
+        return asdict(self) | {"baseline": {"name": self.baseline,
+                                            "accuracy": self.baseline_accuracy}}
 
 
 def folds_of(demos: Sequence[Demonstration], protocol: str) -> tuple[str, list[list[int]]]:
@@ -198,8 +228,13 @@ def evaluate(
     synthetic: bool = False,
     cross_fit: bool = False,
     jobs: int | None = None,
+    train: Sequence[Demonstration] | None = None,
 ) -> EvaluationResult:
-    """Cross-validated recognition accuracy of ``method`` at ``level``.
+    """Cross-validated recognition accuracy of ``method`` at ``level``, with the plain
+    nearest-neighbour baseline of the level (:func:`baseline_bag`) on the same folds.
+
+    ``train``: learn from these demonstrations (the MLN too, below the symbolic level) and
+    test on ``demos``, one fold (protocol ``split``), instead of cross-validating ``demos``.
 
     ``jobs``: below the symbolic level, how many folds' MLNs are learned at once, each in a
     process of its own (default: one per CPU).
@@ -221,7 +256,22 @@ def evaluate(
     if skipped:
         notes.append(f"{skipped} demonstrations lack an intent or the {LEVEL_PARTS[level]} the "
                      f"{level} level needs and were skipped")
-    if len(usable) < 2:
+    if train is not None:
+        training = [d for d in train if eligible(d, level)]
+        if len(training) < len(train):
+            notes.append(f"{len(train) - len(training)} training demonstrations lack an intent "
+                         f"or the {LEVEL_PARTS[level]} and were not learned from")
+        if not training or not usable:
+            which = "training" if not training else "test"
+            raise ValueError(f"no {which} demonstration carries an intent and the "
+                             f"{LEVEL_PARTS[level]} the {level} level needs")
+        shared = sorted({d.id for d in training} & {d.id for d in usable})
+        if shared:
+            notes.append(f"{len(shared)} test demonstrations are among the training ones "
+                         f"(first: {shared[0]}): those are not held out")
+        usable = training + usable
+        used, folds = "split", [list(range(len(training), len(usable)))]
+    elif len(usable) < 2:
         elsewhere = [f"--level {other} ({n})" for other in LEVELS if other != level
                      and (n := sum(eligible(d, other) for d in demos)) >= 2]
         hint = f"; these could be evaluated with {' or '.join(elsewhere)}" if elsewhere else ""
@@ -229,48 +279,76 @@ def evaluate(
             f"{len(usable)} of {len(demos)} demonstrations carry an intent and the "
             f"{LEVEL_PARTS[level]} the {level} level needs: nothing to cross-validate{hint}"
         )
+    else:
+        used, folds = folds_of(usable, protocol)
+        if used != protocol:
+            notes.append("a single subject: leave-one-demonstration-out instead of "
+                         "leave-one-subject-out")
+    ontology = ontology or OntologyKB.load()
     if level != "symbolic":
-        ontology = ontology or OntologyKB.load()
         unoffered = unoffered_labels(usable, ontology)
         if unoffered:
             notes.append(f"{len(unoffered)} labelled affordances are ones O-PrO says the "
                          f"object's type does not offer, so never inferred; first: "
                          f"{unoffered[0]}")
-    used, folds = folds_of(usable, protocol)
-    if used != protocol:
-        notes.append("a single subject: leave-one-demonstration-out instead of "
-                     "leave-one-subject-out")
     trajectories = _trajectories(usable, folds, used, level, ontology, mln_folds, progress,
                                  cross_fit, jobs or os.cpu_count() or 1)
+    bags = baseline_bags(usable, level, ontology)
     predictions: list[Prediction] = []
     fold_rows = []
-    bar = tqdm(total=len(usable), desc=f"{used}/{level}/{method}", disable=not progress,
-               unit="demo")
+    bar = tqdm(total=sum(map(len, folds)), desc=f"{used}/{level}/{method}",
+               disable=not progress, unit="demo")
     for k, test in enumerate(folds):
         test_set = set(test)
-        train = [i for i in range(len(usable)) if i not in test_set]
-        model = make().fit([trajectories[k][i] for i in train], [usable[i].intent for i in train])
-        correct = 0
+        train_idx = [i for i in range(len(usable)) if i not in test_set]
+        intents = [usable[i].intent for i in train_idx]
+        model = make().fit([trajectories[k][i] for i in train_idx], intents)
+        baseline = CosineNearestNeighbour().fit([bags[i] for i in train_idx], intents)
+        correct = baseline_correct = 0
         for i in test:
             ranking = model.rank(trajectories[k][i], method).ranking
             best = ranking.best
             predicted = ranking.ranked[0][0]
             ok = best == (usable[i].intent,)
             correct += ok
+            baseline_correct += baseline.predict(bags[i]) == usable[i].intent
             predictions.append(Prediction(
                 usable[i].id, usable[i].subject or "unknown", usable[i].intent, predicted,
                 [b for b in best if b != predicted], ok, ranking.scores))
             bar.update()
-        fold_rows.append({"test": usable[test[0]].subject if used == "loso" else usable[test[0]].id,
-                          "n": len(test), "accuracy": correct / len(test)})
+        fold_rows.append({
+            "test": _fold_name(used, usable[test[0]]),
+            "train": sorted({usable[i].subject or "unknown" for i in train_idx}),
+            "n": len(test), "correct": correct, "accuracy": correct / len(test),
+            "baseline_correct": baseline_correct, "baseline_accuracy": baseline_correct / len(test),
+        })
     bar.close()
-    # The rewards to show: each intent learned from all the evaluated demonstrations (by the
-    # evaluated recognizer; a baseline learns none, so the default one shows them).
+    # The rewards to show: each intent learned from all the evaluated demonstrations (the
+    # training ones of a split), by the evaluated recognizer (a baseline learns none, so the
+    # default one shows them).
     shown = make()
+    learned = range(len(usable)) if used != "split" else range(folds[0][0])
     final = (shown if isinstance(shown, IntentRecognizer) else IntentRecognizer()).fit(
-        trajectories[0], [d.intent for d in usable])
+        [trajectories[0][i] for i in learned], [usable[i].intent for i in learned])
     return _summarise(used, level, method, predictions, fold_rows, skipped, notes, synthetic,
                       final)
+
+
+def _fold_name(protocol: str, first: Demonstration) -> str:
+    return {"loso": first.subject or "unknown", "lodo": first.id}.get(protocol, "test set")
+
+
+def baseline_bags(demos: Sequence[Demonstration], level: str, ontology: OntologyKB
+                  ) -> list[Counter[str]]:
+    """What the level's plain baseline compares (:mod:`service.baselines`): label bags at
+    the symbolic level, relation statistics below it (of the relations SCAE abstracts from
+    the metric frames with the State advice, at the metric level)."""
+    if level == "symbolic":
+        return [label_bag(d) for d in demos]
+    if level == "qualitative":
+        return [relation_bag(d, d.relations or []) for d in demos]
+    scae = SCAE(Advisor.load(ontology=ontology))
+    return [relation_bag(d, scae.relations(d, "metric")) for d in demos]
 
 
 def _trajectories(
@@ -278,7 +356,7 @@ def _trajectories(
     folds: list[list[int]],
     protocol: str,
     level: str,
-    ontology: OntologyKB | None,
+    ontology: OntologyKB,
     mln_folds: int,
     progress: bool,
     cross_fit: bool = False,
@@ -286,14 +364,17 @@ def _trajectories(
 ) -> list[list[SymbolicTrajectory]]:
     """Per fold, the symbolic trajectory of every usable demonstration at ``level``."""
     if level == "symbolic":
-        scae = SCAE()  # labels only: no advice needed
+        # labels only: the Advisor gives the objects' O-PrO classes, no Action advice
+        scae = SCAE(Advisor.load(ontology=ontology))
         shared = [scae.trajectory(d, "symbolic") for d in usable]
         return [shared] * len(folds)
-    assert ontology is not None, "below the symbolic level evaluate() loads the ontology"
     # Each fold's MLN is learned from a group of training demonstrations: the other subjects
-    # (loso), or the other `mln_folds` groups of demonstrations (lodo).
+    # (loso), the other `mln_folds` groups of demonstrations (lodo), the training set (split).
     if protocol == "loso":
         groups = folds
+    elif protocol == "split":
+        tested = set(folds[0])
+        groups = [[i for i in range(len(usable)) if i not in tested], folds[0]]
     else:
         n_groups = max(2, min(mln_folds, len(usable)))
         groups = [list(range(g, len(usable), n_groups)) for g in range(n_groups)]
@@ -314,13 +395,13 @@ def _trajectories(
                 advisors[held_out] = None
         return advisors[held_out]
 
-    held_outs = [frozenset({g}) for g in range(len(groups))]
+    tested = sorted({group_of[fold[0]] for fold in folds})  # a split's training set is not
+    held_outs = [frozenset({g}) for g in tested]
     if cross_fit:
-        held_outs += [frozenset({g, h}) for g in range(len(groups)) for h in range(g)]
+        held_outs += [frozenset({g, h}) for g in tested for h in range(len(groups)) if h != g]
     learn_folds(ontology, [training_without(h) for h in held_outs], jobs, progress)
     per_group: dict[int, list[SymbolicTrajectory]] = {}
-    for g in tqdm(range(len(groups)), desc=f"MLN per fold ({level})", disable=not progress,
-                  unit="fold"):
+    for g in tqdm(tested, desc=f"MLN per fold ({level})", disable=not progress, unit="fold"):
         # The test group's demonstrations are inferred by the MLN learned without them. So
         # that the recognizer learns from trajectories as noisy as those it is tested on,
         # each training demonstration is inferred by an MLN that did not see its labels

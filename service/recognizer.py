@@ -53,9 +53,10 @@ class IntentRecognizer:
         gamma: discount of the CA-MDP.
         l2: ridge penalty pulling the weights towards the Reward advice (keeps features that
             few demonstrations touch near their advised value).
-        features: the reward feature space (affordances and contact events, by role and
-            order, by default); fitted on trajectories without relations (labels only) it
-            has no contact events (``space_``). Which object is a demonstration's key object
+        features: the reward feature space (affordances and contact events, by the O-PrO
+            class of the object and by order, by default); fitted on trajectories without
+            relations (labels only) it has no contact events, on trajectories whose objects'
+            classes are unknown it has the key object and the others as roles (``space_``). Which object is a demonstration's key object
             is learned from the training demonstrations' order, by object type
             (``key_objects_``), so recognition does not depend on the order a demonstration
             lists its objects in.
@@ -166,7 +167,7 @@ class IntentRecognizer:
         data."""
         space = self.space_
         features = {"affordances": list(space.affordances), "ordered": space.ordered,
-                    "events": list(space.events)}
+                    "events": list(space.events), "classes": list(space.classes)}
         return {
             "params": self.get_params() | {"features": features},
             "weights": {i: w.tolist() for i, w in self.weights_.items()},
@@ -179,9 +180,10 @@ class IntentRecognizer:
     def from_dict(cls, data: dict) -> IntentRecognizer:
         params = dict(data["params"])
         features = params.pop("features")
-        # models stored before contact events could be features have none
+        # models stored before contact events (object classes) could be features have none
+        classes = tuple(features.get("classes", ()))
         space = FeatureSpace(tuple(features["affordances"]), features["ordered"],
-                             tuple(features.get("events", ())))
+                             tuple(features.get("events", ())), bool(classes), classes)
         model = cls(features=space, **params)
         model.space_ = space
         model.feature_names_ = tuple(data["feature_names"])

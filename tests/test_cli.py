@@ -116,3 +116,27 @@ def test_learn_mln_warns_about_labels_the_ontology_rules_out(tmp_path, capsys):
     assert "warning: 1204150645 frames" in captured.err
     assert "o1 (microwave) is labelled movable" in captured.err
     assert (tmp_path / "mln" / "action.learned.mln").is_file()
+
+
+def test_evaluate_learns_from_a_cad120_annotation_root_and_tests_on_files(tmp_path, capsys):
+    from service.data import SAMPLE_ROOT
+
+    train = tmp_path / "train"
+    shutil.copytree(SAMPLE_ROOT / "Subject1_annotations", train / "Subject1_annotations")
+    test = tmp_path / "test"
+    test.mkdir()
+    for path in SAMPLE_DEMOS.glob("*.json"):
+        if json.loads(path.read_text())["subject"] == "Subject3":
+            shutil.copy(path, test)
+    out = tmp_path / "out.json"
+    assert main(["evaluate", str(test), "--train", str(train), "--level", "symbolic",
+                 "--quiet", "--json", str(out)]) == 0
+    printed = capsys.readouterr().out
+    result = json.loads(out.read_text())
+    assert result["protocol"] == "split" and result["n"] == 28
+    assert result["folds"][0]["train"] == ["Subject1"]
+    assert result["baseline"]["name"] == "1-NN over label bags"
+    assert "test set    Subject1" in printed
+    with pytest.raises(SystemExit, match="no test demonstration carries an intent and the "
+                                         "relations"):
+        main(["evaluate", str(train), "--train", str(test), "--level", "qualitative", "--quiet"])

@@ -42,9 +42,11 @@ def _features(demo, space):
 
 def test_order_separates_stacking_from_unstacking(sample):
     space = FeatureSpace()
-    stacking = [_features(d, space) for d in sample if d.intent == "stacking_objects"]
-    unstacking = [_features(d, space) for d in sample if d.intent == "unstacking_objects"]
-    # stacking puts the key object on others already placed; unstacking places others after
+    # Subject 1's labels: stacking puts the key object on others already placed, unstacking
+    # places others after (Subject 3 moves the labelled object first in both)
+    subject1 = [d for d in sample if d.subject == "Subject1"]
+    stacking = [_features(d, space) for d in subject1 if d.intent == "stacking_objects"]
+    unstacking = [_features(d, space) for d in subject1 if d.intent == "unstacking_objects"]
     assert all("key:placeable|after" in f for f in stacking)
     assert not any("key:placeable|after" in f for f in unstacking)
     assert all("other:placeable|after" in f for f in unstacking)
@@ -114,10 +116,15 @@ def test_contact_events_are_reward_features_made_and_broken_between_states():
 
 def test_a_space_for_labelled_trajectories_has_no_contact_events(sample):
     labelled = [SCAE().trajectory(d) for d in sample if d.segments][:3]
-    assert space_for(labelled, FeatureSpace()) == FeatureSpace(events=())
+    # SCAE without an Advisor knows no O-PrO classes: the roles are key and other
+    assert space_for(labelled, FeatureSpace()) == FeatureSpace(events=(), by_class=False)
     with_relations = SymbolicTrajectory("t", "qualitative", {"o1": "plate"}, (
-        SymbolicStep(0, 9, "moving", {"o1": "movable"}, "inference", summary=_contacts(0, True)),))
-    assert space_for([*labelled, with_relations], FeatureSpace()) == FeatureSpace()
+        SymbolicStep(0, 9, "moving", {"o1": "movable"}, "inference", summary=_contacts(0, True)),),
+        classes={"o1": "Plate"})
+    fitted = space_for([*labelled, with_relations], FeatureSpace())
+    assert fitted == FeatureSpace(classes=("Plate",))
+    assert "Plate:movable" in fitted.names and "other:contact_made|after" in fitted.names
+    assert not any(n.startswith("key:") for n in fitted.names)
 
 
 def test_key_objects_are_learned_by_type_from_the_order_demonstrations_list_them_in():

@@ -10,12 +10,33 @@ from service.plots import evaluation_plots, reward_weights_figure
 
 
 @pytest.fixture(scope="module")
-def result(sample):
+def result(sample, ontology):
     return evaluate(sample, protocol="loso", level="symbolic", method="likelihood",
-                    progress=False)
+                    ontology=ontology, progress=False)
 
 
-def test_single_subject_falls_back_to_leave_one_out_and_says_so(result):
+def test_two_subjects_make_two_folds_each_beside_the_baseline(result):
+    assert result.protocol == "loso"
+    assert [(f["test"], f["train"], f["n"]) for f in result.folds] == [
+        ("Subject1", ["Subject3"], 28), ("Subject3", ["Subject1"], 28)]
+    assert result.n == 56 and result.skipped == 6  # having_meal: no labels
+    for fold in result.folds:
+        assert fold["accuracy"] == fold["correct"] / fold["n"]
+        assert fold["baseline_accuracy"] == fold["baseline_correct"] / fold["n"]
+    table = result.table()
+    assert "1-NN over label bags" in table and "Subject3" in table.splitlines()[3]
+
+
+def test_the_label_bag_baseline_is_the_reference_one(result):
+    # the reference script (cosine 1-NN over label bags and their bigrams, one subject
+    # learning from the other) gets 51 of the 56 labelled videos
+    assert sum(f["baseline_correct"] for f in result.folds) == 51
+
+
+def test_single_subject_falls_back_to_leave_one_out_and_says_so(sample, ontology):
+    subject1 = [d for d in sample if d.subject == "Subject1"]
+    result = evaluate(subject1, protocol="loso", level="symbolic", method="ahp",
+                      ontology=ontology, progress=False)
     assert result.protocol == "lodo"
     assert any("leave-one-demonstration-out" in n for n in result.notes)
     assert len(result.folds) == result.n == 28 and result.skipped == 3  # having_meal: no labels
@@ -75,7 +96,7 @@ def test_unknown_level_and_no_jobs_are_refused(sample):
 def test_a_level_the_data_lacks_names_the_levels_it_has(sample):
     labels_only = [d.model_copy(update={"relations": []}) for d in sample]
     with pytest.raises(ValueError, match=r"nothing to cross-validate; these could be "
-                                         r"evaluated with --level symbolic \(28\)$"):
+                                         r"evaluated with --level symbolic \(56\)$"):
         evaluate(labels_only, level="qualitative", progress=False)
 
 
@@ -108,3 +129,23 @@ def test_folds_learned_in_parallel_are_those_learned_one_by_one(sample, ontology
     monkeypatch.setattr(evaluation, "_learn_fold", no_learning)
     evaluation.learn_folds(ontology, folds, jobs=2, progress=False)
     assert evaluation.learned_advisor(ontology, folds[1]) is not None
+
+
+def test_a_training_set_of_its_own_is_the_cross_subject_fold(sample, ontology, result):
+    subject1 = [d for d in sample if d.subject == "Subject1"]
+    subject3 = [d for d in sample if d.subject == "Subject3"]
+    split = evaluate(subject3, train=subject1, level="symbolic", ontology=ontology,
+                     progress=False)
+    assert split.protocol == "split" and len(split.folds) == 1
+    assert split.folds[0]["train"] == ["Subject1"] and split.folds[0]["n"] == 28
+    fold = next(f for f in result.folds if f["test"] == "Subject3")
+    assert split.folds[0] | {"test": fold["test"]} == fold
+    assert [p.predicted for p in split.predictions] == [
+        p.predicted for p in result.predictions if p.subject == "Subject3"]
+    # the test demonstrations among the training ones are said not to be held out
+    leaky = evaluate(subject3, train=sample, level="symbolic", ontology=ontology,
+                     progress=False)
+    assert any("28 test demonstrations are among the training ones" in n for n in leaky.notes)
+    with pytest.raises(ValueError, match="no training demonstration carries an intent"):
+        evaluate(subject3, train=[d.model_copy(update={"segments": None}) for d in subject1],
+                 level="symbolic", ontology=ontology, progress=False)

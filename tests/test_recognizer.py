@@ -63,7 +63,7 @@ def test_fit_is_deterministic_and_round_trips(labelled):
     restored = IntentRecognizer.from_dict(a.to_dict())
     assert restored.rank(trajectories[3]).ranking == a.rank(trajectories[3]).ranking
     # labels carry no relations: a model fitted on them has no contact events
-    assert a.space_ == FeatureSpace(events=()) and restored.space_ == a.space_
+    assert a.space_ == FeatureSpace(events=(), by_class=False) and restored.space_ == a.space_
     observed = SegmentSummary(0, 9, {"o1": ObjectSummary(
         "touch", "near", "touch", "far", True, False, True, False, True, True, False)})
     with_relations = [replace(t, steps=tuple(replace(s, summary=observed) for s in t.steps))
@@ -87,7 +87,8 @@ def test_the_order_a_demonstration_lists_its_objects_in_does_not_matter(labelled
     model = IntentRecognizer(method=method).fit(trajectories, intents)
     # the sample lists the microwave first (before the food, the cloth ...)
     assert model.key_objects_.strengths["microwave"] > 0
-    several = [t for t in trajectories if len(t.objects) > 1]
+    # (objects of one type, as the plates of a stack, are each as much the key object)
+    several = [t for t in trajectories if len(set(t.objects.values())) > 1]
     assert len(several) >= 10
     for trajectory in several:
         given, listed_otherwise = model.rank(trajectory), model.rank(_reversed_objects(trajectory))

@@ -148,9 +148,11 @@ class Advisor:
         rules_dir: str | Path | None = None,
         time_limit_s: float = 10.0,
         cache_size: int = 4096,
+        ontology: OntologyKB | None = None,
     ) -> Advisor:
-        """The ontology reasoned once with HermiT and the learned MLNs from ``rules_dir``;
-        each MLN keeps the answers of its last ``cache_size`` distinct queries."""
+        """The ontology reasoned once with HermiT (or ``ontology``, already reasoned) and the
+        learned MLNs from ``rules_dir``; each MLN keeps the answers of its last
+        ``cache_size`` distinct queries."""
         rules = Path(rules_dir) if rules_dir else RULES_DIR
         engines = []
         for name in ("action", "affordance"):
@@ -161,7 +163,7 @@ class Advisor:
                 )
             engines.append(MLNEngine.from_file(path, time_limit_s=time_limit_s,
                                                cache_size=cache_size))
-        return cls(OntologyKB.load(extra_owl), *engines)
+        return cls(ontology or OntologyKB.load(extra_owl), *engines)
 
     # -- As ---------------------------------------------------------------------------------
     def state_advice(self, unit: str = "m") -> StateAdvice:
@@ -173,6 +175,11 @@ class Advisor:
     # -- background knowledge ---------------------------------------------------------------
     def object_knowledge(self, object_type: str) -> ObjectKnowledge:
         return self.ontology.object(object_type)
+
+    def object_class(self, object_type: str) -> str:
+        """The type's most specific asserted O-PrO class (``Cup``, ``MicrowaveOven``): what
+        the reward features call an object of that type."""
+        return self.ontology.object(object_type).owl_class
 
     def properties(self, object_type: str) -> list[str]:
         """A type's inferred O-PrO classes as MLN constants (memoised: the ontology is fixed)."""

@@ -148,6 +148,8 @@ class AdvisorClient(Protocol):
 
     def object_knowledge(self, object_type: str) -> dict[str, Any]: ...
 
+    def object_class(self, object_type: str) -> str: ...
+
     def close(self) -> None: ...
 
 
@@ -301,6 +303,9 @@ class InProcessAdvisor:
             properties = advisor.properties(object_type)
         return knowledge_dict(knowledge, properties)
 
+    def object_class(self, object_type: str) -> str:
+        return self._require().object_class(object_type)
+
     def close(self) -> None:
         pass
 
@@ -331,6 +336,7 @@ class RemoteAdvisor:
         self._timeout = timeout
         self._units: dict[str, StateAdvice] | None = None
         self._types: list[str] | None = None
+        self._classes: dict[str, str] = {}
 
     def _remember(self, response: httpx.Response) -> None:
         self._last.response = response
@@ -494,6 +500,12 @@ class RemoteAdvisor:
         except NotFound as exc:
             raise UnknownObjectType(object_type, exc.extensions.get("known") or []) from None
         return data.to_dict()
+
+    def object_class(self, object_type: str) -> str:
+        # the ontology is fixed for the Advisor service's lifetime: ask once per type
+        if object_type not in self._classes:
+            self._classes[object_type] = self.object_knowledge(object_type)["owl_class"]
+        return self._classes[object_type]
 
     def close(self) -> None:
         self._client.get_httpx_client().close()

@@ -94,14 +94,21 @@ class SCAE:
                 SymbolicStep(s.start, s.end, s.action, dict(s.affordances), "label")
                 for s in demo.segments
             )
-            return SymbolicTrajectory(demo.id, level, demo.object_types, steps, demo.intent)
+            return SymbolicTrajectory(demo.id, level, demo.object_types, steps, demo.intent,
+                                      classes=self._classes(demo.object_types))
         relations = self.relations(demo, level)
         if self.advisor is None:
             raise LevelUnavailable("below the symbolic level SCAE needs an Advisor")
         objects, summaries = self.states(demo, relations)
         untouched = tuple(o for o in demo.object_ids if o not in objects)
         return SymbolicTrajectory(demo.id, level, objects, self._infer_steps(objects, summaries),
-                                  demo.intent, untouched)
+                                  demo.intent, untouched, self._classes(objects))
+
+    def _classes(self, objects: dict[str, str]) -> dict[str, str]:
+        """Each object's O-PrO class, from the Advisor (none without one)."""
+        if self.advisor is None:
+            return {}
+        return {o: self.advisor.object_class(t) for o, t in objects.items()}
 
     def _infer_steps(
         self, objects: dict[str, str], summaries: list[SegmentSummary]

@@ -41,6 +41,8 @@ class SymbolicTrajectory:
     # objects of the demonstration the activity does not handle (RelationTracks.handled),
     # left out of ``objects`` and the states
     untouched: tuple[str, ...] = ()
+    # each object's O-PrO class (the Advisor's background knowledge), when SCAE had an Advisor
+    classes: dict[str, str] = field(default_factory=dict)
 
     @property
     def actions(self) -> list[str]:
@@ -53,6 +55,7 @@ class SymbolicTrajectory:
             "level": self.level,
             "objects": dict(self.objects),
             "untouched": list(self.untouched),
+            "classes": dict(self.classes),
             "steps": [
                 {k: v for k, v in asdict(step).items() if v is not None} for step in self.steps
             ],
