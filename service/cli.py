@@ -90,10 +90,14 @@ def cmd_learn_mln(args: argparse.Namespace) -> int:
 
 def cmd_trajectory(args: argparse.Namespace) -> int:
     from service.advisor.advisor import Advisor
+    from service.data.loaders import repair_issues
     from service.demonstration import Demonstration
     from service.scae.engine import SCAE
 
-    demo = Demonstration.model_validate_json(args.file.read_text())
+    text = args.file.read_text()
+    demo = Demonstration.model_validate_json(text)
+    for issue in repair_issues(args.file, text, demo):  # e.g. a resolved boundary glitch
+        print(f"warning: {issue}", file=sys.stderr)
     level = args.level or SCAE.best_level(demo)
     advisor = None if level == "symbolic" else Advisor.load(extra_owl=args.owl)
     trajectory = SCAE(advisor).trajectory(demo, level)

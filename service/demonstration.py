@@ -5,14 +5,31 @@ object positions), per-frame qualitative ``relations`` (QDC labels between entit
 labelled ``segments`` (sub-activity and object affordances). At least one is present. Every
 fault is reported with the path of the field and the reason; a valid demonstration is kept
 whole (aliases such as ``cleaning`` are normalised, nothing is dropped).
+
+One glitch of real annotations is resolved instead of refused (:func:`resolve_boundary`): a
+segment that starts on the frame the previous one ends on (CAD-120's ``labeling.txt`` has
+them) gives that frame to the previous segment and starts one frame later. Validation records
+each such change as a :class:`Repair` (``Demonstration.repairs``), so every entry point (the
+loaders, the CLI, ``POST /recognize``) can report it as a warning naming the field.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterator
-from typing import Annotated, Literal
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
+from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ModelWrapValidatorHandler,
+    PrivateAttr,
+    TypeAdapter,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
 
 from service.vocabulary import (
     ACTIONS,
@@ -103,8 +120,89 @@ class MetricFrame(_Strict):
         return value
 
 
+@dataclass(frozen=True)
+class Repair:
+    """One change validation made to its input to resolve a known glitch of real data, rather
+    than refusing the input: the field changed (``loc``, as pydantic locates errors), the value
+    it now has and why."""
+
+    loc: tuple[str | int, ...]
+    value: Any
+    message: str
+
+    @property
+    def field(self) -> str:
+        """The readable path of the field, e.g. ``segments[3].start``."""
+        path = str(self.loc[0]) if self.loc else ""
+        for part in self.loc[1:]:
+            path += f"[{part}]" if isinstance(part, int) else f".{part}"
+        return path
+
+    def __str__(self) -> str:
+        return f"{self.field}: {self.message}"
+
+
+def resolve_boundary(index: int, previous_end: int, start: int, end: int) -> Repair | None:
+    """The one resolution of CAD-120's boundary glitch, for segment ``index`` (``start`` to
+    ``end``) following a segment that ends on ``previous_end``.
+
+    When the segment starts on the very frame the previous one ends on, that frame stays with
+    the previous segment and this one starts a frame later, provided it keeps a frame of its
+    own. Anything else that starts on or before ``previous_end`` (a real overlap, or a
+    one-frame segment on the boundary that would be left empty) is not this glitch: ``None``,
+    and the caller refuses it as before. Also ``None`` when the segments do not touch.
+    """
+    if start != previous_end or start + 1 > end:
+        return None
+    return Repair(
+        ("segments", index, "start"), start + 1,
+        f"{start} moved to {start + 1}: the segment started on the frame segments[{index - 1}] "
+        "ends on (a CAD-120 labelling glitch); that frame stays with segments"
+        f"[{index - 1}]",
+    )
+
+
+_FRAME = TypeAdapter(Annotated[int, Field(ge=0)])
+
+
+def _frame_of(segment: Any, name: str) -> int | None:
+    """A raw segment's start or end as the model will read it (lax, as pydantic is: ``"12"``
+    is 12), or None when it is not a valid frame number (validation then says why)."""
+    value = segment.get(name) if isinstance(segment, Mapping) else getattr(segment, name, None)
+    try:
+        return _FRAME.validate_python(value)
+    except ValidationError:
+        return None
+
+
+def resolve_boundary_glitches(segments: list[Any]) -> tuple[list[Any], list[Repair]]:
+    """Raw ``segments`` (mappings or Segment instances, in the input's order) with every
+    boundary glitch resolved by :func:`resolve_boundary`, and the repairs made."""
+    resolved = list(segments)
+    repairs: list[Repair] = []
+    for i in range(1, len(resolved)):
+        previous_end = _frame_of(resolved[i - 1], "end")
+        start, end = _frame_of(resolved[i], "start"), _frame_of(resolved[i], "end")
+        if previous_end is None or start is None or end is None:
+            continue
+        repair = resolve_boundary(i, previous_end, start, end)
+        if repair is None:
+            continue
+        seg = resolved[i]
+        resolved[i] = ({**seg, "start": repair.value} if isinstance(seg, Mapping)
+                       else seg.model_copy(update={"start": repair.value}))
+        repairs.append(repair)
+    return resolved, repairs
+
+
 class Demonstration(_Strict):
-    """One demonstration of a high-level activity (an intent)."""
+    """One demonstration of a high-level activity (an intent).
+
+    A segment that starts on the very frame the previous segment ends on (a glitch of CAD-120's
+    labelings) is accepted: that frame stays with the previous segment, this one starts a frame
+    later, and the change is reported (by the loaders; by /recognize in its ``warnings``). A
+    segment that overlaps the previous one by more is refused.
+    """
 
     schema_: Literal["demonstration/v1"] = Field(SCHEMA, alias="schema")
     id: Identifier
@@ -119,6 +217,33 @@ class Demonstration(_Strict):
     frames: list[MetricFrame] | None = None
 
     model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+
+    # What validation changed (see resolve_boundary); private, so not part of the format, but
+    # like any pydantic private attribute it takes part in ==: a repaired demonstration is not
+    # equal to one validated from its already repaired values.
+    _repairs: tuple[Repair, ...] = PrivateAttr(default=())
+
+    @model_validator(mode="wrap")
+    @classmethod
+    def _resolve_glitches(cls, data: Any, handler: ModelWrapValidatorHandler[Demonstration]
+                          ) -> Demonstration:
+        # Wrap, not before: the repairs made on the raw input must be attached to the instance
+        # validation builds, and only a wrap validator sees both. A Demonstration given as the
+        # input (already validated) passes through with the repairs it carries.
+        repairs: list[Repair] = []
+        if isinstance(data, Mapping) and isinstance(data.get("segments"), list):
+            segments, repairs = resolve_boundary_glitches(data["segments"])
+            if repairs:
+                data = {**data, "segments": segments}
+        demo = handler(data)
+        if repairs:
+            demo._repairs = tuple(repairs)
+        return demo
+
+    @property
+    def repairs(self) -> tuple[Repair, ...]:
+        """What validation changed in the input to resolve known glitches (empty if nothing)."""
+        return self._repairs
 
     @model_validator(mode="after")
     def _consistent(self) -> Demonstration:
@@ -176,7 +301,14 @@ class Demonstration(_Strict):
             for oid in seg.affordances:
                 if oid not in object_ids:
                     yield f"segments[{i}].affordances[{oid!r}]: unknown object id"
-            if i and seg.start <= segments[i - 1].end:
+            if i and seg.start == segments[i - 1].end == seg.end:
+                # resolve_boundary leaves this one: given to segments[i-1], its only frame
+                # would leave it empty.
+                yield (
+                    f"segments[{i}]: its only frame, {seg.start}, is the frame segments[{i - 1}] "
+                    "ends on (a segment needs a frame of its own)"
+                )
+            elif i and seg.start <= segments[i - 1].end:
                 yield (
                     f"segments[{i}]: overlaps or precedes segments[{i - 1}] "
                     f"(starts at {seg.start}, previous ends at {segments[i - 1].end})"

@@ -150,6 +150,54 @@ def test_the_order_of_the_objects_does_not_matter(client: TestClient) -> None:
     assert _stable(food_first) == _stable(listed)
 
 
+def _on_the_previous_end(demo: dict, index: int) -> dict:
+    """``demo`` with segment ``index`` starting on the frame the segment before ends on (the
+    CAD-120 labelling glitch; the sample's segments start a frame after)."""
+    demo = copy.deepcopy(demo)
+    demo["segments"][index]["start"] = demo["segments"][index - 1]["end"]
+    return demo
+
+
+def test_a_segment_on_the_previous_end_is_recognised_with_a_warning(client: TestClient,
+                                                                   tmp_path: Path, monkeypatch,
+                                                                   capsys) -> None:
+    demo = DEMOS[SYMBOLIC]
+    end = demo["segments"][2]["end"]
+    assert demo["segments"][3]["start"] == end + 1
+    glitched = _on_the_previous_end(demo, 3)
+    r = client.post("/recognize", json={"demonstration": glitched, "method": "likelihood"})
+    assert r.status_code == 200, r.text
+    answer = r.json()
+    assert answer["warnings"] == [
+        f"segments[3].start: {end} moved to {end + 1}: the segment started on the frame "
+        "segments[2] ends on (a CAD-120 labelling glitch); that frame stays with segments[2]"]
+    # Resolved, the segments are the sample's own: the same answer but for the warning.
+    plain = client.post("/recognize", json={"demonstration": demo, "method": "likelihood"})
+    assert plain.json()["warnings"] == []
+    answer["warnings"] = []
+    assert _stable(answer) == _stable(plain.json())
+    assert answer["trajectory"]["steps"][3]["start"] == end + 1
+    # The bare form says so too, and so does `affirl recognize`, on stderr.
+    assert client.post("/recognize", json=glitched).json()["warnings"][0].startswith(
+        "segments[3].start: ")
+    path = tmp_path / "glitch.json"
+    path.write_text(json.dumps(glitched))
+    monkeypatch.setattr(httpx, "post", lambda url, **kw: client.post("/recognize", **{
+        k: v for k, v in kw.items() if k in ("json", "headers")}))
+    args = build_parser().parse_args(["recognize", str(path), "--server", "http://x"])
+    assert args.func(args) == 0
+    assert f"warning: {path}: segments[3].start: {end} moved to" in capsys.readouterr().err
+
+
+def test_a_real_overlap_of_segments_is_still_refused(client: TestClient) -> None:
+    demo = _on_the_previous_end(DEMOS[SYMBOLIC], 3)
+    demo["segments"][3]["start"] -= 1  # two frames shared: not the boundary glitch
+    body = problem(client.post("/recognize", json=demo), 422)
+    (error,) = body["errors"]
+    assert error["field"] == "body.demonstration.segments[3]"
+    assert "overlaps or precedes segments[2]" in error["reason"]
+
+
 def _stable(answer: dict) -> dict:
     """An answer without its timings (which differ from run to run)."""
     answer = copy.deepcopy(answer)

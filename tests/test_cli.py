@@ -116,3 +116,30 @@ def test_learn_mln_warns_about_labels_the_ontology_rules_out(tmp_path, capsys):
     assert "warning: 1204150645 frames" in captured.err
     assert "o1 (microwave) is labelled movable" in captured.err
     assert (tmp_path / "mln" / "action.learned.mln").is_file()
+
+
+def test_evaluate_and_trajectory_warn_of_a_resolved_boundary_glitch(tmp_path, capsys):
+    from service.data import SAMPLE_ANNOTATIONS
+
+    subject = tmp_path / "Subject1_annotations"
+    for activity in ("arranging_objects", "picking_objects"):
+        shutil.copytree(SAMPLE_ANNOTATIONS / activity, subject / activity)
+    labeling = subject / "arranging_objects" / "labeling.txt"
+    lines = labeling.read_text().splitlines()
+    lines[2] = lines[2].replace("0510175411,93,", "0510175411,92,")  # starts on line 2's end
+    labeling.write_text("\n".join(lines) + "\n")
+    out = tmp_path / "out.json"
+    assert main(["evaluate", str(tmp_path), "--level", "symbolic", "--json", str(out),
+                 "--quiet"]) == 0
+    err = capsys.readouterr().err
+    assert f"warning: {labeling}:3: video 0510175411: segments[2].start: 92 moved to 93" in err
+    assert json.loads(out.read_text())["n"] == 6  # the glitched video is evaluated too
+
+    demo = json.loads((SAMPLE_DEMOS / "1204144410.json").read_text())
+    demo["segments"][1]["start"] = demo["segments"][0]["end"]
+    path = tmp_path / "glitch.json"
+    path.write_text(json.dumps(demo, indent=1))
+    assert main(["trajectory", str(path)]) == 0
+    printed = capsys.readouterr()
+    assert "11 steps at the symbolic level" in printed.out
+    assert f"warning: {path}:" in printed.err and "segments[1].start: 61 moved to 62" in printed.err

@@ -1,3 +1,4 @@
+import json
 import math
 
 import pytest
@@ -70,3 +71,46 @@ def test_a_bad_pair_key_in_every_frame_is_reported_once_at_its_first_frame():
     message = fault(relations=relations)
     assert message.count("unknown entity 'spoon'") == 1
     assert "relations[0].pairs['spoon|o1']" in message
+
+
+# -- the CAD-120 boundary glitch ------------------------------------------------------------
+
+
+def _segments(*spans):
+    return [{"start": a, "end": b, "action": "null"} for a, b in spans]
+
+
+def test_a_segment_starting_on_the_previous_end_is_moved_a_frame_and_noted():
+    d = make(segments=_segments((0, 10), (10, 20), (20, 30), (31, 40)))
+    assert [(s.start, s.end) for s in d.segments] == [(0, 10), (11, 20), (21, 30), (31, 40)]
+    assert [r.field for r in d.repairs] == ["segments[1].start", "segments[2].start"]
+    assert [r.value for r in d.repairs] == [11, 21]
+    assert str(d.repairs[1]) == (
+        "segments[2].start: 20 moved to 21: the segment started on the frame segments[1] ends "
+        "on (a CAD-120 labelling glitch); that frame stays with segments[1]")
+    # The repaired values are a valid demonstration of their own, with nothing to repair.
+    again = Demonstration.model_validate(d.model_dump(by_alias=True))
+    assert again.segments == d.segments and again.repairs == ()
+    assert make(segments=_segments((0, 10), (11, 20))).repairs == ()
+
+
+def test_the_boundary_is_resolved_from_json_and_from_keywords_alike():
+    data = {**BASE, "segments": _segments((0, 10), (10, 20))}
+    for d in (Demonstration.model_validate_json(json.dumps(data)), Demonstration(**data)):
+        assert d.segments[1].start == 11 and [r.field for r in d.repairs] == [
+            "segments[1].start"]
+
+
+@pytest.mark.parametrize(
+    "spans, expected",
+    [
+        # A real overlap of more than the boundary frame stays an error, naming the segment.
+        (((0, 10), (9, 20)), "segments[1]: overlaps or precedes segments[0] (starts at 9, "
+                             "previous ends at 10)"),
+        (((0, 10), (15, 20), (12, 30)), "segments[2]: overlaps or precedes segments[1]"),
+        # A one-frame segment on the boundary would be left empty: not repaired either.
+        (((0, 10), (10, 10)), "segments[1]: its only frame, 10, is the frame segments[0] ends on"),
+    ],
+)
+def test_overlaps_beyond_the_boundary_frame_are_still_refused(spans, expected):
+    assert expected in fault(segments=_segments(*spans))

@@ -325,3 +325,64 @@ def test_cad120_malformed_skeleton_and_track_lines(tmp_path: Path) -> None:
         ("4444444444.txt", 2), ("4444444444.txt", 4), ("4444444444.txt", 4),
         ("4444444444_obj1.txt", 1)]
     assert demo.frames[1].objects == {"o1": [5.0, 5.0]}
+
+
+# -- the CAD-120 boundary glitch ------------------------------------------------------------
+
+
+def test_cad120_segment_on_the_previous_end_loads_resolved_with_a_warning(tmp_path: Path
+                                                                          ) -> None:
+    subject = tmp_path / "Subject1_annotations"
+    shutil.copytree(SAMPLE_ANNOTATIONS / "arranging_objects", subject / "arranging_objects")
+    labeling = subject / "arranging_objects" / "labeling.txt"
+    lines = labeling.read_text().splitlines()
+    assert lines[1].startswith("0510175411,25,92,") and lines[2].startswith("0510175411,93,")
+    lines[2] = "0510175411,92,228,moving,movable"  # line 3 starts on the frame line 2 ends on
+    labeling.write_text("\n".join(lines) + "\n")
+    for strict in (False, True):  # nothing is skipped, so strict mode loads it too
+        report = load_cad120(subject, strict=strict)
+        assert len(report.demonstrations) == 3
+        (issue,) = report.issues
+        assert (issue.path, issue.line) == (labeling, 3)
+        assert issue.message.startswith("video 0510175411: segments[2].start: 92 moved to 93: "
+                                        "the segment started on the frame segments[1] ends on")
+        demo = next(d for d in report.demonstrations if d.id == "0510175411")
+        # Frame 92 stays with the earlier segment: exactly the sample's unglitched labels.
+        reference = next(d for d in load_cad120(SAMPLE_ANNOTATIONS).demonstrations
+                         if d.id == demo.id)
+        assert demo.segments == reference.segments
+    # One frame more of overlap is not the glitch: that segment is skipped, as before.
+    lines[2] = "0510175411,91,228,moving,movable"
+    labeling.write_text("\n".join(lines) + "\n")
+    report = load_cad120(subject)
+    (issue,) = report.issues
+    assert issue.line == 3 and "overlaps the previous one (25-92); skipped" in issue.message
+    demo = next(d for d in report.demonstrations if d.id == "0510175411")
+    assert [s.action for s in demo.segments] == ["null", "reaching", "placing"]
+
+
+def test_json_segment_on_the_previous_end_loads_resolved_with_a_warning(tmp_path: Path
+                                                                        ) -> None:
+    data = json.loads(json.dumps(VALID))
+    data["segments"].append({"start": 10, "end": 20, "action": "moving",
+                             "affordances": {"o1": "movable"}})
+    path = tmp_path / "glitch.json"
+    path.write_text(json.dumps(data, indent=2))
+    for strict in (False, True):
+        report = load_demonstrations(tmp_path, strict=strict)
+        (demo,) = report.demonstrations
+        assert [(s.start, s.end) for s in demo.segments] == [(1, 10), (11, 20)]
+        (issue,) = report.issues
+        assert issue.path == path and issue.message.startswith(
+            "segments[1].start: 10 moved to 11: the segment started on the frame segments[0]")
+        # The line is that of the moved start (the first segment's "end": 10 comes earlier).
+        text = path.read_text().splitlines()
+        assert text[issue.line - 1].strip() == '"start": 10,'
+    # A real overlap is still a schema violation, located at the segment.
+    data["segments"][1]["start"] = 9
+    path.write_text(json.dumps(data, indent=2))
+    report = load_demonstrations(tmp_path)
+    assert report.demonstrations == []
+    (issue,) = report.issues
+    assert "schema violation: segments[1]: overlaps or precedes segments[0]" in issue.message
+    assert path.read_text().splitlines()[issue.line - 1].strip() == "{"  # segments[1] opens

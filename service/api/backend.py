@@ -995,7 +995,7 @@ class Backend:
                               contribution=c) for f, c in ranking.drivers],
             key_object=recognition.key_object, reward_weights=recognition.reward_weights,
             trajectory=trajectory_out(trajectory), details=_plain(ranking.details),
-            labelled_intent=demo.intent,
+            labelled_intent=demo.intent, warnings=[str(r) for r in demo.repairs],
             timing=s.Timing(total_ms=_ms(ranked - began), abstraction_ms=_ms(abstracted - began),
                             ranking_ms=_ms(ranked - abstracted)),
         )

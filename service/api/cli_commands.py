@@ -124,6 +124,8 @@ def cmd_recognize(args: argparse.Namespace) -> int:
         for err in answer.get("errors") or []:
             print(f"  {err['field']}: {err['reason']}", file=sys.stderr)
         return 1
+    for warning in answer.get("warnings") or []:  # what the service repaired in the input
+        print(f"warning: {args.file}: {warning}", file=sys.stderr)
     print(json.dumps(answer, indent=2) if args.json else _table(answer))
     return 0
 

@@ -155,6 +155,13 @@ class RecognizeResponse(Response):
         description="likelihood: log-likelihoods; ahp: criteria weights, consistency ratios")
     labelled_intent: str | None = Field(
         None, description="the demonstration's own intent label, echoed; never used")
+    warnings: list[str] = Field(
+        description="what was changed in the demonstration to resolve a known glitch of real "
+                    "data instead of refusing it, each naming the field and the change, e.g. "
+                    "'segments[3].start: 120 moved to 121: the segment started on the frame "
+                    "segments[2] ends on (a CAD-120 labelling glitch); that frame stays with "
+                    "segments[2]'; empty when nothing was",
+        examples=[[]])
     timing: Timing
 
 

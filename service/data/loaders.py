@@ -11,6 +11,12 @@ Loading is forgiving by default: every fault is reported as a :class:`LoadIssue`
 line, reason) and only the faulty part is skipped, so one bad line does not cost a whole dataset.
 With ``strict=True`` the first fault raises :class:`LoadError` instead, for pipelines that must
 not silently train on partial data.
+
+A segment starting on the frame the previous one ends on (a glitch of real CAD-120 labelings)
+is not a fault: it is resolved as the model resolves it (``service.demonstration.
+resolve_boundary``: the frame stays with the earlier segment, this one starts a frame later)
+and reported as a :class:`LoadIssue` at the segment's line, in strict mode too, since nothing
+is skipped.
 """
 
 from __future__ import annotations
@@ -25,7 +31,7 @@ from pathlib import Path
 import numpy as np
 from pydantic import ValidationError
 
-from service.demonstration import SCHEMA, Demonstration, Segment
+from service.demonstration import SCHEMA, Demonstration, Segment, resolve_boundary
 from service.vocabulary import JOINTS
 
 __all__ = [
@@ -42,6 +48,7 @@ __all__ = [
     "load_cad120",
     "load_demonstrations",
     "project",
+    "repair_issues",
 ]
 
 CAD120_SOURCE = "cad120"
@@ -121,6 +128,11 @@ class _Issues:
         if self.strict:
             raise LoadError(self.items)
 
+    def warn(self, path: Path, line: int | None, message: str) -> None:
+        """Record a change made to the data that skipped nothing (a resolved glitch): reported
+        like a fault, but strict mode does not stop on it."""
+        self.items.append(LoadIssue(Path(path), line, message))
+
 
 def project(points: np.ndarray) -> np.ndarray:
     """Project camera-frame points (..., 3) in mm to Kinect image pixels (..., 2).
@@ -187,7 +199,7 @@ def _read_json_demo(path: Path, issues: _Issues) -> tuple[Demonstration, str] | 
         issues.add(path, exc.lineno, f"invalid JSON: {exc.msg} (column {exc.colno})")
         return None
     try:
-        return Demonstration.model_validate(data), text
+        demo = Demonstration.model_validate(data)
     except ValidationError as exc:
         faults = list(_schema_faults(exc, text))
         for line, message in faults[:_MAX_SCHEMA_ISSUES]:
@@ -197,6 +209,16 @@ def _read_json_demo(path: Path, issues: _Issues) -> tuple[Demonstration, str] | 
                 path, None, f"schema violation: ... and {len(faults) - _MAX_SCHEMA_ISSUES} more"
             )
         return None
+    for issue in repair_issues(path, text, demo):
+        issues.warn(issue.path, issue.line, issue.message)
+    return demo, text
+
+
+def repair_issues(path: Path, text: str, demo: Demonstration) -> list[LoadIssue]:
+    """What validating the JSON ``text`` of ``path`` repaired in ``demo``
+    (``Demonstration.repairs``), each at the line of the field it changed."""
+    return [LoadIssue(Path(path), _line_of(text, _value_offset(text, repair.loc)), str(repair))
+            for repair in demo.repairs]
 
 
 def _schema_faults(exc: ValidationError, text: str) -> Iterator[tuple[int, str]]:
@@ -549,14 +571,22 @@ def _read_labeling(path: Path, videos: dict[str, _Video], issues: _Issues) -> No
 def _checked_segments(
     path: Path, video: _Video, frames: list[dict] | None, issues: _Issues
 ) -> list[Segment]:
-    """Segments in time order, dropping overlaps and clipping to the recorded frames."""
+    """Segments in time order, resolving boundary glitches, dropping overlaps and clipping to
+    the recorded frames."""
     span = (frames[0]["frame"], frames[-1]["frame"]) if frames else None
     kept: list[Segment] = []
     for number, seg in sorted(video.segments, key=lambda item: (item[1].start, item[0])):
         if kept and seg.start <= kept[-1].end:
-            issues.add(path, number, f"segment {seg.start}-{seg.end} overlaps the previous one "
-                                     f"({kept[-1].start}-{kept[-1].end}); skipped")
-            continue
+            # Resolved here rather than left to the model so that it happens before the
+            # clipping below (which could otherwise leave the moved segment empty), with the
+            # same rule and message; len(kept) is the segment's index in the demonstration.
+            repair = resolve_boundary(len(kept), kept[-1].end, seg.start, seg.end)
+            if repair is None:
+                issues.add(path, number, f"segment {seg.start}-{seg.end} overlaps the previous "
+                                         f"one ({kept[-1].start}-{kept[-1].end}); skipped")
+                continue
+            issues.warn(path, number, f"video {video.id}: {repair}")
+            seg = seg.model_copy(update={"start": repair.value})
         if span is not None and (seg.start < span[0] or seg.end > span[1]):
             lo, hi = max(seg.start, span[0]), min(seg.end, span[1])
             if lo > hi:

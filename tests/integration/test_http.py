@@ -124,6 +124,26 @@ def test_curl_style_bare_demonstration(server) -> None:
     assert r.status_code == 200 and r.json()["intent"] == "making_cereal"
 
 
+def test_a_segment_on_the_previous_end_is_recognised_over_http(server) -> None:
+    """The CAD-120 labelling glitch (a segment starting on the frame the previous one ends
+    on) is resolved, recognised with 200 and reported in the answer; a real overlap is not."""
+    http = server["server"].http
+    demo = copy.deepcopy(DEMOS[SYMBOLIC["making_cereal"]])
+    end = demo["segments"][1]["end"]
+    demo["segments"][2]["start"] = end
+    r = http.post("/recognize", json={"demonstration": demo, "method": "likelihood"})
+    assert r.status_code == 200, r.text
+    answer = r.json()
+    assert answer["level"] == "symbolic" and answer["intent"] == "making_cereal"
+    (warning,) = answer["warnings"]
+    assert warning.startswith(f"segments[2].start: {end} moved to {end + 1}: ")
+    assert answer["trajectory"]["steps"][2]["start"] == end + 1
+    demo["segments"][2]["start"] = end - 1
+    r = http.post("/recognize", json={"demonstration": demo})
+    assert r.status_code == 422, r.text
+    assert [e["field"] for e in r.json()["errors"]] == ["body.demonstration.segments[2]"]
+
+
 def test_train_a_qualitative_model_and_recognise_with_it(server, qualitative_model) -> None:
     http = server["server"].http
     assert qualitative_model["result"]["levels"] == ["qualitative"]

@@ -376,6 +376,11 @@ export interface components {
         /**
          * Demonstration
          * @description One demonstration of a high-level activity (an intent).
+         *
+         *     A segment that starts on the very frame the previous segment ends on (a glitch of CAD-120's
+         *     labelings) is accepted: that frame stays with the previous segment, this one starts a frame
+         *     later, and the change is reported (by the loaders; by /recognize in its ``warnings``). A
+         *     segment that overlaps the previous one by more is refused.
          */
         Demonstration: {
             /**
@@ -908,6 +913,12 @@ export interface components {
              * @description the demonstration's own intent label, echoed; never used
              */
             labelled_intent?: string | null;
+            /**
+             * Warnings
+             * @description what was changed in the demonstration to resolve a known glitch of real data instead of refusing it, each naming the field and the change, e.g. 'segments[3].start: 120 moved to 121: the segment started on the frame segments[2] ends on (a CAD-120 labelling glitch); that frame stays with segments[2]'; empty when nothing was
+             * @example []
+             */
+            warnings: string[];
             timing: components["schemas"]["Timing"];
         };
         /** RelationFrame */

@@ -22,17 +22,22 @@ T = TypeVar("T", bound="Demonstration")
 class Demonstration:
     """One demonstration of a high-level activity (an intent).
 
-    Attributes:
-        id (str):
-        objects (list[DemoObject]):
-        schema (Literal['demonstration/v1'] | Unset):  Default: 'demonstration/v1'.
-        subject (None | str | Unset):
-        intent (None | str | Unset):
-        units (DemonstrationUnits | Unset): unit of the metric frames' coordinates (metres, millimetres, pixels)
-            Default: DemonstrationUnits.M.
-        segments (list[Segment] | None | Unset):
-        relations (list[RelationFrame] | None | Unset):
-        frames (list[MetricFrame] | None | Unset):
+    A segment that starts on the very frame the previous segment ends on (a glitch of CAD-120's
+    labelings) is accepted: that frame stays with the previous segment, this one starts a frame
+    later, and the change is reported (by the loaders; by /recognize in its ``warnings``). A
+    segment that overlaps the previous one by more is refused.
+
+        Attributes:
+            id (str):
+            objects (list[DemoObject]):
+            schema (Literal['demonstration/v1'] | Unset):  Default: 'demonstration/v1'.
+            subject (None | str | Unset):
+            intent (None | str | Unset):
+            units (DemonstrationUnits | Unset): unit of the metric frames' coordinates (metres, millimetres, pixels)
+                Default: DemonstrationUnits.M.
+            segments (list[Segment] | None | Unset):
+            relations (list[RelationFrame] | None | Unset):
+            frames (list[MetricFrame] | None | Unset):
     """
 
     id: str

@@ -23,6 +23,11 @@ class RecognizeRequest:
 
         Attributes:
             demonstration (Demonstration): One demonstration of a high-level activity (an intent).
+
+                A segment that starts on the very frame the previous segment ends on (a glitch of CAD-120's
+                labelings) is accepted: that frame stays with the previous segment, this one starts a frame
+                later, and the change is reported (by the loaders; by /recognize in its ``warnings``). A
+                segment that overlaps the previous one by more is refused.
             model (None | str | Unset): intent model id (default: default)
             method (None | RecognizeRequestMethodType0 | Unset): ranking method (default: the model's)
             level (None | RecognizeRequestLevelType0 | Unset): abstraction level to recognise at (default: the most abstract

@@ -44,6 +44,10 @@ class RecognizeResponse:
         reward_weights (RecognizeResponseRewardWeights): the demonstration's own MLIRL reward weights, by feature
         trajectory (TrajectoryOut):
         details (RecognizeResponseDetails): likelihood: log-likelihoods; ahp: criteria weights, consistency ratios
+        warnings (list[str]): what was changed in the demonstration to resolve a known glitch of real data instead of
+            refusing it, each naming the field and the change, e.g. 'segments[3].start: 120 moved to 121: the segment
+            started on the frame segments[2] ends on (a CAD-120 labelling glitch); that frame stays with segments[2]'; empty
+            when nothing was
         timing (Timing):
         labelled_intent (None | str | Unset): the demonstration's own intent label, echoed; never used
     """
@@ -63,6 +67,7 @@ class RecognizeResponse:
     reward_weights: RecognizeResponseRewardWeights
     trajectory: TrajectoryOut
     details: RecognizeResponseDetails
+    warnings: list[str]
     timing: Timing
     labelled_intent: None | str | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
@@ -109,6 +114,8 @@ class RecognizeResponse:
 
         details = self.details.to_dict()
 
+        warnings = self.warnings
+
         timing = self.timing.to_dict()
 
         labelled_intent: None | str | Unset
@@ -136,6 +143,7 @@ class RecognizeResponse:
                 "reward_weights": reward_weights,
                 "trajectory": trajectory,
                 "details": details,
+                "warnings": warnings,
                 "timing": timing,
             }
         )
@@ -204,6 +212,8 @@ class RecognizeResponse:
 
         details = RecognizeResponseDetails.from_dict(d.pop("details"))
 
+        warnings = cast(list[str], d.pop("warnings"))
+
         timing = Timing.from_dict(d.pop("timing"))
 
         def _parse_labelled_intent(data: object) -> None | str | Unset:
@@ -231,6 +241,7 @@ class RecognizeResponse:
             reward_weights=reward_weights,
             trajectory=trajectory,
             details=details,
+            warnings=warnings,
             timing=timing,
             labelled_intent=labelled_intent,
         )
