@@ -55,12 +55,21 @@ ANONYMOUS = "?"
 END_ACTION = "null"
 KEY, OTHER = "key", "other"
 CONTACT_MADE, CONTACT_BROKEN, IN_CONTACT_AT_END = "contact_made", "contact_broken", "contact_at_end"
-CONTACT_EVENTS: tuple[str, ...] = (CONTACT_MADE, CONTACT_BROKEN, IN_CONTACT_AT_END)
+GRASPED, RELEASED, RAISED_TO_HEAD = "grasped", "released", "raised_to_head"
+# What SCAE sees happen to an object from one state to the next, without the MLN: its
+# contact with another object made, broken or holding at the end; a hand's contact made or
+# broken; the object come near the head (eating, drinking).
+CONTACT_EVENTS: tuple[str, ...] = (CONTACT_MADE, CONTACT_BROKEN, IN_CONTACT_AT_END,
+                                   GRASPED, RELEASED, RAISED_TO_HEAD)
+NEAR_HEAD = frozenset({"touch", "near"})
+
+
+Roles = Callable[[Iterable[str]], tuple[str, ...]]  # objects -> the roles they count for
 
 
 @dataclass(frozen=True)
 class Activation:
-    role: str  # KEY or OTHER
+    role: str  # an O-PrO class, KEY or OTHER
     affordance: str
     after_other_placed: bool
     weight: float = 1.0  # the MLN's probability for inferred affordances
@@ -74,24 +83,30 @@ class FeatureSpace:
     affordances: tuple[str, ...] = REWARD_AFFORDANCES
     ordered: bool = True
     events: tuple[str, ...] = CONTACT_EVENTS
-    # Whether an affordance is rewarded by the O-PrO class of the object it activates on
-    # (``Cup:drinkable``), and the classes fitted (:func:`space_for`); without classes the
-    # roles are the key object and the others.
+    # What the features call the objects an affordance activates on: their O-PrO class
+    # (``Cup:drinkable``; the classes are fitted by :func:`space_for`) and their role, the
+    # key object or another (``key:movable``). An activation counts for each.
     by_class: bool = True
+    by_role: bool = True
     classes: tuple[str, ...] = ()
 
     @cached_property
     def roles(self) -> tuple[str, ...]:
-        return (*self.classes, OTHER) if self.classes else (KEY, OTHER)
-
-    def role_of(self, obj: str, key_object: str | None, classes: Mapping[str, str]) -> str:
-        """What a feature calls ``obj``: its O-PrO class when the space has it (any other
-        object, the anonymous one of an implied affordance included, is ``other``), else
-        ``key`` or ``other``."""
         if not self.classes:
-            return KEY if obj == key_object else OTHER
-        found = classes.get(obj)
-        return found if found in self.classes else OTHER
+            return (KEY, OTHER)
+        return (*self.classes, KEY, OTHER) if self.by_role else (*self.classes, OTHER)
+
+    def roles_of(self, objects: Iterable[str], key_object: str | None,
+                 classes: Mapping[str, str]) -> tuple[str, ...]:
+        """The roles an activation on ``objects`` counts for: the O-PrO classes the space
+        has among theirs, and ``key`` (the key object is among them) or ``other``; without
+        roles, ``other`` when none of their classes is known (the anonymous object of an
+        implied affordance has none)."""
+        objects = set(objects)
+        found = sorted({c for o in objects if (c := classes.get(o)) in self.classes})
+        if self.by_role or not self.classes:
+            return (*found, KEY if key_object in objects else OTHER)
+        return tuple(found) or (OTHER,)
 
     @cached_property
     def kinds(self) -> tuple[str, ...]:
@@ -196,7 +211,8 @@ class EpisodeState:
     previous_action: str | None
     progress: tuple[str, ...]
     repeat: int
-    focus: str  # object the previous activation was on (alternatives act on it)
+    focus: tuple[str, ...]  # roles of the object the previous activation was on (the
+    # alternatives act on it)
     focus_after: bool
 
 
@@ -215,49 +231,60 @@ def step_activations(step: SymbolicStep) -> list[tuple[str, str]]:
     return pairs
 
 
-def _soft(step: SymbolicStep, acts: list[Activation], role, placed: set[str]) -> list[Activation]:
+def _activations(pairs: Iterable[tuple[str, str, float]], roles: Roles, placed: set[str]
+                 ) -> list[Activation]:
+    """(object, affordance, weight) triples as activations, one for each of the object's
+    roles."""
+    return [Activation(r, aff, bool(placed - {obj}), weight)
+            for obj, aff, weight in pairs for r in roles({obj})]
+
+
+def _soft(step: SymbolicStep, roles: Roles, placed: set[str]) -> list[Activation]:
     """Inferred affordances as expected activations: each object contributes every
     affordance with the MLN's probability, so an uncertain inference is not rounded to its
     most probable label (mostly ``stationary``) and lost."""
-    implied = [a for a, (o, _) in zip(acts, step_activations(step), strict=True)
-               if o == ANONYMOUS]
-    soft = [
-        Activation(role(obj), aff, bool(placed - {obj}), p)
-        for obj, marginals in step.affordance_marginals.items()
-        for aff, p in marginals.items() if aff != "stationary" and p > 0
-    ]
-    return soft + implied
+    implied = [(o, a, 1.0) for o, a in step_activations(step) if o == ANONYMOUS]
+    soft = [(obj, aff, p) for obj, marginals in step.affordance_marginals.items()
+            for aff, p in marginals.items() if aff != "stationary" and p > 0]
+    return _activations(soft + implied, roles, placed)
 
 
 def contact_events(
-    summary: SegmentSummary | None, key_object: str | None, made_before: bool, *,
+    summary: SegmentSummary | None, roles: Roles, made_before: bool, *,
     previous: SegmentSummary | None = None, at_end: bool = False,
-    role: Callable[[str], str] | None = None,
 ) -> list[Activation]:
-    """The contacts between objects a state makes and breaks (or, ``at_end``, those holding
-    when the demonstration ends), on the key object's contacts or only on others' (or, with
-    ``role``, one per role among the objects whose contact changed).
+    """The events a state makes (or, ``at_end``, the contacts between objects holding when
+    the demonstration ends), by the ``roles`` of the objects they happen to.
 
-    A state's contact is whether the object touches another for most of the state; a contact
-    is made (broken) where it holds in this state and not in the ``previous`` one (or the
-    reverse). Comparing whole states, not the frames at their edges, keeps the events when a
-    state's edge and a contact's change are a few frames apart (SCAE cuts states where any
-    relation changes, after removing flicker). The first state makes and breaks nothing."""
+    A state's contact between objects is whether the object touches another for most of the
+    state, its hand contact whether the nearest hand touches it at some frame, and it is at
+    the head when the head comes near it; a contact is made (broken) where it holds in this
+    state and not in the ``previous`` one (or the reverse). Comparing whole states, not the
+    frames at their edges, keeps the events when a state's edge and a contact's change are a
+    few frames apart (SCAE cuts states where any relation changes, after removing flicker).
+    The first state makes and breaks nothing."""
     if summary is None:
         return []
-    touching = {o for o, s in summary.objects.items() if s.touches_object}
+
+    def holding(state: SegmentSummary) -> dict[str, set[str]]:
+        objects = state.objects.items()
+        return {"object": {o for o, s in objects if s.touches_object},
+                "hand": {o for o, s in objects if s.hand_nearest == "touch"},
+                "head": {o for o, s in objects if s.head_nearest in NEAR_HEAD}}
+
+    now = holding(summary)
     if at_end:
-        changed = {IN_CONTACT_AT_END: touching}
+        changed = {IN_CONTACT_AT_END: now["object"]}
     elif previous is None:
         return []
     else:
-        before = {o for o, s in previous.objects.items() if s.touches_object}
-        changed = {CONTACT_MADE: touching - before, CONTACT_BROKEN: before - touching}
-    if role is None:
-        return [Activation(KEY if key_object in objects else OTHER, event, made_before)
-                for event, objects in changed.items() if objects]
+        was = holding(previous)
+        changed = {CONTACT_MADE: now["object"] - was["object"],
+                   CONTACT_BROKEN: was["object"] - now["object"],
+                   GRASPED: now["hand"] - was["hand"], RELEASED: was["hand"] - now["hand"],
+                   RAISED_TO_HEAD: now["head"] - was["head"]}
     return [Activation(r, event, made_before)
-            for event, objects in changed.items() for r in sorted({role(o) for o in objects})]
+            for event, objects in changed.items() if objects for r in roles(objects)]
 
 
 def _steps(
@@ -271,10 +298,8 @@ def _steps(
     before: SegmentSummary | None = None
     out = []
 
-    def role(obj: str) -> str:
-        return space.role_of(obj, key_object, trajectory.classes)
-
-    by_class = role if space.classes else None
+    def roles(objects: Iterable[str]) -> tuple[str, ...]:
+        return space.roles_of(objects, key_object, trajectory.classes)
 
     for step in trajectory.steps:
         focus_after = bool(placed - {focus})
@@ -282,15 +307,14 @@ def _steps(
                      tuple(sorted(progress)), focus, focus_after)
         repeat = seen.get(situation, 0)
         seen[situation] = repeat + 1
-        state = EpisodeState(situation[0], previous, situation[2], repeat, role(focus),
+        state = EpisodeState(situation[0], previous, situation[2], repeat, roles({focus}),
                              focus_after)
         pairs = step_activations(step)
-        acts = [Activation(role(o), a, bool(placed - {o})) for o, a in pairs]
-        contacts = (contact_events(step.summary, key_object, contact_made, previous=before,
-                                   role=by_class)
+        acts = _activations([(o, a, 1.0) for o, a in pairs], roles, placed)
+        contacts = (contact_events(step.summary, roles, contact_made, previous=before)
                     if space.events else [])
         phi = space.vector(
-            (_soft(step, acts, role, placed) if step.affordance_marginals else acts) + contacts)
+            (_soft(step, roles, placed) if step.affordance_marginals else acts) + contacts)
         out.append((state, step.action, phi))
         progress |= {n for n in map(space.name, acts + contacts) if n}
         contact_made |= any(c.affordance == CONTACT_MADE for c in contacts)
@@ -306,10 +330,10 @@ def _steps(
         # The end of a demonstration is a choice too: the demonstrator stops (does nothing
         # more) where another intent would go on, e.g. arranging vs unstacking.
         focus_after = bool(placed - {focus})
-        end = EpisodeState(None, previous, tuple(sorted(progress)), 0, role(focus), focus_after)
+        end = EpisodeState(None, previous, tuple(sorted(progress)), 0, roles({focus}),
+                           focus_after)
         last = trajectory.steps[-1].summary
-        at_end = contact_events(last, key_object, contact_made, at_end=True,
-                                role=by_class) if space.events \
+        at_end = contact_events(last, roles, contact_made, at_end=True) if space.events \
             else []
         out.append((end, END_ACTION, space.vector(at_end)))
     return out
@@ -324,7 +348,8 @@ def space_for(trajectories: Sequence[SymbolicTrajectory], space: FeatureSpace) -
         space = replace(space, events=())
     if space.by_class:
         classes = tuple(sorted({c for t in trajectories for c in t.classes.values()}))
-        space = replace(space, by_class=bool(classes), classes=classes)
+        space = replace(space, by_class=bool(classes), classes=classes,
+                        by_role=space.by_role or not classes)
     return space
 
 
@@ -371,7 +396,7 @@ def build_episodes(
         canonical = CANONICAL_AFFORDANCE[action]
         if canonical is None:
             return np.zeros(len(space.names))
-        return space.vector([Activation(state.focus, canonical, state.focus_after)])
+        return space.vector([Activation(r, canonical, state.focus_after) for r in state.focus])
 
     with warnings.catch_warnings():
         # With base actions as the action set, the same action in the same state can

@@ -255,7 +255,16 @@ def evaluate(
     notes = []
     if skipped:
         notes.append(f"{skipped} demonstrations lack an intent or the {LEVEL_PARTS[level]} the "
-                     f"{level} level needs and were skipped")
+                     f"{level} level needs and were not tested")
+    # Below the symbolic level a demonstration without the level's part but with labelled
+    # segments still shows the recognizer what its intent does, from its labels (never tested)
+    labelled_only = [] if level == "symbolic" else [
+        d for d in (demos if train is None else train)
+        if not eligible(d, level) and eligible(d, "symbolic")]
+    if labelled_only:
+        notes.append(f"{len(labelled_only)} training demonstrations without "
+                     f"{LEVEL_PARTS[level]} were learned from at the symbolic level (their "
+                     f"labels), each in the folds that do not test its subject")
     if train is not None:
         training = [d for d in train if eligible(d, level)]
         if len(training) < len(train):
@@ -293,6 +302,7 @@ def evaluate(
                          f"{unoffered[0]}")
     trajectories = _trajectories(usable, folds, used, level, ontology, mln_folds, progress,
                                  cross_fit, jobs or os.cpu_count() or 1)
+    from_labels = _from_labels(labelled_only, ontology) if labelled_only else []
     bags = baseline_bags(usable, level, ontology)
     predictions: list[Prediction] = []
     fold_rows = []
@@ -302,7 +312,11 @@ def evaluate(
         test_set = set(test)
         train_idx = [i for i in range(len(usable)) if i not in test_set]
         intents = [usable[i].intent for i in train_idx]
-        model = make().fit([trajectories[k][i] for i in train_idx], intents)
+        tested = {usable[i].subject for i in test} if used == "loso" else set()
+        extra = [j for j, d in enumerate(labelled_only) if d.subject not in tested]
+        model = make().fit(
+            [trajectories[k][i] for i in train_idx] + [from_labels[j] for j in extra],
+            intents + [labelled_only[j].intent for j in extra])
         baseline = CosineNearestNeighbour().fit([bags[i] for i in train_idx], intents)
         correct = baseline_correct = 0
         for i in test:
@@ -318,7 +332,8 @@ def evaluate(
             bar.update()
         fold_rows.append({
             "test": _fold_name(used, usable[test[0]]),
-            "train": sorted({usable[i].subject or "unknown" for i in train_idx}),
+            "train": sorted({usable[i].subject or "unknown" for i in train_idx}
+                            | {labelled_only[j].subject or "unknown" for j in extra}),
             "n": len(test), "correct": correct, "accuracy": correct / len(test),
             "baseline_correct": baseline_correct, "baseline_accuracy": baseline_correct / len(test),
         })
@@ -351,6 +366,14 @@ def baseline_bags(demos: Sequence[Demonstration], level: str, ontology: Ontology
     return [relation_bag(d, scae.relations(d, "metric")) for d in demos]
 
 
+def _from_labels(demos: Sequence[Demonstration], ontology: OntologyKB
+                 ) -> list[SymbolicTrajectory]:
+    """The demonstrations' symbolic trajectories: their labels, and from the Advisor their
+    objects' O-PrO classes (no Action advice)."""
+    scae = SCAE(Advisor.load(ontology=ontology))
+    return [scae.trajectory(d, "symbolic") for d in demos]
+
+
 def _trajectories(
     usable: Sequence[Demonstration],
     folds: list[list[int]],
@@ -364,10 +387,7 @@ def _trajectories(
 ) -> list[list[SymbolicTrajectory]]:
     """Per fold, the symbolic trajectory of every usable demonstration at ``level``."""
     if level == "symbolic":
-        # labels only: the Advisor gives the objects' O-PrO classes, no Action advice
-        scae = SCAE(Advisor.load(ontology=ontology))
-        shared = [scae.trajectory(d, "symbolic") for d in usable]
-        return [shared] * len(folds)
+        return [_from_labels(usable, ontology)] * len(folds)
     # Each fold's MLN is learned from a group of training demonstrations: the other subjects
     # (loso), the other `mln_folds` groups of demonstrations (lodo), the training set (split).
     if protocol == "loso":

@@ -18,6 +18,7 @@ import numpy as np
 
 from irl.camdp import CAMDP
 from irl.hir.recognizer import Ranking, rank_by_ahp, rank_by_likelihood
+from irl.hir.scene import SceneModel
 from irl.mlirl import MLIRL
 from service.advisor.advisor import Advisor, IntentAdvice
 from service.episodes import Episodes, FeatureSpace, KeyObjects, build_episodes, fit_layout
@@ -53,13 +54,17 @@ class IntentRecognizer:
         gamma: discount of the CA-MDP.
         l2: ridge penalty pulling the weights towards the Reward advice (keeps features that
             few demonstrations touch near their advised value).
-        features: the reward feature space (affordances and contact events, by the O-PrO
-            class of the object and by order, by default); fitted on trajectories without
-            relations (labels only) it has no contact events, on trajectories whose objects'
-            classes are unknown it has the key object and the others as roles (``space_``). Which object is a demonstration's key object
-            is learned from the training demonstrations' order, by object type
-            (``key_objects_``), so recognition does not depend on the order a demonstration
-            lists its objects in.
+        features: the reward feature space (affordances and observed events, by the O-PrO
+            class of the object, by its role, key object or other, and by order, by
+            default); fitted on trajectories without relations (labels only) it has no
+            events, on trajectories whose objects' classes are unknown roles only
+            (``space_``). Which object is a demonstration's key object is learned from the
+            training demonstrations' order, by object type (``key_objects_``), so
+            recognition does not depend on the order a demonstration lists its objects in.
+        scene: whether the ranking weighs in how likely each intent makes the
+            demonstration's scene, the O-PrO classes of the objects it handles
+            (:mod:`irl.hir.scene`, ``scene_``; only where the trajectories say their objects'
+            classes).
         reward_advisor: what gives the Reward advice (anything with the signature of
             :meth:`Advisor.reward_advice`, e.g. a remote Advisor's client); default: the
             in-process Advisor.
@@ -78,6 +83,7 @@ class IntentRecognizer:
         random_state: int = 0,
         reward_advisor: RewardAdvisor | None = None,
         backup: str = "boltzmann",
+        scene: bool = True,
     ) -> None:
         self.method = method
         self.beta = beta
@@ -89,6 +95,7 @@ class IntentRecognizer:
         self.random_state = random_state
         self.reward_advisor = reward_advisor
         self.backup = backup
+        self.scene = scene
 
     def _learner(self) -> MLIRL:
         return MLIRL(beta=self.beta, gamma=self.gamma, l2=self.l2, tol=self.tol,
@@ -127,6 +134,11 @@ class IntentRecognizer:
                 "steps": sum(len(d) for d in episodes.demos),
             }
         self.feature_names_ = self.space_.names
+        self.scene_: SceneModel | None = None
+        if self.scene and self.space_.classes:
+            fitted = [(t, intent) for intent, ts in by_intent.items() for t in ts]
+            self.scene_ = SceneModel.fit(self.space_.classes, [_scene(t) for t, _ in fitted],
+                                         [intent for _, intent in fitted])
         self.intent_advice_: IntentAdvice = Advisor.intent_advice(self.weights_,
                                                                   self.feature_names_)
         return self
@@ -142,13 +154,14 @@ class IntentRecognizer:
         episodes = build_episodes([trajectory], self.space_, self.gamma,
                                   keys=self.key_objects_)
         own = self._fit_weights(episodes)
+        scene = self.scene_.log_likelihood(_scene(trajectory)) if self.scene_ else None
         if method == "likelihood":
             ranking = rank_by_likelihood(episodes.mdp, episodes.demos[0], self.weights_,
-                                         self.beta, self.backup)
+                                         self.beta, self.backup, scene)
         else:
             advice = self.intent_advice_
             ranking = rank_by_ahp(self.weights_, own, self.feature_names_,
-                                  advice.priorities, advice.consistency_ratios)
+                                  advice.priorities, advice.consistency_ratios, scene)
         weights = dict(zip(self.feature_names_, own.round(6).tolist(), strict=True))
         return Recognition(ranking, trajectory, weights, time.perf_counter() - began,
                            self.key_objects_.of(trajectory))
@@ -160,19 +173,21 @@ class IntentRecognizer:
     def get_params(self) -> dict:
         return {"method": self.method, "beta": self.beta, "gamma": self.gamma, "l2": self.l2,
                 "tol": self.tol, "max_iter": self.max_iter, "random_state": self.random_state,
-                "backup": self.backup, "features": self.features}
+                "backup": self.backup, "scene": self.scene, "features": self.features}
 
     def to_dict(self) -> dict:
         """Parameters (the feature space as fitted) and fitted weights as plain JSON-ready
         data."""
         space = self.space_
         features = {"affordances": list(space.affordances), "ordered": space.ordered,
-                    "events": list(space.events), "classes": list(space.classes)}
+                    "events": list(space.events), "classes": list(space.classes),
+                    "by_role": space.by_role}
         return {
             "params": self.get_params() | {"features": features},
             "weights": {i: w.tolist() for i, w in self.weights_.items()},
             "feature_names": list(self.feature_names_),
             "key_objects": dict(self.key_objects_.strengths),
+            "scene": self.scene_.to_dict() if self.scene_ else None,
             "training": self.training_summary_,
         }
 
@@ -183,7 +198,8 @@ class IntentRecognizer:
         # models stored before contact events (object classes) could be features have none
         classes = tuple(features.get("classes", ()))
         space = FeatureSpace(tuple(features["affordances"]), features["ordered"],
-                             tuple(features.get("events", ())), bool(classes), classes)
+                             tuple(features.get("events", ())), bool(classes),
+                             features.get("by_role", True), classes)
         model = cls(features=space, **params)
         model.space_ = space
         model.feature_names_ = tuple(data["feature_names"])
@@ -193,5 +209,12 @@ class IntentRecognizer:
         model.training_summary_ = data.get("training", {})
         # models stored before the key object was learned took each demonstration's first
         model.key_objects_ = KeyObjects(dict(data.get("key_objects", {})))
+        # models stored before scenes were weighed in have none
+        model.scene_ = SceneModel.from_dict(data["scene"]) if data.get("scene") else None
         model.intent_advice_ = Advisor.intent_advice(model.weights_, model.feature_names_)
         return model
+
+
+def _scene(trajectory: SymbolicTrajectory) -> set[str]:
+    """The O-PrO classes of the objects a trajectory handles."""
+    return set(trajectory.classes.values())

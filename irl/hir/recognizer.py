@@ -6,6 +6,10 @@ Two rankings over the same learned reward weights:
   demonstration's state-action pairs under each intent's Boltzmann policy (eq. 6-7);
 - ``ahp``: the paper's section 5.4, ``R_i = sum_j a_ij w_j`` with ``a_ij`` from the intents'
   weights and ``w_j`` from the demonstration's own MLIRL weights (:func:`irl.hir.ahp.rank`).
+
+Either may weigh in how likely each intent makes the demonstration's scene (which kinds of
+object it handles, :mod:`irl.hir.scene`): added to the log-likelihood, or multiplying the AHP
+priorities (then renormalised).
 """
 
 from __future__ import annotations
@@ -78,12 +82,15 @@ def rank_by_likelihood(
     weights: Mapping[str, np.ndarray],
     beta: float,
     backup: Backup = "boltzmann",
+    scene: Mapping[str, float] | None = None,
 ) -> Ranking:
-    """Posterior over intents; drivers are the features whose reward under the winning
-    intent most separates it from the runner-up along the demonstration."""
+    """Posterior over intents (with ``scene``, the log-likelihood of the demonstration's
+    scene under each intent, beside its actions'); drivers are the features whose reward
+    under the winning intent most separates it from the runner-up along the demonstration."""
     intents = list(weights)
-    ll = np.array([log_likelihood(mdp, [demo], weights[i], beta, backup=backup)
-                   for i in intents])
+    actions = np.array([log_likelihood(mdp, [demo], weights[i], beta, backup=backup)
+                        for i in intents])
+    ll = actions + (np.array([scene[i] for i in intents]) if scene else 0.0)
     posterior = np.exp(ll - ll.max())
     posterior /= posterior.sum()
     order = np.argsort(-ll, kind="stable")
@@ -92,7 +99,9 @@ def rank_by_likelihood(
     top = weights[intents[order[0]]]
     runner = weights[intents[order[1]]] if len(intents) > 1 else np.zeros_like(top)
     drivers = _top_drivers(mdp.feature_names, visited * (top - runner))
-    details = {"log_likelihood": dict(zip(intents, ll.tolist(), strict=True))}
+    details = {"log_likelihood": dict(zip(intents, actions.tolist(), strict=True))}
+    if scene:
+        details["scene_log_likelihood"] = {i: scene[i] for i in intents}
     return make_ranking("likelihood", intents, posterior, drivers, details)
 
 
@@ -102,11 +111,13 @@ def rank_by_ahp(
     criteria: Sequence[str],
     local: np.ndarray | None = None,
     ratios: Mapping[str, float] | None = None,
+    scene: Mapping[str, float] | None = None,
 ) -> Ranking:
-    """AHP scores over the criteria the demonstration values (positive own weight); drivers
-    are ``a_top,j * w_j``, the criteria's shares of the top score. ``local`` and ``ratios``:
-    the intents' local priorities over all criteria and the criteria's consistency ratios,
-    when already known (they do not depend on the demonstration)."""
+    """AHP scores over the criteria the demonstration values (positive own weight), times
+    each intent's likelihood of the ``scene`` when given; drivers are ``a_top,j * w_j``, the
+    criteria's shares of the top score. ``local`` and ``ratios``: the intents' local
+    priorities over all criteria and the criteria's consistency ratios, when already known
+    (they do not depend on the demonstration)."""
     intents = list(weights)
     # The decision's criteria are the affordance features the demonstration itself values;
     # the many it does not would otherwise share the criteria weight and credit the intents
@@ -119,11 +130,17 @@ def rank_by_ahp(
     known = local is not None and ratios is not None
     result = ahp.rank(table, np.asarray(observed_weights)[chosen], intents, names,
                       local=local[:, chosen] if known else None, ratios=ratios if known else None)
-    best = int(np.argmax(result.scores))
-    contributions = result.local_priorities[best] * result.criteria_weights
+    scores = result.scores
     details = {
         "criteria_weights": dict(zip(names, result.criteria_weights.tolist(), strict=True)),
         "consistency_ratios": result.consistency_ratios,
         "inconsistent": result.inconsistent,
     }
-    return make_ranking("ahp", intents, result.scores, _top_drivers(names, contributions), details)
+    if scene:
+        log_scene = np.array([scene[i] for i in intents])
+        scores = scores * np.exp(log_scene - log_scene.max())
+        scores = scores / scores.sum() if scores.sum() > 0 else scores
+        details["scene_log_likelihood"] = {i: scene[i] for i in intents}
+    best = int(np.argmax(scores))
+    contributions = result.local_priorities[best] * result.criteria_weights
+    return make_ranking("ahp", intents, scores, _top_drivers(names, contributions), details)
