@@ -117,9 +117,16 @@ def train_model(
             scae.trajectory(d if level == "symbolic" else d.without_labels(), level)
             for d in usable
         ]
-        recognizers[level] = recognizer().fit(trajectories, [d.intent for d in usable])
+        # demonstrations without the level's part still show what their intent does, from
+        # their labels (as `affirl evaluate` learns from them)
+        from_labels = [] if level == "symbolic" else [
+            d for d in demos if not eligible(d, level) and eligible(d, "symbolic")]
+        trajectories += [scae.trajectory(d, "symbolic") for d in from_labels]
+        recognizers[level] = recognizer().fit(
+            trajectories, [d.intent for d in (*usable, *from_labels)])
         summary["levels"][level] = {
             "demonstrations": len(usable),
+            "from_labels": len(from_labels),
             "intents": sorted({d.intent for d in usable}),
             "subjects": sorted({d.subject or "unknown" for d in usable}),
         }

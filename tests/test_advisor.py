@@ -19,6 +19,9 @@ from service.scae.summary import RelationTracks, summarise
 
 @pytest.fixture(scope="module")
 def split(sample):
+    # Every other labelled video of both people. Learned from Subject 1 and tested on
+    # Subject 3, the states' actions beat the majority class too (37.3% against 13.6%), the
+    # object-1 affordances do not (58.3%, the majority class's): docs/evaluation.md
     labelled = [d for d in sample if d.relations and d.segments]
     return labelled[0::2], labelled[1::2]
 
@@ -99,7 +102,7 @@ def test_affordances_are_only_those_the_object_type_offers(advisor, sample):
 def test_the_learned_networks_answer_as_pracmln_enumerates(advisor, split):
     """The engines' compiled exact inference against pracmln's EnumerationAsk, on the
     queries a held-out video's states make (actions, then affordances given each action)."""
-    demo = split[1][0]
+    demo = max(split[1], key=lambda d: len(d.relations))
     plain = {name: MLNEngine(engine.text, compiled=False, cache_size=0)
              for name, engine in (("action", advisor.action_engine),
                                   ("affordance", advisor.affordance_engine))}

@@ -320,10 +320,11 @@ def test_unknown_object_type_below_the_symbolic_level(client: TestClient) -> Non
     demo["objects"][0]["type"] = "spoon"
     body = problem(client.post("/recognize", json=demo), 404)
     assert body["field"] == "demonstration.objects[0].type" and "cup" in body["known"]
-    # At the symbolic level the ontology is not asked, so any type will do.
+    # At the symbolic level too: the reward features are by the objects' O-PrO classes
     labelled = copy.deepcopy(DEMOS[LABELS_ONLY])
     labelled["objects"][0]["type"] = "spoon"
-    assert client.post("/recognize", json=labelled).status_code == 200
+    body = problem(client.post("/recognize", json=labelled), 404)
+    assert body["field"] == "demonstration.objects[0].type" and "cup" in body["known"]
 
 
 def test_unexpected_errors_are_500_problems(tmp_path: Path) -> None:

@@ -114,6 +114,24 @@ def test_contact_events_are_reward_features_made_and_broken_between_states():
     assert _visited(stack, affordances_only) == _visited(unstack, affordances_only)
 
 
+def test_a_hand_grasping_and_releasing_and_an_object_at_the_head_are_events():
+    def held(start: int, hand: str, head: str) -> SegmentSummary:
+        return SegmentSummary(start, start + 9, {"o1": ObjectSummary(
+            hand, hand, hand, head, False, False, False, False, False, False, False)})
+
+    steps = tuple(SymbolicStep(s.start, s.end, "moving", {"o1": "stationary"}, "inference",
+                               summary=s)
+                  for s in (held(0, "far", "far"), held(10, "touch", "far"),
+                            held(20, "touch", "near"), held(30, "near", "far")))
+    cup = SymbolicTrajectory("t", "qualitative", {"o1": "cup"}, steps, classes={"o1": "Cup"})
+    space = space_for([cup], FeatureSpace())
+    visited = _visited(cup, space)
+    # each event counts for the object's O-PrO class and for its role
+    assert {"Cup:grasped", "key:grasped", "Cup:raised_to_head", "Cup:released"} <= set(visited)
+    assert visited["Cup:grasped"] == visited["Cup:released"] == 1.0
+    assert not any("contact" in n for n in visited)  # no contact between objects
+
+
 def test_a_space_for_labelled_trajectories_has_no_contact_events(sample):
     labelled = [SCAE().trajectory(d) for d in sample if d.segments][:3]
     # SCAE without an Advisor knows no O-PrO classes: the roles are key and other
@@ -123,8 +141,9 @@ def test_a_space_for_labelled_trajectories_has_no_contact_events(sample):
         classes={"o1": "Plate"})
     fitted = space_for([*labelled, with_relations], FeatureSpace())
     assert fitted == FeatureSpace(classes=("Plate",))
-    assert "Plate:movable" in fitted.names and "other:contact_made|after" in fitted.names
-    assert not any(n.startswith("key:") for n in fitted.names)
+    assert {"Plate:movable", "key:movable", "other:contact_made|after"} <= set(fitted.names)
+    by_class_only = space_for([with_relations], FeatureSpace(by_role=False))
+    assert by_class_only.roles == ("Plate", "other")
 
 
 def test_key_objects_are_learned_by_type_from_the_order_demonstrations_list_them_in():

@@ -751,13 +751,15 @@ class Backend:
         # and then find the model in the store.
         with open(self.settings.models / ".default.lock", "a+b") as lock:
             fcntl.flock(lock.fileno(), fcntl.LOCK_EX)
-            if any(lv != "symbolic" for lv in wanted):
-                self.advisor.wait(ADVISOR_WAIT)
-                if not self.advisor.status().get("ready"):
-                    dropped = [lv for lv in wanted if lv != "symbolic"]
-                    wanted = [lv for lv in wanted if lv == "symbolic"]
-                    self.default.detail = (f"levels {dropped} left out: the Advisor is not "
-                                           "available")
+            # the Advisor gives the O-PrO classes at every level, and the Action advice below
+            # the symbolic one; without it the symbolic level learns by key and other objects
+            self.advisor.wait(ADVISOR_WAIT)
+            advised = bool(self.advisor.status().get("ready"))
+            if not advised:
+                dropped = [lv for lv in wanted if lv != "symbolic"]
+                wanted = [lv for lv in wanted if lv == "symbolic"]
+                self.default.detail = (f"levels {dropped} left out, the symbolic level has no "
+                                       "O-PrO classes: the Advisor is not available")
             stored = self.store.get(DEFAULT_MODEL)
             if (stored is not None and set(wanted) <= set(stored.recognizers)
                     and stored.training.get("fingerprint") == self._fingerprint(
@@ -767,10 +769,10 @@ class Backend:
             self.default.state = "training"
             self.default.progress.append(f"training the default model ({', '.join(wanted)}) "
                                          f"from {len(demos)} sample demonstrations")
-            advisor = self.advisor if any(lv != "symbolic" for lv in wanted) else None
             model = train_model(
-                demos, advisor, model_id=DEFAULT_MODEL, levels=wanted,  # type: ignore[arg-type]
-                description="trained from the bundled CAD-120 sample (Subject 1)",
+                demos, self.advisor if advised else None,  # type: ignore[arg-type]
+                model_id=DEFAULT_MODEL, levels=wanted,
+                description="trained from the bundled CAD-120 sample (Subjects 1 and 3)",
                 recognizer=self._recognizer_factory("ahp"),
                 progress=self.default.progress.append,
             )
@@ -783,8 +785,8 @@ class Backend:
         feature space and, when a level below the symbolic one is there, the learned MLNs.
         When one changes, the next start retrains the default model instead of serving a
         stale one; so does a change of what a recognizer learns (the salt's version: v2
-        learns the key objects)."""
-        digest = hashlib.sha256(b"default-model/v2")
+        learns the key objects, v3 the scene and from labels where relations are missing)."""
+        digest = hashlib.sha256(b"default-model/v3")
         digest.update(repr(FeatureSpace()).encode())
         if any(lv != "symbolic" for lv in levels) and isinstance(self.advisor,
                                                                    InProcessAdvisor):
@@ -917,18 +919,16 @@ class Backend:
             raise InvalidInput(
                 f"nothing to train at {', '.join(levels)}: the demonstrations need intent "
                 "labels and segments (symbolic), relations (qualitative) or frames (metric)")
-        needs_advisor = any(lv != "symbolic" for lv in usable)
-        if needs_advisor:
-            self._check_advisor_up()
-            for i, demo in enumerate(req.demonstrations):
-                if any(eligible(demo, lv) for lv in usable if lv != "symbolic"):
-                    self.check_object_types(demo, f"demonstrations[{i}]")
+        # the Advisor gives the objects' O-PrO classes at every level
+        self._check_advisor_up()
+        for i, demo in enumerate(req.demonstrations):
+            if any(eligible(demo, lv) for lv in usable):
+                self.check_object_types(demo, f"demonstrations[{i}]")
 
         def work(job: Job) -> dict[str, Any]:
-            if needs_advisor:
-                self.advisor.wait(ADVISOR_WAIT)
+            self.advisor.wait(ADVISOR_WAIT)
             model = train_model(
-                req.demonstrations, self.advisor if needs_advisor else None,  # type: ignore
+                req.demonstrations, self.advisor,  # type: ignore[arg-type]
                 model_id=req.id, levels=list(usable), description=req.description,
                 recognizer=self._recognizer_factory(req.method, req.contact_events),
                 progress=lambda message: self.jobs.report(job, message),
@@ -987,8 +987,7 @@ class Backend:
         self.check_limits(demo, "demonstration")
         model = self.model(req.model, "model")
         requested = req.level or self._default_level(model, demo)
-        if requested != "symbolic":
-            self.check_object_types(demo, "demonstration")
+        self.check_object_types(demo, "demonstration")  # the features are by O-PrO class
         level, model_level = model.level_for(demo, requested)
         # The intent label is never seen; below the symbolic level no label is, either.
         seen = (demo.model_copy(update={"intent": None}) if level == "symbolic"
