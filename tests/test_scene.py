@@ -26,7 +26,7 @@ def test_an_intent_is_as_likely_as_the_objects_it_handles(model):
 
 def test_the_scene_round_trips_and_rejects_unlabelled_scenes(model):
     again = SceneModel.from_dict(model.to_dict())
-    assert again.log_likelihood({"Cup"}) == pytest.approx(model.log_likelihood({"Cup"}))
+    assert again.log_likelihood({"Cup"}) == model.log_likelihood({"Cup"})  # exactly
     with pytest.raises(ValueError, match="one intent label per scene"):
         SceneModel.fit(("Cup",), [{"Cup"}], [])
 

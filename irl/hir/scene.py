@@ -48,7 +48,7 @@ class SceneModel:
 
     def to_dict(self) -> dict:
         return {"kinds": list(self.kinds),
-                "chances": {i: p.round(12).tolist() for i, p in self.chances.items()}}
+                "chances": {i: p.tolist() for i, p in self.chances.items()}}
 
     @classmethod
     def from_dict(cls, data: Mapping) -> SceneModel:

@@ -43,11 +43,10 @@ QUALITATIVE_TEST = {"taking_food": "0510180342", "cleaning_objects": "0510181415
 
 
 def qualitative_request() -> dict:
-    """The qualitative model's training request. One demonstration per intent is the regime
-    where the README measured that contact events cost accuracy, so the model leaves them out
-    as the README advises."""
+    """The qualitative model's training request: one demonstration per intent, with the
+    default features (the observed events and the O-PrO classes among them)."""
     return {"id": "qual", "levels": ["qualitative"], "method": "likelihood",
-            "contact_events": False, "demonstrations": [DEMOS[i] for i in QUALITATIVE_TRAIN],
+            "demonstrations": [DEMOS[i] for i in QUALITATIVE_TRAIN],
             "description": "four intents, relations only"}
 
 
@@ -150,7 +149,8 @@ def test_train_a_qualitative_model_and_recognise_with_it(server, qualitative_mod
     assert any("qualitative" in p for p in qualitative_model["progress"])
     detail = http.get("/models/qual").json()
     assert detail["intents"] == sorted(QUALITATIVE_TEST)
-    assert not any("contact" in f for f in detail["levels"]["qualitative"]["feature_names"])
+    names = detail["levels"]["qualitative"]["feature_names"]
+    assert {"Cup:grasped", "MicrowaveOven:openable", "key:contact_made"} <= set(names)
     correct = 0
     for intent, demo_id in QUALITATIVE_TEST.items():
         answer = recognize(http, demo_id, model="qual", level="qualitative")
