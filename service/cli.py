@@ -188,9 +188,8 @@ def build_parser() -> argparse.ArgumentParser:
                          "MLN that did not see its labels either (an MLN per pair of folds)")
     ev.add_argument("--no-contact-events", action="store_true",
                     help="below the symbolic level, reward affordances only, not also the "
-                         "contacts between objects SCAE sees made and broken (and those at the "
-                         "end); with one training demonstration per intent they cost accuracy "
-                         "on the real sample, with two they gain (see the README)")
+                         "events SCAE observes (contacts between objects made, broken and at "
+                         "the end; a hand's grasp and release; an object raised to the head)")
     ev.add_argument("--jobs", type=int, metavar="N",
                     help="below the symbolic level, learn N folds' MLNs at once, each in its own "
                          "process (default: one per CPU; 1: one after the other)")

@@ -2,26 +2,27 @@
 
 Each step of a symbolic trajectory becomes a ``(state, action)`` pair of the conceptually
 abstracted MDP and its reward features phi(s, a) come from the affordances the action
-activates. Two things are kept that plain affordance counts lose, because they are what
-tells some intents apart (stacking from unstacking, microwaving from taking food):
+activates. An activation counts for what its object *is* and for what it *is doing*, which
+plain affordance counts lose:
 
-- the *role* of the object: the demonstration's key object (the one CAD-120 labels and lists
-  first) or another object. Which object is the key is learned from the training
-  demonstrations' own convention, by object type (:class:`KeyObjects`), so a demonstration
-  whose objects are listed in another order is read the same way;
+- the object's O-PrO class (``Cup:drinkable``, ``MicrowaveOven:openable``): what a cup is for
+  is not what a medicine box is for. SCAE's trajectories carry each object's class from the
+  Advisor; a feature space fitted on trajectories without classes has roles only;
+- its *role*: the demonstration's key object (the one CAD-120 labels and lists first) or
+  another object. Which object is the key is learned from the training demonstrations' own
+  convention, by object type (:class:`KeyObjects`), so a demonstration whose objects are
+  listed in another order is read the same way;
 - the *order*: whether another object had already been put in place (placing makes the
   contact between objects that ends a manipulation) when the affordance activated.
 
-Below the symbolic level SCAE also observes, without the MLN's help, when contacts between
-objects are made and broken and whether objects touch when the demonstration ends. These
-*contact events* are features of their own (by role and order as well: whether a contact had
-already been made earlier), since their order is what separates stacking from unstacking,
-whose affordances can be the same, and microwaving food (the food goes in and stays) from
-taking food (it comes out). Labels carry no relations, so a feature space for trajectories
-without relations has none (:func:`space_for`). ``FeatureSpace(events=())`` (``affirl evaluate
---no-contact-events``) leaves them out: with a single demonstration per intent they cost
-accuracy on the real sample's relations, with two they gain (README, "Evaluation on the
-bundled sample").
+Below the symbolic level SCAE also observes, without the MLN's help, what happens to each
+object from one state to the next (:func:`contact_events`): its contact with another object
+made or broken, and holding when the demonstration ends (stacking against unstacking;
+microwaving food, where the food goes in and stays, against taking food), a hand grasping or
+releasing it, the object raised to the head (eating, drinking). These *events* are features of
+their own, by class, role and order. Labels carry no relations, so a feature space for
+trajectories without relations has none (:func:`space_for`); ``FeatureSpace(events=())``
+(``affirl evaluate --no-contact-events``) leaves them out.
 
 Affordance pairs that imply each other (pourto/pourable, scrubber/scrubbable, the paper's
 assumption 1) and base actions whose object is not among the tracked ones (moving while the
