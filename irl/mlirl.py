@@ -118,12 +118,12 @@ class SoftSolution:
 def _softmax_rows(x: np.ndarray) -> np.ndarray:
     # subtract the row max: exp never overflows and the result is unchanged
     z = np.exp(x - x.max(axis=1, keepdims=True))
-    return z / z.sum(axis=1, keepdims=True)
+    return np.asarray(z / z.sum(axis=1, keepdims=True))
 
 
 def _logsumexp_rows(x: np.ndarray) -> np.ndarray:
     m = x.max(axis=1)
-    return m + np.log(np.exp(x - m[:, None]).sum(axis=1))
+    return np.asarray(m + np.log(np.exp(x - m[:, None]).sum(axis=1)))
 
 
 def _check_weights(mdp: CAMDP, w: np.ndarray) -> np.ndarray:
@@ -183,7 +183,7 @@ class _Backup:
     def dv_dq(self, q: np.ndarray, pi: np.ndarray, v: np.ndarray) -> np.ndarray:
         """``d B(V)(s) / d Q(s, a)``: ``pi (1 + beta (Q - V))`` (Boltzmann) or ``pi``."""
         if self.kind == "boltzmann":
-            return pi * (1.0 + self.beta * (q - v[:, None]))
+            return np.asarray(pi * (1.0 + self.beta * (q - v[:, None])))
         return pi
 
     def i_minus_jacobian(self, d: np.ndarray) -> np.ndarray | sparse.csc_matrix:
@@ -199,12 +199,14 @@ class _Backup:
 
 
 def _linear_solve(a: np.ndarray | sparse.csc_matrix, b: np.ndarray) -> np.ndarray:
-    dense = isinstance(a, np.ndarray)
     try:
-        return np.linalg.solve(a, b) if dense else splu(a).solve(b)
+        if isinstance(a, np.ndarray):
+            return np.linalg.solve(a, b)
+        return np.asarray(splu(a).solve(b))
     except (RuntimeError, np.linalg.LinAlgError):
         # exactly singular: a bifurcation of the Boltzmann fixed point
-        return np.linalg.lstsq(a if dense else a.toarray(), b, rcond=None)[0]
+        dense = a if isinstance(a, np.ndarray) else a.toarray()
+        return np.asarray(np.linalg.lstsq(dense, b, rcond=None)[0])
 
 
 def _rel(x: np.ndarray, scale: np.ndarray) -> float:
@@ -450,6 +452,7 @@ def _ll_from_solution(
     ll = float(np.sum(counts * log_pi))
     if not grad:
         return ll, None
+    assert sol.dq is not None, "the solution was computed without its gradient"
     rows = np.flatnonzero(counts.sum(axis=1))  # only demonstrated states contribute
     c, dq, pi = counts[rows], sol.dq[rows], sol.policy[rows]
     dq_mean = np.einsum("sa,sak->sk", pi, dq)
@@ -697,6 +700,7 @@ class MLIRL:
                 warm[0] = sol.v
             failures[0] += not sol.converged
             ll, g = _ll_from_solution(sol, counts, beta, grad=True)
+            assert g is not None
             diff = w - anchor
             f = -(ll - 0.5 * self.l2 * float(diff @ diff)) / n_steps
             return f, -(g - self.l2 * diff) / n_steps
@@ -755,7 +759,7 @@ class MLIRL:
     # ----------------------------------------------------------- inference
     def reward(self, mdp: CAMDP) -> np.ndarray:
         """Learned reward ``w . phi(s, a)`` on ``mdp`` as an ``(S, A)`` array."""
-        return mdp.features @ self._fitted_weights(mdp)
+        return np.asarray(mdp.features @ self._fitted_weights(mdp))
 
     def predict_proba(self, mdp: CAMDP, states: Iterable[Hashable] | None = None) -> np.ndarray:
         """Boltzmann policy of the learned reward on ``mdp``.

@@ -134,7 +134,7 @@ def consistency_ratio(matrix: np.ndarray) -> float:
         return 0.0
     _, lam = priorities(m)
     ci = (lam - n) / (n - 1)
-    return max(0.0, ci / random_index(n))
+    return max(0.0, float(ci / random_index(n)))
 
 
 @dataclass

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -35,7 +36,7 @@ class Ranking:
     ranked: tuple[tuple[str, float], ...]
     ties: tuple[tuple[str, ...], ...]
     drivers: tuple[tuple[str, float], ...]  # criterion -> contribution to the top score
-    details: dict = field(default_factory=dict, compare=False)
+    details: dict[str, Any] = field(default_factory=dict, compare=False)
 
     @property
     def best(self) -> tuple[str, ...]:
@@ -63,7 +64,8 @@ def tie_groups(names: Sequence[str], scores: np.ndarray) -> tuple[tuple[str, ...
 
 
 def make_ranking(
-    method: str, names: Sequence[str], scores: np.ndarray, drivers=(), details=None
+    method: str, names: Sequence[str], scores: np.ndarray,
+    drivers: Sequence[tuple[str, float]] = (), details: dict[str, Any] | None = None,
 ) -> Ranking:
     """A ranking of ``names`` by ``scores`` (higher is better), ties grouped."""
     order = np.argsort(-scores, kind="stable")
@@ -71,7 +73,8 @@ def make_ranking(
     return Ranking(method, ranked, tie_groups(names, scores), tuple(drivers), details or {})
 
 
-def _top_drivers(names: Sequence[str], contributions: np.ndarray, k: int = 5):
+def _top_drivers(names: Sequence[str], contributions: np.ndarray, k: int = 5
+                 ) -> tuple[tuple[str, float], ...]:
     order = np.argsort(-np.abs(contributions), kind="stable")[:k]
     return tuple((names[i], float(contributions[i])) for i in order if contributions[i] != 0)
 
@@ -125,11 +128,12 @@ def rank_by_ahp(
     chosen = np.flatnonzero(np.asarray(observed_weights) > 0)
     if chosen.size == 0:
         chosen = np.arange(len(criteria))
-    names = [criteria[j] for j in chosen]
+    names = [criteria[int(j)] for j in chosen]
     table = np.array([weights[i] for i in intents])[:, chosen]
     known = local is not None and ratios is not None
     result = ahp.rank(table, np.asarray(observed_weights)[chosen], intents, names,
-                      local=local[:, chosen] if known else None, ratios=ratios if known else None)
+                      local=local[:, chosen] if local is not None and known else None,
+                      ratios=ratios if known else None)
     scores = result.scores
     details = {
         "criteria_weights": dict(zip(names, result.criteria_weights.tolist(), strict=True)),

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -46,11 +47,11 @@ class SceneModel:
         return {intent: float(np.log(np.where(present, p, 1 - p)).sum())
                 for intent, p in self.chances.items()}
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, object]:
         return {"kinds": list(self.kinds),
                 "chances": {i: p.tolist() for i, p in self.chances.items()}}
 
     @classmethod
-    def from_dict(cls, data: Mapping) -> SceneModel:
+    def from_dict(cls, data: Mapping[str, Any]) -> SceneModel:
         return cls(tuple(data["kinds"]),
                    {i: np.asarray(p, dtype=float) for i, p in data["chances"].items()})
