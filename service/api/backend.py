@@ -29,6 +29,8 @@ import logging
 import math
 import os
 import queue
+import re
+import socket
 import tempfile
 import threading
 import time
@@ -87,7 +89,7 @@ from service.api.problems import (
     unknown,
 )
 from service.api.settings import Settings
-from service.api.store import ModelStore, atomic_write
+from service.api.store import ModelStore, atomic_write, hold_at
 from service.demonstration import Demonstration, RelationFrame
 from service.episodes import FeatureSpace, build_episodes, fit_layout
 from service.models import IntentModel, ModelLevelUnavailable, eligible, train_model
@@ -507,6 +509,9 @@ class RemoteAdvisor:
 # training jobs
 
 
+ACTIVE = ("queued", "running")
+
+
 @dataclass
 class Job:
     id: str
@@ -518,7 +523,7 @@ class Job:
     finished: str | None = None
     error: dict[str, Any] | None = None
     result: dict[str, Any] | None = None
-    pid: int = field(default_factory=os.getpid)
+    instance: str = ""  # the server instance that runs it (see Instances)
     kind: str = "train"
 
     def out(self) -> s.JobOut:
@@ -528,25 +533,88 @@ class Job:
                         result=self.result)
 
 
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
+_INSTANCE_FILE = re.compile(r"^[0-9a-f]{32}\.json$")
+
+
+class Instances:
+    """The server instances (worker processes) that own job records, and which are alive.
+
+    A PID cannot tell: in a container the server is PID 1 after every restart, so a dead
+    server's jobs would look owned by the live one. Each instance takes a random id at start
+    and holds an exclusive ``flock`` on ``<jobs>/instances/<id>.json`` (which records its start
+    time, PID and host) for as long as its process lives. The kernel drops the lock when the
+    process ends, however it ends (SIGKILL and the OOM killer included), so an instance is
+    alive exactly while its file is locked; a shared, non-blocking ``flock`` tests that
+    without disturbing other testers. The store already depends on ``flock`` for its writes.
+    """
+
+    def __init__(self, folder: Path) -> None:
+        self.folder = folder / "instances"
+        self.folder.mkdir(parents=True, exist_ok=True)
+        self.id = uuid.uuid4().hex
+        self.started = _now()
+        self._dead: set[str] = set()  # an instance that died stays dead: no need to look again
+        self._clean()
+        self._handle = self._register()
+
+    def _register(self) -> Any:
+        fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".part", dir=self.folder)
+        handle = os.fdopen(fd, "wb")
+        # Locked before it has its name, so no one ever finds the file of a live instance
+        # unlocked (and removes it as a dead one's).
+        fcntl.flock(handle.fileno(), fcntl.LOCK_EX)
+        handle.write(json.dumps({"instance": self.id, "started": self.started,
+                                 "pid": os.getpid(), "host": socket.gethostname()}).encode())
+        handle.flush()
+        os.replace(tmp, self.folder / f"{self.id}.json")
+        return handle  # kept open (and locked) until the process ends
+
+    def alive(self, instance: str) -> bool:
+        if instance == self.id:
+            return True
+        if instance in self._dead or not _INSTANCE_FILE.match(f"{instance}.json"):
+            return False  # "" in records of servers from before instance ids: not alive
+        if self._locked(self.folder / f"{instance}.json"):
+            return True
+        self._dead.add(instance)
         return False
-    except PermissionError:
-        return True
-    return True
+
+    @staticmethod
+    def _locked(path: Path) -> bool:
+        """Whether a live process holds ``path``'s exclusive lock (False when it is gone)."""
+        try:
+            with open(path, "rb") as handle:
+                try:
+                    fcntl.flock(handle.fileno(), fcntl.LOCK_SH | fcntl.LOCK_NB)
+                except BlockingIOError:
+                    return True
+        except FileNotFoundError:
+            pass
+        return False
+
+    def _clean(self) -> None:
+        """Remove the files of dead instances (and those of any that died registering)."""
+        for path in self.folder.iterdir():
+            with contextlib.suppress(FileNotFoundError):
+                # A temporary file is unlocked for a moment while its instance registers.
+                if path.name.startswith(".tmp-") and time.time() - path.stat().st_mtime < 60:
+                    continue
+                if not self._locked(path):
+                    self._dead.add(path.stem)
+                    path.unlink()
 
 
 class JobManager:
     """Training jobs run one at a time in a worker thread; their records are also written
-    to ``<store>/jobs/`` so any worker process can answer ``GET /jobs/{id}``."""
+    to ``<store>/jobs/`` so any worker process can answer ``GET /jobs/{id}``, and each names
+    the instance running it so that a job whose server died is reported interrupted."""
 
     KEEP = 200  # job records kept on disk
 
     def __init__(self, folder: Path) -> None:
         self.folder = folder
         self.folder.mkdir(parents=True, exist_ok=True)
+        self.instances = Instances(folder)
         self._jobs: dict[str, Job] = {}
         self._lock = threading.Lock()
         # One daemon thread, not a ThreadPoolExecutor: the interpreter joins an executor's
@@ -558,7 +626,7 @@ class JobManager:
         self._prune()
 
     def submit(self, model_id: str, work: Callable[[Job], dict[str, Any]]) -> Job:
-        job = Job(uuid.uuid4().hex, model_id)
+        job = Job(uuid.uuid4().hex, model_id, instance=self.instances.id)
         with self._lock:
             self._jobs[job.id] = job
         self._save(job)
@@ -570,9 +638,19 @@ class JobManager:
             self._run(*item)
 
     def active(self, model_id: str) -> Job | None:
+        """The queued or running job that will store ``model_id``: one of this process's, or
+        one of another live instance sharing the store (read from its record)."""
         with self._lock:
-            return next((j for j in self._jobs.values()
-                         if j.model == model_id and j.state in ("queued", "running")), None)
+            mine = next((j for j in self._jobs.values()
+                         if j.model == model_id and j.state in ACTIVE), None)
+        if mine is not None:
+            return mine
+        for path in self.folder.glob("*.json"):
+            job = self._record(path.stem)
+            if (job is not None and job.instance != self.instances.id
+                    and job.model == model_id and job.state in ACTIVE):
+                return job
+        return None
 
     def get(self, job_id: str) -> Job | None:
         with self._lock:
@@ -581,11 +659,18 @@ class JobManager:
             return job
         if not (len(job_id) == 32 and all(c in "0123456789abcdef" for c in job_id)):
             return None
+        return self._record(job_id)
+
+    def _record(self, job_id: str) -> Job | None:
+        """A job as its record on disk has it; one left queued or running by an instance
+        that is no longer alive is reported interrupted."""
         try:
-            job = Job(**json.loads((self.folder / f"{job_id}.json").read_bytes()))
+            data = json.loads((self.folder / f"{job_id}.json").read_bytes())
+            # Records of servers from before instance ids carry a PID instead.
+            job = Job(**{k: v for k, v in data.items() if k in Job.__dataclass_fields__})
         except (OSError, ValueError, TypeError):
             return None
-        if job.state in ("queued", "running") and not _alive(job.pid):
+        if job.state in ACTIVE and not self.instances.alive(job.instance):
             job.state, job.finished = "failed", job.finished or _now()
             job.error = {"type": "about:blank", "title": "Job interrupted", "status": 500,
                          "detail": "the server process running this job stopped before it "
@@ -599,6 +684,7 @@ class JobManager:
     def _run(self, job: Job, work: Callable[[Job], dict[str, Any]]) -> None:
         job.state, job.started = "running", _now()
         self._save(job)
+        hold_at("job.start")  # tests hold a running job here (AFFIRL_FAILPOINT)
         try:
             job.result = work(job)
             job.state = "succeeded"
@@ -880,10 +966,21 @@ class Backend:
             return png
 
     def delete_model(self, model_id: str) -> None:
+        """Delete a stored model, or refuse (409) while a training job will store it: a
+        delete that a finishing job undid would be a 204 that did not happen."""
         if model_id == DEFAULT_MODEL:
             raise Conflict("the default model cannot be deleted: the service rebuilds it from "
                            "the bundled sample and serves it when no model is named")
-        if not self.store.delete(model_id):
+
+        def no_job_will_store_it() -> None:
+            job = self.jobs.active(model_id)
+            if job is not None:
+                raise Conflict(f"model {model_id!r} is being trained by job {job.id} "
+                               f"({job.state}), which will store it when it succeeds; delete "
+                               f"it after the job has ended (poll /jobs/{job.id})",
+                               job=job.id, job_state=job.state)
+
+        if not self.store.delete(model_id, check=no_job_will_store_it):
             raise unknown("model", model_id, self.store.ids())
 
     def submit_training(self, req: s.TrainRequest) -> Job:
@@ -893,9 +990,9 @@ class Backend:
         if self.store.get(req.id) is not None and not req.replace:
             raise Conflict(f"model {req.id!r} already exists; send \"replace\": true to "
                            "replace it, or DELETE /models/{id} first")
-        if self.jobs.active(req.id) is not None:
-            raise Conflict(f"model {req.id!r} is already being trained by job "
-                           f"{self.jobs.active(req.id).id}")  # type: ignore[union-attr]
+        busy = self.jobs.active(req.id)
+        if busy is not None:
+            raise Conflict(f"model {req.id!r} is already being trained by job {busy.id}")
         for i, demo in enumerate(req.demonstrations):
             self.check_limits(demo, f"demonstrations[{i}]")
         levels = list(req.levels) if req.levels else list(LEVELS)

@@ -14,8 +14,15 @@ At start the store serves exactly the models the manifest lists whose file exist
 the manifest's checksum and parses as an ``intent-model/v1``; any other entry is refused,
 logged and reported by :meth:`ModelStore.listing` as unavailable, without affecting the rest.
 
+The manifest is input like any other: an entry may have been edited to name ``../x`` or an
+absolute path. Every file of an entry is found through :meth:`ModelStore._file` (reading,
+replacing and deleting alike), which accepts only the store's own name for that model's
+files, ``<id>.<16 hex digits>.json`` in the store directory; an entry naming anything else is
+refused, and deleting or replacing its model drops the entry without touching what it names.
+
 Crash-safety tests hold a write half done with ``AFFIRL_FAILPOINT=<name>:<seconds>`` (names:
-``store.model-file``, ``store.manifest``) and kill the service there with SIGKILL.
+``store.model-file``, ``store.manifest``) and kill the service there with SIGKILL; the training
+jobs have one more, ``job.start``, which holds every job when it starts running.
 
 Several uvicorn workers may share one store: writes take an exclusive ``flock`` on
 ``.lock`` and re-read the manifest from disk, and readers reload it when its ``stat``
@@ -52,7 +59,7 @@ _TMP_PREFIX = ".tmp-"
 FAILPOINT_ENV = "AFFIRL_FAILPOINT"
 
 
-def _hold_at(failpoint: str) -> None:
+def hold_at(failpoint: str) -> None:
     """Sleep when ``$AFFIRL_FAILPOINT`` is ``<failpoint>:<seconds>`` (a crash-test hook)."""
     name, _, seconds = os.environ.get(FAILPOINT_ENV, "").partition(":")
     if name == failpoint:
@@ -71,7 +78,7 @@ def atomic_write(path: Path, data: bytes, failpoint: str | None = None) -> None:
             if failpoint is not None:
                 handle.write(data[: len(data) // 2])
                 handle.flush()
-                _hold_at(failpoint)
+                hold_at(failpoint)
                 data = data[len(data) // 2:]
             handle.write(data)
             handle.flush()
@@ -186,30 +193,37 @@ class ModelStore:
         payload = data.encode("utf-8")
         digest = hashlib.sha256(payload).hexdigest()
         name = f"{model.id}.{digest[:16]}.json"
+        entry = Entry(model.id, name, digest, len(payload),
+                      dt.datetime.now(dt.UTC).isoformat(timespec="seconds"))
         with self._exclusive():
             entries = self._read_manifest_strict()
-            atomic_write(self.root / name, payload, failpoint="store.model-file")
-            entry = Entry(model.id, name, digest, len(payload),
-                          dt.datetime.now(dt.UTC).isoformat(timespec="seconds"))
+            atomic_write(self._file(entry), payload, failpoint="store.model-file")
             previous = entries.get(model.id)
             entries[model.id] = entry
             self._write_manifest(entries)
             if previous is not None and previous.file != name:
-                self._unlink(previous.file)
+                self._remove(previous)
             self._by_file[name] = model
             self._reload()  # also picks up what other processes stored meanwhile
         log.info("stored model %s (%s, %d bytes)", model.id, name, len(payload))
         return entry
 
-    def delete(self, model_id: str) -> bool:
-        """Remove ``model_id`` from the store; False when it was not listed."""
+    def delete(self, model_id: str, check: Callable[[], None] | None = None) -> bool:
+        """Remove ``model_id`` from the store; False when it was not listed.
+
+        ``check`` runs first, under the store's lock, and may raise to refuse the delete (the
+        backend refuses while a training job will store the model): a job stores its model
+        under this lock, so none can store it between the check and the delete.
+        """
         with self._exclusive():
+            if check is not None:
+                check()
             entries = self._read_manifest_strict()
             entry = entries.pop(model_id, None)
             if entry is None:
                 return False
             self._write_manifest(entries)  # from here on the model is gone, even after a crash
-            self._unlink(entry.file)
+            self._remove(entry)
             self._reload()
         log.info("deleted model %s", model_id)
         return True
@@ -293,12 +307,31 @@ class ModelStore:
         self._by_file = {e.file: models[m] for m, e in entries.items() if m in models}
         return ok
 
+    def _file(self, entry: Entry) -> Path:
+        """The path of ``entry``'s model file; ValueError for an entry that names anything
+        but one of this model's files in the store (``../x``, an absolute path, another
+        model's file, the manifest)."""
+        name = _MODEL_FILE.match(entry.file)
+        if (Path(entry.file).name != entry.file or name is None or name["id"] != entry.id
+                or not MODEL_ID.match(entry.id)):
+            raise ValueError(f"its manifest entry names the file {entry.file!r}, which is not "
+                             f"a file of this store for model {entry.id!r} (expected "
+                             f"{entry.id}.<16 hex digits>.json)")
+        return self.root / entry.file
+
+    def _remove(self, entry: Entry) -> None:
+        """Remove the file of an entry that has left the manifest, if it is the store's."""
+        try:
+            path = self._file(entry)
+        except ValueError as exc:
+            log.error("model %s: %s; left it alone", entry.id, exc)
+            return
+        self._unlink(path)
+
     def _load(self, entry: Entry) -> IntentModel:
+        path = self._file(entry)
         if entry.file in self._by_file:
             return self._by_file[entry.file]
-        path = self.root / entry.file
-        if Path(entry.file).name != entry.file:
-            raise ValueError(f"manifest file name {entry.file!r} is not a plain file name")
         try:
             payload = path.read_bytes()
         except FileNotFoundError:
@@ -327,8 +360,9 @@ class ModelStore:
             )
             if leftover and path.is_file():
                 log.info("removing leftover %s from the model store", name)
-                self._unlink(name)
+                self._unlink(path)
 
-    def _unlink(self, name: str) -> None:
+    @staticmethod
+    def _unlink(path: Path) -> None:
         with contextlib.suppress(FileNotFoundError):
-            os.unlink(self.root / name)
+            os.unlink(path)

@@ -10,6 +10,7 @@ import socket
 import subprocess
 import sys
 import time
+from collections.abc import Sequence
 from pathlib import Path
 
 import httpx
@@ -34,14 +35,15 @@ class LocalServer:
     """One service process tree; ``env`` adds ``AFFIRL_*`` settings to the environment."""
 
     def __init__(self, store: Path, log: Path, *args: str, levels: str = "symbolic",
-                 env: dict[str, str] | None = None) -> None:
+                 env: dict[str, str] | None = None, wrap: Sequence[str] = ()) -> None:
+        """``wrap`` is a command the server runs under (``unshare --pid ...``)."""
         self.port = free_port()
         self.url = f"http://127.0.0.1:{self.port}"
         self.log = log
         environ = {**os.environ, "PYTHONWARNINGS": "ignore", **(env or {})}
         with open(log, "ab") as out:
             self.proc = subprocess.Popen(
-                [sys.executable, "-m", "service.cli", "serve",
+                [*wrap, sys.executable, "-m", "service.cli", "serve",
                  "--port", str(self.port), "--models", str(store), "--default-levels", levels,
                  "--log-level", "warning", *args],
                 cwd=REPO, env=environ, stdout=out, stderr=subprocess.STDOUT,

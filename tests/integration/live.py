@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import copy
 import time
+from collections.abc import Sequence
 from pathlib import Path
 
 import httpx
@@ -17,10 +18,10 @@ __all__ = ["REPO", "Server", "stable", "wait_job"]
 
 class Server(LocalServer):
     def __init__(self, store: Path, log: Path, *args: str, key: str, levels: str = "symbolic",
-                 env: dict[str, str] | None = None) -> None:
+                 env: dict[str, str] | None = None, wrap: Sequence[str] = ()) -> None:
         super().__init__(store, log, *args, levels=levels,
                          env={"AFFIRL_API_KEY": key, "AFFIRL_RULES_DIR": str(RULES_DIR),
-                              **(env or {})})
+                              **(env or {})}, wrap=wrap)
 
     def wait_ready(self, timeout: float = 120.0) -> dict:
         try:
@@ -45,3 +46,4 @@ def stable(answer: dict) -> dict:
     for varying in ("timing", "seconds", "cached"):
         answer.pop(varying, None)
     return answer
+

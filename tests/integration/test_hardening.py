@@ -1,5 +1,7 @@
 """Hardening against the live service (issue 5): limits in bounded memory, load while a model
-trains, SIGKILL while a model is being stored, corrupted model files.
+trains, SIGKILL while a model is being stored, corrupted model files; and what the store
+promises under faults (issue 20): no undone delete, killed jobs reported when the server was
+PID 1, nothing touched outside the store.
 
 Every server here runs with the service's default limits (10 MB bodies, 20,000 frames), a
 symbolic-only default model and its own model store.
@@ -9,6 +11,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import subprocess
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -282,5 +285,147 @@ def test_a_corrupted_model_file_is_refused_alone(tmp_path: Path) -> None:
         # Training the refused model again repairs it.
         trained(server.http, "flipped", ["0510180342", "1204142227"], replace=True)
         assert recognize(server.http, "1204142227", model="flipped").status_code == 200
+    finally:
+        server.stop()
+
+
+# -- what the store promises under faults (issue 20) ----------------------------------------
+
+
+def _problem(r: httpx.Response, status: int, text: str) -> dict:
+    assert r.status_code == status, r.text[:500]
+    assert r.headers["content-type"].startswith("application/problem+json"), r.headers
+    problem = r.json()
+    assert text in problem["detail"], problem["detail"]
+    return problem
+
+
+def _started(http: httpx.Client, job: dict) -> dict:
+    """Poll a job until it has left the queue."""
+    deadline = time.monotonic() + 60
+    while job["state"] == "queued":
+        assert time.monotonic() < deadline, job
+        time.sleep(0.05)
+        job = http.get(f"/jobs/{job['id']}").json()
+    return job
+
+
+def test_a_delete_is_refused_while_a_job_will_store_the_model(tmp_path: Path) -> None:
+    """A 204 is a delete that happened: while a running or a queued job will store the model,
+    DELETE answers 409 naming the job, and after the jobs it deletes for good."""
+    store = tmp_path / "store"
+    # Every job is held 2 s when it starts running: the first replaces m while the second,
+    # which creates m2, waits in the queue behind it.
+    server = Server(store, tmp_path / "serve.log", key=KEY,
+                    env={"AFFIRL_FAILPOINT": "job.start:2"})
+    try:
+        server.wait_ready()
+        trained(server.http, "m", ["0510180342", "1204142227"])
+        running = train(server.http, "m", ["0510180342", "1204142227", "1204144736"],
+                        ["symbolic"], replace=True)
+        queued = train(server.http, "m2", ["0510180342", "1204142227"], ["symbolic"])
+        _started(server.http, running)
+        before = server.http.get("/models").json()
+        for model_id, job, state in (("m", running, "running"), ("m2", queued, "queued")):
+            r = server.http.delete(f"/models/{model_id}", headers=HEADERS)
+            problem = _problem(r, 409, f"being trained by job {job['id']} ({state})")
+            assert problem["job"] == job["id"] and problem["job_state"] == state
+        assert server.http.get("/models").json() == before
+        for job in (running, queued):
+            assert wait_job(server.http, job)["state"] == "succeeded"
+        assert len(server.http.get("/models/m").json()["intents"]) == 3
+        assert server.http.get("/models/m2").status_code == 200
+        # No job will store m now: the delete happens, and stays done.
+        assert server.http.delete("/models/m", headers=HEADERS).status_code == 204
+        _problem(server.http.get("/models/m"), 404, "unknown model 'm'")
+        manifest = json.loads((store / "manifest.json").read_text())
+        assert sorted(manifest["models"]) == ["default", "m2"]
+    finally:
+        server.stop()
+
+
+def _pid_namespaces() -> bool:
+    try:
+        return subprocess.run(UNSHARE + ["true"], capture_output=True, timeout=30).returncode == 0
+    except (OSError, subprocess.TimeoutExpired):
+        return False
+
+
+UNSHARE = ["unshare", "--pid", "--fork", "--mount-proc"]
+
+
+@pytest.mark.skipif(not _pid_namespaces(),
+                    reason="needs PID namespaces (unshare --pid, as root or in a user namespace)")
+def test_jobs_of_a_killed_server_are_interrupted_when_it_was_pid_1(tmp_path: Path) -> None:
+    """As in the project's Docker image, the server is PID 1 in its PID namespace, and so is
+    the one restarted after a SIGKILL: the killed job is reported interrupted all the same."""
+    store = tmp_path / "store"
+    # The job is held half-way through writing its model file (no default model, whose
+    # storing the failpoint would hold too).
+    crashing = Server(store, tmp_path / "crashing.log", key=KEY, wrap=UNSHARE, levels="none",
+                      env={"AFFIRL_FAILPOINT": "store.model-file:300"})
+    try:
+        crashing.wait_ready()
+        job = train(crashing.http, "a", ["0510180342", "1204142227"], ["symbolic"])
+        deadline = time.monotonic() + 60
+        while "failpoint store.model-file" not in crashing.tail():
+            assert time.monotonic() < deadline and crashing.proc.poll() is None, crashing.tail()
+            time.sleep(0.05)
+        assert crashing.http.get(f"/jobs/{job['id']}").json()["state"] == "running"
+    finally:
+        crashing.kill()
+
+    restarted = Server(store, tmp_path / "restarted.log", key=KEY, wrap=UNSHARE, levels="none")
+    try:
+        restarted.wait_ready()
+        killed = restarted.http.get(f"/jobs/{job['id']}").json()
+        assert killed["state"] == "failed" and killed["finished"], killed
+        assert "stopped before it finished" in killed["error"]["detail"]
+        assert restarted.http.get("/models").json()["models"] == []
+        # The killed job does not hold its model id: it can be trained now.
+        trained(restarted.http, "a", ["0510180342", "1204142227"])
+    finally:
+        restarted.stop()
+
+
+def test_a_tampered_manifest_touches_nothing_outside_the_store(tmp_path: Path) -> None:
+    """Manifest entries pointing at ../canary and at an absolute path are refused and
+    reported; deleting and replacing their models leaves both files alone."""
+    store = tmp_path / "store"
+    server = Server(store, tmp_path / "serve.log", key=KEY)
+    try:
+        server.wait_ready()
+        trained(server.http, "relative", ["0510180342", "1204142227"])
+        trained(server.http, "absolute", ["0510180342", "1204142227"])
+        canary = tmp_path / "canary"
+        elsewhere = tmp_path / "elsewhere" / "canary"
+        elsewhere.parent.mkdir()
+        for path in (canary, elsewhere):
+            path.write_text("not the store's")
+        manifest = json.loads((store / "manifest.json").read_text())
+        manifest["models"]["relative"]["file"] = "../canary"
+        manifest["models"]["absolute"]["file"] = str(elsewhere)
+        (store / "manifest.json").write_text(json.dumps(manifest))
+
+        refused = {m["id"]: m for m in server.http.get("/models").json()["models"]}
+        served = [recognize(server.http, "1204142227", model=model_id)
+                  for model_id in ("relative", "absolute")]
+
+        assert server.http.delete("/models/relative", headers=HEADERS).status_code == 204
+        trained(server.http, "absolute", ["0510180342", "1204142227", "1204144736"],
+                replace=True)
+        assert canary.read_text() == elsewhere.read_text() == "not the store's"
+        for (model_id, named), r in zip((("relative", "'../canary'"),
+                                         ("absolute", repr(str(elsewhere)))), served,
+                                        strict=True):
+            assert not refused[model_id]["available"]
+            assert f"names the file {named}, which is not a file of this store" in \
+                refused[model_id]["error"]
+            _problem(r, 404, f"model '{model_id}' is stored but refused")
+        assert refused["default"]["available"]
+        listed = {m["id"]: m for m in server.http.get("/models").json()["models"]}
+        assert sorted(listed) == ["absolute", "default"]
+        assert listed["absolute"]["available"] and len(listed["absolute"]["intents"]) == 3
+        assert "left it alone" in server.tail() and "incident" not in server.tail()
     finally:
         server.stop()
