@@ -121,9 +121,9 @@ def test_recognize_wrapped_bare_and_query_options(client: TestClient) -> None:
     assert body["reward_weights"] and body["drivers"] and body["timing"]["total_ms"] > 0
     assert body["labelled_intent"] == "taking_food"
     # A bare demonstration with the options in the query string gives the same answer, and
-    # curl's default form content type is read as JSON.
-    bare = client.post("/recognize?method=likelihood", content=json.dumps(demo),
-                       headers={"content-type": "application/x-www-form-urlencoded"})
+    # a body without a content type is read as JSON.
+    bare = client.post("/recognize?method=likelihood", content=json.dumps(demo))
+    assert "content-type" not in bare.request.headers
     assert _stable(bare.json()) == _stable(body)
 
 

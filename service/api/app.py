@@ -15,6 +15,7 @@ from contextlib import asynccontextmanager
 from fastapi import FastAPI
 
 from service.api import problems
+from service.api.admission import Admission
 from service.api.backend import Backend
 from service.api.routers import advice, health, jobs, models, ontology, recognize
 from service.api.routers.health import VERSION
@@ -25,7 +26,9 @@ Recognise the intent behind a human-object demonstration (demonstration/v1) and 
 Advisor (O-PrO reasoned by HermiT, Markov logic with pracmln) for state, action, reward and
 intent advice.
 
-Every error is `application/problem+json` (RFC 9457) with field paths. Writes
+Request bodies are JSON: `Content-Type: application/json` (or `+json`), or no content type
+at all; any other type is refused with 415. Every error is `application/problem+json`
+(RFC 9457) with field paths. Writes
 (`POST`/`DELETE /models`) need the `X-API-Key` header equal to the server's
 `AFFIRL_API_KEY`; reads are open unless `AFFIRL_READ_KEY` is set.
 """
@@ -58,7 +61,11 @@ def create_app(settings: Settings | None = None, *, backend: Backend | None = No
     app.state.settings = settings
     app.state.backend = backend
     problems.install(app)
-    app.add_middleware(problems.RequestGuard, max_body=settings.max_body)
+    app.add_middleware(problems.RequestGuard, max_body=settings.max_body,
+                       body_timeout=settings.body_timeout)
+    # Added last, so it is outside the guard: it decides before the body is read.
+    app.add_middleware(Admission, max_concurrent=settings.max_concurrent,
+                       max_bytes=settings.max_concurrent_bytes, max_body=settings.max_body)
     for module in (recognize, advice, ontology, models, jobs, health):
         app.include_router(module.router)
     _problem_media_types(app)

@@ -620,22 +620,29 @@ class JobManager:
         # One daemon thread, not a ThreadPoolExecutor: the interpreter joins an executor's
         # threads at exit, so a stopping server would wait for a training to finish. Killing
         # a training is safe, since nothing is stored until it has succeeded.
-        self._queue: queue.Queue[tuple[Job, Callable] | None] = queue.Queue()
+        self._queue: queue.Queue[tuple[Job, Callable, Callable[[], None]] | None] = \
+            queue.Queue()
         self._worker = threading.Thread(target=self._serve, name="affirl-train", daemon=True)
         self._worker.start()
         self._prune()
 
-    def submit(self, model_id: str, work: Callable[[Job], dict[str, Any]]) -> Job:
+    def submit(self, model_id: str, work: Callable[[Job], dict[str, Any]],
+               done: Callable[[], None] = lambda: None) -> Job:
+        """Queue ``work``; ``done`` is called when the job has ended, however it ended."""
         job = Job(uuid.uuid4().hex, model_id, instance=self.instances.id)
         with self._lock:
             self._jobs[job.id] = job
         self._save(job)
-        self._queue.put((job, work))
+        self._queue.put((job, work, done))
         return job
 
     def _serve(self) -> None:
         while (item := self._queue.get()) is not None:
-            self._run(*item)
+            job, work, done = item
+            try:
+                self._run(job, work)
+            finally:
+                done()
 
     def active(self, model_id: str) -> Job | None:
         """The queued or running job that will store ``model_id``: one of this process's, or
@@ -983,7 +990,10 @@ class Backend:
         if not self.store.delete(model_id, check=no_job_will_store_it):
             raise unknown("model", model_id, self.store.ids())
 
-    def submit_training(self, req: s.TrainRequest) -> Job:
+    def submit_training(self, req: s.TrainRequest,
+                        done: Callable[[], None] = lambda: None) -> Job:
+        """Queue a training job; ``done`` is called when it has ended (the request's
+        admission is held until then, since the job holds its demonstrations)."""
         if req.id == DEFAULT_MODEL:
             raise Conflict("the id 'default' is reserved for the model trained from the bundled "
                            "sample; choose another id")
@@ -1023,7 +1033,7 @@ class Backend:
             return {"model": model.id, "levels": sorted(model.recognizers),
                     "intents": model.intents, "href": f"/models/{model.id}"}
 
-        return self.jobs.submit(req.id, work)
+        return self.jobs.submit(req.id, work, done)
 
     def job(self, job_id: str) -> Job:
         job = self.jobs.get(job_id)

@@ -89,17 +89,22 @@ def cmd_serve(args: argparse.Namespace) -> int:
     print(f"affirl: serving on http://{settings.host}:{settings.port} (docs at /docs), "
           f"models in {settings.models}, Advisor {settings.advisor_url or 'in-process'}",
           file=sys.stderr, flush=True)
+    from service.api.connections import protocol
+
+    # uvicorn's own keep-alive timeout (5 s) closes idle connections between requests; the
+    # protocol adds the deadline for headers it does not have.
+    server = {"host": settings.host, "port": settings.port, "log_level": args.log_level,
+              "http": protocol(settings.header_timeout)}
     if settings.workers == 1:
         from service.api.app import create_app
 
-        uvicorn.run(create_app(settings), host=settings.host, port=settings.port,
-                    log_level=args.log_level)
+        uvicorn.run(create_app(settings), **server)
     else:
         # Worker processes import the app themselves and rebuild the settings from the
         # environment, so the command-line values travel there.
         os.environ.update(settings.to_env())
-        uvicorn.run("service.api.app:create_app_from_env", factory=True, host=settings.host,
-                    port=settings.port, workers=settings.workers, log_level=args.log_level)
+        uvicorn.run("service.api.app:create_app_from_env", factory=True,
+                    workers=settings.workers, **server)
     return 0
 
 

@@ -25,11 +25,14 @@ api_key = APIKeyHeader(name=API_KEY_HEADER, auto_error=False,
                                    "or the write key for reads")
 
 
-def get_settings(request: Request) -> Settings:
+# The dependencies are async: they only read attributes and compare keys, and FastAPI runs a
+# plain function in its thread pool, a round trip between threads per dependency that under
+# load waits for the GIL each way.
+async def get_settings(request: Request) -> Settings:
     return request.app.state.settings
 
 
-def get_backend(request: Request) -> Backend:
+async def get_backend(request: Request) -> Backend:
     return request.app.state.backend
 
 
@@ -48,7 +51,7 @@ def _matches(given: str | None, *secrets: str | None) -> bool:
 _HINT = {"WWW-Authenticate": f'APIKey header="{API_KEY_HEADER}"'}
 
 
-def require_write_key(
+async def require_write_key(
     settings: SettingsDep, key: Annotated[str | None, Security(api_key)] = None
 ) -> None:
     if not settings.writes_enabled:
@@ -66,7 +69,7 @@ def require_write_key(
         )
 
 
-def require_read_key(
+async def require_read_key(
     settings: SettingsDep, key: Annotated[str | None, Security(api_key)] = None
 ) -> None:
     if settings.read_key is None or not settings.read_key.get_secret_value():

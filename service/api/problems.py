@@ -3,11 +3,12 @@
 Three layers, outermost first:
 
 - :class:`RequestGuard`, an ASGI middleware, refuses bodies over the size limit (by
-  ``Content-Length`` and by the bytes actually streamed, before anything parses them) and
-  bodies that are not JSON;
+  ``Content-Length`` and by the bytes actually streamed, before anything parses them),
+  bodies that are not JSON and bodies that arrive too slowly;
 - :class:`ProblemRoute` parses JSON bodies itself so that inputs Python's parser rejects with
   something other than ``JSONDecodeError`` (nesting deeper than the recursion limit, integers
-  with thousands of digits, invalid UTF-8) become 422 instead of FastAPI's generic 400;
+  with thousands of digits, invalid UTF-8) become 422 instead of FastAPI's generic 400, and
+  parses and validates them in a worker thread, not on the event loop;
 - :func:`install` registers one handler per exception family: our :class:`Problem` types,
   HTTP errors, request and pydantic validation errors (with the field path of every fault),
   unknown object types (404 naming the known ones), MLN time-outs (503 + ``Retry-After``),
@@ -17,6 +18,7 @@ Three layers, outermost first:
 
 from __future__ import annotations
 
+import functools
 import http
 import json
 import logging
@@ -24,8 +26,9 @@ import math
 import re
 import uuid
 from collections.abc import Callable, Iterable, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
+import anyio
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.routing import APIRoute
@@ -36,6 +39,9 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from service.advisor.mln_engine import InferenceTimeout
 from service.advisor.ontology import UnknownObjectType
+
+if TYPE_CHECKING:
+    from fastapi._compat import ModelField
 
 log = logging.getLogger("affirl.api")
 
@@ -284,24 +290,83 @@ def invalid_from(exc: ValidationError, prefix: Sequence[str | int] = ("body",)) 
 # JSON parsing
 
 
+def _switch_point(obj: dict) -> dict:
+    # json's C parser holds the GIL for a whole document (a quarter of a second for an 8 MB
+    # one); this hook runs Python code once per JSON object, where the interpreter can switch
+    # threads, so the event loop goes on answering /health while a large body is parsed.
+    return obj
+
+
+def decode_json(body: bytes) -> Any:
+    """Parse a request body; every parse failure is a ``JSONDecodeError`` (which FastAPI
+    turns into a 422 validation error)."""
+    try:
+        return json.loads(body, object_hook=_switch_point)
+    except json.JSONDecodeError:
+        raise
+    except RecursionError:
+        raise json.JSONDecodeError(
+            "the JSON is nested too deeply for this service", _text(body), 0
+        ) from None
+    except ValueError as exc:  # invalid UTF-8, integers over 4300 digits
+        raise json.JSONDecodeError(str(exc), _text(body), 0) from None
+
+
+def _decoded(body: bytes) -> Any:
+    try:
+        return decode_json(body)
+    except json.JSONDecodeError as exc:
+        return exc
+
+
 class _ProblemRequest(Request):
-    """Parses the body with :func:`json.loads` and reports every parse failure as a
-    ``JSONDecodeError`` (which FastAPI turns into a 422 validation error)."""
+    """Parses the body with :func:`decode_json` in a worker thread, not on the event loop."""
 
     async def json(self) -> Any:
         if not hasattr(self, "_json"):
-            body = await self.body()
-            try:
-                self._json = json.loads(body)
-            except json.JSONDecodeError:
-                raise
-            except RecursionError:
-                raise json.JSONDecodeError(
-                    "the JSON is nested too deeply for this service", _text(body), 0
-                ) from None
-            except ValueError as exc:  # invalid UTF-8, integers over 4300 digits
-                raise json.JSONDecodeError(str(exc), _text(body), 0) from None
+            # The outcome is kept, a parse failure too: the body is parsed once.
+            self._json = await anyio.to_thread.run_sync(_decoded, await self.body())
+        if isinstance(self._json, json.JSONDecodeError):
+            raise self._json
         return self._json
+
+    async def validate_body(self, field: ModelField) -> None:
+        """Parse and validate the body as ``field`` in a worker thread (FastAPI would
+        validate it on the event loop: about half a second for the largest demonstration,
+        during which no other request is answered).
+
+        Valid, the validated model stands in for the JSON, and FastAPI's own validation
+        passes the instance through. Invalid, a placeholder that fails at once stands in, and
+        the errors found here wait in the scope for the handler of the validation error that
+        FastAPI raises then: raising them here would answer 422 before the API key is
+        checked. An empty or unparsable body is left to FastAPI, which reports it."""
+        body = await self.body()
+        if not body:
+            return
+        try:
+            data = await self.json()
+        except json.JSONDecodeError:
+            return
+        value, errors = await anyio.to_thread.run_sync(
+            functools.partial(field.validate, data, {}, loc=("body",)))
+        if errors:
+            self.scope[_BODY_ERRORS] = errors
+            value = _INVALID_BODY
+        self._json = value
+
+
+_BODY_ERRORS = "affirl.body_errors"
+_INVALID_BODY = object()
+
+
+def _request_errors(request: Request, exc: RequestValidationError) -> list[dict[str, Any]]:
+    """The errors of a request: those FastAPI found, with the body's found off the loop
+    (:meth:`_ProblemRequest.validate_body`) in place of its report on the placeholder."""
+    errors = list(exc.errors())
+    found = request.scope.get(_BODY_ERRORS)
+    if found is not None:
+        errors = [e for e in errors if tuple(e.get("loc", ()))[:1] != ("body",)] + found
+    return errors
 
 
 def _text(body: bytes) -> str:
@@ -309,13 +374,21 @@ def _text(body: bytes) -> str:
 
 
 class ProblemRoute(APIRoute):
-    """The route class of every router: bodies are parsed by :class:`_ProblemRequest`."""
+    """The route class of every router: bodies are parsed and validated by
+    :class:`_ProblemRequest`, off the event loop."""
 
     def get_route_handler(self) -> Callable:
         handler = super().get_route_handler()
+        # One body model, not embedded: FastAPI validates the body as that field at "body",
+        # which validate_body can do in its place.
+        field = self.body_field if (len(self.dependant.body_params) == 1 and not getattr(
+            self, "_embed_body_fields", True)) else None
 
         async def route_handler(request: Request) -> Response:
-            return await handler(_ProblemRequest(request.scope, request.receive))
+            request = _ProblemRequest(request.scope, request.receive)
+            if field is not None:
+                await request.validate_body(field)
+            return await handler(request)
 
         return route_handler
 
@@ -325,17 +398,20 @@ class ProblemRoute(APIRoute):
 
 
 class RequestGuard:
-    """Pure ASGI middleware: 413 for bodies over ``max_body`` bytes, 415 for non-JSON bodies.
+    """Pure ASGI middleware: 413 for bodies over ``max_body`` bytes, 415 for non-JSON bodies,
+    408 for a body that has not all arrived ``body_timeout`` seconds after its headers.
 
     The whole body is buffered (it is parsed whole anyway) so the limit holds for chunked
-    uploads without a ``Content-Length``, and the app only ever sees complete bodies. curl's
-    ``-d @file`` sends ``application/x-www-form-urlencoded``; since this API has no form
-    endpoints such a body, or one without a content type, is read as JSON.
+    uploads without a ``Content-Length``, and the app only ever sees complete bodies. A body
+    without a content type is read as JSON (the API takes nothing else; README, "The
+    service"); a form (``application/x-www-form-urlencoded``, what ``curl -d`` sends unless
+    told otherwise) is refused like any other type that is not JSON.
     """
 
-    def __init__(self, app: ASGIApp, max_body: int) -> None:
+    def __init__(self, app: ASGIApp, max_body: int, body_timeout: float) -> None:
         self.app = app
         self.max_body = max_body
+        self.body_timeout = body_timeout
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] != "http":
@@ -354,23 +430,32 @@ class RequestGuard:
             if size > self.max_body:
                 await self._too_large(size, instance)(scope, receive, send)
                 return
-        chunks, total = [], 0
-        while True:
-            message = await receive()
-            if message["type"] == "http.disconnect":
-                return
-            chunk = message.get("body", b"")
-            total += len(chunk)
-            if total > self.max_body:
-                await self._too_large(None, instance)(scope, receive, send)
-                return
-            chunks.append(chunk)
-            if not message.get("more_body", False):
-                break
+        chunks: list[bytes] = []
+        total, complete = 0, False
+        with anyio.move_on_after(self.body_timeout) as reading:
+            while total <= self.max_body and not complete:
+                message = await receive()
+                if message["type"] == "http.disconnect":
+                    return
+                chunks.append(message.get("body", b""))
+                total += len(chunks[-1])
+                complete = not message.get("more_body", False)
+        if total > self.max_body:
+            await self._too_large(None, instance)(scope, receive, send)
+            return
+        if reading.cancelled_caught:
+            # A client this slow holds a connection and this worker's admission; closing the
+            # connection also stops the rest of the body arriving.
+            await problem_response(
+                408, f"the request body did not arrive within {self.body_timeout:g} s of its "
+                     "headers (AFFIRL_BODY_TIMEOUT)", title="Request timeout",
+                slug="body-timeout", instance=instance, headers={"Connection": "close"},
+            )(scope, receive, send)
+            return
         body = b"".join(chunks)
         if body:
             kind = headers.get(b"content-type", b"").split(b";")[0].strip().lower()
-            if kind in (b"", b"application/x-www-form-urlencoded"):
+            if kind == b"":
                 scope = dict(scope)
                 scope["headers"] = [
                     (k, v) for k, v in scope.get("headers", []) if k != b"content-type"
@@ -455,7 +540,8 @@ def install(app: FastAPI) -> None:
 
     @app.exception_handler(RequestValidationError)
     async def _request_validation(request: Request, exc: RequestValidationError) -> Response:
-        return validation_problem(field_errors(exc.errors()), request.url.path)
+        return validation_problem(field_errors(_request_errors(request, exc)),
+                                  request.url.path)
 
     @app.exception_handler(ValidationError)
     async def _validation(request: Request, exc: ValidationError) -> Response:

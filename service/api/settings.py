@@ -65,6 +65,24 @@ class Settings(BaseModel):
         10, description="most objects in one demonstration or advice request "
                         "(AFFIRL_MAX_OBJECTS)"
     )
+    max_concurrent: Annotated[int, Field(ge=1)] = Field(
+        32, description="most requests with a body (recognition, advice, training uploads) "
+                        "one worker has in hand at once; more are answered 503 "
+                        "(AFFIRL_MAX_CONCURRENT)"
+    )
+    max_concurrent_bytes: Annotated[int, Field(ge=1024)] = Field(
+        12 * MB, description="most bytes of bodies one worker has in hand at once, by their "
+                             "Content-Length (a body without one counts as AFFIRL_MAX_BODY); "
+                             "more are answered 503 (AFFIRL_MAX_CONCURRENT_BYTES)"
+    )
+    header_timeout: Annotated[float, Field(gt=0)] = Field(
+        10.0, description="seconds a request's headers may take to arrive, from its "
+                          "connection or its first byte; then 408 (AFFIRL_HEADER_TIMEOUT)"
+    )
+    body_timeout: Annotated[float, Field(gt=0)] = Field(
+        30.0, description="seconds a request's body may take to arrive after its headers; "
+                          "then 408 (AFFIRL_BODY_TIMEOUT)"
+    )
     inference_timeout: Annotated[float, Field(gt=0)] = Field(
         10.0, description="seconds one MLN query (or the wait for the Advisor) may take before "
                           "the request answers 503 (AFFIRL_INFERENCE_TIMEOUT)"

@@ -1,9 +1,12 @@
 """The integration tests' live service: :class:`service.bench.serving.LocalServer` with the
-test's API key and the package's learned MLNs, plus job and answer helpers."""
+test's API key and the package's learned MLNs, plus job and answer helpers and a latency
+probe."""
 
 from __future__ import annotations
 
 import copy
+import subprocess
+import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
@@ -13,7 +16,7 @@ import httpx
 from mln_rules import RULES_DIR
 from service.bench.serving import REPO, LocalServer
 
-__all__ = ["REPO", "Server", "stable", "wait_job"]
+__all__ = ["REPO", "LatencyProbe", "Server", "stable", "wait_job"]
 
 
 class Server(LocalServer):
@@ -47,3 +50,43 @@ def stable(answer: dict) -> dict:
         answer.pop(varying, None)
     return answer
 
+
+_PROBE = """
+import http.client, sys, threading, time
+host, port = sys.argv[1], int(sys.argv[2])
+stop = threading.Event()
+threading.Thread(target=lambda: (sys.stdin.read(), stop.set()), daemon=True).start()
+conn = http.client.HTTPConnection(host, port, timeout=60)
+while not stop.is_set():
+    for path in ("/health", "/ready"):
+        began = time.perf_counter()
+        conn.request("GET", path)
+        response = conn.getresponse()
+        response.read()
+        print(path, response.status, (time.perf_counter() - began) * 1000, flush=True)
+    time.sleep(0.01)
+"""
+
+
+class LatencyProbe:
+    """``GET /health`` and ``/ready``, one after the other every 10 ms, from a process of its
+    own (the test's own threads would otherwise add their waits for its GIL to the
+    latencies), for as long as the block runs; ``latencies`` in ms by path."""
+
+    def __init__(self, server: Server) -> None:
+        self.server = server
+        self.latencies: dict[str, list[float]] = {"/health": [], "/ready": []}
+        self.statuses: set[int] = set()
+
+    def __enter__(self) -> LatencyProbe:
+        self._proc = subprocess.Popen(
+            [sys.executable, "-c", _PROBE, "127.0.0.1", str(self.server.port)],
+            stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        out, _ = self._proc.communicate("", timeout=120)
+        for line in out.splitlines():
+            path, status, ms = line.split()
+            self.latencies[path].append(float(ms))
+            self.statuses.add(int(status))

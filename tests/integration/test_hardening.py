@@ -1,7 +1,8 @@
 """Hardening against the live service (issue 5): limits in bounded memory, load while a model
-trains, SIGKILL while a model is being stored, corrupted model files; and what the store
-promises under faults (issue 20): no undone delete, killed jobs reported when the server was
-PID 1, nothing touched outside the store.
+trains, SIGKILL while a model is being stored, corrupted model files; and what the store and
+the server promise under faults (issue 20): no undone delete, killed jobs reported when the
+server was PID 1, nothing touched outside the store, bounded memory under concurrency, slow
+clients cut off, form bodies refused.
 
 Every server here runs with the service's default limits (10 MB bodies, 20,000 frames), a
 symbolic-only default model and its own model store.
@@ -11,6 +12,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import socket
 import subprocess
 import threading
 import time
@@ -19,7 +21,7 @@ from pathlib import Path
 
 import httpx
 import pytest
-from live import Server, stable, wait_job
+from live import LatencyProbe, Server, stable, wait_job
 
 from service.data import SAMPLE_DEMOS
 
@@ -289,7 +291,7 @@ def test_a_corrupted_model_file_is_refused_alone(tmp_path: Path) -> None:
         server.stop()
 
 
-# -- what the store promises under faults (issue 20) ----------------------------------------
+# -- what the store and the server promise under faults (issue 20) -------------------------
 
 
 def _problem(r: httpx.Response, status: int, text: str) -> dict:
@@ -429,3 +431,142 @@ def test_a_tampered_manifest_touches_nothing_outside_the_store(tmp_path: Path) -
         assert "left it alone" in server.tail() and "incident" not in server.tail()
     finally:
         server.stop()
+
+
+def _metric_demonstration(frames: int = DEFAULT_MAX_FRAMES, objects: int = 10) -> bytes:
+    """As large a metric demonstration as the limits allow: 10 objects, 20,000 frames, 8 MB."""
+    objs = [{"id": f"o{k}", "type": "cup"} for k in range(objects)]
+    rows = [{"frame": i,
+             "joints": {j: [round(0.1 * (i % 30), 3), 1.0, 2.0]
+                        for j in ("head", "left_hand", "right_hand")},
+             "objects": {f"o{k}": [0.5 + 0.01 * k, 1.0, round(0.1 * (i % 7), 3)]
+                         for k in range(objects)}}
+            for i in range(frames)]
+    return json.dumps({"demonstration": {"id": "large", "objects": objs, "frames": rows}},
+                      separators=(",", ":")).encode()
+
+
+WORKER_MEMORY = 600e6  # bytes a worker may take (the benchmark's target)
+
+
+def test_concurrent_large_requests_stay_in_bounded_memory(tmp_path: Path) -> None:
+    """Twelve clients post the largest metric demonstration the limits allow (8 MB, which
+    one worker turns into about 200 MB while it recognises it) for a few seconds: the worker
+    takes what fits, answers the rest 503 with Retry-After at once, stays under 600 MB, and
+    answers /health and /ready meanwhile."""
+    server = Server(tmp_path / "store", tmp_path / "serve.log", key=KEY,
+                    levels="symbolic,qualitative")
+    body = _metric_demonstration()
+    statuses: list[int] = []
+    busy: list[httpx.Response] = []
+
+    def client(until: float) -> None:
+        with httpx.Client(base_url=server.url, timeout=120) as http:
+            while time.monotonic() < until:
+                r = http.post("/recognize", content=body,
+                              headers={"content-type": "application/json"})
+                statuses.append(r.status_code)
+                if r.status_code == 503:
+                    busy.append(r)
+                    time.sleep(float(r.headers["retry-after"]))
+
+    try:
+        server.wait_ready()
+        assert recognize(server.http, "1204142227").status_code == 200
+        until = time.monotonic() + 6
+        with PeakRSS(server) as rss, LatencyProbe(server) as probe:
+            threads = [threading.Thread(target=client, args=(until,)) for _ in range(12)]
+            for t in threads:
+                t.start()
+            for t in threads:
+                t.join()
+        peak = max(server.peak_rss_bytes().values())  # VmHWM: since the server started
+    finally:
+        server.stop()
+    answered = statuses.count(200)
+    assert max(rss.peak, peak) < WORKER_MEMORY, (rss.baseline, rss.peak, peak, answered)
+    assert answered >= 2 and busy and set(statuses) == {200, 503}, statuses
+    for r in busy[:5]:
+        _problem(r, 503, "AFFIRL_MAX_CONCURRENT_BYTES")
+        assert r.headers["retry-after"] == "1"
+    assert probe.statuses == {200}
+    for path, latencies in probe.latencies.items():
+        latencies.sort()
+        p90 = latencies[int(0.9 * len(latencies))]
+        print(f"{path}: {len(latencies)} answers under load, p50 "
+              f"{latencies[len(latencies) // 2]:.1f} ms, p90 {p90:.1f} ms, max "
+              f"{latencies[-1]:.1f} ms; peak RSS {max(rss.peak, peak) / 1e6:.0f} MB, "
+              f"{answered} answered, {len(busy)} told to retry")
+        assert len(latencies) > 50 and p90 < 100, (path, latencies[-20:])
+
+
+def test_slow_clients_are_cut_off(tmp_path: Path) -> None:
+    """A client that sends nothing, one that sends its headers a byte at a time and one that
+    sends less body than its Content-Length are each answered 408 and disconnected."""
+    server = Server(tmp_path / "store", tmp_path / "serve.log", key=KEY,
+                    env={"AFFIRL_HEADER_TIMEOUT": "1", "AFFIRL_BODY_TIMEOUT": "1"})
+    try:
+        server.wait_ready()
+
+        def cut_off(sock: socket.socket, trickle: bytes) -> tuple[bytes, float]:
+            """What the server sends until it closes, while ``trickle`` goes a byte every
+            0.1 s, and when it closed."""
+            began, received = time.monotonic(), b""
+            sock.setblocking(False)
+            while time.monotonic() - began < 10:
+                try:
+                    if trickle:
+                        sock.send(trickle[:1])
+                        trickle = trickle[1:]
+                except OSError:
+                    pass
+                time.sleep(0.1)
+                try:
+                    chunk = sock.recv(65536)
+                except BlockingIOError:
+                    continue
+                except OSError:
+                    break
+                if not chunk:
+                    break
+                received += chunk
+            return received, time.monotonic() - began
+
+        headers = b"POST /recognize HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+        cases = [  # (name, sent at once, then a byte at a time, the part that was too slow)
+            ("silent", b"", b"", "headers"),
+            ("headers a byte at a time", b"", headers * 40, "headers"),
+            ("a short body", headers + b"Content-Length: 1000\r\n\r\n{\"demo", b"", "body"),
+        ]
+        sockets = [socket.create_connection(("127.0.0.1", server.port)) for _ in cases]
+        for sock, (_, at_once, _, _) in zip(sockets, cases, strict=True):
+            sock.sendall(at_once)
+        with ThreadPoolExecutor(len(cases)) as pool:
+            results = list(pool.map(cut_off, sockets, [case[2] for case in cases]))
+        for (name, _, _, part), (received, seconds) in zip(cases, results, strict=True):
+            head, _, text = received.partition(b"\r\n\r\n")
+            assert head.startswith(b"HTTP/1.1 408"), (name, received[:300])
+            assert b"application/problem+json" in head.lower(), name
+            problem = json.loads(text)
+            assert problem["status"] == 408, name
+            assert f"request {part} did not arrive within 1 s" in problem["detail"], name
+            assert seconds < 5, (name, seconds)  # cut off, not left until the test gave up
+        for sock in sockets:
+            sock.close()
+        assert server.http.get("/health").status_code == 200
+    finally:
+        server.stop()
+
+
+def test_form_bodies_are_refused_and_bodies_without_a_type_read_as_json(served: Server) -> None:
+    before = served.http.get("/models").json()
+    body = json.dumps({"demonstration": DEMOS["1204142227"]}).encode()
+    form = httpx.post(served.url + "/recognize", content=body,
+                      headers={"content-type": "application/x-www-form-urlencoded"})
+    _problem(form, 415, "must be JSON (application/json), not "
+                        "application/x-www-form-urlencoded")
+    untyped = httpx.post(served.url + "/recognize", content=body)
+    assert "content-type" not in untyped.request.headers
+    assert untyped.status_code == 200, untyped.text[:500]
+    assert untyped.json()["demonstration_id"] == "1204142227"
+    assert served.http.get("/models").json() == before

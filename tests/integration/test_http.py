@@ -119,8 +119,7 @@ def test_recognize_every_intent_at_the_symbolic_level(server) -> None:
 def test_curl_style_bare_demonstration(server) -> None:
     path = SAMPLE_DEMOS / f"{SYMBOLIC['making_cereal']}.json"
     r = httpx.post(server["server"].url + "/recognize?method=likelihood",
-                   content=path.read_bytes(),
-                   headers={"content-type": "application/x-www-form-urlencoded"})
+                   content=path.read_bytes(), headers={"content-type": "application/json"})
     assert r.status_code == 200 and r.json()["intent"] == "making_cereal"
 
 

@@ -18,7 +18,7 @@ export interface paths {
          * @description Rank the intents of a model for a demonstration/v1 (any level).
          *
          *     The body is ``{"demonstration": {...}, "model": ..., "method": ..., "level": ...}`` or a
-         *     bare demonstration/v1 document (``curl -d @demo.json``), options then in the query
+         *     bare demonstration/v1 document (``curl --json @demo.json``), options then in the query
          *     string. The demonstration's own ``intent`` label is echoed, never used.
          */
         post: operations["recognize_recognize_post"];
@@ -1221,6 +1221,15 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            408: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
             /** @description body, frames or objects over the limits */
             413: {
                 headers: {
@@ -1230,7 +1239,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the body is not JSON */
+            /** @description the body is not JSON (application/json; a body without a type is read as JSON) */
             415: {
                 headers: {
                     [name: string]: unknown;
@@ -1248,7 +1257,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -1299,6 +1308,15 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            408: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
             /** @description body, frames or objects over the limits */
             413: {
                 headers: {
@@ -1308,7 +1326,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the body is not JSON */
+            /** @description the body is not JSON (application/json; a body without a type is read as JSON) */
             415: {
                 headers: {
                     [name: string]: unknown;
@@ -1326,7 +1344,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -1364,6 +1382,15 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            408: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
             /** @description body, frames or objects over the limits */
             413: {
                 headers: {
@@ -1373,7 +1400,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the body is not JSON */
+            /** @description the body is not JSON (application/json; a body without a type is read as JSON) */
             415: {
                 headers: {
                     [name: string]: unknown;
@@ -1391,7 +1418,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -1433,6 +1460,15 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            408: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
             /** @description body, frames or objects over the limits */
             413: {
                 headers: {
@@ -1442,7 +1478,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the body is not JSON */
+            /** @description the body is not JSON (application/json; a body without a type is read as JSON) */
             415: {
                 headers: {
                     [name: string]: unknown;
@@ -1460,7 +1496,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -1511,6 +1547,15 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            408: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
             /** @description body, frames or objects over the limits */
             413: {
                 headers: {
@@ -1520,7 +1565,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the body is not JSON */
+            /** @description the body is not JSON (application/json; a body without a type is read as JSON) */
             415: {
                 headers: {
                     [name: string]: unknown;
@@ -1538,7 +1583,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -1590,6 +1635,15 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            408: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
             /** @description body, frames or objects over the limits */
             413: {
                 headers: {
@@ -1599,7 +1653,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the body is not JSON */
+            /** @description the body is not JSON (application/json; a body without a type is read as JSON) */
             415: {
                 headers: {
                     [name: string]: unknown;
@@ -1617,7 +1671,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -1659,6 +1713,15 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            408: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
             /** @description body, frames or objects over the limits */
             413: {
                 headers: {
@@ -1668,7 +1731,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the body is not JSON */
+            /** @description the body is not JSON (application/json; a body without a type is read as JSON) */
             415: {
                 headers: {
                     [name: string]: unknown;
@@ -1686,7 +1749,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -1724,7 +1787,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -1782,7 +1845,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -1820,7 +1883,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -1880,7 +1943,16 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description conflict with the stored models */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            408: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description conflict with the stored models, or with a training job that will store the model */
             409: {
                 headers: {
                     [name: string]: unknown;
@@ -1898,7 +1970,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the body is not JSON */
+            /** @description the body is not JSON (application/json; a body without a type is read as JSON) */
             415: {
                 headers: {
                     [name: string]: unknown;
@@ -1916,7 +1988,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -1975,7 +2047,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -2032,7 +2104,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description conflict with the stored models */
+            /** @description conflict with the stored models, or with a training job that will store the model */
             409: {
                 headers: {
                     [name: string]: unknown;
@@ -2050,7 +2122,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -2112,7 +2184,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -2170,7 +2242,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -2219,7 +2291,7 @@ export interface operations {
                     "application/json": components["schemas"]["Ready"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;

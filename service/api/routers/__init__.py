@@ -11,12 +11,14 @@ _WHY = {
     401: "API key missing or wrong",
     403: "writes disabled (AFFIRL_API_KEY unset)",
     404: "unknown model, job or object type (the known ones are listed)",
-    409: "conflict with the stored models",
+    408: "the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, "
+         "AFFIRL_BODY_TIMEOUT)",
+    409: "conflict with the stored models, or with a training job that will store the model",
     413: "body, frames or objects over the limits",
-    415: "the body is not JSON",
+    415: "the body is not JSON (application/json; a body without a type is read as JSON)",
     422: "invalid request (field paths in errors)",
-    503: "Advisor or default model not ready, or inference over its time limit "
-         "(see Retry-After)",
+    503: "Advisor or default model not ready, inference over its time limit, or this worker "
+         "at its limit of concurrent requests with bodies (see Retry-After)",
 }
 
 

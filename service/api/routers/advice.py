@@ -25,7 +25,7 @@ from service.api.schemas import (
 )
 
 router = APIRouter(prefix="/advice", tags=["advice"], route_class=ProblemRoute,
-                   dependencies=[ReadKey], responses=problems(401, 413, 415, 422, 503))
+                   dependencies=[ReadKey], responses=problems(401, 408, 413, 415, 422, 503))
 
 
 @router.post("/action", response_model=ActionAdviceResponse, responses=problems(404),

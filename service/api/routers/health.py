@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import anyio
 from fastapi import APIRouter
 from fastapi.responses import Response
 
@@ -32,10 +33,13 @@ async def health() -> Health:
 
 
 @router.get("/ready", response_model=Ready, responses=problems(503), summary="Readiness")
-def ready(backend: BackendDep) -> Ready | Response:
+async def ready(backend: BackendDep) -> Ready | Response:
     """Ready when the ontology is reasoned, the MLNs are loaded and the default model is
     present; otherwise 503 with the same checks."""
-    result = backend.readiness()
+    # The checks may read the store or ask a remote Advisor, so they run in a thread; the
+    # rest runs on the event loop (a sync endpoint would cross to the thread pool and back
+    # twice, once more to validate the answer, each crossing a wait for the GIL under load).
+    result = await anyio.to_thread.run_sync(backend.readiness)
     if result.ready:
         return result
     return problem_response(503, "not ready yet: see checks", title="Not ready",

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from fastapi import APIRouter, Path, Query, Response, status
+from fastapi import APIRouter, Path, Query, Request, Response, status
 
+from service.api import admission
 from service.api.deps import BackendDep, ReadKey, WriteKey
 from service.api.problems import ProblemRoute
 from service.api.routers import problems
@@ -18,15 +19,22 @@ ModelPath = Annotated[str, Path(max_length=64, description="model id")]
 
 
 @router.post("", response_model=JobOut, status_code=status.HTTP_202_ACCEPTED,
-             dependencies=[WriteKey], responses=problems(403, 404, 409, 413, 415, 422),
+             dependencies=[WriteKey], responses=problems(403, 404, 408, 409, 413, 415, 422),
              summary="Train a model from demonstrations (background job)")
-def train(body: TrainRequest, backend: BackendDep, response: Response) -> JobOut:
+def train(body: TrainRequest, backend: BackendDep, response: Response,
+          request: Request) -> JobOut:
     """Start training; poll the returned job (``Location``) until it succeeds or fails.
 
     The model is stored (atomically) only when training succeeds. The id ``default`` is
     reserved; an existing id needs ``"replace": true``.
     """
-    job = backend.submit_training(body)
+    # The job holds the uploaded demonstrations until it ends, so their admission does too.
+    release = admission.keep(request.scope)
+    try:
+        job = backend.submit_training(body, done=release)
+    except BaseException:
+        release()
+        raise
     response.headers["Location"] = f"/jobs/{job.id}"
     return job.out()
 

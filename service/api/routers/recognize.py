@@ -12,7 +12,7 @@ from service.api.routers import problems
 from service.api.schemas import Level, Method, ModelId, RecognizeRequest, RecognizeResponse
 
 router = APIRouter(tags=["recognition"], route_class=ProblemRoute, dependencies=[ReadKey],
-                   responses=problems(401, 413, 415, 422))
+                   responses=problems(401, 408, 413, 415, 422))
 
 
 @router.post("/recognize", response_model=RecognizeResponse, responses=problems(404, 503),
@@ -27,7 +27,7 @@ def recognize(
     """Rank the intents of a model for a demonstration/v1 (any level).
 
     The body is ``{"demonstration": {...}, "model": ..., "method": ..., "level": ...}`` or a
-    bare demonstration/v1 document (``curl -d @demo.json``), options then in the query
+    bare demonstration/v1 document (``curl --json @demo.json``), options then in the query
     string. The demonstration's own ``intent`` label is echoed, never used.
     """
     options = {"model": model, "method": method, "level": level}

@@ -83,6 +83,11 @@ def _parse_response(
 
         return response_404
 
+    if response.status_code == 408:
+        response_408 = ProblemDetails.from_dict(response.json())
+
+        return response_408
+
     if response.status_code == 413:
         response_413 = ProblemDetails.from_dict(response.json())
 
@@ -133,7 +138,7 @@ def sync_detailed(
      Rank the intents of a model for a demonstration/v1 (any level).
 
     The body is ``{"demonstration": {...}, "model": ..., "method": ..., "level": ...}`` or a
-    bare demonstration/v1 document (``curl -d @demo.json``), options then in the query
+    bare demonstration/v1 document (``curl --json @demo.json``), options then in the query
     string. The demonstration's own ``intent`` label is echoed, never used.
 
     Args:
@@ -179,7 +184,7 @@ def sync(
      Rank the intents of a model for a demonstration/v1 (any level).
 
     The body is ``{"demonstration": {...}, "model": ..., "method": ..., "level": ...}`` or a
-    bare demonstration/v1 document (``curl -d @demo.json``), options then in the query
+    bare demonstration/v1 document (``curl --json @demo.json``), options then in the query
     string. The demonstration's own ``intent`` label is echoed, never used.
 
     Args:
@@ -220,7 +225,7 @@ async def asyncio_detailed(
      Rank the intents of a model for a demonstration/v1 (any level).
 
     The body is ``{"demonstration": {...}, "model": ..., "method": ..., "level": ...}`` or a
-    bare demonstration/v1 document (``curl -d @demo.json``), options then in the query
+    bare demonstration/v1 document (``curl --json @demo.json``), options then in the query
     string. The demonstration's own ``intent`` label is echoed, never used.
 
     Args:
@@ -264,7 +269,7 @@ async def asyncio(
      Rank the intents of a model for a demonstration/v1 (any level).
 
     The body is ``{"demonstration": {...}, "model": ..., "method": ..., "level": ...}`` or a
-    bare demonstration/v1 document (``curl -d @demo.json``), options then in the query
+    bare demonstration/v1 document (``curl --json @demo.json``), options then in the query
     string. The demonstration's own ``intent`` label is echoed, never used.
 
     Args:
