@@ -65,7 +65,7 @@ def create_app(settings: Settings | None = None, *, backend: Backend | None = No
                        body_timeout=settings.body_timeout)
     # Added last, so it is outside the guard: it decides before the body is read.
     app.add_middleware(Admission, max_concurrent=settings.max_concurrent,
-                       max_bytes=settings.max_concurrent_bytes, max_body=settings.max_body)
+                       max_bytes=settings.concurrent_bytes, max_body=settings.max_body)
     for module in (recognize, advice, ontology, models, jobs, health):
         app.include_router(module.router)
     _problem_media_types(app)

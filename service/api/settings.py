@@ -70,10 +70,11 @@ class Settings(BaseModel):
                         "one worker has in hand at once; more are answered 503 "
                         "(AFFIRL_MAX_CONCURRENT)"
     )
-    max_concurrent_bytes: Annotated[int, Field(ge=1024)] = Field(
-        12 * MB, description="most bytes of bodies one worker has in hand at once, by their "
-                             "Content-Length (a body without one counts as AFFIRL_MAX_BODY); "
-                             "more are answered 503 (AFFIRL_MAX_CONCURRENT_BYTES)"
+    max_concurrent_bytes: Annotated[int, Field(ge=1024)] | None = Field(
+        None, description="most bytes of bodies one worker has in hand at once, by their "
+                          "Content-Length (a body without one counts as AFFIRL_MAX_BODY); "
+                          "more are answered 503 (AFFIRL_MAX_CONCURRENT_BYTES; unset: "
+                          "AFFIRL_MAX_BODY)"
     )
     header_timeout: Annotated[float, Field(gt=0)] = Field(
         10.0, description="seconds a request's headers may take to arrive, from its "
@@ -169,6 +170,13 @@ class Settings(BaseModel):
                 value = ",".join(value) if value else "none"
             env[ENV_PREFIX + name.upper()] = str(value)
         return env
+
+    @property
+    def concurrent_bytes(self) -> int:
+        """AFFIRL_MAX_CONCURRENT_BYTES, by default the body limit: a worker recognising the
+        largest demonstration the limits allow is near the 600 MB it may take, so a bound
+        above one largest body's worth would let its peak pass that."""
+        return self.max_concurrent_bytes or self.max_body
 
     @property
     def writes_enabled(self) -> bool:
