@@ -1,5 +1,8 @@
 """Hardening against the live service (issue 5): limits in bounded memory, load while a model
-trains, SIGKILL while a model is being stored, corrupted model files.
+trains, SIGKILL while a model is being stored, corrupted model files; and what the store and
+the server promise under faults (issue 20): no undone delete, killed jobs reported when the
+server was PID 1, nothing touched outside the store, bounded memory under concurrency, slow
+clients cut off, form bodies refused.
 
 Every server here runs with the service's default limits (10 MB bodies, 20,000 frames), a
 symbolic-only default model and its own model store.
@@ -9,6 +12,8 @@ from __future__ import annotations
 
 import hashlib
 import json
+import socket
+import subprocess
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -16,7 +21,7 @@ from pathlib import Path
 
 import httpx
 import pytest
-from live import Server, stable, wait_job
+from live import LatencyProbe, Server, stable, wait_job
 
 from service.data import SAMPLE_DEMOS
 
@@ -284,3 +289,284 @@ def test_a_corrupted_model_file_is_refused_alone(tmp_path: Path) -> None:
         assert recognize(server.http, "1204142227", model="flipped").status_code == 200
     finally:
         server.stop()
+
+
+# -- what the store and the server promise under faults (issue 20) -------------------------
+
+
+def _problem(r: httpx.Response, status: int, text: str) -> dict:
+    assert r.status_code == status, r.text[:500]
+    assert r.headers["content-type"].startswith("application/problem+json"), r.headers
+    problem = r.json()
+    assert text in problem["detail"], problem["detail"]
+    return problem
+
+
+def _started(http: httpx.Client, job: dict) -> dict:
+    """Poll a job until it has left the queue."""
+    deadline = time.monotonic() + 60
+    while job["state"] == "queued":
+        assert time.monotonic() < deadline, job
+        time.sleep(0.05)
+        job = http.get(f"/jobs/{job['id']}").json()
+    return job
+
+
+def test_a_delete_is_refused_while_a_job_will_store_the_model(tmp_path: Path) -> None:
+    """A 204 is a delete that happened: while a running or a queued job will store the model,
+    DELETE answers 409 naming the job, and after the jobs it deletes for good."""
+    store = tmp_path / "store"
+    # Every job is held 2 s when it starts running: the first replaces m while the second,
+    # which creates m2, waits in the queue behind it.
+    server = Server(store, tmp_path / "serve.log", key=KEY,
+                    env={"AFFIRL_FAILPOINT": "job.start:2"})
+    try:
+        server.wait_ready()
+        trained(server.http, "m", ["0510180342", "1204142227"])
+        running = train(server.http, "m", ["0510180342", "1204142227", "1204144736"],
+                        ["symbolic"], replace=True)
+        queued = train(server.http, "m2", ["0510180342", "1204142227"], ["symbolic"])
+        _started(server.http, running)
+        before = server.http.get("/models").json()
+        for model_id, job, state in (("m", running, "running"), ("m2", queued, "queued")):
+            r = server.http.delete(f"/models/{model_id}", headers=HEADERS)
+            problem = _problem(r, 409, f"being trained by job {job['id']} ({state})")
+            assert problem["job"] == job["id"] and problem["job_state"] == state
+        assert server.http.get("/models").json() == before
+        for job in (running, queued):
+            assert wait_job(server.http, job)["state"] == "succeeded"
+        assert len(server.http.get("/models/m").json()["intents"]) == 3
+        assert server.http.get("/models/m2").status_code == 200
+        # No job will store m now: the delete happens, and stays done.
+        assert server.http.delete("/models/m", headers=HEADERS).status_code == 204
+        _problem(server.http.get("/models/m"), 404, "unknown model 'm'")
+        manifest = json.loads((store / "manifest.json").read_text())
+        assert sorted(manifest["models"]) == ["default", "m2"]
+    finally:
+        server.stop()
+
+
+def _pid_namespaces() -> bool:
+    try:
+        return subprocess.run(UNSHARE + ["true"], capture_output=True, timeout=30).returncode == 0
+    except (OSError, subprocess.TimeoutExpired):
+        return False
+
+
+UNSHARE = ["unshare", "--pid", "--fork", "--mount-proc"]
+
+
+@pytest.mark.skipif(not _pid_namespaces(),
+                    reason="needs PID namespaces (unshare --pid, as root or in a user namespace)")
+def test_jobs_of_a_killed_server_are_interrupted_when_it_was_pid_1(tmp_path: Path) -> None:
+    """As in the project's Docker image, the server is PID 1 in its PID namespace, and so is
+    the one restarted after a SIGKILL: the killed job is reported interrupted all the same."""
+    store = tmp_path / "store"
+    # The job is held half-way through writing its model file (no default model, whose
+    # storing the failpoint would hold too).
+    crashing = Server(store, tmp_path / "crashing.log", key=KEY, wrap=UNSHARE, levels="none",
+                      env={"AFFIRL_FAILPOINT": "store.model-file:300"})
+    try:
+        crashing.wait_ready()
+        job = train(crashing.http, "a", ["0510180342", "1204142227"], ["symbolic"])
+        deadline = time.monotonic() + 60
+        while "failpoint store.model-file" not in crashing.tail():
+            assert time.monotonic() < deadline and crashing.proc.poll() is None, crashing.tail()
+            time.sleep(0.05)
+        assert crashing.http.get(f"/jobs/{job['id']}").json()["state"] == "running"
+    finally:
+        crashing.kill()
+
+    restarted = Server(store, tmp_path / "restarted.log", key=KEY, wrap=UNSHARE, levels="none")
+    try:
+        restarted.wait_ready()
+        killed = restarted.http.get(f"/jobs/{job['id']}").json()
+        assert killed["state"] == "failed" and killed["finished"], killed
+        assert "stopped before it finished" in killed["error"]["detail"]
+        assert restarted.http.get("/models").json()["models"] == []
+        # The killed job does not hold its model id: it can be trained now.
+        trained(restarted.http, "a", ["0510180342", "1204142227"])
+    finally:
+        restarted.stop()
+
+
+def test_a_tampered_manifest_touches_nothing_outside_the_store(tmp_path: Path) -> None:
+    """Manifest entries pointing at ../canary and at an absolute path are refused and
+    reported; deleting and replacing their models leaves both files alone."""
+    store = tmp_path / "store"
+    server = Server(store, tmp_path / "serve.log", key=KEY)
+    try:
+        server.wait_ready()
+        trained(server.http, "relative", ["0510180342", "1204142227"])
+        trained(server.http, "absolute", ["0510180342", "1204142227"])
+        canary = tmp_path / "canary"
+        elsewhere = tmp_path / "elsewhere" / "canary"
+        elsewhere.parent.mkdir()
+        for path in (canary, elsewhere):
+            path.write_text("not the store's")
+        manifest = json.loads((store / "manifest.json").read_text())
+        manifest["models"]["relative"]["file"] = "../canary"
+        manifest["models"]["absolute"]["file"] = str(elsewhere)
+        (store / "manifest.json").write_text(json.dumps(manifest))
+
+        refused = {m["id"]: m for m in server.http.get("/models").json()["models"]}
+        served = [recognize(server.http, "1204142227", model=model_id)
+                  for model_id in ("relative", "absolute")]
+
+        assert server.http.delete("/models/relative", headers=HEADERS).status_code == 204
+        trained(server.http, "absolute", ["0510180342", "1204142227", "1204144736"],
+                replace=True)
+        assert canary.read_text() == elsewhere.read_text() == "not the store's"
+        for (model_id, named), r in zip((("relative", "'../canary'"),
+                                         ("absolute", repr(str(elsewhere)))), served,
+                                        strict=True):
+            assert not refused[model_id]["available"]
+            assert f"names the file {named}, which is not a file of this store" in \
+                refused[model_id]["error"]
+            _problem(r, 404, f"model '{model_id}' is stored but refused")
+        assert refused["default"]["available"]
+        listed = {m["id"]: m for m in server.http.get("/models").json()["models"]}
+        assert sorted(listed) == ["absolute", "default"]
+        assert listed["absolute"]["available"] and len(listed["absolute"]["intents"]) == 3
+        assert "left it alone" in server.tail() and "incident" not in server.tail()
+    finally:
+        server.stop()
+
+
+def _metric_demonstration(frames: int = DEFAULT_MAX_FRAMES, objects: int = 10) -> bytes:
+    """As large a metric demonstration as the limits allow: 10 objects, 20,000 frames, 8 MB."""
+    objs = [{"id": f"o{k}", "type": "cup"} for k in range(objects)]
+    rows = [{"frame": i,
+             "joints": {j: [round(0.1 * (i % 30), 3), 1.0, 2.0]
+                        for j in ("head", "left_hand", "right_hand")},
+             "objects": {f"o{k}": [0.5 + 0.01 * k, 1.0, round(0.1 * (i % 7), 3)]
+                         for k in range(objects)}}
+            for i in range(frames)]
+    return json.dumps({"demonstration": {"id": "large", "objects": objs, "frames": rows}},
+                      separators=(",", ":")).encode()
+
+
+WORKER_MEMORY = 600e6  # bytes a worker may take (the benchmark's target)
+
+
+def test_concurrent_large_requests_stay_in_bounded_memory(tmp_path: Path) -> None:
+    """Twelve clients post the largest metric demonstration the limits allow (8 MB, which
+    one worker turns into about 200 MB while it recognises it) for a few seconds: the worker
+    takes what fits, answers the rest 503 with Retry-After at once, stays under 600 MB, and
+    answers /health and /ready meanwhile."""
+    server = Server(tmp_path / "store", tmp_path / "serve.log", key=KEY,
+                    levels="symbolic,qualitative")
+    body = _metric_demonstration()
+    statuses: list[int] = []
+    busy: list[httpx.Response] = []
+
+    def client(until: float) -> None:
+        with httpx.Client(base_url=server.url, timeout=120) as http:
+            while time.monotonic() < until:
+                r = http.post("/recognize", content=body,
+                              headers={"content-type": "application/json"})
+                statuses.append(r.status_code)
+                if r.status_code == 503:
+                    busy.append(r)
+                    time.sleep(float(r.headers["retry-after"]))
+
+    try:
+        server.wait_ready()
+        assert recognize(server.http, "1204142227").status_code == 200
+        until = time.monotonic() + 6
+        with PeakRSS(server) as rss, LatencyProbe(server) as probe:
+            threads = [threading.Thread(target=client, args=(until,)) for _ in range(12)]
+            for t in threads:
+                t.start()
+            for t in threads:
+                t.join()
+        peak = max(server.peak_rss_bytes().values())  # VmHWM: since the server started
+    finally:
+        server.stop()
+    answered = statuses.count(200)
+    assert max(rss.peak, peak) < WORKER_MEMORY, (rss.baseline, rss.peak, peak, answered)
+    assert answered >= 2 and busy and set(statuses) == {200, 503}, statuses
+    for r in busy[:5]:
+        _problem(r, 503, "AFFIRL_MAX_CONCURRENT_BYTES")
+        assert r.headers["retry-after"] == "1"
+    assert probe.statuses == {200}
+    for path, latencies in probe.latencies.items():
+        latencies.sort()
+        p90 = latencies[int(0.9 * len(latencies))]
+        print(f"{path}: {len(latencies)} answers under load, p50 "
+              f"{latencies[len(latencies) // 2]:.1f} ms, p90 {p90:.1f} ms, max "
+              f"{latencies[-1]:.1f} ms; peak RSS {max(rss.peak, peak) / 1e6:.0f} MB, "
+              f"{answered} answered, {len(busy)} told to retry")
+        assert len(latencies) > 50 and p90 < 100, (path, latencies[-20:])
+
+
+def test_slow_clients_are_cut_off(tmp_path: Path) -> None:
+    """A client that sends nothing, one that sends its headers a byte at a time and one that
+    sends less body than its Content-Length are each answered 408 and disconnected."""
+    server = Server(tmp_path / "store", tmp_path / "serve.log", key=KEY,
+                    env={"AFFIRL_HEADER_TIMEOUT": "1", "AFFIRL_BODY_TIMEOUT": "1"})
+    try:
+        server.wait_ready()
+
+        def cut_off(sock: socket.socket, trickle: bytes) -> tuple[bytes, float]:
+            """What the server sends until it closes, while ``trickle`` goes a byte every
+            0.1 s, and when it closed."""
+            began, received = time.monotonic(), b""
+            sock.setblocking(False)
+            while time.monotonic() - began < 10:
+                try:
+                    if trickle:
+                        sock.send(trickle[:1])
+                        trickle = trickle[1:]
+                except OSError:
+                    pass
+                time.sleep(0.1)
+                try:
+                    chunk = sock.recv(65536)
+                except BlockingIOError:
+                    continue
+                except OSError:
+                    break
+                if not chunk:
+                    break
+                received += chunk
+            return received, time.monotonic() - began
+
+        headers = b"POST /recognize HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+        cases = [  # (name, sent at once, then a byte at a time, the part that was too slow)
+            ("silent", b"", b"", "headers"),
+            ("headers a byte at a time", b"", headers * 40, "headers"),
+            ("a short body", headers + b"Content-Length: 1000\r\n\r\n{\"demo", b"", "body"),
+        ]
+        sockets = [socket.create_connection(("127.0.0.1", server.port)) for _ in cases]
+        for sock, (_, at_once, _, _) in zip(sockets, cases, strict=True):
+            sock.sendall(at_once)
+        with ThreadPoolExecutor(len(cases)) as pool:
+            results = list(pool.map(cut_off, sockets, [case[2] for case in cases]))
+        for (name, _, _, part), (received, seconds) in zip(cases, results, strict=True):
+            head, _, text = received.partition(b"\r\n\r\n")
+            assert head.startswith(b"HTTP/1.1 408"), (name, received[:300])
+            assert b"application/problem+json" in head.lower(), name
+            problem = json.loads(text)
+            assert problem["status"] == 408, name
+            assert f"request {part} did not arrive within 1 s" in problem["detail"], name
+            assert seconds < 5, (name, seconds)  # cut off, not left until the test gave up
+        for sock in sockets:
+            sock.close()
+        assert server.http.get("/health").status_code == 200
+    finally:
+        server.stop()
+
+
+def test_form_bodies_are_refused_and_bodies_without_a_type_read_as_json(served: Server) -> None:
+    before = served.http.get("/models").json()
+    body = json.dumps({"demonstration": DEMOS["1204142227"]}).encode()
+    form = httpx.post(served.url + "/recognize", content=body,
+                      headers={"content-type": "application/x-www-form-urlencoded"})
+    _problem(form, 415, "must be JSON (application/json), not "
+                        "application/x-www-form-urlencoded")
+    untyped = httpx.post(served.url + "/recognize", content=body)
+    assert "content-type" not in untyped.request.headers
+    assert untyped.status_code == 200, untyped.text[:500]
+    assert untyped.json()["demonstration_id"] == "1204142227"
+    assert served.http.get("/models").json() == before

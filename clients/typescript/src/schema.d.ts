@@ -18,7 +18,7 @@ export interface paths {
          * @description Rank the intents of a model for a demonstration/v1 (any level).
          *
          *     The body is ``{"demonstration": {...}, "model": ..., "method": ..., "level": ...}`` or a
-         *     bare demonstration/v1 document (``curl -d @demo.json``), options then in the query
+         *     bare demonstration/v1 document (``curl --json @demo.json``), options then in the query
          *     string. The demonstration's own ``intent`` label is echoed, never used.
          */
         post: operations["recognize_recognize_post"];
@@ -1232,6 +1232,15 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            408: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
             /** @description body, frames or objects over the limits */
             413: {
                 headers: {
@@ -1241,7 +1250,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the body is not JSON */
+            /** @description the body is not JSON (application/json; a body without a type is read as JSON) */
             415: {
                 headers: {
                     [name: string]: unknown;
@@ -1259,7 +1268,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -1310,6 +1319,15 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            408: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
             /** @description body, frames or objects over the limits */
             413: {
                 headers: {
@@ -1319,7 +1337,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the body is not JSON */
+            /** @description the body is not JSON (application/json; a body without a type is read as JSON) */
             415: {
                 headers: {
                     [name: string]: unknown;
@@ -1337,7 +1355,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -1375,6 +1393,15 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            408: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
             /** @description body, frames or objects over the limits */
             413: {
                 headers: {
@@ -1384,7 +1411,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the body is not JSON */
+            /** @description the body is not JSON (application/json; a body without a type is read as JSON) */
             415: {
                 headers: {
                     [name: string]: unknown;
@@ -1402,7 +1429,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -1444,6 +1471,15 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            408: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
             /** @description body, frames or objects over the limits */
             413: {
                 headers: {
@@ -1453,7 +1489,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the body is not JSON */
+            /** @description the body is not JSON (application/json; a body without a type is read as JSON) */
             415: {
                 headers: {
                     [name: string]: unknown;
@@ -1471,7 +1507,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -1522,6 +1558,15 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            408: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
             /** @description body, frames or objects over the limits */
             413: {
                 headers: {
@@ -1531,7 +1576,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the body is not JSON */
+            /** @description the body is not JSON (application/json; a body without a type is read as JSON) */
             415: {
                 headers: {
                     [name: string]: unknown;
@@ -1549,7 +1594,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -1601,6 +1646,15 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            408: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
             /** @description body, frames or objects over the limits */
             413: {
                 headers: {
@@ -1610,7 +1664,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the body is not JSON */
+            /** @description the body is not JSON (application/json; a body without a type is read as JSON) */
             415: {
                 headers: {
                     [name: string]: unknown;
@@ -1628,7 +1682,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -1670,6 +1724,15 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            408: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
             /** @description body, frames or objects over the limits */
             413: {
                 headers: {
@@ -1679,7 +1742,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the body is not JSON */
+            /** @description the body is not JSON (application/json; a body without a type is read as JSON) */
             415: {
                 headers: {
                     [name: string]: unknown;
@@ -1697,7 +1760,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -1735,7 +1798,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -1793,7 +1856,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -1831,7 +1894,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -1891,7 +1954,16 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description conflict with the stored models */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            408: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description conflict with the stored models, or with a training job that will store the model */
             409: {
                 headers: {
                     [name: string]: unknown;
@@ -1909,7 +1981,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the body is not JSON */
+            /** @description the body is not JSON (application/json; a body without a type is read as JSON) */
             415: {
                 headers: {
                     [name: string]: unknown;
@@ -1927,7 +1999,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -1986,7 +2058,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -2043,7 +2115,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description conflict with the stored models */
+            /** @description conflict with the stored models, or with a training job that will store the model */
             409: {
                 headers: {
                     [name: string]: unknown;
@@ -2061,7 +2133,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -2123,7 +2195,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -2181,7 +2253,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
@@ -2230,7 +2302,7 @@ export interface operations {
                     "application/json": components["schemas"]["Ready"];
                 };
             };
-            /** @description Advisor or default model not ready, or inference over its time limit (see Retry-After) */
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
                 headers: {
                     [name: string]: unknown;
