@@ -357,9 +357,9 @@ class TrainRequest(Request):
     description: Annotated[str, Field(max_length=500)] = ""
     method: Method = Field("ahp", description="the model's default ranking method")
     contact_events: bool = Field(
-        True, description="below the symbolic level, also reward the contacts between objects "
-        "SCAE sees made and broken and those holding at the end; with one demonstration per "
-        "intent they cost accuracy on real relations, with two they gain (README)")
+        True, description="below the symbolic level, also reward the events SCAE observes: "
+        "contacts between objects made, broken and holding at the end, a hand's grasp and "
+        "release, an object raised to the head")
     replace: bool = Field(False, description="replace a stored model with the same id")
 
 

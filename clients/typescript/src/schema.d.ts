@@ -1141,7 +1141,7 @@ export interface components {
             method: "likelihood" | "ahp";
             /**
              * Contact Events
-             * @description below the symbolic level, also reward the contacts between objects SCAE sees made and broken and those holding at the end; with one demonstration per intent they cost accuracy on real relations, with two they gain (README)
+             * @description below the symbolic level, also reward the events SCAE observes: contacts between objects made, broken and holding at the end, a hand's grasp and release, an object raised to the head
              * @default true
              */
             contact_events: boolean;

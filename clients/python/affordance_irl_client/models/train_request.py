@@ -26,9 +26,9 @@ class TrainRequest:
             demonstrations carry)
         description (str | Unset):  Default: ''.
         method (TrainRequestMethod | Unset): the model's default ranking method Default: TrainRequestMethod.AHP.
-        contact_events (bool | Unset): below the symbolic level, also reward the contacts between objects SCAE sees made
-            and broken and those holding at the end; with one demonstration per intent they cost accuracy on real relations,
-            with two they gain (README) Default: True.
+        contact_events (bool | Unset): below the symbolic level, also reward the events SCAE observes: contacts between
+            objects made, broken and holding at the end, a hand's grasp and release, an object raised to the head Default:
+            True.
         replace (bool | Unset): replace a stored model with the same id Default: False.
     """
 
