@@ -17,7 +17,7 @@ import numpy as np
 
 from irl.hir.recognizer import Ranking, make_ranking
 from service.demonstration import Demonstration, RelationFrame
-from service.scae.trajectory import SymbolicTrajectory
+from service.domain import SymbolicTrajectory
 
 
 def _tokens(trajectory: SymbolicTrajectory) -> list[tuple]:

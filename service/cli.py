@@ -10,7 +10,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from service.bench import PARTS
-from service.scae.trajectory import LEVELS
+from service.domain import LEVELS
 
 DESCRIPTION = """\
 affordance-irl: recognise the intent behind a human-object demonstration.

@@ -39,8 +39,7 @@ from functools import cached_property
 import numpy as np
 
 from irl.camdp import CAMDP, TransitionConflictWarning
-from service.scae.summary import SegmentSummary
-from service.scae.trajectory import SymbolicStep, SymbolicTrajectory
+from service.domain import SegmentSummary, SymbolicStep, SymbolicTrajectory
 from service.vocabulary import ACTIONS, REWARD_AFFORDANCES
 
 # The affordance a base action activates on the object it acts on.

@@ -42,11 +42,11 @@ from service.baselines import (
     relation_bag,
 )
 from service.demonstration import Demonstration
+from service.domain import LEVELS, SymbolicTrajectory
 from service.models import LEVEL_PARTS, eligible
 from service.recognizer import IntentRecognizer
 from service.runtime import single_threaded_blas
 from service.scae.engine import SCAE
-from service.scae.trajectory import LEVELS, SymbolicTrajectory
 
 PROTOCOLS = ("loso", "lodo")  # and "split", with a training set of its own
 # the plain baseline every evaluation reports beside the method (service/baselines.py)

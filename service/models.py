@@ -12,11 +12,10 @@ import datetime as dt
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
-from service.advisor.advisor import Advisor
 from service.demonstration import Demonstration
+from service.domain import LEVELS
 from service.recognizer import IntentRecognizer, Recognition
-from service.scae.engine import SCAE
-from service.scae.trajectory import LEVELS
+from service.scae.engine import SCAE, Advice
 
 LEVEL_PARTS = {"symbolic": "segments", "qualitative": "relations", "metric": "frames"}
 FALLBACK = {"metric": ("metric", "qualitative"), "qualitative": ("qualitative",),
@@ -92,7 +91,7 @@ class IntentModel:
 
 def train_model(
     demos: Sequence[Demonstration],
-    advisor: Advisor | None,
+    advisor: Advice | None,
     *,
     model_id: str,
     levels: Sequence[str] = LEVELS,

@@ -2,8 +2,9 @@
 
 An estimator in scikit-learn's style: parameters in ``__init__``, ``fit`` on symbolic
 trajectories (SCAE's output) labelled with intents, ``predict``/``rank`` on new ones. It
-gets the Reward advice (MLIRL's starting point) and the Intent advice (AHP's pairwise
-judgements) from the Advisor; everything numerical happens in ``irl``.
+gets the Reward advice (MLIRL's starting point) from the advisor it is given and computes
+the Intent advice (AHP's pairwise judgements) with ``irl``, where everything numerical
+happens.
 """
 
 from __future__ import annotations
@@ -16,15 +17,14 @@ from typing import Protocol
 
 import numpy as np
 
+from irl import advice
+from irl.advice import IntentAdvice
 from irl.camdp import CAMDP
 from irl.hir.recognizer import Ranking, rank_by_ahp, rank_by_likelihood
 from irl.hir.scene import SceneModel
 from irl.mlirl import MLIRL
-from service.advisor.advisor import Advisor, IntentAdvice
+from service.domain import METHODS, SymbolicTrajectory
 from service.episodes import Episodes, FeatureSpace, KeyObjects, build_episodes, fit_layout
-from service.scae.trajectory import SymbolicTrajectory
-
-METHODS = ("likelihood", "ahp")
 
 
 class RewardAdvisor(Protocol):
@@ -65,9 +65,10 @@ class IntentRecognizer:
             demonstration's scene, the O-PrO classes of the objects it handles
             (:mod:`irl.hir.scene`, ``scene_``; only where the trajectories say their objects'
             classes).
-        reward_advisor: what gives the Reward advice (anything with the signature of
-            :meth:`Advisor.reward_advice`, e.g. a remote Advisor's client); default: the
-            in-process Advisor.
+        reward_advisor: what gives the Reward advice (anything with a ``reward_advice`` of
+            the signature of :func:`irl.advice.reward_advice`, e.g. a remote Advisor's
+            client); default: :func:`irl.advice.reward_advice` itself, which is what the
+            in-process Advisor hands on.
     """
 
     def __init__(
@@ -104,7 +105,9 @@ class IntentRecognizer:
 
     def _fit_weights(self, episodes: Episodes) -> np.ndarray:
         demos = [d for d in episodes.demos if d]
-        w0 = (self.reward_advisor or Advisor).reward_advice(episodes.mdp, demos[0])
+        advise = (self.reward_advisor.reward_advice if self.reward_advisor
+                  else advice.reward_advice)
+        w0 = advise(episodes.mdp, demos[0])
         return self._learner().fit(episodes.mdp, demos, w0=w0).weights_
 
     def fit(
@@ -139,8 +142,8 @@ class IntentRecognizer:
             fitted = [(t, intent) for intent, ts in by_intent.items() for t in ts]
             self.scene_ = SceneModel.fit(self.space_.classes, [_scene(t) for t, _ in fitted],
                                          [intent for _, intent in fitted])
-        self.intent_advice_: IntentAdvice = Advisor.intent_advice(self.weights_,
-                                                                  self.feature_names_)
+        self.intent_advice_: IntentAdvice = advice.intent_advice(self.weights_,
+                                                                 self.feature_names_)
         return self
 
     def rank(self, trajectory: SymbolicTrajectory, method: str | None = None) -> Recognition:
@@ -211,7 +214,7 @@ class IntentRecognizer:
         model.key_objects_ = KeyObjects(dict(data.get("key_objects", {})))
         # models stored before scenes were weighed in have none
         model.scene_ = SceneModel.from_dict(data["scene"]) if data.get("scene") else None
-        model.intent_advice_ = Advisor.intent_advice(model.weights_, model.feature_names_)
+        model.intent_advice_ = advice.intent_advice(model.weights_, model.feature_names_)
         return model
 
 

@@ -1,5 +1,6 @@
 import numpy as np
 
+from service.domain import ObjectSummary, SegmentSummary, SymbolicStep, SymbolicTrajectory
 from service.episodes import (
     ANONYMOUS,
     CONTACT_EVENTS,
@@ -11,8 +12,6 @@ from service.episodes import (
     step_activations,
 )
 from service.scae.engine import SCAE
-from service.scae.summary import ObjectSummary, SegmentSummary
-from service.scae.trajectory import SymbolicStep, SymbolicTrajectory
 from service.vocabulary import REWARD_AFFORDANCES
 
 

@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 
 from service.advisor.advisor import Advisor
+from service.domain import ObjectSummary, SegmentSummary
 from service.episodes import CONTACT_EVENTS, FeatureSpace
 from service.recognizer import IntentRecognizer
 from service.scae.engine import SCAE
-from service.scae.summary import ObjectSummary, SegmentSummary
 
 
 @pytest.fixture(scope="module")

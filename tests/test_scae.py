@@ -2,8 +2,9 @@ import numpy as np
 import pytest
 
 from service.demonstration import Demonstration, MetricFrame, RelationFrame
+from service.domain import DEFAULT_BOUNDARIES, QDCBoundaries
 from service.scae.engine import SCAE, LevelUnavailable
-from service.scae.qdc import DEFAULT_BOUNDARIES, QDCBoundaries, abstract_frames, classify
+from service.scae.qdc import abstract_frames, classify
 from service.scae.summary import RelationTracks, segment_spans, summarise
 
 

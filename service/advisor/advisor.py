@@ -15,75 +15,22 @@ import threading
 import time
 from collections import OrderedDict
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, replace
 from pathlib import Path
 
-import numpy as np
-
-from irl.camdp import CAMDP
-from irl.hir import ahp
+from irl import advice
 from mln_rules import RULES_DIR
 from service.advisor import mln_evidence as ev
 from service.advisor.mln_engine import MLNEngine
 from service.advisor.ontology import ObjectKnowledge, OntologyKB
 from service.demonstration import Demonstration
-from service.scae.qdc import DEFAULT_BOUNDARIES, QDCBoundaries
-from service.scae.summary import SegmentSummary
+from service.domain import (
+    DEFAULT_BOUNDARIES,
+    ActionAdvice,
+    QDCBoundaries,
+    SegmentSummary,
+    StateAdvice,
+)
 from service.vocabulary import QDC
-
-
-@dataclass(frozen=True)
-class StateAdvice:
-    vocabulary: tuple[str, ...]
-    boundaries: QDCBoundaries
-
-    def as_dict(self) -> dict:
-        return {"vocabulary": list(self.vocabulary), "boundaries": self.boundaries.as_dict()}
-
-
-@dataclass(frozen=True)
-class ActionAdvice:
-    action_marginals: dict[str, float]
-    affordance_marginals: dict[str, dict[str, float]]
-    seconds: float
-    cached: bool
-
-    @property
-    def action(self) -> str:
-        return max(self.action_marginals, key=self.action_marginals.__getitem__)
-
-    def copy(self, **changes: object) -> ActionAdvice:
-        """A copy with its own marginal dicts (cached advices are shared; callers may change
-        what they get)."""
-        return replace(self, action_marginals=dict(self.action_marginals),
-                       affordance_marginals={o: dict(m) for o, m in
-                                             self.affordance_marginals.items()}, **changes)
-
-    def activated(self) -> dict[str, str]:
-        """Each object's most probable affordance."""
-        return {o: max(m, key=m.__getitem__) for o, m in self.affordance_marginals.items()}
-
-
-@dataclass(frozen=True)
-class IntentAdvice:
-    intents: tuple[str, ...]
-    criteria: tuple[str, ...]
-    pairwise: dict[str, np.ndarray]  # criterion -> intents x intents Saaty matrix
-    priorities: np.ndarray  # intents x criteria (a_ij)
-    consistency_ratios: dict[str, float]
-
-    def as_dict(self) -> dict:
-        return {
-            "intents": list(self.intents),
-            "criteria": list(self.criteria),
-            "pairwise": {c: m.round(4).tolist() for c, m in self.pairwise.items()},
-            "priorities": {
-                i: dict(zip(self.criteria, row.round(6).tolist(), strict=True))
-                for i, row in zip(self.intents, self.priorities, strict=True)
-            },
-            "consistency_ratios": self.consistency_ratios,
-            "inconsistent": [c for c, cr in self.consistency_ratios.items() if cr > 0.1],
-        }
 
 
 def offered_only(marginals: Mapping[str, float], offered: frozenset[str]) -> dict[str, float]:
@@ -246,41 +193,7 @@ class Advisor:
         self.action_engine.cache_clear()
         self.affordance_engine.cache_clear()
 
-    # -- Ar ---------------------------------------------------------------------------------
-    @staticmethod
-    def reward_advice(
-        mdp: CAMDP, first_trajectory: Sequence[tuple[int, int]], unsought: float = -0.5
-    ) -> np.ndarray:
-        """One-shot initial reward weights from an intent's first trajectory.
-
-        An affordance feature the demonstrated actions activate gets how much more they
-        activate it than the actions the demonstrator could have taken instead, averaged over
-        the trajectory's states and scaled to a largest magnitude of 1 (the direction of
-        steepest ascent of the trajectory's likelihood at zero reward). A feature the
-        trajectory never activates gets ``unsought``: what the demonstrator did not seek, they
-        are advised not to value, so evidence of it later counts against the intent.
-        """
-        n_features = mdp.features.shape[-1]
-        if not first_trajectory:
-            return np.zeros(n_features)
-        s, a = np.asarray(first_trajectory).T
-        demonstrated = mdp.features[s, a]
-        w0 = (demonstrated - mdp.features[s].mean(axis=1)).mean(axis=0)
-        scale = np.abs(w0).max()
-        if scale > 0:
-            w0 = w0 / scale
-        return np.where(demonstrated.sum(axis=0) > 0, w0, unsought)
-
-    # -- Ai ---------------------------------------------------------------------------------
-    @staticmethod
-    def intent_advice(
-        weights: Mapping[str, np.ndarray], criteria: Sequence[str]
-    ) -> IntentAdvice:
-        """Saaty pairwise comparisons of the intents under each criterion (affordance
-        feature), from the intents' learned reward weights."""
-        intents = tuple(weights)
-        local, matrices = ahp.local_priorities(np.array([weights[i] for i in intents]))
-        pairwise = dict(zip(criteria, matrices, strict=True))
-        ratios = {c: float(ahp.consistency_ratio(m)) for c, m in pairwise.items()}
-        return IntentAdvice(intents, tuple(criteria), pairwise, local, ratios)
+    # -- Ar, Ai: numerical, in irl ---------------------------------------------------------
+    reward_advice = staticmethod(advice.reward_advice)
+    intent_advice = staticmethod(advice.intent_advice)
 

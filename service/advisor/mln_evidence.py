@@ -15,7 +15,7 @@ import re
 from collections.abc import Iterable, Mapping, Sequence
 
 from service.advisor.ontology import OntologyKB
-from service.scae.summary import ObjectSummary
+from service.domain import ObjectSummary
 from service.vocabulary import ACTIONS, AFFORDANCES, QDC
 
 START = "Start"  # the "previous action" of a trajectory's first segment

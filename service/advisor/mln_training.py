@@ -25,9 +25,10 @@ from mln_rules import RULES_DIR
 from service.advisor import mln_evidence as ev
 from service.advisor.mln_engine import learn_weights
 from service.demonstration import Demonstration, RelationFrame
+from service.domain import DEFAULT_BOUNDARIES, QDCBoundaries
 from service.scae import summary as _summary
 from service.scae.engine import DEFAULT_MIN_DURATION
-from service.scae.qdc import DEFAULT_BOUNDARIES, QDCBoundaries, abstract_frames
+from service.scae.qdc import abstract_frames
 from service.scae.summary import RelationTracks, segment_spans, span_summaries
 
 TRAINING_STATES = "both"  # "scae", "labelled" (the ground-truth segments) or "both"

@@ -73,7 +73,7 @@ from pydantic import ValidationError
 
 from irl.camdp import CAMDP
 from mln_rules import RULES_DIR
-from service.advisor.advisor import ActionAdvice, Advisor, StateAdvice
+from service.advisor.advisor import Advisor
 from service.advisor.mln_engine import InferenceTimeout
 from service.advisor.ontology import UnknownObjectType
 from service.api import schemas as s
@@ -91,14 +91,22 @@ from service.api.problems import (
 from service.api.settings import Settings
 from service.api.store import ModelStore, atomic_write, hold_at
 from service.demonstration import Demonstration, RelationFrame
+from service.domain import (
+    LEVELS,
+    ActionAdvice,
+    ObjectSummary,
+    QDCBoundaries,
+    SegmentSummary,
+    StateAdvice,
+    SymbolicTrajectory,
+)
 from service.episodes import FeatureSpace, build_episodes, fit_layout
 from service.models import IntentModel, ModelLevelUnavailable, eligible, train_model
 from service.recognizer import IntentRecognizer
 from service.runtime import freeze_loaded_objects, single_threaded_blas
 from service.scae.engine import SCAE
-from service.scae.qdc import QDCBoundaries, abstract_frames
-from service.scae.summary import ObjectSummary, RelationTracks, SegmentSummary, summarise
-from service.scae.trajectory import LEVELS, SymbolicTrajectory
+from service.scae.qdc import abstract_frames
+from service.scae.summary import RelationTracks, summarise
 from service.vocabulary import ACTIONS, QDC, normalise_action
 
 log = logging.getLogger("affirl.backend")

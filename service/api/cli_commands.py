@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from service.scae.trajectory import LEVELS
+from service.domain import LEVELS
 
 LOG_LEVELS = ("critical", "error", "warning", "info", "debug")
 

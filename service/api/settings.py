@@ -15,7 +15,7 @@ from typing import Annotated, Any
 
 from pydantic import BaseModel, ConfigDict, Field, SecretStr, ValidationError, field_validator
 
-from service.scae.trajectory import LEVELS
+from service.domain import LEVELS
 
 ENV_PREFIX = "AFFIRL_"
 MB = 1024 * 1024

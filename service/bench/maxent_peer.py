@@ -20,8 +20,8 @@ from irl_maxent import optimizer as optim
 from irl_maxent.trajectory import Trajectory
 
 from irl.camdp import CAMDP
+from service.domain import SymbolicTrajectory
 from service.episodes import FeatureSpace, build_episodes, fit_layout
-from service.scae.trajectory import SymbolicTrajectory
 
 
 def expand(mdp: CAMDP) -> tuple[np.ndarray, np.ndarray, int]:

@@ -15,8 +15,8 @@ from service.advisor import mln_training
 from service.advisor.advisor import Advisor
 from service.advisor.ontology import OntologyKB
 from service.demonstration import Demonstration
+from service.domain import SegmentSummary
 from service.scae.engine import SCAE
-from service.scae.summary import SegmentSummary
 
 from .timing import Timing, durations
 

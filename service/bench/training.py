@@ -10,9 +10,9 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 from service.demonstration import Demonstration
+from service.domain import SymbolicTrajectory
 from service.recognizer import IntentRecognizer
 from service.scae.engine import SCAE
-from service.scae.trajectory import SymbolicTrajectory
 
 from .maxent_peer import MaxEntRecognizer
 from .timing import Timing

@@ -10,17 +10,33 @@ advice otherwise. SCAE never talks to pracmln or the ontology directly.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from collections.abc import Mapping
+from typing import Protocol
 
 from service.demonstration import Demonstration, RelationFrame
+from service.domain import (
+    ActionAdvice,
+    Level,
+    SegmentSummary,
+    StateAdvice,
+    SymbolicStep,
+    SymbolicTrajectory,
+)
 from service.scae.qdc import abstract_frames
-from service.scae.summary import RelationTracks, SegmentSummary, segment_spans, span_summaries
-from service.scae.trajectory import Level, SymbolicStep, SymbolicTrajectory
-
-if TYPE_CHECKING:
-    from service.advisor.advisor import Advisor
+from service.scae.summary import RelationTracks, segment_spans, span_summaries
 
 DEFAULT_MIN_DURATION = 10  # frames (a third of a second at CAD-120's 30 Hz)
+
+
+class Advice(Protocol):
+    """What SCAE asks of the Advisor, in this process or another."""
+
+    def state_advice(self, unit: str) -> StateAdvice: ...
+
+    def action_advice(self, objects: Mapping[str, str], summary: SegmentSummary,
+                      previous_action: str | None = None) -> ActionAdvice: ...
+
+    def object_class(self, object_type: str) -> str: ...
 
 
 class LevelUnavailable(ValueError):
@@ -32,7 +48,7 @@ class SCAE:
     (labels) is available."""
 
     def __init__(
-        self, advisor: Advisor | None = None, *, min_duration: int = DEFAULT_MIN_DURATION
+        self, advisor: Advice | None = None, *, min_duration: int = DEFAULT_MIN_DURATION
     ) -> None:
         if min_duration < 1:
             raise ValueError("min_duration must be at least 1 frame")

@@ -8,51 +8,17 @@ not exceed; beyond the last bound it is ``far``.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 from itertools import combinations
 
 import numpy as np
 
 from service.demonstration import MetricFrame, RelationFrame
+from service.domain import QDCBoundaries
 from service.vocabulary import QDC
 
 # Joints whose relations to objects carry meaning for manipulation (the hands act, the head
 # marks eating and drinking, the torso marks carrying close to the body).
 RELATION_JOINTS: tuple[str, ...] = ("head", "torso", "left_hand", "right_hand")
-
-
-@dataclass(frozen=True)
-class QDCBoundaries:
-    """Upper bounds of touch, near and medium; in the unit of the frames they apply to."""
-
-    touch: float
-    near: float
-    medium: float
-    unit: str
-
-    def __post_init__(self) -> None:
-        if not 0 < self.touch < self.near < self.medium:
-            raise ValueError(
-                f"QDC boundaries must satisfy 0 < touch < near < medium, got "
-                f"{self.touch}, {self.near}, {self.medium}"
-            )
-
-    @property
-    def bounds(self) -> np.ndarray:
-        return np.array([self.touch, self.near, self.medium])
-
-    def as_dict(self) -> dict[str, float | str]:
-        return {"unit": self.unit, "touch": self.touch, "near": self.near, "medium": self.medium}
-
-
-# Defaults: a hand within 10 cm of an object's reference point is in contact with it (CAD-120
-# tracks give box centres, not surfaces), within 40 cm it is close enough to reach.
-DEFAULT_BOUNDARIES: dict[str, QDCBoundaries] = {
-    "m": QDCBoundaries(0.10, 0.40, 0.80, "m"),
-    "mm": QDCBoundaries(100.0, 400.0, 800.0, "mm"),
-    # Kinect image (f = 525 px) at 2-3 m: 10 cm at the table spans about 18-26 px.
-    "px": QDCBoundaries(25.0, 100.0, 200.0, "px"),
-}
 
 
 def relation_pairs(objects: Sequence[str], joints: Sequence[str]) -> list[tuple[str, str]]:

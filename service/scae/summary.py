@@ -15,6 +15,7 @@ from itertools import combinations
 import numpy as np
 
 from service.demonstration import RelationFrame
+from service.domain import ObjectSummary, SegmentSummary
 from service.vocabulary import HANDS, QDC
 
 FAR = len(QDC) - 1
@@ -109,34 +110,6 @@ class RelationTracks:
         keep = (self.frames >= start) & (self.frames <= end)
         return RelationTracks(self.frames[keep], self.objects, self.pairs, self.hand[keep],
                               self.head[keep], self.between[keep])
-
-
-@dataclass(frozen=True)
-class ObjectSummary:
-    """What one object's relations did across a segment (QDC names)."""
-
-    hand_nearest: str
-    hand_start: str
-    hand_end: str
-    head_nearest: str
-    hand_contact_made: bool
-    hand_contact_broken: bool
-    approached: bool
-    retreated: bool
-    touches_object: bool
-    object_contact_made: bool
-    object_contact_broken: bool
-
-
-@dataclass(frozen=True)
-class SegmentSummary:
-    start: int
-    end: int
-    objects: dict[str, ObjectSummary]
-
-    def key(self) -> tuple:
-        """A canonical, hashable form: equal summaries are the same symbolic state."""
-        return tuple(sorted((o, tuple(vars(s).values())) for o, s in self.objects.items()))
 
 
 def summarise(tracks: RelationTracks, lead: int = 0) -> SegmentSummary:

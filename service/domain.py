@@ -1,0 +1,167 @@
+"""The shared types every stage of the pipeline speaks, at the bottom of the layers.
+
+A demonstration (:mod:`service.demonstration`) goes through SCAE, which summarises its
+relations per symbolic state (:class:`SegmentSummary`) with the State advice's boundaries
+(:class:`QDCBoundaries`, :class:`StateAdvice`), asks the Advisor what each state's action and
+affordances are (:class:`ActionAdvice`), and puts out a :class:`SymbolicTrajectory` that the
+learner turns into rewards. These types import nothing of the stages.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field, replace
+from typing import Any, Literal
+
+import numpy as np
+
+#: The ranking methods of the recognizer (``irl.hir.recognizer``).
+METHODS: tuple[str, ...] = ("likelihood", "ahp")
+
+
+@dataclass(frozen=True)
+class QDCBoundaries:
+    """Upper bounds of touch, near and medium; in the unit of the frames they apply to."""
+
+    touch: float
+    near: float
+    medium: float
+    unit: str
+
+    def __post_init__(self) -> None:
+        if not 0 < self.touch < self.near < self.medium:
+            raise ValueError(
+                f"QDC boundaries must satisfy 0 < touch < near < medium, got "
+                f"{self.touch}, {self.near}, {self.medium}"
+            )
+
+    @property
+    def bounds(self) -> np.ndarray:
+        return np.array([self.touch, self.near, self.medium])
+
+    def as_dict(self) -> dict[str, float | str]:
+        return {"unit": self.unit, "touch": self.touch, "near": self.near, "medium": self.medium}
+
+
+# Defaults: a hand within 10 cm of an object's reference point is in contact with it (CAD-120
+# tracks give box centres, not surfaces), within 40 cm it is close enough to reach.
+DEFAULT_BOUNDARIES: dict[str, QDCBoundaries] = {
+    "m": QDCBoundaries(0.10, 0.40, 0.80, "m"),
+    "mm": QDCBoundaries(100.0, 400.0, 800.0, "mm"),
+    # Kinect image (f = 525 px) at 2-3 m: 10 cm at the table spans about 18-26 px.
+    "px": QDCBoundaries(25.0, 100.0, 200.0, "px"),
+}
+
+
+@dataclass(frozen=True)
+class StateAdvice:
+    vocabulary: tuple[str, ...]
+    boundaries: QDCBoundaries
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"vocabulary": list(self.vocabulary), "boundaries": self.boundaries.as_dict()}
+
+
+@dataclass(frozen=True)
+class ActionAdvice:
+    action_marginals: dict[str, float]
+    affordance_marginals: dict[str, dict[str, float]]
+    seconds: float
+    cached: bool
+
+    @property
+    def action(self) -> str:
+        return max(self.action_marginals, key=self.action_marginals.__getitem__)
+
+    def copy(self, **changes: object) -> ActionAdvice:
+        """A copy with its own marginal dicts (cached advices are shared; callers may change
+        what they get)."""
+        return replace(self, action_marginals=dict(self.action_marginals),
+                       affordance_marginals={o: dict(m) for o, m in
+                                             self.affordance_marginals.items()}, **changes)
+
+    def activated(self) -> dict[str, str]:
+        """Each object's most probable affordance."""
+        return {o: max(m, key=m.__getitem__) for o, m in self.affordance_marginals.items()}
+
+
+@dataclass(frozen=True)
+class ObjectSummary:
+    """What one object's relations did across a segment (QDC names)."""
+
+    hand_nearest: str
+    hand_start: str
+    hand_end: str
+    head_nearest: str
+    hand_contact_made: bool
+    hand_contact_broken: bool
+    approached: bool
+    retreated: bool
+    touches_object: bool
+    object_contact_made: bool
+    object_contact_broken: bool
+
+
+@dataclass(frozen=True)
+class SegmentSummary:
+    start: int
+    end: int
+    objects: dict[str, ObjectSummary]
+
+    def key(self) -> tuple[Any, ...]:
+        """A canonical, hashable form: equal summaries are the same symbolic state."""
+        return tuple(sorted((o, tuple(vars(s).values())) for o, s in self.objects.items()))
+
+
+Source = Literal["label", "inference"]
+Level = Literal["symbolic", "qualitative", "metric"]
+LEVELS: tuple[str, ...] = ("symbolic", "qualitative", "metric")
+
+
+@dataclass(frozen=True)
+class SymbolicStep:
+    """One temporal segment: the symbolic state it spans and what was done in it.
+
+    ``affordances`` maps object ids to the affordance activated in the segment. At the
+    qualitative and metric levels the Advisor infers the action and the affordances (the
+    marginals are kept); at the symbolic level they are the demonstration's labels.
+    """
+
+    start: int
+    end: int
+    action: str
+    affordances: dict[str, str]
+    source: Source
+    summary: SegmentSummary | None = None
+    action_marginals: dict[str, float] | None = None
+    affordance_marginals: dict[str, dict[str, float]] | None = None
+
+
+@dataclass(frozen=True)
+class SymbolicTrajectory:
+    demonstration_id: str
+    level: Level
+    objects: dict[str, str]
+    steps: tuple[SymbolicStep, ...]
+    intent: str | None = field(default=None, compare=False)
+    # objects of the demonstration the activity does not handle (RelationTracks.handled),
+    # left out of ``objects`` and the states
+    untouched: tuple[str, ...] = ()
+    # each object's O-PrO class (the Advisor's background knowledge), when SCAE had an Advisor
+    classes: dict[str, str] = field(default_factory=dict)
+
+    @property
+    def actions(self) -> list[str]:
+        return [s.action for s in self.steps]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form (summaries included as nested dicts)."""
+        return {
+            "demonstration_id": self.demonstration_id,
+            "level": self.level,
+            "objects": dict(self.objects),
+            "untouched": list(self.untouched),
+            "classes": dict(self.classes),
+            "steps": [
+                {k: v for k, v in asdict(step).items() if v is not None} for step in self.steps
+            ],
+        }
