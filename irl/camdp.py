@@ -25,7 +25,7 @@ import warnings
 from collections.abc import Callable, Hashable, Iterable, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -34,6 +34,7 @@ __all__ = ["CAMDP", "Step", "TransitionConflictWarning"]
 #: One demonstrated step: ``(state, action, next_state)``; ``next_state`` is ``None`` when the
 #: demonstration ends (or leaves the modelled world) after the action.
 Step = tuple[Hashable, str, Hashable | None]
+State = TypeVar("State", bound=Hashable)
 
 #: Index of the absorbing "left the MDP" state in ``CAMDP.next_state``.
 EXIT = -1
@@ -199,9 +200,9 @@ class CAMDP:
     @classmethod
     def from_trajectories(
         cls,
-        trajectories: Iterable[Iterable[Step]],
+        trajectories: Iterable[Iterable[tuple[State, str, State | None]]],
         actions: Sequence[str],
-        feature_fn: Callable[[Hashable, str], np.ndarray],
+        feature_fn: Callable[[State, str], np.ndarray],
         feature_names: Sequence[str],
         gamma: float = 0.9,
     ) -> CAMDP:
@@ -226,9 +227,9 @@ class CAMDP:
         if len(action_index) != len(actions):
             raise ValueError("actions must be unique")
 
-        state_index: dict[Hashable, int] = {}
+        state_index: dict[State, int] = {}
 
-        def index_of(state: Hashable) -> int:
+        def index_of(state: State) -> int:
             # setdefault keeps first-appearance order
             return state_index.setdefault(state, len(state_index))
 

@@ -91,7 +91,8 @@ def relation_bag(demo: Demonstration, relations: Sequence[RelationFrame]) -> Cou
         a, _, b = pair.partition("|")
         name = f"{kind(a)}-{kind(b)}"
         for relation, count in Counter(values).items():
-            bag[f"{name}:{relation}"] += count / len(values)
+            # a share of frames: Counter holds any number, typeshed says int
+            bag[f"{name}:{relation}"] += count / len(values)  # type: ignore[assignment]
         runs = [v for i, v in enumerate(values) if i == 0 or v != values[i - 1]]
         bag.update(f"{name}:{p}>{q}" for p, q in zip(runs, runs[1:], strict=False))
     bag.update(f"has:{t}" for t in types.values())

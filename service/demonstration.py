@@ -40,7 +40,7 @@ from service.vocabulary import (
     normalise_affordance,
 )
 
-SCHEMA = "demonstration/v1"
+SCHEMA: Literal["demonstration/v1"] = "demonstration/v1"
 
 Identifier = Annotated[str, Field(min_length=1, max_length=64, pattern=r"^[A-Za-z0-9_.\-]+$")]
 Coordinate = Annotated[float, Field(allow_inf_nan=False)]
@@ -338,6 +338,13 @@ class Demonstration(_Strict):
         present = [("metric", self.frames), ("qualitative", self.relations),
                    ("symbolic", self.segments)]
         return [name for name, part in present if part]
+
+    @property
+    def labelled_intent(self) -> str:
+        """The intent label, for training and evaluation (ValueError when there is none)."""
+        if self.intent is None:
+            raise ValueError(f"demonstration {self.id!r} has no intent label")
+        return self.intent
 
     def without_labels(self) -> Demonstration:
         """The same demonstration with its intent and segments removed (what a recogniser sees

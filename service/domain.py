@@ -72,7 +72,7 @@ class ActionAdvice:
     def action(self) -> str:
         return max(self.action_marginals, key=self.action_marginals.__getitem__)
 
-    def copy(self, **changes: object) -> ActionAdvice:
+    def copy(self, **changes: Any) -> ActionAdvice:
         """A copy with its own marginal dicts (cached advices are shared; callers may change
         what they get)."""
         return replace(self, action_marginals=dict(self.action_marginals),

@@ -244,7 +244,7 @@ def _soft(step: SymbolicStep, roles: Roles, placed: set[str]) -> list[Activation
     affordance with the MLN's probability, so an uncertain inference is not rounded to its
     most probable label (mostly ``stationary``) and lost."""
     implied = [(o, a, 1.0) for o, a in step_activations(step) if o == ANONYMOUS]
-    soft = [(obj, aff, p) for obj, marginals in step.affordance_marginals.items()
+    soft = [(obj, aff, p) for obj, marginals in (step.affordance_marginals or {}).items()
             for aff, p in marginals.items() if aff != "stationary" and p > 0]
     return _activations(soft + implied, roles, placed)
 

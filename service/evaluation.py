@@ -223,7 +223,7 @@ def evaluate(
     method: str = "likelihood",
     ontology: OntologyKB | None = None,
     mln_folds: int = 5,
-    recognizer: Callable[[], IntentRecognizer] | None = None,
+    recognizer: Callable[[], IntentRecognizer | NearestNeighbour] | None = None,
     progress: bool = True,
     synthetic: bool = False,
     cross_fit: bool = False,
@@ -249,7 +249,8 @@ def evaluate(
         raise ValueError(f"jobs must be at least 1 (got {jobs}); 1 learns one MLN at a time")
     if recognizer is None and method == "nn":
         recognizer = NearestNeighbour  # a baseline, not the paper's method
-    make = recognizer or (lambda: IntentRecognizer(method=method))
+    make: Callable[[], IntentRecognizer | NearestNeighbour] = (
+        recognizer or (lambda: IntentRecognizer(method=method)))
     usable = [d for d in demos if eligible(d, level)]
     skipped = len(demos) - len(usable)
     notes = []
@@ -311,12 +312,12 @@ def evaluate(
     for k, test in enumerate(folds):
         test_set = set(test)
         train_idx = [i for i in range(len(usable)) if i not in test_set]
-        intents = [usable[i].intent for i in train_idx]
+        intents = [usable[i].labelled_intent for i in train_idx]
         tested = {usable[i].subject for i in test} if used == "loso" else set()
         extra = [j for j, d in enumerate(labelled_only) if d.subject not in tested]
         model = make().fit(
             [trajectories[k][i] for i in train_idx] + [from_labels[j] for j in extra],
-            intents + [labelled_only[j].intent for j in extra])
+            intents + [labelled_only[j].labelled_intent for j in extra])
         baseline = CosineNearestNeighbour().fit([bags[i] for i in train_idx], intents)
         correct = baseline_correct = 0
         for i in test:
@@ -327,7 +328,8 @@ def evaluate(
             correct += ok
             baseline_correct += baseline.predict(bags[i]) == usable[i].intent
             predictions.append(Prediction(
-                usable[i].id, usable[i].subject or "unknown", usable[i].intent, predicted,
+                usable[i].id, usable[i].subject or "unknown", usable[i].labelled_intent,
+                predicted,
                 [b for b in best if b != predicted], ok, ranking.scores))
             bar.update()
         fold_rows.append({
@@ -344,7 +346,7 @@ def evaluate(
     shown = make()
     learned = range(len(usable)) if used != "split" else range(folds[0][0])
     final = (shown if isinstance(shown, IntentRecognizer) else IntentRecognizer()).fit(
-        [trajectories[0][i] for i in learned], [usable[i].intent for i in learned])
+        [trajectories[0][i] for i in learned], [usable[i].labelled_intent for i in learned])
     return _summarise(used, level, method, predictions, fold_rows, skipped, notes, synthetic,
                       final)
 
@@ -393,8 +395,8 @@ def _trajectories(
     if protocol == "loso":
         groups = folds
     elif protocol == "split":
-        tested = set(folds[0])
-        groups = [[i for i in range(len(usable)) if i not in tested], folds[0]]
+        in_test = set(folds[0])
+        groups = [[i for i in range(len(usable)) if i not in in_test], folds[0]]
     else:
         n_groups = max(2, min(mln_folds, len(usable)))
         groups = [list(range(g, len(usable), n_groups)) for g in range(n_groups)]

@@ -11,6 +11,7 @@ from __future__ import annotations
 import datetime as dt
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 from service.demonstration import Demonstration
 from service.domain import LEVELS
@@ -105,7 +106,9 @@ def train_model(
     training trajectories come from SCAE and the Advisor's MLN, as at recognition time.
     """
     scae = SCAE(advisor)
-    recognizers, summary = {}, {"demonstrations": len(demos), "levels": {}}
+    recognizers: dict[str, IntentRecognizer] = {}
+    by_level: dict[str, dict[str, Any]] = {}
+    summary = {"demonstrations": len(demos), "levels": by_level}
     for level in levels:
         usable = [d for d in demos if eligible(d, level)]
         if not usable or (level != "symbolic" and advisor is None):
@@ -122,11 +125,11 @@ def train_model(
             d for d in demos if not eligible(d, level) and eligible(d, "symbolic")]
         trajectories += [scae.trajectory(d, "symbolic") for d in from_labels]
         recognizers[level] = recognizer().fit(
-            trajectories, [d.intent for d in (*usable, *from_labels)])
-        summary["levels"][level] = {
+            trajectories, [d.labelled_intent for d in (*usable, *from_labels)])
+        by_level[level] = {
             "demonstrations": len(usable),
             "from_labels": len(from_labels),
-            "intents": sorted({d.intent for d in usable}),
+            "intents": sorted({d.labelled_intent for d in usable}),
             "subjects": sorted({d.subject or "unknown" for d in usable}),
         }
     if not recognizers:

@@ -22,7 +22,7 @@ from irl.advice import IntentAdvice
 from irl.camdp import CAMDP
 from irl.hir.recognizer import Ranking, rank_by_ahp, rank_by_likelihood
 from irl.hir.scene import SceneModel
-from irl.mlirl import MLIRL
+from irl.mlirl import MLIRL, Backup
 from service.domain import METHODS, SymbolicTrajectory
 from service.episodes import Episodes, FeatureSpace, KeyObjects, build_episodes, fit_layout
 
@@ -83,7 +83,7 @@ class IntentRecognizer:
         max_iter: int = 200,
         random_state: int = 0,
         reward_advisor: RewardAdvisor | None = None,
-        backup: str = "boltzmann",
+        backup: Backup = "boltzmann",
         scene: bool = True,
     ) -> None:
         self.method = method

@@ -8,6 +8,7 @@ import copy
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 from service.demonstration import Demonstration
 from service.domain import SymbolicTrajectory
@@ -30,18 +31,18 @@ class TrainingResult:
                 f"{self.correct}/{self.n} = {100 * self.correct / self.n:.1f}%")
 
 
-def _loo_correct(make: Callable[[], object], trajectories: Sequence[SymbolicTrajectory],
+def _loo_correct(make: Callable[[], Any], trajectories: Sequence[SymbolicTrajectory],
                  intents: Sequence[str]) -> int:
     """Leave-one-demonstration-out. A held-out demonstration only ever trained its own
     intent's weights (each intent is learned from its own demonstrations alone), so a fold
     re-learns that intent and keeps the other intents' weights of the full fit."""
-    full = make().fit(trajectories, intents)  # type: ignore[attr-defined]
+    full = make().fit(trajectories, intents)
     correct = 0
     for k, (held_out, intent) in enumerate(zip(trajectories, intents, strict=True)):
         rest = [t for j, (t, i) in enumerate(zip(trajectories, intents, strict=True))
                 if i == intent and j != k]
         fold = copy.copy(full)
-        fold.weights_ = dict(full.weights_)  # type: ignore[attr-defined]
+        fold.weights_ = dict(full.weights_)
         if rest:
             fold.weights_[intent] = make().fit(rest, [intent] * len(rest)).weights_[intent]
         else:
@@ -56,8 +57,8 @@ def compare(demos: Sequence[Demonstration], repeats: int = 3,
     scae = SCAE()
     trajectories = [scae.trajectory(d.model_copy(update={"intent": None}), "symbolic")
                     for d in labelled]
-    intents = [d.intent for d in labelled]
-    learners: list[tuple[str, Callable[[], object], int]] = [
+    intents = [d.labelled_intent for d in labelled]
+    learners: list[tuple[str, Callable[[], Any], int]] = [
         ("MLIRL (this system)", lambda: IntentRecognizer(method="likelihood"), repeats),
         ("irl-maxent MaxEnt IRL (peer)", MaxEntRecognizer, 1),
     ]
@@ -67,7 +68,7 @@ def compare(demos: Sequence[Demonstration], repeats: int = 3,
         samples = []
         for _ in range(runs):
             began = time.perf_counter()
-            make().fit(trajectories, intents)  # type: ignore[attr-defined]
+            make().fit(trajectories, intents)
             samples.append(time.perf_counter() - began)
         progress(f"leave-one-out accuracy of {name} ...")
         correct = _loo_correct(make, trajectories, intents)

@@ -22,10 +22,10 @@ is skipped.
 from __future__ import annotations
 
 import json
+import json.decoder
 import re
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
-from json.decoder import scanstring
 from pathlib import Path
 
 import numpy as np
@@ -257,6 +257,17 @@ def _path_in_message(message: str) -> tuple[str | int, ...]:
 
 
 _WS = re.compile(r"[ \t\n\r]*")
+# the decoder's own string scanner: typeshed does not declare it, json.decoder has it
+scanstring = json.decoder.scanstring  # type: ignore[attr-defined]
+
+
+def _skip(text: str, pos: int) -> int:
+    """The offset of the first non-blank character from ``pos`` on."""
+    blank = _WS.match(text, pos)
+    assert blank is not None, "[ \t\n\r]* matches everywhere"
+    return blank.end()
+
+
 _DECODER = json.JSONDecoder()
 
 
@@ -266,7 +277,7 @@ def _value_offset(text: str, loc: Iterable[str | int]) -> int:
     Stops at the deepest value that exists, so a missing field points at its parent object.
     ``text`` is known to be valid JSON, but any surprise falls back to the last offset reached.
     """
-    pos = _WS.match(text, 0).end()
+    pos = _skip(text, 0)
     for key in loc:
         try:
             child = _child_offset(text, pos, key)
@@ -283,22 +294,22 @@ def _child_offset(text: str, pos: int, key: str | int) -> int | None:
     if opener not in "{[":
         return None
     closer = "}" if opener == "{" else "]"
-    i = _WS.match(text, pos + 1).end()
+    i = _skip(text, pos + 1)
     index = 0
     while text[i] != closer:
         if opener == "{":
             name, i = scanstring(text, i + 1)
-            i = _WS.match(text, i).end() + 1  # past ':'
-            i = _WS.match(text, i).end()
+            i = _skip(text, i) + 1  # past ':'
+            i = _skip(text, i)
             hit = name == str(key)
         else:
             hit = isinstance(key, int) and index == key
         if hit:
             return i
         _, i = _DECODER.raw_decode(text, i)
-        i = _WS.match(text, i).end()
+        i = _skip(text, i)
         if text[i] == ",":
-            i = _WS.match(text, i + 1).end()
+            i = _skip(text, i + 1)
         index += 1
     return None
 

@@ -320,6 +320,13 @@ def _draw_subject(name: str, left_handed: bool, rng: np.random.Generator) -> _Su
     )
 
 
+def _acted_on(k: int | None, action: str) -> int:
+    """The index of the object a step's action needs (every script names one for these)."""
+    if k is None:
+        raise ValueError(f"a {action} step needs an object")
+    return k
+
+
 class _Scene:
     """One video: the table, the objects' centres, the acting hand, and what it holds."""
 
@@ -427,9 +434,11 @@ class _Scene:
         start = self.hand
         action = step.action
         if action == "reaching":
+            k = _acted_on(k, action)
             self.held = None
             hand = start + (self.grasp(k) - start) * s
         elif action in ("opening", "closing"):
+            k = _acted_on(k, action)
             a0, a1 = (0.0, _DOOR_ANGLE[self.types[k]])
             if action == "closing":
                 a0, a1 = a1, a0
@@ -443,14 +452,17 @@ class _Scene:
                 raise ValueError(f"an empty hand can only move to the head, not {step.goal!r}")
             hand = start + (self.hand_at_mouth() - start) * s
         elif action in ("moving", "placing"):
+            k = _acted_on(k, action)
             self.take(k)
             target = self.goal_centre(k, step.goal)
             centre = self.centres[k] + (target - self.centres[k]) * s
             hand = centre + self.grip
         elif action == "pouring":  # tilt: the hand dips and swings a little over the target
+            k = _acted_on(k, action)
             self.take(k)
             hand = start + bump * np.array([self.subject.side * 35.0, -30.0, 0.0])
         elif action == "drinking":  # the cup tips up against the mouth and back
+            k = _acted_on(k, action)
             self.take(k)
             hand = start + bump * np.array([0.0, 30.0, -15.0])
         elif action == "eating" and k is not None:  # bites: bowl -> mouth -> bowl, twice
@@ -459,6 +471,7 @@ class _Scene:
         elif action == "eating":  # the hand stays at the mouth
             hand = start + bump * np.array([0.0, 15.0, -10.0])
         elif action == "scrubbing":  # press the cloth against the object and rub
+            k = _acted_on(k, action)
             self.take(k)
             j = int(step.goal.partition(":")[2]) - 1
             approach = _min_jerk(max(1, n // 4))

@@ -11,10 +11,11 @@ advice otherwise. SCAE never talks to pracmln or the ontology directly.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Protocol
+from typing import Protocol, cast
 
 from service.demonstration import Demonstration, RelationFrame
 from service.domain import (
+    LEVELS,
     ActionAdvice,
     Level,
     SegmentSummary,
@@ -62,7 +63,7 @@ class SCAE:
             return "symbolic"
         return "qualitative" if demo.relations else "metric"
 
-    def relations(self, demo: Demonstration, level: Level = "qualitative") -> list[RelationFrame]:
+    def relations(self, demo: Demonstration, level: str = "qualitative") -> list[RelationFrame]:
         """Per-frame QDC relations: the demonstration's own (``qualitative``) or abstracted
         from its metric frames with the State advice's boundaries (``metric``)."""
         if level == "qualitative":
@@ -96,13 +97,16 @@ class SCAE:
         tracks = RelationTracks.from_relations(relations, demo.object_ids)
         return tracks.handled(self.min_duration)
 
-    def trajectory(self, demo: Demonstration, level: Level | None = None) -> SymbolicTrajectory:
+    def trajectory(self, demo: Demonstration, level: str | None = None) -> SymbolicTrajectory:
         """The symbolic trajectory of ``demo`` at ``level`` (default: the best it has).
 
         ``symbolic`` uses the labelled segments only; ``qualitative`` uses only the per-frame
         relations; ``metric`` only the frames. Below the symbolic level no label is read.
         """
-        level = level or self.best_level(demo)
+        chosen = level or self.best_level(demo)
+        if chosen not in LEVELS:
+            raise ValueError(f"unknown level {chosen!r}; use one of {', '.join(LEVELS)}")
+        level = cast(Level, chosen)
         if level == "symbolic":
             if not demo.segments:
                 raise LevelUnavailable(f"demonstration {demo.id!r} has no labelled segments")
@@ -129,6 +133,7 @@ class SCAE:
     def _infer_steps(
         self, objects: dict[str, str], summaries: list[SegmentSummary]
     ) -> tuple[SymbolicStep, ...]:
+        assert self.advisor is not None, "inference needs the Advisor (trajectory checks)"
         steps: list[SymbolicStep] = []
         previous: str | None = None
         for summary in summaries:
