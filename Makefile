@@ -2,7 +2,7 @@ PYTHON ?= python3.11
 VENV   ?= .venv
 BIN    := $(VENV)/bin
 
-.PHONY: install test lint serve clean clients fuzz bench
+.PHONY: install test test-fast lint serve clean clients fuzz bench
 
 install:
 	@command -v $(PYTHON) >/dev/null || { echo "$(PYTHON) not found: install Python 3.11 (apt-get install python3.11 python3.11-venv)"; exit 1; }
@@ -20,6 +20,10 @@ install:
 test:
 	$(BIN)/python -m pytest -q
 
+# the edit-test loop: no Java, no server processes (see tests/conftest.py)
+test-fast:
+	$(BIN)/python -m pytest -q -m "not java and not server"
+
 serve:
 	$(BIN)/affirl serve
 
@@ -32,8 +36,12 @@ fuzz:
 bench:
 	$(BIN)/affirl bench --json bench.json
 
+# ruff, the layers (import-linter, contracts in pyproject.toml) and the types (mypy)
 lint:
 	$(BIN)/ruff check service irl ontology mln_rules tests
+	$(BIN)/ruff format --check service irl ontology mln_rules tests
+	$(BIN)/lint-imports
+	$(BIN)/mypy
 
 clean:
 	rm -rf $(VENV) .pytest_cache build *.egg-info

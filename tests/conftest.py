@@ -24,3 +24,18 @@ def ontology():
     from service.advisor.ontology import OntologyKB
 
     return OntologyKB.load()
+
+
+# The fast tier (`make test-fast`) leaves out what needs a Java runtime (HermiT reasoning, so
+# the ontology, the Advisor, the service) or starts server processes: tests asking for these
+# fixtures, the modules marked `java`, and everything under tests/integration.
+_JAVA_FIXTURES = frozenset({"ontology", "advisor", "client", "backend"})
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    for item in items:
+        if "integration" in item.path.parts:
+            item.add_marker(pytest.mark.server)
+            item.add_marker(pytest.mark.java)
+        elif _JAVA_FIXTURES & set(getattr(item, "fixturenames", ())):
+            item.add_marker(pytest.mark.java)

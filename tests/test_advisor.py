@@ -16,6 +16,8 @@ from service.episodes import FeatureSpace, build_episodes
 from service.scae.engine import SCAE
 from service.scae.summary import RelationTracks, summarise
 
+pytestmark = pytest.mark.java  # HermiT reasons the ontology
+
 
 @pytest.fixture(scope="module")
 def split(sample):

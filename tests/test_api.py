@@ -33,6 +33,8 @@ from service.data import SAMPLE_DEMOS
 from service.models import IntentModel, train_model
 from service.scae.summary import RelationTracks, summarise
 
+pytestmark = pytest.mark.java  # HermiT reasons the ontology
+
 KEY = "test-write-key"
 DEMOS = {p.stem: json.loads(p.read_text()) for p in sorted(SAMPLE_DEMOS.glob("*.json"))}
 SYMBOLIC = "0510180218"  # taking_food: segments + relations, microwave and cup

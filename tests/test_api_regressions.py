@@ -19,6 +19,8 @@ from service.api.problems import PROBLEM_JSON
 from service.api.schemas import ProblemDetails
 from service.api.settings import Settings
 
+pytestmark = pytest.mark.java  # HermiT reasons the ontology
+
 KEY = "test-write-key"
 PROBLEM_REF = "#/components/schemas/ProblemDetails"
 

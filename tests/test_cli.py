@@ -32,6 +32,7 @@ def test_trajectory_of_a_labelled_demonstration(capsys):
     assert "11 steps at the symbolic level" in out and "placing" in out
 
 
+@pytest.mark.java  # HermiT reasons the ontology
 def test_evaluate_writes_json_and_prints_a_table(tmp_path, capsys):
     data = tmp_path / "demos"
     data.mkdir()
@@ -70,6 +71,7 @@ def test_evaluate_without_contact_events_reaches_the_recognizer(monkeypatch):
     assert seen["recognizer"] is None  # evaluate()'s own default
 
 
+@pytest.mark.java  # HermiT reasons the ontology
 def test_bench_mln_part_writes_timings_ratios_and_targets(tmp_path, capsys):
     out = tmp_path / "bench.json"
     assert main(["bench", "--only", "mln", "--segments", "4", "--naive-queries", "1",
@@ -86,6 +88,7 @@ def test_bench_mln_part_writes_timings_ratios_and_targets(tmp_path, capsys):
     assert "targets" in capsys.readouterr().out
 
 
+@pytest.mark.java  # HermiT reasons the ontology
 def test_bench_mln_learning_part_times_both_ways_and_compares_the_weights(tmp_path, capsys):
     out = tmp_path / "bench.json"
     assert main(["bench", "--only", "mln-learning", "--learning-demos", "1",
@@ -105,6 +108,7 @@ def test_evaluate_reports_an_empty_folder(tmp_path, capsys):
         assert "no demonstration could be loaded" in str(exc)
 
 
+@pytest.mark.java  # HermiT reasons the ontology
 def test_learn_mln_warns_about_labels_the_ontology_rules_out(tmp_path, capsys):
     demo = json.loads((SAMPLE_DEMOS / "1204150645.json").read_text())  # microwave and box
     demo["segments"][0]["affordances"] = {"o1": "movable"}  # a microwave is not movable
@@ -118,6 +122,7 @@ def test_learn_mln_warns_about_labels_the_ontology_rules_out(tmp_path, capsys):
     assert (tmp_path / "mln" / "action.learned.mln").is_file()
 
 
+@pytest.mark.java  # HermiT reasons the ontology
 def test_evaluate_learns_from_a_cad120_annotation_root_and_tests_on_files(tmp_path, capsys):
     from service.data import SAMPLE_ROOT
 
@@ -142,6 +147,7 @@ def test_evaluate_learns_from_a_cad120_annotation_root_and_tests_on_files(tmp_pa
         main(["evaluate", str(train), "--train", str(test), "--level", "qualitative", "--quiet"])
 
 
+@pytest.mark.java  # HermiT reasons the ontology
 def test_evaluate_and_trajectory_warn_of_a_resolved_boundary_glitch(tmp_path, capsys):
     from service.data import SAMPLE_ANNOTATIONS
 

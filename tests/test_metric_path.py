@@ -7,6 +7,8 @@ from service.data.loaders import load_cad120
 from service.data.synth import generate
 from service.scae.engine import SCAE
 
+pytestmark = pytest.mark.java  # HermiT reasons the ontology
+
 
 @pytest.fixture(scope="module")
 def synthetic(tmp_path_factory):

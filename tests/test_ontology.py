@@ -11,6 +11,8 @@ from rdflib.namespace import OWL, RDF
 from ontology import OPRO_NAMESPACE, OPRO_PATH
 from service.advisor.ontology import ObjectKnowledge, OntologyKB, UnknownObjectType
 
+pytestmark = pytest.mark.java  # HermiT reasons the ontology
+
 OPRO = rdflib.Namespace(OPRO_NAMESPACE)
 
 CAD120_TYPES = {
