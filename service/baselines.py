@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from irl.hir.recognizer import Ranking, make_ranking
+from irl.hir.ranking import Ranking, make_ranking
 from service.demonstration import Demonstration, RelationFrame
 from service.domain import SymbolicTrajectory
 

@@ -14,7 +14,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-#: The ranking methods of the recognizer (``irl.hir.recognizer``).
+#: The ranking methods of the recognizer (``irl.hir.ranking``).
 METHODS: tuple[str, ...] = ("likelihood", "ahp")
 
 

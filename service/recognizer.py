@@ -20,7 +20,7 @@ import numpy as np
 from irl import advice
 from irl.advice import IntentAdvice
 from irl.camdp import CAMDP
-from irl.hir.recognizer import Ranking, rank_by_ahp, rank_by_likelihood
+from irl.hir.ranking import Ranking, rank_by_ahp, rank_by_likelihood
 from irl.hir.scene import SceneModel
 from irl.mlirl import MLIRL, Backup
 from service.domain import METHODS, SymbolicTrajectory

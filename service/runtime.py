@@ -12,9 +12,8 @@ def single_threaded_blas() -> None:
 
     The numerical work is many tiny dense operations (soft value iteration and L-BFGS-B on
     CA-MDPs of tens of states), where a multi-threaded BLAS spends longer waking and spinning
-    its threads than computing: recognising the sample's demonstrations in-process took a
-    median of ~90 ms with OpenBLAS's two threads on this 2-core machine under load and ~16 ms
-    with one. Concurrency comes from uvicorn workers and concurrent requests instead.
+    its threads than computing (docs/benchmarks.md has the measurement). Concurrency comes
+    from uvicorn workers and concurrent requests instead.
     """
     threadpool_limits(limits=1, user_api="blas")
 
@@ -23,10 +22,10 @@ def freeze_loaded_objects() -> None:
     """Exempt everything loaded so far from the cyclic garbage collector's scans.
 
     What a service loads at start-up (the reasoned ontology, pracmln's parsed networks, the
-    models) lives as long as the process, and every full collection traversed all of it:
-    70-105 ms pauses, one or two in every 100-200 warm HTTP requests (the p99 of
-    ``/recognize``). Frozen, a full collection scans only what requests create (6-12 ms
-    here). Reference counting still frees frozen objects; only cycles among them stay.
+    models) lives as long as the process, and every full collection would traverse all of it,
+    the pauses that made ``/recognize``'s p99 (docs/benchmarks.md). Frozen, a full collection
+    scans only what requests create. Reference counting still frees frozen objects; only
+    cycles among them stay.
     """
     gc.collect()
     gc.freeze()

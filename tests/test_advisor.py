@@ -6,7 +6,7 @@ from functools import partial
 import numpy as np
 import pytest
 
-from service.advisor import mln_evidence as ev
+from service.advisor import mln_evidence
 from service.advisor.advisor import Advisor, offered_only, unoffered_labels
 from service.advisor.mln_engine import MLNEngine
 from service.advisor.mln_evidence import object_properties
@@ -112,9 +112,10 @@ def test_the_learned_networks_answer_as_pracmln_enumerates(advisor, split):
     props = {o: advisor.properties(t) for o, t in objects.items()}
     queries, previous = [], None
     for summary in summaries:
-        queries.append(("action", *ev.action_evidence(summary.objects, props, previous)))
+        queries.append(("action", *mln_evidence.action_evidence(summary.objects, props, previous)))
         for obj, obj_summary in summary.objects.items():
-            queries += [("affordance", *ev.affordance_evidence(obj_summary, props[obj], a))
+            queries += [("affordance",
+                         *mln_evidence.affordance_evidence(obj_summary, props[obj], a))
                         for a in ("reaching", "opening", "null")]
         previous = "moving"
     engines = {"action": advisor.action_engine, "affordance": advisor.affordance_engine}

@@ -129,7 +129,7 @@ def test_rank_validates_inputs() -> None:
 
 def test_ahp_ranking_with_the_models_precomputed_priorities_is_the_same() -> None:
     from irl.hir.ahp import consistency_ratio, local_priorities
-    from irl.hir.recognizer import rank_by_ahp
+    from irl.hir.ranking import rank_by_ahp
 
     rng = np.random.default_rng(4)
     names = [f"f{k}" for k in range(6)]

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from irl.hir.recognizer import rank_by_ahp
+from irl.hir.ranking import rank_by_ahp
 from irl.hir.scene import SceneModel
 
 

@@ -10,8 +10,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import partial
 
-from service.advisor import mln_evidence as ev
-from service.advisor import mln_training
+from service.advisor import mln_evidence, mln_training
 from service.advisor.advisor import Advisor
 from service.advisor.ontology import OntologyKB
 from service.demonstration import Demonstration
@@ -54,7 +53,7 @@ def action_query_costs(advisor: Advisor, segs: Sequence[tuple[dict, SegmentSumma
     evidence = []
     for objects, summary in segs:
         props = {o: advisor.properties(t) for o, t in objects.items()}
-        evidence.append(ev.action_evidence(summary.objects, props, None))
+        evidence.append(mln_evidence.action_evidence(summary.objects, props, None))
 
     def adapter(item: tuple) -> None:
         engine.infer(item[0], ["action"], item[1])
@@ -90,7 +89,7 @@ def learning_costs(ontology: OntologyKB, demos: Sequence[Demonstration], n_demos
     """Learning each network from the training databases of the first ``n_demos`` labelled
     demonstrations with relations, ``rounds`` times each way."""
     labelled = [d for d in demos if d.segments and d.relations][:n_demos]
-    data = mln_training.training_set(labelled, partial(ev.object_properties, ontology))
+    data = mln_training.training_set(labelled, partial(mln_evidence.object_properties, ontology))
     costs = []
     for name, dbs in (("action", data.action), ("affordance", data.affordance)):
         texts: dict[bool, str] = {}

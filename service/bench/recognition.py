@@ -15,7 +15,7 @@ from pathlib import Path
 
 import httpx
 
-from service.api import schemas as s
+from service.api import schemas
 from service.api.backend import Backend
 from service.demonstration import Demonstration
 
@@ -43,7 +43,7 @@ def _timed(name: str, call: Callable, items: Sequence, rounds: int, warm_up: boo
 def in_process(backend: Backend, level: str, payloads: Sequence[bytes], rounds: int,
                state: str, warm_up: bool) -> Timing:
     """``Backend.recognize`` on validated requests (what a route handler calls)."""
-    requests = [s.RecognizeRequest.model_validate_json(p) for p in payloads]
+    requests = [schemas.RecognizeRequest.model_validate_json(p) for p in payloads]
     return _timed(f"in-process {level} ({state})", backend.recognize, requests, rounds,
                   warm_up)
 
