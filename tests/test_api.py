@@ -82,13 +82,19 @@ def test_a_started_service_leaves_what_it_loaded_out_of_garbage_collection(tmp_p
         "backend = Backend(Settings(models=Path(sys.argv[1]), default_levels=('symbolic',)))\n"
         "backend.start(background=False)\n"
         "backend.advisor.wait(120)\n"
-        "print(before, gc.get_freeze_count(), backend.advisor.status()['ready'])\n"
+        "loaded = backend.advisor._require()\n"
+        "tracked = {id(o) for o in gc.get_objects()}\n"
+        "made_later = [object()]\n"
+        "print(before, backend.advisor.status()['ready'],\n"
+        "      id(loaded.ontology) in tracked, id(loaded.action_engine) in tracked,\n"
+        "      any(o is made_later for o in gc.get_objects()))\n"
         "backend.close()\n"
     )
     out = subprocess.run([sys.executable, "-c", script, str(tmp_path)], capture_output=True,
                          text=True, timeout=300, check=True).stdout.split()
-    before, after, ready = int(out[0]), int(out[1]), out[2]
-    assert before == 0 and ready == "True" and after > 0
+    # the Advisor's ontology and MLN engine are frozen (the collector's passes no longer see
+    # them); what is made afterwards is collected as usual
+    assert out == ["0", "True", "False", "False", "True"]
 
 
 def problem(r: httpx.Response, status: int) -> dict:
@@ -725,7 +731,7 @@ def test_corrupt_manifest_is_set_aside(tmp_path: Path) -> None:
 def test_two_stores_on_one_directory_see_each_other(tmp_path: Path) -> None:
     one, two = ModelStore(tmp_path), ModelStore(tmp_path)
     one.save(_tiny_model("shared"))
-    assert two.get("shared") is not None
+    assert two.get("shared").to_dict() == one.get("shared").to_dict()
     two.delete("shared")
     assert one.get("shared") is None
 

@@ -128,7 +128,8 @@ def test_folds_learned_in_parallel_are_those_learned_one_by_one(sample, ontology
 
     monkeypatch.setattr(evaluation, "_learn_fold", no_learning)
     evaluation.learn_folds(ontology, folds, jobs=2, progress=False)
-    assert evaluation.learned_advisor(ontology, folds[1]) is not None
+    learned = evaluation.learned_advisor(ontology, folds[1])
+    assert learned.action_engine.text == (folders[1] / "action.learned.mln").read_text()
 
 
 def test_a_training_set_of_its_own_is_the_cross_subject_fold(sample, ontology, result):

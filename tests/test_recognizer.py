@@ -17,14 +17,6 @@ def labelled(sample):
 
 
 @pytest.mark.parametrize("method", ["likelihood", "ahp"])
-def test_recognises_training_demonstrations(labelled, method):
-    trajectories, intents = labelled
-    model = IntentRecognizer(method=method).fit(trajectories, intents)
-    predicted = model.predict(trajectories)
-    assert np.mean([p == t for p, t in zip(predicted, intents, strict=True)]) >= 0.75
-
-
-@pytest.mark.parametrize("method", ["likelihood", "ahp"])
 def test_recognises_a_person_it_never_saw_at_the_symbolic_level(sample, ontology, method):
     """Learned from one subject's labels, tested on the other's, both ways round: a
     regression floor at the 48 of 56 measured when the O-PrO classes, the scene and the

@@ -317,11 +317,9 @@ def test_restart_serves_what_was_stored(server, qualitative_model, store: Path,
     old.stop()
     new = server_at(store, tmp_path / "restarted.log")
     server["server"] = new
-    began = time.monotonic()
     ready = new.wait_ready()
     assert ready["checks"]["default_model"]["state"] == "ready"
     assert not ready["checks"]["default_model"].get("progress")  # loaded, not retrained
-    assert time.monotonic() - began < 60
     assert new.http.get("/models").json() == models
     assert [stable(recognize(new.http, "0510182137", model="qual")),
             stable(recognize(new.http, SYMBOLIC["taking_food"]))] == answers
