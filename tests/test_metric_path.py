@@ -17,8 +17,8 @@ def synthetic(tmp_path_factory):
     return load_cad120(root).demonstrations
 
 
-def test_metric_frames_become_an_inferred_symbolic_trajectory(synthetic):
-    scae = SCAE(Advisor.load())
+def test_metric_frames_become_an_inferred_symbolic_trajectory(synthetic, ontology):
+    scae = SCAE(Advisor.load(ontology=ontology))
     demo = next(d for d in synthetic if d.intent == "microwaving_food")
     assert demo.units == "px" and demo.frames and not demo.relations
     relations = scae.relations(demo, "metric")

@@ -59,9 +59,8 @@ MUG_OWL = """<?xml version="1.0"?>
 
 
 @pytest.fixture(scope="module")
-def kb() -> OntologyKB:
-    # HermiT costs about a second; one reasoned load serves the whole module.
-    return OntologyKB.load()
+def kb(ontology: OntologyKB) -> OntologyKB:
+    return ontology  # the session's one reasoned load (conftest.py)
 
 
 @pytest.fixture(scope="module")
