@@ -11,13 +11,10 @@ import time
 
 import pytest
 
-from service.advisor.mln_engine import (
-    InferenceResult,
-    InferenceTimeout,
-    MLNEngine,
-    MLNInputError,
-    learn_weights,
-)
+from service.advisor import compiled_network, pracmln_quirks
+from service.advisor.mln_engine import InferenceResult, InferenceTimeout, MLNEngine
+from service.advisor.mln_learning import learn_weights
+from service.advisor.mln_model import MLNInputError
 
 # Two ground atoms, p(C) and q(C). r(C) is never queried: closed world makes it false unless
 # the evidence says otherwise, so the third formula only matters when r(C) is given.
@@ -161,12 +158,11 @@ hand(obj, side!)
 def test_compiled_enumeration_gives_pracmln_s_marginals(monkeypatch, evidence, queries,
                                                         domains) -> None:
     expected = MLNEngine(CONJUNCTIONS, compiled=False).infer(evidence, queries, domains)
-    from service.advisor import pracmln_compat
 
     def not_called(*args, **kwargs):
         raise AssertionError("the compiled network should have answered")
 
-    monkeypatch.setattr(pracmln_compat, "EnumerationAsk", not_called)
+    monkeypatch.setattr(pracmln_quirks, "EnumerationAsk", not_called)
     got = MLNEngine(CONJUNCTIONS).infer(evidence, queries, domains)
     assert got.method == expected.method == "enumeration"
     assert got.n_worlds == expected.n_worlds
@@ -180,13 +176,11 @@ def test_networks_the_compilation_does_not_cover_are_answered_by_pracmln(monkeyp
     assert compiled.infer(["r(C)"], ["p", "q"]).marginals == plain.infer(["r(C)"],
                                                                         ["p", "q"]).marginals
     # so does pracmln when the worlds x ground formulas are too many to evaluate at once
-    from service.advisor import pracmln_compat
-
     expected = MLNEngine(CONJUNCTIONS, compiled=False).infer([], ["does", "grasped"])
-    monkeypatch.setattr(pracmln_compat, "COMPILED_MAX_CELLS", 1)
+    monkeypatch.setattr(compiled_network, "COMPILED_MAX_CELLS", 1)
     calls = []
-    real = pracmln_compat.EnumerationAsk
-    monkeypatch.setattr(pracmln_compat, "EnumerationAsk",
+    real = pracmln_quirks.EnumerationAsk
+    monkeypatch.setattr(pracmln_quirks, "EnumerationAsk",
                         lambda *a, **k: calls.append(1) or real(*a, **k))
     got = MLNEngine(CONJUNCTIONS).infer([], ["does", "grasped"])
     assert calls and got.marginals == expected.marginals
@@ -221,8 +215,9 @@ def test_cache_hits_for_same_evidence_in_any_order() -> None:
 def test_a_request_repeated_as_sent_skips_canonicalisation(monkeypatch) -> None:
     engine = MLNEngine(TOY)
     calls = []
-    canonicalize = engine._canonicalize
-    monkeypatch.setattr(engine, "_canonicalize", lambda *a: calls.append(a) or canonicalize(*a))
+    canonicalize = engine.model.canonicalize
+    monkeypatch.setattr(engine.model, "canonicalize",
+                        lambda *a: calls.append(a) or canonicalize(*a))
     first = engine.infer(TOY_EVIDENCE, TOY_QUERIES)
     again = engine.infer(list(TOY_EVIDENCE), list(TOY_QUERIES))
     assert len(calls) == 1 and again.cached and again.marginals == first.marginals
@@ -485,8 +480,6 @@ def test_counted_learning_learns_what_pracmln_learns_from_every_database(
 
 
 def test_discriminative_statistics_come_from_the_network_ground_once(monkeypatch) -> None:
-    from service.advisor import pracmln_compat
-
     domains = {"obj": ["O1", "O2"]}
     naive = learn_weights(REPEATING_TEMPLATE, repeating_databases(), domains,
                           method="DBPLL_CG", qpreds=["does"], prior_stdev=2.0, naive=True)
@@ -494,7 +487,7 @@ def test_discriminative_statistics_come_from_the_network_ground_once(monkeypatch
     def not_called(self):
         raise AssertionError("pracmln's per-database grounding should not run")
 
-    monkeypatch.setattr(pracmln_compat.MultipleDatabaseLearner, "_prepare", not_called)
+    monkeypatch.setattr(pracmln_quirks.MultipleDatabaseLearner, "_prepare", not_called)
     counted = learn_weights(REPEATING_TEMPLATE, repeating_databases(), domains,
                             method="DBPLL_CG", qpreds=["does"], prior_stdev=2.0)
     assert counted.splitlines()[1:] == naive.splitlines()[1:]

@@ -1,8 +1,10 @@
-"""Markov-logic inference and weight learning for the Advisor, on top of pracmln.
+"""Markov-logic inference for the Advisor, on top of pracmln, with a cache and time limits.
 
-This is the adapter the rest of the project uses; it never exposes pracmln objects, only
+This is the adapter the rest of the project queries; it never exposes pracmln objects, only
 strings, floats and the small result types below. pracmln itself is reached only through
-:mod:`service.advisor.pracmln_compat`, which holds every workaround for pracmln 1.2.4.
+:mod:`service.advisor.pracmln_quirks`, which holds every workaround for pracmln 1.2.4; the MLN's
+declarations and the canonical form of a request are :mod:`service.advisor.mln_model`'s, and
+weight learning is :mod:`service.advisor.mln_learning`'s.
 
 Semantics, in the terms of a query:
 
@@ -26,52 +28,28 @@ cached by a canonical form of the request, and every query runs under a wall-clo
 
 from __future__ import annotations
 
-import contextlib
-import io
 import math
 import os
-import re
 import threading
 import time
-from collections import Counter, OrderedDict
+from collections import OrderedDict
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass, field, replace
-from functools import cached_property
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Literal, NamedTuple
 
-from service.advisor import pracmln_compat as pc
+from service.advisor import pracmln_quirks as pq
+from service.advisor.mln_model import MaterializedCache, MLNInputError, MLNModel, Request
 
 __all__ = [
     "CacheInfo",
     "InferenceResult",
     "InferenceTimeout",
     "MLNEngine",
-    "MLNInputError",
     "Method",
-    "learn_weights",
-    "LEARNING_METHODS",
 ]
 
 Method = Literal["enumeration", "mc-sat"]
-
-#: Learning methods that work with pracmln 1.2.4 on Python 3.11 (CLL/DCLL crash on a
-#: ``None`` truth value during grounding). The ``D*`` ones are discriminative and need
-#: ``qpreds=[...]``.
-LEARNING_METHODS: tuple[str, ...] = ("BPLL", "BPLL_CG", "DBPLL_CG", "DPLL", "LL")
-_DISCRIMINATIVE = {"DBPLL_CG", "DPLL"}
-# Distinct domain sets kept materialised per engine (a scene's objects rarely change).
-_MATERIALIZED_CACHE_SIZE = 16
-
-_LITERAL_RE = re.compile(r"^\s*(!?)\s*([A-Za-z0-9_'\-]+)\s*\((.*)\)\s*$")
-_PREDNAME_RE = re.compile(r"^[A-Za-z0-9_'\-]+$")
-_CONSTANT_RE = re.compile(r"""^(?:[A-Za-z0-9_'\-]+|"[^"]+")$""")
-# A formula line whose weight is the learning placeholder "?" (pracmln cannot evaluate "?").
-_PLACEHOLDER_RE = re.compile(r"^(\s*)\?(?=\s)", re.MULTILINE)
-
-
-class MLNInputError(ValueError):
-    """Evidence, queries, domains or an MLN text that cannot be used; the message says why."""
 
 
 class InferenceTimeout(TimeoutError):
@@ -91,6 +69,10 @@ class InferenceTimeout(TimeoutError):
             "Raise time_limit_s, or reduce the query (fewer query atoms, more evidence, smaller "
             "domains; for MC-SAT also a lower mcsat_max_steps)."
         )
+
+
+def _fmt_worlds(n: int) -> str:
+    return str(n) if n < 10**7 else f"~10^{math.log10(n):.0f}"
 
 
 @dataclass(frozen=True)
@@ -114,109 +96,57 @@ class CacheInfo(NamedTuple):
     maxsize: int
 
 
-@dataclass(frozen=True)
-class _Pred:
-    name: str
-    argdoms: tuple[str, ...]
-    mutex: int | None  # index of the ``!``/``?`` argument
-    soft: bool  # ``?``: the block may also be all false
+class _ResultCache:
+    """Results by canonical request, and the canonical key of each request as sent; both
+    least-recently-used, at most `size` entries (0: nothing kept). Thread-safe."""
 
-    @property
-    def arity(self) -> int:
-        return len(self.argdoms)
+    def __init__(self, size: int) -> None:
+        self.size = size
+        self._results: OrderedDict[tuple[Any, ...], InferenceResult] = OrderedDict()
+        self._keys: OrderedDict[tuple[Any, ...], tuple[Any, ...]] = OrderedDict()
+        self._lock = threading.Lock()
+        self._hits = 0
+        self._misses = 0
 
+    def key_of(self, raw: tuple[Any, ...]) -> tuple[Any, ...] | None:
+        with self._lock:
+            return self._keys.get(raw)
 
-@dataclass(frozen=True)
-class _Request:
-    """A validated query in canonical form; `key` is what the cache is keyed by."""
+    def get(self, key: tuple[Any, ...]) -> InferenceResult | None:
+        with self._lock:
+            result = self._results.get(key)
+            if result is None:
+                self._misses += 1
+                return None
+            self._results.move_to_end(key)
+            self._hits += 1
+            return result
 
-    evidence: tuple[tuple[str, bool], ...]  # (atom, truth), sorted by atom
-    queries: tuple[str, ...]  # sorted; predicate names or ground atoms
-    extra_domains: tuple[tuple[str, tuple[str, ...]], ...]  # only values new to the MLN
-    # Derived data, not part of the identity of the request.
-    query_preds: frozenset[str] = field(compare=False)
-    query_atoms: frozenset[str] = field(compare=False)  # requested ground atoms
-    atom_args: Mapping[str, tuple[str, tuple[str, ...]]] = field(compare=False, repr=False)
+    def remember_key(self, raw: tuple[Any, ...], key: tuple[Any, ...]) -> None:
+        self._put(self._keys, raw, key)
 
-    @property
-    def key(self) -> tuple[Any, ...]:
-        return (self.evidence, self.queries, self.extra_domains)
+    def put(self, key: tuple[Any, ...], result: InferenceResult) -> None:
+        self._put(self._results, key, result)
 
+    def _put(self, entries: OrderedDict[tuple[Any, ...], Any], key: tuple[Any, ...],
+             value: Any) -> None:
+        if self.size == 0:
+            return
+        with self._lock:
+            entries[key] = value
+            entries.move_to_end(key)
+            while len(entries) > self.size:
+                entries.popitem(last=False)
 
-def _fmt_worlds(n: int) -> str:
-    return str(n) if n < 10**7 else f"~10^{math.log10(n):.0f}"
+    def info(self) -> CacheInfo:
+        with self._lock:
+            return CacheInfo(self._hits, self._misses, len(self._results), self.size)
 
-
-def _parse_mln(text: str, grammar: str, logic: str, searchpath: str) -> Any:
-    """Parse MLN text with pracmln; its diagnostics (stderr traceback) go into the error."""
-    from pracmln.mln.base import parse_mln
-
-    err = io.StringIO()
-    try:
-        # Only around parsing (engine construction, rare): pracmln writes the failing line and
-        # a traceback straight to sys.stderr, which is more useful inside the exception.
-        with contextlib.redirect_stderr(err):
-            return parse_mln(text, searchpaths=[searchpath], grammar=grammar, logic=logic)
-    except Exception as exc:
-        detail = err.getvalue().strip().splitlines()
-        first = next((ln for ln in detail if ln.startswith("Error processing line")), "")
-        message = " ".join(f"cannot parse the MLN: {exc} {first}".split())
-        raise MLNInputError(message) from exc
-
-
-class _Model:
-    """What the engine knows about an MLN's declarations, for validation and world counting."""
-
-    def __init__(self, mln: Any, grammar: str) -> None:
-        self.mln = mln
-        self.grammar = grammar
-        self.preds: dict[str, _Pred] = {}
-        for p in mln.iterpreds():
-            mutex = getattr(p, "mutex", None)
-            soft = type(p).__name__ == "SoftFunctionalPredicate"
-            self.preds[p.name] = _Pred(p.name, tuple(p.argdoms), mutex, soft)
-        self.domains: dict[str, tuple[str, ...]] = {
-            d: tuple(vals) for d, vals in mln.domains.items()
-        }
-        self.domain_names = set(self.domains) | {d for p in self.preds.values() for d in p.argdoms}
-        # pracmln's materialize() drops predicates no formula mentions; querying one fails.
-        used: set[str] = set()
-        for f in mln.formulas:
-            used.update(f.prednames())
-        self.used_preds = frozenset(used)
-
-    def is_variable(self, token: str) -> bool:
-        if self.grammar == "PRACGrammar":
-            return token.startswith("?") or token.startswith("+?")
-        return token[:1].islower() or token.startswith("+")
-
-
-def _database(mln: Any, extra_domains: tuple[tuple[str, tuple[str, ...]], ...],
-              evidence: Iterable[tuple[str, bool]] = ()) -> Any:
-    """A pracmln database of ``mln`` with these extra domain values and evidence. Built on the
-    parsed MLN, not a materialised one: materialize() drops predicates that no formula uses,
-    and evidence on them must still be accepted."""
-    db = pc.Database(mln)
-    for dom, values in extra_domains:
-        db.domain({dom: list(values)})
-    for atom, truth in evidence:
-        db.add(atom, 1 if truth else 0)
-    return db
-
-
-class _Materialized:
-    """The MLN materialised over the domains of an empty database, its weights' snapshot,
-    and, ground on first use, its network compiled for exact queries (caller holds
-    PRACMLN_LOCK)."""
-
-    def __init__(self, mln: Any, domains: Any) -> None:
-        self.mln = mln.materialize(domains)
-        self.weights = list(self.mln.weights)
-        self._domains = domains
-
-    @cached_property
-    def network(self) -> pc.CompiledNetwork | None:
-        return pc.CompiledNetwork.ground(self.mln, self._domains)
+    def clear(self) -> None:
+        with self._lock:
+            self._results.clear()
+            self._keys.clear()
+            self._hits = self._misses = 0
 
 
 class MLNEngine:
@@ -242,14 +172,11 @@ class MLNEngine:
     ) -> None:
         """Parse `text` (MLN source; a path object is read as a file).
 
-        `mcsat_max_steps` bounds MC-SAT. Measured with the default 400: ~0.06 s on a toy of
-        ~10 ground formulas, ~0.13 s on a 1728-world network of ~40 ground formulas, but
-        1.5-2 s on a 4320-world network of ~1500; the largest marginal error against exact
-        inference was ~0.05-0.09 on the toys (it shrinks roughly with the square root of the
-        steps). `time_limit_s=None` disables the limit. `searchpath` resolves ``#include``.
-        `compiled` answers exact queries from the network grounded once per domain set
-        (:class:`pracmln_compat.CompiledNetwork`, the same marginals); False runs pracmln's
-        ``EnumerationAsk`` for each.
+        `mcsat_max_steps` bounds MC-SAT (its marginals' error shrinks roughly with the square
+        root of the steps). `time_limit_s=None` disables the limit. `searchpath` resolves
+        ``#include``. `compiled` answers exact queries from the network grounded once per
+        domain set (:class:`~service.advisor.compiled_network.CompiledNetwork`, the same
+        marginals); False runs pracmln's ``EnumerationAsk`` for each.
         """
         if isinstance(text, os.PathLike):
             path = Path(text)
@@ -267,16 +194,10 @@ class MLNEngine:
         self.seed = int(seed)
         self.compiled = bool(compiled)
         self.text = text
-        with pc.PRACMLN_LOCK:
-            mln = _parse_mln(text, grammar, logic, str(searchpath))
-        self._model = _Model(mln, grammar)
-        self._cache: OrderedDict[tuple[Any, ...], InferenceResult] = OrderedDict()
-        self._canonical_keys: OrderedDict[tuple[Any, ...], tuple[Any, ...]] = OrderedDict()
-        self._cache_lock = threading.Lock()
-        # Guarded by PRACMLN_LOCK, like everything that touches pracmln objects.
-        self._materialized_cache: OrderedDict[Any, _Materialized] = OrderedDict()
-        self._hits = 0
-        self._misses = 0
+        #: The MLN's declarations; checks and canonicalises requests.
+        self.model = MLNModel.parse(text, grammar, logic, searchpath)
+        self._results = _ResultCache(self.cache_size)
+        self._materialized = MaterializedCache(self.model)
 
     @classmethod
     def from_file(cls, path: str | os.PathLike[str], **opts: Any) -> MLNEngine:
@@ -296,18 +217,12 @@ class MLNEngine:
     @property
     def predicates(self) -> dict[str, tuple[str, ...]]:
         """Declared predicates and their argument domains (mutex argument marked ``!``/``?``)."""
-        out: dict[str, tuple[str, ...]] = {}
-        for p in self._model.preds.values():
-            out[p.name] = tuple(
-                d + ("?" if p.soft else "!") if i == p.mutex else d
-                for i, d in enumerate(p.argdoms)
-            )
-        return out
+        return self.model.predicates
 
     @property
     def domains(self) -> dict[str, tuple[str, ...]]:
         """Domain values declared in (or implied by constants of) the MLN."""
-        return dict(self._model.domains)
+        return dict(self.model.domains)
 
     def plan(
         self,
@@ -321,8 +236,8 @@ class MLNEngine:
         predicate, the product over mutex blocks of the values the evidence leaves open,
         times 2 per binary query atom the evidence does not fix.
         """
-        req = self._canonicalize(evidence, queries, domains)
-        n = self._count_worlds(req)
+        req = self.model.canonicalize(evidence, queries, domains)
+        n = self.model.count_worlds(req)
         return self._method_for(n), n
 
     def infer(
@@ -342,27 +257,29 @@ class MLNEngine:
         # request as sent repeats as often as its canonical form: look that up first.
         raw = (evidence, queries,
                tuple((d, tuple(v)) for d, v in sorted((domains or {}).items())))
-        with self._cache_lock:
-            key = self._canonical_keys.get(raw)
-        req = None if key is not None else self._canonicalize(evidence, queries, domains)
-        hit = self._cache_get(key if req is None else req.key)
+        key = self._results.key_of(raw)
+        req = None
+        if key is None:
+            req = self.model.canonicalize(evidence, queries, domains)
+            key = req.key
+        hit = self._results.get(key)
         if hit is not None:
             if req is not None:
-                self._remember_key(raw, req.key)
+                self._results.remember_key(raw, key)
             return replace(
                 hit, marginals=dict(hit.marginals), cached=True,
                 seconds=time.perf_counter() - start,
             )
-        req = req or self._canonicalize(evidence, queries, domains)
-        n_worlds = self._count_worlds(req)
+        req = req or self.model.canonicalize(evidence, queries, domains)
+        n_worlds = self.model.count_worlds(req)
         method = self._method_for(n_worlds)
         marginals = self._run_with_limit(req, method, n_worlds, start)
         result = InferenceResult(
             marginals=marginals, method=method, seconds=time.perf_counter() - start,
             cached=False, n_worlds=n_worlds,
         )
-        self._cache_put(req.key, result)
-        self._remember_key(raw, req.key)
+        self._results.put(req.key, result)
+        self._results.remember_key(raw, req.key)
         return replace(result, marginals=dict(marginals))
 
     def naive_infer(
@@ -374,299 +291,63 @@ class MLNEngine:
         """The same query the way pracmln's documentation runs one, for benchmarks: a fresh
         ``MLNQuery`` with its default MC-SAT (500 steps) every call; no planning between
         enumeration and sampling, no materialised-MLN reuse, no cache, no time limit."""
-        req = self._canonicalize(evidence, queries, domains)
-        with pc.PRACMLN_LOCK:
-            db = _database(self._model.mln, req.extra_domains, req.evidence)
-            pc.seed(self.seed)
-            query = pc.MLNQuery(mln=self._model.mln, db=db, method="MC-SAT",
+        req = self.model.canonicalize(evidence, queries, domains)
+        with pq.PRACMLN_LOCK:
+            db = self.model.database(req.extra_domains, req.evidence)
+            pq.seed(self.seed)
+            query = pq.MLNQuery(mln=self.model.mln, db=db, method="MC-SAT",
                                 queries=list(req.queries), cw=True, multicore=False,
                                 verbose=False)
             results = query.run().results
-        return {str(atom): float(p) for atom, p in sorted(results.items())
-                if atom.split("(", 1)[0] in req.queries or atom in req.query_atoms}
+        return {str(atom): float(p) for atom, p in sorted(results.items()) if req.wants(atom)}
 
     def cache_info(self) -> CacheInfo:
-        with self._cache_lock:
-            return CacheInfo(self._hits, self._misses, len(self._cache), self.cache_size)
+        return self._results.info()
 
     def cache_clear(self) -> None:
-        with self._cache_lock:
-            self._cache.clear()
-            self._canonical_keys.clear()
-            self._hits = self._misses = 0
-
-    # ----------------------------------------------------------------------------------------
-    # validation and canonical form
-    # ----------------------------------------------------------------------------------------
-
-    def _parse_ground(
-        self, literal: str, allowed: Mapping[str, set[str]], *, negation_ok: bool
-    ) -> tuple[bool, str, tuple[str, ...]]:
-        """Parse and check one ground literal; returns (truth, predicate, args)."""
-        if not isinstance(literal, str):
-            raise MLNInputError(f"literal {literal!r}: expected a string")
-        m = _LITERAL_RE.match(literal)
-        if not m:
-            raise MLNInputError(
-                f"literal {literal!r}: malformed, expected 'pred(A,B)' or '!pred(A,B)'"
-            )
-        neg, name, argstr = m.groups()
-        if neg and not negation_ok:
-            raise MLNInputError(f"query {literal!r}: queries are atoms, not negated literals")
-        pred = self._model.preds.get(name)
-        if pred is None:
-            raise MLNInputError(
-                f"literal {literal!r}: unknown predicate {name!r} "
-                f"(declared: {', '.join(sorted(self._model.preds))})"
-            )
-        args = tuple(a.strip() for a in argstr.split(",")) if argstr.strip() else ()
-        if len(args) != pred.arity:
-            raise MLNInputError(
-                f"literal {literal!r}: {name} takes {pred.arity} argument(s), got {len(args)}"
-            )
-        for arg, dom in zip(args, pred.argdoms, strict=True):
-            if not arg or not _CONSTANT_RE.match(arg):
-                raise MLNInputError(f"literal {literal!r}: malformed argument {arg!r}")
-            if self._model.is_variable(arg):
-                rule = (
-                    "constants must not start with '?'"
-                    if self._model.grammar == "PRACGrammar"
-                    else "constants start with an uppercase letter or a digit"
-                )
-                raise MLNInputError(
-                    f"literal {literal!r}: {arg!r} is a variable; evidence and query atoms "
-                    f"must be ground ({rule})"
-                )
-            if arg not in allowed.get(dom, ()):
-                raise MLNInputError(
-                    f"literal {literal!r}: constant {arg!r} is not in domain {dom!r} "
-                    "(declare it in the MLN or pass it in domains=)"
-                )
-        return not neg, name, args
-
-    def _check_domains(
-        self, domains: Mapping[str, Sequence[str]] | None
-    ) -> tuple[dict[str, set[str]], dict[str, tuple[str, ...]]]:
-        """(constants allowed per domain, values new to the MLN per domain)."""
-        model = self._model
-        allowed: dict[str, set[str]] = {d: set(v) for d, v in model.domains.items()}
-        extra: dict[str, tuple[str, ...]] = {}
-        for dom, values in (domains or {}).items():
-            if dom not in model.domain_names:
-                raise MLNInputError(
-                    f"domains: unknown domain {dom!r} "
-                    f"(known: {', '.join(sorted(model.domain_names))})"
-                )
-            if isinstance(values, str):
-                values = [values]
-            new = set()
-            for v in values:
-                if not isinstance(v, str) or not _CONSTANT_RE.match(v) or model.is_variable(v):
-                    raise MLNInputError(f"domains[{dom!r}]: {v!r} is not a valid constant")
-                if v not in allowed.get(dom, ()):
-                    new.add(v)
-            allowed.setdefault(dom, set()).update(new)
-            if new:
-                extra[dom] = tuple(sorted(new))
-        return allowed, extra
-
-    def _check_evidence(
-        self, evidence: Iterable[str], allowed: Mapping[str, set[str]]
-    ) -> tuple[dict[str, bool], dict[str, tuple[str, tuple[str, ...]]]]:
-        """(atom -> truth, atom -> (predicate, args)); duplicates collapse, conflicts raise."""
-        if isinstance(evidence, str):
-            evidence = [evidence]
-        truths: dict[str, bool] = {}
-        atom_args: dict[str, tuple[str, tuple[str, ...]]] = {}
-        for lit in evidence:
-            truth, name, args = self._parse_ground(lit, allowed, negation_ok=True)
-            atom = f"{name}({','.join(args)})"
-            if truths.get(atom, truth) != truth:
-                raise MLNInputError(f"literal {lit!r}: contradicts other evidence on {atom}")
-            truths[atom] = truth
-            atom_args[atom] = (name, args)
-        return truths, atom_args
-
-    def _canonicalize(
-        self,
-        evidence: Iterable[str],
-        queries: Sequence[str],
-        domains: Mapping[str, Sequence[str]] | None,
-    ) -> _Request:
-        model = self._model
-        allowed, extra = self._check_domains(domains)
-        truths, atom_args = self._check_evidence(evidence, allowed)
-
-        if isinstance(queries, str):
-            queries = [queries]
-        qset: set[str] = set()
-        qpreds: set[str] = set()
-        qatoms: set[str] = set()
-        for q in queries:
-            if isinstance(q, str) and _PREDNAME_RE.match(q.strip()):
-                name = q.strip()
-                if name not in model.preds:
-                    raise MLNInputError(
-                        f"query {q!r}: unknown predicate "
-                        f"(declared: {', '.join(sorted(model.preds))})"
-                    )
-                qset.add(name)
-            else:
-                _, name, args = self._parse_ground(q, allowed, negation_ok=False)
-                atom = f"{name}({','.join(args)})"
-                qset.add(atom)
-                qatoms.add(atom)
-            if name not in model.used_preds:
-                raise MLNInputError(
-                    f"query {q!r}: predicate {name!r} occurs in no formula, so the MLN says "
-                    "nothing about it (pracmln drops it)"
-                )
-            empty = [d for d in model.preds[name].argdoms if not allowed.get(d)]
-            if empty:
-                raise MLNInputError(
-                    f"query {q!r}: domain(s) {', '.join(empty)} have no values; pass them in "
-                    "domains="
-                )
-            qpreds.add(name)
-        if not qset:
-            raise MLNInputError("queries: at least one query is needed")
-
-        req = _Request(
-            evidence=tuple(sorted(truths.items())),
-            queries=tuple(sorted(qset)),
-            extra_domains=tuple(sorted(extra.items())),
-            query_preds=frozenset(qpreds),
-            query_atoms=frozenset(qatoms),
-            atom_args=atom_args,
-        )
-        self._check_blocks(req)
-        return req
-
-    def _blocks(self, req: _Request) -> dict[tuple[str, tuple[str, ...]], list[tuple[str, bool]]]:
-        """Evidence by mutex block: (pred, args with '_' at the mutex) -> [(value, truth)]."""
-        blocks: dict[tuple[str, tuple[str, ...]], list[tuple[str, bool]]] = {}
-        for atom, truth in req.evidence:
-            name, args = req.atom_args[atom]
-            pred = self._model.preds[name]
-            if pred.mutex is None:
-                continue
-            key = (name, tuple("_" if i == pred.mutex else a for i, a in enumerate(args)))
-            blocks.setdefault(key, []).append((args[pred.mutex], truth))
-        return blocks
-
-    def _check_blocks(self, req: _Request) -> None:
-        full = self._full_domains(req)
-        for (name, args), entries in self._blocks(req).items():
-            pred = self._model.preds[name]
-            atom = f"{name}({','.join(args)})"
-            true = sorted(v for v, t in entries if t)
-            if len(true) > 1:
-                atoms = [
-                    f"{name}({','.join(v if i == pred.mutex else a for i, a in enumerate(args))})"
-                    for v in true
-                ]
-                raise MLNInputError(
-                    f"evidence: {' and '.join(atoms)} are both true, but {name} is mutex in "
-                    f"that argument (at most one value of {atom} can hold)"
-                )
-            n_false = sum(1 for _, t in entries if not t)
-            if not pred.soft and not true and n_false >= full[pred.argdoms[pred.mutex]]:
-                raise MLNInputError(
-                    f"evidence: every value of the mutex block {atom} is false; one must be true"
-                )
-
-    def _full_domains(self, req: _Request) -> dict[str, int]:
-        sizes = {d: len(v) for d, v in self._model.domains.items()}
-        for d, vals in req.extra_domains:
-            sizes[d] = sizes.get(d, 0) + len(vals)
-        return sizes
-
-    # ----------------------------------------------------------------------------------------
-    # planning
-    # ----------------------------------------------------------------------------------------
-
-    def _count_worlds(self, req: _Request) -> int:
-        """Possible worlds pracmln enumerates for this request (exact integer).
-
-        Mirrors pracmln with ``cw=True``: atoms of non-query binary predicates are fixed
-        (given or false); atoms of query predicates are free unless given; mutex blocks are
-        free (minus values given false) unless a value is given true, for non-query mutex
-        predicates too, since the closed-world assumption skips them. Predicates no formula
-        uses are dropped by pracmln and do not count.
-        """
-        sizes = self._full_domains(req)
-        blocks = self._blocks(req)
-        given: dict[str, int] = {}
-        for atom, _ in req.evidence:
-            name = req.atom_args[atom][0]
-            given[name] = given.get(name, 0) + 1
-        worlds = 1
-        for pred in self._model.preds.values():
-            if pred.name not in self._model.used_preds:
-                continue
-            if pred.mutex is None and pred.name not in req.query_preds:
-                continue
-            n_atoms = math.prod(sizes.get(d, 0) for d in pred.argdoms)
-            if n_atoms == 0:
-                continue
-            if pred.mutex is None:
-                worlds *= 2 ** (n_atoms - given.get(pred.name, 0))
-                continue
-            n_values = sizes.get(pred.argdoms[pred.mutex], 0)
-            n_blocks = n_atoms // n_values
-            open_size = n_values + (1 if pred.soft else 0)
-            seen = 0
-            for (name, _), entries in blocks.items():
-                if name != pred.name:
-                    continue
-                seen += 1
-                if any(t for _, t in entries):
-                    continue
-                worlds *= open_size - sum(1 for _, t in entries if not t)
-            worlds *= open_size ** (n_blocks - seen)
-        return worlds
-
-    def _method_for(self, n_worlds: int) -> Method:
-        return "enumeration" if n_worlds <= self.max_enumeration_worlds else "mc-sat"
+        self._results.clear()
 
     # ----------------------------------------------------------------------------------------
     # running pracmln
     # ----------------------------------------------------------------------------------------
 
+    def _method_for(self, n_worlds: int) -> Method:
+        return "enumeration" if n_worlds <= self.max_enumeration_worlds else "mc-sat"
+
     def _run_with_limit(
-        self, req: _Request, method: Method, n_worlds: int, start: float
+        self, req: Request, method: Method, n_worlds: int, start: float
     ) -> dict[str, float]:
         """Run the query in a worker thread so the caller gets control back at the limit.
 
         On timeout the worker's cancellation event is set; pracmln then raises
         QueryCancelled at its next checkpoint (per enumerated world, ground formula, MC-SAT
-        step or WalkSAT flip; typically well under a millisecond), the worker discards its
-        state and releases the pracmln lock. The worker is a daemon thread, so even a
-        computation stuck between checkpoints cannot block interpreter exit.
+        step or WalkSAT flip), the worker discards its state and releases the pracmln lock.
+        The worker is a daemon thread, so even a computation stuck between checkpoints cannot
+        block interpreter exit.
 
-        Why not a forked process: a fork costs ~2.6 ms here (vs ~0.04 ms for a thread), would
-        lose the materialisation cache built in the child, and forking a multi-threaded
-        server process (the API runs under uvicorn) risks deadlocks on locks held by other
-        threads at fork time.
+        Why not a forked process: a fork costs far more than a thread, would lose the
+        materialisation cache built in the child, and forking a multi-threaded server process
+        (the API runs under uvicorn) risks deadlocks on locks held by other threads at fork
+        time.
         """
         limit = self.time_limit_s
         deadline = None if limit is None else start + limit
         remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
-        if not pc.PRACMLN_LOCK.acquire(timeout=-1 if remaining is None else remaining):
+        if not pq.PRACMLN_LOCK.acquire(timeout=-1 if remaining is None else remaining):
             raise InferenceTimeout(limit or 0.0, method, n_worlds, waited_for_lock=True)
         cancel = threading.Event()
         box: dict[str, Any] = {}
 
         def work() -> None:
             try:
-                with pc.cancellation(cancel):
+                with pq.cancellation(cancel):
                     box["result"] = self._run_pracmln(req, method)
-            except pc.QueryCancelled:
+            except pq.QueryCancelled:
                 box["cancelled"] = True
             except BaseException as exc:  # noqa: BLE001 - handed to the caller's thread
                 box["error"] = exc
             finally:
-                pc.PRACMLN_LOCK.release()
+                pq.PRACMLN_LOCK.release()
 
         worker = threading.Thread(target=work, name="mln-query", daemon=True)
         worker.start()
@@ -679,218 +360,36 @@ class MLNEngine:
             raise InferenceTimeout(limit or 0.0, method, n_worlds, waited_for_lock=False)
         if "error" in box:
             error = box["error"]
-            if isinstance(error, pc.SatisfiabilityException):
+            if isinstance(error, pq.SatisfiabilityException):
                 raise MLNInputError(
                     f"evidence contradicts the MLN's hard formulas: {error}"
                 ) from error
             raise error
-        return box["result"]
+        marginals: dict[str, float] = box["result"]
+        return marginals
 
-    def _run_pracmln(self, req: _Request, method: Method) -> dict[str, float]:
+    def _run_pracmln(self, req: Request, method: Method) -> dict[str, float]:
         """One inference on pracmln's network (compiled when exact and possible); caller holds
         PRACMLN_LOCK."""
-        materialized = self._materialized(req.extra_domains)
+        materialized = self._materialized.get(req.extra_domains)
         if method == "enumeration" and self.compiled and materialized.network is not None:
-            answer = materialized.network.marginals(
-                req.evidence, req.query_preds,
-                lambda atom: atom.split("(", 1)[0] in req.queries or atom in req.query_atoms)
+            answer = materialized.network.marginals(req.evidence, req.query_preds, req.wants)
             if answer is not None:
                 return dict(sorted(answer.items()))
-        db = _database(self._model.mln, req.extra_domains, req.evidence)
+        db = self.model.database(req.extra_domains, req.evidence)
         # Seeded before grounding too: pracmln shuffles formulas into batches when grounding.
-        pc.seed(self.seed)
+        pq.seed(self.seed)
         mrf = materialized.mln.ground(db)
-        pc.checkpoint()
+        pq.checkpoint()
         queries = list(req.queries)
         if method == "enumeration":
-            inference = pc.EnumerationAsk(mrf, queries, cw=True, multicore=False, verbose=False)
+            inference = pq.EnumerationAsk(mrf, queries, cw=True, multicore=False, verbose=False)
         else:
-            inference = pc.MCSAT(
+            inference = pq.MCSAT(
                 mrf, queries, cw=True, multicore=False, verbose=False,
                 maxsteps=self.mcsat_max_steps, chains=1, rndseed=self.seed,
             )
-            pc.check_hard_constraints(inference.mrf)
+            pq.check_hard_constraints(inference.mrf)
         results = inference.run().results
-        marginals: dict[str, float] = {}
-        for atom, p in results.items():
-            name = atom.split("(", 1)[0]
-            if name in req.queries or atom in req.query_atoms:
-                marginals[str(atom)] = float(p)
+        marginals = {str(atom): float(p) for atom, p in results.items() if req.wants(atom)}
         return dict(sorted(marginals.items()))
-
-    def _materialized(self, extra_domains: tuple[tuple[str, tuple[str, ...]], ...]
-                      ) -> _Materialized:
-        """The MLN materialised for these domains (caller holds PRACMLN_LOCK).
-
-        Materialising (copying the MLN and expanding formula templates) costs about a third
-        of a small query and depends only on the domains, since every evidence constant is
-        already in the MLN's domains or in `extra_domains`. pracmln changes weights in place
-        while it runs (MC-SAT negates negative ones and restores them only on success), so
-        the weights are reset from a snapshot before every use.
-        """
-        entry = self._materialized_cache.get(extra_domains)
-        if entry is None:
-            entry = _Materialized(self._model.mln, _database(self._model.mln, extra_domains))
-            self._materialized_cache[extra_domains] = entry
-            while len(self._materialized_cache) > _MATERIALIZED_CACHE_SIZE:
-                self._materialized_cache.popitem(last=False)
-        else:
-            self._materialized_cache.move_to_end(extra_domains)
-        entry.mln.weights = list(entry.weights)
-        return entry
-
-    # ----------------------------------------------------------------------------------------
-    # cache
-    # ----------------------------------------------------------------------------------------
-
-    def _cache_get(self, key: tuple[Any, ...]) -> InferenceResult | None:
-        with self._cache_lock:
-            result = self._cache.get(key)
-            if result is None:
-                self._misses += 1
-                return None
-            self._cache.move_to_end(key)
-            self._hits += 1
-            return result
-
-    def _remember_key(self, raw: tuple[Any, ...], key: tuple[Any, ...]) -> None:
-        if self.cache_size == 0:
-            return
-        with self._cache_lock:
-            self._canonical_keys[raw] = key
-            while len(self._canonical_keys) > self.cache_size:
-                self._canonical_keys.popitem(last=False)
-
-    def _cache_put(self, key: tuple[Any, ...], result: InferenceResult) -> None:
-        if self.cache_size == 0:
-            return
-        with self._cache_lock:
-            self._cache[key] = result
-            self._cache.move_to_end(key)
-            while len(self._cache) > self.cache_size:
-                self._cache.popitem(last=False)
-
-
-# --------------------------------------------------------------------------------------------
-# weight learning
-# --------------------------------------------------------------------------------------------
-
-
-def _read_template(template: str | os.PathLike[str]) -> tuple[str, str]:
-    """(text, search path). Path objects and one-line strings ending in ``.mln`` are files."""
-    if isinstance(template, os.PathLike) or (
-        isinstance(template, str) and "\n" not in template and template.strip().endswith(".mln")
-    ):
-        p = Path(template)
-        try:
-            return p.read_text(encoding="utf-8"), str(p.parent)
-        except OSError as exc:
-            raise MLNInputError(f"cannot read MLN template {p}: {exc}") from exc
-    return str(template), "."
-
-
-def learn_weights(
-    template: str | os.PathLike[str],
-    databases: Sequence[Iterable[str]],
-    domains: Mapping[str, Sequence[str]] | None = None,
-    method: str = "BPLL",
-    *,
-    grammar: str = "StandardGrammar",
-    logic: str = "FirstOrderLogic",
-    seed: int = 0,
-    naive: bool = False,
-    **opts: Any,
-) -> str:
-    """Learn the weights of `template`'s formulas from training databases.
-
-    Each database is the list of *true* ground literals of one training example (query
-    predicates included); everything else is false (closed world). Literals are checked like
-    evidence: a constant must be in the template's domain or in `domains` (used for every
-    database). Soft formulas get learned weights; their weight in the template (``0``, a
-    number, or the placeholder ``?``) is ignored unless ``use_init_weights=True``. Hard
-    formulas (ending in ``.``) and ``#fixweight`` formulas are kept.
-
-    `method` is one of :data:`LEARNING_METHODS`; discriminative ones (``DBPLL_CG``, ``DPLL``)
-    need ``qpreds=[...]``. Other `opts` go to pracmln's learner (e.g. ``prior_stdev=2.0`` for
-    a Gaussian prior, which keeps weights finite when a formula holds in every database;
-    ``maxiter``; ``gtol``). Deterministic for a given `seed`. Equal databases are grounded
-    once and counted (the same objective); ``naive=True`` learns the way pracmln's
-    documentation does, ``MLN.learn`` over every database, for benchmarks and tests.
-
-    Returns pracmln ``.mln`` text, with a header comment, that :class:`MLNEngine` loads.
-    """
-    method_id = method.upper().replace("-", "_")
-    if method_id not in LEARNING_METHODS:
-        raise MLNInputError(
-            f"learning method {method!r} is not supported (use one of "
-            f"{', '.join(LEARNING_METHODS)}; CLL/DCLL crash in pracmln 1.2.4)"
-        )
-    if method_id in _DISCRIMINATIVE and not opts.get("qpreds"):
-        raise MLNInputError(f"learning method {method_id} is discriminative: pass qpreds=[...]")
-    databases = [list(db) if not isinstance(db, str) else [db] for db in databases]
-    if not databases:
-        raise MLNInputError("learn_weights: at least one training database is needed")
-    text, searchpath = _read_template(template)
-    text = _PLACEHOLDER_RE.sub(r"\g<1>0", text)
-
-    # The engine's validator checks the literals; its MLN is also the one we learn on.
-    engine = MLNEngine(text, grammar=grammar, logic=logic, searchpath=searchpath, cache_size=0)
-    model = engine._model
-    allowed, _ = engine._check_domains(domains)
-    checked: list[list[str]] = []
-    for i, lits in enumerate(databases):
-        try:
-            truths, _ = engine._check_evidence(lits, allowed)
-        except MLNInputError as exc:
-            raise MLNInputError(f"database {i}: {exc}") from exc
-        if not all(truths.values()):
-            raise MLNInputError(
-                f"database {i}: lists true literals only (closed world); found a negated one"
-            )
-        checked.append(sorted(truths))
-    for p in opts.get("qpreds", []):
-        if p not in model.preds:
-            raise MLNInputError(f"qpreds: unknown predicate {p!r}")
-
-    params = {"multicore": False, "verbose": False, **opts}
-    extra = {d: list(v) for d, v in (domains or {}).items()}
-    # Qualitative abstraction makes training databases repeat: each distinct one is grounded
-    # once and counted as often as it occurs (the same objective, see pracmln_compat).
-    distinct = Counter(map(tuple, checked))
-    groups = [(lits, 1) for lits in checked] if naive else list(distinct.items())
-    with pc.PRACMLN_LOCK:
-        dbs = []
-        for lits, _ in groups:
-            db = pc.Database(model.mln)
-            if extra:
-                db.domain(extra)
-            for atom in lits:
-                db.add(atom, 1)
-            dbs.append(db)
-        pc.seed(seed)
-        try:
-            method_class = pc.LearningMethods.clazz(method_id)
-            learned = (model.mln.learn(dbs, method_class, **params) if naive else
-                       pc.learn_counted(model.mln, dbs, [n for _, n in groups], method_class,
-                                        **params))
-        except pc.QueryCancelled:
-            raise
-        except Exception as exc:
-            raise MLNInputError(f"pracmln {method_id} learning failed: {exc}") from exc
-        buf = io.StringIO()
-        learned.write(buf, color=False)
-    body = buf.getvalue()
-    # materialize() drops predicates no formula mentions; keep their declarations so that
-    # evidence written for the template still loads.
-    missing = [p for p in model.preds.values() if p.name not in learned.prednames]
-    if missing:
-        decls = "\n".join(f"{n}({','.join(a)})" for n, a in
-                          ((p.name, engine.predicates[p.name]) for p in missing))
-        body = body.replace("// formulas\n", f"{decls}\n\n// formulas\n", 1)
-    body = re.sub(r"\n{3,}", "\n\n", body)
-    header = (
-        f"// Learned by service.advisor.mln_engine.learn_weights: method={method_id}, "
-        f"databases={len(checked)} ({len(distinct)} distinct), pracmln {pc.PRACMLN_VERSION}, "
-        f"seed={seed}\n"
-    )
-    return header + body

@@ -23,7 +23,7 @@ from pathlib import Path
 
 from mln_rules import RULES_DIR
 from service.advisor import mln_evidence as ev
-from service.advisor.mln_engine import learn_weights
+from service.advisor.mln_learning import learn_weights
 from service.demonstration import Demonstration, RelationFrame
 from service.scae import summary as _summary
 from service.scae.engine import DEFAULT_MIN_DURATION
