@@ -17,6 +17,7 @@ from collections import OrderedDict
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -52,7 +53,7 @@ class ActionAdvice:
     def action(self) -> str:
         return max(self.action_marginals, key=self.action_marginals.__getitem__)
 
-    def copy(self, **changes: object) -> ActionAdvice:
+    def copy(self, **changes: Any) -> ActionAdvice:
         """A copy with its own marginal dicts (cached advices are shared; callers may change
         what they get)."""
         return replace(self, action_marginals=dict(self.action_marginals),
@@ -163,7 +164,8 @@ class Advisor:
                 )
             engines.append(MLNEngine.from_file(path, time_limit_s=time_limit_s,
                                                cache_size=cache_size))
-        return cls(ontology or OntologyKB.load(extra_owl), *engines)
+        action, affordance = engines
+        return cls(ontology or OntologyKB.load(extra_owl), action, affordance)
 
     # -- As ---------------------------------------------------------------------------------
     def state_advice(self, unit: str = "m") -> StateAdvice:

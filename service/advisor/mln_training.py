@@ -72,7 +72,7 @@ def _relations(
 def _labelled(demo: Demonstration, start: int, end: int):
     """The labelled segment overlapping frames [start, end] most (None if none does)."""
     best, overlap = None, 0
-    for seg in demo.segments:
+    for seg in demo.segments or ():
         n = min(end, seg.end) - max(start, seg.start) + 1
         if n > overlap:
             best, overlap = seg, n
@@ -106,7 +106,8 @@ def training_set(
             spans = segment_spans(tracks, min_duration)
             chains.append((spans, [_labelled(demo, start, end) for start, end in spans]))
         if states in ("labelled", "both"):
-            chains.append(([(seg.start, seg.end) for seg in demo.segments], demo.segments))
+            segments = demo.segments or []
+            chains.append(([(seg.start, seg.end) for seg in segments], segments))
         for spans, labels in chains:
             previous = None
             for seg, summary in zip(labels, span_summaries(tracks, spans), strict=True):

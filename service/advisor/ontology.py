@@ -29,6 +29,7 @@ import time
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, cast
 
 import owlready2
 import rdflib
@@ -259,7 +260,7 @@ class OntologyKB:
         except KeyError:
             raise UnknownObjectType(object_type, self._objects) from None
 
-    def __contains__(self, object_type: object) -> bool:
+    def __contains__(self, object_type: Any) -> bool:
         return object_type in self._objects
 
     def sparql(self, query: str) -> list[dict[str, str]]:
@@ -286,7 +287,9 @@ class OntologyKB:
                 raise ValueError(f"only SELECT and ASK queries are supported, got {result.type}")
             names = [str(var) for var in result.vars or ()]
             return [
-                {name: str(value) for name, value in zip(names, row, strict=True)
+                # a SELECT result's rows are ResultRows (rdflib's type covers ASK, CONSTRUCT too)
+                {name: str(value)
+                 for name, value in zip(names, cast(Iterable[Any], row), strict=True)
                  if value is not None}
                 for row in result
             ]
