@@ -16,6 +16,7 @@ import time
 from collections import OrderedDict
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 from irl import advice
 from mln_rules import RULES_DIR
@@ -110,7 +111,8 @@ class Advisor:
                 )
             engines.append(MLNEngine.from_file(path, time_limit_s=time_limit_s,
                                                cache_size=cache_size))
-        return cls(ontology or OntologyKB.load(extra_owl), *engines)
+        action, affordance = engines
+        return cls(ontology or OntologyKB.load(extra_owl), action, affordance)
 
     # -- As ---------------------------------------------------------------------------------
     def state_advice(self, unit: str = "m") -> StateAdvice:
