@@ -16,7 +16,6 @@ import time
 from collections import OrderedDict
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
 
 from irl import advice
 from mln_rules import RULES_DIR
