@@ -41,6 +41,7 @@ from pathlib import Path
 from typing import Any, Literal, NamedTuple
 
 from service.advisor import pracmln_compat as pc
+from service.errors import InferenceTimeout
 
 __all__ = [
     "CacheInfo",
@@ -72,25 +73,6 @@ _PLACEHOLDER_RE = re.compile(r"^(\s*)\?(?=\s)", re.MULTILINE)
 
 class MLNInputError(ValueError):
     """Evidence, queries, domains or an MLN text that cannot be used; the message says why."""
-
-
-class InferenceTimeout(TimeoutError):
-    """A query did not finish within the engine's ``time_limit_s``."""
-
-    def __init__(self, limit_s: float, method: Method, n_worlds: int, waited_for_lock: bool):
-        self.limit_s = limit_s
-        self.method = method
-        self.n_worlds = n_worlds
-        what = (
-            "was still waiting for another pracmln query to finish"
-            if waited_for_lock
-            else f"did not finish ({method} over {_fmt_worlds(n_worlds)} possible worlds)"
-        )
-        super().__init__(
-            f"MLN query exceeded the time limit of {limit_s:g} s: it {what}. "
-            "Raise time_limit_s, or reduce the query (fewer query atoms, more evidence, smaller "
-            "domains; for MC-SAT also a lower mcsat_max_steps)."
-        )
 
 
 @dataclass(frozen=True)
@@ -141,10 +123,6 @@ class _Request:
     @property
     def key(self) -> tuple[Any, ...]:
         return (self.evidence, self.queries, self.extra_domains)
-
-
-def _fmt_worlds(n: int) -> str:
-    return str(n) if n < 10**7 else f"~10^{math.log10(n):.0f}"
 
 
 def _parse_mln(text: str, grammar: str, logic: str, searchpath: str) -> Any:

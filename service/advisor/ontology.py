@@ -26,7 +26,7 @@ import re
 import shutil
 import threading
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -35,6 +35,7 @@ import rdflib
 from rdflib.namespace import OWL, RDF, RDFS, XSD
 
 from ontology import OPRO_NAMESPACE, OPRO_PATH
+from service.errors import UnknownObjectType
 from service.vocabulary import AFFORDANCES, normalise_affordance
 
 __all__ = ["ObjectKnowledge", "OntologyKB", "UnknownObjectType", "PART_ATTACHMENTS"]
@@ -126,21 +127,6 @@ class ObjectKnowledge:
         out.extend(("part", f"{name}:{kind}") for name, kind in sorted(self.parts.items()))
         out.extend(("class", name) for name in sorted(self.classes))
         return out
-
-
-class UnknownObjectType(KeyError):
-    """Raised for an object type that no loaded ontology file describes."""
-
-    def __init__(self, object_type: str, known: Iterable[str]) -> None:
-        self.object_type = object_type
-        self.known = sorted(known)
-        super().__init__(
-            f"unknown object type {object_type!r}; known types: {', '.join(self.known)}"
-        )
-
-    def __str__(self) -> str:
-        # KeyError.__str__ would repr() the message and wrap it in quotes.
-        return str(self.args[0])
 
 
 class OntologyKB:
