@@ -10,8 +10,10 @@ install:
 	$(BIN)/pip install --quiet --upgrade pip setuptools wheel
 	bash tools/install_pracmln.sh $(VENV)
 	$(BIN)/pip install --quiet -e '.[dev]'
-	# the generated client declares httpx<0.29 but works with the service's httpx
+	# the generated client (a remote Advisor calls through it; see pyproject.toml) declares
+	# httpx<0.29 but works with the service's httpx
 	$(BIN)/pip install --quiet --no-deps ./clients/python
+	$(BIN)/python -c "import service.api.remote_advisor"
 	@if command -v npm >/dev/null; then npm ci --prefix clients/typescript --no-audit --no-fund; \
 	 else echo "npm not found: the TypeScript client test will be skipped"; fi
 	@command -v java >/dev/null || { echo; echo "No Java runtime on PATH: HermiT (the OWL reasoner) needs one."; echo "Install it with:  sudo apt-get install default-jre-headless"; echo; exit 1; }

@@ -23,9 +23,11 @@ from fastapi.testclient import TestClient
 from mln_rules import RULES_DIR
 from service.advisor.mln_engine import InferenceTimeout
 from service.api import schemas
+from service.api.advisor_client import FairLock, InProcessAdvisor
 from service.api.app import create_app
-from service.api.backend import Backend, FairLock, InProcessAdvisor, RemoteAdvisor
+from service.api.backend import Backend
 from service.api.problems import PROBLEM_JSON, format_loc, json_pointer
+from service.api.remote_advisor import RemoteAdvisor
 from service.api.settings import Settings
 from service.api.store import ModelStore
 from service.cli import build_parser

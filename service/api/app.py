@@ -11,6 +11,7 @@ from __future__ import annotations
 import logging
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
+from typing import Any
 
 from fastapi import FastAPI
 
@@ -77,17 +78,19 @@ def _problem_media_types(app: FastAPI) -> None:
     ``application/json`` for a response declared with a model, which would be untrue."""
     generate = app.openapi
 
-    def openapi() -> dict:
-        if app.openapi_schema is None:
-            schema = generate()
+    def openapi() -> dict[str, Any]:
+        schema = app.openapi_schema
+        if schema is None:
+            schema = generate()  # the document FastAPI keeps as app.openapi_schema
             for operations in schema.get("paths", {}).values():
                 for operation in operations.values():
                     for response in operation.get("responses", {}).values():
                         content = response.get("content", {})
                         if problems.PROBLEM_JSON in content:
                             content.pop("application/json", None)
-        return app.openapi_schema
+        return schema
 
+    # replacing the method is how FastAPI documents customising the OpenAPI document
     app.openapi = openapi  # type: ignore[method-assign]
 
 

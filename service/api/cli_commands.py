@@ -173,7 +173,7 @@ def _recognize_local(body: dict, args: argparse.Namespace) -> tuple[int, dict]:
     try:
         # Synchronous start: waits for the Advisor and (only if missing) trains the default.
         backend.start(background=False)
-        return 200, backend.recognize(request).model_dump(mode="json")
+        return 200, backend.recognition.recognize(request).model_dump(mode="json")
     except Problem as exc:
         return exc.status, {"detail": exc.detail, **exc.extensions}
     except (ValueError, KeyError) as exc:

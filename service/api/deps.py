@@ -1,4 +1,4 @@
-"""FastAPI dependencies: the settings, the backend and the API-key checks.
+"""FastAPI dependencies: the settings, the backend and its services, the API-key checks.
 
 Writes (``POST``/``DELETE /models``) need ``X-API-Key`` equal to ``AFFIRL_API_KEY``; with no
 key configured they are refused with a problem that says how to enable them. Reads are open
@@ -15,6 +15,10 @@ from fastapi.security import APIKeyHeader
 
 from service.api.backend import Backend
 from service.api.problems import Forbidden, Unauthorized
+from service.api.services.advice import AdviceService
+from service.api.services.models import ModelService
+from service.api.services.recognition import RecognitionService
+from service.api.services.training import TrainingService
 from service.api.settings import Settings
 
 API_KEY_HEADER = "X-API-Key"
@@ -36,8 +40,28 @@ async def get_backend(request: Request) -> Backend:
     return request.app.state.backend
 
 
+async def get_recognition(request: Request) -> RecognitionService:
+    return request.app.state.backend.recognition
+
+
+async def get_advice(request: Request) -> AdviceService:
+    return request.app.state.backend.advice
+
+
+async def get_models(request: Request) -> ModelService:
+    return request.app.state.backend.models
+
+
+async def get_training(request: Request) -> TrainingService:
+    return request.app.state.backend.training
+
+
 SettingsDep = Annotated[Settings, Depends(get_settings)]
 BackendDep = Annotated[Backend, Depends(get_backend)]
+RecognitionDep = Annotated[RecognitionService, Depends(get_recognition)]
+AdviceDep = Annotated[AdviceService, Depends(get_advice)]
+ModelsDep = Annotated[ModelService, Depends(get_models)]
+TrainingDep = Annotated[TrainingService, Depends(get_training)]
 
 
 def _matches(given: str | None, *secrets: str | None) -> bool:

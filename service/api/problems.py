@@ -25,7 +25,7 @@ import logging
 import math
 import re
 import uuid
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 import anyio
@@ -37,8 +37,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.responses import JSONResponse, Response
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from service.advisor.mln_engine import InferenceTimeout
-from service.advisor.ontology import UnknownObjectType
+from service.errors import InferenceTimeout, UnknownObjectType
 
 if TYPE_CHECKING:
     from fastapi._compat import ModelField
@@ -121,8 +120,9 @@ def unknown(kind: str, name: str, known: Iterable[str], field: str | None = None
     known = sorted(known)
     listed = ", ".join(known) if known else "none"
     where = f"{field}: " if field else ""
+    extensions: dict[str, Any] = {"field": field} if field else {}
     return NotFound(f"{where}unknown {kind} {name!r}; known: {listed}", known=known,
-                    **({"field": field} if field else {}))
+                    **extensions)
 
 
 # --------------------------------------------------------------------------------------------
@@ -231,7 +231,7 @@ def _scalar_input(value: Any) -> Any:
 
 
 def field_errors(
-    errors: Iterable[dict[str, Any]], prefix: Sequence[str | int] = ()
+    errors: Iterable[Mapping[str, Any]], prefix: Sequence[str | int] = ()
 ) -> list[dict[str, Any]]:
     """pydantic error dicts -> ``{field, pointer, reason, type[, input]}`` (at most MAX_ERRORS).
 
@@ -480,11 +480,11 @@ class RequestGuard:
 
     def _too_large(self, size: int | None, instance: str | None) -> Response:
         what = f"is {size} bytes" if size is not None else "(sent without Content-Length) ran over"
+        extensions: dict[str, Any] = {"size": size} if size is not None else {}
         return problem_response(
             413, f"the request body {what}; the limit is {self.max_body} bytes "
                  "(AFFIRL_MAX_BODY)", title="Content too large", slug="too-large",
-            instance=instance,
-            limit=self.max_body, **({"size": size} if size is not None else {}),
+            instance=instance, limit=self.max_body, **extensions,
         )
 
 

@@ -42,10 +42,11 @@ def _timed(name: str, call: Callable, items: Sequence, rounds: int, warm_up: boo
 
 def in_process(backend: Backend, level: str, payloads: Sequence[bytes], rounds: int,
                state: str, warm_up: bool) -> Timing:
-    """``Backend.recognize`` on validated requests (what a route handler calls)."""
+    """``RecognitionService.recognize`` on validated requests (what the route handler
+    calls)."""
     requests = [s.RecognizeRequest.model_validate_json(p) for p in payloads]
-    return _timed(f"in-process {level} ({state})", backend.recognize, requests, rounds,
-                  warm_up)
+    return _timed(f"in-process {level} ({state})", backend.recognition.recognize, requests,
+                  rounds, warm_up)
 
 
 def over_http(server: LocalServer, level: str, payloads: Sequence[bytes], rounds: int,

@@ -6,7 +6,7 @@ from typing import Annotated
 
 from fastapi import APIRouter, Query
 
-from service.api.deps import BackendDep, ReadKey
+from service.api.deps import AdviceDep, ReadKey
 from service.api.problems import ProblemRoute
 from service.api.routers import problems
 from service.api.schemas import (
@@ -30,51 +30,51 @@ router = APIRouter(prefix="/advice", tags=["advice"], route_class=ProblemRoute,
 
 @router.post("/action", response_model=ActionAdviceResponse, responses=problems(404),
              summary="Action advice: MLN marginals of a segment's action and affordances")
-def action_advice(body: ActionAdviceRequest, backend: BackendDep) -> ActionAdviceResponse:
+def action_advice(body: ActionAdviceRequest, advice: AdviceDep) -> ActionAdviceResponse:
     """The base action of one segment and each object's affordance, as MLN marginals.
 
     Give the segment's objects (id -> type) and exactly one of: its per-frame QDC
     ``relations``, its metric ``frames`` (+ ``units``), or an SCAE ``summary``.
     """
-    return backend.action_advice(body)
+    return advice.action_advice(body)
 
 
 @router.get("/state", response_model=StateAdviceResponse,
             summary="State advice: the QDC vocabulary and region boundaries")
-def state_advice(backend: BackendDep) -> StateAdviceResponse:
+def state_advice(advice: AdviceDep) -> StateAdviceResponse:
     """The QDC relations, nearest first, and their upper bounds for every unit."""
-    return backend.state_advice()
+    return advice.state_advice()
 
 
 @router.post("/state", response_model=StateResponse,
              summary="Metric frames -> per-frame relations and symbolic segmentation")
-def state(body: StateRequest, backend: BackendDep) -> StateResponse:
+def state(body: StateRequest, advice: AdviceDep) -> StateResponse:
     """Abstract metric frames into QDC relations and segment them into symbolic states."""
-    return backend.state(body)
+    return advice.state(body)
 
 
 @router.post("/reward", response_model=RewardAdviceResponse, responses=problems(404),
              summary="Reward advice: one-shot initial reward weights")
-def reward_advice(body: RewardAdviceRequest, backend: BackendDep) -> RewardAdviceResponse:
+def reward_advice(body: RewardAdviceRequest, advice: AdviceDep) -> RewardAdviceResponse:
     """Initial reward weights for demonstrations of one intent, from the first trajectory.
 
     The learner's form sends an ``episode`` (the CA-MDP features along a trajectory).
     """
-    return backend.reward_advice(body)
+    return advice.reward_advice(body)
 
 
 @router.get("/intent", response_model=IntentAdviceResponse, responses=problems(404),
             summary="Intent advice of a model: AHP matrices, priorities, consistency")
 def intent_advice_of_model(
-    backend: BackendDep,
+    advice: AdviceDep,
     model: Annotated[ModelId, Query(description="model id")] = "default",
     level: Annotated[Level | None, Query(description="one level (default: all)")] = None,
 ) -> IntentAdviceResponse:
-    return backend.intent_advice_for(model, level)
+    return advice.intent_advice_for(model, level)
 
 
 @router.post("/intent", response_model=IntentAdviceOut,
              summary="Intent advice for given reward weights")
-def intent_advice(body: IntentAdviceRequest, backend: BackendDep) -> IntentAdviceOut:
+def intent_advice(body: IntentAdviceRequest, advice: AdviceDep) -> IntentAdviceOut:
     """Saaty pairwise comparisons of intents under each criterion, from their weights."""
-    return backend.intent_advice(body)
+    return advice.intent_advice(body)

@@ -6,7 +6,7 @@ from typing import Annotated
 
 from fastapi import APIRouter, Path
 
-from service.api.deps import BackendDep, ReadKey
+from service.api.deps import ReadKey, TrainingDep
 from service.api.problems import ProblemRoute
 from service.api.routers import problems
 from service.api.schemas import JobOut
@@ -16,7 +16,7 @@ router = APIRouter(prefix="/jobs", tags=["models"], route_class=ProblemRoute,
 
 
 @router.get("/{job_id}", response_model=JobOut, summary="State, progress and error of a job")
-def job(job_id: Annotated[str, Path(max_length=64)], backend: BackendDep) -> JobOut:
+def job(job_id: Annotated[str, Path(max_length=64)], training: TrainingDep) -> JobOut:
     """``queued`` -> ``running`` -> ``succeeded`` (``result`` links the model) or ``failed``
     (``error`` is a problem document)."""
-    return backend.job(job_id).out()
+    return training.job(job_id)

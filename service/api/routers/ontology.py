@@ -6,7 +6,7 @@ from typing import Annotated
 
 from fastapi import APIRouter, Path
 
-from service.api.deps import BackendDep, ReadKey
+from service.api.deps import AdviceDep, ReadKey
 from service.api.problems import ProblemRoute
 from service.api.routers import problems
 from service.api.schemas import ObjectKnowledgeOut, ObjectTypes
@@ -16,14 +16,14 @@ router = APIRouter(prefix="/ontology", tags=["ontology"], route_class=ProblemRou
 
 
 @router.get("/objects", response_model=ObjectTypes, summary="Known object types")
-def object_types(backend: BackendDep) -> ObjectTypes:
-    return backend.object_types()
+def object_types(advice: AdviceDep) -> ObjectTypes:
+    return advice.object_types()
 
 
 @router.get("/objects/{object_type}", response_model=ObjectKnowledgeOut,
             responses=problems(404, 422), summary="Properties and classes of an object type")
 def object_knowledge(
-    object_type: Annotated[str, Path(max_length=64)], backend: BackendDep
+    object_type: Annotated[str, Path(max_length=64)], advice: AdviceDep
 ) -> ObjectKnowledgeOut:
     """O-PrO's values, parts, told and inferred classes, and the affordances they offer."""
-    return backend.object_knowledge(object_type)
+    return advice.object_knowledge(object_type)

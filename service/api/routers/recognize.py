@@ -6,7 +6,7 @@ from typing import Annotated
 
 from fastapi import APIRouter, Query
 
-from service.api.deps import BackendDep, ReadKey
+from service.api.deps import ReadKey, RecognitionDep
 from service.api.problems import ProblemRoute
 from service.api.routers import problems
 from service.api.schemas import Level, Method, ModelId, RecognizeRequest, RecognizeResponse
@@ -19,7 +19,7 @@ router = APIRouter(tags=["recognition"], route_class=ProblemRoute, dependencies=
              summary="Recognise the intent of a demonstration")
 def recognize(
     body: RecognizeRequest,
-    backend: BackendDep,
+    recognition: RecognitionDep,
     model: Annotated[ModelId | None, Query(description="used when the body has none")] = None,
     method: Annotated[Method | None, Query(description="used when the body has none")] = None,
     level: Annotated[Level | None, Query(description="used when the body has none")] = None,
@@ -33,4 +33,4 @@ def recognize(
     options = {"model": model, "method": method, "level": level}
     missing = {k: v for k, v in options.items() if v is not None and getattr(body, k) is None}
     # Sync handler on purpose: the work is CPU-bound and runs in FastAPI's thread pool.
-    return backend.recognize(body.model_copy(update=missing) if missing else body)
+    return recognition.recognize(body.model_copy(update=missing) if missing else body)

@@ -1,0 +1,176 @@
+"""The Advisor's advices over HTTP (state, action, reward, intent) and its ontology."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from types import SimpleNamespace
+from typing import Any
+
+import numpy as np
+from pydantic import ValidationError
+
+from service.api import mappers
+from service.api import schemas as s
+from service.api.problems import InvalidInput, format_loc, invalid_from, unknown
+from service.api.services.context import ServiceContext
+from service.api.services.models import ModelService
+from service.demonstration import Demonstration, RelationFrame
+from service.episodes import FeatureSpace, build_episodes, fit_layout
+from service.scae.engine import SCAE
+from service.scae.qdc import abstract_frames
+from service.scae.summary import ObjectSummary, RelationTracks, SegmentSummary, summarise
+from service.scae.trajectory import LEVELS, SymbolicTrajectory
+from service.vocabulary import ACTIONS, QDC, normalise_action
+
+
+class AdviceService:
+    def __init__(self, context: ServiceContext, models: ModelService) -> None:
+        self.context = context
+        self.models = models
+
+    def _advice_demo(self, objects: Mapping[str, str], **parts: Any) -> Demonstration:
+        """The request's objects and frames as a demonstration, for its consistency checks
+        (pair entities, increasing frame numbers, object ids)."""
+        checks = self.context.checks
+        checks.object_count(objects)
+        for part, items in parts.items():
+            if isinstance(items, list):
+                checks.frame_count(len(items), part, part)
+        try:
+            return Demonstration.model_validate(
+                {"id": "advice", "objects": [{"id": o, "type": t} for o, t in objects.items()],
+                 **parts})
+        except ValidationError as exc:
+            raise invalid_from(exc) from None
+
+    # -- /advice/action ----------------------------------------------------------------------
+    def action_advice(self, req: s.ActionAdviceRequest) -> s.ActionAdviceResponse:
+        ctx = self.context
+        previous = req.previous_action
+        if previous is not None:
+            previous = normalise_action(previous)
+            if previous not in ACTIONS:
+                raise InvalidInput(f"previous_action: unknown action {previous!r}; expected "
+                                   f"one of {', '.join(ACTIONS)}")
+        objects = dict(req.objects)
+        if req.summary is not None:
+            ctx.checks.object_count(objects)
+            if set(req.summary.objects) != set(objects):
+                raise InvalidInput("summary.objects must summarise exactly the objects "
+                                   f"({', '.join(objects)})")
+            if req.summary.end < req.summary.start:
+                raise InvalidInput("summary: end is before start")
+            summary = SegmentSummary(req.summary.start, req.summary.end, {
+                o: ObjectSummary(**req.summary.objects[o].model_dump()) for o in objects})
+        else:
+            if req.relations is not None:
+                demo = self._advice_demo(objects, relations=list(req.relations))
+                relations: list[RelationFrame] = list(demo.relations or [])
+            else:
+                demo = self._advice_demo(objects, frames=list(req.frames or []),
+                                         units=req.units)
+                boundaries = ctx.advisor.state_advice(req.units).boundaries
+                relations = abstract_frames(demo.frames or [], demo.object_ids, boundaries)
+            summary = summarise(RelationTracks.from_relations(relations, list(objects)))
+        ctx.checks.types(objects, [format_loc(("objects", o)) for o in objects])
+        advice = ctx.advisor.action_advice(objects, summary, previous)
+        return mappers.action_advice_out(advice, summary)
+
+    # -- /advice/state -----------------------------------------------------------------------
+    def state_advice(self) -> s.StateAdviceResponse:
+        units = self.context.advisor.state_units()
+        vocabulary = list(next(iter(units.values())).vocabulary) if units else list(QDC)
+        return mappers.state_advice_out(units, vocabulary)
+
+    def state(self, req: s.StateRequest) -> s.StateResponse:
+        demo = self._advice_demo(dict(req.objects), frames=list(req.frames), units=req.units)
+        boundaries = self.context.advisor.state_advice(req.units).boundaries
+        relations = abstract_frames(demo.frames or [], demo.object_ids, boundaries)
+        spans = SCAE(min_duration=req.min_duration).segment(demo, relations)
+        return s.StateResponse(units=req.units, boundaries=mappers.boundaries_out(boundaries),
+                               relations=relations,
+                               segments=[s.Span(start=a, end=b) for a, b in spans])
+
+    # -- /advice/reward ----------------------------------------------------------------------
+    def reward_advice(self, req: s.RewardAdviceRequest) -> s.RewardAdviceResponse:
+        ctx = self.context
+        if req.episode is not None:
+            return self._reward_from_episode(req.episode, req.unsought)
+        demos = list(req.demonstrations or [])
+        intents = sorted({d.intent for d in demos if d.intent})
+        if len(intents) > 1:
+            raise InvalidInput(f"the reward advice is for demonstrations of one intent; these "
+                               f"are labelled {', '.join(intents)}")
+        trajectories: list[SymbolicTrajectory] = []
+        for i, demo in enumerate(demos):
+            where = f"demonstrations[{i}]"
+            ctx.checks.limits(demo, where)
+            level = req.level or SCAE.best_level(demo)
+            if level != "symbolic":
+                ctx.checks.object_types(demo, where)
+                demo = demo.without_labels()
+            trajectories.append(ctx.scae.trajectory(demo, level))
+        space, keys = fit_layout(trajectories, FeatureSpace())
+        episodes = build_episodes(trajectories, space, keys=keys)
+        walks = [d for d in episodes.demos if d]
+        if not walks:
+            raise InvalidInput("no demonstration gave a trajectory with steps")
+        w0 = ctx.advisor.reward_advice(episodes.mdp, walks[0], req.unsought)
+        return s.RewardAdviceResponse(weights=dict(zip(space.names, w0.tolist(), strict=True)),
+                                      demonstrations=len(demos), steps=len(walks[0]))
+
+    def _reward_from_episode(self, episode: s.Episode, unsought: float) -> s.RewardAdviceResponse:
+        n_features = len(episode.feature_names)
+        if len(set(episode.feature_names)) != n_features:
+            raise InvalidInput("episode.feature_names has duplicates")
+        self.context.checks.frame_count(len(episode.steps), "episode.steps", "steps")
+        n_actions = len(episode.steps[0].features)
+        for t, step in enumerate(episode.steps):
+            if len(step.features) != n_actions:
+                raise InvalidInput(f"episode.steps[{t}].features has {len(step.features)} "
+                                   f"actions; steps[0] has {n_actions}")
+            if step.action >= n_actions:
+                raise InvalidInput(f"episode.steps[{t}].action {step.action} is not one of "
+                                   f"the {n_actions} actions")
+            bad = next((a for a, row in enumerate(step.features) if len(row) != n_features),
+                       None)
+            if bad is not None:
+                raise InvalidInput(f"episode.steps[{t}].features[{bad}] does not have one value "
+                                   f"per feature ({n_features})")
+        # The steps' states, each once per step, form a CA-MDP just large enough for the
+        # advice, which reads only the features of the trajectory's states.
+        features = np.array([step.features for step in episode.steps], dtype=float)
+        mdp = SimpleNamespace(features=features)
+        walk = [(t, step.action) for t, step in enumerate(episode.steps)]
+        w0 = self.context.advisor.reward_advice(
+            mdp, walk, unsought)  # type: ignore[arg-type]  # only mdp.features is read
+        return s.RewardAdviceResponse(
+            weights=dict(zip(episode.feature_names, w0.tolist(), strict=True)),
+            demonstrations=1, steps=len(walk))
+
+    # -- /advice/intent ----------------------------------------------------------------------
+    def intent_advice_for(self, model_id: str, level: str | None) -> s.IntentAdviceResponse:
+        m = self.models.get(model_id, "model")
+        if level is not None and level not in m.recognizers:
+            raise unknown(f"level of model {m.id!r}", level, m.recognizers, "level")
+        levels = [level] if level else [lv for lv in LEVELS if lv in m.recognizers]
+        advisor = self.context.advisor
+        out = {lv: s.IntentAdviceOut(**advisor.intent_advice(
+            m.recognizers[lv].weights_, m.recognizers[lv].feature_names_)) for lv in levels}
+        return s.IntentAdviceResponse(model=m.id, levels=out)
+
+    def intent_advice(self, req: s.IntentAdviceRequest) -> s.IntentAdviceOut:
+        if len(set(req.criteria)) != len(req.criteria):
+            raise InvalidInput("criteria has duplicates")
+        weights = {i: np.asarray(w, dtype=float) for i, w in req.weights.items()}
+        return s.IntentAdviceOut(**self.context.advisor.intent_advice(weights, req.criteria))
+
+    # -- /ontology ---------------------------------------------------------------------------
+    def object_types(self) -> s.ObjectTypes:
+        advisor = self.context.advisor
+        status = advisor.status()
+        reasoned = bool(status.get("ontology", {}).get("reasoned", status.get("ready")))
+        return s.ObjectTypes(types=advisor.object_types(), reasoned=reasoned)
+
+    def object_knowledge(self, object_type: str) -> s.ObjectKnowledgeOut:
+        return s.ObjectKnowledgeOut(**self.context.advisor.object_knowledge(object_type))

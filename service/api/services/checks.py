@@ -1,0 +1,60 @@
+"""The request checks the services share: size limits (413) and object types (404)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+from service.api.advisor_client import AdvisorClient
+from service.api.problems import PayloadTooLarge, Unavailable, unknown
+from service.api.settings import Settings
+from service.demonstration import Demonstration
+
+
+class RequestChecks:
+    """Checks of what a request asks for against the settings' limits and the Advisor's
+    ontology, each raising the problem that answers it."""
+
+    def __init__(self, settings: Settings, advisor: AdvisorClient) -> None:
+        self.settings = settings
+        self.advisor = advisor
+
+    def limits(self, demo: Demonstration, where: str) -> None:
+        """413 for a demonstration over the frame or object limits."""
+        self.count(len(demo.objects), self.settings.max_objects, f"{where}.objects",
+                   "objects", "AFFIRL_MAX_OBJECTS")
+        for part in ("frames", "relations", "segments"):
+            items = getattr(demo, part) or []
+            self.frame_count(len(items), f"{where}.{part}", part)
+
+    def object_count(self, objects: Mapping[str, str]) -> None:
+        """413 for more objects than AFFIRL_MAX_OBJECTS."""
+        self.count(len(objects), self.settings.max_objects, "objects", "objects",
+                   "AFFIRL_MAX_OBJECTS")
+
+    def frame_count(self, n: int, field: str, what: str) -> None:
+        """413 for more frames (relations, segments, steps) than AFFIRL_MAX_FRAMES."""
+        self.count(n, self.settings.max_frames, field, what, "AFFIRL_MAX_FRAMES")
+
+    @staticmethod
+    def count(n: int, limit: int, field: str, what: str, variable: str) -> None:
+        if n > limit:
+            raise PayloadTooLarge(f"{field} has {n} {what}; the limit is {limit} ({variable})",
+                                  limit=limit, size=n, field=field)
+
+    def object_types(self, demo: Demonstration, where: str) -> None:
+        self.types(demo.object_types, [f"{where}.objects[{i}].type"
+                                       for i in range(len(demo.objects))])
+
+    def types(self, objects: Mapping[str, str], fields: Sequence[str]) -> None:
+        """404 naming the known types for an object type the ontology does not describe."""
+        known = self.advisor.object_types()
+        for (_, kind), where in zip(objects.items(), fields, strict=True):
+            if kind not in known:
+                raise unknown("object type", kind, known, where)
+
+    def advisor_up(self) -> None:
+        """503 when the Advisor failed to load (training needs its O-PrO classes)."""
+        status = self.advisor.status()
+        if status.get("state") == "failed":
+            raise Unavailable(f"the Advisor is not available: {status.get('error')}",
+                              retry_after=60, title="Advisor unavailable")

@@ -1,0 +1,72 @@
+"""What the services share: the settings, the Advisor, SCAE over it, the request checks,
+the default model's state and, once the backend has started, the model store and the job
+manager."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from service.api.advisor_client import AdvisorClient
+from service.api.jobs import JobManager
+from service.api.problems import Unavailable
+from service.api.services.checks import RequestChecks
+from service.api.settings import Settings
+from service.api.store import ModelStore
+from service.models import IntentModel
+from service.scae.engine import SCAE
+
+DEFAULT_MODEL = "default"
+ADVISOR_WAIT = 300.0  # seconds training waits for the Advisor to load before giving up
+
+
+@dataclass
+class DefaultState:
+    state: str = "pending"  # pending | training | ready | failed | disabled
+    detail: str = ""
+    progress: list[str] = field(default_factory=list)
+
+
+class ServiceContext:
+    """The shared state of the services. Building it does no I/O: :meth:`open` opens the
+    store and starts the job manager (until then :attr:`store` and :attr:`jobs` answer
+    503)."""
+
+    def __init__(self, settings: Settings, advisor: AdvisorClient) -> None:
+        self.settings = settings
+        self.advisor = advisor
+        self.scae = SCAE(advisor)  # type: ignore[arg-type]  # duck-typed Advisor
+        self.checks = RequestChecks(settings, advisor)
+        self.default = DefaultState("disabled" if not settings.default_levels else "pending")
+        self._store: ModelStore | None = None
+        self._jobs: JobManager | None = None
+
+    def open(self) -> None:
+        self._store = ModelStore(self.settings.models, self._load_model)
+        self._jobs = JobManager(self.settings.models / "jobs")
+
+    def close(self) -> None:
+        if self._jobs is not None:
+            self._jobs.close()
+
+    @property
+    def opened(self) -> bool:
+        return self._store is not None
+
+    @property
+    def store(self) -> ModelStore:
+        if self._store is None:
+            raise Unavailable("the service is starting", retry_after=1)
+        return self._store
+
+    @property
+    def jobs(self) -> JobManager:
+        if self._jobs is None:
+            raise Unavailable("the service is starting", retry_after=1)
+        return self._jobs
+
+    def _load_model(self, data: dict[str, Any]) -> IntentModel:
+        model = IntentModel.from_dict(data)
+        for recognizer in model.recognizers.values():
+            recognizer.reward_advisor = self.advisor
+        return model
