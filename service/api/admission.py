@@ -1,21 +1,8 @@
 """Admission control: a bound on the heavy requests one worker process has in hand at once.
 
-Each request is bounded (``AFFIRL_MAX_BODY``, frames, objects), but without this nothing
-bounded how many arrive together: twelve concurrent 8 MB demonstrations took one worker from
-255 MiB to 2.6 GiB. Memory follows the size of the body (recognising the largest metric
-demonstration the limits allow, 8.1 MB of JSON, took a worker's RSS up by about 220 MiB),
-so the bound is on bodies:
-
-- a request with a body (every ``POST`` of the API: recognition, advice, training uploads)
-  is admitted while the worker has fewer than ``max_concurrent`` such requests in hand and
-  their declared sizes, with its own, add up to at most ``max_bytes``; a request is always
-  admitted when none is in hand, so the bound never refuses what the body limit allows;
-- otherwise it is answered at once, before its body is read, with 503 and ``Retry-After``;
-- a body sent without ``Content-Length`` counts as ``max_body`` (it may grow to that); one
-  declared over ``max_body`` is not counted, since the request guard refuses it unread;
-- requests without a body (``GET``, ``DELETE``: health checks, reads) are never refused;
-- a training upload stays admitted until its job has ended, because the queued job holds
-  its demonstrations (:func:`keep`).
+Each request is bounded (``AFFIRL_MAX_BODY``, frames, objects), but nothing else bounds how
+many arrive together, and a worker's memory follows the size of the bodies it holds (the
+measurements are in the README), so :class:`Admission` bounds the bodies in hand.
 """
 
 from __future__ import annotations
@@ -59,7 +46,21 @@ class _Ticket:
 
 
 class Admission:
-    """Pure ASGI middleware; place it outside the request guard, which reads the body."""
+    """Pure ASGI middleware; place it outside the request guard, which reads the body.
+
+    - a request with a body (every ``POST`` of the API: recognition, advice, training
+      uploads) is admitted while the worker has fewer than ``max_concurrent`` such requests
+      in hand and their declared sizes, with its own, add up to at most ``max_bytes``; a
+      request is always admitted when none is in hand, so the bound never refuses what the
+      body limit allows;
+    - otherwise it is answered at once, before its body is read, with 503 and
+      ``Retry-After``;
+    - a body sent without ``Content-Length`` counts as ``max_body`` (it may grow to that); one
+      declared over ``max_body`` is not counted, since the request guard refuses it unread;
+    - requests without a body (``GET``, ``DELETE``: health checks, reads) are never refused;
+    - a training upload stays admitted until its job has ended, because the queued job holds
+      its demonstrations (:func:`keep`).
+    """
 
     def __init__(self, app: ASGIApp, *, max_concurrent: int, max_bytes: int,
                  max_body: int) -> None:

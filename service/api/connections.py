@@ -1,14 +1,5 @@
-"""The HTTP protocol uvicorn serves with: its own (httptools), plus a deadline for headers.
-
-uvicorn closes a connection that stays idle ``timeout_keep_alive`` seconds after a response,
-but it has no limit on how long a request's headers may take: a client that opens a
-connection and sends nothing, or sends its headers a byte a second, holds the connection
-(and a file descriptor) for as long as it likes, and a few hundred such clients hold them
-all. :class:`HeaderDeadlineProtocol` gives every request ``header_timeout`` seconds from its
-connection opening, or from its first byte on a kept-alive connection, until its headers are
-complete; past that it answers 408 and closes the connection. The body has its own limit in
-the request guard (:class:`service.api.problems.RequestGuard`, ``AFFIRL_BODY_TIMEOUT``).
-"""
+"""The HTTP protocol uvicorn serves with: its own (httptools), plus a deadline for headers
+(:class:`HeaderDeadlineProtocol`)."""
 
 from __future__ import annotations
 
@@ -24,11 +15,25 @@ from service.api.problems import PROBLEM_BASE, PROBLEM_JSON
 
 
 class HeaderDeadlineProtocol(HttpToolsProtocol):
+    """uvicorn's httptools protocol with a deadline for a request's headers.
+
+    uvicorn closes a connection that stays idle ``timeout_keep_alive`` seconds after a
+    response, but it has no limit on how long a request's headers may take: a client that
+    opens a connection and sends nothing, or sends its headers a byte a second, holds the
+    connection (and a file descriptor) for as long as it likes, and a few hundred such
+    clients hold them all. This protocol gives every request ``header_timeout`` seconds from
+    its connection opening, or from its first byte on a kept-alive connection, until its
+    headers are complete; past that it answers 408 and closes the connection. The body has
+    its own limit in the request guard (:class:`service.api.problems.RequestGuard`,
+    ``AFFIRL_BODY_TIMEOUT``).
+    """
+
     def __init__(self, *args: Any, header_timeout: float, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
         self.header_timeout = header_timeout
         self._header_deadline: asyncio.TimerHandle | None = None
 
+    # asyncio declares BaseTransport; uvicorn's own override narrows it the same way
     def connection_made(self, transport: asyncio.Transport) -> None:  # type: ignore[override]
         super().connection_made(transport)
         self._arm()

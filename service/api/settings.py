@@ -174,8 +174,8 @@ class Settings(BaseModel):
     @property
     def concurrent_bytes(self) -> int:
         """AFFIRL_MAX_CONCURRENT_BYTES, by default the body limit: a worker recognising the
-        largest demonstration the limits allow is near the 600 MB it may take, so a bound
-        above one largest body's worth would let its peak pass that."""
+        largest demonstration the limits allow is already near the memory it may take, so a
+        bound above one largest body's worth would let its peak pass that."""
         return self.max_concurrent_bytes or self.max_body
 
     @property

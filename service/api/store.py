@@ -1,33 +1,5 @@
-"""The model store: intent models on disk, one JSON file each, listed by a manifest.
-
-Crash safety comes from two rules:
-
-- every file is written atomically: a temporary file in the same directory, ``fsync``,
-  ``os.replace`` onto the final name, ``fsync`` of the directory (so the rename itself is on
-  disk);
-- a model file is named after its content (``<id>.<sha256[:16]>.json``) and is never
-  overwritten; the manifest, replaced atomically after the file is complete, is what makes
-  it part of the store. A crash before the manifest is replaced leaves the previous version
-  served and an orphan file that the next start removes; a crash after leaves the new one.
-
-At start the store serves exactly the models the manifest lists whose file exists, matches
-the manifest's checksum and parses as an ``intent-model/v1``; any other entry is refused,
-logged and reported by :meth:`ModelStore.listing` as unavailable, without affecting the rest.
-
-The manifest is input like any other: an entry may have been edited to name ``../x`` or an
-absolute path. Every file of an entry is found through :meth:`ModelStore._file` (reading,
-replacing and deleting alike), which accepts only the store's own name for that model's
-files, ``<id>.<16 hex digits>.json`` in the store directory; an entry naming anything else is
-refused, and deleting or replacing its model drops the entry without touching what it names.
-
-Crash-safety tests hold a write half done with ``AFFIRL_FAILPOINT=<name>:<seconds>`` (names:
-``store.model-file``, ``store.manifest``) and kill the service there with SIGKILL; the training
-jobs have one more, ``job.start``, which holds every job when it starts running.
-
-Several uvicorn workers may share one store: writes take an exclusive ``flock`` on
-``.lock`` and re-read the manifest from disk, and readers reload it when its ``stat``
-changes, so every worker serves what the last writer stored.
-"""
+"""The model store: intent models on disk, one JSON file each, listed by a manifest, safe
+against crashes and shared by the worker processes (:class:`ModelStore`)."""
 
 from __future__ import annotations
 
@@ -60,7 +32,12 @@ FAILPOINT_ENV = "AFFIRL_FAILPOINT"
 
 
 def hold_at(failpoint: str) -> None:
-    """Sleep when ``$AFFIRL_FAILPOINT`` is ``<failpoint>:<seconds>`` (a crash-test hook)."""
+    """Sleep when ``$AFFIRL_FAILPOINT`` is ``<failpoint>:<seconds>`` (a crash-test hook).
+
+    Crash-safety tests hold a write half done this way (names: ``store.model-file``,
+    ``store.manifest``) and kill the service there with SIGKILL; the training jobs have one
+    more, ``job.start``, which holds every job when it starts running.
+    """
     name, _, seconds = os.environ.get(FAILPOINT_ENV, "").partition(":")
     if name == failpoint:
         log.warning("failpoint %s: holding the write for %s s", failpoint, seconds)
@@ -126,6 +103,33 @@ class Listed:
 
 class ModelStore:
     """Thread- and process-safe access to a store directory.
+
+    Crash safety comes from two rules:
+
+    - every file is written atomically: a temporary file in the same directory, ``fsync``,
+      ``os.replace`` onto the final name, ``fsync`` of the directory (so the rename itself
+      is on disk);
+    - a model file is named after its content (``<id>.<sha256[:16]>.json``) and is never
+      overwritten; the manifest, replaced atomically after the file is complete, is what
+      makes it part of the store. A crash before the manifest is replaced leaves the
+      previous version served and an orphan file that the next start removes; a crash
+      after leaves the new one.
+
+    At start the store serves exactly the models the manifest lists whose file exists,
+    matches the manifest's checksum and parses as an ``intent-model/v1``; any other entry is
+    refused, logged and reported by :meth:`listing` as unavailable, without affecting the
+    rest.
+
+    The manifest is input like any other: an entry may have been edited to name ``../x`` or
+    an absolute path. Every file of an entry is found through :meth:`_file` (reading,
+    replacing and deleting alike), which accepts only the store's own name for that model's
+    files, ``<id>.<16 hex digits>.json`` in the store directory; an entry naming anything
+    else is refused, and deleting or replacing its model drops the entry without touching
+    what it names.
+
+    Several uvicorn workers may share one store: writes take an exclusive ``flock`` on
+    ``.lock`` and re-read the manifest from disk, and readers reload it when its ``stat``
+    changes, so every worker serves what the last writer stored.
 
     ``loader`` turns a parsed model document into the model served (the backend wraps the
     recognizers so they ask its Advisor); it may raise ``ValueError``/``KeyError``/
