@@ -643,6 +643,22 @@ def test_remote_advisor_gives_the_in_process_answers(client: TestClient) -> None
         remote.close()
 
 
+def test_reward_advice_for_an_episode_through_a_remote_advisor(client: TestClient) -> None:
+    """The learner's form of the reward advice (an episode) on a service whose Advisor is
+    another service's: the same weights as in-process."""
+    local: Backend = client.app.state.backend
+    remote = RemoteAdvisor("http://testserver", transport=client._transport)
+    try:
+        chained = Backend(local.settings, remote)
+        request = schemas.RewardAdviceRequest.model_validate({"episode": {
+            "feature_names": ["a", "b", "c"],
+            "steps": [{"action": 0, "features": [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]},
+                      {"action": 1, "features": [[0.0, 0.0, 0.0], [1.0, 0.5, 0.0]]}]}})
+        assert chained.advice.reward_advice(request) == local.advice.reward_advice(request)
+    finally:
+        remote.close()
+
+
 def test_remote_advisor_down_is_503() -> None:
     remote = RemoteAdvisor("http://127.0.0.1:9", timeout=2)
     with pytest.raises(Exception) as info:

@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
 from pydantic import ValidationError
 
+from irl.camdp import CAMDP, EXIT
 from service.api import mappers
 from service.api import schemas as s
 from service.api.problems import InvalidInput, format_loc, invalid_from, unknown
@@ -138,12 +138,15 @@ class AdviceService:
                 raise InvalidInput(f"episode.steps[{t}].features[{bad}] does not have one value "
                                    f"per feature ({n_features})")
         # The steps' states, each once per step, form a CA-MDP just large enough for the
-        # advice, which reads only the features of the trajectory's states.
-        features = np.array([step.features for step in episode.steps], dtype=float)
-        mdp = SimpleNamespace(features=features)
+        # advice, which reads only the features of the trajectory's states (and their names,
+        # to send them on to a remote Advisor).
+        n_steps = len(episode.steps)
+        mdp = CAMDP(states=tuple(range(n_steps)), actions=tuple(map(str, range(n_actions))),
+                    next_state=np.full((n_steps, n_actions), EXIT),
+                    features=np.array([step.features for step in episode.steps], dtype=float),
+                    feature_names=tuple(episode.feature_names), gamma=0.0)
         walk = [(t, step.action) for t, step in enumerate(episode.steps)]
-        w0 = self.context.advisor.reward_advice(
-            mdp, walk, unsought)  # type: ignore[arg-type]  # only mdp.features is read
+        w0 = self.context.advisor.reward_advice(mdp, walk, unsought)
         return s.RewardAdviceResponse(
             weights=dict(zip(episode.feature_names, w0.tolist(), strict=True)),
             demonstrations=1, steps=len(walk))
