@@ -15,7 +15,7 @@ from typing import Any
 
 from fastapi import FastAPI
 
-from service.api import problems
+from service.api import bodies, problems
 from service.api.admission import Admission
 from service.api.backend import Backend
 from service.api.routers import advice, health, jobs, models, ontology, recognize
@@ -58,11 +58,11 @@ def create_app(settings: Settings | None = None, *, backend: Backend | None = No
 
     app = FastAPI(title="affordance-irl", version=VERSION, description=DESCRIPTION,
                   openapi_tags=TAGS, lifespan=lifespan)
-    app.router.route_class = problems.ProblemRoute
+    app.router.route_class = bodies.ProblemRoute
     app.state.settings = settings
     app.state.backend = backend
     problems.install(app)
-    app.add_middleware(problems.RequestGuard, max_body=settings.max_body,
+    app.add_middleware(bodies.RequestGuard, max_body=settings.max_body,
                        body_timeout=settings.body_timeout)
     # Added last, so it is outside the guard: it decides before the body is read.
     app.add_middleware(Admission, max_concurrent=settings.max_concurrent,

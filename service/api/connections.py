@@ -24,7 +24,7 @@ class HeaderDeadlineProtocol(HttpToolsProtocol):
     clients hold them all. This protocol gives every request ``header_timeout`` seconds from
     its connection opening, or from its first byte on a kept-alive connection, until its
     headers are complete; past that it answers 408 and closes the connection. The body has
-    its own limit in the request guard (:class:`service.api.problems.RequestGuard`,
+    its own limit in the request guard (:class:`service.api.bodies.RequestGuard`,
     ``AFFIRL_BODY_TIMEOUT``).
     """
 

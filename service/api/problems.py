@@ -1,46 +1,32 @@
 """The service's error boundary: every failure leaves as RFC 9457 ``application/problem+json``.
 
-Three layers, outermost first:
-
-- :class:`RequestGuard`, an ASGI middleware, refuses bodies over the size limit (by
-  ``Content-Length`` and by the bytes actually streamed, before anything parses them),
-  bodies that are not JSON and bodies that arrive too slowly;
-- :class:`ProblemRoute` parses JSON bodies itself so that inputs Python's parser rejects with
-  something other than ``JSONDecodeError`` (nesting deeper than the recursion limit, integers
-  with thousands of digits, invalid UTF-8) become 422 instead of FastAPI's generic 400, and
-  parses and validates them in a worker thread, not on the event loop;
-- :func:`install` registers one handler per exception family: our :class:`Problem` types,
-  HTTP errors, request and pydantic validation errors (with the field path of every fault),
-  unknown object types (404 naming the known ones), MLN time-outs (503 + ``Retry-After``),
-  ``ValueError`` from the domain code (422) and, as a last resort that tests check is never
-  reached, anything else (500, logged with an incident id).
+The :class:`Problem` types the service raises, their rendering, the field paths of
+validation errors, and :func:`install`, which registers one handler per exception family:
+our problem types, HTTP errors, request and pydantic validation errors (with the field path
+of every fault), unknown object types (404 naming the known ones), MLN time-outs (503 +
+``Retry-After``), ``ValueError`` from the domain code (422) and, as a last resort that tests
+check is never reached, anything else (500, logged with an incident id). Bodies are checked
+before they reach a route by :mod:`service.api.bodies`.
 """
 
 from __future__ import annotations
 
-import functools
 import http
 import json
 import logging
 import math
 import re
 import uuid
-from collections.abc import Callable, Iterable, Mapping, Sequence
-from typing import TYPE_CHECKING, Any
+from collections.abc import Iterable, Mapping, Sequence
+from typing import Any
 
-import anyio
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
-from fastapi.routing import APIRoute
 from pydantic import ValidationError
 from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.responses import JSONResponse, Response
-from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from service.errors import InferenceTimeout, UnknownObjectType
-
-if TYPE_CHECKING:
-    from fastapi._compat import ModelField
 
 log = logging.getLogger("affirl.api")
 
@@ -287,209 +273,22 @@ def invalid_from(exc: ValidationError, prefix: Sequence[str | int] = ("body",)) 
 
 
 # --------------------------------------------------------------------------------------------
-# JSON parsing
+# exception handlers
 
-
-def _switch_point(obj: dict) -> dict:
-    # json's C parser holds the GIL for a whole document (a quarter of a second for an 8 MB
-    # one); this hook runs Python code once per JSON object, where the interpreter can switch
-    # threads, so the event loop goes on answering /health while a large body is parsed.
-    return obj
-
-
-def decode_json(body: bytes) -> Any:
-    """Parse a request body; every parse failure is a ``JSONDecodeError`` (which FastAPI
-    turns into a 422 validation error)."""
-    try:
-        return json.loads(body, object_hook=_switch_point)
-    except json.JSONDecodeError:
-        raise
-    except RecursionError:
-        raise json.JSONDecodeError(
-            "the JSON is nested too deeply for this service", _text(body), 0
-        ) from None
-    except ValueError as exc:  # invalid UTF-8, integers over 4300 digits
-        raise json.JSONDecodeError(str(exc), _text(body), 0) from None
-
-
-def _decoded(body: bytes) -> Any:
-    try:
-        return decode_json(body)
-    except json.JSONDecodeError as exc:
-        return exc
-
-
-class _ProblemRequest(Request):
-    """Parses the body with :func:`decode_json` in a worker thread, not on the event loop."""
-
-    async def json(self) -> Any:
-        if not hasattr(self, "_json"):
-            # The outcome is kept, a parse failure too: the body is parsed once.
-            self._json = await anyio.to_thread.run_sync(_decoded, await self.body())
-        if isinstance(self._json, json.JSONDecodeError):
-            raise self._json
-        return self._json
-
-    async def validate_body(self, field: ModelField) -> None:
-        """Parse and validate the body as ``field`` in a worker thread (FastAPI would
-        validate it on the event loop: about half a second for the largest demonstration,
-        during which no other request is answered).
-
-        Valid, the validated model stands in for the JSON, and FastAPI's own validation
-        passes the instance through. Invalid, a placeholder that fails at once stands in, and
-        the errors found here wait in the scope for the handler of the validation error that
-        FastAPI raises then: raising them here would answer 422 before the API key is
-        checked. An empty or unparsable body is left to FastAPI, which reports it."""
-        body = await self.body()
-        if not body:
-            return
-        try:
-            data = await self.json()
-        except json.JSONDecodeError:
-            return
-        value, errors = await anyio.to_thread.run_sync(
-            functools.partial(field.validate, data, {}, loc=("body",)))
-        if errors:
-            self.scope[_BODY_ERRORS] = errors
-            value = _INVALID_BODY
-        self._json = value
-
-
-_BODY_ERRORS = "affirl.body_errors"
-_INVALID_BODY = object()
+#: Where :class:`service.api.bodies.ProblemRoute` leaves the errors of a body it validated.
+BODY_ERRORS = "affirl.body_errors"
 
 
 def _request_errors(request: Request, exc: RequestValidationError) -> list[dict[str, Any]]:
-    """The errors of a request: those FastAPI found, with the body's found off the loop
-    (:meth:`_ProblemRequest.validate_body`) in place of its report on the placeholder."""
+    """The errors of a request: those FastAPI found, with the body's found off the loop (by
+    :class:`service.api.bodies.ProblemRoute`) in place of its report on the placeholder."""
     errors = list(exc.errors())
-    found = request.scope.get(_BODY_ERRORS)
+    found = request.scope.get(BODY_ERRORS)
     if found is not None:
         errors = [e for e in errors if tuple(e.get("loc", ()))[:1] != ("body",)] + found
     return errors
 
 
-def _text(body: bytes) -> str:
-    return body[:200].decode("utf-8", errors="replace")
-
-
-class ProblemRoute(APIRoute):
-    """The route class of every router: bodies are parsed and validated by
-    :class:`_ProblemRequest`, off the event loop."""
-
-    def get_route_handler(self) -> Callable:
-        handler = super().get_route_handler()
-        # One body model, not embedded: FastAPI validates the body as that field at "body",
-        # which validate_body can do in its place.
-        field = self.body_field if (len(self.dependant.body_params) == 1 and not getattr(
-            self, "_embed_body_fields", True)) else None
-
-        async def route_handler(request: Request) -> Response:
-            request = _ProblemRequest(request.scope, request.receive)
-            if field is not None:
-                await request.validate_body(field)
-            return await handler(request)
-
-        return route_handler
-
-
-# --------------------------------------------------------------------------------------------
-# request guard (size, media type)
-
-
-class RequestGuard:
-    """Pure ASGI middleware: 413 for bodies over ``max_body`` bytes, 415 for non-JSON bodies,
-    408 for a body that has not all arrived ``body_timeout`` seconds after its headers.
-
-    The whole body is buffered (it is parsed whole anyway) so the limit holds for chunked
-    uploads without a ``Content-Length``, and the app only ever sees complete bodies. A body
-    without a content type is read as JSON (the API takes nothing else; README, "The
-    service"); a form (``application/x-www-form-urlencoded``, what ``curl -d`` sends unless
-    told otherwise) is refused like any other type that is not JSON.
-    """
-
-    def __init__(self, app: ASGIApp, max_body: int, body_timeout: float) -> None:
-        self.app = app
-        self.max_body = max_body
-        self.body_timeout = body_timeout
-
-    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] != "http":
-            await self.app(scope, receive, send)
-            return
-        headers = dict(scope.get("headers") or [])
-        instance = scope.get("path")
-        declared = headers.get(b"content-length")
-        if declared is not None:
-            try:
-                size = int(declared)
-            except ValueError:
-                await problem_response(400, "Content-Length is not a number",
-                                       instance=instance)(scope, receive, send)
-                return
-            if size > self.max_body:
-                await self._too_large(size, instance)(scope, receive, send)
-                return
-        chunks: list[bytes] = []
-        total, complete = 0, False
-        with anyio.move_on_after(self.body_timeout) as reading:
-            while total <= self.max_body and not complete:
-                message = await receive()
-                if message["type"] == "http.disconnect":
-                    return
-                chunks.append(message.get("body", b""))
-                total += len(chunks[-1])
-                complete = not message.get("more_body", False)
-        if total > self.max_body:
-            await self._too_large(None, instance)(scope, receive, send)
-            return
-        if reading.cancelled_caught:
-            # A client this slow holds a connection and this worker's admission; closing the
-            # connection also stops the rest of the body arriving.
-            await problem_response(
-                408, f"the request body did not arrive within {self.body_timeout:g} s of its "
-                     "headers (AFFIRL_BODY_TIMEOUT)", title="Request timeout",
-                slug="body-timeout", instance=instance, headers={"Connection": "close"},
-            )(scope, receive, send)
-            return
-        body = b"".join(chunks)
-        if body:
-            kind = headers.get(b"content-type", b"").split(b";")[0].strip().lower()
-            if kind == b"":
-                scope = dict(scope)
-                scope["headers"] = [
-                    (k, v) for k, v in scope.get("headers", []) if k != b"content-type"
-                ] + [(b"content-type", b"application/json")]
-            elif not (kind == b"application/json" or kind.endswith(b"+json")):
-                await problem_response(
-                    415, f"request bodies must be JSON (application/json), not "
-                         f"{kind.decode('latin-1')}", title="Unsupported media type",
-                    slug="media-type", instance=instance,
-                )(scope, receive, send)
-                return
-        replayed = False
-
-        async def replay() -> Message:
-            nonlocal replayed
-            if not replayed:
-                replayed = True
-                return {"type": "http.request", "body": body, "more_body": False}
-            return await receive()
-
-        await self.app(scope, replay, send)
-
-    def _too_large(self, size: int | None, instance: str | None) -> Response:
-        what = f"is {size} bytes" if size is not None else "(sent without Content-Length) ran over"
-        extensions: dict[str, Any] = {"size": size} if size is not None else {}
-        return problem_response(
-            413, f"the request body {what}; the limit is {self.max_body} bytes "
-                 "(AFFIRL_MAX_BODY)", title="Content too large", slug="too-large",
-            instance=instance, limit=self.max_body, **extensions,
-        )
-
-
-# --------------------------------------------------------------------------------------------
-# exception handlers
 
 
 _HTTP_METHODS = {"get", "put", "post", "delete", "options", "head", "patch", "trace"}

@@ -6,8 +6,9 @@ import anyio
 from fastapi import APIRouter
 from fastapi.responses import Response
 
+from service.api.bodies import ProblemRoute
 from service.api.deps import BackendDep
-from service.api.problems import ProblemRoute, problem_response
+from service.api.problems import problem_response
 from service.api.routers import problems
 from service.api.schemas import Health, Ready
 

@@ -6,8 +6,8 @@ from typing import Annotated
 
 from fastapi import APIRouter, Path
 
+from service.api.bodies import ProblemRoute
 from service.api.deps import ReadKey, TrainingDep
-from service.api.problems import ProblemRoute
 from service.api.routers import problems
 from service.api.schemas import JobOut
 

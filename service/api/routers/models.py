@@ -7,8 +7,8 @@ from typing import Annotated
 from fastapi import APIRouter, Path, Query, Request, Response, status
 
 from service.api import admission
+from service.api.bodies import ProblemRoute
 from service.api.deps import ModelsDep, ReadKey, TrainingDep, WriteKey
-from service.api.problems import ProblemRoute
 from service.api.routers import problems
 from service.api.schemas import JobOut, Level, ModelDetail, ModelList, TrainRequest
 
