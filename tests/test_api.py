@@ -23,9 +23,11 @@ from fastapi.testclient import TestClient
 from mln_rules import RULES_DIR
 from service.advisor.mln_engine import InferenceTimeout
 from service.api import schemas
+from service.api.advisor_client import FairLock, InProcessAdvisor
 from service.api.app import create_app
-from service.api.backend import Backend, FairLock, InProcessAdvisor, RemoteAdvisor
+from service.api.backend import Backend
 from service.api.problems import PROBLEM_JSON, format_loc, json_pointer
+from service.api.remote_advisor import RemoteAdvisor
 from service.api.settings import Settings
 from service.api.store import ModelStore
 from service.cli import build_parser
@@ -645,6 +647,22 @@ def test_remote_advisor_gives_the_in_process_answers(client: TestClient) -> None
         assert remote_intent == local.intent_advice(rec.weights_, rec.feature_names_)
         with pytest.raises(KeyError, match="known types"):
             remote.object_knowledge("spoon")
+    finally:
+        remote.close()
+
+
+def test_reward_advice_for_an_episode_through_a_remote_advisor(client: TestClient) -> None:
+    """The learner's form of the reward advice (an episode) on a service whose Advisor is
+    another service's: the same weights as in-process."""
+    local: Backend = client.app.state.backend
+    remote = RemoteAdvisor("http://testserver", transport=client._transport)
+    try:
+        chained = Backend(local.settings, remote)
+        request = schemas.RewardAdviceRequest.model_validate({"episode": {
+            "feature_names": ["a", "b", "c"],
+            "steps": [{"action": 0, "features": [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]},
+                      {"action": 1, "features": [[0.0, 0.0, 0.0], [1.0, 0.5, 0.0]]}]}})
+        assert chained.advice.reward_advice(request) == local.advice.reward_advice(request)
     finally:
         remote.close()
 

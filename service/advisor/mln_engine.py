@@ -28,7 +28,6 @@ cached by a canonical form of the request, and every query runs under a wall-clo
 
 from __future__ import annotations
 
-import math
 import os
 import threading
 import time
@@ -40,6 +39,7 @@ from typing import Any, Literal, NamedTuple
 
 from service.advisor import pracmln_quirks as pq
 from service.advisor.mln_model import MaterializedCache, MLNInputError, MLNModel, Request
+from service.errors import InferenceTimeout
 
 __all__ = [
     "CacheInfo",
@@ -50,29 +50,6 @@ __all__ = [
 ]
 
 Method = Literal["enumeration", "mc-sat"]
-
-
-class InferenceTimeout(TimeoutError):
-    """A query did not finish within the engine's ``time_limit_s``."""
-
-    def __init__(self, limit_s: float, method: Method, n_worlds: int, waited_for_lock: bool):
-        self.limit_s = limit_s
-        self.method = method
-        self.n_worlds = n_worlds
-        what = (
-            "was still waiting for another pracmln query to finish"
-            if waited_for_lock
-            else f"did not finish ({method} over {_fmt_worlds(n_worlds)} possible worlds)"
-        )
-        super().__init__(
-            f"MLN query exceeded the time limit of {limit_s:g} s: it {what}. "
-            "Raise time_limit_s, or reduce the query (fewer query atoms, more evidence, smaller "
-            "domains; for MC-SAT also a lower mcsat_max_steps)."
-        )
-
-
-def _fmt_worlds(n: int) -> str:
-    return str(n) if n < 10**7 else f"~10^{math.log10(n):.0f}"
 
 
 @dataclass(frozen=True)

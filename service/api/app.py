@@ -11,10 +11,11 @@ from __future__ import annotations
 import logging
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
+from typing import Any
 
 from fastapi import FastAPI
 
-from service.api import problems
+from service.api import bodies, problems
 from service.api.admission import Admission
 from service.api.backend import Backend
 from service.api.routers import advice, health, jobs, models, ontology, recognize
@@ -57,11 +58,11 @@ def create_app(settings: Settings | None = None, *, backend: Backend | None = No
 
     app = FastAPI(title="affordance-irl", version=VERSION, description=DESCRIPTION,
                   openapi_tags=TAGS, lifespan=lifespan)
-    app.router.route_class = problems.ProblemRoute
+    app.router.route_class = bodies.ProblemRoute
     app.state.settings = settings
     app.state.backend = backend
     problems.install(app)
-    app.add_middleware(problems.RequestGuard, max_body=settings.max_body,
+    app.add_middleware(bodies.RequestGuard, max_body=settings.max_body,
                        body_timeout=settings.body_timeout)
     # Added last, so it is outside the guard: it decides before the body is read.
     app.add_middleware(Admission, max_concurrent=settings.max_concurrent,
@@ -77,17 +78,19 @@ def _problem_media_types(app: FastAPI) -> None:
     ``application/json`` for a response declared with a model, which would be untrue."""
     generate = app.openapi
 
-    def openapi() -> dict:
-        if app.openapi_schema is None:
-            schema = generate()
+    def openapi() -> dict[str, Any]:
+        schema = app.openapi_schema
+        if schema is None:
+            schema = generate()  # the document FastAPI keeps as app.openapi_schema
             for operations in schema.get("paths", {}).values():
                 for operation in operations.values():
                     for response in operation.get("responses", {}).values():
                         content = response.get("content", {})
                         if problems.PROBLEM_JSON in content:
                             content.pop("application/json", None)
-        return app.openapi_schema
+        return schema
 
+    # replacing the method is how FastAPI documents customising the OpenAPI document
     app.openapi = openapi  # type: ignore[method-assign]
 
 
