@@ -26,10 +26,10 @@ from service.advisor import mln_evidence as ev
 from service.advisor.mln_learning import learn_weights
 from service.demonstration import Demonstration, RelationFrame
 from service.domain import DEFAULT_BOUNDARIES, QDCBoundaries
-from service.scae import summary as _summary
-from service.scae.engine import DEFAULT_MIN_DURATION
+from service.scae import engine as scae_engine
+from service.scae import summary as scae_summary
+from service.scae.engine import DEFAULT_MIN_DURATION, SCAE
 from service.scae.qdc import abstract_frames
-from service.scae.summary import RelationTracks, segment_spans, span_summaries
 
 TRAINING_STATES = "both"  # "scae", "labelled" (the ground-truth segments) or "both"
 STATE_NAMES = {"scae": "SCAE states", "labelled": "labelled segments",
@@ -41,7 +41,7 @@ def evidence_version() -> str:
     the code that summarises them and writes their evidence), for the learned-MLN cache key:
     changing that code cannot silently reuse MLNs learned from the old evidence."""
     digest = hashlib.sha256(TRAINING_STATES.encode())
-    for module in (ev, _summary, sys.modules[__name__]):
+    for module in (ev, scae_summary, scae_engine, sys.modules[__name__]):
         digest.update(inspect.getsource(module).encode())
     return digest.hexdigest()[:16]
 
@@ -97,21 +97,22 @@ def training_set(
         if not relations:
             continue
         used += 1
-        # the objects SCAE keeps at recognition (RelationTracks.handled)
-        tracks = RelationTracks.from_relations(relations, demo.object_ids).handled(min_duration)
-        max_objects = max(max_objects, len(tracks.objects))
-        props = {o.id: properties(o.type) for o in demo.objects if o.id in tracks.objects}
+        # the windows SCAE summarises at recognition, over the objects it keeps there
+        scae = SCAE(min_duration=min_duration)
+        objects, spans, summaries = scae.windows(demo, relations)
+        max_objects = max(max_objects, len(objects))
+        props = {o: properties(t) for o, t in objects.items()}
         domain_props |= {p for ps in props.values() for p in ps}
-        chains = []  # (spans, their labelled segments), one per segmentation learned from
+        chains = []  # (labelled segments, summaries), one per segmentation learned from
         if states in ("scae", "both"):
-            spans = segment_spans(tracks, min_duration)
-            chains.append((spans, [_labelled(demo, start, end) for start, end in spans]))
+            chains.append(([_labelled(demo, start, end) for start, end in spans], summaries))
         if states in ("labelled", "both"):
             segments = demo.segments or []
-            chains.append(([(seg.start, seg.end) for seg in segments], segments))
-        for spans, labels in chains:
+            labelled = scae.windows(demo, relations, [(seg.start, seg.end) for seg in segments])
+            chains.append((segments, labelled[2]))
+        for labels, window_summaries in chains:
             previous = None
-            for seg, summary in zip(labels, span_summaries(tracks, spans), strict=True):
+            for seg, summary in zip(labels, window_summaries, strict=True):
                 if seg is None or summary is None:
                     continue
                 literals, _ = ev.action_evidence(summary.objects, props, previous)

@@ -87,10 +87,21 @@ class SCAE:
                ) -> tuple[dict[str, str], list[SegmentSummary]]:
         """The objects the activity handles (id -> type) and the summaries of the symbolic
         states over them, as recognition asks the Advisor about them."""
+        objects, _, summaries = self.windows(demo, relations)
+        return objects, [s for s in summaries if s is not None]
+
+    def windows(
+        self, demo: Demonstration, relations: list[RelationFrame],
+        spans: list[tuple[int, int]] | None = None,
+    ) -> tuple[dict[str, str], list[tuple[int, int]], list[SegmentSummary | None]]:
+        """How windows of frames become summaries, for every caller (recognition, learning
+        the MLN): the objects the activity handles (id -> type), the frame spans (default:
+        SCAE's symbolic states) and each span's summary over those objects, read against
+        the frame before it (None for a span without relation frames)."""
         tracks = self._handled(demo, relations)
-        spans = segment_spans(tracks, self.min_duration)
-        summaries = [s for s in span_summaries(tracks, spans) if s is not None]
-        return {o: demo.object_types[o] for o in tracks.objects}, summaries
+        spans = segment_spans(tracks, self.min_duration) if spans is None else spans
+        objects = {o: demo.object_types[o] for o in tracks.objects}
+        return objects, spans, span_summaries(tracks, spans)
 
     def _handled(self, demo: Demonstration, relations: list[RelationFrame]) -> RelationTracks:
         """The relation tracks of the objects the activity handles (RelationTracks.handled)."""
