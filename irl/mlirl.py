@@ -359,7 +359,8 @@ def soft_value_iteration(
         n_iter, n_newton, residual = len(mdp.levels), 0, _rel(bv - v_ext[:n_s], bv)
     else:
         n_iter, n_newton, residual, (v_ext, q, pi, bv) = _fixed_point(
-            op, v_ext, vi_tol, vi_max_iter)
+            op, v_ext, vi_tol, vi_max_iter
+        )
     if residual > vi_tol and v0 is not None:
         # a warm start can sit in the basin of a cycle of the Boltzmann mean: retry cold
         cold = _fixed_point(op, np.zeros(n_s + 1), vi_tol, vi_max_iter)

@@ -41,8 +41,9 @@ class BaselineResult:
 class NearestNeighbour:
     """``fit``/``rank`` like :class:`service.recognizer.IntentRecognizer`."""
 
-    def fit(self, trajectories: Sequence[SymbolicTrajectory], intents: Sequence[str]
-            ) -> NearestNeighbour:
+    def fit(
+        self, trajectories: Sequence[SymbolicTrajectory], intents: Sequence[str]
+    ) -> NearestNeighbour:
         self.examples_ = [(_tokens(t), i) for t, i in zip(trajectories, intents, strict=True)]
         self.intents_ = sorted(set(intents))
         return self
@@ -67,8 +68,7 @@ HEAD_AND_HANDS = frozenset({"head", "right_hand", "left_hand"})
 
 def label_bag(demo: Demonstration) -> Counter[str]:
     """Each labelled segment's ``action|affordances`` and each consecutive pair of them."""
-    words = [f"{s.action}|{'/'.join(sorted(s.affordances.values()))}"
-             for s in demo.segments or []]
+    words = [f"{s.action}|{'/'.join(sorted(s.affordances.values()))}" for s in demo.segments or []]
     bag = Counter(words)
     bag.update(f"{a}>{b}" for a, b in zip(words, words[1:], strict=False))
     return bag
@@ -108,8 +108,7 @@ def cosine(a: Counter[str], b: Counter[str]) -> float:
 class CosineNearestNeighbour:
     """The intent of the most cosine-similar training bag (the first one on ties)."""
 
-    def fit(self, bags: Sequence[Counter[str]], intents: Sequence[str]
-            ) -> CosineNearestNeighbour:
+    def fit(self, bags: Sequence[Counter[str]], intents: Sequence[str]) -> CosineNearestNeighbour:
         self.examples_ = list(zip(bags, intents, strict=True))
         return self
 

@@ -48,19 +48,27 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
         from service.recognizer import IntentRecognizer
 
         if args.method == "nn":
-            raise SystemExit("error: --no-contact-events drops reward features; the nn "
-                             "baseline has none (use --method likelihood or ahp)")
-        recognizer = partial(IntentRecognizer, method=args.method,
-                             features=FeatureSpace(events=()))
+            raise SystemExit(
+                "error: --no-contact-events drops reward features; the nn "
+                "baseline has none (use --method likelihood or ahp)"
+            )
+        recognizer = partial(IntentRecognizer, method=args.method, features=FeatureSpace(events=()))
     report = _load(args.data, args.strict)
     train = _load(args.train, args.strict).demonstrations if args.train else None
     synthetic = _is_synthetic(args.data) or bool(args.train and _is_synthetic(args.train))
     try:
         result = evaluate(
-            report.demonstrations, protocol=args.protocol, level=args.level,
-            method=args.method, mln_folds=args.mln_folds, recognizer=recognizer,
-            progress=not args.quiet, synthetic=synthetic, cross_fit=args.cross_fit,
-            jobs=args.jobs, train=train,
+            report.demonstrations,
+            protocol=args.protocol,
+            level=args.level,
+            method=args.method,
+            mln_folds=args.mln_folds,
+            recognizer=recognizer,
+            progress=not args.quiet,
+            synthetic=synthetic,
+            cross_fit=args.cross_fit,
+            jobs=args.jobs,
+            train=train,
         )
     except ValueError as exc:
         raise SystemExit(f"error: {exc}") from None
@@ -120,10 +128,17 @@ def cmd_trajectory(args: argparse.Namespace) -> int:
 def cmd_synth(args: argparse.Namespace) -> int:
     from service.data.synth import generate
 
-    files = generate(args.out, subjects=args.subjects, videos_per_intent=args.videos_per_intent,
-                     seed=args.seed, left_handed=args.left_handed)
-    print(f"wrote {len(files)} SYNTHETIC files under {args.out} (seed {args.seed}); "
-          "never mix them with results on real data")
+    files = generate(
+        args.out,
+        subjects=args.subjects,
+        videos_per_intent=args.videos_per_intent,
+        seed=args.seed,
+        left_handed=args.left_handed,
+    )
+    print(
+        f"wrote {len(files)} SYNTHETIC files under {args.out} (seed {args.seed}); "
+        "never mix them with results on real data"
+    )
     return 0
 
 
@@ -132,11 +147,18 @@ def cmd_bench(args: argparse.Namespace) -> int:
     from service.data import SAMPLE_DEMOS
     from service.data.loaders import load_demonstrations
 
-    options = Options(rounds=args.rounds, cold_rounds=args.cold_rounds,
-                      segments=args.segments, naive_queries=args.naive_queries,
-                      learning_demos=args.learning_demos, learning_rounds=args.learning_rounds,
-                      seconds=args.seconds, clients=args.clients, workers=args.workers,
-                      parts=args.only or PARTS)
+    options = Options(
+        rounds=args.rounds,
+        cold_rounds=args.cold_rounds,
+        segments=args.segments,
+        naive_queries=args.naive_queries,
+        learning_demos=args.learning_demos,
+        learning_rounds=args.learning_rounds,
+        seconds=args.seconds,
+        clients=args.clients,
+        workers=args.workers,
+        parts=args.only or PARTS,
+    )
     report = run(load_demonstrations(SAMPLE_DEMOS).demonstrations, options)
     if args.json:
         args.json.write_text(json.dumps(report, indent=2))
@@ -145,79 +167,141 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="affirl", description=DESCRIPTION,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        prog="affirl", description=DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     def data_arg(p: argparse.ArgumentParser) -> None:
-        p.add_argument("data", type=Path, metavar="DATA",
-                       help="a folder of demonstration/v1 JSON files (searched recursively), "
-                            "a CAD-120 annotation root (SubjectN_annotations folders), or a "
-                            "folder with both (each video's parts joined by its id)")
-        p.add_argument("--strict", action="store_true",
-                       help="stop at the first malformed file instead of reporting and skipping")
+        p.add_argument(
+            "data",
+            type=Path,
+            metavar="DATA",
+            help="a folder of demonstration/v1 JSON files (searched recursively), "
+            "a CAD-120 annotation root (SubjectN_annotations folders), or a "
+            "folder with both (each video's parts joined by its id)",
+        )
+        p.add_argument(
+            "--strict",
+            action="store_true",
+            help="stop at the first malformed file instead of reporting and skipping",
+        )
 
-    ev = sub.add_parser("evaluate", help="intent recognition accuracy across people",
-                        description="Train per-intent rewards on all subjects but one, test on "
-                                    "that one (loso), for every subject; or learn from TRAIN "
-                                    "and test on DATA (--train). Prints each fold beside the "
-                                    "plain nearest-neighbour baseline of the level on the same "
-                                    "folds (label bags at the symbolic level, relation "
-                                    "statistics by object type below it).")
+    ev = sub.add_parser(
+        "evaluate",
+        help="intent recognition accuracy across people",
+        description="Train per-intent rewards on all subjects but one, test on "
+        "that one (loso), for every subject; or learn from TRAIN "
+        "and test on DATA (--train). Prints each fold beside the "
+        "plain nearest-neighbour baseline of the level on the same "
+        "folds (label bags at the symbolic level, relation "
+        "statistics by object type below it).",
+    )
     data_arg(ev)
-    ev.add_argument("--train", type=Path, metavar="TRAIN",
-                    help="learn from these demonstrations (a folder of demonstration/v1 files "
-                         "or a CAD-120 annotation root; the MLN too below the symbolic level) "
-                         "and test on DATA, instead of cross-validating DATA")
-    ev.add_argument("--protocol", choices=["loso", "lodo"], default="loso",
-                    help="leave one subject out (falls back to lodo for a single subject) or "
-                         "leave one demonstration out")
-    ev.add_argument("--level", choices=LEVELS, default="symbolic",
-                    help="symbolic: labelled segments; qualitative: per-frame relations only; "
-                         "metric: positions only")
-    ev.add_argument("--method", choices=["likelihood", "ahp", "nn"], default="likelihood",
-                    help="ranking: posterior under each intent's policy, or the paper's AHP; "
-                         "nn is a baseline (1-nearest-neighbour over label sequences)")
+    ev.add_argument(
+        "--train",
+        type=Path,
+        metavar="TRAIN",
+        help="learn from these demonstrations (a folder of demonstration/v1 files "
+        "or a CAD-120 annotation root; the MLN too below the symbolic level) "
+        "and test on DATA, instead of cross-validating DATA",
+    )
+    ev.add_argument(
+        "--protocol",
+        choices=["loso", "lodo"],
+        default="loso",
+        help="leave one subject out (falls back to lodo for a single subject) or "
+        "leave one demonstration out",
+    )
+    ev.add_argument(
+        "--level",
+        choices=LEVELS,
+        default="symbolic",
+        help="symbolic: labelled segments; qualitative: per-frame relations only; "
+        "metric: positions only",
+    )
+    ev.add_argument(
+        "--method",
+        choices=["likelihood", "ahp", "nn"],
+        default="likelihood",
+        help="ranking: posterior under each intent's policy, or the paper's AHP; "
+        "nn is a baseline (1-nearest-neighbour over label sequences)",
+    )
     ev.add_argument("--json", type=Path, metavar="OUT.json", help="write the results here")
-    ev.add_argument("--plots", type=Path, metavar="DIR",
-                    help="write reward-weight, intent-score and confusion PNGs here")
-    ev.add_argument("--mln-folds", type=int, default=5,
-                    help="under lodo, learn the MLN this many times, each on the other groups")
-    ev.add_argument("--cross-fit", action="store_true",
-                    help="below the symbolic level, infer each training demonstration with an "
-                         "MLN that did not see its labels either (an MLN per pair of folds)")
-    ev.add_argument("--no-contact-events", action="store_true",
-                    help="below the symbolic level, reward affordances only, not also the "
-                         "events SCAE observes (contacts between objects made, broken and at "
-                         "the end; a hand's grasp and release; an object raised to the head)")
-    ev.add_argument("--jobs", type=int, metavar="N",
-                    help="below the symbolic level, learn N folds' MLNs at once, each in its own "
-                         "process (default: one per CPU; 1: one after the other)")
+    ev.add_argument(
+        "--plots",
+        type=Path,
+        metavar="DIR",
+        help="write reward-weight, intent-score and confusion PNGs here",
+    )
+    ev.add_argument(
+        "--mln-folds",
+        type=int,
+        default=5,
+        help="under lodo, learn the MLN this many times, each on the other groups",
+    )
+    ev.add_argument(
+        "--cross-fit",
+        action="store_true",
+        help="below the symbolic level, infer each training demonstration with an "
+        "MLN that did not see its labels either (an MLN per pair of folds)",
+    )
+    ev.add_argument(
+        "--no-contact-events",
+        action="store_true",
+        help="below the symbolic level, reward affordances only, not also the "
+        "events SCAE observes (contacts between objects made, broken and at "
+        "the end; a hand's grasp and release; an object raised to the head)",
+    )
+    ev.add_argument(
+        "--jobs",
+        type=int,
+        metavar="N",
+        help="below the symbolic level, learn N folds' MLNs at once, each in its own "
+        "process (default: one per CPU; 1: one after the other)",
+    )
     ev.add_argument("--quiet", action="store_true", help="no progress bars")
     ev.set_defaults(func=cmd_evaluate)
 
-    lm = sub.add_parser("learn-mln", help="learn the MLN weights from labelled segments",
-                        description="Learn action.learned.mln and affordance.learned.mln with "
-                                    "pracmln from demonstrations that carry both segments and "
-                                    "relations.")
+    lm = sub.add_parser(
+        "learn-mln",
+        help="learn the MLN weights from labelled segments",
+        description="Learn action.learned.mln and affordance.learned.mln with "
+        "pracmln from demonstrations that carry both segments and "
+        "relations.",
+    )
     data_arg(lm)
-    lm.add_argument("--out", type=Path, default=None,
-                    help="output folder (default: the package's mln_rules/)")
-    lm.add_argument("--owl", type=Path, action="append", default=[],
-                    help="an extra OWL file with more object types (repeatable)")
+    lm.add_argument(
+        "--out", type=Path, default=None, help="output folder (default: the package's mln_rules/)"
+    )
+    lm.add_argument(
+        "--owl",
+        type=Path,
+        action="append",
+        default=[],
+        help="an extra OWL file with more object types (repeatable)",
+    )
     lm.set_defaults(func=cmd_learn_mln)
 
     tr = sub.add_parser("trajectory", help="show the symbolic trajectory of a demonstration")
     tr.add_argument("file", type=Path, help="a demonstration/v1 JSON file")
     tr.add_argument("--level", choices=LEVELS, help="default: the most abstract one present")
-    tr.add_argument("--owl", type=Path, action="append", default=[],
-                    help="an extra OWL file with more object types (repeatable)")
+    tr.add_argument(
+        "--owl",
+        type=Path,
+        action="append",
+        default=[],
+        help="an extra OWL file with more object types (repeatable)",
+    )
     tr.add_argument("--json", action="store_true", help="print JSON")
     tr.set_defaults(func=cmd_trajectory)
 
-    sy = sub.add_parser("synth", help="generate SYNTHETIC demonstrations (CAD-120 layout)",
-                        description="Synthetic skeletons and object tracks following each "
-                                    "intent's sub-activity script; labelled synthetic.")
+    sy = sub.add_parser(
+        "synth",
+        help="generate SYNTHETIC demonstrations (CAD-120 layout)",
+        description="Synthetic skeletons and object tracks following each "
+        "intent's sub-activity script; labelled synthetic.",
+    )
     sy.add_argument("out", type=Path, help="output folder (new or already synthetic)")
     sy.add_argument("--subjects", nargs="+", default=["Synth1", "Synth2"])
     sy.add_argument("--left-handed", nargs="*", default=["Synth2"])
@@ -226,30 +310,57 @@ def build_parser() -> argparse.ArgumentParser:
     sy.set_defaults(func=cmd_synth)
 
     be = sub.add_parser(
-        "bench", help="latency, MLN, training and throughput benchmarks on the bundled sample",
+        "bench",
+        help="latency, MLN, training and throughput benchmarks on the bundled sample",
         description="Measures, side by side in one run on this machine: /recognize latency "
-                    "in-process and over HTTP against a real `affirl serve` (warm, and cold with "
-                    "the MLN cache off); MLN queries through the adapter cold and cached beside "
-                    "naive pracmln; MLN weight learning through the adapter beside "
-                    "pracmln's own MLN.learn; training every sample intent with MLIRL beside "
-                    "irl-maxent; "
-                    "throughput of several workers under concurrent clients with peak RSS. "
-                    "Prints a table with the targets and writes the figures as JSON.")
+        "in-process and over HTTP against a real `affirl serve` (warm, and cold with "
+        "the MLN cache off); MLN queries through the adapter cold and cached beside "
+        "naive pracmln; MLN weight learning through the adapter beside "
+        "pracmln's own MLN.learn; training every sample intent with MLIRL beside "
+        "irl-maxent; "
+        "throughput of several workers under concurrent clients with peak RSS. "
+        "Prints a table with the targets and writes the figures as JSON.",
+    )
     be.add_argument("--json", type=Path, metavar="OUT.json", help="write the figures here")
-    be.add_argument("--only", nargs="+", choices=PARTS, metavar="PART",
-                    help=f"run only these parts ({', '.join(PARTS)}; default: all)")
-    be.add_argument("--rounds", type=int, default=5,
-                    help="warm passes over the sample demonstrations (default 5)")
-    be.add_argument("--cold-rounds", type=int, default=1,
-                    help="cold passes (each request infers afresh; default 1)")
+    be.add_argument(
+        "--only",
+        nargs="+",
+        choices=PARTS,
+        metavar="PART",
+        help=f"run only these parts ({', '.join(PARTS)}; default: all)",
+    )
+    be.add_argument(
+        "--rounds",
+        type=int,
+        default=5,
+        help="warm passes over the sample demonstrations (default 5)",
+    )
+    be.add_argument(
+        "--cold-rounds",
+        type=int,
+        default=1,
+        help="cold passes (each request infers afresh; default 1)",
+    )
     be.add_argument("--segments", type=int, default=40, help="segments for the MLN timings")
-    be.add_argument("--naive-queries", type=int, default=10,
-                    help="naive pracmln queries to time (seconds each; default 10)")
-    be.add_argument("--learning-demos", type=int, default=4,
-                    help="labelled demonstrations whose databases the MLN learning timings "
-                         "learn from (default 4)")
-    be.add_argument("--learning-rounds", type=int, default=3,
-                    help="times each network is learned each way (default 3)")
+    be.add_argument(
+        "--naive-queries",
+        type=int,
+        default=10,
+        help="naive pracmln queries to time (seconds each; default 10)",
+    )
+    be.add_argument(
+        "--learning-demos",
+        type=int,
+        default=4,
+        help="labelled demonstrations whose databases the MLN learning timings "
+        "learn from (default 4)",
+    )
+    be.add_argument(
+        "--learning-rounds",
+        type=int,
+        default=3,
+        help="times each network is learned each way (default 3)",
+    )
     be.add_argument("--seconds", type=float, default=20.0, help="throughput duration (20)")
     be.add_argument("--clients", type=int, default=32, help="concurrent clients (32)")
     be.add_argument("--workers", type=int, default=2, help="uvicorn workers (2)")

@@ -155,7 +155,8 @@ def resolve_boundary(index: int, previous_end: int, start: int, end: int) -> Rep
     if start != previous_end or start + 1 > end:
         return None
     return Repair(
-        ("segments", index, "start"), start + 1,
+        ("segments", index, "start"),
+        start + 1,
         f"{start} moved to {start + 1}: the segment started on the frame segments[{index - 1}] "
         "ends on (a CAD-120 labelling glitch); that frame stays with segments"
         f"[{index - 1}]",
@@ -189,8 +190,11 @@ def resolve_boundary_glitches(segments: list[Any]) -> tuple[list[Any], list[Repa
         if repair is None:
             continue
         seg = resolved[i]
-        resolved[i] = ({**seg, "start": repair.value} if isinstance(seg, Mapping)
-                       else seg.model_copy(update={"start": repair.value}))
+        resolved[i] = (
+            {**seg, "start": repair.value}
+            if isinstance(seg, Mapping)
+            else seg.model_copy(update={"start": repair.value})
+        )
         repairs.append(repair)
     return resolved, repairs
 
@@ -225,8 +229,9 @@ class Demonstration(_Strict):
 
     @model_validator(mode="wrap")
     @classmethod
-    def _resolve_glitches(cls, data: Any, handler: ModelWrapValidatorHandler[Demonstration]
-                          ) -> Demonstration:
+    def _resolve_glitches(
+        cls, data: Any, handler: ModelWrapValidatorHandler[Demonstration]
+    ) -> Demonstration:
         # Wrap, not before: the repairs made on the raw input must be attached to the instance
         # validation builds, and only a wrap validator sees both. A Demonstration given as the
         # input (already validated) passes through with the repairs it carries.
@@ -335,8 +340,11 @@ class Demonstration(_Strict):
     @property
     def levels(self) -> list[str]:
         """The levels this demonstration carries: metric, qualitative, symbolic."""
-        present = [("metric", self.frames), ("qualitative", self.relations),
-                   ("symbolic", self.segments)]
+        present = [
+            ("metric", self.frames),
+            ("qualitative", self.relations),
+            ("symbolic", self.segments),
+        ]
         return [name for name, part in present if part]
 
     @property

@@ -75,9 +75,12 @@ class ActionAdvice:
     def copy(self, **changes: Any) -> ActionAdvice:
         """A copy with its own marginal dicts (cached advices are shared; callers may change
         what they get)."""
-        return replace(self, action_marginals=dict(self.action_marginals),
-                       affordance_marginals={o: dict(m) for o, m in
-                                             self.affordance_marginals.items()}, **changes)
+        return replace(
+            self,
+            action_marginals=dict(self.action_marginals),
+            affordance_marginals={o: dict(m) for o, m in self.affordance_marginals.items()},
+            **changes,
+        )
 
     def activated(self) -> dict[str, str]:
         """Each object's most probable affordance."""

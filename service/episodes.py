@@ -44,12 +44,22 @@ from service.vocabulary import ACTIONS, REWARD_AFFORDANCES
 
 # The affordance a base action activates on the object it acts on.
 CANONICAL_AFFORDANCE: dict[str, str | None] = {
-    "reaching": "reachable", "moving": "movable", "pouring": "pourto", "drinking": "drinkable",
-    "opening": "openable", "placing": "placeable", "closing": "closeable",
-    "scrubbing": "scrubber", "eating": None, "null": None,
+    "reaching": "reachable",
+    "moving": "movable",
+    "pouring": "pourto",
+    "drinking": "drinkable",
+    "opening": "openable",
+    "placing": "placeable",
+    "closing": "closeable",
+    "scrubbing": "scrubber",
+    "eating": None,
+    "null": None,
 }
 COMPLEMENT: dict[str, str] = {
-    "pourable": "pourto", "pourto": "pourable", "scrubbable": "scrubber", "scrubber": "scrubbable",
+    "pourable": "pourto",
+    "pourto": "pourable",
+    "scrubbable": "scrubber",
+    "scrubber": "scrubbable",
 }
 ANONYMOUS = "?"
 END_ACTION = "null"
@@ -59,8 +69,14 @@ GRASPED, RELEASED, RAISED_TO_HEAD = "grasped", "released", "raised_to_head"
 # What SCAE sees happen to an object from one state to the next, without the MLN: its
 # contact with another object made, broken or holding at the end; a hand's contact made or
 # broken; the object come near the head (eating, drinking).
-CONTACT_EVENTS: tuple[str, ...] = (CONTACT_MADE, CONTACT_BROKEN, IN_CONTACT_AT_END,
-                                   GRASPED, RELEASED, RAISED_TO_HEAD)
+CONTACT_EVENTS: tuple[str, ...] = (
+    CONTACT_MADE,
+    CONTACT_BROKEN,
+    IN_CONTACT_AT_END,
+    GRASPED,
+    RELEASED,
+    RAISED_TO_HEAD,
+)
 NEAR_HEAD = frozenset({"touch", "near"})
 
 
@@ -96,8 +112,9 @@ class FeatureSpace:
             return (KEY, OTHER)
         return (*self.classes, KEY, OTHER) if self.by_role else (*self.classes, OTHER)
 
-    def roles_of(self, objects: Iterable[str], key_object: str | None,
-                 classes: Mapping[str, str]) -> tuple[str, ...]:
+    def roles_of(
+        self, objects: Iterable[str], key_object: str | None, classes: Mapping[str, str]
+    ) -> tuple[str, ...]:
         """The roles an activation on ``objects`` counts for: the O-PrO classes the space
         has among theirs, and ``key`` (the key object is among them) or ``other``; without
         roles, ``other`` when none of their classes is known (the anonymous object of an
@@ -119,7 +136,9 @@ class FeatureSpace:
             return self.kinds
         return tuple(
             f"{role}:{kind}{'|after' if after else ''}"
-            for role in self.roles for after in (False, True) for kind in self.kinds
+            for role in self.roles
+            for after in (False, True)
+            for kind in self.kinds
         )
 
     def name(self, activation: Activation) -> str | None:
@@ -164,11 +183,15 @@ class KeyObjects:
     strengths: Mapping[str, float] = field(default_factory=dict)
 
     @classmethod
-    def learn(cls, trajectories: Iterable[SymbolicTrajectory], *, tol: float = 1e-10,
-              max_iter: int = 1000) -> KeyObjects:
-        comparisons = [(types[0], other) for types in
-                       (list(t.objects.values()) for t in trajectories if len(t.objects) > 1)
-                       for other in types[1:] if other != types[0]]
+    def learn(
+        cls, trajectories: Iterable[SymbolicTrajectory], *, tol: float = 1e-10, max_iter: int = 1000
+    ) -> KeyObjects:
+        comparisons = [
+            (types[0], other)
+            for types in (list(t.objects.values()) for t in trajectories if len(t.objects) > 1)
+            for other in types[1:]
+            if other != types[0]
+        ]
         names = sorted({t for pair in comparisons for t in pair})
         if not names:
             return cls()
@@ -231,12 +254,16 @@ def step_activations(step: SymbolicStep) -> list[tuple[str, str]]:
     return pairs
 
 
-def _activations(pairs: Iterable[tuple[str, str, float]], roles: Roles, placed: set[str]
-                 ) -> list[Activation]:
+def _activations(
+    pairs: Iterable[tuple[str, str, float]], roles: Roles, placed: set[str]
+) -> list[Activation]:
     """(object, affordance, weight) triples as activations, one for each of the object's
     roles."""
-    return [Activation(r, aff, bool(placed - {obj}), weight)
-            for obj, aff, weight in pairs for r in roles({obj})]
+    return [
+        Activation(r, aff, bool(placed - {obj}), weight)
+        for obj, aff, weight in pairs
+        for r in roles({obj})
+    ]
 
 
 def _soft(step: SymbolicStep, roles: Roles, placed: set[str]) -> list[Activation]:
@@ -244,14 +271,22 @@ def _soft(step: SymbolicStep, roles: Roles, placed: set[str]) -> list[Activation
     affordance with the MLN's probability, so an uncertain inference is not rounded to its
     most probable label (mostly ``stationary``) and lost."""
     implied = [(o, a, 1.0) for o, a in step_activations(step) if o == ANONYMOUS]
-    soft = [(obj, aff, p) for obj, marginals in (step.affordance_marginals or {}).items()
-            for aff, p in marginals.items() if aff != "stationary" and p > 0]
+    soft = [
+        (obj, aff, p)
+        for obj, marginals in (step.affordance_marginals or {}).items()
+        for aff, p in marginals.items()
+        if aff != "stationary" and p > 0
+    ]
     return _activations(soft + implied, roles, placed)
 
 
 def contact_events(
-    summary: SegmentSummary | None, roles: Roles, made_before: bool, *,
-    previous: SegmentSummary | None = None, at_end: bool = False,
+    summary: SegmentSummary | None,
+    roles: Roles,
+    made_before: bool,
+    *,
+    previous: SegmentSummary | None = None,
+    at_end: bool = False,
 ) -> list[Activation]:
     """The events a state makes (or, ``at_end``, the contacts between objects holding when
     the demonstration ends), by the ``roles`` of the objects they happen to.
@@ -268,9 +303,11 @@ def contact_events(
 
     def holding(state: SegmentSummary) -> dict[str, set[str]]:
         objects = state.objects.items()
-        return {"object": {o for o, s in objects if s.touches_object},
-                "hand": {o for o, s in objects if s.hand_nearest == "touch"},
-                "head": {o for o, s in objects if s.head_nearest in NEAR_HEAD}}
+        return {
+            "object": {o for o, s in objects if s.touches_object},
+            "hand": {o for o, s in objects if s.hand_nearest == "touch"},
+            "head": {o for o, s in objects if s.head_nearest in NEAR_HEAD},
+        }
 
     now = holding(summary)
     if at_end:
@@ -279,12 +316,19 @@ def contact_events(
         return []
     else:
         was = holding(previous)
-        changed = {CONTACT_MADE: now["object"] - was["object"],
-                   CONTACT_BROKEN: was["object"] - now["object"],
-                   GRASPED: now["hand"] - was["hand"], RELEASED: was["hand"] - now["hand"],
-                   RAISED_TO_HEAD: now["head"] - was["head"]}
-    return [Activation(r, event, made_before)
-            for event, objects in changed.items() if objects for r in roles(objects)]
+        changed = {
+            CONTACT_MADE: now["object"] - was["object"],
+            CONTACT_BROKEN: was["object"] - now["object"],
+            GRASPED: now["hand"] - was["hand"],
+            RELEASED: was["hand"] - now["hand"],
+            RAISED_TO_HEAD: now["head"] - was["head"],
+        }
+    return [
+        Activation(r, event, made_before)
+        for event, objects in changed.items()
+        if objects
+        for r in roles(objects)
+    ]
 
 
 def _steps(
@@ -303,18 +347,28 @@ def _steps(
 
     for step in trajectory.steps:
         focus_after = bool(placed - {focus})
-        situation = (step.summary.key() if step.summary else None, previous,
-                     tuple(sorted(progress)), focus, focus_after)
+        situation = (
+            step.summary.key() if step.summary else None,
+            previous,
+            tuple(sorted(progress)),
+            focus,
+            focus_after,
+        )
         repeat = seen.get(situation, 0)
         seen[situation] = repeat + 1
-        state = EpisodeState(situation[0], previous, situation[2], repeat, roles({focus}),
-                             focus_after)
+        state = EpisodeState(
+            situation[0], previous, situation[2], repeat, roles({focus}), focus_after
+        )
         pairs = step_activations(step)
         acts = _activations([(o, a, 1.0) for o, a in pairs], roles, placed)
-        contacts = (contact_events(step.summary, roles, contact_made, previous=before)
-                    if space.events else [])
+        contacts = (
+            contact_events(step.summary, roles, contact_made, previous=before)
+            if space.events
+            else []
+        )
         phi = space.vector(
-            (_soft(step, roles, placed) if step.affordance_marginals else acts) + contacts)
+            (_soft(step, roles, placed) if step.affordance_marginals else acts) + contacts
+        )
         out.append((state, step.action, phi))
         progress |= {n for n in map(space.name, acts + contacts) if n}
         contact_made |= any(c.affordance == CONTACT_MADE for c in contacts)
@@ -330,11 +384,9 @@ def _steps(
         # The end of a demonstration is a choice too: the demonstrator stops (does nothing
         # more) where another intent would go on, e.g. arranging vs unstacking.
         focus_after = bool(placed - {focus})
-        end = EpisodeState(None, previous, tuple(sorted(progress)), 0, roles({focus}),
-                           focus_after)
+        end = EpisodeState(None, previous, tuple(sorted(progress)), 0, roles({focus}), focus_after)
         last = trajectory.steps[-1].summary
-        at_end = contact_events(last, roles, contact_made, at_end=True) if space.events \
-            else []
+        at_end = contact_events(last, roles, contact_made, at_end=True) if space.events else []
         out.append((end, END_ACTION, space.vector(at_end)))
     return out
 
@@ -348,13 +400,15 @@ def space_for(trajectories: Sequence[SymbolicTrajectory], space: FeatureSpace) -
         space = replace(space, events=())
     if space.by_class:
         classes = tuple(sorted({c for t in trajectories for c in t.classes.values()}))
-        space = replace(space, by_class=bool(classes), classes=classes,
-                        by_role=space.by_role or not classes)
+        space = replace(
+            space, by_class=bool(classes), classes=classes, by_role=space.by_role or not classes
+        )
     return space
 
 
-def fit_layout(trajectories: Sequence[SymbolicTrajectory], space: FeatureSpace
-               ) -> tuple[FeatureSpace, KeyObjects]:
+def fit_layout(
+    trajectories: Sequence[SymbolicTrajectory], space: FeatureSpace
+) -> tuple[FeatureSpace, KeyObjects]:
     """What a learner fits on its training trajectories besides the weights: the feature
     space as it applies to them (:func:`space_for`) and their key objects' convention."""
     return space_for(trajectories, space), KeyObjects.learn(trajectories)

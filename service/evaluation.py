@@ -50,9 +50,11 @@ from service.scae.engine import SCAE
 
 PROTOCOLS = ("loso", "lodo")  # and "split", with a training set of its own
 # the plain baseline every evaluation reports beside the method (service/baselines.py)
-BASELINES = {"symbolic": "1-NN over label bags",
-             "qualitative": "1-NN over relation statistics",
-             "metric": "1-NN over relation statistics (QDC of the frames)"}
+BASELINES = {
+    "symbolic": "1-NN over label bags",
+    "qualitative": "1-NN over relation statistics",
+    "metric": "1-NN over relation statistics (QDC of the frames)",
+}
 
 
 @dataclass
@@ -107,9 +109,11 @@ class EvaluationResult:
         if self.protocol != "lodo":
             lines.append(f"{'test':<12}{'trained on':<24}{self.method:>20}{'baseline':>20}")
             for f in self.folds:
-                lines.append(f"{f['test']:<12}{'+'.join(f['train']):<24}"
-                             f"{cell(f['correct'], f['n']):>20}"
-                             f"{cell(f['baseline_correct'], f['n']):>20}")
+                lines.append(
+                    f"{f['test']:<12}{'+'.join(f['train']):<24}"
+                    f"{cell(f['correct'], f['n']):>20}"
+                    f"{cell(f['baseline_correct'], f['n']):>20}"
+                )
         lines.append(f"{'intent':<22}{'n':>4}{'correct':>9}")
         for intent, row in sorted(self.per_intent.items()):
             lines.append(f"{intent:<22}{row['n']:>4}{row['correct']:>9}")
@@ -117,8 +121,9 @@ class EvaluationResult:
         return "\n".join(lines)
 
     def to_json(self) -> dict:
-        return asdict(self) | {"baseline": {"name": self.baseline,
-                                            "accuracy": self.baseline_accuracy}}
+        return asdict(self) | {
+            "baseline": {"name": self.baseline, "accuracy": self.baseline_accuracy}
+        }
 
 
 def folds_of(demos: Sequence[Demonstration], protocol: str) -> tuple[str, list[list[int]]]:
@@ -127,8 +132,9 @@ def folds_of(demos: Sequence[Demonstration], protocol: str) -> tuple[str, list[l
         raise ValueError(f"unknown protocol {protocol!r}; use one of {PROTOCOLS}")
     subjects = sorted({d.subject or "unknown" for d in demos})
     if protocol == "loso" and len(subjects) > 1:
-        return "loso", [[i for i, d in enumerate(demos) if (d.subject or "unknown") == s]
-                        for s in subjects]
+        return "loso", [
+            [i for i, d in enumerate(demos) if (d.subject or "unknown") == s] for s in subjects
+        ]
     return "lodo", [[i] for i in range(len(demos))]
 
 
@@ -157,8 +163,9 @@ def _is_learned(folder: Path) -> bool:
     return (folder / "affordance.learned.mln").exists()
 
 
-def _learn_fold(training: Sequence[Demonstration], properties: Callable[[str], list[str]],
-                folder: Path) -> None:
+def _learn_fold(
+    training: Sequence[Demonstration], properties: Callable[[str], list[str]], folder: Path
+) -> None:
     """Learn both MLNs into a fresh folder and rename it to ``folder``, so a cache entry is
     always complete (another process may finish the same fold first)."""
     folder.parent.mkdir(parents=True, exist_ok=True)
@@ -170,8 +177,9 @@ def _learn_fold(training: Sequence[Demonstration], properties: Callable[[str], l
         work.rename(folder)
 
 
-def _learn_fold_quietly(training: Sequence[Demonstration], properties: dict[str, list[str]],
-                        folder: Path) -> None:
+def _learn_fold_quietly(
+    training: Sequence[Demonstration], properties: dict[str, list[str]], folder: Path
+) -> None:
     """:func:`_learn_fold` in a worker process: a fold without labelled segments to learn
     from is left for the caller, which reports it."""
     single_threaded_blas()
@@ -179,8 +187,12 @@ def _learn_fold_quietly(training: Sequence[Demonstration], properties: dict[str,
         _learn_fold(training, properties.__getitem__, folder)
 
 
-def learn_folds(ontology: OntologyKB, trainings: Sequence[Sequence[Demonstration]],
-                jobs: int, progress: bool = True) -> None:
+def learn_folds(
+    ontology: OntologyKB,
+    trainings: Sequence[Sequence[Demonstration]],
+    jobs: int,
+    progress: bool = True,
+) -> None:
     """Learn, ``jobs`` at a time, the MLNs of the training sets not cached yet (each is an
     independent pracmln run of several minutes)."""
     missing = {}
@@ -194,11 +206,17 @@ def learn_folds(ontology: OntologyKB, trainings: Sequence[Sequence[Demonstration
     properties = {t: object_properties(ontology, t) for t in sorted(types)}
     # spawn: the worker starts clean, not as a copy of this process's threads and Java bridge
     with ProcessPoolExecutor(min(jobs, len(missing)), mp_context=get_context("spawn")) as pool:
-        futures = [pool.submit(_learn_fold_quietly, training, properties, folder)
-                   for folder, training in missing.items()]
-        for future in tqdm(as_completed(futures), total=len(futures), unit="MLN",
-                           desc=f"learning MLNs ({min(jobs, len(missing))} at a time)",
-                           disable=not progress):
+        futures = [
+            pool.submit(_learn_fold_quietly, training, properties, folder)
+            for folder, training in missing.items()
+        ]
+        for future in tqdm(
+            as_completed(futures),
+            total=len(futures),
+            unit="MLN",
+            desc=f"learning MLNs ({min(jobs, len(missing))} at a time)",
+            disable=not progress,
+        ):
             future.result()
 
 
@@ -249,41 +267,61 @@ def evaluate(
         raise ValueError(f"jobs must be at least 1 (got {jobs}); 1 learns one MLN at a time")
     if recognizer is None and method == "nn":
         recognizer = NearestNeighbour  # a baseline, not the paper's method
-    make: Callable[[], IntentRecognizer | NearestNeighbour] = (
-        recognizer or (lambda: IntentRecognizer(method=method)))
+    make: Callable[[], IntentRecognizer | NearestNeighbour] = recognizer or (
+        lambda: IntentRecognizer(method=method)
+    )
     usable = [d for d in demos if eligible(d, level)]
     skipped = len(demos) - len(usable)
     notes = []
     if skipped:
-        notes.append(f"{skipped} demonstrations lack an intent or the {LEVEL_PARTS[level]} the "
-                     f"{level} level needs and were not tested")
+        notes.append(
+            f"{skipped} demonstrations lack an intent or the {LEVEL_PARTS[level]} the "
+            f"{level} level needs and were not tested"
+        )
     # Below the symbolic level a demonstration without the level's part but with labelled
     # segments still shows the recognizer what its intent does, from its labels (never tested)
-    labelled_only = [] if level == "symbolic" else [
-        d for d in (demos if train is None else train)
-        if not eligible(d, level) and eligible(d, "symbolic")]
+    labelled_only = (
+        []
+        if level == "symbolic"
+        else [
+            d
+            for d in (demos if train is None else train)
+            if not eligible(d, level) and eligible(d, "symbolic")
+        ]
+    )
     if labelled_only:
-        notes.append(f"{len(labelled_only)} training demonstrations without "
-                     f"{LEVEL_PARTS[level]} were learned from at the symbolic level (their "
-                     f"labels), each in the folds that do not test its subject")
+        notes.append(
+            f"{len(labelled_only)} training demonstrations without "
+            f"{LEVEL_PARTS[level]} were learned from at the symbolic level (their "
+            f"labels), each in the folds that do not test its subject"
+        )
     if train is not None:
         training = [d for d in train if eligible(d, level)]
         if len(training) < len(train):
-            notes.append(f"{len(train) - len(training)} training demonstrations lack an intent "
-                         f"or the {LEVEL_PARTS[level]} and were not learned from")
+            notes.append(
+                f"{len(train) - len(training)} training demonstrations lack an intent "
+                f"or the {LEVEL_PARTS[level]} and were not learned from"
+            )
         if not training or not usable:
             which = "training" if not training else "test"
-            raise ValueError(f"no {which} demonstration carries an intent and the "
-                             f"{LEVEL_PARTS[level]} the {level} level needs")
+            raise ValueError(
+                f"no {which} demonstration carries an intent and the "
+                f"{LEVEL_PARTS[level]} the {level} level needs"
+            )
         shared = sorted({d.id for d in training} & {d.id for d in usable})
         if shared:
-            notes.append(f"{len(shared)} test demonstrations are among the training ones "
-                         f"(first: {shared[0]}): those are not held out")
+            notes.append(
+                f"{len(shared)} test demonstrations are among the training ones "
+                f"(first: {shared[0]}): those are not held out"
+            )
         usable = training + usable
         used, folds = "split", [list(range(len(training), len(usable)))]
     elif len(usable) < 2:
-        elsewhere = [f"--level {other} ({n})" for other in LEVELS if other != level
-                     and (n := sum(eligible(d, other) for d in demos)) >= 2]
+        elsewhere = [
+            f"--level {other} ({n})"
+            for other in LEVELS
+            if other != level and (n := sum(eligible(d, other) for d in demos)) >= 2
+        ]
         hint = f"; these could be evaluated with {' or '.join(elsewhere)}" if elsewhere else ""
         raise ValueError(
             f"{len(usable)} of {len(demos)} demonstrations carry an intent and the "
@@ -292,23 +330,39 @@ def evaluate(
     else:
         used, folds = folds_of(usable, protocol)
         if used != protocol:
-            notes.append("a single subject: leave-one-demonstration-out instead of "
-                         "leave-one-subject-out")
+            notes.append(
+                "a single subject: leave-one-demonstration-out instead of leave-one-subject-out"
+            )
     ontology = ontology or OntologyKB.load()
     if level != "symbolic":
         unoffered = unoffered_labels(usable, ontology)
         if unoffered:
-            notes.append(f"{len(unoffered)} labelled affordances are ones O-PrO says the "
-                         f"object's type does not offer, so never inferred; first: "
-                         f"{unoffered[0]}")
-    trajectories = _trajectories(usable, folds, used, level, ontology, mln_folds, progress,
-                                 cross_fit, jobs or os.cpu_count() or 1)
+            notes.append(
+                f"{len(unoffered)} labelled affordances are ones O-PrO says the "
+                f"object's type does not offer, so never inferred; first: "
+                f"{unoffered[0]}"
+            )
+    trajectories = _trajectories(
+        usable,
+        folds,
+        used,
+        level,
+        ontology,
+        mln_folds,
+        progress,
+        cross_fit,
+        jobs or os.cpu_count() or 1,
+    )
     from_labels = _from_labels(labelled_only, ontology) if labelled_only else []
     bags = baseline_bags(usable, level, ontology)
     predictions: list[Prediction] = []
     fold_rows = []
-    bar = tqdm(total=sum(map(len, folds)), desc=f"{used}/{level}/{method}",
-               disable=not progress, unit="demo")
+    bar = tqdm(
+        total=sum(map(len, folds)),
+        desc=f"{used}/{level}/{method}",
+        disable=not progress,
+        unit="demo",
+    )
     for k, test in enumerate(folds):
         test_set = set(test)
         train_idx = [i for i in range(len(usable)) if i not in test_set]
@@ -317,7 +371,8 @@ def evaluate(
         extra = [j for j, d in enumerate(labelled_only) if d.subject not in tested]
         model = make().fit(
             [trajectories[k][i] for i in train_idx] + [from_labels[j] for j in extra],
-            intents + [labelled_only[j].labelled_intent for j in extra])
+            intents + [labelled_only[j].labelled_intent for j in extra],
+        )
         baseline = CosineNearestNeighbour().fit([bags[i] for i in train_idx], intents)
         correct = baseline_correct = 0
         for i in test:
@@ -327,18 +382,32 @@ def evaluate(
             ok = best == (usable[i].intent,)
             correct += ok
             baseline_correct += baseline.predict(bags[i]) == usable[i].intent
-            predictions.append(Prediction(
-                usable[i].id, usable[i].subject or "unknown", usable[i].labelled_intent,
-                predicted,
-                [b for b in best if b != predicted], ok, ranking.scores))
+            predictions.append(
+                Prediction(
+                    usable[i].id,
+                    usable[i].subject or "unknown",
+                    usable[i].labelled_intent,
+                    predicted,
+                    [b for b in best if b != predicted],
+                    ok,
+                    ranking.scores,
+                )
+            )
             bar.update()
-        fold_rows.append({
-            "test": _fold_name(used, usable[test[0]]),
-            "train": sorted({usable[i].subject or "unknown" for i in train_idx}
-                            | {labelled_only[j].subject or "unknown" for j in extra}),
-            "n": len(test), "correct": correct, "accuracy": correct / len(test),
-            "baseline_correct": baseline_correct, "baseline_accuracy": baseline_correct / len(test),
-        })
+        fold_rows.append(
+            {
+                "test": _fold_name(used, usable[test[0]]),
+                "train": sorted(
+                    {usable[i].subject or "unknown" for i in train_idx}
+                    | {labelled_only[j].subject or "unknown" for j in extra}
+                ),
+                "n": len(test),
+                "correct": correct,
+                "accuracy": correct / len(test),
+                "baseline_correct": baseline_correct,
+                "baseline_accuracy": baseline_correct / len(test),
+            }
+        )
     bar.close()
     # The rewards to show: each intent learned from all the evaluated demonstrations (the
     # training ones of a split), by the evaluated recognizer (a baseline learns none, so the
@@ -346,17 +415,18 @@ def evaluate(
     shown = make()
     learned = range(len(usable)) if used != "split" else range(folds[0][0])
     final = (shown if isinstance(shown, IntentRecognizer) else IntentRecognizer()).fit(
-        [trajectories[0][i] for i in learned], [usable[i].labelled_intent for i in learned])
-    return _summarise(used, level, method, predictions, fold_rows, skipped, notes, synthetic,
-                      final)
+        [trajectories[0][i] for i in learned], [usable[i].labelled_intent for i in learned]
+    )
+    return _summarise(used, level, method, predictions, fold_rows, skipped, notes, synthetic, final)
 
 
 def _fold_name(protocol: str, first: Demonstration) -> str:
     return {"loso": first.subject or "unknown", "lodo": first.id}.get(protocol, "test set")
 
 
-def baseline_bags(demos: Sequence[Demonstration], level: str, ontology: OntologyKB
-                  ) -> list[Counter[str]]:
+def baseline_bags(
+    demos: Sequence[Demonstration], level: str, ontology: OntologyKB
+) -> list[Counter[str]]:
     """What the level's plain baseline compares (:mod:`service.baselines`): label bags at
     the symbolic level, relation statistics below it (of the relations SCAE abstracts from
     the metric frames with the State advice, at the metric level)."""
@@ -368,8 +438,7 @@ def baseline_bags(demos: Sequence[Demonstration], level: str, ontology: Ontology
     return [relation_bag(d, scae.relations(d, "metric")) for d in demos]
 
 
-def _from_labels(demos: Sequence[Demonstration], ontology: OntologyKB
-                 ) -> list[SymbolicTrajectory]:
+def _from_labels(demos: Sequence[Demonstration], ontology: OntologyKB) -> list[SymbolicTrajectory]:
     """The demonstrations' symbolic trajectories: their labels, and from the Advisor their
     objects' O-PrO classes (no Action advice)."""
     scae = SCAE(Advisor.load(ontology=ontology))
@@ -445,19 +514,31 @@ def _summarise(protocol, level, method, predictions, folds, skipped, notes, synt
     for p in predictions:
         per_intent[p.intent]["n"] += 1
         per_intent[p.intent]["correct"] += int(p.correct)
-        label = "tie:" + "+".join(sorted([p.predicted, *p.tied_with])) if p.tied_with \
-            else p.predicted
+        label = (
+            "tie:" + "+".join(sorted([p.predicted, *p.tied_with])) if p.tied_with else p.predicted
+        )
         confusion[p.intent][label] += 1
     n = len(predictions)
     weights = {}
     if model is not None:
-        weights = {i: dict(zip(model.feature_names_, w.round(4).tolist(), strict=True))
-                   for i, w in model.weights_.items()}
+        weights = {
+            i: dict(zip(model.feature_names_, w.round(4).tolist(), strict=True))
+            for i, w in model.weights_.items()
+        }
     return EvaluationResult(
-        protocol, level, method, n, skipped,
+        protocol,
+        level,
+        method,
+        n,
+        skipped,
         sum(p.correct for p in predictions) / n if n else 0.0,
-        dict(per_intent), {t: dict(c) for t, c in confusion.items()}, folds, predictions,
-        notes, synthetic, weights,
+        dict(per_intent),
+        {t: dict(c) for t, c in confusion.items()},
+        folds,
+        predictions,
+        notes,
+        synthetic,
+        weights,
     )
 
 

@@ -19,8 +19,11 @@ from service.recognizer import IntentRecognizer, Recognition
 from service.scae.engine import SCAE, Advice
 
 LEVEL_PARTS = {"symbolic": "segments", "qualitative": "relations", "metric": "frames"}
-FALLBACK = {"metric": ("metric", "qualitative"), "qualitative": ("qualitative",),
-            "symbolic": ("symbolic",)}
+FALLBACK = {
+    "metric": ("metric", "qualitative"),
+    "qualitative": ("qualitative",),
+    "symbolic": ("symbolic",),
+}
 FORMAT = "intent-model/v1"
 
 
@@ -57,7 +60,11 @@ class IntentModel:
         )
 
     def recognize(
-        self, demo: Demonstration, scae: SCAE, *, method: str | None = None,
+        self,
+        demo: Demonstration,
+        scae: SCAE,
+        *,
+        method: str | None = None,
         level: str | None = None,
     ) -> Recognition:
         demo_level, model_level = self.level_for(demo, level)
@@ -116,16 +123,19 @@ def train_model(
         if progress:
             progress(f"training the {level} level on {len(usable)} demonstrations")
         trajectories = [
-            scae.trajectory(d if level == "symbolic" else d.without_labels(), level)
-            for d in usable
+            scae.trajectory(d if level == "symbolic" else d.without_labels(), level) for d in usable
         ]
         # demonstrations without the level's part still show what their intent does, from
         # their labels (as `affirl evaluate` learns from them)
-        from_labels = [] if level == "symbolic" else [
-            d for d in demos if not eligible(d, level) and eligible(d, "symbolic")]
+        from_labels = (
+            []
+            if level == "symbolic"
+            else [d for d in demos if not eligible(d, level) and eligible(d, "symbolic")]
+        )
         trajectories += [scae.trajectory(d, "symbolic") for d in from_labels]
         recognizers[level] = recognizer().fit(
-            trajectories, [d.labelled_intent for d in (*usable, *from_labels)])
+            trajectories, [d.labelled_intent for d in (*usable, *from_labels)]
+        )
         by_level[level] = {
             "demonstrations": len(usable),
             "from_labels": len(from_labels),

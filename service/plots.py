@@ -27,15 +27,13 @@ def reward_weights(weights: Mapping[str, Mapping[str, float]], path: Path, title
     return path
 
 
-def reward_weights_figure(weights: Mapping[str, Mapping[str, float]], title: str
-                          ) -> plt.Figure:
+def reward_weights_figure(weights: Mapping[str, Mapping[str, float]], title: str) -> plt.Figure:
     """The intents' charts one above the other on one feature axis, named once at the
     bottom: a feature's weights line up across intents."""
     intents = sorted(weights)
     features = list(next(iter(weights.values()))) if weights else []
     rows = max(1, len(intents))
-    fig, axes = plt.subplots(rows, 1, figsize=(14, 1.7 * rows + 1.6), squeeze=False,
-                             sharex=True)
+    fig, axes = plt.subplots(rows, 1, figsize=(14, 1.7 * rows + 1.6), squeeze=False, sharex=True)
     x = np.arange(len(features))
     for ax, intent in zip(axes[:, 0], intents, strict=False):
         values = np.array([weights[intent][f] for f in features])
@@ -62,8 +60,12 @@ def intent_scores(result: EvaluationResult, path: Path) -> Path:
         values = np.array([p.scores.get(intent, 0.0) for p in preds])
         ax.bar(range(len(preds)), values, bottom=bottom, color=cmap(k % 10), label=intent)
         bottom += values
-    ax.set_xticks(range(len(preds)), [f"{p.intent} {p.id}" + ("" if p.correct else " ✗")
-                                      for p in preds], rotation=90, fontsize=6)
+    ax.set_xticks(
+        range(len(preds)),
+        [f"{p.intent} {p.id}" + ("" if p.correct else " ✗") for p in preds],
+        rotation=90,
+        fontsize=6,
+    )
     ax.set_ylabel("score")
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.set_title(_title(result, "Intent scores per demonstration"))
@@ -81,8 +83,15 @@ def confusion(result: EvaluationResult, path: Path) -> Path:
     ax.imshow(matrix, cmap="Blues")
     for (i, j), v in np.ndenumerate(matrix):
         if v:
-            ax.text(j, i, str(v), ha="center", va="center", fontsize=8,
-                    color="white" if v > matrix.max() / 2 else "black")
+            ax.text(
+                j,
+                i,
+                str(v),
+                ha="center",
+                va="center",
+                fontsize=8,
+                color="white" if v > matrix.max() / 2 else "black",
+            )
     ax.set_xticks(range(len(predicted)), predicted, rotation=60, ha="right", fontsize=7)
     ax.set_yticks(range(len(truths)), truths, fontsize=7)
     ax.set_xlabel("predicted")
@@ -99,8 +108,11 @@ def evaluation_plots(result: EvaluationResult, folder: str | Path) -> list[Path]
     out.mkdir(parents=True, exist_ok=True)
     stem = f"{result.level}_{result.method}"
     return [
-        reward_weights(result.intent_weights, out / f"{stem}_reward_weights.png",
-                       _title(result, "Learned reward weights")),
+        reward_weights(
+            result.intent_weights,
+            out / f"{stem}_reward_weights.png",
+            _title(result, "Learned reward weights"),
+        ),
         intent_scores(result, out / f"{stem}_intent_scores.png"),
         confusion(result, out / f"{stem}_confusion.png"),
     ]

@@ -28,8 +28,9 @@ from service.episodes import Episodes, FeatureSpace, KeyObjects, build_episodes,
 
 
 class RewardAdvisor(Protocol):
-    def reward_advice(self, mdp: CAMDP, first_trajectory: Sequence[tuple[int, int]]
-                      ) -> np.ndarray: ...
+    def reward_advice(
+        self, mdp: CAMDP, first_trajectory: Sequence[tuple[int, int]]
+    ) -> np.ndarray: ...
 
 
 @dataclass(frozen=True)
@@ -99,14 +100,19 @@ class IntentRecognizer:
         self.scene = scene
 
     def _learner(self) -> MLIRL:
-        return MLIRL(beta=self.beta, gamma=self.gamma, l2=self.l2, tol=self.tol,
-                     max_iter=self.max_iter, random_state=self.random_state,
-                     backup=self.backup)
+        return MLIRL(
+            beta=self.beta,
+            gamma=self.gamma,
+            l2=self.l2,
+            tol=self.tol,
+            max_iter=self.max_iter,
+            random_state=self.random_state,
+            backup=self.backup,
+        )
 
     def _fit_weights(self, episodes: Episodes) -> np.ndarray:
         demos = [d for d in episodes.demos if d]
-        advise = (self.reward_advisor.reward_advice if self.reward_advisor
-                  else advice.reward_advice)
+        advise = self.reward_advisor.reward_advice if self.reward_advisor else advice.reward_advice
         w0 = advise(episodes.mdp, demos[0])
         return self._learner().fit(episodes.mdp, demos, w0=w0).weights_
 
@@ -124,12 +130,14 @@ class IntentRecognizer:
         if not by_intent:
             raise ValueError("no trajectory with steps to learn from")
         self.space_, self.key_objects_ = fit_layout(
-            [t for ts in by_intent.values() for t in ts], self.features or FeatureSpace())
+            [t for ts in by_intent.values() for t in ts], self.features or FeatureSpace()
+        )
         self.weights_: dict[str, np.ndarray] = {}
         self.training_summary_: dict[str, dict] = {}
         for intent in sorted(by_intent):
-            episodes = build_episodes(by_intent[intent], self.space_, self.gamma,
-                                      keys=self.key_objects_)
+            episodes = build_episodes(
+                by_intent[intent], self.space_, self.gamma, keys=self.key_objects_
+            )
             self.weights_[intent] = self._fit_weights(episodes)
             self.training_summary_[intent] = {
                 "demonstrations": len(by_intent[intent]),
@@ -140,10 +148,12 @@ class IntentRecognizer:
         self.scene_: SceneModel | None = None
         if self.scene and self.space_.classes:
             fitted = [(t, intent) for intent, ts in by_intent.items() for t in ts]
-            self.scene_ = SceneModel.fit(self.space_.classes, [_scene(t) for t, _ in fitted],
-                                         [intent for _, intent in fitted])
-        self.intent_advice_: IntentAdvice = advice.intent_advice(self.weights_,
-                                                                 self.feature_names_)
+            self.scene_ = SceneModel.fit(
+                self.space_.classes,
+                [_scene(t) for t, _ in fitted],
+                [intent for _, intent in fitted],
+            )
+        self.intent_advice_: IntentAdvice = advice.intent_advice(self.weights_, self.feature_names_)
         return self
 
     def rank(self, trajectory: SymbolicTrajectory, method: str | None = None) -> Recognition:
@@ -154,37 +164,61 @@ class IntentRecognizer:
             raise ValueError(f"trajectory of {trajectory.demonstration_id!r} has no steps")
         began = time.perf_counter()
         # The reward is over features, so the MDP this demonstration needs is built on the fly.
-        episodes = build_episodes([trajectory], self.space_, self.gamma,
-                                  keys=self.key_objects_)
+        episodes = build_episodes([trajectory], self.space_, self.gamma, keys=self.key_objects_)
         own = self._fit_weights(episodes)
         scene = self.scene_.log_likelihood(_scene(trajectory)) if self.scene_ else None
         if method == "likelihood":
-            ranking = rank_by_likelihood(episodes.mdp, episodes.demos[0], self.weights_,
-                                         self.beta, self.backup, scene)
+            ranking = rank_by_likelihood(
+                episodes.mdp, episodes.demos[0], self.weights_, self.beta, self.backup, scene
+            )
         else:
             advice = self.intent_advice_
-            ranking = rank_by_ahp(self.weights_, own, self.feature_names_,
-                                  advice.priorities, advice.consistency_ratios, scene)
+            ranking = rank_by_ahp(
+                self.weights_,
+                own,
+                self.feature_names_,
+                advice.priorities,
+                advice.consistency_ratios,
+                scene,
+            )
         weights = dict(zip(self.feature_names_, own.round(6).tolist(), strict=True))
-        return Recognition(ranking, trajectory, weights, time.perf_counter() - began,
-                           self.key_objects_.of(trajectory))
+        return Recognition(
+            ranking,
+            trajectory,
+            weights,
+            time.perf_counter() - began,
+            self.key_objects_.of(trajectory),
+        )
 
     def predict(self, trajectories: Sequence[SymbolicTrajectory]) -> list[str]:
         return [self.rank(t).intent for t in trajectories]
 
     # -- persistence ------------------------------------------------------------------------
     def get_params(self) -> dict:
-        return {"method": self.method, "beta": self.beta, "gamma": self.gamma, "l2": self.l2,
-                "tol": self.tol, "max_iter": self.max_iter, "random_state": self.random_state,
-                "backup": self.backup, "scene": self.scene, "features": self.features}
+        return {
+            "method": self.method,
+            "beta": self.beta,
+            "gamma": self.gamma,
+            "l2": self.l2,
+            "tol": self.tol,
+            "max_iter": self.max_iter,
+            "random_state": self.random_state,
+            "backup": self.backup,
+            "scene": self.scene,
+            "features": self.features,
+        }
 
     def to_dict(self) -> dict:
         """Parameters (the feature space as fitted) and fitted weights as plain JSON-ready
         data."""
         space = self.space_
-        features = {"affordances": list(space.affordances), "ordered": space.ordered,
-                    "events": list(space.events), "classes": list(space.classes),
-                    "by_role": space.by_role}
+        features = {
+            "affordances": list(space.affordances),
+            "ordered": space.ordered,
+            "events": list(space.events),
+            "classes": list(space.classes),
+            "by_role": space.by_role,
+        }
         return {
             "params": self.get_params() | {"features": features},
             "weights": {i: w.tolist() for i, w in self.weights_.items()},
@@ -200,9 +234,14 @@ class IntentRecognizer:
         features = params.pop("features")
         # models stored before contact events (object classes) could be features have none
         classes = tuple(features.get("classes", ()))
-        space = FeatureSpace(tuple(features["affordances"]), features["ordered"],
-                             tuple(features.get("events", ())), bool(classes),
-                             features.get("by_role", True), classes)
+        space = FeatureSpace(
+            tuple(features["affordances"]),
+            features["ordered"],
+            tuple(features.get("events", ())),
+            bool(classes),
+            features.get("by_role", True),
+            classes,
+        )
         model = cls(features=space, **params)
         model.space_ = space
         model.feature_names_ = tuple(data["feature_names"])

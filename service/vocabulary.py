@@ -8,8 +8,20 @@ normalised on input so the rest of the system sees one name per concept.
 from __future__ import annotations
 
 JOINTS: tuple[str, ...] = (
-    "head", "neck", "torso", "left_shoulder", "left_elbow", "right_shoulder", "right_elbow",
-    "left_hip", "left_knee", "right_hip", "right_knee", "left_hand", "right_hand", "left_foot",
+    "head",
+    "neck",
+    "torso",
+    "left_shoulder",
+    "left_elbow",
+    "right_shoulder",
+    "right_elbow",
+    "left_hip",
+    "left_knee",
+    "right_hip",
+    "right_knee",
+    "left_hand",
+    "right_hand",
+    "left_foot",
     "right_foot",
 )
 HANDS: tuple[str, ...] = ("left_hand", "right_hand")
@@ -18,31 +30,73 @@ HANDS: tuple[str, ...] = ("left_hand", "right_hand")
 QDC: tuple[str, ...] = ("touch", "near", "medium", "far")
 
 ACTIONS: tuple[str, ...] = (
-    "reaching", "moving", "pouring", "eating", "drinking", "opening", "placing", "closing",
-    "scrubbing", "null",
+    "reaching",
+    "moving",
+    "pouring",
+    "eating",
+    "drinking",
+    "opening",
+    "placing",
+    "closing",
+    "scrubbing",
+    "null",
 )
 ACTION_ALIASES: dict[str, str] = {"cleaning": "scrubbing"}
 
 AFFORDANCES: tuple[str, ...] = (
-    "reachable", "movable", "pourable", "pourto", "containable", "drinkable", "openable",
-    "placeable", "closeable", "scrubbable", "scrubber", "stationary",
+    "reachable",
+    "movable",
+    "pourable",
+    "pourto",
+    "containable",
+    "drinkable",
+    "openable",
+    "placeable",
+    "closeable",
+    "scrubbable",
+    "scrubber",
+    "stationary",
 )
 AFFORDANCE_ALIASES: dict[str, str] = {"cleanable": "scrubbable", "closable": "closeable"}
 
 # The paper's reward features: its 11 affordance labels minus pourable and scrubbable, which
 # pourto and scrubber make redundant (its assumption 1); stationary is "no affordance active".
 REWARD_AFFORDANCES: tuple[str, ...] = (
-    "reachable", "movable", "pourto", "containable", "drinkable", "openable", "placeable",
-    "closeable", "scrubber",
+    "reachable",
+    "movable",
+    "pourto",
+    "containable",
+    "drinkable",
+    "openable",
+    "placeable",
+    "closeable",
+    "scrubber",
 )
 
 INTENTS: tuple[str, ...] = (
-    "arranging_objects", "cleaning_objects", "having_meal", "making_cereal", "microwaving_food",
-    "picking_objects", "stacking_objects", "taking_food", "taking_medicine", "unstacking_objects",
+    "arranging_objects",
+    "cleaning_objects",
+    "having_meal",
+    "making_cereal",
+    "microwaving_food",
+    "picking_objects",
+    "stacking_objects",
+    "taking_food",
+    "taking_medicine",
+    "unstacking_objects",
 )
 
 CAD120_OBJECT_TYPES: tuple[str, ...] = (
-    "bowl", "box", "book", "cloth", "cup", "medcinebox", "microwave", "milk", "plate", "remote",
+    "bowl",
+    "box",
+    "book",
+    "cloth",
+    "cup",
+    "medcinebox",
+    "microwave",
+    "milk",
+    "plate",
+    "remote",
 )
 
 

@@ -15,8 +15,10 @@ single_threaded_blas()  # as every entry point of the product does
 
 @pytest.fixture(scope="session")
 def sample() -> list[Demonstration]:
-    return [Demonstration.model_validate(json.loads(p.read_text()))
-            for p in sorted(SAMPLE_DEMOS.glob("*.json"))]
+    return [
+        Demonstration.model_validate(json.loads(p.read_text()))
+        for p in sorted(SAMPLE_DEMOS.glob("*.json"))
+    ]
 
 
 @pytest.fixture(scope="session")

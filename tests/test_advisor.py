@@ -33,8 +33,11 @@ def advisor(split, ontology, tmp_path_factory):
     """MLNs learned by pracmln from half of the real sample's labelled videos."""
     out = tmp_path_factory.mktemp("mln")
     learn(split[0], partial(object_properties, ontology), out_dir=out)
-    return Advisor(ontology, MLNEngine.from_file(out / "action.learned.mln"),
-                   MLNEngine.from_file(out / "affordance.learned.mln"))
+    return Advisor(
+        ontology,
+        MLNEngine.from_file(out / "action.learned.mln"),
+        MLNEngine.from_file(out / "affordance.learned.mln"),
+    )
 
 
 def _overlapping(demo, start, end):
@@ -63,8 +66,10 @@ def test_inferred_actions_and_affordances_beat_the_majority_class(advisor, split
     affordance_acc = sum(t[1] == g[1] for t, g in zip(truth, guesses, strict=True)) / n
     majority_action = sum(t[0] == train_actions.most_common(1)[0][0] for t in truth) / n
     majority_affordance = sum(t[1] == train_affordances.most_common(1)[0][0] for t in truth) / n
-    print(f"action {action_acc:.3f} (majority {majority_action:.3f}), "
-          f"o1 affordance {affordance_acc:.3f} (majority {majority_affordance:.3f}), n={n}")
+    print(
+        f"action {action_acc:.3f} (majority {majority_action:.3f}), "
+        f"o1 affordance {affordance_acc:.3f} (majority {majority_affordance:.3f}), n={n}"
+    )
     assert action_acc >= majority_action + 0.2
     assert affordance_acc >= majority_affordance + 0.05
 
@@ -93,8 +98,9 @@ def test_affordances_are_only_those_the_object_type_offers(advisor, sample):
     demo = next(d for d in sample if d.intent == "cleaning_objects" and d.relations)
     tracks = RelationTracks.from_relations(demo.relations, demo.object_ids)
     for start in range(1, len(demo.relations) - 40, 40):
-        advice = advisor.action_advice(demo.object_types, summarise(tracks.window(start,
-                                                                                 start + 40)))
+        advice = advisor.action_advice(
+            demo.object_types, summarise(tracks.window(start, start + 40))
+        )
         for obj, marginals in advice.affordance_marginals.items():
             offered = advisor.object_knowledge(demo.object_types[obj]).affordances
             assert sum(p for f, p in marginals.items() if f not in offered) == 0.0
@@ -105,24 +111,30 @@ def test_the_learned_networks_answer_as_pracmln_enumerates(advisor, split):
     """The engines' compiled exact inference against pracmln's EnumerationAsk, on the
     queries a held-out video's states make (actions, then affordances given each action)."""
     demo = max(split[1], key=lambda d: len(d.relations))
-    plain = {name: MLNEngine(engine.text, compiled=False, cache_size=0)
-             for name, engine in (("action", advisor.action_engine),
-                                  ("affordance", advisor.affordance_engine))}
+    plain = {
+        name: MLNEngine(engine.text, compiled=False, cache_size=0)
+        for name, engine in (
+            ("action", advisor.action_engine),
+            ("affordance", advisor.affordance_engine),
+        )
+    }
     objects, summaries = SCAE().states(demo, list(demo.relations))
     props = {o: advisor.properties(t) for o, t in objects.items()}
     queries, previous = [], None
     for summary in summaries:
         queries.append(("action", *mln_evidence.action_evidence(summary.objects, props, previous)))
         for obj, obj_summary in summary.objects.items():
-            queries += [("affordance",
-                         *mln_evidence.affordance_evidence(obj_summary, props[obj], a))
-                        for a in ("reaching", "opening", "null")]
+            queries += [
+                ("affordance", *mln_evidence.affordance_evidence(obj_summary, props[obj], a))
+                for a in ("reaching", "opening", "null")
+            ]
         previous = "moving"
     engines = {"action": advisor.action_engine, "affordance": advisor.affordance_engine}
     for name, literals, domains in queries:
         got = engines[name].infer(literals, [name], domains).marginals
-        assert got == pytest.approx(plain[name].infer(literals, [name], domains).marginals,
-                                    abs=1e-12)
+        assert got == pytest.approx(
+            plain[name].infer(literals, [name], domains).marginals, abs=1e-12
+        )
     assert len(queries) > 20
 
 
@@ -130,11 +142,14 @@ def test_offered_only_conditions_on_the_ontology():
     marginals = {"openable": 0.6, "movable": 0.3, "stationary": 0.1, "scrubber": 0.0}
     cloth = frozenset({"movable", "stationary", "scrubber", "reachable"})
     assert offered_only(marginals, cloth) == pytest.approx(
-        {"openable": 0.0, "movable": 0.75, "stationary": 0.25, "scrubber": 0.0})
+        {"openable": 0.0, "movable": 0.75, "stationary": 0.25, "scrubber": 0.0}
+    )
     assert offered_only(marginals, frozenset()) == marginals  # nothing known: unchanged
     # Nothing offered kept any probability: uniform over what is offered.
     assert offered_only({"openable": 1.0, "movable": 0.0}, frozenset({"movable"})) == {
-        "openable": 0.0, "movable": 1.0}
+        "openable": 0.0,
+        "movable": 1.0,
+    }
 
 
 def test_labels_the_ontology_rules_out_are_reported(sample, ontology):
@@ -143,8 +158,10 @@ def test_labels_the_ontology_rules_out_are_reported(sample, ontology):
     segments = list(demo.segments)
     segments[0] = segments[0].model_copy(update={"affordances": {"o1": "movable"}})
     [problem] = unoffered_labels([demo.model_copy(update={"segments": segments})], ontology)
-    assert problem.startswith(f"{demo.id} frames {segments[0].start}-{segments[0].end}: o1 "
-                              "(microwave) is labelled movable")
+    assert problem.startswith(
+        f"{demo.id} frames {segments[0].start}-{segments[0].end}: o1 "
+        "(microwave) is labelled movable"
+    )
     assert 'opro:affords "movable"' in problem
 
 
@@ -159,20 +176,27 @@ def test_qualitative_trajectory_is_inferred_without_labels(advisor, split):
 def _with_a_bystander(demo, relation):
     """The demonstration with a remote nobody takes, at ``relation`` to everything."""
     others = ["head", "right_hand", "left_hand", *demo.object_ids]
-    return demo.model_copy(update={
-        "objects": [*demo.objects, demo.objects[0].model_copy(update={"id": "o9",
-                                                                      "type": "remote"})],
-        "relations": [r.model_copy(update={"pairs": r.pairs | {f"{e}|o9": relation
-                                                               for e in others}})
-                      for r in demo.relations]})
+    return demo.model_copy(
+        update={
+            "objects": [
+                *demo.objects,
+                demo.objects[0].model_copy(update={"id": "o9", "type": "remote"}),
+            ],
+            "relations": [
+                r.model_copy(update={"pairs": r.pairs | {f"{e}|o9": relation for e in others}})
+                for r in demo.relations
+            ],
+        }
+    )
 
 
 @pytest.mark.parametrize("relation", ["far", "near"])
 def test_an_object_no_hand_takes_changes_nothing(advisor, split, relation):
     demo = split[1][0].without_labels()
     scae = SCAE(advisor)
-    alone, watched = (scae.trajectory(d, "qualitative")
-                      for d in (demo, _with_a_bystander(demo, relation)))
+    alone, watched = (
+        scae.trajectory(d, "qualitative") for d in (demo, _with_a_bystander(demo, relation))
+    )
     assert watched.untouched == ("o9",) and "o9" not in watched.objects
     assert watched.steps == alone.steps and watched.objects == alone.objects
 

@@ -55,9 +55,15 @@ def wait_ready(client: TestClient, timeout: float = 120.0) -> dict:
 
 
 def settings(tmp: Path, **kw) -> Settings:
-    base = {"models": tmp, "default_levels": ("symbolic",), "api_key": KEY,
-            "rules_dir": RULES_DIR, "max_body": 2 * 1024 * 1024, "max_frames": 1000,
-            "max_objects": 4}
+    base = {
+        "models": tmp,
+        "default_levels": ("symbolic",),
+        "api_key": KEY,
+        "rules_dir": RULES_DIR,
+        "max_body": 2 * 1024 * 1024,
+        "max_frames": 1000,
+        "max_objects": 4,
+    }
     return Settings(**{**base, **kw})
 
 
@@ -92,8 +98,13 @@ def test_a_started_service_leaves_what_it_loaded_out_of_garbage_collection(tmp_p
         "      any(o is made_later for o in gc.get_objects()))\n"
         "backend.close()\n"
     )
-    out = subprocess.run([sys.executable, "-c", script, str(tmp_path)], capture_output=True,
-                         text=True, timeout=300, check=True).stdout.split()
+    out = subprocess.run(
+        [sys.executable, "-c", script, str(tmp_path)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=True,
+    ).stdout.split()
     # the Advisor's ontology and MLN engine are frozen (the collector's passes no longer see
     # them); what is made afterwards is collected as usual
     assert out == ["0", "True", "False", "False", "True"]
@@ -115,8 +126,12 @@ def test_health_and_ready(client: TestClient) -> None:
     assert client.get("/health").json()["status"] == "ok"
     checks = client.get("/ready").json()["checks"]
     assert checks["advisor"]["ready"] and checks["advisor"]["ontology"]["reasoned"]
-    assert checks["default_model"] == {**checks["default_model"], "state": "ready",
-                                       "present": True, "levels": ["symbolic"]}
+    assert checks["default_model"] == {
+        **checks["default_model"],
+        "state": "ready",
+        "present": True,
+        "levels": ["symbolic"],
+    }
 
 
 def test_recognize_wrapped_bare_and_query_options(client: TestClient) -> None:
@@ -141,8 +156,9 @@ def test_the_intent_label_is_never_used(client: TestClient) -> None:
     demo = DEMOS[SYMBOLIC]
     relabelled = {**demo, "intent": "making_cereal"}
     unlabelled = {k: v for k, v in demo.items() if k != "intent"}
-    answers = [_stable(client.post("/recognize", json=d).json())
-               for d in (demo, relabelled, unlabelled)]
+    answers = [
+        _stable(client.post("/recognize", json=d).json()) for d in (demo, relabelled, unlabelled)
+    ]
     for a in answers:
         a.pop("labelled_intent")
     assert answers[0] == answers[1] == answers[2]
@@ -151,8 +167,7 @@ def test_the_intent_label_is_never_used(client: TestClient) -> None:
 def test_the_order_of_the_objects_does_not_matter(client: TestClient) -> None:
     demo = DEMOS[SYMBOLIC]
     listed = client.post("/recognize", json=demo).json()
-    food_first = client.post("/recognize",
-                             json={**demo, "objects": demo["objects"][::-1]}).json()
+    food_first = client.post("/recognize", json={**demo, "objects": demo["objects"][::-1]}).json()
     microwave = next(o["id"] for o in demo["objects"] if o["type"] == "microwave")
     assert listed["key_object"] == food_first["key_object"] == microwave
     for answer in (listed, food_first):
@@ -168,9 +183,9 @@ def _on_the_previous_end(demo: dict, index: int) -> dict:
     return demo
 
 
-def test_a_segment_on_the_previous_end_is_recognised_with_a_warning(client: TestClient,
-                                                                   tmp_path: Path, monkeypatch,
-                                                                   capsys) -> None:
+def test_a_segment_on_the_previous_end_is_recognised_with_a_warning(
+    client: TestClient, tmp_path: Path, monkeypatch, capsys
+) -> None:
     demo = DEMOS[SYMBOLIC]
     end = demo["segments"][2]["end"]
     assert demo["segments"][3]["start"] == end + 1
@@ -180,7 +195,8 @@ def test_a_segment_on_the_previous_end_is_recognised_with_a_warning(client: Test
     answer = r.json()
     assert answer["warnings"] == [
         f"segments[3].start: {end} moved to {end + 1}: the segment started on the frame "
-        "segments[2] ends on (a CAD-120 labelling glitch); that frame stays with segments[2]"]
+        "segments[2] ends on (a CAD-120 labelling glitch); that frame stays with segments[2]"
+    ]
     # Resolved, the segments are the sample's own: the same answer but for the warning.
     plain = client.post("/recognize", json={"demonstration": demo, "method": "likelihood"})
     assert plain.json()["warnings"] == []
@@ -188,12 +204,20 @@ def test_a_segment_on_the_previous_end_is_recognised_with_a_warning(client: Test
     assert _stable(answer) == _stable(plain.json())
     assert answer["trajectory"]["steps"][3]["start"] == end + 1
     # The bare form says so too, and so does `affirl recognize`, on stderr.
-    assert client.post("/recognize", json=glitched).json()["warnings"][0].startswith(
-        "segments[3].start: ")
+    assert (
+        client.post("/recognize", json=glitched)
+        .json()["warnings"][0]
+        .startswith("segments[3].start: ")
+    )
     path = tmp_path / "glitch.json"
     path.write_text(json.dumps(glitched))
-    monkeypatch.setattr(httpx, "post", lambda url, **kw: client.post("/recognize", **{
-        k: v for k, v in kw.items() if k in ("json", "headers")}))
+    monkeypatch.setattr(
+        httpx,
+        "post",
+        lambda url, **kw: client.post(
+            "/recognize", **{k: v for k, v in kw.items() if k in ("json", "headers")}
+        ),
+    )
     args = build_parser().parse_args(["recognize", str(path), "--server", "http://x"])
     assert args.func(args) == 0
     assert f"warning: {path}: segments[3].start: {end} moved to" in capsys.readouterr().err
@@ -228,74 +252,216 @@ BAD_INPUTS = [
     ("invalid JSON", "post", "/recognize", {"content": b"{"}, 422, "invalid JSON"),
     ("empty object", "post", "/recognize", {"json": {}}, 422, "demonstration"),
     ("not an object", "post", "/recognize", {"json": [1, 2]}, 422, "dictionary"),
-    ("unknown field", "post", "/recognize",
-     {"json": {"demonstration": DEMOS[SYMBOLIC], "colour": "red"}}, 422, "colour"),
-    ("unknown method", "post", "/recognize",
-     {"json": {"demonstration": DEMOS[SYMBOLIC], "method": "vote"}}, 422, "method"),
-    ("unknown model", "post", "/recognize",
-     {"json": {"demonstration": DEMOS[SYMBOLIC], "model": "nope"}}, 404, "known: default"),
-    ("level the model lacks", "post", "/recognize",
-     {"json": {"demonstration": DEMOS[SYMBOLIC], "level": "qualitative"}}, 422,
-     "no recognizer for the qualitative level"),
-    ("only relations, symbolic model", "post", "/recognize",
-     {"json": DEMOS[RELATIONS_ONLY]}, 422, "no recognizer for the qualitative level"),
-    ("level the demo lacks", "post", "/recognize",
-     {"json": {"demonstration": DEMOS[LABELS_ONLY], "level": "metric"}}, 422, "metric"),
+    (
+        "unknown field",
+        "post",
+        "/recognize",
+        {"json": {"demonstration": DEMOS[SYMBOLIC], "colour": "red"}},
+        422,
+        "colour",
+    ),
+    (
+        "unknown method",
+        "post",
+        "/recognize",
+        {"json": {"demonstration": DEMOS[SYMBOLIC], "method": "vote"}},
+        422,
+        "method",
+    ),
+    (
+        "unknown model",
+        "post",
+        "/recognize",
+        {"json": {"demonstration": DEMOS[SYMBOLIC], "model": "nope"}},
+        404,
+        "known: default",
+    ),
+    (
+        "level the model lacks",
+        "post",
+        "/recognize",
+        {"json": {"demonstration": DEMOS[SYMBOLIC], "level": "qualitative"}},
+        422,
+        "no recognizer for the qualitative level",
+    ),
+    (
+        "only relations, symbolic model",
+        "post",
+        "/recognize",
+        {"json": DEMOS[RELATIONS_ONLY]},
+        422,
+        "no recognizer for the qualitative level",
+    ),
+    (
+        "level the demo lacks",
+        "post",
+        "/recognize",
+        {"json": {"demonstration": DEMOS[LABELS_ONLY], "level": "metric"}},
+        422,
+        "metric",
+    ),
     ("deep nesting", "post", "/recognize", {"content": b"[" * 100_000}, 422, "nested"),
     ("huge integer", "post", "/recognize", {"content": b"1" * 5000}, 422, "invalid JSON"),
     ("invalid UTF-8", "post", "/recognize", {"content": b'{"a": "\xff"}'}, 422, "invalid JSON"),
-    ("text body", "post", "/recognize",
-     {"content": b"hello", "headers": {"content-type": "text/plain"}}, 415, "JSON"),
+    (
+        "text body",
+        "post",
+        "/recognize",
+        {"content": b"hello", "headers": {"content-type": "text/plain"}},
+        415,
+        "JSON",
+    ),
     ("unknown object type (ontology)", "get", "/ontology/objects/spoon", {}, 404, "bowl"),
     ("unknown job", "get", "/jobs/0123", {}, 404, "unknown job"),
     ("unknown model detail", "get", "/models/nope", {}, 404, "known: default"),
     ("unknown model plot", "get", "/models/nope/reward.png", {}, 404, "known"),
     ("intent advice, unknown model", "get", "/advice/intent?model=zz", {}, 404, "known"),
-    ("action advice without a source", "post", "/advice/action",
-     {"json": {"objects": {"o1": "cup"}}}, 422, "exactly one of relations, frames or summary"),
-    ("action advice, unknown type", "post", "/advice/action",
-     {"json": {"objects": {"o1": "spoon"},
-               "relations": [{"frame": 0, "pairs": {"right_hand|o1": "touch"}}]}},
-     404, "unknown object type 'spoon'"),
-    ("action advice, unknown entity", "post", "/advice/action",
-     {"json": {"objects": {"o1": "cup"},
-               "relations": [{"frame": 0, "pairs": {"right_hand|o9": "touch"}}]}},
-     422, "unknown entity 'o9'"),
-    ("action advice, bad QDC", "post", "/advice/action",
-     {"json": {"objects": {"o1": "cup"},
-               "relations": [{"frame": 0, "pairs": {"right_hand|o1": "adjacent"}}]}},
-     422, "QDC"),
-    ("action advice, bad previous action", "post", "/advice/action",
-     {"json": {"objects": {"o1": "cup"}, "previous_action": "juggling",
-               "relations": [{"frame": 0, "pairs": {"right_hand|o1": "touch"}}]}},
-     422, "juggling"),
-    ("state, NaN coordinate", "post", "/advice/state",
-     {"content": b'{"objects": {"o1": "cup"}, "frames": [{"frame": 0, '
-                 b'"joints": {"right_hand": [NaN, 0, 0]}, "objects": {"o1": [0, 0, 0]}}]}'},
-     422, "finite number"),
-    ("reward advice, mixed intents", "post", "/advice/reward",
-     {"json": {"demonstrations": [DEMOS[SYMBOLIC], DEMOS[LABELS_ONLY]]}}, 422, "one intent"),
-    ("reward advice, ragged episode", "post", "/advice/reward",
-     {"json": {"episode": {"feature_names": ["a", "b"],
-                           "steps": [{"action": 0, "features": [[1, 0], [0]]}]}}},
-     422, "one value per feature"),
-    ("intent advice, wrong lengths", "post", "/advice/intent",
-     {"json": {"criteria": ["a", "b"], "weights": {"x": [1.0]}}}, 422, "one value"),
-    ("too many frames", "post", "/recognize",
-     {"json": {**DEMOS[SYMBOLIC], "segments": None,
-               "relations": [{"frame": i, "pairs": {}} for i in range(1001)]}},
-     413, "AFFIRL_MAX_FRAMES"),
-    ("too many objects", "post", "/recognize",
-     {"json": {**DEMOS[LABELS_ONLY],
-               "objects": [{"id": f"o{i}", "type": "box"} for i in range(1, 6)]}},
-     413, "AFFIRL_MAX_OBJECTS"),
-    ("body over the limit", "post", "/recognize", {"content": b" " * (2 * 1024 * 1024 + 1)},
-     413, "AFFIRL_MAX_BODY"),
+    (
+        "action advice without a source",
+        "post",
+        "/advice/action",
+        {"json": {"objects": {"o1": "cup"}}},
+        422,
+        "exactly one of relations, frames or summary",
+    ),
+    (
+        "action advice, unknown type",
+        "post",
+        "/advice/action",
+        {
+            "json": {
+                "objects": {"o1": "spoon"},
+                "relations": [{"frame": 0, "pairs": {"right_hand|o1": "touch"}}],
+            }
+        },
+        404,
+        "unknown object type 'spoon'",
+    ),
+    (
+        "action advice, unknown entity",
+        "post",
+        "/advice/action",
+        {
+            "json": {
+                "objects": {"o1": "cup"},
+                "relations": [{"frame": 0, "pairs": {"right_hand|o9": "touch"}}],
+            }
+        },
+        422,
+        "unknown entity 'o9'",
+    ),
+    (
+        "action advice, bad QDC",
+        "post",
+        "/advice/action",
+        {
+            "json": {
+                "objects": {"o1": "cup"},
+                "relations": [{"frame": 0, "pairs": {"right_hand|o1": "adjacent"}}],
+            }
+        },
+        422,
+        "QDC",
+    ),
+    (
+        "action advice, bad previous action",
+        "post",
+        "/advice/action",
+        {
+            "json": {
+                "objects": {"o1": "cup"},
+                "previous_action": "juggling",
+                "relations": [{"frame": 0, "pairs": {"right_hand|o1": "touch"}}],
+            }
+        },
+        422,
+        "juggling",
+    ),
+    (
+        "state, NaN coordinate",
+        "post",
+        "/advice/state",
+        {
+            "content": b'{"objects": {"o1": "cup"}, "frames": [{"frame": 0, '
+            b'"joints": {"right_hand": [NaN, 0, 0]}, "objects": {"o1": [0, 0, 0]}}]}'
+        },
+        422,
+        "finite number",
+    ),
+    (
+        "reward advice, mixed intents",
+        "post",
+        "/advice/reward",
+        {"json": {"demonstrations": [DEMOS[SYMBOLIC], DEMOS[LABELS_ONLY]]}},
+        422,
+        "one intent",
+    ),
+    (
+        "reward advice, ragged episode",
+        "post",
+        "/advice/reward",
+        {
+            "json": {
+                "episode": {
+                    "feature_names": ["a", "b"],
+                    "steps": [{"action": 0, "features": [[1, 0], [0]]}],
+                }
+            }
+        },
+        422,
+        "one value per feature",
+    ),
+    (
+        "intent advice, wrong lengths",
+        "post",
+        "/advice/intent",
+        {"json": {"criteria": ["a", "b"], "weights": {"x": [1.0]}}},
+        422,
+        "one value",
+    ),
+    (
+        "too many frames",
+        "post",
+        "/recognize",
+        {
+            "json": {
+                **DEMOS[SYMBOLIC],
+                "segments": None,
+                "relations": [{"frame": i, "pairs": {}} for i in range(1001)],
+            }
+        },
+        413,
+        "AFFIRL_MAX_FRAMES",
+    ),
+    (
+        "too many objects",
+        "post",
+        "/recognize",
+        {
+            "json": {
+                **DEMOS[LABELS_ONLY],
+                "objects": [{"id": f"o{i}", "type": "box"} for i in range(1, 6)],
+            }
+        },
+        413,
+        "AFFIRL_MAX_OBJECTS",
+    ),
+    (
+        "body over the limit",
+        "post",
+        "/recognize",
+        {"content": b" " * (2 * 1024 * 1024 + 1)},
+        413,
+        "AFFIRL_MAX_BODY",
+    ),
 ]
 
 
-@pytest.mark.parametrize(("name", "method", "path", "kwargs", "status", "text"), BAD_INPUTS,
-                         ids=[b[0] for b in BAD_INPUTS])
+@pytest.mark.parametrize(
+    ("name", "method", "path", "kwargs", "status", "text"),
+    BAD_INPUTS,
+    ids=[b[0] for b in BAD_INPUTS],
+)
 def test_bad_inputs(client: TestClient, name, method, path, kwargs, status, text) -> None:
     body = problem(getattr(client, method)(path, **kwargs), status)
     assert text in body["detail"], body
@@ -308,8 +474,10 @@ def test_validation_errors_carry_field_paths(client: TestClient) -> None:
     body = problem(client.post("/recognize", json=demo), 422)
     fields = {e["field"]: e for e in body["errors"]}
     assert "body.demonstration.segments[0].action" in fields
-    assert fields["body.demonstration.segments[0].action"]["pointer"] == \
-        "/demonstration/segments/0/action"
+    assert (
+        fields["body.demonstration.segments[0].action"]["pointer"]
+        == "/demonstration/segments/0/action"
+    )
     demo = copy.deepcopy(DEMOS[SYMBOLIC])
     demo["objects"].append({"id": "o1", "type": "cup"})
     fields = {e["field"] for e in problem(client.post("/recognize", json=demo), 422)["errors"]}
@@ -352,18 +520,57 @@ def test_unexpected_errors_are_500_problems(tmp_path: Path) -> None:
 def test_fuzzed_inputs_never_answer_500(client: TestClient) -> None:
     """Random mutations of valid bodies: every answer is a 2xx or a 4xx/503 problem."""
     rng = random.Random(0)
-    weird = [None, -1, 0, 1e308, -1e308, "", "x" * 70, "touch", [], {}, [[]], {"a": {}},
-             True, 3.5, "o1", "head|o1", [0, 0, 0], {"o1": "far"}]
+    weird = [
+        None,
+        -1,
+        0,
+        1e308,
+        -1e308,
+        "",
+        "x" * 70,
+        "touch",
+        [],
+        {},
+        [[]],
+        {"a": {}},
+        True,
+        3.5,
+        "o1",
+        "head|o1",
+        [0, 0, 0],
+        {"o1": "far"},
+    ]
     seeds = [
         ("/recognize", {"demonstration": DEMOS[SYMBOLIC]}),
         ("/recognize", {"demonstration": DEMOS[LABELS_ONLY], "method": "likelihood"}),
-        ("/advice/action", {"objects": {"o1": "cup"}, "relations": [
-            {"frame": 0, "pairs": {"right_hand|o1": "near"}},
-            {"frame": 1, "pairs": {"right_hand|o1": "touch"}}]}),
-        ("/advice/state", {"objects": {"o1": "cup"}, "frames": [
-            {"frame": 0, "joints": {"right_hand": [0, 0, 0]}, "objects": {"o1": [0.5, 0, 0]}},
-            {"frame": 1, "joints": {"right_hand": [0.4, 0, 0]}, "objects": {"o1": [0.5, 0, 0]}},
-        ]}),
+        (
+            "/advice/action",
+            {
+                "objects": {"o1": "cup"},
+                "relations": [
+                    {"frame": 0, "pairs": {"right_hand|o1": "near"}},
+                    {"frame": 1, "pairs": {"right_hand|o1": "touch"}},
+                ],
+            },
+        ),
+        (
+            "/advice/state",
+            {
+                "objects": {"o1": "cup"},
+                "frames": [
+                    {
+                        "frame": 0,
+                        "joints": {"right_hand": [0, 0, 0]},
+                        "objects": {"o1": [0.5, 0, 0]},
+                    },
+                    {
+                        "frame": 1,
+                        "joints": {"right_hand": [0.4, 0, 0]},
+                        "objects": {"o1": [0.5, 0, 0]},
+                    },
+                ],
+            },
+        ),
         ("/advice/intent", {"criteria": ["a", "b"], "weights": {"x": [1, 0], "y": [0, 1]}}),
     ]
     statuses = set()
@@ -414,8 +621,13 @@ def test_inference_time_limit_is_503_with_retry_after(client: TestClient, monkey
         raise InferenceTimeout(10.0, "enumeration", 4096, waited_for_lock=False)
 
     monkeypatch.setattr(advisor, "action_advice", slow)
-    r = client.post("/advice/action", json={"objects": {"o1": "cup"}, "relations": [
-        {"frame": 0, "pairs": {"right_hand|o1": "touch"}}]})
+    r = client.post(
+        "/advice/action",
+        json={
+            "objects": {"o1": "cup"},
+            "relations": [{"frame": 0, "pairs": {"right_hand|o1": "touch"}}],
+        },
+    )
     body = problem(r, 503)
     assert r.headers["retry-after"] == "10" and "time limit" in body["detail"]
 
@@ -471,9 +683,11 @@ def test_a_failed_job_stores_nothing(client: TestClient, monkeypatch) -> None:
         raise OSError("No space left on device")
 
     monkeypatch.setattr(store, "save", full)
-    r = client.post("/models", json={"id": "doomed", "levels": ["symbolic"],
-                                     "demonstrations": [DEMOS[SYMBOLIC]]},
-                    headers={"X-API-Key": KEY})
+    r = client.post(
+        "/models",
+        json={"id": "doomed", "levels": ["symbolic"], "demonstrations": [DEMOS[SYMBOLIC]]},
+        headers={"X-API-Key": KEY},
+    )
     job = wait_job(client, r.json())
     assert job["state"] == "failed" and "No space left" in job["error"]["detail"]
     monkeypatch.undo()
@@ -520,23 +734,36 @@ def wait_job(client: TestClient, job: dict, timeout: float = 120.0) -> dict:
 
 def test_train_use_and_delete_a_model(client: TestClient) -> None:
     demos = [DEMOS[i] for i in ("0510175411", "0510175829", "0510180218", "1204144410")]
-    r = client.post("/models", json={"id": "small", "demonstrations": demos,
-                                     "levels": ["symbolic"], "method": "likelihood",
-                                     "description": "four"}, headers={"X-API-Key": KEY})
+    r = client.post(
+        "/models",
+        json={
+            "id": "small",
+            "demonstrations": demos,
+            "levels": ["symbolic"],
+            "method": "likelihood",
+            "description": "four",
+        },
+        headers={"X-API-Key": KEY},
+    )
     assert r.status_code == 202, r.text
     assert r.headers["location"] == f"/jobs/{r.json()['id']}"
     job = wait_job(client, r.json())
     assert job["state"] == "succeeded", job
     assert job["result"]["levels"] == ["symbolic"] and job["progress"]
     detail = client.get("/models/small").json()
-    assert detail["intents"] == ["arranging_objects", "picking_objects", "stacking_objects",
-                                 "taking_food"]
+    assert detail["intents"] == [
+        "arranging_objects",
+        "picking_objects",
+        "stacking_objects",
+        "taking_food",
+    ]
     weights = detail["levels"]["symbolic"]["weights"]["taking_food"]
     assert set(weights) == set(detail["levels"]["symbolic"]["feature_names"])
     listed = {m["id"]: m for m in client.get("/models").json()["models"]}
     assert listed["small"]["available"] and listed["default"]["available"]
-    answer = client.post("/recognize", json={"demonstration": DEMOS["0510180342"],
-                                             "model": "small"}).json()
+    answer = client.post(
+        "/recognize", json={"demonstration": DEMOS["0510180342"], "model": "small"}
+    ).json()
     assert answer["model"] == "small" and answer["method"] == "likelihood"
     png = client.get("/models/small/reward.png")
     assert png.headers["content-type"] == "image/png" and png.content[:4] == b"\x89PNG"
@@ -544,10 +771,13 @@ def test_train_use_and_delete_a_model(client: TestClient) -> None:
     assert advice["levels"]["symbolic"]["intents"] == detail["intents"]
     # An existing id needs "replace"; "default" is reserved and cannot be deleted.
     again = {"id": "small", "demonstrations": demos}
-    assert "replace" in problem(client.post("/models", json=again,
-                                            headers={"X-API-Key": KEY}), 409)["detail"]
-    problem(client.post("/models", json={**again, "id": "default"},
-                        headers={"X-API-Key": KEY}), 409)
+    assert (
+        "replace"
+        in problem(client.post("/models", json=again, headers={"X-API-Key": KEY}), 409)["detail"]
+    )
+    problem(
+        client.post("/models", json={**again, "id": "default"}, headers={"X-API-Key": KEY}), 409
+    )
     problem(client.delete("/models/default", headers={"X-API-Key": KEY}), 409)
     assert client.delete("/models/small", headers={"X-API-Key": KEY}).status_code == 204
     problem(client.get("/models/small"), 404)
@@ -557,16 +787,20 @@ def test_train_use_and_delete_a_model(client: TestClient) -> None:
 def test_training_refusals_happen_before_a_job(client: TestClient) -> None:
     key = {"X-API-Key": KEY}
     unlabelled = {k: v for k, v in DEMOS[SYMBOLIC].items() if k != "intent"}
-    body = problem(client.post("/models", json={"id": "x", "demonstrations": [unlabelled]},
-                               headers=key), 422)
+    body = problem(
+        client.post("/models", json={"id": "x", "demonstrations": [unlabelled]}, headers=key), 422
+    )
     assert "nothing to train" in body["detail"]
     spoon = copy.deepcopy(DEMOS[RELATIONS_ONLY])
     spoon["objects"][0]["type"] = "spoon"
-    body = problem(client.post("/models", json={"id": "x", "demonstrations": [spoon]},
-                               headers=key), 404)
+    body = problem(
+        client.post("/models", json={"id": "x", "demonstrations": [spoon]}, headers=key), 404
+    )
     assert body["field"] == "demonstrations[0].objects[0].type"
-    problem(client.post("/models", json={"id": "../x", "demonstrations": [unlabelled]},
-                        headers=key), 422)
+    problem(
+        client.post("/models", json={"id": "../x", "demonstrations": [unlabelled]}, headers=key),
+        422,
+    )
 
 
 # --------------------------------------------------------------------------------------------
@@ -578,18 +812,30 @@ def test_action_advice_from_relations_frames_and_summary(client: TestClient) -> 
     segment = demo["segments"][1]
     relations = [f for f in demo["relations"] if segment["start"] <= f["frame"] <= segment["end"]]
     objects = {o["id"]: o["type"] for o in demo["objects"]}
-    by_relations = client.post("/advice/action", json={
-        "objects": objects, "relations": relations, "previous_action": "null"}).json()
+    by_relations = client.post(
+        "/advice/action",
+        json={"objects": objects, "relations": relations, "previous_action": "null"},
+    ).json()
     assert set(by_relations["action_marginals"]) >= {"reaching", "opening", "null"}
     assert abs(sum(by_relations["action_marginals"].values()) - 1) < 1e-6
     assert set(by_relations["affordance_marginals"]) == set(objects)
-    by_summary = client.post("/advice/action", json={
-        "objects": objects, "summary": {**by_relations["segment"],
-                                        "objects": by_relations["summary"]},
-        "previous_action": "null"}).json()
+    by_summary = client.post(
+        "/advice/action",
+        json={
+            "objects": objects,
+            "summary": {**by_relations["segment"], "objects": by_relations["summary"]},
+            "previous_action": "null",
+        },
+    ).json()
     assert by_summary["action_marginals"] == by_relations["action_marginals"]
-    frames = [{"frame": i, "joints": {"right_hand": [0.5 - 0.05 * i, 0, 1]},
-               "objects": {"o1": [0.0, 0, 1]}} for i in range(12)]
+    frames = [
+        {
+            "frame": i,
+            "joints": {"right_hand": [0.5 - 0.05 * i, 0, 1]},
+            "objects": {"o1": [0.0, 0, 1]},
+        }
+        for i in range(12)
+    ]
     by_frames = client.post("/advice/action", json={"objects": {"o1": "cup"}, "frames": frames})
     assert by_frames.status_code == 200, by_frames.text
     assert by_frames.json()["summary"]["o1"]["approached"] is True
@@ -599,10 +845,17 @@ def test_state_advice(client: TestClient) -> None:
     units = client.get("/advice/state").json()
     assert units["vocabulary"] == ["touch", "near", "medium", "far"]
     assert units["units"]["mm"]["touch"] == 100.0
-    frames = [{"frame": i, "joints": {"right_hand": [0.9 - 0.03 * i, 0, 1]},
-               "objects": {"o1": [0.0, 0, 1]}} for i in range(30)]
-    r = client.post("/advice/state", json={"objects": {"o1": "cup"}, "frames": frames,
-                                           "min_duration": 3}).json()
+    frames = [
+        {
+            "frame": i,
+            "joints": {"right_hand": [0.9 - 0.03 * i, 0, 1]},
+            "objects": {"o1": [0.0, 0, 1]},
+        }
+        for i in range(30)
+    ]
+    r = client.post(
+        "/advice/state", json={"objects": {"o1": "cup"}, "frames": frames, "min_duration": 3}
+    ).json()
     labels = [f["pairs"]["right_hand|o1"] for f in r["relations"]]
     assert labels[0] == "far" and labels[-1] == "touch"
     assert len(r["segments"]) >= 2 and r["segments"][0]["start"] == 0
@@ -626,8 +879,9 @@ def test_remote_advisor_gives_the_in_process_answers(client: TestClient) -> None
         assert remote.status()["ready"]
         assert remote.object_types() == local.object_types()
         assert remote.object_knowledge("bowl") == local.object_knowledge("bowl")
-        assert {u: a.boundaries for u, a in remote.state_units().items()} == \
-            {u: a.boundaries for u, a in local.state_units().items()}
+        assert {u: a.boundaries for u, a in remote.state_units().items()} == {
+            u: a.boundaries for u, a in local.state_units().items()
+        }
         demo = schemas.Demonstration.model_validate(DEMOS[SYMBOLIC])
         tracks = RelationTracks.from_relations(demo.relations, demo.object_ids)
         summary = summarise(tracks.window(40, 90))
@@ -641,8 +895,9 @@ def test_remote_advisor_gives_the_in_process_answers(client: TestClient) -> None
         trajectory = backend.scae.trajectory(demo, "symbolic")
         episodes = build_episodes([trajectory], rec.space_, rec.gamma)
         walk = episodes.demos[0]
-        assert (local.reward_advice(episodes.mdp, walk) ==
-                remote.reward_advice(episodes.mdp, walk)).all()
+        assert (
+            local.reward_advice(episodes.mdp, walk) == remote.reward_advice(episodes.mdp, walk)
+        ).all()
         remote_intent = remote.intent_advice(rec.weights_, rec.feature_names_)
         assert remote_intent == local.intent_advice(rec.weights_, rec.feature_names_)
         with pytest.raises(KeyError, match="known types"):
@@ -658,10 +913,17 @@ def test_reward_advice_for_an_episode_through_a_remote_advisor(client: TestClien
     remote = RemoteAdvisor("http://testserver", transport=client._transport)
     try:
         chained = Backend(local.settings, remote)
-        request = schemas.RewardAdviceRequest.model_validate({"episode": {
-            "feature_names": ["a", "b", "c"],
-            "steps": [{"action": 0, "features": [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]},
-                      {"action": 1, "features": [[0.0, 0.0, 0.0], [1.0, 0.5, 0.0]]}]}})
+        request = schemas.RewardAdviceRequest.model_validate(
+            {
+                "episode": {
+                    "feature_names": ["a", "b", "c"],
+                    "steps": [
+                        {"action": 0, "features": [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]},
+                        {"action": 1, "features": [[0.0, 0.0, 0.0], [1.0, 0.5, 0.0]]},
+                    ],
+                }
+            }
+        )
         assert chained.advice.reward_advice(request) == local.advice.reward_advice(request)
     finally:
         remote.close()
@@ -683,8 +945,11 @@ def test_remote_advisor_down_is_503() -> None:
 def _tiny_document() -> str:
     from service.data.loaders import load_demonstrations
 
-    demos = [d for d in load_demonstrations(SAMPLE_DEMOS).demonstrations
-             if d.id in ("0510175431", "0510175855")]
+    demos = [
+        d
+        for d in load_demonstrations(SAMPLE_DEMOS).demonstrations
+        if d.id in ("0510175431", "0510175855")
+    ]
     return json.dumps(train_model(demos, None, model_id="tiny", levels=["symbolic"]).to_dict())
 
 
@@ -714,8 +979,9 @@ def test_store_round_trip_and_corrupt_files(tmp_path: Path) -> None:
     assert not any(p.name.startswith("a.") for p in tmp_path.iterdir())
 
 
-def test_store_crash_between_file_and_manifest_keeps_the_old_model(tmp_path: Path,
-                                                                  monkeypatch) -> None:
+def test_store_crash_between_file_and_manifest_keeps_the_old_model(
+    tmp_path: Path, monkeypatch
+) -> None:
     store = ModelStore(tmp_path)
     old = _tiny_model("m")
     store.save(old)
@@ -759,8 +1025,15 @@ def test_two_stores_on_one_directory_see_each_other(tmp_path: Path) -> None:
 
 
 def test_settings_from_env() -> None:
-    s = Settings.from_env({"AFFIRL_PORT": "9000", "AFFIRL_DEFAULT_LEVELS": "qualitative, symbolic",
-                           "AFFIRL_API_KEY": "k", "AFFIRL_MODELS": "~/m"}, port=None)
+    s = Settings.from_env(
+        {
+            "AFFIRL_PORT": "9000",
+            "AFFIRL_DEFAULT_LEVELS": "qualitative, symbolic",
+            "AFFIRL_API_KEY": "k",
+            "AFFIRL_MODELS": "~/m",
+        },
+        port=None,
+    )
     assert s.port == 9000 and s.default_levels == ("symbolic", "qualitative")
     assert s.writes_enabled and not str(s.models).startswith("~")
     assert Settings.from_env({"AFFIRL_DEFAULT_LEVELS": "none"}).default_levels == ()
@@ -778,46 +1051,56 @@ def test_cli_openapi_and_help(tmp_path: Path, capsys) -> None:
     args = parser.parse_args(["openapi", "--out", str(out)])
     assert args.func(args) == 0
     document = json.loads(out.read_text())
-    assert {"/recognize", "/advice/action", "/models", "/jobs/{job_id}", "/ready"} <= \
-        set(document["paths"])
+    assert {"/recognize", "/advice/action", "/models", "/jobs/{job_id}", "/ready"} <= set(
+        document["paths"]
+    )
     for command in ("serve", "recognize", "openapi"):
         with pytest.raises(SystemExit):
             parser.parse_args([command, "--help"])
         assert "usage" in capsys.readouterr().out
 
 
-def test_cli_recognize_through_the_app(client: TestClient, tmp_path: Path, monkeypatch,
-                                       capsys) -> None:
+def test_cli_recognize_through_the_app(
+    client: TestClient, tmp_path: Path, monkeypatch, capsys
+) -> None:
     """``affirl recognize FILE --server URL`` prints the ranking; httpx is pointed at the
     in-process app."""
     path = tmp_path / "demo.json"
     path.write_text(json.dumps(DEMOS[SYMBOLIC]))
-    monkeypatch.setattr(httpx, "post", lambda url, **kw: client.post("/recognize", **{
-        k: v for k, v in kw.items() if k in ("json", "headers")}))
-    args = build_parser().parse_args(["recognize", str(path), "--server", "http://x",
-                                      "--method", "likelihood"])
+    monkeypatch.setattr(
+        httpx,
+        "post",
+        lambda url, **kw: client.post(
+            "/recognize", **{k: v for k, v in kw.items() if k in ("json", "headers")}
+        ),
+    )
+    args = build_parser().parse_args(
+        ["recognize", str(path), "--server", "http://x", "--method", "likelihood"]
+    )
     assert args.func(args) == 0
     printed = capsys.readouterr().out.splitlines()
     assert "taking_food" in printed[0]
     assert "  key object (key:* features): o1 (microwave)" in printed
-    args = build_parser().parse_args(["recognize", str(path), "--server", "http://x",
-                                      "--model", "nope"])
+    args = build_parser().parse_args(
+        ["recognize", str(path), "--server", "http://x", "--model", "nope"]
+    )
     assert args.func(args) == 1
     assert "unknown model" in capsys.readouterr().err
 
 
-def test_cli_recognize_in_process(client: TestClient, tmp_path: Path, monkeypatch,
-                                  capsys) -> None:
+def test_cli_recognize_in_process(client: TestClient, tmp_path: Path, monkeypatch, capsys) -> None:
     """Without --server the command runs the backend here, on the given model store."""
     path = tmp_path / "demo.json"
     path.write_text(json.dumps(DEMOS[SYMBOLIC]))
     monkeypatch.setenv("AFFIRL_DEFAULT_LEVELS", "symbolic")
     monkeypatch.setenv("AFFIRL_RULES_DIR", str(RULES_DIR))
     store = client.app.state.settings.models
-    args = build_parser().parse_args(["recognize", str(path), "--models", str(store),
-                                      "--method", "likelihood", "--json"])
+    args = build_parser().parse_args(
+        ["recognize", str(path), "--models", str(store), "--method", "likelihood", "--json"]
+    )
     assert args.func(args) == 0
     answer = json.loads(capsys.readouterr().out)
-    served = client.post("/recognize", json={"demonstration": DEMOS[SYMBOLIC],
-                                             "method": "likelihood"}).json()
+    served = client.post(
+        "/recognize", json={"demonstration": DEMOS[SYMBOLIC], "method": "likelihood"}
+    ).json()
     assert _stable(answer) == _stable(served)

@@ -9,15 +9,18 @@ import sys
 
 
 def run(script: str) -> str:
-    return subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
-                          timeout=120, check=True).stdout
+    return subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, timeout=120, check=True
+    ).stdout
 
 
 def test_the_error_layer_loads_neither_pracmln_nor_owlready2() -> None:
-    out = run("import sys\n"
-              "import service.api.problems\n"
-              "print(sorted(m for m in sys.modules if m.split('.')[0] in "
-              "('pracmln', 'owlready2')))\n")
+    out = run(
+        "import sys\n"
+        "import service.api.problems\n"
+        "print(sorted(m for m in sys.modules if m.split('.')[0] in "
+        "('pracmln', 'owlready2')))\n"
+    )
     assert out.strip() == "[]"
 
 

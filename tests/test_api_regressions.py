@@ -27,8 +27,9 @@ PROBLEM_REF = "#/components/schemas/ProblemDetails"
 
 @pytest.fixture(scope="module")
 def app(tmp_path_factory):
-    settings = Settings(models=Path(tmp_path_factory.mktemp("store")),
-                        default_levels=("symbolic",), api_key=KEY)
+    settings = Settings(
+        models=Path(tmp_path_factory.mktemp("store")), default_levels=("symbolic",), api_key=KEY
+    )
     return create_app(settings)
 
 
@@ -42,7 +43,8 @@ def documented(app, method: str, path: str, status: int) -> dict:
     """The ``content`` the OpenAPI document declares for ``method path`` answering ``status``."""
     operation = app.openapi()["paths"][path][method.lower()]
     assert str(status) in operation["responses"], (
-        f"{method} {path}: {status} not documented (only {sorted(operation['responses'])})")
+        f"{method} {path}: {status} not documented (only {sorted(operation['responses'])})"
+    )
     return operation["responses"][str(status)].get("content", {})
 
 
@@ -51,7 +53,8 @@ def assert_matches_document(app, method: str, path: str, r: httpx.Response) -> N
     content = documented(app, method, path, r.status_code)
     media_type = r.headers["content-type"].split(";")[0].strip()
     assert media_type in content, (
-        f"{method} {path} {r.status_code}: answered {media_type}, documented {sorted(content)}")
+        f"{method} {path} {r.status_code}: answered {media_type}, documented {sorted(content)}"
+    )
     if media_type == PROBLEM_JSON:
         assert content[media_type]["schema"] == {"$ref": PROBLEM_REF}
         ProblemDetails.model_validate(r.json())
@@ -71,8 +74,11 @@ UNDOCUMENTED_422 = [
 ]
 
 
-@pytest.mark.parametrize(("method", "template", "url"), UNDOCUMENTED_422,
-                         ids=[f"{m} {t}" for m, t, _ in UNDOCUMENTED_422])
+@pytest.mark.parametrize(
+    ("method", "template", "url"),
+    UNDOCUMENTED_422,
+    ids=[f"{m} {t}" for m, t, _ in UNDOCUMENTED_422],
+)
 def test_parameter_validation_422_is_documented_as_problem_json(
     app, client: TestClient, method: str, template: str, url: str
 ) -> None:
@@ -89,9 +95,11 @@ def test_no_error_response_is_documented_as_plain_json(app) -> None:
         for method, operation in operations.items():
             for status, response in operation["responses"].items():
                 if status.startswith(("4", "5")) and set(response.get("content", {})) != {
-                        PROBLEM_JSON}:
-                    wrong.append(f"{method.upper()} {path} {status}: "
-                                 f"{sorted(response.get('content', {}))}")
+                    PROBLEM_JSON
+                }:
+                    wrong.append(
+                        f"{method.upper()} {path} {status}: {sorted(response.get('content', {}))}"
+                    )
     assert not wrong, wrong
     assert "HTTPValidationError" not in app.openapi()["components"]["schemas"]
 

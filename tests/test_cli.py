@@ -10,8 +10,17 @@ from service.data import SAMPLE_DEMOS
 
 
 def test_help_explains_every_command(capsys):
-    for command in ([], ["evaluate"], ["learn-mln"], ["trajectory"], ["synth"], ["bench"],
-                    ["serve"], ["recognize"], ["openapi"]):
+    for command in (
+        [],
+        ["evaluate"],
+        ["learn-mln"],
+        ["trajectory"],
+        ["synth"],
+        ["bench"],
+        ["serve"],
+        ["recognize"],
+        ["openapi"],
+    ):
         try:
             main([*command, "--help"])
         except SystemExit as exc:
@@ -21,8 +30,9 @@ def test_help_explains_every_command(capsys):
 
 
 def test_console_script_runs():
-    out = subprocess.run([sys.executable, "-m", "service.cli", "--help"], capture_output=True,
-                         text=True, check=True).stdout
+    out = subprocess.run(
+        [sys.executable, "-m", "service.cli", "--help"], capture_output=True, text=True, check=True
+    ).stdout
     assert "evaluate" in out and "synth" in out
 
 
@@ -36,12 +46,17 @@ def test_trajectory_of_a_labelled_demonstration(capsys):
 def test_evaluate_writes_json_and_prints_a_table(tmp_path, capsys):
     data = tmp_path / "demos"
     data.mkdir()
-    for name in ("0510175829", "0510175855", "0510175921", "1204144410", "1204144736",
-                 "1204145234"):
+    for name in (
+        "0510175829",
+        "0510175855",
+        "0510175921",
+        "1204144410",
+        "1204144736",
+        "1204145234",
+    ):
         shutil.copy(SAMPLE_DEMOS / f"{name}.json", data)
     out = tmp_path / "out.json"
-    assert main(["evaluate", str(data), "--level", "symbolic", "--json", str(out),
-                 "--quiet"]) == 0
+    assert main(["evaluate", str(data), "--level", "symbolic", "--json", str(out), "--quiet"]) == 0
     printed = capsys.readouterr().out
     result = json.loads(out.read_text())
     assert result["n"] == 6 and f"{result['n']}" in printed
@@ -74,13 +89,29 @@ def test_evaluate_without_contact_events_reaches_the_recognizer(monkeypatch):
 @pytest.mark.java  # HermiT reasons the ontology
 def test_bench_mln_part_writes_timings_ratios_and_targets(tmp_path, capsys):
     out = tmp_path / "bench.json"
-    assert main(["bench", "--only", "mln", "--segments", "4", "--naive-queries", "1",
-                 "--json", str(out)]) == 0
+    assert (
+        main(
+            [
+                "bench",
+                "--only",
+                "mln",
+                "--segments",
+                "4",
+                "--naive-queries",
+                "1",
+                "--json",
+                str(out),
+            ]
+        )
+        == 0
+    )
     report = json.loads(out.read_text())
     timings = {t["name"]: t for t in report["mln"]["timings"]}
     cold, cached = timings["action query, adapter cold"], timings["action query, adapter cached"]
-    assert cold["n"] == cached["n"] == 4 and timings[
-        "action query, naive pracmln (MLNQuery, MC-SAT)"]["n"] == 1
+    assert (
+        cold["n"] == cached["n"] == 4
+        and timings["action query, naive pracmln (MLNQuery, MC-SAT)"]["n"] == 1
+    )
     assert cached["median_s"] < cold["median_s"]
     assert report["mln"]["ratios"]["adapter cold / adapter cached"] > 1
     [target] = report["targets"]
@@ -91,8 +122,22 @@ def test_bench_mln_part_writes_timings_ratios_and_targets(tmp_path, capsys):
 @pytest.mark.java  # HermiT reasons the ontology
 def test_bench_mln_learning_part_times_both_ways_and_compares_the_weights(tmp_path, capsys):
     out = tmp_path / "bench.json"
-    assert main(["bench", "--only", "mln-learning", "--learning-demos", "1",
-                 "--learning-rounds", "1", "--json", str(out)]) == 0
+    assert (
+        main(
+            [
+                "bench",
+                "--only",
+                "mln-learning",
+                "--learning-demos",
+                "1",
+                "--learning-rounds",
+                "1",
+                "--json",
+                str(out),
+            ]
+        )
+        == 0
+    )
     part = json.loads(out.read_text())["mln-learning"]
     assert [t["n"] for t in part["timings"]] == [1, 1, 1, 1]
     assert part["same_weights"] == {"action": True, "affordance": True}
@@ -134,16 +179,31 @@ def test_evaluate_learns_from_a_cad120_annotation_root_and_tests_on_files(tmp_pa
         if json.loads(path.read_text())["subject"] == "Subject3":
             shutil.copy(path, test)
     out = tmp_path / "out.json"
-    assert main(["evaluate", str(test), "--train", str(train), "--level", "symbolic",
-                 "--quiet", "--json", str(out)]) == 0
+    assert (
+        main(
+            [
+                "evaluate",
+                str(test),
+                "--train",
+                str(train),
+                "--level",
+                "symbolic",
+                "--quiet",
+                "--json",
+                str(out),
+            ]
+        )
+        == 0
+    )
     printed = capsys.readouterr().out
     result = json.loads(out.read_text())
     assert result["protocol"] == "split" and result["n"] == 28
     assert result["folds"][0]["train"] == ["Subject1"]
     assert result["baseline"]["name"] == "1-NN over label bags"
     assert "test set    Subject1" in printed
-    with pytest.raises(SystemExit, match="no test demonstration carries an intent and the "
-                                         "relations"):
+    with pytest.raises(
+        SystemExit, match="no test demonstration carries an intent and the relations"
+    ):
         main(["evaluate", str(train), "--train", str(test), "--level", "qualitative", "--quiet"])
 
 
@@ -159,8 +219,9 @@ def test_evaluate_and_trajectory_warn_of_a_resolved_boundary_glitch(tmp_path, ca
     lines[2] = lines[2].replace("0510175411,93,", "0510175411,92,")  # starts on line 2's end
     labeling.write_text("\n".join(lines) + "\n")
     out = tmp_path / "out.json"
-    assert main(["evaluate", str(tmp_path), "--level", "symbolic", "--json", str(out),
-                 "--quiet"]) == 0
+    assert (
+        main(["evaluate", str(tmp_path), "--level", "symbolic", "--json", str(out), "--quiet"]) == 0
+    )
     err = capsys.readouterr().err
     assert f"warning: {labeling}:3: video 0510175411: segments[2].start: 92 moved to 93" in err
     assert json.loads(out.read_text())["n"] == 6  # the glitched video is evaluated too

@@ -27,8 +27,9 @@ def test_sample_validates_whole(sample):
 
 
 def test_cleaning_alias_is_normalised_not_dropped():
-    d = make(segments=[{"start": 1, "end": 5, "action": "cleaning",
-                        "affordances": {"o1": "cleanable"}}])
+    d = make(
+        segments=[{"start": 1, "end": 5, "action": "cleaning", "affordances": {"o1": "cleanable"}}]
+    )
     assert d.segments[0].action == "scrubbing"
     assert d.segments[0].affordances == {"o1": "scrubbable"}
 
@@ -37,16 +38,35 @@ def test_cleaning_alias_is_normalised_not_dropped():
     "parts, expected",
     [
         ({}, "empty"),
-        ({"objects": [{"id": "o1", "type": "bowl"}, {"id": "o1", "type": "cup"}],
-          "segments": [{"start": 0, "end": 1, "action": "null"}]}, "objects[1].id: duplicate"),
+        (
+            {
+                "objects": [{"id": "o1", "type": "bowl"}, {"id": "o1", "type": "cup"}],
+                "segments": [{"start": 0, "end": 1, "action": "null"}],
+            },
+            "objects[1].id: duplicate",
+        ),
         ({"relations": [{"frame": 1, "pairs": {"head|o9": "near"}}]}, "unknown entity 'o9'"),
         ({"relations": [{"frame": 1, "pairs": {"head|o1": "close"}}]}, "outside the QDC"),
-        ({"relations": [{"frame": 2, "pairs": {}}, {"frame": 2, "pairs": {}}]},
-         "relations[1].frame: frames must increase"),
-        ({"segments": [{"start": 0, "end": 10, "action": "null"},
-                       {"start": 5, "end": 20, "action": "null"}]}, "segments[1]: overlaps"),
-        ({"relations": [{"frame": 1, "pairs": {}}, {"frame": 9, "pairs": {}}],
-          "segments": [{"start": 1, "end": 30, "action": "null"}]}, "outside the recorded"),
+        (
+            {"relations": [{"frame": 2, "pairs": {}}, {"frame": 2, "pairs": {}}]},
+            "relations[1].frame: frames must increase",
+        ),
+        (
+            {
+                "segments": [
+                    {"start": 0, "end": 10, "action": "null"},
+                    {"start": 5, "end": 20, "action": "null"},
+                ]
+            },
+            "segments[1]: overlaps",
+        ),
+        (
+            {
+                "relations": [{"frame": 1, "pairs": {}}, {"frame": 9, "pairs": {}}],
+                "segments": [{"start": 1, "end": 30, "action": "null"}],
+            },
+            "outside the recorded",
+        ),
         ({"segments": [{"start": 0, "end": 1, "action": "juggling"}]}, "unknown action"),
         ({"frames": [{"frame": 1, "joints": {"head": [0.0, math.nan, 1.0]}}]}, "finite"),
         ({"frames": [{"frame": 1, "joints": {"head": [0.0, math.inf, 1.0]}}]}, "finite"),
@@ -66,8 +86,9 @@ def test_without_labels_drops_only_labels(sample):
 
 
 def test_a_bad_pair_key_in_every_frame_is_reported_once_at_its_first_frame():
-    relations = [{"frame": i, "pairs": {"left_hand|o1": "far", "spoon|o1": "near"}}
-                 for i in range(500)]
+    relations = [
+        {"frame": i, "pairs": {"left_hand|o1": "far", "spoon|o1": "near"}} for i in range(500)
+    ]
     message = fault(relations=relations)
     assert message.count("unknown entity 'spoon'") == 1
     assert "relations[0].pairs['spoon|o1']" in message
@@ -87,7 +108,8 @@ def test_a_segment_starting_on_the_previous_end_is_moved_a_frame_and_noted():
     assert [r.value for r in d.repairs] == [11, 21]
     assert str(d.repairs[1]) == (
         "segments[2].start: 20 moved to 21: the segment started on the frame segments[1] ends "
-        "on (a CAD-120 labelling glitch); that frame stays with segments[1]")
+        "on (a CAD-120 labelling glitch); that frame stays with segments[1]"
+    )
     # The repaired values are a valid demonstration of their own, with nothing to repair.
     again = Demonstration.model_validate(d.model_dump(by_alias=True))
     assert again.segments == d.segments and again.repairs == ()
@@ -97,16 +119,17 @@ def test_a_segment_starting_on_the_previous_end_is_moved_a_frame_and_noted():
 def test_the_boundary_is_resolved_from_json_and_from_keywords_alike():
     data = {**BASE, "segments": _segments((0, 10), (10, 20))}
     for d in (Demonstration.model_validate_json(json.dumps(data)), Demonstration(**data)):
-        assert d.segments[1].start == 11 and [r.field for r in d.repairs] == [
-            "segments[1].start"]
+        assert d.segments[1].start == 11 and [r.field for r in d.repairs] == ["segments[1].start"]
 
 
 @pytest.mark.parametrize(
     "spans, expected",
     [
         # A real overlap of more than the boundary frame stays an error, naming the segment.
-        (((0, 10), (9, 20)), "segments[1]: overlaps or precedes segments[0] (starts at 9, "
-                             "previous ends at 10)"),
+        (
+            ((0, 10), (9, 20)),
+            "segments[1]: overlaps or precedes segments[0] (starts at 9, previous ends at 10)",
+        ),
         (((0, 10), (15, 20), (12, 30)), "segments[2]: overlaps or precedes segments[1]"),
         # A one-frame segment on the boundary would be left empty: not repaired either.
         (((0, 10), (10, 10)), "segments[1]: its only frame, 10, is the frame segments[0] ends on"),

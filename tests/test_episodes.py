@@ -76,23 +76,29 @@ def _contacts(start: int, touching: bool) -> SegmentSummary:
     """Two objects whose hand relations stay the same and that touch each other for most of
     the state or not. No contact changes between the state's first and last frames (as when a
     state's edge and a contact's change are a few frames apart): events must not need that."""
+
     def obj() -> ObjectSummary:
-        return ObjectSummary("near", "near", "near", "far", False, False, False, False,
-                             touching, False, False)
+        return ObjectSummary(
+            "near", "near", "near", "far", False, False, False, False, touching, False, False
+        )
+
     return SegmentSummary(start, start + 9, {"o1": obj(), "o2": obj()})
 
 
 def _visited(trajectory: SymbolicTrajectory, space: FeatureSpace) -> dict[str, float]:
     episodes = build_episodes([trajectory], space)
     s, a = np.array(episodes.demos[0]).T
-    return {n: v for n, v in zip(space.names, episodes.mdp.features[s, a].sum(axis=0),
-                                 strict=True) if v}
+    return {
+        n: v for n, v in zip(space.names, episodes.mdp.features[s, a].sum(axis=0), strict=True) if v
+    }
 
 
 def test_contact_events_are_reward_features_made_and_broken_between_states():
     def trajectory(*summaries: SegmentSummary) -> SymbolicTrajectory:
-        steps = tuple(SymbolicStep(s.start, s.end, "moving", {"o1": "stationary"}, "inference",
-                                   summary=s) for s in summaries)
+        steps = tuple(
+            SymbolicStep(s.start, s.end, "moving", {"o1": "stationary"}, "inference", summary=s)
+            for s in summaries
+        )
         return SymbolicTrajectory("t", "qualitative", {"o1": "plate", "o2": "plate"}, steps)
 
     stack = trajectory(_contacts(0, False), _contacts(10, True))
@@ -115,13 +121,25 @@ def test_contact_events_are_reward_features_made_and_broken_between_states():
 
 def test_a_hand_grasping_and_releasing_and_an_object_at_the_head_are_events():
     def held(start: int, hand: str, head: str) -> SegmentSummary:
-        return SegmentSummary(start, start + 9, {"o1": ObjectSummary(
-            hand, hand, hand, head, False, False, False, False, False, False, False)})
+        return SegmentSummary(
+            start,
+            start + 9,
+            {
+                "o1": ObjectSummary(
+                    hand, hand, hand, head, False, False, False, False, False, False, False
+                )
+            },
+        )
 
-    steps = tuple(SymbolicStep(s.start, s.end, "moving", {"o1": "stationary"}, "inference",
-                               summary=s)
-                  for s in (held(0, "far", "far"), held(10, "touch", "far"),
-                            held(20, "touch", "near"), held(30, "near", "far")))
+    steps = tuple(
+        SymbolicStep(s.start, s.end, "moving", {"o1": "stationary"}, "inference", summary=s)
+        for s in (
+            held(0, "far", "far"),
+            held(10, "touch", "far"),
+            held(20, "touch", "near"),
+            held(30, "near", "far"),
+        )
+    )
     cup = SymbolicTrajectory("t", "qualitative", {"o1": "cup"}, steps, classes={"o1": "Cup"})
     space = space_for([cup], FeatureSpace())
     visited = _visited(cup, space)
@@ -135,9 +153,13 @@ def test_a_space_for_labelled_trajectories_has_no_contact_events(sample):
     labelled = [SCAE().trajectory(d) for d in sample if d.segments][:3]
     # SCAE without an Advisor knows no O-PrO classes: the roles are key and other
     assert space_for(labelled, FeatureSpace()) == FeatureSpace(events=(), by_class=False)
-    with_relations = SymbolicTrajectory("t", "qualitative", {"o1": "plate"}, (
-        SymbolicStep(0, 9, "moving", {"o1": "movable"}, "inference", summary=_contacts(0, True)),),
-        classes={"o1": "Plate"})
+    with_relations = SymbolicTrajectory(
+        "t",
+        "qualitative",
+        {"o1": "plate"},
+        (SymbolicStep(0, 9, "moving", {"o1": "movable"}, "inference", summary=_contacts(0, True)),),
+        classes={"o1": "Plate"},
+    )
     fitted = space_for([*labelled, with_relations], FeatureSpace())
     assert fitted == FeatureSpace(classes=("Plate",))
     assert {"Plate:movable", "key:movable", "other:contact_made|after"} <= set(fitted.names)
@@ -147,12 +169,19 @@ def test_a_space_for_labelled_trajectories_has_no_contact_events(sample):
 
 def test_key_objects_are_learned_by_type_from_the_order_demonstrations_list_them_in():
     def listing(*types):
-        return SymbolicTrajectory("t", "symbolic", {f"o{i + 1}": t for i, t in enumerate(types)},
-                                  (step("null"),))
+        return SymbolicTrajectory(
+            "t", "symbolic", {f"o{i + 1}": t for i, t in enumerate(types)}, (step("null"),)
+        )
 
-    keys = KeyObjects.learn([listing("microwave", "bowl"), listing("microwave", "cup"),
-                             listing("bowl", "box", "milk"), listing("bowl", "milk"),
-                             listing("cup")])
+    keys = KeyObjects.learn(
+        [
+            listing("microwave", "bowl"),
+            listing("microwave", "cup"),
+            listing("bowl", "box", "milk"),
+            listing("bowl", "milk"),
+            listing("cup"),
+        ]
+    )
     # a demonstration's one object says nothing of an order
     assert set(keys.strengths) == {"microwave", "bowl", "cup", "box", "milk"}
     strength = keys.strengths

@@ -11,14 +11,22 @@ from service.plots import evaluation_plots, reward_weights_figure
 
 @pytest.fixture(scope="module")
 def result(sample, ontology):
-    return evaluate(sample, protocol="loso", level="symbolic", method="likelihood",
-                    ontology=ontology, progress=False)
+    return evaluate(
+        sample,
+        protocol="loso",
+        level="symbolic",
+        method="likelihood",
+        ontology=ontology,
+        progress=False,
+    )
 
 
 def test_two_subjects_make_two_folds_each_beside_the_baseline(result):
     assert result.protocol == "loso"
     assert [(f["test"], f["train"], f["n"]) for f in result.folds] == [
-        ("Subject1", ["Subject3"], 28), ("Subject3", ["Subject1"], 28)]
+        ("Subject1", ["Subject3"], 28),
+        ("Subject3", ["Subject1"], 28),
+    ]
     assert result.n == 56 and result.skipped == 6  # having_meal: no labels
     for fold in result.folds:
         assert fold["accuracy"] == fold["correct"] / fold["n"]
@@ -35,8 +43,9 @@ def test_the_label_bag_baseline_is_the_reference_one(result):
 
 def test_single_subject_falls_back_to_leave_one_out_and_says_so(sample, ontology):
     subject1 = [d for d in sample if d.subject == "Subject1"]
-    result = evaluate(subject1, protocol="loso", level="symbolic", method="ahp",
-                      ontology=ontology, progress=False)
+    result = evaluate(
+        subject1, protocol="loso", level="symbolic", method="ahp", ontology=ontology, progress=False
+    )
     assert result.protocol == "lodo"
     assert any("leave-one-demonstration-out" in n for n in result.notes)
     assert len(result.folds) == result.n == 28 and result.skipped == 3  # having_meal: no labels
@@ -54,8 +63,17 @@ def test_json_has_the_documented_keys(result, tmp_path):
     path = tmp_path / "out.json"
     write_json(result, path)
     data = json.loads(path.read_text())
-    for key in ("protocol", "level", "method", "n", "skipped", "accuracy", "per_intent",
-                "confusion", "folds"):
+    for key in (
+        "protocol",
+        "level",
+        "method",
+        "n",
+        "skipped",
+        "accuracy",
+        "per_intent",
+        "confusion",
+        "folds",
+    ):
         assert key in data
     assert set(data["folds"][0]) >= {"test", "n", "accuracy"}
 
@@ -72,8 +90,12 @@ def test_the_reward_charts_share_one_named_feature_axis(result, n_intents):
     features = list(next(iter(weights.values())))
     fig = reward_weights_figure(weights, "t")
     assert [ax.get_title() for ax in fig.axes] == sorted(weights)
-    named = [ax for ax in fig.axes if [t.get_text() for t in ax.get_xticklabels()] == features
-             and ax.xaxis.get_tick_params()["labelbottom"]]
+    named = [
+        ax
+        for ax in fig.axes
+        if [t.get_text() for t in ax.get_xticklabels()] == features
+        and ax.xaxis.get_tick_params()["labelbottom"]
+    ]
     assert named == [fig.axes[-1]]  # every bar of a feature above its name at the bottom
     assert all(ax.get_xlim() == fig.axes[-1].get_xlim() for ax in fig.axes)
 
@@ -95,27 +117,36 @@ def test_unknown_level_and_no_jobs_are_refused(sample):
 
 def test_a_level_the_data_lacks_names_the_levels_it_has(sample):
     labels_only = [d.model_copy(update={"relations": []}) for d in sample]
-    with pytest.raises(ValueError, match=r"nothing to cross-validate; these could be "
-                                         r"evaluated with --level symbolic \(56\)$"):
+    with pytest.raises(
+        ValueError,
+        match=r"nothing to cross-validate; these could be "
+        r"evaluated with --level symbolic \(56\)$",
+    ):
         evaluate(labels_only, level="qualitative", progress=False)
 
 
 def _head(demo, last_frame: int):
     """The demonstration's first frames: a training set small enough to learn in seconds."""
-    return demo.model_copy(update={
-        "segments": [s for s in demo.segments if s.end <= last_frame],
-        "relations": [r for r in demo.relations if r.frame <= last_frame]})
+    return demo.model_copy(
+        update={
+            "segments": [s for s in demo.segments if s.end <= last_frame],
+            "relations": [r for r in demo.relations if r.frame <= last_frame],
+        }
+    )
 
 
-def test_folds_learned_in_parallel_are_those_learned_one_by_one(sample, ontology, tmp_path,
-                                                                monkeypatch):
+def test_folds_learned_in_parallel_are_those_learned_one_by_one(
+    sample, ontology, tmp_path, monkeypatch
+):
     monkeypatch.setenv("AFFIRL_CACHE", str(tmp_path / "cache"))
     labelled = [d for d in sample if d.segments and d.relations]
     folds = [[_head(labelled[0], 120)], [_head(labelled[1], 120)]]
     evaluation.learn_folds(ontology, folds, jobs=2, progress=False)
     folders = [evaluation._fold_folder(f) for f in folds]
-    assert all((f / "action.learned.mln").exists() and (f / "affordance.learned.mln").exists()
-               for f in folders)
+    assert all(
+        (f / "action.learned.mln").exists() and (f / "affordance.learned.mln").exists()
+        for f in folders
+    )
     # the same fold learned here, in this process, gives the same networks
     alone = tmp_path / "alone"
     evaluation._learn_fold(folds[0], partial(object_properties, ontology), alone)
@@ -135,18 +166,22 @@ def test_folds_learned_in_parallel_are_those_learned_one_by_one(sample, ontology
 def test_a_training_set_of_its_own_is_the_cross_subject_fold(sample, ontology, result):
     subject1 = [d for d in sample if d.subject == "Subject1"]
     subject3 = [d for d in sample if d.subject == "Subject3"]
-    split = evaluate(subject3, train=subject1, level="symbolic", ontology=ontology,
-                     progress=False)
+    split = evaluate(subject3, train=subject1, level="symbolic", ontology=ontology, progress=False)
     assert split.protocol == "split" and len(split.folds) == 1
     assert split.folds[0]["train"] == ["Subject1"] and split.folds[0]["n"] == 28
     fold = next(f for f in result.folds if f["test"] == "Subject3")
     assert split.folds[0] | {"test": fold["test"]} == fold
     assert [p.predicted for p in split.predictions] == [
-        p.predicted for p in result.predictions if p.subject == "Subject3"]
+        p.predicted for p in result.predictions if p.subject == "Subject3"
+    ]
     # the test demonstrations among the training ones are said not to be held out
-    leaky = evaluate(subject3, train=sample, level="symbolic", ontology=ontology,
-                     progress=False)
+    leaky = evaluate(subject3, train=sample, level="symbolic", ontology=ontology, progress=False)
     assert any("28 test demonstrations are among the training ones" in n for n in leaky.notes)
     with pytest.raises(ValueError, match="no training demonstration carries an intent"):
-        evaluate(subject3, train=[d.model_copy(update={"segments": None}) for d in subject1],
-                 level="symbolic", ontology=ontology, progress=False)
+        evaluate(
+            subject3,
+            train=[d.model_copy(update={"segments": None}) for d in subject1],
+            level="symbolic",
+            ontology=ontology,
+            progress=False,
+        )

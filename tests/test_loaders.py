@@ -72,10 +72,14 @@ def test_sample_cad120_matches_json() -> None:
 
 
 def test_cad120_root_of_subjects_and_subject_filter(tmp_path: Path) -> None:
-    shutil.copytree(SAMPLE_ANNOTATIONS / "picking_objects",
-                    tmp_path / "Subject1_annotations" / "picking_objects")
-    shutil.copytree(SAMPLE_ANNOTATIONS / "arranging_objects",
-                    tmp_path / "Subject3_annotations" / "arranging_objects")
+    shutil.copytree(
+        SAMPLE_ANNOTATIONS / "picking_objects",
+        tmp_path / "Subject1_annotations" / "picking_objects",
+    )
+    shutil.copytree(
+        SAMPLE_ANNOTATIONS / "arranging_objects",
+        tmp_path / "Subject3_annotations" / "arranging_objects",
+    )
     assert len(load_cad120(tmp_path).demonstrations) == 6
     only = load_cad120(tmp_path, subject="subject3")
     assert {d.subject for d in only.demonstrations} == {"Subject3"}
@@ -101,10 +105,14 @@ def _annotated_video(root: Path, file_part: dict) -> Path:
     ``file_part`` replacing parts of that file (which has relations, 399 frames, and no
     segments); returns the file's path."""
     relations = [{"frame": f, "pairs": {"right_hand|o1": "near"}} for f in range(1, 400)]
-    shutil.copytree(SAMPLE_ANNOTATIONS / "picking_objects",
-                    root / "Subject1_annotations" / "picking_objects")
-    data = json.loads((SAMPLE_DEMOS / "0510175855.json").read_text()) | {
-        "segments": None, "relations": relations} | file_part
+    shutil.copytree(
+        SAMPLE_ANNOTATIONS / "picking_objects", root / "Subject1_annotations" / "picking_objects"
+    )
+    data = (
+        json.loads((SAMPLE_DEMOS / "0510175855.json").read_text())
+        | {"segments": None, "relations": relations}
+        | file_part
+    )
     path = root / "demos" / "0510175855.json"
     path.parent.mkdir()
     path.write_text(json.dumps({k: v for k, v in data.items() if v is not None}))
@@ -154,8 +162,9 @@ def _faulty_json_folder(root: Path) -> None:
     (root / "sub").mkdir(parents=True)
     (root / "a_valid.json").write_text(json.dumps(VALID, indent=2))
     # Broken JSON: the doubled comma on line 3.
-    (root / "b_broken.json").write_text('{\n  "schema": "demonstration/v1",\n  "id": "x",,\n'
-                                        '  "objects": []\n}\n')
+    (root / "b_broken.json").write_text(
+        '{\n  "schema": "demonstration/v1",\n  "id": "x",,\n  "objects": []\n}\n'
+    )
     # Schema-invalid: an unknown action (the issue must point at its line).
     bad = json.loads(json.dumps(VALID))
     bad["id"] = "demo-bad"
@@ -274,12 +283,19 @@ def test_cad120_metric_frames_in_pixels(tmp_path: Path) -> None:
         "1111111111,3,3,moving,movable,stationary\n"
         "2222222222,1,5,null,stationary\n"
     )
-    (folder / "1111111111.txt").write_text("\n".join([
-        _skeleton_line(1, {"head": (100.0, 200.0, 2100.0, 1), "right_hand": (0, 0, 2000, 0)}),
-        _skeleton_line(2, {"head": (-300.0, -50.0, 2500.0, 1), "left_foot": (5, 5, 0, 1)}),
-        _skeleton_line(3, {}),
-        "END",
-    ]) + "\n")
+    (folder / "1111111111.txt").write_text(
+        "\n".join(
+            [
+                _skeleton_line(
+                    1, {"head": (100.0, 200.0, 2100.0, 1), "right_hand": (0, 0, 2000, 0)}
+                ),
+                _skeleton_line(2, {"head": (-300.0, -50.0, 2500.0, 1), "left_foot": (5, 5, 0, 1)}),
+                _skeleton_line(3, {}),
+                "END",
+            ]
+        )
+        + "\n"
+    )
     (folder / "1111111111_obj1.txt").write_text(
         "1,1,100,200,140,260,1,0,0,0,1,0\n"
         "2,1,0,0,0,0,1,0,0,0,1,0\n"  # an all-zero box: no detection in that frame
@@ -305,7 +321,9 @@ def test_cad120_metric_frames_in_pixels(tmp_path: Path) -> None:
     assert f2.objects == {"o2": [305.0, 310.0]}
     assert f3.objects == {"o1": [122.0, 231.0]}
     assert [s.affordances for s in demo.segments] == [
-        {"o1": "reachable", "o2": "stationary"}, {"o1": "movable", "o2": "stationary"}]
+        {"o1": "reachable", "o2": "stationary"},
+        {"o1": "movable", "o2": "stationary"},
+    ]
     assert report.demonstrations[1].frames is None
 
 
@@ -314,25 +332,35 @@ def test_cad120_malformed_skeleton_and_track_lines(tmp_path: Path) -> None:
     folder.mkdir(parents=True)
     (folder / "activityLabel.txt").write_text("4444444444,having_meal,subject7,1:cup,\n")
     skeleton = folder / "4444444444.txt"
-    skeleton.write_text("\n".join([
-        _skeleton_line(1, {}), "2,1,2,3", _skeleton_line(3, {}), _skeleton_line(3, {}),
-    ]) + "\n")  # no END either
+    skeleton.write_text(
+        "\n".join(
+            [
+                _skeleton_line(1, {}),
+                "2,1,2,3",
+                _skeleton_line(3, {}),
+                _skeleton_line(3, {}),
+            ]
+        )
+        + "\n"
+    )  # no END either
     track = folder / "4444444444_obj1.txt"
     track.write_text("1,1,a,0,10,10\n3,1,0,0,10,10,1,0,0,0,1,0\n")
     report = load_cad120(folder.parent)
     (demo,) = report.demonstrations  # no labeling.txt: loads from its frames (like having_meal)
     assert demo.segments is None and [f.frame for f in demo.frames] == [1, 3]
     assert [(i.path.name, i.line) for i in report.issues] == [
-        ("4444444444.txt", 2), ("4444444444.txt", 4), ("4444444444.txt", 4),
-        ("4444444444_obj1.txt", 1)]
+        ("4444444444.txt", 2),
+        ("4444444444.txt", 4),
+        ("4444444444.txt", 4),
+        ("4444444444_obj1.txt", 1),
+    ]
     assert demo.frames[1].objects == {"o1": [5.0, 5.0]}
 
 
 # -- the CAD-120 boundary glitch ------------------------------------------------------------
 
 
-def test_cad120_segment_on_the_previous_end_loads_resolved_with_a_warning(tmp_path: Path
-                                                                          ) -> None:
+def test_cad120_segment_on_the_previous_end_loads_resolved_with_a_warning(tmp_path: Path) -> None:
     subject = tmp_path / "Subject1_annotations"
     shutil.copytree(SAMPLE_ANNOTATIONS / "arranging_objects", subject / "arranging_objects")
     labeling = subject / "arranging_objects" / "labeling.txt"
@@ -345,12 +373,15 @@ def test_cad120_segment_on_the_previous_end_loads_resolved_with_a_warning(tmp_pa
         assert len(report.demonstrations) == 3
         (issue,) = report.issues
         assert (issue.path, issue.line) == (labeling, 3)
-        assert issue.message.startswith("video 0510175411: segments[2].start: 92 moved to 93: "
-                                        "the segment started on the frame segments[1] ends on")
+        assert issue.message.startswith(
+            "video 0510175411: segments[2].start: 92 moved to 93: "
+            "the segment started on the frame segments[1] ends on"
+        )
         demo = next(d for d in report.demonstrations if d.id == "0510175411")
         # Frame 92 stays with the earlier segment: exactly the sample's unglitched labels.
-        reference = next(d for d in load_cad120(SAMPLE_ANNOTATIONS).demonstrations
-                         if d.id == demo.id)
+        reference = next(
+            d for d in load_cad120(SAMPLE_ANNOTATIONS).demonstrations if d.id == demo.id
+        )
         assert demo.segments == reference.segments
     # One frame more of overlap is not the glitch: that segment is skipped, as before.
     lines[2] = "0510175411,91,228,moving,movable"
@@ -362,11 +393,11 @@ def test_cad120_segment_on_the_previous_end_loads_resolved_with_a_warning(tmp_pa
     assert [s.action for s in demo.segments] == ["null", "reaching", "placing"]
 
 
-def test_json_segment_on_the_previous_end_loads_resolved_with_a_warning(tmp_path: Path
-                                                                        ) -> None:
+def test_json_segment_on_the_previous_end_loads_resolved_with_a_warning(tmp_path: Path) -> None:
     data = json.loads(json.dumps(VALID))
-    data["segments"].append({"start": 10, "end": 20, "action": "moving",
-                             "affordances": {"o1": "movable"}})
+    data["segments"].append(
+        {"start": 10, "end": 20, "action": "moving", "affordances": {"o1": "movable"}}
+    )
     path = tmp_path / "glitch.json"
     path.write_text(json.dumps(data, indent=2))
     for strict in (False, True):
@@ -375,7 +406,8 @@ def test_json_segment_on_the_previous_end_loads_resolved_with_a_warning(tmp_path
         assert [(s.start, s.end) for s in demo.segments] == [(1, 10), (11, 20)]
         (issue,) = report.issues
         assert issue.path == path and issue.message.startswith(
-            "segments[1].start: 10 moved to 11: the segment started on the frame segments[0]")
+            "segments[1].start: 10 moved to 11: the segment started on the frame segments[0]"
+        )
         # The line is that of the moved start (the first segment's "end": 10 comes earlier).
         text = path.read_text().splitlines()
         assert text[issue.line - 1].strip() == '"start": 10,'

@@ -52,8 +52,14 @@ def acyclic_mdp(n_s: int, n_a: int, n_k: int, seed: int) -> CAMDP:
     nxt = np.array([[rng.integers(s + 1, n_s + 1) for _ in range(n_a)] for s in range(n_s)])
     nxt[nxt == n_s] = -1
     phi = (rng.random((n_s, n_a, n_k)) < 0.4).astype(float)
-    return CAMDP(tuple(f"s{i}" for i in range(n_s)), tuple(f"a{j}" for j in range(n_a)), nxt,
-                 phi, tuple(f"f{k}" for k in range(n_k)), 0.9)
+    return CAMDP(
+        tuple(f"s{i}" for i in range(n_s)),
+        tuple(f"a{j}" for j in range(n_a)),
+        nxt,
+        phi,
+        tuple(f"f{k}" for k in range(n_k)),
+        0.9,
+    )
 
 
 def bellman_residual(mdp: CAMDP, w: np.ndarray, beta: float, backup: Backup) -> float:
@@ -159,9 +165,16 @@ def test_backward_pass_on_a_dag_equals_value_iteration(backup: Backup) -> None:
     demos = sample_demos(mdp, w, 2.0, 6, 8, random_state=1)
     ll, grad = log_likelihood_and_grad(mdp, demos, w, 2.0, backup=backup)
     h = 1e-5
-    fd = np.array([(log_likelihood(mdp, demos, w + h * e, 2.0, backup=backup)
-                    - log_likelihood(mdp, demos, w - h * e, 2.0, backup=backup)) / (2 * h)
-                   for e in np.eye(5)])
+    fd = np.array(
+        [
+            (
+                log_likelihood(mdp, demos, w + h * e, 2.0, backup=backup)
+                - log_likelihood(mdp, demos, w - h * e, 2.0, backup=backup)
+            )
+            / (2 * h)
+            for e in np.eye(5)
+        ]
+    )
     assert np.max(np.abs(grad - fd)) <= 1e-5 * np.max(np.abs(fd))
 
 

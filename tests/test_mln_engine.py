@@ -146,17 +146,21 @@ hand(obj, side!)
 """
 
 
-@pytest.mark.parametrize(("evidence", "queries", "domains"), [
-    ([], ["does", "grasped"], None),
-    (["touch(O1)", "light(O1)"], ["does", "grasped"], None),
-    (["touch(O1)", "!does(Placing)", "grasped(O2)"], ["does", "grasped"], None),
-    (["does(Moving)", "!grasped(O1)"], ["does", "grasped"], None),
-    (["hand(O1,Left)", "unused(O2)", "touch(O2)"], ["does"], None),
-    (["touch(O1)"], ["does(Moving)", "grasped(O2)"], None),
-    (["touch(O3)", "hand(O3,Right)"], ["grasped", "does"], {"obj": ["O3"]}),
-])
-def test_compiled_enumeration_gives_pracmln_s_marginals(monkeypatch, evidence, queries,
-                                                        domains) -> None:
+@pytest.mark.parametrize(
+    ("evidence", "queries", "domains"),
+    [
+        ([], ["does", "grasped"], None),
+        (["touch(O1)", "light(O1)"], ["does", "grasped"], None),
+        (["touch(O1)", "!does(Placing)", "grasped(O2)"], ["does", "grasped"], None),
+        (["does(Moving)", "!grasped(O1)"], ["does", "grasped"], None),
+        (["hand(O1,Left)", "unused(O2)", "touch(O2)"], ["does"], None),
+        (["touch(O1)"], ["does(Moving)", "grasped(O2)"], None),
+        (["touch(O3)", "hand(O3,Right)"], ["grasped", "does"], {"obj": ["O3"]}),
+    ],
+)
+def test_compiled_enumeration_gives_pracmln_s_marginals(
+    monkeypatch, evidence, queries, domains
+) -> None:
     expected = MLNEngine(CONJUNCTIONS, compiled=False).infer(evidence, queries, domains)
 
     def not_called(*args, **kwargs):
@@ -173,15 +177,18 @@ def test_compiled_enumeration_gives_pracmln_s_marginals(monkeypatch, evidence, q
 def test_networks_the_compilation_does_not_cover_are_answered_by_pracmln(monkeypatch) -> None:
     # TWO_ATOMS has an implication: pracmln's EnumerationAsk answers (hand-checked above)
     compiled, plain = MLNEngine(TWO_ATOMS), MLNEngine(TWO_ATOMS, compiled=False)
-    assert compiled.infer(["r(C)"], ["p", "q"]).marginals == plain.infer(["r(C)"],
-                                                                        ["p", "q"]).marginals
+    assert (
+        compiled.infer(["r(C)"], ["p", "q"]).marginals
+        == plain.infer(["r(C)"], ["p", "q"]).marginals
+    )
     # so does pracmln when the worlds x ground formulas are too many to evaluate at once
     expected = MLNEngine(CONJUNCTIONS, compiled=False).infer([], ["does", "grasped"])
     monkeypatch.setattr(compiled_network, "COMPILED_MAX_CELLS", 1)
     calls = []
     real = pracmln_quirks.EnumerationAsk
-    monkeypatch.setattr(pracmln_quirks, "EnumerationAsk",
-                        lambda *a, **k: calls.append(1) or real(*a, **k))
+    monkeypatch.setattr(
+        pracmln_quirks, "EnumerationAsk", lambda *a, **k: calls.append(1) or real(*a, **k)
+    )
     got = MLNEngine(CONJUNCTIONS).infer([], ["does", "grasped"])
     assert calls and got.marginals == expected.marginals
 
@@ -199,9 +206,7 @@ def test_cache_hits_for_same_evidence_in_any_order() -> None:
     assert second.marginals == first.marginals
     assert second.method == first.method
     # Reordered, duplicated, spaced evidence and reordered queries: the same request.
-    shuffled = engine.infer(
-        ["light( O1 )", "touch(O1)", "touch(O1)"], list(reversed(TOY_QUERIES))
-    )
+    shuffled = engine.infer(["light( O1 )", "touch(O1)", "touch(O1)"], list(reversed(TOY_QUERIES)))
     assert shuffled.cached is True
     assert shuffled.marginals == first.marginals
     info = engine.cache_info()
@@ -216,8 +221,9 @@ def test_a_request_repeated_as_sent_skips_canonicalisation(monkeypatch) -> None:
     engine = MLNEngine(TOY)
     calls = []
     canonicalize = engine.model.canonicalize
-    monkeypatch.setattr(engine.model, "canonicalize",
-                        lambda *a: calls.append(a) or canonicalize(*a))
+    monkeypatch.setattr(
+        engine.model, "canonicalize", lambda *a: calls.append(a) or canonicalize(*a)
+    )
     first = engine.infer(TOY_EVIDENCE, TOY_QUERIES)
     again = engine.infer(list(TOY_EVIDENCE), list(TOY_QUERIES))
     assert len(calls) == 1 and again.cached and again.marginals == first.marginals
@@ -462,18 +468,25 @@ def repeating_databases() -> list[list[str]]:
     return [kinds[k] for k in (0, 0, 0, 1, 2, 0, 3, 3, 4, 1, 0, 2)]
 
 
-@pytest.mark.parametrize(("method", "opts"), [
-    ("BPLL", {}), ("DBPLL_CG", {"qpreds": ["does"]}), ("LL", {}),
-])
+@pytest.mark.parametrize(
+    ("method", "opts"),
+    [
+        ("BPLL", {}),
+        ("DBPLL_CG", {"qpreds": ["does"]}),
+        ("LL", {}),
+    ],
+)
 def test_counted_learning_learns_what_pracmln_learns_from_every_database(
     method: str, opts: dict
 ) -> None:
     domains = {"obj": ["O1", "O2"]}
     dbs = repeating_databases()
-    counted = learn_weights(REPEATING_TEMPLATE, dbs, domains, method=method, prior_stdev=2.0,
-                            **opts)
-    naive = learn_weights(REPEATING_TEMPLATE, dbs, domains, method=method, prior_stdev=2.0,
-                          naive=True, **opts)
+    counted = learn_weights(
+        REPEATING_TEMPLATE, dbs, domains, method=method, prior_stdev=2.0, **opts
+    )
+    naive = learn_weights(
+        REPEATING_TEMPLATE, dbs, domains, method=method, prior_stdev=2.0, naive=True, **opts
+    )
     assert "databases=12 (5 distinct)" in counted.splitlines()[0]
     assert counted.splitlines()[1:] == naive.splitlines()[1:]
     weights = learned_weights(counted)
@@ -482,15 +495,28 @@ def test_counted_learning_learns_what_pracmln_learns_from_every_database(
 
 def test_discriminative_statistics_come_from_the_network_ground_once(monkeypatch) -> None:
     domains = {"obj": ["O1", "O2"]}
-    naive = learn_weights(REPEATING_TEMPLATE, repeating_databases(), domains,
-                          method="DBPLL_CG", qpreds=["does"], prior_stdev=2.0, naive=True)
+    naive = learn_weights(
+        REPEATING_TEMPLATE,
+        repeating_databases(),
+        domains,
+        method="DBPLL_CG",
+        qpreds=["does"],
+        prior_stdev=2.0,
+        naive=True,
+    )
 
     def not_called(self):
         raise AssertionError("pracmln's per-database grounding should not run")
 
     monkeypatch.setattr(pracmln_quirks.MultipleDatabaseLearner, "_prepare", not_called)
-    counted = learn_weights(REPEATING_TEMPLATE, repeating_databases(), domains,
-                            method="DBPLL_CG", qpreds=["does"], prior_stdev=2.0)
+    counted = learn_weights(
+        REPEATING_TEMPLATE,
+        repeating_databases(),
+        domains,
+        method="DBPLL_CG",
+        qpreds=["does"],
+        prior_stdev=2.0,
+    )
     assert counted.splitlines()[1:] == naive.splitlines()[1:]
 
 

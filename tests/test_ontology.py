@@ -196,10 +196,14 @@ def test_affordances_follow_the_inferred_classes(kb: OntologyKB, told_kb: Ontolo
 
 def test_unknown_affordance_in_an_extra_file_is_refused(tmp_path: Path) -> None:
     extra = tmp_path / "spoon.owl"
-    extra.write_text(MUG_OWL.replace(
-        '<rdfs:subClassOf rdf:resource="http://affordance-irl.org/opro#Tableware"/>',
-        '<rdfs:subClassOf rdf:resource="http://affordance-irl.org/opro#Tableware"/>'
-        "<opro:affords>stirrable</opro:affords>"), encoding="utf-8")
+    extra.write_text(
+        MUG_OWL.replace(
+            '<rdfs:subClassOf rdf:resource="http://affordance-irl.org/opro#Tableware"/>',
+            '<rdfs:subClassOf rdf:resource="http://affordance-irl.org/opro#Tableware"/>'
+            "<opro:affords>stirrable</opro:affords>",
+        ),
+        encoding="utf-8",
+    )
     with pytest.raises(ValueError, match=r"Mug> has opro:affords 'stirrable'.*known: reachable"):
         OntologyKB.load([extra], reason=False)
 
@@ -234,7 +238,7 @@ def test_invalid_extra_file_raises_value_error(tmp_path: Path) -> None:
 def test_duplicate_type_raises_value_error(tmp_path: Path) -> None:
     dup = tmp_path / "dup.ttl"
     dup.write_text(
-        '@prefix opro: <http://affordance-irl.org/opro#> .\n'
+        "@prefix opro: <http://affordance-irl.org/opro#> .\n"
         '<http://example.org/x> a opro:Bowl ; opro:cad120Type "bowl" .\n',
         encoding="utf-8",
     )
@@ -277,7 +281,7 @@ def test_facts_are_deterministic(kb: OntologyKB) -> None:
     assert classes == sorted(cup.classes)
     assert "Drinkware" in classes
     assert [name for name, _ in facts] == sorted(
-        (name for name, _ in facts), key=["volume", "weight", "shape", "concavity",
-                                          "base_concavity", "part", "class"].index
+        (name for name, _ in facts),
+        key=["volume", "weight", "shape", "concavity", "base_concavity", "part", "class"].index,
     )
     hash(cup)  # frozen and hashable despite the parts dict

@@ -40,8 +40,9 @@ def test_result_explains_itself(labelled):
     assert result.ranking.ranked[0][0] == result.intent
     assert abs(sum(result.ranking.scores.values()) - 1) < 1e-9  # a posterior
     assert set(result.reward_weights) == set(model.feature_names_)
-    assert result.ranking.drivers and all(f in model.feature_names_
-                                          for f, _ in result.ranking.drivers)
+    assert result.ranking.drivers and all(
+        f in model.feature_names_ for f, _ in result.ranking.drivers
+    )
 
 
 def test_identical_intents_are_reported_as_a_tie(labelled):
@@ -63,10 +64,19 @@ def test_fit_is_deterministic_and_round_trips(labelled):
     assert restored.rank(trajectories[3]).ranking == a.rank(trajectories[3]).ranking
     # labels carry no relations: a model fitted on them has no contact events
     assert a.space_ == FeatureSpace(events=(), by_class=False) and restored.space_ == a.space_
-    observed = SegmentSummary(0, 9, {"o1": ObjectSummary(
-        "touch", "near", "touch", "far", True, False, True, False, True, True, False)})
-    with_relations = [replace(t, steps=tuple(replace(s, summary=observed) for s in t.steps))
-                      for t in trajectories[:6]]
+    observed = SegmentSummary(
+        0,
+        9,
+        {
+            "o1": ObjectSummary(
+                "touch", "near", "touch", "far", True, False, True, False, True, True, False
+            )
+        },
+    )
+    with_relations = [
+        replace(t, steps=tuple(replace(s, summary=observed) for s in t.steps))
+        for t in trajectories[:6]
+    ]
     with_events = IntentRecognizer().fit(with_relations, intents[:6])
     assert with_events.space_.events == CONTACT_EVENTS
     assert IntentRecognizer.from_dict(with_events.to_dict()).space_ == with_events.space_
@@ -100,8 +110,9 @@ def test_the_order_a_demonstration_lists_its_objects_in_does_not_matter(labelled
     stored = model.to_dict()
     del stored["key_objects"]
     old = IntentRecognizer.from_dict(stored)
-    microwave_last = next(_reversed_objects(t) for t in several if "microwave" in
-                          t.objects.values())
+    microwave_last = next(
+        _reversed_objects(t) for t in several if "microwave" in t.objects.values()
+    )
     assert old.rank(microwave_last).key_object == next(iter(microwave_last.objects))
 
 

@@ -21,10 +21,16 @@ def test_boundaries_must_be_ordered():
 
 def test_metric_frames_become_relations_for_tracked_pairs_only():
     frames = [
-        MetricFrame(frame=1, joints={"right_hand": [0.0, 0.0, 2.0], "head": [0.0, 0.6, 2.0]},
-                    objects={"o1": [0.05, 0.0, 2.0], "o2": [1.0, 0.0, 2.0]}),
-        MetricFrame(frame=2, joints={"right_hand": [0.9, 0.0, 2.0]},
-                    objects={"o1": [0.05, 0.0, 2.0], "o2": [1.0, 0.0, 2.0]}),
+        MetricFrame(
+            frame=1,
+            joints={"right_hand": [0.0, 0.0, 2.0], "head": [0.0, 0.6, 2.0]},
+            objects={"o1": [0.05, 0.0, 2.0], "o2": [1.0, 0.0, 2.0]},
+        ),
+        MetricFrame(
+            frame=2,
+            joints={"right_hand": [0.9, 0.0, 2.0]},
+            objects={"o1": [0.05, 0.0, 2.0], "o2": [1.0, 0.0, 2.0]},
+        ),
     ]
     rel = abstract_frames(frames, ["o1", "o2"], DEFAULT_BOUNDARIES["m"])
     assert rel[0].pairs["right_hand|o1"] == "touch"
@@ -35,8 +41,10 @@ def test_metric_frames_become_relations_for_tracked_pairs_only():
 
 
 def _tracks(hand_labels, objects=("o1",)):
-    rel = [RelationFrame(frame=i + 1, pairs={f"left_hand|{objects[0]}": lab})
-           for i, lab in enumerate(hand_labels)]
+    rel = [
+        RelationFrame(frame=i + 1, pairs={f"left_hand|{objects[0]}": lab})
+        for i, lab in enumerate(hand_labels)
+    ]
     return RelationTracks.from_relations(rel, list(objects))
 
 
@@ -48,12 +56,17 @@ def test_segmentation_is_runs_of_unchanged_relations_without_flicker():
 
 def test_objects_no_hand_takes_are_left_out_of_the_tracks():
     def frame(i, **hand):
-        return RelationFrame(frame=i, pairs={f"right_hand|{o}": lab for o, lab in hand.items()}
-                             | {"o1|o2": "touch", "o2|o3": "touch"})
+        return RelationFrame(
+            frame=i,
+            pairs={f"right_hand|{o}": lab for o, lab in hand.items()}
+            | {"o1|o2": "touch", "o2|o3": "touch"},
+        )
 
     taken = [frame(i, o1="touch", o2="near", o3="near", o4="far") for i in range(12)]
-    passing = [frame(12 + i, o1="near", o2="touch" if i % 6 < 5 else "near", o3="far",
-                     o4="far") for i in range(30)]
+    passing = [
+        frame(12 + i, o1="near", o2="touch" if i % 6 < 5 else "near", o3="far", o4="far")
+        for i in range(30)
+    ]
     tracks = RelationTracks.from_relations(taken + passing, ["o1", "o2", "o3", "o4"])
     handled = tracks.handled(min_duration=10)
     # o1 is held for 12 frames, o2 only touched 5 frames at a time (flicker) but stands on
@@ -70,8 +83,7 @@ def test_objects_no_hand_takes_are_left_out_of_the_tracks():
 def test_summary_reports_changes_and_is_hand_invariant():
     labels = ["near"] * 5 + ["touch"] * 5
     left = summarise(_tracks(labels)).objects["o1"]
-    rel = [RelationFrame(frame=i + 1, pairs={"right_hand|o1": lab})
-           for i, lab in enumerate(labels)]
+    rel = [RelationFrame(frame=i + 1, pairs={"right_hand|o1": lab}) for i, lab in enumerate(labels)]
     right = summarise(RelationTracks.from_relations(rel, ["o1"])).objects["o1"]
     assert left == right
     assert left.hand_contact_made and left.approached and not left.retreated
@@ -105,9 +117,14 @@ def test_sample_segmentation_is_on_the_scale_of_sub_activities(sample):
 
 
 def test_metric_demonstration_needs_state_advice():
-    demo = Demonstration.model_validate({
-        "id": "m", "objects": [{"id": "o1", "type": "cup"}],
-        "frames": [{"frame": 1, "joints": {"right_hand": [0, 0, 2]}, "objects": {"o1": [0, 0, 2]}}],
-    })
+    demo = Demonstration.model_validate(
+        {
+            "id": "m",
+            "objects": [{"id": "o1", "type": "cup"}],
+            "frames": [
+                {"frame": 1, "joints": {"right_hand": [0, 0, 2]}, "objects": {"o1": [0, 0, 2]}}
+            ],
+        }
+    )
     with pytest.raises(LevelUnavailable, match="State advice"):
         SCAE().relations(demo, "metric")

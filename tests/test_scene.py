@@ -41,6 +41,7 @@ def test_the_scene_reorders_an_ahp_ranking_it_disagrees_with(model):
     assert weighed.ranked[0][0] == "taking_medicine"
     # the plain priorities times the scene's likelihood under each intent, renormalised
     product = {i: plain.scores[i] * np.exp(scene[i]) for i in weights}
-    assert weighed.scores == pytest.approx({i: p / sum(product.values())
-                                            for i, p in product.items()})
+    assert weighed.scores == pytest.approx(
+        {i: p / sum(product.values()) for i, p in product.items()}
+    )
     assert weighed.details["scene_log_likelihood"] == scene

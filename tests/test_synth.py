@@ -39,7 +39,8 @@ def _frames_close(demo: Demonstration, joint: str, radius: float = 25) -> int:
     """Frames in which ``joint`` is within ``radius`` px of some object's centre."""
     return sum(
         joint in f.joints and min(_dist(f.joints[joint], p) for p in f.objects.values()) < radius
-        for f in demo.frames)
+        for f in demo.frames
+    )
 
 
 def test_loads_all_videos_with_pixel_frames(synth) -> None:
@@ -48,7 +49,8 @@ def test_loads_all_videos_with_pixel_frames(synth) -> None:
     demos = report.demonstrations
     assert len(demos) == 20
     assert sorted((d.subject, d.intent) for d in demos) == sorted(
-        (s, i) for s in ("Synth1", "Synth2") for i in INTENTS)
+        (s, i) for s in ("Synth1", "Synth2") for i in INTENTS
+    )
     for demo in demos:
         assert demo.units == "px" and demo.frames
         numbers = [f.frame for f in demo.frames]
@@ -87,8 +89,11 @@ def test_marked_synthetic(synth) -> None:
     assert "SYNTHETIC" in note and f"seed {SEED}" in note and "affordance-irl" in note
     assert out / "SYNTHETIC.md" in files and all(f.is_file() for f in files)
     assert all(f.is_relative_to(out) for f in files)
-    assert {p.name for p in out.iterdir()} == {"SYNTHETIC.md", "Synth1_annotations",
-                                              "Synth2_annotations"}
+    assert {p.name for p in out.iterdir()} == {
+        "SYNTHETIC.md",
+        "Synth1_annotations",
+        "Synth2_annotations",
+    }
     for demo in report.demonstrations:
         assert len(demo.id) == 10 and demo.id.isdigit() and demo.id.startswith("9")
     for label_file in out.glob("*/*/activityLabel.txt"):
@@ -110,8 +115,7 @@ def test_deterministic_for_a_seed(synth, tmp_path: Path) -> None:
     assert [p.relative_to(tmp_path / "again") for p in again] == [p.relative_to(out) for p in files]
     for a, b in zip(files, again, strict=True):
         assert a.read_bytes() == b.read_bytes(), a.name
-    other = generate(tmp_path / "other", videos_per_intent=1, seed=SEED + 1,
-                     subjects=("Synth1",))
+    other = generate(tmp_path / "other", videos_per_intent=1, seed=SEED + 1, subjects=("Synth1",))
     skeletons = [p for p in other if p.name.endswith(".txt") and p.stem.isdigit()]
     assert skeletons
     for p in skeletons:
@@ -145,8 +149,10 @@ def test_kinematics_per_sub_activity(synth) -> None:
             moved = [o for o, a in seg.affordances.items() if a in ("movable", "placeable")]
             if seg.action in ("moving", "placing") and moved:
                 (held,) = moved
-                gaps = [_dist(_frame(demo, n).joints[hand], _frame(demo, n).objects[held])
-                        for n in range(seg.start, seg.end + 1)]
+                gaps = [
+                    _dist(_frame(demo, n).joints[hand], _frame(demo, n).objects[held])
+                    for n in range(seg.start, seg.end + 1)
+                ]
                 assert max(gaps) < 45, (demo.id, seg)  # the object moves with the hand
             if seg.action == "null" and _dist(first.joints[hand], last.joints[hand]) > 30:
                 # the hand went back to rest: away from every object
@@ -164,8 +170,9 @@ def test_kinematics_per_sub_activity(synth) -> None:
             if seg.action == "scrubbing":
                 cloth = next(o for o, a in seg.affordances.items() if a == "scrubber")
                 wiped = next(o for o, a in seg.affordances.items() if a == "scrubbable")
-                track = np.array([_frame(demo, n).objects[cloth]
-                                  for n in range(seg.start, seg.end + 1)])
+                track = np.array(
+                    [_frame(demo, n).objects[cloth] for n in range(seg.start, seg.end + 1)]
+                )
                 target = np.array(last.objects[wiped])
                 quarter = len(track) // 4
                 assert np.all(np.hypot(*(track[quarter:] - target).T) < 60)

@@ -64,8 +64,11 @@ def tie_groups(names: Sequence[str], scores: np.ndarray) -> tuple[tuple[str, ...
 
 
 def make_ranking(
-    method: str, names: Sequence[str], scores: np.ndarray,
-    drivers: Sequence[tuple[str, float]] = (), details: dict[str, Any] | None = None,
+    method: str,
+    names: Sequence[str],
+    scores: np.ndarray,
+    drivers: Sequence[tuple[str, float]] = (),
+    details: dict[str, Any] | None = None,
 ) -> Ranking:
     """A ranking of ``names`` by ``scores`` (higher is better), ties grouped."""
     order = np.argsort(-scores, kind="stable")
@@ -73,8 +76,9 @@ def make_ranking(
     return Ranking(method, ranked, tie_groups(names, scores), tuple(drivers), details or {})
 
 
-def _top_drivers(names: Sequence[str], contributions: np.ndarray, k: int = 5
-                 ) -> tuple[tuple[str, float], ...]:
+def _top_drivers(
+    names: Sequence[str], contributions: np.ndarray, k: int = 5
+) -> tuple[tuple[str, float], ...]:
     order = np.argsort(-np.abs(contributions), kind="stable")[:k]
     return tuple((names[i], float(contributions[i])) for i in order if contributions[i] != 0)
 
@@ -91,8 +95,9 @@ def rank_by_likelihood(
     scene under each intent, beside its actions'); drivers are the features whose reward
     under the winning intent most separates it from the runner-up along the demonstration."""
     intents = list(weights)
-    actions = np.array([log_likelihood(mdp, [demo], weights[i], beta, backup=backup)
-                        for i in intents])
+    actions = np.array(
+        [log_likelihood(mdp, [demo], weights[i], beta, backup=backup) for i in intents]
+    )
     ll = actions + (np.array([scene[i] for i in intents]) if scene else 0.0)
     posterior = np.exp(ll - ll.max())
     posterior /= posterior.sum()
@@ -131,9 +136,14 @@ def rank_by_ahp(
     names = [criteria[int(j)] for j in chosen]
     table = np.array([weights[i] for i in intents])[:, chosen]
     known = local is not None and ratios is not None
-    result = ahp.rank(table, np.asarray(observed_weights)[chosen], intents, names,
-                      local=local[:, chosen] if local is not None and known else None,
-                      ratios=ratios if known else None)
+    result = ahp.rank(
+        table,
+        np.asarray(observed_weights)[chosen],
+        intents,
+        names,
+        local=local[:, chosen] if local is not None and known else None,
+        ratios=ratios if known else None,
+    )
     scores = result.scores
     details = {
         "criteria_weights": dict(zip(names, result.criteria_weights.tolist(), strict=True)),

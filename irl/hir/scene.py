@@ -27,8 +27,9 @@ class SceneModel:
     chances: Mapping[str, np.ndarray]  # intent -> P(kind handled | intent), in kinds' order
 
     @classmethod
-    def fit(cls, kinds: Sequence[str], scenes: Sequence[set[str]], intents: Sequence[str]
-            ) -> SceneModel:
+    def fit(
+        cls, kinds: Sequence[str], scenes: Sequence[set[str]], intents: Sequence[str]
+    ) -> SceneModel:
         if len(scenes) != len(intents):
             raise ValueError("need one intent label per scene")
         kinds = tuple(kinds)
@@ -44,14 +45,20 @@ class SceneModel:
         """``log P(scene | intent)`` for every intent; kinds the model does not know are not
         evidence for any intent."""
         present = np.array([k in scene for k in self.kinds])
-        return {intent: float(np.log(np.where(present, p, 1 - p)).sum())
-                for intent, p in self.chances.items()}
+        return {
+            intent: float(np.log(np.where(present, p, 1 - p)).sum())
+            for intent, p in self.chances.items()
+        }
 
     def to_dict(self) -> dict[str, object]:
-        return {"kinds": list(self.kinds),
-                "chances": {i: p.tolist() for i, p in self.chances.items()}}
+        return {
+            "kinds": list(self.kinds),
+            "chances": {i: p.tolist() for i, p in self.chances.items()},
+        }
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> SceneModel:
-        return cls(tuple(data["kinds"]),
-                   {i: np.asarray(p, dtype=float) for i, p in data["chances"].items()})
+        return cls(
+            tuple(data["kinds"]),
+            {i: np.asarray(p, dtype=float) for i, p in data["chances"].items()},
+        )

@@ -63,8 +63,9 @@ def unoffered_labels(demos: Sequence[Demonstration], ontology: OntologyKB) -> li
                     problems.append(
                         f"{demo.id} frames {seg.start}-{seg.end}: {obj} ({types[obj]}) is "
                         f"labelled {label}, which O-PrO says a {types[obj]} does not offer; "
-                        f"the Advisor will not infer it (add opro:affords \"{label}\" to one "
-                        f"of its classes, e.g. in an extra OWL file)")
+                        f'the Advisor will not infer it (add opro:affords "{label}" to one '
+                        f"of its classes, e.g. in an extra OWL file)"
+                    )
     return problems
 
 
@@ -108,8 +109,9 @@ class Advisor:
                 raise FileNotFoundError(
                     f"{path} is missing: learn it with `affirl learn-mln DATA --out {rules}`"
                 )
-            engines.append(MLNEngine.from_file(path, time_limit_s=time_limit_s,
-                                               cache_size=cache_size))
+            engines.append(
+                MLNEngine.from_file(path, time_limit_s=time_limit_s, cache_size=cache_size)
+            )
         action, affordance = engines
         return cls(ontology or OntologyKB.load(extra_owl), action, affordance)
 
@@ -161,8 +163,13 @@ class Advisor:
                     self._advice.popitem(last=False)
         return advice.copy()
 
-    def _infer_action_advice(self, objects: Mapping[str, str], summary: SegmentSummary,
-                             previous_action: str | None, began: float) -> ActionAdvice:
+    def _infer_action_advice(
+        self,
+        objects: Mapping[str, str],
+        summary: SegmentSummary,
+        previous_action: str | None,
+        began: float,
+    ) -> ActionAdvice:
         props = {o: self.properties(t) for o, t in objects.items()}
         offered = {o: self.ontology.object(t).affordances for o, t in objects.items()}
         literals, domains = ev.action_evidence(summary.objects, props, previous_action)
@@ -197,4 +204,3 @@ class Advisor:
     # -- Ar, Ai: numerical, in irl ---------------------------------------------------------
     reward_advice = staticmethod(advice.reward_advice)
     intent_advice = staticmethod(advice.intent_advice)
-

@@ -43,10 +43,17 @@ class CompiledNetwork:
     false; binary atoms of query predicates that are not given range over both values. Each
     world's weight is ``exp(sum_g w_g [g true])`` over the ground formulas ``g``."""
 
-    def __init__(self, atoms: list[str], predicates: list[str], blocks: list[list[int]],
-                 functional: frozenset[str], positive: sparse.csr_matrix,
-                 negative: sparse.csr_matrix, formulas: np.ndarray, weights: np.ndarray
-                 ) -> None:
+    def __init__(
+        self,
+        atoms: list[str],
+        predicates: list[str],
+        blocks: list[list[int]],
+        functional: frozenset[str],
+        positive: sparse.csr_matrix,
+        negative: sparse.csr_matrix,
+        formulas: np.ndarray,
+        weights: np.ndarray,
+    ) -> None:
         self.index = {a: i for i, a in enumerate(atoms)}
         self.atoms = atoms
         self.predicates = np.asarray(predicates)
@@ -95,22 +102,33 @@ class CompiledNetwork:
                 columns.append(lit.gndatom.idx)
             gf_formulas.append(gf.idx)
         shape = (len(gf_formulas), len(mrf.gndatoms))
-        rows_a, columns_a, negated_a = (np.asarray(x, dtype=np.int64) for x in
-                                        (rows, columns, negated))
+        rows_a, columns_a, negated_a = (
+            np.asarray(x, dtype=np.int64) for x in (rows, columns, negated)
+        )
 
         def incidence(keep: np.ndarray) -> sparse.csr_matrix:
-            return sparse.csr_matrix((np.ones(int(keep.sum())), (rows_a[keep], columns_a[keep])),
-                                     shape=shape)
+            return sparse.csr_matrix(
+                (np.ones(int(keep.sum())), (rows_a[keep], columns_a[keep])), shape=shape
+            )
 
-        functional = frozenset(p.name for p in mln.predicates
-                               if isinstance(p, FunctionalPredicate))
-        return cls([str(a) for a in mrf.gndatoms], [a.predname for a in mrf.gndatoms], blocks,
-                   functional, incidence(negated_a == 0), incidence(negated_a == 1),
-                   np.asarray(gf_formulas, dtype=np.int64),
-                   np.asarray([weights[f] for f in gf_formulas]))
+        functional = frozenset(p.name for p in mln.predicates if isinstance(p, FunctionalPredicate))
+        return cls(
+            [str(a) for a in mrf.gndatoms],
+            [a.predname for a in mrf.gndatoms],
+            blocks,
+            functional,
+            incidence(negated_a == 0),
+            incidence(negated_a == 1),
+            np.asarray(gf_formulas, dtype=np.int64),
+            np.asarray([weights[f] for f in gf_formulas]),
+        )
 
-    def marginals(self, evidence: Iterable[tuple[str, bool]], query_predicates: frozenset[str],
-                  wanted: Callable[[str], bool]) -> dict[str, float] | None:
+    def marginals(
+        self,
+        evidence: Iterable[tuple[str, bool]],
+        query_predicates: frozenset[str],
+        wanted: Callable[[str], bool],
+    ) -> dict[str, float] | None:
         """P(atom) of the ``wanted`` atoms given the evidence (which the engine has checked:
         no mutex block with two values or none); None when there are too many worlds to
         evaluate at once, for pracmln's ``EnumerationAsk`` to answer."""
@@ -156,8 +174,13 @@ class CompiledNetwork:
         """Which ground formulas (columns) hold in each world (rows of atom truth values)."""
         return ((worlds @ self.positive_t) == self.n_positive) & ((worlds @ self.negative_t) == 0)
 
-    def value_counts(self, truth: np.ndarray, atoms: np.ndarray | Sequence[int],
-                     values: Sequence[Sequence[int]], n_formulas: int) -> np.ndarray:
+    def value_counts(
+        self,
+        truth: np.ndarray,
+        atoms: np.ndarray | Sequence[int],
+        values: Sequence[Sequence[int]],
+        n_formulas: int,
+    ) -> np.ndarray:
         """BPLL's sufficient statistics of one variable (its ``atoms``): for each of its
         ``values``, with every other atom as in ``truth``, how many ground formulas of each
         formula that contain the variable hold (a values x formulas array)."""

@@ -62,15 +62,17 @@ class _CountedDatabaseLearner(MultipleDatabaseLearner):
     counts.
     """
 
-    def __init__(self, mln: Any, dbs: list[Any], counts: list[int], method: type,
-                 **params: Any) -> None:
+    def __init__(
+        self, mln: Any, dbs: list[Any], counts: list[int], method: type, **params: Any
+    ) -> None:
         self.counts = np.asarray(counts, dtype=float)
         self._stacked: _Stacked | None = None
         super().__init__(mln, dbs, method, **params)
 
     def _prepare(self) -> None:
         vectorised = all(type(lrn) in _PSEUDO_LIKELIHOOD for lrn in self.learners) and not any(
-            f.weight == HARD for f in self.mln.formulas)
+            f.weight == HARD for f in self.mln.formulas
+        )
         network = self._network() if vectorised else None
         if network is None:
             super()._prepare()  # each learner grounds its database and counts its statistics
@@ -81,7 +83,8 @@ class _CountedDatabaseLearner(MultipleDatabaseLearner):
         the statistics can come from it: discriminative learners (only the query
         predicates' variables count) and databases that give every atom a value."""
         if not all(isinstance(lrn, DPLL) for lrn in self.learners) or any(
-                None in lrn.mrf.evidence for lrn in self.learners):
+            None in lrn.mrf.evidence for lrn in self.learners
+        ):
             return None
         domains = Database(self.mln)
         for db in self.dbs:
@@ -131,17 +134,19 @@ class _CountedDatabaseLearner(MultipleDatabaseLearner):
             truth = np.zeros(len(network.atoms))
             truth[position] = learner.mrf.evidence
             for var in kept:
-                counts = network.value_counts(truth, position[[a.idx for a in var.gndatoms]],
-                                              [value for _, value in var.itervalues()],
-                                              n_formulas)
+                counts = network.value_counts(
+                    truth,
+                    position[[a.idx for a in var.gndatoms]],
+                    [value for _, value in var.itervalues()],
+                    n_formulas,
+                )
                 value_rows, formula_cols = np.nonzero(counts)
                 rows += (first_row[var.idx] + value_rows).tolist()
                 cols += formula_cols.tolist()
                 vals += counts[value_rows, formula_cols].tolist()
         shape = (len(row_weight), n_formulas)
         matrix = sparse.csr_matrix((vals, (rows, cols)), shape=shape)
-        return _Stacked(matrix, np.asarray(row_weight), np.asarray(is_true),
-                        np.asarray(var_start))
+        return _Stacked(matrix, np.asarray(row_weight), np.asarray(is_true), np.asarray(var_start))
 
     @staticmethod
     def _log_p(stacked: _Stacked, w: Any) -> tuple[np.ndarray, np.ndarray]:
@@ -164,18 +169,15 @@ class _CountedDatabaseLearner(MultipleDatabaseLearner):
     def _grad(self, w: Any) -> Any:
         stacked = self._stacked
         if stacked is None:
-            return sum(c * lrn._grad(w) for c, lrn in zip(self.counts, self.learners,
-                                                          strict=True))
+            return sum(c * lrn._grad(w) for c, lrn in zip(self.counts, self.learners, strict=True))
         _, p = self._log_p(stacked, w)
         return stacked.matrix.T @ (stacked.row_weight * (stacked.is_true - p))
 
     def _hessian(self, w: Any) -> Any:
-        return sum(c * lrn._hessian(w) for c, lrn in zip(self.counts, self.learners,
-                                                         strict=True))
+        return sum(c * lrn._hessian(w) for c, lrn in zip(self.counts, self.learners, strict=True))
 
 
-def learn_counted(mln: Any, dbs: list[Any], counts: list[int], method: type,
-                  **params: Any) -> Any:
+def learn_counted(mln: Any, dbs: list[Any], counts: list[int], method: type, **params: Any) -> Any:
     """``mln.learn(dbs repeated by counts, method)`` grounding each database once.
 
     What ``MLN.learn`` does for several databases, minus what this project never uses
@@ -183,6 +185,5 @@ def learn_counted(mln: Any, dbs: list[Any], counts: list[int], method: type,
     the learner, return the materialised MLN (a pracmln ``MLN``) with the learned weights.
     """
     learned = mln.materialize(*dbs)
-    learned.weights = _CountedDatabaseLearner(learned, dbs, counts, method, **params).run(
-        **params)
+    learned.weights = _CountedDatabaseLearner(learned, dbs, counts, method, **params).run(**params)
     return learned

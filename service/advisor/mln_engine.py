@@ -105,8 +105,9 @@ class _ResultCache:
     def put(self, key: tuple[Any, ...], result: InferenceResult) -> None:
         self._put(self._results, key, result)
 
-    def _put(self, entries: OrderedDict[tuple[Any, ...], Any], key: tuple[Any, ...],
-             value: Any) -> None:
+    def _put(
+        self, entries: OrderedDict[tuple[Any, ...], Any], key: tuple[Any, ...], value: Any
+    ) -> None:
         if self.size == 0:
             return
         with self._lock:
@@ -160,8 +161,9 @@ class MLNEngine:
             text = path.read_text(encoding="utf-8")
             searchpath = path.parent
         if max_enumeration_worlds < 1 or mcsat_max_steps < 1 or cache_size < 0:
-            raise ValueError("max_enumeration_worlds and mcsat_max_steps must be >= 1, "
-                             "cache_size >= 0")
+            raise ValueError(
+                "max_enumeration_worlds and mcsat_max_steps must be >= 1, cache_size >= 0"
+            )
         if time_limit_s is not None and time_limit_s <= 0:
             raise ValueError("time_limit_s must be positive (or None for no limit)")
         self.max_enumeration_worlds = int(max_enumeration_worlds)
@@ -232,8 +234,7 @@ class MLNEngine:
         evidence, queries = tuple(evidence), tuple(queries)
         # Validating and canonicalising the literals costs more than a cache hit, and the same
         # request as sent repeats as often as its canonical form: look that up first.
-        raw = (evidence, queries,
-               tuple((d, tuple(v)) for d, v in sorted((domains or {}).items())))
+        raw = (evidence, queries, tuple((d, tuple(v)) for d, v in sorted((domains or {}).items())))
         key = self._results.key_of(raw)
         req = None
         if key is None:
@@ -244,7 +245,9 @@ class MLNEngine:
             if req is not None:
                 self._results.remember_key(raw, key)
             return replace(
-                hit, marginals=dict(hit.marginals), cached=True,
+                hit,
+                marginals=dict(hit.marginals),
+                cached=True,
                 seconds=time.perf_counter() - start,
             )
         req = req or self.model.canonicalize(evidence, queries, domains)
@@ -252,8 +255,11 @@ class MLNEngine:
         method = self._method_for(n_worlds)
         marginals = self._run_with_limit(req, method, n_worlds, start)
         result = InferenceResult(
-            marginals=marginals, method=method, seconds=time.perf_counter() - start,
-            cached=False, n_worlds=n_worlds,
+            marginals=marginals,
+            method=method,
+            seconds=time.perf_counter() - start,
+            cached=False,
+            n_worlds=n_worlds,
         )
         self._results.put(req.key, result)
         self._results.remember_key(raw, req.key)
@@ -272,9 +278,15 @@ class MLNEngine:
         with pq.PRACMLN_LOCK:
             db = self.model.database(req.extra_domains, req.evidence)
             pq.seed(self.seed)
-            query = pq.MLNQuery(mln=self.model.mln, db=db, method="MC-SAT",
-                                queries=list(req.queries), cw=True, multicore=False,
-                                verbose=False)
+            query = pq.MLNQuery(
+                mln=self.model.mln,
+                db=db,
+                method="MC-SAT",
+                queries=list(req.queries),
+                cw=True,
+                multicore=False,
+                verbose=False,
+            )
             results = query.run().results
         return {str(atom): float(p) for atom, p in sorted(results.items()) if req.wants(atom)}
 
@@ -363,8 +375,14 @@ class MLNEngine:
             inference = pq.EnumerationAsk(mrf, queries, cw=True, multicore=False, verbose=False)
         else:
             inference = pq.MCSAT(
-                mrf, queries, cw=True, multicore=False, verbose=False,
-                maxsteps=self.mcsat_max_steps, chains=1, rndseed=self.seed,
+                mrf,
+                queries,
+                cw=True,
+                multicore=False,
+                verbose=False,
+                maxsteps=self.mcsat_max_steps,
+                chains=1,
+                rndseed=self.seed,
             )
             pq.check_hard_constraints(inference.mrf)
         results = inference.run().results

@@ -126,9 +126,11 @@ def learn_weights(
         pq.seed(seed)
         try:
             method_class = pq.LearningMethods.clazz(method_id)
-            learned = (model.mln.learn(dbs, method_class, **params) if naive else
-                       learn_counted(model.mln, dbs, [n for _, n in groups], method_class,
-                                     **params))
+            learned = (
+                model.mln.learn(dbs, method_class, **params)
+                if naive
+                else learn_counted(model.mln, dbs, [n for _, n in groups], method_class, **params)
+            )
         except pq.QueryCancelled:
             raise
         except Exception as exc:

@@ -25,8 +25,7 @@ from typing import Any
 from service.advisor import pracmln_quirks as pq
 from service.advisor.compiled_network import CompiledNetwork
 
-__all__ = ["Materialized", "MaterializedCache", "MLNInputError", "MLNModel", "Predicate",
-           "Request"]
+__all__ = ["Materialized", "MaterializedCache", "MLNInputError", "MLNModel", "Predicate", "Request"]
 
 # Distinct domain sets kept materialised per engine (a scene's objects rarely change).
 _MATERIALIZED_CACHE_SIZE = 16
@@ -114,8 +113,9 @@ class MLNModel:
         self.used_preds = frozenset(used)
 
     @classmethod
-    def parse(cls, text: str, grammar: str, logic: str,
-              searchpath: str | os.PathLike[str]) -> MLNModel:
+    def parse(
+        cls, text: str, grammar: str, logic: str, searchpath: str | os.PathLike[str]
+    ) -> MLNModel:
         """Parse MLN `text` (``#include`` resolves against `searchpath`)."""
         with pq.PRACMLN_LOCK:
             mln = _parse_mln(text, grammar, logic, str(searchpath))
@@ -132,13 +132,13 @@ class MLNModel:
         out: dict[str, tuple[str, ...]] = {}
         for p in self.preds.values():
             out[p.name] = tuple(
-                d + ("?" if p.soft else "!") if i == p.mutex else d
-                for i, d in enumerate(p.argdoms)
+                d + ("?" if p.soft else "!") if i == p.mutex else d for i, d in enumerate(p.argdoms)
             )
         return out
 
-    def database(self, extra_domains: ExtraDomains,
-                 evidence: Iterable[tuple[str, bool]] = ()) -> Any:
+    def database(
+        self, extra_domains: ExtraDomains, evidence: Iterable[tuple[str, bool]] = ()
+    ) -> Any:
         """A pracmln database with these extra domain values and evidence (caller holds
         PRACMLN_LOCK). Built on the parsed MLN, not a materialised one: materialize() drops
         predicates that no formula uses, and evidence on them must still be accepted."""

@@ -32,8 +32,11 @@ from service.scae.engine import DEFAULT_MIN_DURATION, SCAE
 from service.scae.qdc import abstract_frames
 
 TRAINING_STATES = "both"  # "scae", "labelled" (the ground-truth segments) or "both"
-STATE_NAMES = {"scae": "SCAE states", "labelled": "labelled segments",
-               "both": "SCAE states and labelled segments"}
+STATE_NAMES = {
+    "scae": "SCAE states",
+    "labelled": "labelled segments",
+    "both": "SCAE states and labelled segments",
+}
 
 
 def evidence_version() -> str:
@@ -122,8 +125,9 @@ def training_set(
                 for obj, label in seg.affordances.items():
                     if obj not in summary.objects:
                         continue  # an object the activity does not handle
-                    literals, _ = ev.affordance_evidence(summary.objects[obj], props[obj],
-                                                         seg.action)
+                    literals, _ = ev.affordance_evidence(
+                        summary.objects[obj], props[obj], seg.action
+                    )
                     affordance_dbs.append(
                         _positive(literals)
                         + [f"affordance({ev.FOCUS_OBJECT},{ev.AFFORDANCE_CONSTANTS[label]})"]
@@ -131,9 +135,11 @@ def training_set(
                 previous = seg.action
     properties_domain = {"property": sorted(domain_props)}
     domains = {
-        "action": ev.base_domains("action") | properties_domain
+        "action": ev.base_domains("action")
+        | properties_domain
         | {"obj": [f"Obj{i + 1}" for i in range(max_objects)]},
-        "affordance": ev.base_domains("affordance") | properties_domain
+        "affordance": ev.base_domains("affordance")
+        | properties_domain
         | {"obj": [ev.FOCUS_OBJECT]},
     }
     return TrainingSet(action_dbs, affordance_dbs, domains, used)
@@ -153,9 +159,17 @@ def learn_network(
     # Discriminative pseudo-likelihood of the query predicate only: the evidence is always
     # given at inference, and modelling it too costs pracmln an order of magnitude more. The
     # Gaussian prior keeps weights finite on separable data.
-    return learn_weights(Path(templates_dir) / f"{name}.mln", databases, domains,
-                         method="DBPLL_CG", qpreds=[name], prior_stdev=prior_stdev,
-                         maxiter=max_iter, gtol=1e-3, naive=naive)
+    return learn_weights(
+        Path(templates_dir) / f"{name}.mln",
+        databases,
+        domains,
+        method="DBPLL_CG",
+        qpreds=[name],
+        prior_stdev=prior_stdev,
+        maxiter=max_iter,
+        gtol=1e-3,
+        naive=naive,
+    )
 
 
 def learn(
@@ -177,8 +191,7 @@ def learn(
     out.mkdir(parents=True, exist_ok=True)
     written = {}
     for name, dbs in (("action", data.action), ("affordance", data.affordance)):
-        text = learn_network(name, dbs, data.domains[name], templates_dir, prior_stdev,
-                             max_iter)
+        text = learn_network(name, dbs, data.domains[name], templates_dir, prior_stdev, max_iter)
         path = out / f"{name}.learned.mln"
         path.write_text(
             f"// learned from {len(dbs)} databases ({STATE_NAMES[TRAINING_STATES]}) of "

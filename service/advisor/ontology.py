@@ -274,9 +274,11 @@ class OntologyKB:
             names = [str(var) for var in result.vars or ()]
             return [
                 # a SELECT result's rows are ResultRows (rdflib's type covers ASK, CONSTRUCT too)
-                {name: str(value)
-                 for name, value in zip(names, cast(Iterable[Any], row), strict=True)
-                 if value is not None}
+                {
+                    name: str(value)
+                    for name, value in zip(names, cast(Iterable[Any], row), strict=True)
+                    if value is not None
+                }
                 for row in result
             ]
         except ValueError:
@@ -353,17 +355,13 @@ def _named_classes(entity: owlready2.Thing) -> frozenset[str]:
 
 def _direct_named_types(entity: owlready2.Thing) -> list[owlready2.ThingClass]:
     return [
-        c
-        for c in entity.is_a
-        if isinstance(c, owlready2.ThingClass) and c is not owlready2.Thing
+        c for c in entity.is_a if isinstance(c, owlready2.ThingClass) and c is not owlready2.Thing
     ]
 
 
 def _most_specific(classes: Sequence[owlready2.ThingClass]) -> str:
     # Drop every class that is an ancestor of another one; ties are broken by name.
-    leaves = [
-        c for c in classes if not any(o is not c and c in o.ancestors() for o in classes)
-    ]
+    leaves = [c for c in classes if not any(o is not c and c in o.ancestors() for o in classes)]
     return sorted(c.name for c in (leaves or classes))[0]
 
 
@@ -459,8 +457,9 @@ def _extract_objects(
     return objects
 
 
-def _affordances(ind: owlready2.Thing, affords: owlready2.AnnotationPropertyClass | None
-                 ) -> frozenset[str]:
+def _affordances(
+    ind: owlready2.Thing, affords: owlready2.AnnotationPropertyClass | None
+) -> frozenset[str]:
     """The ``opro:affords`` values of every class of ``ind``, checked against the vocabulary."""
     if affords is None:
         return frozenset()

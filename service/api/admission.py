@@ -62,8 +62,7 @@ class Admission:
       its demonstrations (:func:`keep`).
     """
 
-    def __init__(self, app: ASGIApp, *, max_concurrent: int, max_bytes: int,
-                 max_body: int) -> None:
+    def __init__(self, app: ASGIApp, *, max_concurrent: int, max_bytes: int, max_body: int) -> None:
         self.app = app
         self.max_concurrent, self.max_bytes, self.max_body = max_concurrent, max_bytes, max_body
         # A threading lock, not asyncio's: a training job releases from its own thread.
@@ -102,8 +101,9 @@ class Admission:
     def _admit(self, weight: int) -> _Ticket | None:
         with self.lock:
             idle = self.count == 0
-            if not idle and (self.count >= self.max_concurrent
-                             or self.bytes + weight > self.max_bytes):
+            if not idle and (
+                self.count >= self.max_concurrent or self.bytes + weight > self.max_bytes
+            ):
                 return None
             self.count += 1
             self.bytes += weight
@@ -113,11 +113,15 @@ class Admission:
         with self.lock:
             count, held = self.count, self.bytes
         return problem_response(
-            503, f"this worker is at its limit of requests with bodies in hand ({count} "
-                 f"requests, {held} bytes of bodies; the limits are AFFIRL_MAX_CONCURRENT="
-                 f"{self.max_concurrent} and AFFIRL_MAX_CONCURRENT_BYTES={self.max_bytes}); "
-                 f"retry after {RETRY_AFTER} s", title="Server busy", slug="busy",
-            instance=instance, headers={"Retry-After": str(RETRY_AFTER)},
+            503,
+            f"this worker is at its limit of requests with bodies in hand ({count} "
+            f"requests, {held} bytes of bodies; the limits are AFFIRL_MAX_CONCURRENT="
+            f"{self.max_concurrent} and AFFIRL_MAX_CONCURRENT_BYTES={self.max_bytes}); "
+            f"retry after {RETRY_AFTER} s",
+            title="Server busy",
+            slug="busy",
+            instance=instance,
+            headers={"Retry-After": str(RETRY_AFTER)},
             retry_after=RETRY_AFTER,
         )
 

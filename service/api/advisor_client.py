@@ -50,7 +50,9 @@ class AdvisorClient(Protocol):
     def state_units(self) -> dict[str, StateAdvice]: ...
 
     def action_advice(
-        self, objects: Mapping[str, str], summary: SegmentSummary,
+        self,
+        objects: Mapping[str, str],
+        summary: SegmentSummary,
         previous_action: str | None = None,
     ) -> ActionAdvice: ...
 
@@ -84,8 +86,9 @@ class FairLock:
         ticket = object()
         with self._cond:
             self._queue.append(ticket)
-            if not self._cond.wait_for(lambda: not self._held and self._queue[0] is ticket,
-                                       timeout):
+            if not self._cond.wait_for(
+                lambda: not self._held and self._queue[0] is ticket, timeout
+            ):
                 self._queue.remove(ticket)
                 self._cond.notify_all()
                 return False
@@ -110,9 +113,14 @@ class FairLock:
 
 def knowledge_dict(knowledge: Any, properties: Sequence[str]) -> dict[str, Any]:
     return {
-        "type": knowledge.type, "owl_class": knowledge.owl_class, "volume": knowledge.volume,
-        "weight": knowledge.weight, "shape": knowledge.shape, "concavity": knowledge.concavity,
-        "base_concavity": knowledge.base_concavity, "parts": dict(knowledge.parts),
+        "type": knowledge.type,
+        "owl_class": knowledge.owl_class,
+        "volume": knowledge.volume,
+        "weight": knowledge.weight,
+        "shape": knowledge.shape,
+        "concavity": knowledge.concavity,
+        "base_concavity": knowledge.base_concavity,
+        "parts": dict(knowledge.parts),
         "asserted_classes": sorted(knowledge.asserted_classes),
         "inferred_classes": sorted(knowledge.inferred_classes),
         "mln_properties": list(properties),
@@ -131,9 +139,13 @@ class InProcessAdvisor:
 
     def __init__(self, settings: Settings, loader: Callable[[], Advisor] | None = None) -> None:
         self._settings = settings
-        self._loader = loader or (lambda: Advisor.load(rules_dir=settings.rules_dir,
-                                                       time_limit_s=settings.inference_timeout,
-                                                       cache_size=settings.mln_cache))
+        self._loader = loader or (
+            lambda: Advisor.load(
+                rules_dir=settings.rules_dir,
+                time_limit_s=settings.inference_timeout,
+                cache_size=settings.mln_cache,
+            )
+        )
         self._advisor: Advisor | None = None
         self._error: str | None = None
         self._done = threading.Event()
@@ -166,26 +178,38 @@ class InProcessAdvisor:
         if self._advisor is not None:
             return self._advisor
         if self._error is not None:
-            raise Unavailable(f"the Advisor failed to load: {self._error}", retry_after=60,
-                              title="Advisor unavailable")
-        raise Unavailable("the Advisor is loading (HermiT reasons the ontology, pracmln "
-                          "parses the MLNs); retry in a few seconds", retry_after=3,
-                          title="Advisor loading")
+            raise Unavailable(
+                f"the Advisor failed to load: {self._error}",
+                retry_after=60,
+                title="Advisor unavailable",
+            )
+        raise Unavailable(
+            "the Advisor is loading (HermiT reasons the ontology, pracmln "
+            "parses the MLNs); retry in a few seconds",
+            retry_after=3,
+            title="Advisor loading",
+        )
 
     def status(self) -> dict[str, Any]:
         advisor = self._advisor
-        out: dict[str, Any] = {"kind": self.description, "ready": advisor is not None,
-                               "state": "ready" if advisor else "failed" if self._error
-                               else "loading"}
+        out: dict[str, Any] = {
+            "kind": self.description,
+            "ready": advisor is not None,
+            "state": "ready" if advisor else "failed" if self._error else "loading",
+        }
         if self._error:
             out["error"] = self._error
         if advisor is not None:
             kb = advisor.ontology
-            out["ontology"] = {"reasoned": kb.reasoned,
-                               "reasoning_seconds": round(kb.reasoning_seconds, 3),
-                               "types": len(kb.known_types)}
-            out["mln"] = {"loaded": True,
-                          "rules": str(self._settings.rules_dir or "mln_rules (package)")}
+            out["ontology"] = {
+                "reasoned": kb.reasoned,
+                "reasoning_seconds": round(kb.reasoning_seconds, 3),
+                "types": len(kb.known_types),
+            }
+            out["mln"] = {
+                "loaded": True,
+                "rules": str(self._settings.rules_dir or "mln_rules (package)"),
+            }
             out["load_seconds"] = round(self._seconds or 0.0, 3)
         return out
 
@@ -197,7 +221,9 @@ class InProcessAdvisor:
         return {u: advisor.state_advice(u) for u in advisor.boundaries}
 
     def action_advice(
-        self, objects: Mapping[str, str], summary: SegmentSummary,
+        self,
+        objects: Mapping[str, str],
+        summary: SegmentSummary,
         previous_action: str | None = None,
     ) -> ActionAdvice:
         advisor = self._require()
@@ -230,5 +256,3 @@ class InProcessAdvisor:
 
     def close(self) -> None:
         pass
-
-

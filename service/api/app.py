@@ -56,17 +56,27 @@ def create_app(settings: Settings | None = None, *, backend: Backend | None = No
         finally:
             backend.close()
 
-    app = FastAPI(title="affordance-irl", version=VERSION, description=DESCRIPTION,
-                  openapi_tags=TAGS, lifespan=lifespan)
+    app = FastAPI(
+        title="affordance-irl",
+        version=VERSION,
+        description=DESCRIPTION,
+        openapi_tags=TAGS,
+        lifespan=lifespan,
+    )
     app.router.route_class = bodies.ProblemRoute
     app.state.settings = settings
     app.state.backend = backend
     problems.install(app)
-    app.add_middleware(bodies.RequestGuard, max_body=settings.max_body,
-                       body_timeout=settings.body_timeout)
+    app.add_middleware(
+        bodies.RequestGuard, max_body=settings.max_body, body_timeout=settings.body_timeout
+    )
     # Added last, so it is outside the guard: it decides before the body is read.
-    app.add_middleware(Admission, max_concurrent=settings.max_concurrent,
-                       max_bytes=settings.concurrent_bytes, max_body=settings.max_body)
+    app.add_middleware(
+        Admission,
+        max_concurrent=settings.max_concurrent,
+        max_bytes=settings.concurrent_bytes,
+        max_body=settings.max_body,
+    )
     for module in (recognize, advice, ontology, models, jobs, health):
         app.include_router(module.router)
     _problem_media_types(app)

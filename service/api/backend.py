@@ -82,8 +82,9 @@ class Backend:
         self.context.open()
         self.advisor.start()
         if background:
-            self._ready_thread = threading.Thread(target=self._prepare, daemon=True,
-                                                  name="affirl-default-model")
+            self._ready_thread = threading.Thread(
+                target=self._prepare, daemon=True, name="affirl-default-model"
+            )
             self._ready_thread.start()
         else:
             self._prepare()
@@ -121,22 +122,29 @@ class Backend:
             if not advised:
                 dropped = [lv for lv in wanted if lv != "symbolic"]
                 wanted = [lv for lv in wanted if lv == "symbolic"]
-                self.default.detail = (f"levels {dropped} left out, the symbolic level has no "
-                                       "O-PrO classes: the Advisor is not available")
+                self.default.detail = (
+                    f"levels {dropped} left out, the symbolic level has no "
+                    "O-PrO classes: the Advisor is not available"
+                )
             stored = self.store.get(DEFAULT_MODEL)
-            if (stored is not None and set(wanted) <= set(stored.recognizers)
-                    and stored.training.get("fingerprint") == self._fingerprint(
-                        stored.recognizers)):
+            if (
+                stored is not None
+                and set(wanted) <= set(stored.recognizers)
+                and stored.training.get("fingerprint") == self._fingerprint(stored.recognizers)
+            ):
                 self.default.state = "ready"
                 return
             self.default.state = "training"
-            self.default.progress.append(f"training the default model ({', '.join(wanted)}) "
-                                         f"from {len(demos)} sample demonstrations")
+            self.default.progress.append(
+                f"training the default model ({', '.join(wanted)}) "
+                f"from {len(demos)} sample demonstrations"
+            )
             model = train_model(
                 demos,
                 # an AdvisorClient stands in for the Advisor it gives access to
                 self.advisor if advised else None,
-                model_id=DEFAULT_MODEL, levels=wanted,
+                model_id=DEFAULT_MODEL,
+                levels=wanted,
                 description="trained from the bundled CAD-120 sample (Subjects 1 and 3)",
                 recognizer=self.training.recognizer_factory("ahp"),
                 progress=self.default.progress.append,
@@ -153,8 +161,7 @@ class Backend:
         learns the key objects, v3 the scene and from labels where relations are missing)."""
         digest = hashlib.sha256(b"default-model/v3")
         digest.update(repr(FeatureSpace()).encode())
-        if any(lv != "symbolic" for lv in levels) and isinstance(self.advisor,
-                                                                   InProcessAdvisor):
+        if any(lv != "symbolic" for lv in levels) and isinstance(self.advisor, InProcessAdvisor):
             rules = self.settings.rules_dir or RULES_DIR
             for name in ("action", "affordance"):
                 with contextlib.suppress(OSError):

@@ -84,7 +84,8 @@ class _ProblemRequest(Request):
         except json.JSONDecodeError:
             return
         value, errors = await anyio.to_thread.run_sync(
-            functools.partial(field.validate, data, {}, loc=("body",)))
+            functools.partial(field.validate, data, {}, loc=("body",))
+        )
         if errors:
             self.scope[BODY_ERRORS] = errors
             value = _INVALID_BODY
@@ -106,8 +107,14 @@ class ProblemRoute(APIRoute):
         handler = super().get_route_handler()
         # One body model, not embedded: FastAPI validates the body as that field at "body",
         # which validate_body can do in its place.
-        field = self.body_field if (len(self.dependant.body_params) == 1 and not getattr(
-            self, "_embed_body_fields", True)) else None
+        field = (
+            self.body_field
+            if (
+                len(self.dependant.body_params) == 1
+                and not getattr(self, "_embed_body_fields", True)
+            )
+            else None
+        )
 
         async def route_handler(request: Request) -> Response:
             request = _ProblemRequest(request.scope, request.receive)
@@ -149,8 +156,9 @@ class RequestGuard:
             try:
                 size = int(declared)
             except ValueError:
-                await problem_response(400, "Content-Length is not a number",
-                                       instance=instance)(scope, receive, send)
+                await problem_response(400, "Content-Length is not a number", instance=instance)(
+                    scope, receive, send
+                )
                 return
             if size > self.max_body:
                 await self._too_large(size, instance)(scope, receive, send)
@@ -172,9 +180,13 @@ class RequestGuard:
             # A client this slow holds a connection and this worker's admission; closing the
             # connection also stops the rest of the body arriving.
             await problem_response(
-                408, f"the request body did not arrive within {self.body_timeout:g} s of its "
-                     "headers (AFFIRL_BODY_TIMEOUT)", title="Request timeout",
-                slug="body-timeout", instance=instance, headers={"Connection": "close"},
+                408,
+                f"the request body did not arrive within {self.body_timeout:g} s of its "
+                "headers (AFFIRL_BODY_TIMEOUT)",
+                title="Request timeout",
+                slug="body-timeout",
+                instance=instance,
+                headers={"Connection": "close"},
             )(scope, receive, send)
             return
         body = b"".join(chunks)
@@ -187,9 +199,11 @@ class RequestGuard:
                 ] + [(b"content-type", b"application/json")]
             elif not (kind == b"application/json" or kind.endswith(b"+json")):
                 await problem_response(
-                    415, f"request bodies must be JSON (application/json), not "
-                         f"{kind.decode('latin-1')}", title="Unsupported media type",
-                    slug="media-type", instance=instance,
+                    415,
+                    f"request bodies must be JSON (application/json), not {kind.decode('latin-1')}",
+                    title="Unsupported media type",
+                    slug="media-type",
+                    instance=instance,
                 )(scope, receive, send)
                 return
         replayed = False
@@ -207,7 +221,11 @@ class RequestGuard:
         what = f"is {size} bytes" if size is not None else "(sent without Content-Length) ran over"
         extensions: dict[str, Any] = {"size": size} if size is not None else {}
         return problem_response(
-            413, f"the request body {what}; the limit is {self.max_body} bytes "
-                 "(AFFIRL_MAX_BODY)", title="Content too large", slug="too-large",
-            instance=instance, limit=self.max_body, **extensions,
+            413,
+            f"the request body {what}; the limit is {self.max_body} bytes (AFFIRL_MAX_BODY)",
+            title="Content too large",
+            slug="too-large",
+            instance=instance,
+            limit=self.max_body,
+            **extensions,
         )

@@ -68,14 +68,23 @@ class HeaderDeadlineProtocol(HttpToolsProtocol):
             # into that response.
             self.transport.close()
             return
-        body = json.dumps({
-            "type": PROBLEM_BASE + "header-timeout", "title": "Request timeout", "status": 408,
-            "detail": f"the request headers did not arrive within {self.header_timeout:g} s "
-                      "(AFFIRL_HEADER_TIMEOUT)",
-        }).encode()
-        self.transport.write(b"HTTP/1.1 408 Request Timeout\r\ncontent-type: " + PROBLEM_JSON
-                             .encode() + b"\r\ncontent-length: " + str(len(body)).encode()
-                             + b"\r\nconnection: close\r\n\r\n" + body)
+        body = json.dumps(
+            {
+                "type": PROBLEM_BASE + "header-timeout",
+                "title": "Request timeout",
+                "status": 408,
+                "detail": f"the request headers did not arrive within {self.header_timeout:g} s "
+                "(AFFIRL_HEADER_TIMEOUT)",
+            }
+        ).encode()
+        self.transport.write(
+            b"HTTP/1.1 408 Request Timeout\r\ncontent-type: "
+            + PROBLEM_JSON.encode()
+            + b"\r\ncontent-length: "
+            + str(len(body)).encode()
+            + b"\r\nconnection: close\r\n\r\n"
+            + body
+        )
         self.transport.close()
 
 

@@ -24,9 +24,11 @@ from service.api.settings import Settings
 API_KEY_HEADER = "X-API-Key"
 
 # auto_error=False: a missing key is reported by our own problem documents, not FastAPI's.
-api_key = APIKeyHeader(name=API_KEY_HEADER, auto_error=False,
-                       description="AFFIRL_API_KEY for writes; AFFIRL_READ_KEY (when set) "
-                                   "or the write key for reads")
+api_key = APIKeyHeader(
+    name=API_KEY_HEADER,
+    auto_error=False,
+    description="AFFIRL_API_KEY for writes; AFFIRL_READ_KEY (when set) or the write key for reads",
+)
 
 
 # The dependencies are async: they only read attributes and compare keys, and FastAPI runs a
@@ -82,14 +84,17 @@ async def require_write_key(
         raise Forbidden(
             "writes are disabled on this server: start it with the environment variable "
             "AFFIRL_API_KEY set to a secret, and send that secret in the X-API-Key header",
-            title="Writes disabled", slug="writes-disabled",
+            title="Writes disabled",
+            slug="writes-disabled",
         )
     assert settings.api_key is not None
     if not _matches(key, settings.api_key.get_secret_value()):
         raise Unauthorized(
             "this request changes stored models: send the server's AFFIRL_API_KEY in the "
-            "X-API-Key header" if not key else "the X-API-Key header does not match "
-            "AFFIRL_API_KEY", headers=_HINT,
+            "X-API-Key header"
+            if not key
+            else "the X-API-Key header does not match AFFIRL_API_KEY",
+            headers=_HINT,
         )
 
 
@@ -102,7 +107,8 @@ async def require_read_key(
     if not _matches(key, settings.read_key.get_secret_value(), write):
         raise Unauthorized(
             "reads are keyed on this server: send AFFIRL_READ_KEY (or the write key) in the "
-            "X-API-Key header", headers=_HINT,
+            "X-API-Key header",
+            headers=_HINT,
         )
 
 

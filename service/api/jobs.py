@@ -81,8 +81,16 @@ class Instances:
         # Locked before it has its name, so no one ever finds the file of a live instance
         # unlocked (and removes it as a dead one's).
         fcntl.flock(handle.fileno(), fcntl.LOCK_EX)
-        handle.write(json.dumps({"instance": self.id, "started": self.started,
-                                 "pid": os.getpid(), "host": socket.gethostname()}).encode())
+        handle.write(
+            json.dumps(
+                {
+                    "instance": self.id,
+                    "started": self.started,
+                    "pid": os.getpid(),
+                    "host": socket.gethostname(),
+                }
+            ).encode()
+        )
         handle.flush()
         os.replace(tmp, self.folder / f"{self.id}.json")
         return handle  # kept open (and locked) until the process ends
@@ -138,14 +146,17 @@ class JobManager:
         # One daemon thread, not a ThreadPoolExecutor: the interpreter joins an executor's
         # threads at exit, so a stopping server would wait for a training to finish. Killing
         # a training is safe, since nothing is stored until it has succeeded.
-        self._queue: queue.Queue[tuple[Job, Callable, Callable[[], None]] | None] = \
-            queue.Queue()
+        self._queue: queue.Queue[tuple[Job, Callable, Callable[[], None]] | None] = queue.Queue()
         self._worker = threading.Thread(target=self._serve, name="affirl-train", daemon=True)
         self._worker.start()
         self._prune()
 
-    def submit(self, model_id: str, work: Callable[[Job], dict[str, Any]],
-               done: Callable[[], None] = lambda: None) -> Job:
+    def submit(
+        self,
+        model_id: str,
+        work: Callable[[Job], dict[str, Any]],
+        done: Callable[[], None] = lambda: None,
+    ) -> Job:
         """Queue ``work``; ``done`` is called when the job has ended, however it ended."""
         job = Job(uuid.uuid4().hex, model_id, instance=self.instances.id)
         with self._lock:
@@ -166,14 +177,19 @@ class JobManager:
         """The queued or running job that will store ``model_id``: one of this process's, or
         one of another live instance sharing the store (read from its record)."""
         with self._lock:
-            mine = next((j for j in self._jobs.values()
-                         if j.model == model_id and j.state in ACTIVE), None)
+            mine = next(
+                (j for j in self._jobs.values() if j.model == model_id and j.state in ACTIVE), None
+            )
         if mine is not None:
             return mine
         for path in self.folder.glob("*.json"):
             job = self._record(path.stem)
-            if (job is not None and job.instance != self.instances.id
-                    and job.model == model_id and job.state in ACTIVE):
+            if (
+                job is not None
+                and job.instance != self.instances.id
+                and job.model == model_id
+                and job.state in ACTIVE
+            ):
                 return job
         return None
 
@@ -197,9 +213,13 @@ class JobManager:
             return None
         if job.state in ACTIVE and not self.instances.alive(job.instance):
             job.state, job.finished = "failed", job.finished or _now()
-            job.error = {"type": "about:blank", "title": "Job interrupted", "status": 500,
-                         "detail": "the server process running this job stopped before it "
-                                   "finished; nothing was stored"}
+            job.error = {
+                "type": "about:blank",
+                "title": "Job interrupted",
+                "status": 500,
+                "detail": "the server process running this job stopped before it "
+                "finished; nothing was stored",
+            }
         return job
 
     def ids(self) -> list[str]:
@@ -215,19 +235,31 @@ class JobManager:
             job.state = "succeeded"
         except Problem as exc:
             job.state = "failed"
-            job.error = {"type": f"https://affordance-irl.org/problems/{exc.slug}",
-                         "title": exc.title, "status": exc.status, "detail": exc.detail,
-                         **{k: v for k, v in exc.extensions.items() if v is not None}}
+            job.error = {
+                "type": f"https://affordance-irl.org/problems/{exc.slug}",
+                "title": exc.title,
+                "status": exc.status,
+                "detail": exc.detail,
+                **{k: v for k, v in exc.extensions.items() if v is not None},
+            }
         except (ValueError, UnknownObjectType, InferenceTimeout) as exc:
             job.state = "failed"
             status = 503 if isinstance(exc, InferenceTimeout) else 422
-            job.error = {"type": "about:blank", "title": "Training failed", "status": status,
-                         "detail": str(exc)}
+            job.error = {
+                "type": "about:blank",
+                "title": "Training failed",
+                "status": status,
+                "detail": str(exc),
+            }
         except Exception as exc:  # noqa: BLE001 - a job must end in a state, never vanish
             log.exception("training job %s failed", job.id)
             job.state = "failed"
-            job.error = {"type": "about:blank", "title": "Training failed", "status": 500,
-                         "detail": f"{type(exc).__name__}: {exc}"}
+            job.error = {
+                "type": "about:blank",
+                "title": "Training failed",
+                "status": 500,
+                "detail": f"{type(exc).__name__}: {exc}",
+            }
         job.finished = _now()
         self._save(job)
 
@@ -250,4 +282,3 @@ class JobManager:
 
     def close(self) -> None:
         self._queue.put(None)
-

@@ -62,8 +62,9 @@ def plain(value: Any) -> Any:
 
 
 # -- /recognize ------------------------------------------------------------------------------
-def ranked(ranking: Sequence[tuple[str, float]], ties: Sequence[Sequence[str]]
-           ) -> list[s.RankedIntent]:
+def ranked(
+    ranking: Sequence[tuple[str, float]], ties: Sequence[Sequence[str]]
+) -> list[s.RankedIntent]:
     """Competition ranking: intents tied with an earlier one share its rank."""
     group_of = {i: g for g in ties for i in g}
     out: list[s.RankedIntent] = []
@@ -79,56 +80,90 @@ def ranked(ranking: Sequence[tuple[str, float]], ties: Sequence[Sequence[str]]
 def trajectory_out(trajectory: SymbolicTrajectory) -> s.TrajectoryOut:
     steps = []
     for step in trajectory.steps:
-        steps.append(s.StepOut(
-            start=step.start, end=step.end, action=step.action,
-            affordances=dict(step.affordances), source=step.source,
-            action_marginals=step.action_marginals,
-            affordance_marginals=step.affordance_marginals,
-            summary={o: vars(v) for o, v in step.summary.objects.items()}
-            if step.summary else None,
-        ))
-    return s.TrajectoryOut(demonstration_id=trajectory.demonstration_id,
-                           level=trajectory.level, objects=dict(trajectory.objects),
-                           untouched=list(trajectory.untouched), steps=steps)
+        steps.append(
+            s.StepOut(
+                start=step.start,
+                end=step.end,
+                action=step.action,
+                affordances=dict(step.affordances),
+                source=step.source,
+                action_marginals=step.action_marginals,
+                affordance_marginals=step.affordance_marginals,
+                summary={o: vars(v) for o, v in step.summary.objects.items()}
+                if step.summary
+                else None,
+            )
+        )
+    return s.TrajectoryOut(
+        demonstration_id=trajectory.demonstration_id,
+        level=trajectory.level,
+        objects=dict(trajectory.objects),
+        untouched=list(trajectory.untouched),
+        steps=steps,
+    )
 
 
-def recognize_response(demo: Demonstration, model: IntentModel, level: str, model_level: str,
-                       trajectory: SymbolicTrajectory, recognition: Recognition,
-                       timing: s.Timing) -> s.RecognizeResponse:
+def recognize_response(
+    demo: Demonstration,
+    model: IntentModel,
+    level: str,
+    model_level: str,
+    trajectory: SymbolicTrajectory,
+    recognition: Recognition,
+    timing: s.Timing,
+) -> s.RecognizeResponse:
     ranking = recognition.ranking
     return s.RecognizeResponse(
-        demonstration_id=demo.id, model=model.id,
-        method=_member(ranking.method, METHOD_NAMES, "method"), level=level_of(level),
-        model_level=level_of(model_level), intent=recognition.intent, best=list(ranking.best),
-        decided=len(ranking.best) == 1, ranking=ranked(ranking.ranked, ranking.ties),
+        demonstration_id=demo.id,
+        model=model.id,
+        method=_member(ranking.method, METHOD_NAMES, "method"),
+        level=level_of(level),
+        model_level=level_of(model_level),
+        intent=recognition.intent,
+        best=list(ranking.best),
+        decided=len(ranking.best) == 1,
+        ranking=ranked(ranking.ranked, ranking.ties),
         ties=[list(t) for t in ranking.ties],
-        drivers=[s.Driver(feature=f, affordance=FeatureSpace().affordance_of(f),
-                          contribution=c) for f, c in ranking.drivers],
-        key_object=recognition.key_object, reward_weights=recognition.reward_weights,
-        trajectory=trajectory_out(trajectory), details=plain(ranking.details),
-        labelled_intent=demo.intent, warnings=[str(r) for r in demo.repairs], timing=timing,
+        drivers=[
+            s.Driver(feature=f, affordance=FeatureSpace().affordance_of(f), contribution=c)
+            for f, c in ranking.drivers
+        ],
+        key_object=recognition.key_object,
+        reward_weights=recognition.reward_weights,
+        trajectory=trajectory_out(trajectory),
+        details=plain(ranking.details),
+        labelled_intent=demo.intent,
+        warnings=[str(r) for r in demo.repairs],
+        timing=timing,
     )
 
 
 # -- /advice ---------------------------------------------------------------------------------
 def boundaries_out(boundaries: QDCBoundaries) -> s.Boundaries:
-    return s.Boundaries(unit=boundaries.unit, touch=boundaries.touch, near=boundaries.near,
-                        medium=boundaries.medium)
+    return s.Boundaries(
+        unit=boundaries.unit, touch=boundaries.touch, near=boundaries.near, medium=boundaries.medium
+    )
 
 
-def state_advice_out(units: Mapping[str, StateAdvice], vocabulary: Sequence[str]
-                     ) -> s.StateAdviceResponse:
-    return s.StateAdviceResponse(vocabulary=list(vocabulary), units={
-        u: boundaries_out(a.boundaries) for u, a in units.items()})
+def state_advice_out(
+    units: Mapping[str, StateAdvice], vocabulary: Sequence[str]
+) -> s.StateAdviceResponse:
+    return s.StateAdviceResponse(
+        vocabulary=list(vocabulary),
+        units={u: boundaries_out(a.boundaries) for u, a in units.items()},
+    )
 
 
 def action_advice_out(advice: ActionAdvice, summary: SegmentSummary) -> s.ActionAdviceResponse:
     return s.ActionAdviceResponse(
-        action=advice.action, action_marginals=advice.action_marginals,
-        affordances=advice.activated(), affordance_marginals=advice.affordance_marginals,
+        action=advice.action,
+        action_marginals=advice.action_marginals,
+        affordances=advice.activated(),
+        affordance_marginals=advice.affordance_marginals,
         segment={"start": summary.start, "end": summary.end},
         summary={o: vars(v) for o, v in summary.objects.items()},
-        seconds=advice.seconds, cached=advice.cached,
+        seconds=advice.seconds,
+        cached=advice.cached,
     )
 
 
@@ -136,8 +171,7 @@ def action_advice_out(advice: ActionAdvice, summary: SegmentSummary) -> s.Action
 def weights_by_feature(recognizer: IntentRecognizer) -> dict[str, dict[str, float]]:
     """intent -> feature -> reward weight."""
     names = list(recognizer.feature_names_)
-    return {i: dict(zip(names, w.tolist(), strict=True))
-            for i, w in recognizer.weights_.items()}
+    return {i: dict(zip(names, w.tolist(), strict=True)) for i, w in recognizer.weights_.items()}
 
 
 def model_list(listing: Sequence[Listed], default: str) -> s.ModelList:
@@ -146,13 +180,20 @@ def model_list(listing: Sequence[Listed], default: str) -> s.ModelList:
         stored = s.StoredInfo(**item.entry.as_dict())
         m = item.model
         if m is None:
-            out.append(s.ModelSummary(id=item.id, available=False, error=item.error,
-                                      stored=stored))
+            out.append(s.ModelSummary(id=item.id, available=False, error=item.error, stored=stored))
         else:
-            out.append(s.ModelSummary(id=m.id, available=True, error=None,
-                                      description=m.description, created=m.created,
-                                      intents=m.intents, levels=sorted(m.recognizers),
-                                      stored=stored))
+            out.append(
+                s.ModelSummary(
+                    id=m.id,
+                    available=True,
+                    error=None,
+                    description=m.description,
+                    created=m.created,
+                    intents=m.intents,
+                    levels=sorted(m.recognizers),
+                    stored=stored,
+                )
+            )
     return s.ModelList(models=out, default=default)
 
 
@@ -160,16 +201,34 @@ def model_detail(m: IntentModel, entry: Entry | None) -> s.ModelDetail:
     levels = {}
     for lv, rec in m.recognizers.items():
         levels[lv] = s.LevelDetail(
-            method=rec.method, beta=rec.beta, gamma=rec.gamma,
-            feature_names=list(rec.feature_names_), weights=weights_by_feature(rec),
+            method=rec.method,
+            beta=rec.beta,
+            gamma=rec.gamma,
+            feature_names=list(rec.feature_names_),
+            weights=weights_by_feature(rec),
             training=plain(rec.training_summary_),
         )
-    return s.ModelDetail(id=m.id, description=m.description, created=m.created,
-                         intents=m.intents, levels=levels, training=plain(m.training),
-                         stored=s.StoredInfo(**entry.as_dict()) if entry else None)
+    return s.ModelDetail(
+        id=m.id,
+        description=m.description,
+        created=m.created,
+        intents=m.intents,
+        levels=levels,
+        training=plain(m.training),
+        stored=s.StoredInfo(**entry.as_dict()) if entry else None,
+    )
 
 
 def job_out(job: Job) -> s.JobOut:
-    return s.JobOut(id=job.id, kind="train", model=job.model, state=job.state,
-                    progress=list(job.progress), created=job.created, started=job.started,
-                    finished=job.finished, error=job.error, result=job.result)
+    return s.JobOut(
+        id=job.id,
+        kind="train",
+        model=job.model,
+        state=job.state,
+        progress=list(job.progress),
+        created=job.created,
+        started=job.started,
+        finished=job.finished,
+        error=job.error,
+        result=job.result,
+    )

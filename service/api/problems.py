@@ -107,8 +107,7 @@ def unknown(kind: str, name: str, known: Iterable[str], field: str | None = None
     listed = ", ".join(known) if known else "none"
     where = f"{field}: " if field else ""
     extensions: dict[str, Any] = {"field": field} if field else {}
-    return NotFound(f"{where}unknown {kind} {name!r}; known: {listed}", known=known,
-                    **extensions)
+    return NotFound(f"{where}unknown {kind} {name!r}; known: {listed}", known=known, **extensions)
 
 
 # --------------------------------------------------------------------------------------------
@@ -130,8 +129,9 @@ class SafeJSONResponse(JSONResponse):
     """A JSON response that never fails on a non-finite float (it would otherwise be a 500)."""
 
     def render(self, content: Any) -> bytes:
-        return json.dumps(_finite(content), ensure_ascii=False, allow_nan=False,
-                          separators=(",", ":")).encode("utf-8")
+        return json.dumps(
+            _finite(content), ensure_ascii=False, allow_nan=False, separators=(",", ":")
+        ).encode("utf-8")
 
 
 def problem_response(
@@ -201,8 +201,7 @@ def _parse_path(text: str) -> list[str | int]:
         if index is not None:
             parts.append(int(index))
         else:
-            parts.append(single if single is not None else double if double is not None
-                         else name)
+            parts.append(single if single is not None else double if double is not None else name)
     return parts
 
 
@@ -244,8 +243,12 @@ def field_errors(
                 else:
                     pieces.append((tuple(loc), piece))
         for where, reason in pieces:
-            entry = {"field": format_loc(where) or "body", "pointer": json_pointer(where),
-                     "reason": reason, "type": kind}
+            entry = {
+                "field": format_loc(where) or "body",
+                "pointer": json_pointer(where),
+                "reason": reason,
+                "type": kind,
+            }
             scalar = _scalar_input(err.get("input"))
             if scalar is not None and kind != "json_invalid":
                 entry["input"] = scalar
@@ -260,8 +263,12 @@ def validation_problem(errors: list[dict[str, Any]], instance: str | None = None
     more = f" (and {len(errors) - 3} more)" if len(errors) > 3 else ""
     count = f"{len(errors)} problem{'s' if len(errors) != 1 else ''}"
     return problem_response(
-        422, f"{count} in the request: {shown}{more}", title="Invalid request",
-        slug="validation", instance=instance, errors=errors,
+        422,
+        f"{count} in the request: {shown}{more}",
+        title="Invalid request",
+        slug="validation",
+        instance=instance,
+        errors=errors,
     )
 
 
@@ -289,8 +296,6 @@ def _request_errors(request: Request, exc: RequestValidationError) -> list[dict[
     return errors
 
 
-
-
 _HTTP_METHODS = {"get", "put", "post", "delete", "options", "head", "patch", "trace"}
 
 
@@ -303,10 +308,16 @@ def allowed_methods(request: Request) -> list[str]:
     if table is None:
         table = []
         for template, operations in app.openapi().get("paths", {}).items():
-            pattern = "".join("[^/]+" if part.startswith("{") else re.escape(part)
-                              for part in re.split(r"(\{[^/}]+\})", template))
-            table.append((re.compile(pattern + r"\Z"),
-                          sorted(m.upper() for m in operations if m in _HTTP_METHODS)))
+            pattern = "".join(
+                "[^/]+" if part.startswith("{") else re.escape(part)
+                for part in re.split(r"(\{[^/}]+\})", template)
+            )
+            table.append(
+                (
+                    re.compile(pattern + r"\Z"),
+                    sorted(m.upper() for m in operations if m in _HTTP_METHODS),
+                )
+            )
         app.state.allowed_methods = table
     path = request.url.path
     return next((methods for regex, methods in table if regex.match(path)), [])
@@ -317,9 +328,15 @@ def install(app: FastAPI) -> None:
 
     @app.exception_handler(Problem)
     async def _problem(request: Request, exc: Problem) -> Response:
-        return problem_response(exc.status, exc.detail, title=exc.title, slug=exc.slug,
-                                instance=request.url.path, headers=exc.headers,
-                                **exc.extensions)
+        return problem_response(
+            exc.status,
+            exc.detail,
+            title=exc.title,
+            slug=exc.slug,
+            instance=request.url.path,
+            headers=exc.headers,
+            **exc.extensions,
+        )
 
     @app.exception_handler(StarletteHTTPException)
     async def _http(request: Request, exc: StarletteHTTPException) -> Response:
@@ -334,48 +351,73 @@ def install(app: FastAPI) -> None:
             allowed = allowed_methods(request)
             if allowed:
                 headers["Allow"] = ", ".join(allowed)
-        return problem_response(exc.status_code, detail, instance=request.url.path,
-                                headers=headers)
+        return problem_response(exc.status_code, detail, instance=request.url.path, headers=headers)
 
     @app.exception_handler(RequestValidationError)
     async def _request_validation(request: Request, exc: RequestValidationError) -> Response:
-        return validation_problem(field_errors(_request_errors(request, exc)),
-                                  request.url.path)
+        return validation_problem(field_errors(_request_errors(request, exc)), request.url.path)
 
     @app.exception_handler(ValidationError)
     async def _validation(request: Request, exc: ValidationError) -> Response:
-        return validation_problem(field_errors(exc.errors(include_url=False), ("body",)),
-                                  request.url.path)
+        return validation_problem(
+            field_errors(exc.errors(include_url=False), ("body",)), request.url.path
+        )
 
     @app.exception_handler(UnknownObjectType)
     async def _unknown_object(request: Request, exc: UnknownObjectType) -> Response:
-        return problem_response(404, str(exc), title="Not found", slug="not-found",
-                                instance=request.url.path, known=exc.known)
+        return problem_response(
+            404,
+            str(exc),
+            title="Not found",
+            slug="not-found",
+            instance=request.url.path,
+            known=exc.known,
+        )
 
     @app.exception_handler(InferenceTimeout)
     async def _timeout(request: Request, exc: InferenceTimeout) -> Response:
         retry = max(1, math.ceil(exc.limit_s))
-        return problem_response(503, str(exc), title="Inference time limit exceeded",
-                                slug="inference-timeout", instance=request.url.path,
-                                headers={"Retry-After": str(retry)}, retry_after=retry)
+        return problem_response(
+            503,
+            str(exc),
+            title="Inference time limit exceeded",
+            slug="inference-timeout",
+            instance=request.url.path,
+            headers={"Retry-After": str(retry)},
+            retry_after=retry,
+        )
 
     @app.exception_handler(ValueError)
     async def _value(request: Request, exc: ValueError) -> Response:
-        return problem_response(422, str(exc) or type(exc).__name__, title="Invalid request",
-                                slug="validation", instance=request.url.path)
+        return problem_response(
+            422,
+            str(exc) or type(exc).__name__,
+            title="Invalid request",
+            slug="validation",
+            instance=request.url.path,
+        )
 
     @app.exception_handler(RecursionError)
     async def _recursion(request: Request, exc: RecursionError) -> Response:
-        return problem_response(422, "the input is nested too deeply", title="Invalid request",
-                                slug="validation", instance=request.url.path)
+        return problem_response(
+            422,
+            "the input is nested too deeply",
+            title="Invalid request",
+            slug="validation",
+            instance=request.url.path,
+        )
 
     @app.exception_handler(Exception)
     async def _unexpected(request: Request, exc: Exception) -> Response:
         incident = uuid.uuid4().hex[:12]
-        log.exception("unexpected error (incident %s) on %s %s", incident, request.method,
-                      request.url.path)
+        log.exception(
+            "unexpected error (incident %s) on %s %s", incident, request.method, request.url.path
+        )
         return problem_response(
-            500, f"an unexpected error occurred (incident {incident}); it is logged with "
-                 "that id for the operators", slug="internal",
-            instance=request.url.path, incident=incident,
+            500,
+            f"an unexpected error occurred (incident {incident}); it is logged with "
+            "that id for the operators",
+            slug="internal",
+            instance=request.url.path,
+            incident=incident,
         )

@@ -71,8 +71,14 @@ class RemoteAdvisor:
     own 503 -> 503 with its Retry-After, 404 -> :class:`NotFound` (an unknown object type ->
     :class:`UnknownObjectType`), 422 -> :class:`InvalidInput`, anything else -> 502."""
 
-    def __init__(self, url: str, *, timeout: float = 60.0, api_key: str | None = None,
-                 transport: httpx.BaseTransport | None = None) -> None:
+    def __init__(
+        self,
+        url: str,
+        *,
+        timeout: float = 60.0,
+        api_key: str | None = None,
+        transport: httpx.BaseTransport | None = None,
+    ) -> None:
         self.url = url.rstrip("/")
         self.description = f"remote {self.url}"
         headers = {"X-API-Key": api_key} if api_key else {}
@@ -82,9 +88,12 @@ class RemoteAdvisor:
         httpx_args: dict[str, Any] = {"event_hooks": {"response": [self._remember]}}
         if transport is not None:
             httpx_args["transport"] = transport
-        self._client = AdvisorServiceClient(base_url=self.url, headers=headers,
-                                            timeout=httpx.Timeout(timeout),
-                                            httpx_args=httpx_args)
+        self._client = AdvisorServiceClient(
+            base_url=self.url,
+            headers=headers,
+            timeout=httpx.Timeout(timeout),
+            httpx_args=httpx_args,
+        )
         self._timeout = timeout
         self._units: dict[str, StateAdvice] | None = None
         self._types: list[str] | None = None
@@ -114,12 +123,18 @@ class RemoteAdvisor:
         try:
             response = operation.sync_detailed(*args, client=self._client, **kw)
         except httpx.TimeoutException:
-            raise Unavailable(f"the Advisor service at {self.url} did not answer {what} "
-                              f"within {self._timeout:g} s", retry_after=5,
-                              title="Advisor unavailable") from None
+            raise Unavailable(
+                f"the Advisor service at {self.url} did not answer {what} "
+                f"within {self._timeout:g} s",
+                retry_after=5,
+                title="Advisor unavailable",
+            ) from None
         except httpx.HTTPError as exc:
-            raise Unavailable(f"cannot reach the Advisor service at {self.url}: {exc}",
-                              retry_after=5, title="Advisor unavailable") from None
+            raise Unavailable(
+                f"cannot reach the Advisor service at {self.url}: {exc}",
+                retry_after=5,
+                title="Advisor unavailable",
+            ) from None
         except (ValueError, KeyError, TypeError, AttributeError) as exc:
             # The body does not fit the OpenAPI contract (not JSON, not a problem document,
             # an answer of another version): judge by the status alone.
@@ -128,34 +143,56 @@ class RemoteAdvisor:
                 raise
             raw.read()
             if raw.status_code == 200:
-                raise Problem(f"the Advisor service at {self.url} answered {what} with a body "
-                              f"that does not fit its OpenAPI document: {exc!r}", status=502,
-                              title="Bad gateway", slug="bad-gateway") from None
-            raise self._problem(what, raw.status_code, raw.headers,
-                                self._json_object(raw.content), raw.text[:500]) from None
+                raise Problem(
+                    f"the Advisor service at {self.url} answered {what} with a body "
+                    f"that does not fit its OpenAPI document: {exc!r}",
+                    status=502,
+                    title="Bad gateway",
+                    slug="bad-gateway",
+                ) from None
+            raise self._problem(
+                what, raw.status_code, raw.headers, self._json_object(raw.content), raw.text[:500]
+            ) from None
         if response.status_code == 200:
             return response.parsed
         parsed = response.parsed  # None for a status the document does not list
-        body = (parsed.to_dict() if isinstance(parsed, ProblemDetails)
-                else self._json_object(response.content))
+        body = (
+            parsed.to_dict()
+            if isinstance(parsed, ProblemDetails)
+            else self._json_object(response.content)
+        )
         text = response.content.decode("utf-8", errors="replace")[:500]
         raise self._problem(what, response.status_code, response.headers, body, text)
 
-    def _problem(self, what: str, status: int, headers: Mapping[str, str],
-                 problem: Mapping[str, Any], text: str) -> Problem:
+    def _problem(
+        self,
+        what: str,
+        status: int,
+        headers: Mapping[str, str],
+        problem: Mapping[str, Any],
+        text: str,
+    ) -> Problem:
         detail = str(problem.get("detail", text))
         where = f"the Advisor service at {self.url}"
         if status == 503:
             retry = headers.get("Retry-After")
-            return Unavailable(f"{where}: {detail}", title="Advisor unavailable",
-                               retry_after=int(retry) if retry and retry.isdigit() else 5)
+            return Unavailable(
+                f"{where}: {detail}",
+                title="Advisor unavailable",
+                retry_after=int(retry) if retry and retry.isdigit() else 5,
+            )
         if status == 404:
             return NotFound(detail, known=problem.get("known"))
         if status == 422:
-            return InvalidInput(f"{where} refused the request: {detail}",
-                                errors=problem.get("errors"))
-        return Problem(f"{where} answered {status} to {what}: {detail}",
-                       status=502, title="Bad gateway", slug="bad-gateway")
+            return InvalidInput(
+                f"{where} refused the request: {detail}", errors=problem.get("errors")
+            )
+        return Problem(
+            f"{where} answered {status} to {what}: {detail}",
+            status=502,
+            title="Bad gateway",
+            slug="bad-gateway",
+        )
 
     @staticmethod
     def _json_object(content: bytes) -> dict[str, Any]:
@@ -177,8 +214,12 @@ class RemoteAdvisor:
                 checks = json.loads(response.content).get("checks", {})
             remote = checks.get("advisor", {})
         except (httpx.HTTPError, ValueError, KeyError, TypeError, AttributeError) as exc:
-            return {"kind": self.description, "ready": False, "state": "unreachable",
-                    "error": str(exc)}
+            return {
+                "kind": self.description,
+                "ready": False,
+                "state": "unreachable",
+                "error": str(exc),
+            }
         return {**remote, "kind": self.description, "remote_kind": remote.get("kind")}
 
     def state_units(self) -> dict[str, StateAdvice]:
@@ -186,8 +227,10 @@ class RemoteAdvisor:
             data = self._call(state_advice_advice_state_get, "GET /advice/state")
             vocabulary = tuple(data.vocabulary)
             self._units = {
-                unit: StateAdvice(vocabulary, QDCBoundaries(touch=b.touch, near=b.near,
-                                                            medium=b.medium, unit=b.unit))
+                unit: StateAdvice(
+                    vocabulary,
+                    QDCBoundaries(touch=b.touch, near=b.near, medium=b.medium, unit=b.unit),
+                )
                 for unit, b in data.units.additional_properties.items()
             }
         return self._units
@@ -199,32 +242,44 @@ class RemoteAdvisor:
         return units[unit]
 
     def action_advice(
-        self, objects: Mapping[str, str], summary: SegmentSummary,
+        self,
+        objects: Mapping[str, str],
+        summary: SegmentSummary,
         previous_action: str | None = None,
     ) -> ActionAdvice:
         body = ActionAdviceRequest(
             objects=ActionAdviceRequestObjects.from_dict(dict(objects)),
             summary=SegmentSummaryIn(
-                start=summary.start, end=summary.end,
+                start=summary.start,
+                end=summary.end,
                 objects=SegmentSummaryInObjects.from_dict(
-                    {o: vars(v) for o, v in summary.objects.items()})),
+                    {o: vars(v) for o, v in summary.objects.items()}
+                ),
+            ),
             units=UNSET,  # a summary is already abstracted
             previous_action=previous_action,
         )
         data = self._call(action_advice_advice_action_post, "POST /advice/action", body=body)
-        return ActionAdvice(data.action_marginals.to_dict(), data.affordance_marginals.to_dict(),
-                            data.seconds, data.cached)
+        return ActionAdvice(
+            data.action_marginals.to_dict(),
+            data.affordance_marginals.to_dict(),
+            data.seconds,
+            data.cached,
+        )
 
     def reward_advice(
         self, mdp: CAMDP, first_trajectory: Sequence[tuple[int, int]], unsought: float = -0.5
     ) -> np.ndarray:
         names = list(mdp.feature_names)
-        steps = [EpisodeStep(action=int(a), features=mdp.features[int(st)].tolist())
-                 for st, a in first_trajectory]
+        steps = [
+            EpisodeStep(action=int(a), features=mdp.features[int(st)].tolist())
+            for st, a in first_trajectory
+        ]
         if not steps:
             return np.zeros(len(names))
-        body = RewardAdviceRequest(episode=Episode(feature_names=names, steps=steps),
-                                   unsought=unsought)
+        body = RewardAdviceRequest(
+            episode=Episode(feature_names=names, steps=steps), unsought=unsought
+        )
         data = self._call(reward_advice_advice_reward_post, "POST /advice/reward", body=body)
         return np.array([data.weights[n] for n in names], dtype=float)
 
@@ -234,10 +289,12 @@ class RemoteAdvisor:
         body = IntentAdviceRequest(
             criteria=list(criteria),
             weights=IntentAdviceRequestWeights.from_dict(
-                {i: np.asarray(w, dtype=float).tolist() for i, w in weights.items()}),
+                {i: np.asarray(w, dtype=float).tolist() for i, w in weights.items()}
+            ),
         )
-        return self._call(intent_advice_advice_intent_post, "POST /advice/intent",
-                          body=body).to_dict()
+        return self._call(
+            intent_advice_advice_intent_post, "POST /advice/intent", body=body
+        ).to_dict()
 
     def object_types(self) -> list[str]:
         if self._types is None:
@@ -247,8 +304,11 @@ class RemoteAdvisor:
 
     def object_knowledge(self, object_type: str) -> dict[str, Any]:
         try:
-            data = self._call(object_knowledge_ontology_objects_object_type_get,
-                              f"GET /ontology/objects/{object_type}", object_type)
+            data = self._call(
+                object_knowledge_ontology_objects_object_type_get,
+                f"GET /ontology/objects/{object_type}",
+                object_type,
+            )
         except NotFound as exc:
             raise UnknownObjectType(object_type, exc.extensions.get("known") or []) from None
         return data.to_dict()
@@ -261,4 +321,3 @@ class RemoteAdvisor:
 
     def close(self) -> None:
         self._client.get_httpx_client().close()
-

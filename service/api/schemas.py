@@ -19,12 +19,20 @@ Method = Literal["likelihood", "ahp"]
 QDCLabel = Literal["touch", "near", "medium", "far"]
 Units = Literal["m", "mm", "px"]
 FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
-ModelId = Annotated[str, Field(min_length=1, max_length=64,
-                               pattern=r"^[A-Za-z0-9][A-Za-z0-9_.\-]{0,63}$",
-                               examples=["default"])]
+ModelId = Annotated[
+    str,
+    Field(
+        min_length=1,
+        max_length=64,
+        pattern=r"^[A-Za-z0-9][A-Za-z0-9_.\-]{0,63}$",
+        examples=["default"],
+    ),
+]
 ObjectType = Annotated[str, Field(min_length=1, max_length=64, examples=["bowl"])]
-Objects = Annotated[dict[Identifier, ObjectType], Field(
-    min_length=1, description="object id -> O-PrO object type", examples=[{"o1": "bowl"}])]
+Objects = Annotated[
+    dict[Identifier, ObjectType],
+    Field(min_length=1, description="object id -> O-PrO object type", examples=[{"o1": "bowl"}]),
+]
 
 
 class Request(BaseModel):
@@ -40,8 +48,10 @@ class Response(BaseModel):
 
 
 class FieldError(Response):
-    field: str = Field(description="readable path of the faulty field, e.g. "
-                                   "body.demonstration.frames[0].joints.head[0]")
+    field: str = Field(
+        description="readable path of the faulty field, e.g. "
+        "body.demonstration.frames[0].joints.head[0]"
+    )
     pointer: str = Field(description="RFC 6901 JSON pointer into the request body")
     reason: str
     type: str = Field(description="pydantic error type, e.g. finite_number, extra_forbidden")
@@ -76,15 +86,19 @@ class RecognizeRequest(Request):
     model: ModelId | None = Field(None, description="intent model id (default: default)")
     method: Method | None = Field(None, description="ranking method (default: the model's)")
     level: Level | None = Field(
-        None, description="abstraction level to recognise at (default: the most abstract the "
-                          "demonstration carries). Labels are read only at the symbolic level.")
+        None,
+        description="abstraction level to recognise at (default: the most abstract the "
+        "demonstration carries). Labels are read only at the symbolic level.",
+    )
 
     @model_validator(mode="before")
     @classmethod
     def _bare(cls, data: Any) -> Any:
         # A body with the demonstration's own keys and no "demonstration" is the bare form.
-        if isinstance(data, dict) and "demonstration" not in data and (
-            "objects" in data or data.get("schema") == "demonstration/v1"
+        if (
+            isinstance(data, dict)
+            and "demonstration" not in data
+            and ("objects" in data or data.get("schema") == "demonstration/v1")
         ):
             return {"demonstration": data}
         return data
@@ -111,7 +125,8 @@ class StepOut(Response):
     action_marginals: dict[str, float] | None = None
     affordance_marginals: dict[str, dict[str, float]] | None = None
     summary: dict[str, dict[str, Any]] | None = Field(
-        None, description="inferred steps: the SCAE summary of each object's relations")
+        None, description="inferred steps: the SCAE summary of each object's relations"
+    )
 
 
 class TrajectoryOut(Response):
@@ -120,9 +135,10 @@ class TrajectoryOut(Response):
     objects: dict[str, str] = Field(description="the objects the trajectory is about")
     untouched: list[str] = Field(
         description="objects of the demonstration the activity does not handle (below the "
-                    "symbolic level: no hand touches them, nor do they touch an object a hand "
-                    "touches, for SCAE's minimum duration): left out of the states and the "
-                    "features")
+        "symbolic level: no hand touches them, nor do they touch an object a hand "
+        "touches, for SCAE's minimum duration): left out of the states and the "
+        "features"
+    )
     steps: list[StepOut]
 
 
@@ -146,22 +162,27 @@ class RecognizeResponse(Response):
     drivers: list[Driver] = Field(description="the features that drove the decision")
     key_object: str | None = Field(
         description="the object the key:* features are about: of the demonstration's objects, "
-                    "the one whose type the model's training demonstrations list first "
-                    "(ties: the first listed), so the order of the objects does not matter")
+        "the one whose type the model's training demonstrations list first "
+        "(ties: the first listed), so the order of the objects does not matter"
+    )
     reward_weights: dict[str, float] = Field(
-        description="the demonstration's own MLIRL reward weights, by feature")
+        description="the demonstration's own MLIRL reward weights, by feature"
+    )
     trajectory: TrajectoryOut
     details: dict[str, Any] = Field(
-        description="likelihood: log-likelihoods; ahp: criteria weights, consistency ratios")
+        description="likelihood: log-likelihoods; ahp: criteria weights, consistency ratios"
+    )
     labelled_intent: str | None = Field(
-        None, description="the demonstration's own intent label, echoed; never used")
+        None, description="the demonstration's own intent label, echoed; never used"
+    )
     warnings: list[str] = Field(
         description="what was changed in the demonstration to resolve a known glitch of real "
-                    "data instead of refusing it, each naming the field and the change, e.g. "
-                    "'segments[3].start: 120 moved to 121: the segment started on the frame "
-                    "segments[2] ends on (a CAD-120 labelling glitch); that frame stays with "
-                    "segments[2]'; empty when nothing was",
-        examples=[[]])
+        "data instead of refusing it, each naming the field and the change, e.g. "
+        "'segments[3].start: 120 moved to 121: the segment started on the frame "
+        "segments[2] ends on (a CAD-120 labelling glitch); that frame stays with "
+        "segments[2]'; empty when nothing was",
+        examples=[[]],
+    )
     timing: Timing
 
 
@@ -201,7 +222,8 @@ class ActionAdviceRequest(Request):
     units: Units = "m"
     summary: SegmentSummaryIn | None = None
     previous_action: str | None = Field(
-        None, description="base action of the segment before (none for the first)")
+        None, description="base action of the segment before (none for the first)"
+    )
 
     @model_validator(mode="after")
     def _one_source(self) -> ActionAdviceRequest:
@@ -242,7 +264,8 @@ class StateRequest(Request):
     frames: list[MetricFrame] = Field(min_length=1)
     units: Units = "m"
     min_duration: Annotated[int, Field(ge=1, le=10_000)] = Field(
-        10, description="shortest symbolic state, in frames")
+        10, description="shortest symbolic state, in frames"
+    )
 
 
 class Span(Response):
@@ -260,7 +283,8 @@ class StateResponse(Response):
 class EpisodeStep(Request):
     action: Annotated[int, Field(ge=0)] = Field(description="index of the action taken")
     features: list[list[FiniteFloat]] = Field(
-        min_length=1, description="phi(s, a) of every action in the step's state")
+        min_length=1, description="phi(s, a) of every action in the step's state"
+    )
 
 
 class Episode(Request):
@@ -294,14 +318,16 @@ class RewardAdviceResponse(Response):
 class IntentAdviceRequest(Request):
     criteria: list[str] = Field(min_length=1, description="feature names")
     weights: dict[str, list[FiniteFloat]] = Field(
-        min_length=1, description="intent -> reward weights in criteria order")
+        min_length=1, description="intent -> reward weights in criteria order"
+    )
 
     @model_validator(mode="after")
     def _lengths(self) -> IntentAdviceRequest:
         bad = [i for i, w in self.weights.items() if len(w) != len(self.criteria)]
         if bad:
-            raise ValueError(f"weights of {bad} do not have one value per criterion "
-                             f"({len(self.criteria)})")
+            raise ValueError(
+                f"weights of {bad} do not have one value per criterion ({len(self.criteria)})"
+            )
         return self
 
 
@@ -342,7 +368,8 @@ class ObjectKnowledgeOut(Response):
     mln_properties: list[str] = Field(description="the inferred classes as MLN evidence")
     affordances: list[str] = Field(
         description="what the type offers (opro:affords of its classes): the Action advice "
-                    "gives its objects no other affordance")
+        "gives its objects no other affordance"
+    )
 
 
 # --------------------------------------------------------------------------------------------
@@ -353,13 +380,16 @@ class TrainRequest(Request):
     id: ModelId
     demonstrations: list[Demonstration] = Field(min_length=1)
     levels: list[Level] | None = Field(
-        None, description="levels to train (default: every level the demonstrations carry)")
+        None, description="levels to train (default: every level the demonstrations carry)"
+    )
     description: Annotated[str, Field(max_length=500)] = ""
     method: Method = Field("ahp", description="the model's default ranking method")
     contact_events: bool = Field(
-        True, description="below the symbolic level, also reward the events SCAE observes: "
+        True,
+        description="below the symbolic level, also reward the events SCAE observes: "
         "contacts between objects made, broken and holding at the end, a hand's grasp and "
-        "release, an object raised to the head")
+        "release, an object raised to the head",
+    )
     replace: bool = Field(False, description="replace a stored model with the same id")
 
 

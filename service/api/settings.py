@@ -37,73 +37,85 @@ class Settings(BaseModel):
     workers: Annotated[int, Field(ge=1, le=64)] = Field(
         1, description="uvicorn worker processes (AFFIRL_WORKERS); they share the model store"
     )
-    models: Path = Field(default_factory=default_models_dir,
-                         description="model store directory (AFFIRL_MODELS)")
+    models: Path = Field(
+        default_factory=default_models_dir, description="model store directory (AFFIRL_MODELS)"
+    )
     api_key: SecretStr | None = Field(
         None, description="key for writes, sent as X-API-Key (AFFIRL_API_KEY); unset: no writes"
     )
     read_key: SecretStr | None = Field(
-        None, description="when set, reads need X-API-Key equal to it or to the write key "
-                          "(AFFIRL_READ_KEY)"
+        None,
+        description="when set, reads need X-API-Key equal to it or to the write key "
+        "(AFFIRL_READ_KEY)",
     )
     advisor_url: str | None = Field(
-        None, description="base URL of another affirl service whose /advice/* and /ontology/* "
-                          "endpoints act as the Advisor (AFFIRL_ADVISOR_URL); unset: in-process"
+        None,
+        description="base URL of another affirl service whose /advice/* and /ontology/* "
+        "endpoints act as the Advisor (AFFIRL_ADVISOR_URL); unset: in-process",
     )
     advisor_key: SecretStr | None = Field(
-        None, description="X-API-Key sent to the remote Advisor when its reads are keyed "
-                          "(AFFIRL_ADVISOR_KEY)"
+        None,
+        description="X-API-Key sent to the remote Advisor when its reads are keyed "
+        "(AFFIRL_ADVISOR_KEY)",
     )
     max_body: Annotated[int, Field(ge=1024)] = Field(
         10 * MB, description="largest request body in bytes (AFFIRL_MAX_BODY)"
     )
     max_frames: Annotated[int, Field(ge=1)] = Field(
-        20_000, description="most metric frames, relation frames or segments in one "
-                            "demonstration or advice request (AFFIRL_MAX_FRAMES)"
+        20_000,
+        description="most metric frames, relation frames or segments in one "
+        "demonstration or advice request (AFFIRL_MAX_FRAMES)",
     )
     max_objects: Annotated[int, Field(ge=1)] = Field(
-        10, description="most objects in one demonstration or advice request "
-                        "(AFFIRL_MAX_OBJECTS)"
+        10, description="most objects in one demonstration or advice request (AFFIRL_MAX_OBJECTS)"
     )
     max_concurrent: Annotated[int, Field(ge=1)] = Field(
-        32, description="most requests with a body (recognition, advice, training uploads) "
-                        "one worker has in hand at once; more are answered 503 "
-                        "(AFFIRL_MAX_CONCURRENT)"
+        32,
+        description="most requests with a body (recognition, advice, training uploads) "
+        "one worker has in hand at once; more are answered 503 "
+        "(AFFIRL_MAX_CONCURRENT)",
     )
     max_concurrent_bytes: Annotated[int, Field(ge=1024)] | None = Field(
-        None, description="most bytes of bodies one worker has in hand at once, by their "
-                          "Content-Length (a body without one counts as AFFIRL_MAX_BODY); "
-                          "more are answered 503 (AFFIRL_MAX_CONCURRENT_BYTES; unset: "
-                          "AFFIRL_MAX_BODY)"
+        None,
+        description="most bytes of bodies one worker has in hand at once, by their "
+        "Content-Length (a body without one counts as AFFIRL_MAX_BODY); "
+        "more are answered 503 (AFFIRL_MAX_CONCURRENT_BYTES; unset: "
+        "AFFIRL_MAX_BODY)",
     )
     header_timeout: Annotated[float, Field(gt=0)] = Field(
-        10.0, description="seconds a request's headers may take to arrive, from its "
-                          "connection or its first byte; then 408 (AFFIRL_HEADER_TIMEOUT)"
+        10.0,
+        description="seconds a request's headers may take to arrive, from its "
+        "connection or its first byte; then 408 (AFFIRL_HEADER_TIMEOUT)",
     )
     body_timeout: Annotated[float, Field(gt=0)] = Field(
-        30.0, description="seconds a request's body may take to arrive after its headers; "
-                          "then 408 (AFFIRL_BODY_TIMEOUT)"
+        30.0,
+        description="seconds a request's body may take to arrive after its headers; "
+        "then 408 (AFFIRL_BODY_TIMEOUT)",
     )
     inference_timeout: Annotated[float, Field(gt=0)] = Field(
-        10.0, description="seconds one MLN query (or the wait for the Advisor) may take before "
-                          "the request answers 503 (AFFIRL_INFERENCE_TIMEOUT)"
+        10.0,
+        description="seconds one MLN query (or the wait for the Advisor) may take before "
+        "the request answers 503 (AFFIRL_INFERENCE_TIMEOUT)",
     )
     mln_cache: Annotated[int, Field(ge=0)] = Field(
-        4096, description="MLN answers kept per network, by canonical evidence "
-                          "(AFFIRL_MLN_CACHE); 0: every query is inferred afresh"
+        4096,
+        description="MLN answers kept per network, by canonical evidence "
+        "(AFFIRL_MLN_CACHE); 0: every query is inferred afresh",
     )
     default_levels: tuple[str, ...] = Field(
         ("symbolic", "qualitative"),
         description="levels of the default model trained from the bundled sample "
-                    "(AFFIRL_DEFAULT_LEVELS, comma separated; empty: no default model)",
+        "(AFFIRL_DEFAULT_LEVELS, comma separated; empty: no default model)",
     )
     rules_dir: Path | None = Field(
-        None, description="folder with action.learned.mln and affordance.learned.mln "
-                          "(AFFIRL_RULES_DIR); unset: the package's mln_rules/"
+        None,
+        description="folder with action.learned.mln and affordance.learned.mln "
+        "(AFFIRL_RULES_DIR); unset: the package's mln_rules/",
     )
     advisor_timeout: Annotated[float, Field(gt=0)] = Field(
-        60.0, description="HTTP timeout in seconds for calls to a remote Advisor "
-                          "(AFFIRL_ADVISOR_TIMEOUT)"
+        60.0,
+        description="HTTP timeout in seconds for calls to a remote Advisor "
+        "(AFFIRL_ADVISOR_TIMEOUT)",
     )
 
     @field_validator("default_levels", mode="before")

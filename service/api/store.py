@@ -56,7 +56,7 @@ def atomic_write(path: Path, data: bytes, failpoint: str | None = None) -> None:
                 handle.write(data[: len(data) // 2])
                 handle.flush()
                 hold_at(failpoint)
-                data = data[len(data) // 2:]
+                data = data[len(data) // 2 :]
             handle.write(data)
             handle.flush()
             os.fsync(handle.fileno())
@@ -87,8 +87,12 @@ class Entry:
     stored: str
 
     def as_dict(self) -> dict[str, Any]:
-        return {"file": self.file, "sha256": self.sha256, "bytes": self.bytes,
-                "stored": self.stored}
+        return {
+            "file": self.file,
+            "sha256": self.sha256,
+            "bytes": self.bytes,
+            "stored": self.stored,
+        }
 
 
 @dataclass(frozen=True)
@@ -179,8 +183,10 @@ class ModelStore:
         """Every manifest entry, served or refused, sorted by id."""
         self.refresh()
         with self._lock:
-            return [Listed(i, self._entries[i], self._models.get(i), self._errors.get(i))
-                    for i in sorted(self._entries)]
+            return [
+                Listed(i, self._entries[i], self._models.get(i), self._errors.get(i))
+                for i in sorted(self._entries)
+            ]
 
     def refresh(self) -> None:
         """Reload the manifest if another process (or thread) replaced it."""
@@ -197,8 +203,13 @@ class ModelStore:
         payload = data.encode("utf-8")
         digest = hashlib.sha256(payload).hexdigest()
         name = f"{model.id}.{digest[:16]}.json"
-        entry = Entry(model.id, name, digest, len(payload),
-                      dt.datetime.now(dt.UTC).isoformat(timespec="seconds"))
+        entry = Entry(
+            model.id,
+            name,
+            digest,
+            len(payload),
+            dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
+        )
         with self._exclusive():
             entries = self._read_manifest_strict()
             atomic_write(self._file(entry), payload, failpoint="store.model-file")
@@ -259,8 +270,9 @@ class ModelStore:
             if data.get("format") != FORMAT:
                 raise ValueError(f"format is {data.get('format')!r}, not {FORMAT}")
             return {
-                mid: Entry(mid, str(e["file"]), str(e["sha256"]), int(e["bytes"]),
-                           str(e.get("stored", "")))
+                mid: Entry(
+                    mid, str(e["file"]), str(e["sha256"]), int(e["bytes"]), str(e.get("stored", ""))
+                )
                 for mid, e in data["models"].items()
             }
         except (ValueError, KeyError, TypeError, AttributeError) as exc:
@@ -272,16 +284,19 @@ class ModelStore:
             return self._parse_manifest()
         except ValueError as exc:
             aside = self.manifest_path.with_name(
-                f"{MANIFEST}.corrupt-{dt.datetime.now(dt.UTC):%Y%m%dT%H%M%S}")
+                f"{MANIFEST}.corrupt-{dt.datetime.now(dt.UTC):%Y%m%dT%H%M%S}"
+            )
             os.replace(self.manifest_path, aside)
             log.error("%s; moved it to %s and started a new manifest", exc, aside.name)
             return {}
 
     def _write_manifest(self, entries: dict[str, Entry]) -> None:
-        doc = {"format": FORMAT,
-               "models": {mid: entries[mid].as_dict() for mid in sorted(entries)}}
-        atomic_write(self.manifest_path, json.dumps(doc, indent=1).encode("utf-8"),
-                     failpoint="store.manifest")
+        doc = {"format": FORMAT, "models": {mid: entries[mid].as_dict() for mid in sorted(entries)}}
+        atomic_write(
+            self.manifest_path,
+            json.dumps(doc, indent=1).encode("utf-8"),
+            failpoint="store.manifest",
+        )
 
     def _reload(self) -> bool:
         """Serve what the manifest lists; False when the manifest itself is unreadable."""
@@ -316,11 +331,17 @@ class ModelStore:
         but one of this model's files in the store (``../x``, an absolute path, another
         model's file, the manifest)."""
         name = _MODEL_FILE.match(entry.file)
-        if (Path(entry.file).name != entry.file or name is None or name["id"] != entry.id
-                or not MODEL_ID.match(entry.id)):
-            raise ValueError(f"its manifest entry names the file {entry.file!r}, which is not "
-                             f"a file of this store for model {entry.id!r} (expected "
-                             f"{entry.id}.<16 hex digits>.json)")
+        if (
+            Path(entry.file).name != entry.file
+            or name is None
+            or name["id"] != entry.id
+            or not MODEL_ID.match(entry.id)
+        ):
+            raise ValueError(
+                f"its manifest entry names the file {entry.file!r}, which is not "
+                f"a file of this store for model {entry.id!r} (expected "
+                f"{entry.id}.<16 hex digits>.json)"
+            )
         return self.root / entry.file
 
     def _remove(self, entry: Entry) -> None:
@@ -341,8 +362,10 @@ class ModelStore:
         except FileNotFoundError:
             raise ValueError(f"its file {entry.file} is missing") from None
         if hashlib.sha256(payload).hexdigest() != entry.sha256:
-            raise ValueError(f"its file {entry.file} does not match the manifest's checksum "
-                             "(changed or truncated after it was stored)")
+            raise ValueError(
+                f"its file {entry.file} does not match the manifest's checksum "
+                "(changed or truncated after it was stored)"
+            )
         try:
             data = json.loads(payload)
         except ValueError as exc:

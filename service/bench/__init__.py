@@ -61,20 +61,26 @@ class Target:
     def row(self) -> str:
         sign = "<=" if self.at_most else ">="
         verdict = "met" if self.met else "MISSED"
-        return (f"{self.name:<64}{self.value:>10.2f} {self.unit:<6} target {sign} "
-                f"{self.limit:g} {self.unit}: {verdict}")
+        return (
+            f"{self.name:<64}{self.value:>10.2f} {self.unit:<6} target {sign} "
+            f"{self.limit:g} {self.unit}: {verdict}"
+        )
 
 
 def _ms(t: Timing, attr: str = "median_s") -> float:
     return 1e3 * getattr(t, attr)
 
 
-def run(demos: Sequence[Demonstration], options: Options,
-        say: Callable[[str], None] = print) -> dict[str, Any]:
+def run(
+    demos: Sequence[Demonstration], options: Options, say: Callable[[str], None] = print
+) -> dict[str, Any]:
     """Run the chosen parts; returns the figures (also printed through ``say``)."""
     report: dict[str, Any] = {
-        "machine": {"cpus": os.cpu_count(), "python": sys.version.split()[0],
-                    "platform": platform.platform()},
+        "machine": {
+            "cpus": os.cpu_count(),
+            "python": sys.version.split()[0],
+            "platform": platform.platform(),
+        },
         "options": {k: list(v) if k == "parts" else v for k, v in asdict(options).items()},
     }
     targets: list[Target] = []
@@ -130,9 +136,11 @@ def _recognize(demos, work: Path, options: Options, say) -> tuple[dict, list[Tar
     # its MLN cache empty, every demonstration sent once (evidence that repeats within and
     # across demonstrations is answered from the cache as it fills); "cache off": every
     # query of every request inferred afresh.
-    runs = [(WARM, None, True, options.rounds, list(rec.LEVEL_PART)),
-            (FIRST_SIGHT, None, False, 1, ["qualitative"]),
-            (CACHE_OFF, 0, False, options.cold_rounds, ["qualitative"])]
+    runs = [
+        (WARM, None, True, options.rounds, list(rec.LEVEL_PART)),
+        (FIRST_SIGHT, None, False, 1, ["qualitative"]),
+        (CACHE_OFF, 0, False, options.cold_rounds, ["qualitative"]),
+    ]
     timings: list[Timing] = []
     say("/recognize in-process ...")
     for state, cache, warm_up, rounds, levels in runs:
@@ -140,8 +148,10 @@ def _recognize(demos, work: Path, options: Options, say) -> tuple[dict, list[Tar
         backend = Backend(settings)
         backend.start(background=False)
         try:
-            timings += [rec.in_process(backend, level, payloads[level], rounds, state, warm_up)
-                        for level in levels]
+            timings += [
+                rec.in_process(backend, level, payloads[level], rounds, state, warm_up)
+                for level in levels
+            ]
         finally:
             backend.close()
     say("/recognize over HTTP (affirl serve on loopback) ...")
@@ -149,8 +159,10 @@ def _recognize(demos, work: Path, options: Options, say) -> tuple[dict, list[Tar
         env = {} if cache is None else {"AFFIRL_MLN_CACHE": str(cache)}
         server = rec.start_server(work / "store", work / "serve.log", env=env)
         try:
-            timings += [rec.over_http(server, level, payloads[level], rounds, state, warm_up)
-                        for level in levels]
+            timings += [
+                rec.over_http(server, level, payloads[level], rounds, state, warm_up)
+                for level in levels
+            ]
         finally:
             server.stop()
     for t in timings:
@@ -159,13 +171,22 @@ def _recognize(demos, work: Path, options: Options, say) -> tuple[dict, list[Tar
     targets = []
     for level in rec.LEVEL_PART:
         warm_http = by_name[f"HTTP {level} ({WARM})"]
-        targets += [Target(f"HTTP {level} warm p50", _ms(warm_http), 20, "ms"),
-                    Target(f"HTTP {level} warm p99", _ms(warm_http, "p99_s"), 100, "ms")]
-    targets.append(Target("HTTP qualitative cold p50 (first sight)",
-                          _ms(by_name[f"HTTP qualitative ({FIRST_SIGHT})"]), 1000, "ms"))
-    overhead = {level: ratio(by_name[f"HTTP {level} ({WARM})"],
-                             by_name[f"in-process {level} ({WARM})"])
-                for level in rec.LEVEL_PART}
+        targets += [
+            Target(f"HTTP {level} warm p50", _ms(warm_http), 20, "ms"),
+            Target(f"HTTP {level} warm p99", _ms(warm_http, "p99_s"), 100, "ms"),
+        ]
+    targets.append(
+        Target(
+            "HTTP qualitative cold p50 (first sight)",
+            _ms(by_name[f"HTTP qualitative ({FIRST_SIGHT})"]),
+            1000,
+            "ms",
+        )
+    )
+    overhead = {
+        level: ratio(by_name[f"HTTP {level} ({WARM})"], by_name[f"in-process {level} ({WARM})"])
+        for level in rec.LEVEL_PART
+    }
     return {"timings": [t.as_dict() for t in timings], "http_over_in_process": overhead}, targets
 
 
@@ -181,16 +202,26 @@ def _mln(demos, options: Options, say) -> tuple[dict, list[Target]]:
     cold, cached, naive = mln.action_query_costs(advisor, segs, options.naive_queries)
     for t in (*advice, cold, cached, naive):
         say("  " + t.row())
-    ratios = {"naive / adapter cached": ratio(naive, cached),
-              "naive / adapter cold": ratio(naive, cold),
-              "adapter cold / adapter cached": ratio(cold, cached),
-              "action advice cold / cached": ratio(*advice)}
+    ratios = {
+        "naive / adapter cached": ratio(naive, cached),
+        "naive / adapter cold": ratio(naive, cold),
+        "adapter cold / adapter cached": ratio(cold, cached),
+        "action advice cold / cached": ratio(*advice),
+    }
     for name, value in ratios.items():
         say(f"  {name}: {value:,.0f}x")
-    return ({"timings": [t.as_dict() for t in (*advice, cold, cached, naive)],
-             "ratios": ratios},
-            [Target("cached MLN query vs naive pracmln", ratios["naive / adapter cached"],
-                    1000, "x", at_most=False)])
+    return (
+        {"timings": [t.as_dict() for t in (*advice, cold, cached, naive)], "ratios": ratios},
+        [
+            Target(
+                "cached MLN query vs naive pracmln",
+                ratios["naive / adapter cached"],
+                1000,
+                "x",
+                at_most=False,
+            )
+        ],
+    )
 
 
 def _mln_learning(demos, options: Options, say) -> tuple[dict, list[Target]]:
@@ -198,20 +229,31 @@ def _mln_learning(demos, options: Options, say) -> tuple[dict, list[Target]]:
 
     from . import mln
 
-    say(f"MLN weight learning ({options.learning_demos} labelled demonstrations, "
-        f"{options.learning_rounds} rounds each way) ...")
-    costs = mln.learning_costs(OntologyKB.load(), demos, options.learning_demos,
-                               options.learning_rounds)
+    say(
+        f"MLN weight learning ({options.learning_demos} labelled demonstrations, "
+        f"{options.learning_rounds} rounds each way) ..."
+    )
+    costs = mln.learning_costs(
+        OntologyKB.load(), demos, options.learning_demos, options.learning_rounds
+    )
     timings = [t for c in costs for t in (c.adapter, c.naive)]
     for t in timings:
         say("  " + t.row())
     ratios = {c.network: ratio(c.naive, c.adapter) for c in costs}
     for c in costs:
-        say(f"  {c.network} network ({c.databases} databases): naive / adapter "
-            f"{ratios[c.network]:,.1f}x, same weights: {'yes' if c.same_weights else 'NO'}")
-    return ({"timings": [t.as_dict() for t in timings], "naive_over_adapter": ratios,
-             "same_weights": {c.network: c.same_weights for c in costs},
-             "databases": {c.network: c.databases for c in costs}}, [])
+        say(
+            f"  {c.network} network ({c.databases} databases): naive / adapter "
+            f"{ratios[c.network]:,.1f}x, same weights: {'yes' if c.same_weights else 'NO'}"
+        )
+    return (
+        {
+            "timings": [t.as_dict() for t in timings],
+            "naive_over_adapter": ratios,
+            "same_weights": {c.network: c.same_weights for c in costs},
+            "databases": {c.network: c.databases for c in costs},
+        },
+        [],
+    )
 
 
 def _training(demos, say) -> tuple[list[dict], list[Target]]:
@@ -221,29 +263,43 @@ def _training(demos, say) -> tuple[list[dict], list[Target]]:
     for r in results:
         say("  " + r.row())
     ours = results[0]
-    return ([{"learner": r.learner, "training": r.training.as_dict(), "correct": r.correct,
-              "n": r.n, "accuracy": r.correct / r.n} for r in results],
-            [Target("training all sample intents (MLIRL)", ours.training.median_s, 10, "s")])
+    return (
+        [
+            {
+                "learner": r.learner,
+                "training": r.training.as_dict(),
+                "correct": r.correct,
+                "n": r.n,
+                "accuracy": r.correct / r.n,
+            }
+            for r in results
+        ],
+        [Target("training all sample intents (MLIRL)", ours.training.median_s, 10, "s")],
+    )
 
 
 def _throughput(demos, work: Path, options: Options, say) -> tuple[dict, list[Target]]:
     from . import recognition as rec
 
-    say(f"throughput: {options.workers} workers, {options.clients} clients, "
-        f"{options.seconds:g} s ...")
+    say(
+        f"throughput: {options.workers} workers, {options.clients} clients, "
+        f"{options.seconds:g} s ..."
+    )
     payloads = [b for level in rec.LEVEL_PART for b in rec.bodies(demos, level)]
     server = rec.start_server(work / "store", work / "throughput.log", workers=options.workers)
     try:
-        result = rec.throughput(server, options.workers, payloads, options.clients,
-                                options.seconds)
+        result = rec.throughput(server, options.workers, payloads, options.clients, options.seconds)
     finally:
         server.stop()
     for row in result.rows():
         say("  " + row)
-    targets = [Target("throughput", result.requests_per_s, 100, "req/s", at_most=False),
-               Target("errors under load", result.errors, 0, "")]
-    targets += [Target(f"peak RSS, {name}", mb, 600, "MB") for name, mb in
-                result.peak_rss_mb.items()]
+    targets = [
+        Target("throughput", result.requests_per_s, 100, "req/s", at_most=False),
+        Target("errors under load", result.errors, 0, ""),
+    ]
+    targets += [
+        Target(f"peak RSS, {name}", mb, 600, "MB") for name, mb in result.peak_rss_mb.items()
+    ]
     out = asdict(result)
     out["latency"] = result.latency.as_dict()
     return out, targets

@@ -62,8 +62,15 @@ class MaxEntRecognizer:
     frequencies and exponentiated gradient ascent) for at most ``max_iter`` steps.
     """
 
-    def __init__(self, *, features: FeatureSpace | None = None, gamma: float = 0.9,
-                 lr0: float = 0.2, eps: float = 1e-4, max_iter: int = 300) -> None:
+    def __init__(
+        self,
+        *,
+        features: FeatureSpace | None = None,
+        gamma: float = 0.9,
+        lr0: float = 0.2,
+        eps: float = 1e-4,
+        max_iter: int = 300,
+    ) -> None:
         self.features = features
         self.gamma = gamma
         self.lr0 = lr0
@@ -86,8 +93,9 @@ class MaxEntRecognizer:
                 break
         return theta
 
-    def fit(self, trajectories: Sequence[SymbolicTrajectory], intents: Sequence[str]
-            ) -> MaxEntRecognizer:
+    def fit(
+        self, trajectories: Sequence[SymbolicTrajectory], intents: Sequence[str]
+    ) -> MaxEntRecognizer:
         by_intent: dict[str, list[SymbolicTrajectory]] = defaultdict(list)
         for trajectory, intent in zip(trajectories, intents, strict=True):
             if trajectory.steps:
@@ -95,17 +103,18 @@ class MaxEntRecognizer:
         # the recognizer's feature space and key objects for the same trajectories, so both
         # learn on one
         self.space_, self.key_objects_ = fit_layout(
-            [t for ts in by_intent.values() for t in ts], self.features or FeatureSpace())
+            [t for ts in by_intent.values() for t in ts], self.features or FeatureSpace()
+        )
         self.weights_ = {}
         for intent in sorted(by_intent):
-            episodes = build_episodes(by_intent[intent], self.space_, self.gamma,
-                                      keys=self.key_objects_)
+            episodes = build_episodes(
+                by_intent[intent], self.space_, self.gamma, keys=self.key_objects_
+            )
             self.weights_[intent] = self._irl(episodes.mdp, episodes.demos)
         return self
 
     def log_likelihoods(self, trajectory: SymbolicTrajectory) -> dict[str, float]:
-        episodes = build_episodes([trajectory], self.space_, self.gamma,
-                                  keys=self.key_objects_)
+        episodes = build_episodes([trajectory], self.space_, self.gamma, keys=self.key_objects_)
         mdp, demo = episodes.mdp, episodes.demos[0]
         p, features, terminal = expand(mdp)
         out = {}
@@ -116,5 +125,7 @@ class MaxEntRecognizer:
         return out
 
     def predict(self, trajectories: Sequence[SymbolicTrajectory]) -> list[str]:
-        return [max(sorted(ll.items()), key=lambda kv: kv[1])[0]
-                for ll in map(self.log_likelihoods, trajectories)]
+        return [
+            max(sorted(ll.items()), key=lambda kv: kv[1])[0]
+            for ll in map(self.log_likelihoods, trajectories)
+        ]

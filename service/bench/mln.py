@@ -32,21 +32,26 @@ def segments(demos: Sequence[Demonstration], limit: int) -> list[tuple[dict, Seg
     return out[:limit]
 
 
-def action_advice_costs(advisor: Advisor, segs: Sequence[tuple[dict, SegmentSummary]]
-                        ) -> list[Timing]:
+def action_advice_costs(
+    advisor: Advisor, segs: Sequence[tuple[dict, SegmentSummary]]
+) -> list[Timing]:
     """The whole Action advice (an action query, then the affordance queries of every
     object), cold (empty caches) and cached (the same evidence again)."""
+
     def advise(seg: tuple[dict, SegmentSummary]) -> None:
         advisor.action_advice(*seg)
 
     cold = durations(segs, advise, before=advisor.cache_clear)
     durations(segs, advise)  # fill the caches
-    return [Timing.of("action advice, cold (MLN caches empty)", cold),
-            Timing.of("action advice, cached", durations(segs, advise))]
+    return [
+        Timing.of("action advice, cold (MLN caches empty)", cold),
+        Timing.of("action advice, cached", durations(segs, advise)),
+    ]
 
 
-def action_query_costs(advisor: Advisor, segs: Sequence[tuple[dict, SegmentSummary]],
-                       naive_limit: int) -> list[Timing]:
+def action_query_costs(
+    advisor: Advisor, segs: Sequence[tuple[dict, SegmentSummary]], naive_limit: int
+) -> list[Timing]:
     """One action query per segment: the adapter cold and cached, and naive pracmln on the
     first ``naive_limit`` segments (it takes seconds a query)."""
     engine = advisor.action_engine
@@ -61,15 +66,19 @@ def action_query_costs(advisor: Advisor, segs: Sequence[tuple[dict, SegmentSumma
     cold = durations(evidence, adapter, before=engine.cache_clear)
     durations(evidence, adapter)
     cached = durations(evidence, adapter)
-    naive = durations(evidence[:naive_limit],
-                   lambda item: engine.naive_infer(item[0], ["action"], item[1]))
-    return [Timing.of("action query, adapter cold", cold),
-            Timing.of("action query, adapter cached", cached),
-            Timing.of("action query, naive pracmln (MLNQuery, MC-SAT)", naive)]
+    naive = durations(
+        evidence[:naive_limit], lambda item: engine.naive_infer(item[0], ["action"], item[1])
+    )
+    return [
+        Timing.of("action query, adapter cold", cold),
+        Timing.of("action query, adapter cached", cached),
+        Timing.of("action query, naive pracmln (MLNQuery, MC-SAT)", naive),
+    ]
 
 
-def _learn_into(texts: dict[bool, str], name: str, dbs: list[list[str]], domains: dict,
-                naive: bool) -> None:
+def _learn_into(
+    texts: dict[bool, str], name: str, dbs: list[list[str]], domains: dict, naive: bool
+) -> None:
     texts[naive] = mln_training.learn_network(name, dbs, domains, naive=naive)
 
 
@@ -84,8 +93,9 @@ class LearningCost:
     same_weights: bool
 
 
-def learning_costs(ontology: OntologyKB, demos: Sequence[Demonstration], n_demos: int,
-                   rounds: int) -> list[LearningCost]:
+def learning_costs(
+    ontology: OntologyKB, demos: Sequence[Demonstration], n_demos: int, rounds: int
+) -> list[LearningCost]:
     """Learning each network from the training databases of the first ``n_demos`` labelled
     demonstrations with relations, ``rounds`` times each way."""
     labelled = [d for d in demos if d.segments and d.relations][:n_demos]
@@ -94,10 +104,10 @@ def learning_costs(ontology: OntologyKB, demos: Sequence[Demonstration], n_demos
     for name, dbs in (("action", data.action), ("affordance", data.affordance)):
         texts: dict[bool, str] = {}
         learn = partial(_learn_into, texts, name, dbs, data.domains[name])
-        adapter, naive = (Timing.of(f"learn {name} network, {how}",
-                                    durations([flag] * rounds, learn))
-                          for flag, how in ((False, "adapter"),
-                                            (True, "naive pracmln (MLN.learn)")))
+        adapter, naive = (
+            Timing.of(f"learn {name} network, {how}", durations([flag] * rounds, learn))
+            for flag, how in ((False, "adapter"), (True, "naive pracmln (MLN.learn)"))
+        )
         # The first line names the method and counts databases; the weights follow it.
         same = texts[False].split("\n", 1)[1] == texts[True].split("\n", 1)[1]
         costs.append(LearningCost(name, len(dbs), adapter, naive, same))

@@ -29,9 +29,13 @@ LEVEL_PART = {"symbolic": "segments", "qualitative": "relations"}
 def bodies(demos: Sequence[Demonstration], level: str) -> list[bytes]:
     """One ``/recognize`` body per demonstration that carries what ``level`` needs."""
     part = LEVEL_PART[level]
-    return [json.dumps({"demonstration": d.model_dump(mode="json", exclude_none=True),
-                        "level": level}).encode()
-            for d in demos if getattr(d, part)]
+    return [
+        json.dumps(
+            {"demonstration": d.model_dump(mode="json", exclude_none=True), "level": level}
+        ).encode()
+        for d in demos
+        if getattr(d, part)
+    ]
 
 
 def _timed(name: str, call: Callable, items: Sequence, rounds: int, warm_up: bool) -> Timing:
@@ -40,21 +44,31 @@ def _timed(name: str, call: Callable, items: Sequence, rounds: int, warm_up: boo
     return Timing.of(name, durations(items, call, rounds))
 
 
-def in_process(backend: Backend, level: str, payloads: Sequence[bytes], rounds: int,
-               state: str, warm_up: bool) -> Timing:
+def in_process(
+    backend: Backend, level: str, payloads: Sequence[bytes], rounds: int, state: str, warm_up: bool
+) -> Timing:
     """``RecognitionService.recognize`` on validated requests (what the route handler
     calls)."""
     requests = [schemas.RecognizeRequest.model_validate_json(p) for p in payloads]
-    return _timed(f"in-process {level} ({state})", backend.recognition.recognize, requests,
-                  rounds, warm_up)
+    return _timed(
+        f"in-process {level} ({state})", backend.recognition.recognize, requests, rounds, warm_up
+    )
 
 
-def over_http(server: LocalServer, level: str, payloads: Sequence[bytes], rounds: int,
-              state: str, warm_up: bool) -> Timing:
+def over_http(
+    server: LocalServer,
+    level: str,
+    payloads: Sequence[bytes],
+    rounds: int,
+    state: str,
+    warm_up: bool,
+) -> Timing:
     """POST /recognize on one keep-alive connection; every answer must be 200."""
+
     def post(body: bytes) -> None:
-        r = server.http.post("/recognize", content=body,
-                             headers={"content-type": "application/json"})
+        r = server.http.post(
+            "/recognize", content=body, headers={"content-type": "application/json"}
+        )
         if r.status_code != 200:
             raise RuntimeError(f"/recognize answered {r.status_code}: {r.text[:300]}")
 
@@ -75,14 +89,23 @@ class Throughput:
 
     def rows(self) -> list[str]:
         rss = ", ".join(f"{k} {v:.0f} MB" for k, v in self.peak_rss_mb.items())
-        return [f"throughput, {self.workers} workers x {self.clients} clients, "
-                f"{self.seconds:.0f} s: {self.requests_per_s:.1f} requests/s, "
-                f"{self.requests} requests, {self.errors} errors",
-                self.latency.row(), f"peak RSS: {rss}"]
+        return [
+            f"throughput, {self.workers} workers x {self.clients} clients, "
+            f"{self.seconds:.0f} s: {self.requests_per_s:.1f} requests/s, "
+            f"{self.requests} requests, {self.errors} errors",
+            self.latency.row(),
+            f"peak RSS: {rss}",
+        ]
 
 
-def throughput(server: LocalServer, workers: int, payloads: Sequence[bytes], clients: int,
-               seconds: float, max_requests: int = 100_000) -> Throughput:
+def throughput(
+    server: LocalServer,
+    workers: int,
+    payloads: Sequence[bytes],
+    clients: int,
+    seconds: float,
+    max_requests: int = 100_000,
+) -> Throughput:
     """``clients`` threads posting the payloads round-robin for ``seconds`` (or until
     ``max_requests``), after a warm-up that fills every worker's caches."""
     stop = threading.Event()
@@ -98,8 +121,11 @@ def throughput(server: LocalServer, workers: int, payloads: Sequence[bytes], cli
                 i += 1
                 began = time.perf_counter()
                 try:
-                    status = str(http.post("/recognize", content=body, headers={
-                        "content-type": "application/json"}).status_code)
+                    status = str(
+                        http.post(
+                            "/recognize", content=body, headers={"content-type": "application/json"}
+                        ).status_code
+                    )
                 except httpx.HTTPError as exc:
                     status = type(exc).__name__
                 spent = time.perf_counter() - began
@@ -112,8 +138,7 @@ def throughput(server: LocalServer, workers: int, payloads: Sequence[bytes], cli
 
     def run(n: int, duration: float, record: bool) -> float:
         deadline = time.monotonic() + duration
-        threads = [threading.Thread(target=client, args=(k, deadline, record))
-                   for k in range(n)]
+        threads = [threading.Thread(target=client, args=(k, deadline, record)) for k in range(n)]
         began = time.perf_counter()
         for t in threads:
             t.start()
@@ -123,23 +148,40 @@ def throughput(server: LocalServer, workers: int, payloads: Sequence[bytes], cli
 
     _warm_up(server, payloads, workers)
     elapsed = run(clients, seconds, record=True)
-    rss = {f"worker {k + 1}": v / 1e6
-           for k, v in enumerate(server.peak_rss_bytes().values())}
+    rss = {f"worker {k + 1}": v / 1e6 for k, v in enumerate(server.peak_rss_bytes().values())}
     errors = sum(n for code, n in statuses.items() if code != "200")
-    return Throughput(workers, clients, elapsed, len(latencies), errors,
-                      len(latencies) / elapsed, Timing.of("latency under load", latencies),
-                      rss, dict(statuses))
+    return Throughput(
+        workers,
+        clients,
+        elapsed,
+        len(latencies),
+        errors,
+        len(latencies) / elapsed,
+        Timing.of("latency under load", latencies),
+        rss,
+        dict(statuses),
+    )
 
 
-def _warm_up(server: LocalServer, payloads: Sequence[bytes], workers: int,
-             fast_s: float = 0.5, limit_s: float = 300.0) -> None:
+def _warm_up(
+    server: LocalServer,
+    payloads: Sequence[bytes],
+    workers: int,
+    fast_s: float = 0.5,
+    limit_s: float = 300.0,
+) -> None:
     """Rounds of every payload from ``2 * workers`` concurrent clients, each request on a new
     connection (so every worker gets its share), until ``2 * workers`` rounds in a row need
     no MLN inference (no request slower than ``fast_s``), or ``limit_s`` passes."""
+
     def post(body: bytes) -> float:
         began = time.perf_counter()
-        httpx.post(server.url + "/recognize", content=body, timeout=120,
-                   headers={"content-type": "application/json"})
+        httpx.post(
+            server.url + "/recognize",
+            content=body,
+            timeout=120,
+            headers={"content-type": "application/json"},
+        )
         return time.perf_counter() - began
 
     deadline = time.monotonic() + limit_s
@@ -150,9 +192,11 @@ def _warm_up(server: LocalServer, payloads: Sequence[bytes], workers: int,
             quiet_rounds = quiet_rounds + 1 if slowest < fast_s else 0
 
 
-def start_server(store: Path, log: Path, *, workers: int = 1,
-                 env: dict[str, str] | None = None) -> LocalServer:
-    server = LocalServer(store, log, "--workers", str(workers), levels="symbolic,qualitative",
-                         env=env)
+def start_server(
+    store: Path, log: Path, *, workers: int = 1, env: dict[str, str] | None = None
+) -> LocalServer:
+    server = LocalServer(
+        store, log, "--workers", str(workers), levels="symbolic,qualitative", env=env
+    )
     server.wait_ready()
     return server

@@ -34,8 +34,15 @@ def _status_kib(pid: int, field: str) -> int:
 class LocalServer:
     """One service process tree; ``env`` adds ``AFFIRL_*`` settings to the environment."""
 
-    def __init__(self, store: Path, log: Path, *args: str, levels: str = "symbolic",
-                 env: dict[str, str] | None = None, wrap: Sequence[str] = ()) -> None:
+    def __init__(
+        self,
+        store: Path,
+        log: Path,
+        *args: str,
+        levels: str = "symbolic",
+        env: dict[str, str] | None = None,
+        wrap: Sequence[str] = (),
+    ) -> None:
         """``wrap`` is a command the server runs under (``unshare --pid ...``)."""
         self.port = free_port()
         self.url = f"http://127.0.0.1:{self.port}"
@@ -43,10 +50,26 @@ class LocalServer:
         environ = {**os.environ, "PYTHONWARNINGS": "ignore", **(env or {})}
         with open(log, "ab") as out:
             self.proc = subprocess.Popen(
-                [*wrap, sys.executable, "-m", "service.cli", "serve",
-                 "--port", str(self.port), "--models", str(store), "--default-levels", levels,
-                 "--log-level", "warning", *args],
-                cwd=REPO, env=environ, stdout=out, stderr=subprocess.STDOUT,
+                [
+                    *wrap,
+                    sys.executable,
+                    "-m",
+                    "service.cli",
+                    "serve",
+                    "--port",
+                    str(self.port),
+                    "--models",
+                    str(store),
+                    "--default-levels",
+                    levels,
+                    "--log-level",
+                    "warning",
+                    *args,
+                ],
+                cwd=REPO,
+                env=environ,
+                stdout=out,
+                stderr=subprocess.STDOUT,
                 start_new_session=True,
             )
         self.http = httpx.Client(base_url=self.url, timeout=120)
@@ -72,8 +95,11 @@ class LocalServer:
         """The processes that serve requests: the server itself with one worker, else the
         worker processes uvicorn spawned (not its supervisor or multiprocessing's helpers)."""
         children = Path(f"/proc/{self.proc.pid}/task/{self.proc.pid}/children")
-        workers = [pid for pid in map(int, children.read_text().split())
-                   if b"spawn_main" in Path(f"/proc/{pid}/cmdline").read_bytes()]
+        workers = [
+            pid
+            for pid in map(int, children.read_text().split())
+            if b"spawn_main" in Path(f"/proc/{pid}/cmdline").read_bytes()
+        ]
         return workers or [self.proc.pid]
 
     def rss_bytes(self) -> int:

@@ -26,13 +26,14 @@ class Timing:
         def pick(q: float) -> float:  # nearest rank
             return ordered[min(len(ordered) - 1, max(0, round(q * len(ordered)) - 1))]
 
-        return cls(name, statistics.median(ordered), pick(0.1), pick(0.9), pick(0.99),
-                   len(ordered))
+        return cls(name, statistics.median(ordered), pick(0.1), pick(0.9), pick(0.99), len(ordered))
 
     def row(self) -> str:
         ms = lambda s: f"{1e3 * s:.3f}"  # noqa: E731
-        return (f"{self.name:<72}p50 {ms(self.median_s):>9} ms  p99 {ms(self.p99_s):>9} ms  "
-                f"[p10 {ms(self.p10_s)}, p90 {ms(self.p90_s)}]  n={self.n}")
+        return (
+            f"{self.name:<72}p50 {ms(self.median_s):>9} ms  p99 {ms(self.p99_s):>9} ms  "
+            f"[p10 {ms(self.p10_s)}, p90 {ms(self.p90_s)}]  n={self.n}"
+        )
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -43,8 +44,9 @@ def ratio(slow: Timing, fast: Timing) -> float:
     return slow.median_s / fast.median_s if fast.median_s else float("inf")
 
 
-def durations(items: Sequence, call: Callable, rounds: int = 1,
-              before: Callable[[], None] | None = None) -> list[float]:
+def durations(
+    items: Sequence, call: Callable, rounds: int = 1, before: Callable[[], None] | None = None
+) -> list[float]:
     """Seconds of ``call(item)`` for every item, ``rounds`` times; ``before`` runs untimed
     ahead of each call (e.g. to empty a cache)."""
     samples = []

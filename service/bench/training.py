@@ -27,20 +27,26 @@ class TrainingResult:
     n: int
 
     def row(self) -> str:
-        return (f"{self.training.row()}\n{'':<72}leave-one-out accuracy "
-                f"{self.correct}/{self.n} = {100 * self.correct / self.n:.1f}%")
+        return (
+            f"{self.training.row()}\n{'':<72}leave-one-out accuracy "
+            f"{self.correct}/{self.n} = {100 * self.correct / self.n:.1f}%"
+        )
 
 
-def _loo_correct(make: Callable[[], Any], trajectories: Sequence[SymbolicTrajectory],
-                 intents: Sequence[str]) -> int:
+def _loo_correct(
+    make: Callable[[], Any], trajectories: Sequence[SymbolicTrajectory], intents: Sequence[str]
+) -> int:
     """Leave-one-demonstration-out. A held-out demonstration only ever trained its own
     intent's weights (each intent is learned from its own demonstrations alone), so a fold
     re-learns that intent and keeps the other intents' weights of the full fit."""
     full = make().fit(trajectories, intents)
     correct = 0
     for k, (held_out, intent) in enumerate(zip(trajectories, intents, strict=True)):
-        rest = [t for j, (t, i) in enumerate(zip(trajectories, intents, strict=True))
-                if i == intent and j != k]
+        rest = [
+            t
+            for j, (t, i) in enumerate(zip(trajectories, intents, strict=True))
+            if i == intent and j != k
+        ]
         fold = copy.copy(full)
         fold.weights_ = dict(full.weights_)
         if rest:
@@ -51,12 +57,14 @@ def _loo_correct(make: Callable[[], Any], trajectories: Sequence[SymbolicTraject
     return correct
 
 
-def compare(demos: Sequence[Demonstration], repeats: int = 3,
-            progress: Callable[[str], None] = print) -> list[TrainingResult]:
+def compare(
+    demos: Sequence[Demonstration], repeats: int = 3, progress: Callable[[str], None] = print
+) -> list[TrainingResult]:
     labelled = [d for d in demos if d.segments and d.intent]
     scae = SCAE()
-    trajectories = [scae.trajectory(d.model_copy(update={"intent": None}), "symbolic")
-                    for d in labelled]
+    trajectories = [
+        scae.trajectory(d.model_copy(update={"intent": None}), "symbolic") for d in labelled
+    ]
     intents = [d.labelled_intent for d in labelled]
     learners: list[tuple[str, Callable[[], Any], int]] = [
         ("MLIRL (this system)", lambda: IntentRecognizer(method="likelihood"), repeats),
@@ -72,7 +80,12 @@ def compare(demos: Sequence[Demonstration], repeats: int = 3,
             samples.append(time.perf_counter() - began)
         progress(f"leave-one-out accuracy of {name} ...")
         correct = _loo_correct(make, trajectories, intents)
-        results.append(TrainingResult(name, Timing.of(f"train all {len(set(intents))} intents, "
-                                                      f"{name}", samples),
-                                      correct, len(labelled)))
+        results.append(
+            TrainingResult(
+                name,
+                Timing.of(f"train all {len(set(intents))} intents, {name}", samples),
+                correct,
+                len(labelled),
+            )
+        )
     return results

@@ -217,8 +217,10 @@ def _read_json_demo(path: Path, issues: _Issues) -> tuple[Demonstration, str] | 
 def repair_issues(path: Path, text: str, demo: Demonstration) -> list[LoadIssue]:
     """What validating the JSON ``text`` of ``path`` repaired in ``demo``
     (``Demonstration.repairs``), each at the line of the field it changed."""
-    return [LoadIssue(Path(path), _line_of(text, _value_offset(text, repair.loc)), str(repair))
-            for repair in demo.repairs]
+    return [
+        LoadIssue(Path(path), _line_of(text, _value_offset(text, repair.loc)), str(repair))
+        for repair in demo.repairs
+    ]
 
 
 def _schema_faults(exc: ValidationError, text: str) -> Iterator[tuple[int, str]]:
@@ -250,8 +252,11 @@ def _path_in_message(message: str) -> tuple[str | int, ...]:
     pos = head.end()
     while (step := _PATH_STEP.match(message, pos)) is not None:
         index, single, double, attr = step.groups()
-        loc.append(int(index) if index is not None else next(
-            s for s in (single, double, attr) if s is not None))
+        loc.append(
+            int(index)
+            if index is not None
+            else next(s for s in (single, double, attr) if s is not None)
+        )
         pos = step.end()
     return tuple(loc)
 
@@ -334,9 +339,7 @@ class _Video:
     segments: list[tuple[int, Segment]]  # (labeling.txt line, segment)
 
 
-def load_cad120(
-    root: Path, *, strict: bool = False, subject: str | None = None
-) -> LoadReport:
+def load_cad120(root: Path, *, strict: bool = False, subject: str | None = None) -> LoadReport:
     """Load CAD-120 annotations from a ``SubjectN_annotations`` folder or a folder of them.
 
     Per activity folder: ``activityLabel.txt`` gives each video's activity and objects
@@ -359,8 +362,12 @@ def load_cad120(
         subject_dirs = [d for d in subject_dirs if _subject_name(d).lower() == subject.lower()]
     if not subject_dirs:
         wanted = f" for subject {subject!r}" if subject is not None else ""
-        issues.add(root, None, f"no CAD-120 annotation folder{wanted} (expected "
-                               "SubjectN_annotations/<activity>/activityLabel.txt)")
+        issues.add(
+            root,
+            None,
+            f"no CAD-120 annotation folder{wanted} (expected "
+            "SubjectN_annotations/<activity>/activityLabel.txt)",
+        )
     demos: list[Demonstration] = []
     first_seen: dict[str, tuple[Path, int]] = {}
     for sdir in subject_dirs:
@@ -368,9 +375,13 @@ def load_cad120(
         for label_file in sorted(sdir.glob("*/activityLabel.txt")):
             for demo, line in _load_activity(label_file.parent, name, issues):
                 if demo.id in first_seen:
-                    issues.add(label_file, line, f"duplicate video id {demo.id!r} (already "
-                                                 f"loaded from {first_seen[demo.id][0]}); "
-                                                 "skipped")
+                    issues.add(
+                        label_file,
+                        line,
+                        f"duplicate video id {demo.id!r} (already "
+                        f"loaded from {first_seen[demo.id][0]}); "
+                        "skipped",
+                    )
                     continue
                 first_seen[demo.id] = (label_file, line)
                 demos.append(demo)
@@ -393,8 +404,7 @@ def detect_and_load(root: Path, *, strict: bool = False) -> LoadReport:
     return join_reports(annotations, files, strict=strict)
 
 
-def join_reports(annotations: LoadReport, files: LoadReport, *, strict: bool = False
-                 ) -> LoadReport:
+def join_reports(annotations: LoadReport, files: LoadReport, *, strict: bool = False) -> LoadReport:
     """The videos of a CAD-120 annotation root and of demonstration/v1 files, each once.
 
     A video in both is its file's demonstration with what only the annotations have added
@@ -411,15 +421,25 @@ def join_reports(annotations: LoadReport, files: LoadReport, *, strict: bool = F
         labels = labelled.pop(demo.id, None)
         if labels is not None:
             unknown = (Path(demo.id), None)  # a report built without origins
-            demo = _joined(demo, labels, files.origins.get(demo.id, unknown)[0],
-                           annotations.origins.get(demo.id, unknown), issues)
+            demo = _joined(
+                demo,
+                labels,
+                files.origins.get(demo.id, unknown)[0],
+                annotations.origins.get(demo.id, unknown),
+                issues,
+            )
         demos.append(demo)
     demos += labelled.values()
     return LoadReport(demos, issues.items, f"{CAD120_SOURCE}+{SCHEMA}", origins)
 
 
-def _joined(demo: Demonstration, labels: Demonstration, file: Path,
-            label_origin: tuple[Path, int | None], issues: _Issues) -> Demonstration:
+def _joined(
+    demo: Demonstration,
+    labels: Demonstration,
+    file: Path,
+    label_origin: tuple[Path, int | None],
+    issues: _Issues,
+) -> Demonstration:
     """``demo`` (read from ``file``) with the parts only ``labels``, the same video's
     annotations, have."""
     for name in ("intent", "subject", "objects"):
@@ -427,20 +447,28 @@ def _joined(demo: Demonstration, labels: Demonstration, file: Path,
         if mine is not None and mine != theirs:
             if name == "objects":
                 mine, theirs = ([f"{o.id}:{o.type}" for o in v] for v in (mine, theirs))
-            issues.add(*label_origin, f"video {demo.id}: the annotations' {name} is {theirs}, "
-                                      f"{file} says {mine}; only the file is used")
+            issues.add(
+                *label_origin,
+                f"video {demo.id}: the annotations' {name} is {theirs}, "
+                f"{file} says {mine}; only the file is used",
+            )
             return demo
-    data = dict(demo) | {"intent": demo.intent or labels.intent,
-                         "subject": demo.subject or labels.subject,
-                         "segments": demo.segments or labels.segments}
+    data = dict(demo) | {
+        "intent": demo.intent or labels.intent,
+        "subject": demo.subject or labels.subject,
+        "segments": demo.segments or labels.segments,
+    }
     if demo.frames is None and labels.frames is not None:
         data |= {"frames": labels.frames, "units": labels.units}
     try:
         return Demonstration.model_validate(data)
     except ValidationError as exc:
-        issues.add(*label_origin, f"video {demo.id}: the annotations do not fit {file} "
-                                  f"({exc.errors(include_url=False)[0]['msg']}); only the "
-                                  "file is used")
+        issues.add(
+            *label_origin,
+            f"video {demo.id}: the annotations do not fit {file} "
+            f"({exc.errors(include_url=False)[0]['msg']}); only the "
+            "file is used",
+        )
         return demo
 
 
@@ -449,8 +477,7 @@ def _is_cad120_root(root: Path) -> bool:
         return False
     candidates = [root, *(c for c in root.iterdir() if c.is_dir())]
     return any(
-        c.name.endswith("_annotations") and any(c.glob("*/activityLabel.txt"))
-        for c in candidates
+        c.name.endswith("_annotations") and any(c.glob("*/activityLabel.txt")) for c in candidates
     )
 
 
@@ -458,7 +485,8 @@ def _subject_dirs(root: Path) -> list[Path]:
     if any(root.glob("*/activityLabel.txt")):
         return [root]
     return sorted(
-        c for c in root.iterdir()
+        c
+        for c in root.iterdir()
         if c.is_dir() and c.name.endswith("_annotations") and any(c.glob("*/activityLabel.txt"))
     )
 
@@ -495,8 +523,12 @@ def _load_activity(
         frames = _read_frames(folder, video, issues)
         segments = _checked_segments(folder / "labeling.txt", video, frames, issues)
         if not segments and not frames:
-            issues.add(label_file, video.line, f"video {video.id}: no labelled segments and no "
-                                               "skeleton frames; nothing to load, skipped")
+            issues.add(
+                label_file,
+                video.line,
+                f"video {video.id}: no labelled segments and no "
+                "skeleton frames; nothing to load, skipped",
+            )
             continue
         data = {
             "schema": SCHEMA,
@@ -513,8 +545,11 @@ def _load_activity(
         except ValidationError as exc:
             for err in exc.errors(include_url=False):
                 where = ".".join(str(p) for p in err["loc"])
-                issues.add(label_file, video.line,
-                           f"video {video.id}: {where + ': ' if where else ''}{err['msg']}")
+                issues.add(
+                    label_file,
+                    video.line,
+                    f"video {video.id}: {where + ': ' if where else ''}{err['msg']}",
+                )
 
 
 def _read_activity_labels(path: Path, issues: _Issues) -> dict[str, _Video]:
@@ -529,16 +564,22 @@ def _read_activity_labels(path: Path, issues: _Issues) -> dict[str, _Video]:
         for k, spec in enumerate(parts[3:], start=1):
             index, _, kind = spec.partition(":")
             if index.strip() != str(k) or not kind.strip():
-                issues.add(path, number, f"object field {spec!r} should be '{k}:<type>'; "
-                                         f"video {vid} skipped")
+                issues.add(
+                    path,
+                    number,
+                    f"object field {spec!r} should be '{k}:<type>'; video {vid} skipped",
+                )
                 break
             types.append(kind.strip())
         else:  # every object field was well formed
             if not types:
                 issues.add(path, number, f"video {vid} lists no objects; skipped")
             elif vid in videos:
-                issues.add(path, number, f"video {vid} is listed twice (first at line "
-                                         f"{videos[vid].line}); skipped")
+                issues.add(
+                    path,
+                    number,
+                    f"video {vid} is listed twice (first at line {videos[vid].line}); skipped",
+                )
             else:
                 videos[vid] = _Video(vid, activity, number, types, [])
     return videos
@@ -560,20 +601,31 @@ def _read_labeling(path: Path, videos: dict[str, _Video], issues: _Issues) -> No
         try:
             start, end = int(parts[1]), int(parts[2])
         except ValueError:
-            issues.add(path, number, f"start/end frames {parts[1]!r}, {parts[2]!r} are not "
-                                     "integers; skipped")
+            issues.add(
+                path,
+                number,
+                f"start/end frames {parts[1]!r}, {parts[2]!r} are not integers; skipped",
+            )
             continue
         labels = parts[4:]
         if len(labels) > len(video.object_types):
-            issues.add(path, number, f"{len(labels)} affordance labels for "
-                                     f"{len(video.object_types)} objects; skipped")
+            issues.add(
+                path,
+                number,
+                f"{len(labels)} affordance labels for {len(video.object_types)} objects; skipped",
+            )
             continue
         try:
-            segment = Segment(start=start, end=end, action=parts[3],
-                              affordances={f"o{k}": a for k, a in enumerate(labels, start=1)})
+            segment = Segment(
+                start=start,
+                end=end,
+                action=parts[3],
+                affordances={f"o{k}": a for k, a in enumerate(labels, start=1)},
+            )
         except ValidationError as exc:
-            reasons = "; ".join(e["msg"].removeprefix("Value error, ")
-                                for e in exc.errors(include_url=False))
+            reasons = "; ".join(
+                e["msg"].removeprefix("Value error, ") for e in exc.errors(include_url=False)
+            )
             issues.add(path, number, f"{reasons}; skipped")
             continue
         video.segments.append((number, segment))
@@ -593,19 +645,31 @@ def _checked_segments(
             # same rule and message; len(kept) is the segment's index in the demonstration.
             repair = resolve_boundary(len(kept), kept[-1].end, seg.start, seg.end)
             if repair is None:
-                issues.add(path, number, f"segment {seg.start}-{seg.end} overlaps the previous "
-                                         f"one ({kept[-1].start}-{kept[-1].end}); skipped")
+                issues.add(
+                    path,
+                    number,
+                    f"segment {seg.start}-{seg.end} overlaps the previous "
+                    f"one ({kept[-1].start}-{kept[-1].end}); skipped",
+                )
                 continue
             issues.warn(path, number, f"video {video.id}: {repair}")
             seg = seg.model_copy(update={"start": repair.value})
         if span is not None and (seg.start < span[0] or seg.end > span[1]):
             lo, hi = max(seg.start, span[0]), min(seg.end, span[1])
             if lo > hi:
-                issues.add(path, number, f"segment {seg.start}-{seg.end} is outside the "
-                                         f"skeleton's frames {span[0]}-{span[1]}; skipped")
+                issues.add(
+                    path,
+                    number,
+                    f"segment {seg.start}-{seg.end} is outside the "
+                    f"skeleton's frames {span[0]}-{span[1]}; skipped",
+                )
                 continue
-            issues.add(path, number, f"segment {seg.start}-{seg.end} extends beyond the "
-                                     f"skeleton's frames {span[0]}-{span[1]}; clipped")
+            issues.add(
+                path,
+                number,
+                f"segment {seg.start}-{seg.end} extends beyond the "
+                f"skeleton's frames {span[0]}-{span[1]}; clipped",
+            )
             seg = seg.model_copy(update={"start": lo, "end": hi})
         kept.append(seg)
     return kept
@@ -644,8 +708,11 @@ def _read_skeleton(path: Path, issues: _Issues) -> tuple[list[int], np.ndarray]:
             break
         parts = _fields(line)
         if len(parts) != SKELETON_VALUES:
-            issues.add(path, number, f"expected {SKELETON_VALUES} values, found {len(parts)}; "
-                                     "frame skipped")
+            issues.add(
+                path,
+                number,
+                f"expected {SKELETON_VALUES} values, found {len(parts)}; frame skipped",
+            )
             continue
         try:
             row = [float(p) for p in parts]
@@ -657,18 +724,23 @@ def _read_skeleton(path: Path, issues: _Issues) -> tuple[list[int], np.ndarray]:
             issues.add(path, number, "non-finite value; frame skipped")
             continue
         if not frame.is_integer() or frame < 0:
-            issues.add(path, number, f"frame number {parts[0]!r} is not a non-negative "
-                                     "integer; frame skipped")
+            issues.add(
+                path,
+                number,
+                f"frame number {parts[0]!r} is not a non-negative integer; frame skipped",
+            )
             continue
         if numbers and frame <= numbers[-1]:
-            issues.add(path, number, f"frame {int(frame)} does not follow frame {numbers[-1]}; "
-                                     "skipped")
+            issues.add(
+                path, number, f"frame {int(frame)} does not follow frame {numbers[-1]}; skipped"
+            )
             continue
         numbers.append(int(frame))
         rows.append(row[1:])
     if not ended:
-        issues.add(path, last or None, "no final END line (truncated file?); frames read so far "
-                                       "are kept")
+        issues.add(
+            path, last or None, "no final END line (truncated file?); frames read so far are kept"
+        )
     values = np.array(rows, dtype=float).reshape(len(rows), SKELETON_VALUES - 1)
     return numbers, values
 
@@ -687,8 +759,11 @@ def _read_object_tracks(
             continue
         k = int(match.group(1))
         if not 1 <= k <= len(video.object_types):
-            issues.add(path, None, f"object {k} is not listed for video {video.id} in "
-                                   "activityLabel.txt; ignored")
+            issues.add(
+                path,
+                None,
+                f"object {k} is not listed for video {video.id} in activityLabel.txt; ignored",
+            )
             continue
         tracks[f"o{k}"] = _read_object_track(path, issues)
     return tracks

@@ -29,7 +29,13 @@ from service.data.loaders import KINECT_FX, KINECT_FY, project
 from service.vocabulary import INTENTS, JOINTS
 
 __all__ = [
-    "DURATIONS", "OBJECT_SIZES", "PLACES", "SCRIPTS", "TRANSFORM_PLACEHOLDER", "Script", "Step",
+    "DURATIONS",
+    "OBJECT_SIZES",
+    "PLACES",
+    "SCRIPTS",
+    "TRANSFORM_PLACEHOLDER",
+    "Script",
+    "Step",
     "generate",
 ]
 
@@ -74,8 +80,13 @@ class Script:
 # Table places: (lateral offset toward the acting hand's side, forward distance from the body)
 # in mm. They mirror for a left-handed subject so the acting hand always has the objects at hand.
 PLACES: dict[str, tuple[float, float]] = {
-    "R": (300.0, 460.0), "C": (50.0, 500.0), "L": (-190.0, 470.0),
-    "RF": (400.0, 680.0), "CF": (140.0, 700.0), "LF": (-130.0, 690.0), "MW": (380.0, 760.0),
+    "R": (300.0, 460.0),
+    "C": (50.0, 500.0),
+    "L": (-190.0, 470.0),
+    "RF": (400.0, 680.0),
+    "CF": (140.0, 700.0),
+    "LF": (-130.0, 690.0),
+    "MW": (380.0, 760.0),
 }
 
 SCRIPTS: dict[str, Script] = {
@@ -242,16 +253,29 @@ SCRIPTS: dict[str, Script] = {
 
 # Frames per sub-activity (at 30 fps), before the subject's speed factor.
 DURATIONS: dict[str, tuple[int, int]] = {
-    "null": (25, 45), "reaching": (25, 45), "moving": (30, 60), "placing": (25, 45),
-    "opening": (40, 70), "closing": (35, 60), "pouring": (45, 80), "eating": (45, 80),
-    "drinking": (40, 80), "scrubbing": (60, 80),
+    "null": (25, 45),
+    "reaching": (25, 45),
+    "moving": (30, 60),
+    "placing": (25, 45),
+    "opening": (40, 70),
+    "closing": (35, 60),
+    "pouring": (45, 80),
+    "eating": (45, 80),
+    "drinking": (40, 80),
+    "scrubbing": (60, 80),
 }
 
 # Object extents (width across the image, height, depth) in mm.
 OBJECT_SIZES: dict[str, tuple[float, float, float]] = {
-    "bowl": (160, 70, 160), "box": (180, 160, 70), "book": (230, 35, 160),
-    "cloth": (220, 15, 180), "cup": (80, 100, 80), "medcinebox": (90, 60, 50),
-    "microwave": (480, 290, 360), "milk": (90, 230, 90), "plate": (240, 25, 240),
+    "bowl": (160, 70, 160),
+    "box": (180, 160, 70),
+    "book": (230, 35, 160),
+    "cloth": (220, 15, 180),
+    "cup": (80, 100, 80),
+    "medcinebox": (90, 60, 50),
+    "microwave": (480, 290, 360),
+    "milk": (90, 230, 90),
+    "plate": (240, 25, 240),
     "remote": (190, 25, 55),
 }
 _TOP_GRIP = {"book", "cloth", "medcinebox", "plate", "remote"}  # flat things: taken from above
@@ -260,20 +284,34 @@ _DOOR_ANGLE = {"microwave": np.radians(55.0), "medcinebox": np.radians(100.0)}
 # Body templates (person-left lateral, height above the floor, forward toward the camera), mm,
 # for a 1700 mm person. Elbows are placed from shoulders and hands, so they are absent here.
 _STANDING = {
-    "head": (0, 1620, 0), "neck": (0, 1480, 0), "torso": (0, 1200, 0),
-    "left_shoulder": (180, 1440, 0), "right_shoulder": (-180, 1440, 0),
-    "left_hip": (100, 960, 0), "right_hip": (-100, 960, 0),
-    "left_knee": (110, 520, 20), "right_knee": (-110, 520, 20),
-    "left_hand": (270, 1060, 100), "right_hand": (-270, 1060, 100),
-    "left_foot": (120, 80, 60), "right_foot": (-120, 80, 60),
+    "head": (0, 1620, 0),
+    "neck": (0, 1480, 0),
+    "torso": (0, 1200, 0),
+    "left_shoulder": (180, 1440, 0),
+    "right_shoulder": (-180, 1440, 0),
+    "left_hip": (100, 960, 0),
+    "right_hip": (-100, 960, 0),
+    "left_knee": (110, 520, 20),
+    "right_knee": (-110, 520, 20),
+    "left_hand": (270, 1060, 100),
+    "right_hand": (-270, 1060, 100),
+    "left_foot": (120, 80, 60),
+    "right_foot": (-120, 80, 60),
 }
 _SITTING = {
-    "head": (0, 1260, 0), "neck": (0, 1120, 0), "torso": (0, 850, 0),
-    "left_shoulder": (180, 1080, 0), "right_shoulder": (-180, 1080, 0),
-    "left_hip": (110, 480, 0), "right_hip": (-110, 480, 0),
-    "left_knee": (120, 500, 420), "right_knee": (-120, 500, 420),
-    "left_hand": (160, 470, 240), "right_hand": (-160, 470, 240),
-    "left_foot": (120, 80, 460), "right_foot": (-120, 80, 460),
+    "head": (0, 1260, 0),
+    "neck": (0, 1120, 0),
+    "torso": (0, 850, 0),
+    "left_shoulder": (180, 1080, 0),
+    "right_shoulder": (-180, 1080, 0),
+    "left_hip": (110, 480, 0),
+    "right_hip": (-110, 480, 0),
+    "left_knee": (120, 500, 420),
+    "right_knee": (-120, 500, 420),
+    "left_hand": (160, 470, 240),
+    "right_hand": (-160, 470, 240),
+    "left_foot": (120, 80, 460),
+    "right_foot": (-120, 80, 460),
 }
 _TABLE_EDGE = 300.0  # forward distance of the table's near edge from the body
 
@@ -314,8 +352,12 @@ def _draw_subject(name: str, left_handed: bool, rng: np.random.Generator) -> _Su
     camera_height = rng.uniform(1150, 1300)
     root = np.array([rng.uniform(-150, 150), -camera_height, rng.uniform(2750, 3100)])
     return _Subject(
-        name=name, side=1.0 if left_handed else -1.0, scale=rng.uniform(1600, 1850) / 1700,
-        root=root, table_height=rng.uniform(720, 780), speed=rng.uniform(0.85, 1.2),
+        name=name,
+        side=1.0 if left_handed else -1.0,
+        scale=rng.uniform(1600, 1850) / 1700,
+        root=root,
+        table_height=rng.uniform(720, 780),
+        speed=rng.uniform(0.85, 1.2),
         sway=rng.uniform(6, 18),
     )
 
@@ -330,8 +372,9 @@ def _acted_on(k: int | None, action: str) -> int:
 class _Scene:
     """One video: the table, the objects' centres, the acting hand, and what it holds."""
 
-    def __init__(self, subject: _Subject, script: Script, types: list[str],
-                 rng: np.random.Generator) -> None:
+    def __init__(
+        self, subject: _Subject, script: Script, types: list[str], rng: np.random.Generator
+    ) -> None:
         self.subject, self.script, self.rng = subject, script, rng
         self.template = _STANDING if script.posture == "standing" else _SITTING
         self.sizes = np.array([OBJECT_SIZES[t] for t in types])
@@ -393,8 +436,9 @@ class _Scene:
         else:
             # A lid hinged at its back edge: the front lifts and swings back (camera -z).
             radius, across, along = d, [0, 0, -1], [0, 1, 0]
-        return radius * ((1 - np.cos(angle)) * np.array(across, float)
-                         + np.sin(angle) * np.array(along, float))
+        return radius * (
+            (1 - np.cos(angle)) * np.array(across, float) + np.sin(angle) * np.array(along, float)
+        )
 
     def goal_centre(self, k: int, goal: str) -> np.ndarray:
         """Where object k's centre goes for a goal (see :class:`Step`)."""
@@ -479,8 +523,13 @@ class _Scene:
             contact = self.goal_centre(k, step.goal)
             centre = self.centres[k] + (contact - self.centres[k]) * progress
             cycles = self.rng.uniform(3, 5)
-            rub = np.hstack([0.25 * self.sizes[j, 0] * np.sin(2 * np.pi * cycles * tau),
-                             20 * np.sin(4 * np.pi * cycles * tau), np.zeros_like(tau)])
+            rub = np.hstack(
+                [
+                    0.25 * self.sizes[j, 0] * np.sin(2 * np.pi * cycles * tau),
+                    20 * np.sin(4 * np.pi * cycles * tau),
+                    np.zeros_like(tau),
+                ]
+            )
             hand = centre + self.grip + rub * progress * bump
         elif action == "null" and self.held is None:
             hand = start + (self.rest - start) * s
@@ -506,8 +555,10 @@ class _Scene:
 
     def run(self, lengths: list[int]) -> tuple[np.ndarray, np.ndarray]:
         """Joints (T, 15, 3) and object centres (K, T, 3) in the camera frame (mm)."""
-        hands, objects = zip(*(self.segment(step, n) for step, n in
-                               zip(self.script.steps, lengths, strict=True)), strict=True)
+        hands, objects = zip(
+            *(self.segment(step, n) for step, n in zip(self.script.steps, lengths, strict=True)),
+            strict=True,
+        )
         hand = np.concatenate(hands)
         centres = np.concatenate(objects, axis=1)
         return self.body(hand), centres
@@ -518,13 +569,22 @@ class _Scene:
         sub, rng = self.subject, self.rng
         t = np.arange(len(hand))[:, None]
         freq, phase = rng.uniform(0.004, 0.012, size=2), rng.uniform(0, 2 * np.pi, size=2)
-        sway = sub.sway * np.hstack([np.sin(2 * np.pi * freq[0] * t + phase[0]),
-                                     0.2 * np.sin(2 * np.pi * freq[1] * t + phase[1]),
-                                     np.sin(2 * np.pi * freq[1] * t + phase[0])])
+        sway = sub.sway * np.hstack(
+            [
+                np.sin(2 * np.pi * freq[0] * t + phase[0]),
+                0.2 * np.sin(2 * np.pi * freq[1] * t + phase[1]),
+                np.sin(2 * np.pi * freq[1] * t + phase[0]),
+            ]
+        )
         forward = sub.root[2] - hand[:, 2]  # how far in front of the body the hand is
         lean = np.clip(0.45 * (forward - _TABLE_EDGE), 0, 220)[:, None] * np.array([0, 0, -1.0])
-        lean_weight = {"head": 1.0, "neck": 1.0, "left_shoulder": 1.0, "right_shoulder": 1.0,
-                       "torso": 0.5}
+        lean_weight = {
+            "head": 1.0,
+            "neck": 1.0,
+            "left_shoulder": 1.0,
+            "right_shoulder": 1.0,
+            "torso": 0.5,
+        }
         joints = np.empty((len(hand), len(JOINTS), 3))
         for j, name in enumerate(JOINTS):
             if name in self.template:
@@ -535,8 +595,9 @@ class _Scene:
             shoulder = joints[:, JOINTS.index(f"{side}_shoulder")]
             wrist = joints[:, JOINTS.index(f"{side}_hand")]
             outward = 60.0 if side == "left" else -60.0
-            joints[:, JOINTS.index(f"{side}_elbow")] = (
-                (shoulder + wrist) / 2 + np.array([outward, -110.0 * sub.scale, 0.0]))
+            joints[:, JOINTS.index(f"{side}_elbow")] = (shoulder + wrist) / 2 + np.array(
+                [outward, -110.0 * sub.scale, 0.0]
+            )
         return joints + rng.normal(0, 3.0, size=joints.shape)  # sensor noise
 
 
@@ -562,8 +623,9 @@ def _skeleton_text(joints: np.ndarray, confidence: np.ndarray) -> str:
     return "\n".join(lines) + "\nEND\n"
 
 
-def _boxes(centres: np.ndarray, size: tuple[float, float, float],
-           rng: np.random.Generator) -> np.ndarray:
+def _boxes(
+    centres: np.ndarray, size: tuple[float, float, float], rng: np.random.Generator
+) -> np.ndarray:
     """Integer boxes (T, 4: x1, y1, x2, y2) in the 640x480 image for one object's centres."""
     w, h, d = size
     z = centres[:, 2]
@@ -579,13 +641,14 @@ def _video_id(subject_index: int, intent_index: int, video: int) -> str:
     return f"9{subject_index:03d}{intent_index:02d}{video:04d}"
 
 
-def _synthetic_note(seed: int, subjects: Sequence[str], videos_per_intent: int,
-                    left_handed: Sequence[str]) -> str:
+def _synthetic_note(
+    seed: int, subjects: Sequence[str], videos_per_intent: int, left_handed: Sequence[str]
+) -> str:
     return f"""# SYNTHETIC DATA - not CAD-120
 
 Every file under this folder is SYNTHETIC: generated by affordance-irl
-(`service.data.synth.generate`) with seed {seed}, subjects {', '.join(subjects)}
-(left-handed: {', '.join(left_handed) or 'none'}), {videos_per_intent} video(s) per intent.
+(`service.data.synth.generate`) with seed {seed}, subjects {", ".join(subjects)}
+(left-handed: {", ".join(left_handed) or "none"}), {videos_per_intent} video(s) per intent.
 It imitates the CAD-120 file layout so the metric pipeline can be exercised end to end.
 
 **Never mix these files, or results computed from them, with real data or real results.**
@@ -651,15 +714,18 @@ def generate(
     return sorted(written)
 
 
-def _write_video(folder: Path, vid: str, intent: str, subject: _Subject,
-                 rng: np.random.Generator) -> tuple[str, list[str], list[Path]]:
+def _write_video(
+    folder: Path, vid: str, intent: str, subject: _Subject, rng: np.random.Generator
+) -> tuple[str, list[str], list[Path]]:
     """Simulate and write one video; return its activityLabel line, labeling lines, files."""
     script = SCRIPTS[intent]
     types: list[str] = []
     for choices, _ in script.objects:
         types.append(types[0] if script.same_type and types else str(rng.choice(choices)))
-    lengths = [max(10, round(rng.integers(lo, hi + 1) * subject.speed))
-               for lo, hi in (DURATIONS[step.action] for step in script.steps)]
+    lengths = [
+        max(10, round(rng.integers(lo, hi + 1) * subject.speed))
+        for lo, hi in (DURATIONS[step.action] for step in script.steps)
+    ]
     joints, centres = _Scene(subject, script, types, rng).run(lengths)
     confidence = np.ones(joints.shape[:2], dtype=int)
     feet = [JOINTS.index("left_foot"), JOINTS.index("right_foot")]
@@ -671,16 +737,24 @@ def _write_video(folder: Path, vid: str, intent: str, subject: _Subject,
     files[0].write_text(_skeleton_text(joints, confidence))
     for k, kind in enumerate(types, start=1):
         box = _boxes(centres[k - 1], OBJECT_SIZES[kind], rng)
-        text = "".join(f"{i},{k},{x1},{y1},{x2},{y2},{TRANSFORM_PLACEHOLDER}\n"
-                       for i, (x1, y1, x2, y2) in enumerate(box.tolist(), start=1))
+        text = "".join(
+            f"{i},{k},{x1},{y1},{x2},{y2},{TRANSFORM_PLACEHOLDER}\n"
+            for i, (x1, y1, x2, y2) in enumerate(box.tolist(), start=1)
+        )
         files.append(folder / f"{vid}_obj{k}.txt")
         files[-1].write_text(text)
     files.append(folder / f"{vid}_globalTransform.txt")
     files[-1].write_text(_Z_UP)
 
-    label = ",".join([vid, intent, subject.name.lower(),
-                      *(f"{k}:{t}" for k, t in enumerate(types, start=1))]) + ","
+    label = (
+        ",".join(
+            [vid, intent, subject.name.lower(), *(f"{k}:{t}" for k, t in enumerate(types, start=1))]
+        )
+        + ","
+    )
     ends = np.cumsum(lengths)
-    rows = [",".join([vid, str(end - n + 1), str(end), step.action, *step.affordances])
-            for step, n, end in zip(script.steps, lengths, ends.tolist(), strict=True)]
+    rows = [
+        ",".join([vid, str(end - n + 1), str(end), step.action, *step.affordances])
+        for step, n, end in zip(script.steps, lengths, ends.tolist(), strict=True)
+    ]
     return label, rows, files

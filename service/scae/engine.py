@@ -34,8 +34,12 @@ class Advice(Protocol):
 
     def state_advice(self, unit: str) -> StateAdvice: ...
 
-    def action_advice(self, objects: Mapping[str, str], summary: SegmentSummary,
-                      previous_action: str | None = None) -> ActionAdvice: ...
+    def action_advice(
+        self,
+        objects: Mapping[str, str],
+        summary: SegmentSummary,
+        previous_action: str | None = None,
+    ) -> ActionAdvice: ...
 
     def object_class(self, object_type: str) -> str: ...
 
@@ -83,15 +87,18 @@ class SCAE:
         """The symbolic states (frame spans) of a relation stream."""
         return segment_spans(self._handled(demo, relations), self.min_duration)
 
-    def states(self, demo: Demonstration, relations: list[RelationFrame]
-               ) -> tuple[dict[str, str], list[SegmentSummary]]:
+    def states(
+        self, demo: Demonstration, relations: list[RelationFrame]
+    ) -> tuple[dict[str, str], list[SegmentSummary]]:
         """The objects the activity handles (id -> type) and the summaries of the symbolic
         states over them, as recognition asks the Advisor about them."""
         objects, _, summaries = self.windows(demo, relations)
         return objects, [s for s in summaries if s is not None]
 
     def windows(
-        self, demo: Demonstration, relations: list[RelationFrame],
+        self,
+        demo: Demonstration,
+        relations: list[RelationFrame],
         spans: list[tuple[int, int]] | None = None,
     ) -> tuple[dict[str, str], list[tuple[int, int]], list[SegmentSummary | None]]:
         """How windows of frames become summaries, for every caller (recognition, learning
@@ -125,15 +132,28 @@ class SCAE:
                 SymbolicStep(s.start, s.end, s.action, dict(s.affordances), "label")
                 for s in demo.segments
             )
-            return SymbolicTrajectory(demo.id, level, demo.object_types, steps, demo.intent,
-                                      classes=self._classes(demo.object_types))
+            return SymbolicTrajectory(
+                demo.id,
+                level,
+                demo.object_types,
+                steps,
+                demo.intent,
+                classes=self._classes(demo.object_types),
+            )
         relations = self.relations(demo, level)
         if self.advisor is None:
             raise LevelUnavailable("below the symbolic level SCAE needs an Advisor")
         objects, summaries = self.states(demo, relations)
         untouched = tuple(o for o in demo.object_ids if o not in objects)
-        return SymbolicTrajectory(demo.id, level, objects, self._infer_steps(objects, summaries),
-                                  demo.intent, untouched, self._classes(objects))
+        return SymbolicTrajectory(
+            demo.id,
+            level,
+            objects,
+            self._infer_steps(objects, summaries),
+            demo.intent,
+            untouched,
+            self._classes(objects),
+        )
 
     def _classes(self, objects: dict[str, str]) -> dict[str, str]:
         """Each object's O-PrO class, from the Advisor (none without one)."""
@@ -151,8 +171,14 @@ class SCAE:
             advice = self.advisor.action_advice(objects, summary, previous)
             steps.append(
                 SymbolicStep(
-                    summary.start, summary.end, advice.action, advice.activated(),
-                    "inference", summary, advice.action_marginals, advice.affordance_marginals,
+                    summary.start,
+                    summary.end,
+                    advice.action,
+                    advice.activated(),
+                    "inference",
+                    summary,
+                    advice.action_marginals,
+                    advice.affordance_marginals,
                 )
             )
             previous = advice.action

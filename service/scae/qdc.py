@@ -52,8 +52,9 @@ def abstract_frames(
         return [RelationFrame(frame=f.frame, pairs={}) for f in frames]
     entities = list(dict.fromkeys([e for p in pairs for e in p]))
     index = {e: i for i, e in enumerate(entities)}
-    dim = max((len(p) for f in frames for p in (*f.joints.values(), *f.objects.values())),
-              default=3)
+    dim = max(
+        (len(p) for f in frames for p in (*f.joints.values(), *f.objects.values())), default=3
+    )
     positions = np.full((len(frames), len(entities), dim), np.nan)
     for t, frame in enumerate(frames):
         for name, point in (*frame.joints.items(), *frame.objects.items()):

@@ -44,9 +44,11 @@ class RelationTracks:
         rank = {label: i for i, label in enumerate(QDC)}
         pairs = tuple(combinations(objects, 2))
         n, m = len(relations), len(objects)
-        tracks = {"hand": np.full((n, m), FAR, dtype=np.int8),
-                  "head": np.full((n, m), FAR, dtype=np.int8),
-                  "between": np.full((n, len(pairs)), FAR, dtype=np.int8)}
+        tracks = {
+            "hand": np.full((n, m), FAR, dtype=np.int8),
+            "head": np.full((n, m), FAR, dtype=np.int8),
+            "between": np.full((n, len(pairs)), FAR, dtype=np.int8),
+        }
         column = {o: i for i, o in enumerate(objects)}
         pair_column = {frozenset(pair): k for k, pair in enumerate(pairs)}
 
@@ -62,7 +64,8 @@ class RelationTracks:
         # (the nearer of the two hands wins, hence minimum).
         targets: dict[str, tuple[str, int] | None] = {}
         cells: dict[str, tuple[list[int], list[int], list[int]]] = {
-            name: ([], [], []) for name in tracks}
+            name: ([], [], []) for name in tracks
+        }
         for t, rel in enumerate(relations):
             for key, label in rel.pairs.items():
                 if key not in targets:
@@ -90,26 +93,45 @@ class RelationTracks:
         not part of the activity: left in, its relations would cut states and add its evidence
         to every action query (one far from everything changed most inferred actions of the
         sample's videos)."""
+
         def held(touching: np.ndarray) -> bool:
             return _longest_run(touching) >= min_duration
 
-        taken = {o for o, column in zip(self.objects, (self.hand == TOUCH).T, strict=True)
-                 if held(column)}
-        keep = taken | {o for k, pair in enumerate(self.pairs) if set(pair) & taken
-                        and held(self.between[:, k] == TOUCH) for o in pair}
+        taken = {
+            o
+            for o, column in zip(self.objects, (self.hand == TOUCH).T, strict=True)
+            if held(column)
+        }
+        keep = taken | {
+            o
+            for k, pair in enumerate(self.pairs)
+            if set(pair) & taken and held(self.between[:, k] == TOUCH)
+            for o in pair
+        }
         if not taken or len(keep) == len(self.objects):
             return self
         kept = [i for i, o in enumerate(self.objects) if o in keep]
         columns = [k for k, (a, b) in enumerate(self.pairs) if a in keep and b in keep]
-        return RelationTracks(self.frames, tuple(self.objects[i] for i in kept),
-                              tuple(self.pairs[k] for k in columns), self.hand[:, kept],
-                              self.head[:, kept], self.between[:, columns])
+        return RelationTracks(
+            self.frames,
+            tuple(self.objects[i] for i in kept),
+            tuple(self.pairs[k] for k in columns),
+            self.hand[:, kept],
+            self.head[:, kept],
+            self.between[:, columns],
+        )
 
     def window(self, start: int, end: int) -> RelationTracks:
         """The frames in [start, end] (frame numbers, inclusive)."""
         keep = (self.frames >= start) & (self.frames <= end)
-        return RelationTracks(self.frames[keep], self.objects, self.pairs, self.hand[keep],
-                              self.head[keep], self.between[keep])
+        return RelationTracks(
+            self.frames[keep],
+            self.objects,
+            self.pairs,
+            self.hand[keep],
+            self.head[keep],
+            self.between[keep],
+        )
 
 
 def summarise(tracks: RelationTracks, lead: int = 0) -> SegmentSummary:
@@ -125,8 +147,11 @@ def summarise(tracks: RelationTracks, lead: int = 0) -> SegmentSummary:
     for i, obj in enumerate(tracks.objects):
         hand = tracks.hand[:, i]
         involved = [k for k, pair in enumerate(tracks.pairs) if obj in pair]
-        touching = (tracks.between[:, involved] == TOUCH).any(axis=1) if involved else \
-            np.zeros(len(hand), dtype=bool)
+        touching = (
+            (tracks.between[:, involved] == TOUCH).any(axis=1)
+            if involved
+            else np.zeros(len(hand), dtype=bool)
+        )
         own = slice(lead, None)
         objects[obj] = ObjectSummary(
             hand_nearest=QDC[int(hand[own].min())],
@@ -159,10 +184,16 @@ def span_summaries(
         first = int(np.argmax(inside))
         lead = min(entry_frames, first)
         keep = np.zeros_like(inside)
-        keep[first - lead:] = True
+        keep[first - lead :] = True
         keep &= tracks.frames <= end
-        window = RelationTracks(tracks.frames[keep], tracks.objects, tracks.pairs,
-                                tracks.hand[keep], tracks.head[keep], tracks.between[keep])
+        window = RelationTracks(
+            tracks.frames[keep],
+            tracks.objects,
+            tracks.pairs,
+            tracks.hand[keep],
+            tracks.head[keep],
+            tracks.between[keep],
+        )
         out.append(summarise(window, lead))
     return out
 
@@ -209,5 +240,6 @@ def _suppress_short_runs(column: np.ndarray, min_duration: int) -> None:
     ends = np.concatenate([bounds, [n]])
     for k, (s, e) in enumerate(zip(starts, ends, strict=True)):
         if e - s < min_duration and n > min_duration:
-            column[s:e] = column[s - 1] if s > 0 else column[e] if k + 1 < len(starts) else \
-                column[s]
+            column[s:e] = (
+                column[s - 1] if s > 0 else column[e] if k + 1 < len(starts) else column[s]
+            )

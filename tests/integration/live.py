@@ -20,11 +20,24 @@ __all__ = ["REPO", "LatencyProbe", "Server", "stable", "wait_job"]
 
 
 class Server(LocalServer):
-    def __init__(self, store: Path, log: Path, *args: str, key: str, levels: str = "symbolic",
-                 env: dict[str, str] | None = None, wrap: Sequence[str] = ()) -> None:
-        super().__init__(store, log, *args, levels=levels,
-                         env={"AFFIRL_API_KEY": key, "AFFIRL_RULES_DIR": str(RULES_DIR),
-                              **(env or {})}, wrap=wrap)
+    def __init__(
+        self,
+        store: Path,
+        log: Path,
+        *args: str,
+        key: str,
+        levels: str = "symbolic",
+        env: dict[str, str] | None = None,
+        wrap: Sequence[str] = (),
+    ) -> None:
+        super().__init__(
+            store,
+            log,
+            *args,
+            levels=levels,
+            env={"AFFIRL_API_KEY": key, "AFFIRL_RULES_DIR": str(RULES_DIR), **(env or {})},
+            wrap=wrap,
+        )
 
     def wait_ready(self, timeout: float = 120.0) -> dict:
         try:
@@ -81,7 +94,10 @@ class LatencyProbe:
     def __enter__(self) -> LatencyProbe:
         self._proc = subprocess.Popen(
             [sys.executable, "-c", _PROBE, "127.0.0.1", str(self.server.port)],
-            stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            text=True,
+        )
         return self
 
     def __exit__(self, *exc: object) -> None:

@@ -42,18 +42,25 @@ def test_served_document_is_the_committed_one(service: str) -> None:
     served = httpx.get(f"{service}/openapi.json", timeout=30).raise_for_status().json()
     if served != committed:
         paths = sorted(set(served.get("paths", {})) ^ set(committed.get("paths", {})))
-        schemas = sorted(set(served.get("components", {}).get("schemas", {}))
-                         ^ set(committed.get("components", {}).get("schemas", {})))
-        pytest.fail("the served OpenAPI document differs from clients/openapi.json "
-                    f"(paths only in one: {paths}; schemas only in one: {schemas}): {REGENERATE}")
+        schemas = sorted(
+            set(served.get("components", {}).get("schemas", {}))
+            ^ set(committed.get("components", {}).get("schemas", {}))
+        )
+        pytest.fail(
+            "the served OpenAPI document differs from clients/openapi.json "
+            f"(paths only in one: {paths}; schemas only in one: {schemas}): {REGENERATE}"
+        )
 
 
 def test_committed_clients_cover_the_document() -> None:
     """Both generated clients were generated from the committed document (cheap checks)."""
     document = json.loads((CLIENTS / "openapi.json").read_text(encoding="utf-8"))
     operations = [(path, method) for path, ops in document["paths"].items() for method in ops]
-    modules = [p for p in (CLIENTS / "python" / "affordance_irl_client" / "api").rglob("*.py")
-               if p.name != "__init__.py"]
+    modules = [
+        p
+        for p in (CLIENTS / "python" / "affordance_irl_client" / "api").rglob("*.py")
+        if p.name != "__init__.py"
+    ]
     assert len(modules) == len(operations), f"clients/python is stale: {REGENERATE}"
     types = (TS / "src" / "schema.d.ts").read_text(encoding="utf-8")
     missing = [path for path in document["paths"] if f'"{path}": {{' not in types]
@@ -82,8 +89,13 @@ def test_python_client(service: str, monkeypatch: pytest.MonkeyPatch) -> None:
         assert isinstance(ready, Ready) and ready.ready
 
     # The key is for writes; reads accept it too (and need it when AFFIRL_READ_KEY is set).
-    with AuthenticatedClient(base_url=service, token=KEY, prefix="", auth_header_name="X-API-Key",
-                             timeout=httpx.Timeout(120)) as client:
+    with AuthenticatedClient(
+        base_url=service,
+        token=KEY,
+        prefix="",
+        auth_header_name="X-API-Key",
+        timeout=httpx.Timeout(120),
+    ) as client:
         state = state_advice_advice_state_get.sync(client=client)
         assert isinstance(state, StateAdviceResponse), state
         assert state.vocabulary and state.units.additional_properties
@@ -103,8 +115,9 @@ def test_python_client(service: str, monkeypatch: pytest.MonkeyPatch) -> None:
 
         # Problems parse too: an unknown model is a 404 naming the known ones.
         missing = recognize_recognize_post.sync_detailed(
-            client=client, body=RecognizeRequest.from_dict(
-                {"demonstration": document, "model": "no-such-model"}))
+            client=client,
+            body=RecognizeRequest.from_dict({"demonstration": document, "model": "no-such-model"}),
+        )
         assert missing.status_code == 404, missing.content[:500]
         assert isinstance(missing.parsed, ProblemDetails) and missing.parsed.detail
 
@@ -114,16 +127,29 @@ def test_typescript_client(service: str) -> None:
     if node is None:
         pytest.skip("node is not on PATH (Node 20 runs the TypeScript client)")
     if not (TS / "node_modules").is_dir():
-        pytest.skip("clients/typescript/node_modules is missing: run `make install` "
-                    "(npm ci --prefix clients/typescript)")
+        pytest.skip(
+            "clients/typescript/node_modules is missing: run `make install` "
+            "(npm ci --prefix clients/typescript)"
+        )
     # Build src/index.ts into dist/ (what `npm run build` does), then run the live test on it.
-    build = subprocess.run([node, "node_modules/typescript/bin/tsc", "-p", "."], cwd=TS,
-                           capture_output=True, text=True, timeout=120)
+    build = subprocess.run(
+        [node, "node_modules/typescript/bin/tsc", "-p", "."],
+        cwd=TS,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert build.returncode == 0, f"tsc failed:\n{build.stdout}\n{build.stderr}"
     shutil.copy(TS / "src" / "schema.d.ts", TS / "dist" / "schema.d.ts")
     env = {**os.environ, "AFFIRL_URL": service, "AFFIRL_API_KEY": KEY, "AFFIRL_DEMO": str(DEMO)}
-    run = subprocess.run([node, "--test", "test/live.test.mjs"], cwd=TS, env=env,
-                         capture_output=True, text=True, timeout=120)
+    run = subprocess.run(
+        [node, "--test", "test/live.test.mjs"],
+        cwd=TS,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     output = f"{run.stdout}\n{run.stderr}"
     assert run.returncode == 0, f"node --test failed:\n{output}"
     counts = dict(re.findall(r"^# (pass|fail|skipped) (\d+)$", run.stdout, re.MULTILINE))

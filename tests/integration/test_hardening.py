@@ -33,10 +33,16 @@ DEFAULT_MAX_BODY = 10 * MB
 DEFAULT_MAX_FRAMES = 20_000
 
 
-def train(http: httpx.Client, model_id: str, demo_ids: list[str], levels: list[str],
-          replace: bool = False) -> dict:
-    body = {"id": model_id, "levels": levels, "method": "likelihood", "replace": replace,
-            "demonstrations": [DEMOS[i] for i in demo_ids]}
+def train(
+    http: httpx.Client, model_id: str, demo_ids: list[str], levels: list[str], replace: bool = False
+) -> dict:
+    body = {
+        "id": model_id,
+        "levels": levels,
+        "method": "likelihood",
+        "replace": replace,
+        "demonstrations": [DEMOS[i] for i in demo_ids],
+    }
     r = http.post("/models", json=body, headers=HEADERS)
     assert r.status_code == 202, r.text
     return r.json()
@@ -86,41 +92,73 @@ class PeakRSS:
 
 
 def _relations_only(frames: int) -> bytes:
-    demo = {"id": "long", "objects": [{"id": "o1", "type": "cup"}],
-            "relations": [{"frame": i, "pairs": {}} for i in range(1, frames + 1)]}
+    demo = {
+        "id": "long",
+        "objects": [{"id": "o1", "type": "cup"}],
+        "relations": [{"frame": i, "pairs": {}} for i in range(1, frames + 1)],
+    }
     return json.dumps({"demonstration": demo}, separators=(",", ":")).encode()
 
 
 def _nan_coordinates() -> bytes:
     frames = [{"frame": 0, "joints": {"head": [0.0, 1.0, 2.0]}, "objects": {"o1": [1, 2, 3]}}]
-    text = json.dumps({"demonstration": {"id": "nan", "objects": [{"id": "o1", "type": "cup"}],
-                                         "frames": frames}})
+    text = json.dumps(
+        {"demonstration": {"id": "nan", "objects": [{"id": "o1", "type": "cup"}], "frames": frames}}
+    )
     return text.replace("[0.0, 1.0, 2.0]", "[NaN, 1.0, 2.0]").encode()
 
 
 def _chunks(data: bytes, size: int = 1 << 16):
     for start in range(0, len(data), size):
-        yield data[start:start + size]
+        yield data[start : start + size]
 
 
 FIFTY_MB = b'{"demonstration": "' + b"x" * (50 * MB) + b'"}'
 LIMITS = [
     # (name, body, status, text in the detail)
     ("a 50 MB body", FIFTY_MB, 413, f"is {len(FIFTY_MB)} bytes; the limit is {DEFAULT_MAX_BODY}"),
-    ("a 50 MB body streamed without Content-Length", _chunks(FIFTY_MB), 413,
-     "ran over; the limit is"),
-    ("a demonstration with a million frames", _relations_only(1_000_000), 413,
-     f"the limit is {DEFAULT_MAX_BODY} bytes"),
-    ("more frames than the limit, in a body under it", _relations_only(DEFAULT_MAX_FRAMES + 1),
-     413, f"has {DEFAULT_MAX_FRAMES + 1} relations; the limit is {DEFAULT_MAX_FRAMES}"),
-    ("deeply nested JSON", b'{"demonstration": ' + b"[" * 100_000 + b"]" * 100_000 + b"}",
-     422, "nested too deeply"),
-    ("an unknown field", json.dumps({"demonstration": {**DEMOS["0510175411"], "colour": 1}}),
-     422, "body.demonstration.colour: Extra inputs are not permitted"),
-    ("a wrong type", json.dumps({"demonstration": {**DEMOS["0510175411"], "objects": "cup"}}),
-     422, "body.demonstration.objects"),
-    ("NaN in coordinates", _nan_coordinates(), 422,
-     "body.demonstration.frames[0].joints.head[0]: Input should be a finite number"),
+    (
+        "a 50 MB body streamed without Content-Length",
+        _chunks(FIFTY_MB),
+        413,
+        "ran over; the limit is",
+    ),
+    (
+        "a demonstration with a million frames",
+        _relations_only(1_000_000),
+        413,
+        f"the limit is {DEFAULT_MAX_BODY} bytes",
+    ),
+    (
+        "more frames than the limit, in a body under it",
+        _relations_only(DEFAULT_MAX_FRAMES + 1),
+        413,
+        f"has {DEFAULT_MAX_FRAMES + 1} relations; the limit is {DEFAULT_MAX_FRAMES}",
+    ),
+    (
+        "deeply nested JSON",
+        b'{"demonstration": ' + b"[" * 100_000 + b"]" * 100_000 + b"}",
+        422,
+        "nested too deeply",
+    ),
+    (
+        "an unknown field",
+        json.dumps({"demonstration": {**DEMOS["0510175411"], "colour": 1}}),
+        422,
+        "body.demonstration.colour: Extra inputs are not permitted",
+    ),
+    (
+        "a wrong type",
+        json.dumps({"demonstration": {**DEMOS["0510175411"], "objects": "cup"}}),
+        422,
+        "body.demonstration.objects",
+    ),
+    (
+        "NaN in coordinates",
+        _nan_coordinates(),
+        422,
+        "body.demonstration.frames[0].joints.head[0]: Input should be a finite number",
+    ),
 ]
 
 
@@ -129,8 +167,9 @@ def test_limits_answer_their_4xx_in_bounded_memory(served: Server) -> None:
     with PeakRSS(served) as rss:
         for name, body, status, text in LIMITS:
             # A hung or crashed server fails this through the timeout, not a timed assertion.
-            r = served.http.post("/recognize", content=body, timeout=60,
-                                 headers={"content-type": "application/json"})
+            r = served.http.post(
+                "/recognize", content=body, timeout=60, headers={"content-type": "application/json"}
+            )
             assert r.status_code == status, (name, r.text[:500])
             assert r.headers["content-type"].startswith("application/problem+json"), name
             assert text in r.json()["detail"], (name, r.json()["detail"])
@@ -149,10 +188,14 @@ def test_concurrent_requests_while_a_model_trains(served: Server) -> None:
     needs the same Advisor): every answer arrives and equals the one given at rest."""
     demo = DEMOS["1204142055"]
     objects = {o["id"]: o["type"] for o in demo["objects"]}
-    calls = [("/recognize", {"demonstration": DEMOS[d]})
-             for d in ("0510180342", "1204144736", "1204150828", "1204142227")]
-    calls += [("/advice/action", {"objects": objects, "relations": demo["relations"][i:i + 40]})
-              for i in (0, 60, 120, 180)]
+    calls = [
+        ("/recognize", {"demonstration": DEMOS[d]})
+        for d in ("0510180342", "1204144736", "1204150828", "1204142227")
+    ]
+    calls += [
+        ("/advice/action", {"objects": objects, "relations": demo["relations"][i : i + 40]})
+        for i in (0, 60, 120, 180)
+    ]
     url = served.url
 
     def call(item: tuple[str, dict]) -> dict:
@@ -162,8 +205,9 @@ def test_concurrent_requests_while_a_model_trains(served: Server) -> None:
         return stable(r.json())
 
     at_rest = [call(c) for c in calls]
-    job = train(served.http, "under-load", ["0510180218", "0510181236", "1204142055"],
-                ["qualitative"])
+    job = train(
+        served.http, "under-load", ["0510180218", "0510181236", "1204142055"], ["qualitative"]
+    )
     rounds, answered = 0, 0
     with ThreadPoolExecutor(max_workers=8) as pool:
         # Rounds go on while the job runs (at least one; bounded so a stuck job cannot hang).
@@ -199,8 +243,9 @@ def _listed_files(store: Path) -> set[str]:
 
 
 @pytest.mark.parametrize("failpoint", ["store.model-file", "store.manifest"])
-def test_sigkill_while_storing_keeps_the_last_complete_models(tmp_path: Path,
-                                                              failpoint: str) -> None:
+def test_sigkill_while_storing_keeps_the_last_complete_models(
+    tmp_path: Path, failpoint: str
+) -> None:
     store, logs = tmp_path / "store", tmp_path
     first = Server(store, logs / "first.log", key=KEY)
     try:
@@ -214,12 +259,18 @@ def test_sigkill_while_storing_keeps_the_last_complete_models(tmp_path: Path,
 
     # Replace m, and SIGKILL the service half-way through writing the new model file (or the
     # manifest that would list it).
-    crashing = Server(store, logs / "crashing.log", key=KEY,
-                      env={"AFFIRL_FAILPOINT": f"{failpoint}:300"})
+    crashing = Server(
+        store, logs / "crashing.log", key=KEY, env={"AFFIRL_FAILPOINT": f"{failpoint}:300"}
+    )
     try:
         crashing.wait_ready()
-        job = train(crashing.http, "m", ["0510180342", "1204142227", "1204144736"],
-                    ["symbolic"], replace=True)
+        job = train(
+            crashing.http,
+            "m",
+            ["0510180342", "1204142227", "1204144736"],
+            ["symbolic"],
+            replace=True,
+        )
         deadline = time.monotonic() + 120
         while f"failpoint {failpoint}" not in crashing.tail():
             assert time.monotonic() < deadline and crashing.proc.poll() is None, crashing.tail()
@@ -266,8 +317,7 @@ def test_a_corrupted_model_file_is_refused_alone(tmp_path: Path) -> None:
     not_json = store / manifest["models"]["not-json"]["file"]
     text = not_json.read_bytes()[:500]
     not_json.write_bytes(text)
-    manifest["models"]["not-json"].update(sha256=hashlib.sha256(text).hexdigest(),
-                                          bytes=len(text))
+    manifest["models"]["not-json"].update(sha256=hashlib.sha256(text).hexdigest(), bytes=len(text))
     (store / "manifest.json").write_text(json.dumps(manifest))
 
     server = Server(store, tmp_path / "second.log", key=KEY)
@@ -318,13 +368,13 @@ def test_a_delete_is_refused_while_a_job_will_store_the_model(tmp_path: Path) ->
     store = tmp_path / "store"
     # Every job is held 2 s when it starts running: the first replaces m while the second,
     # which creates m2, waits in the queue behind it.
-    server = Server(store, tmp_path / "serve.log", key=KEY,
-                    env={"AFFIRL_FAILPOINT": "job.start:2"})
+    server = Server(store, tmp_path / "serve.log", key=KEY, env={"AFFIRL_FAILPOINT": "job.start:2"})
     try:
         server.wait_ready()
         trained(server.http, "m", ["0510180342", "1204142227"])
-        running = train(server.http, "m", ["0510180342", "1204142227", "1204144736"],
-                        ["symbolic"], replace=True)
+        running = train(
+            server.http, "m", ["0510180342", "1204142227", "1204144736"], ["symbolic"], replace=True
+        )
         queued = train(server.http, "m2", ["0510180342", "1204142227"], ["symbolic"])
         _started(server.http, running)
         before = server.http.get("/models").json()
@@ -356,16 +406,24 @@ def _pid_namespaces() -> bool:
 UNSHARE = ["unshare", "--pid", "--fork", "--mount-proc"]
 
 
-@pytest.mark.skipif(not _pid_namespaces(),
-                    reason="needs PID namespaces (unshare --pid, as root or in a user namespace)")
+@pytest.mark.skipif(
+    not _pid_namespaces(),
+    reason="needs PID namespaces (unshare --pid, as root or in a user namespace)",
+)
 def test_jobs_of_a_killed_server_are_interrupted_when_it_was_pid_1(tmp_path: Path) -> None:
     """As in the project's Docker image, the server is PID 1 in its PID namespace, and so is
     the one restarted after a SIGKILL: the killed job is reported interrupted all the same."""
     store = tmp_path / "store"
     # The job is held half-way through writing its model file (no default model, whose
     # storing the failpoint would hold too).
-    crashing = Server(store, tmp_path / "crashing.log", key=KEY, wrap=UNSHARE, levels="none",
-                      env={"AFFIRL_FAILPOINT": "store.model-file:300"})
+    crashing = Server(
+        store,
+        tmp_path / "crashing.log",
+        key=KEY,
+        wrap=UNSHARE,
+        levels="none",
+        env={"AFFIRL_FAILPOINT": "store.model-file:300"},
+    )
     try:
         crashing.wait_ready()
         job = train(crashing.http, "a", ["0510180342", "1204142227"], ["symbolic"])
@@ -410,19 +468,22 @@ def test_a_tampered_manifest_touches_nothing_outside_the_store(tmp_path: Path) -
         (store / "manifest.json").write_text(json.dumps(manifest))
 
         refused = {m["id"]: m for m in server.http.get("/models").json()["models"]}
-        served = [recognize(server.http, "1204142227", model=model_id)
-                  for model_id in ("relative", "absolute")]
+        served = [
+            recognize(server.http, "1204142227", model=model_id)
+            for model_id in ("relative", "absolute")
+        ]
 
         assert server.http.delete("/models/relative", headers=HEADERS).status_code == 204
-        trained(server.http, "absolute", ["0510180342", "1204142227", "1204144736"],
-                replace=True)
+        trained(server.http, "absolute", ["0510180342", "1204142227", "1204144736"], replace=True)
         assert canary.read_text() == elsewhere.read_text() == "not the store's"
-        for (model_id, named), r in zip((("relative", "'../canary'"),
-                                         ("absolute", repr(str(elsewhere)))), served,
-                                        strict=True):
+        for (model_id, named), r in zip(
+            (("relative", "'../canary'"), ("absolute", repr(str(elsewhere)))), served, strict=True
+        ):
             assert not refused[model_id]["available"]
-            assert f"names the file {named}, which is not a file of this store" in \
-                refused[model_id]["error"]
+            assert (
+                f"names the file {named}, which is not a file of this store"
+                in refused[model_id]["error"]
+            )
             _problem(r, 404, f"model '{model_id}' is stored but refused")
         assert refused["default"]["available"]
         listed = {m["id"]: m for m in server.http.get("/models").json()["models"]}
@@ -436,14 +497,21 @@ def test_a_tampered_manifest_touches_nothing_outside_the_store(tmp_path: Path) -
 def _metric_demonstration(frames: int = DEFAULT_MAX_FRAMES, objects: int = 10) -> bytes:
     """As large a metric demonstration as the limits allow: 10 objects, 20,000 frames, 8 MB."""
     objs = [{"id": f"o{k}", "type": "cup"} for k in range(objects)]
-    rows = [{"frame": i,
-             "joints": {j: [round(0.1 * (i % 30), 3), 1.0, 2.0]
-                        for j in ("head", "left_hand", "right_hand")},
-             "objects": {f"o{k}": [0.5 + 0.01 * k, 1.0, round(0.1 * (i % 7), 3)]
-                         for k in range(objects)}}
-            for i in range(frames)]
-    return json.dumps({"demonstration": {"id": "large", "objects": objs, "frames": rows}},
-                      separators=(",", ":")).encode()
+    rows = [
+        {
+            "frame": i,
+            "joints": {
+                j: [round(0.1 * (i % 30), 3), 1.0, 2.0] for j in ("head", "left_hand", "right_hand")
+            },
+            "objects": {
+                f"o{k}": [0.5 + 0.01 * k, 1.0, round(0.1 * (i % 7), 3)] for k in range(objects)
+            },
+        }
+        for i in range(frames)
+    ]
+    return json.dumps(
+        {"demonstration": {"id": "large", "objects": objs, "frames": rows}}, separators=(",", ":")
+    ).encode()
 
 
 WORKER_MEMORY = 600e6  # bytes a worker may take (the benchmark's target)
@@ -454,8 +522,9 @@ def test_concurrent_large_requests_stay_in_bounded_memory(tmp_path: Path) -> Non
     one worker turns into about 200 MB while it recognises it) for a few seconds: the worker
     takes what fits, answers the rest 503 with Retry-After at once, stays under 600 MB, and
     answers /health and /ready meanwhile."""
-    server = Server(tmp_path / "store", tmp_path / "serve.log", key=KEY,
-                    levels="symbolic,qualitative")
+    server = Server(
+        tmp_path / "store", tmp_path / "serve.log", key=KEY, levels="symbolic,qualitative"
+    )
     body = _metric_demonstration()
     statuses: list[int] = []
     busy: list[httpx.Response] = []
@@ -463,8 +532,9 @@ def test_concurrent_large_requests_stay_in_bounded_memory(tmp_path: Path) -> Non
     def client(until: float) -> None:
         with httpx.Client(base_url=server.url, timeout=120) as http:
             while time.monotonic() < until:
-                r = http.post("/recognize", content=body,
-                              headers={"content-type": "application/json"})
+                r = http.post(
+                    "/recognize", content=body, headers={"content-type": "application/json"}
+                )
                 statuses.append(r.status_code)
                 if r.status_code == 503:
                     busy.append(r)
@@ -493,18 +563,24 @@ def test_concurrent_large_requests_stay_in_bounded_memory(tmp_path: Path) -> Non
     for path, latencies in probe.latencies.items():
         latencies.sort()
         p90 = latencies[int(0.9 * len(latencies))]
-        print(f"{path}: {len(latencies)} answers under load, p50 "
-              f"{latencies[len(latencies) // 2]:.1f} ms, p90 {p90:.1f} ms, max "
-              f"{latencies[-1]:.1f} ms; peak RSS {max(rss.peak, peak) / 1e6:.0f} MB, "
-              f"{answered} answered, {len(busy)} told to retry")
+        print(
+            f"{path}: {len(latencies)} answers under load, p50 "
+            f"{latencies[len(latencies) // 2]:.1f} ms, p90 {p90:.1f} ms, max "
+            f"{latencies[-1]:.1f} ms; peak RSS {max(rss.peak, peak) / 1e6:.0f} MB, "
+            f"{answered} answered, {len(busy)} told to retry"
+        )
         assert len(latencies) > 50 and p90 < 100, (path, latencies[-20:])
 
 
 def test_slow_clients_are_cut_off(tmp_path: Path) -> None:
     """A client that sends nothing, one that sends its headers a byte at a time and one that
     sends less body than its Content-Length are each answered 408 and disconnected."""
-    server = Server(tmp_path / "store", tmp_path / "serve.log", key=KEY,
-                    env={"AFFIRL_HEADER_TIMEOUT": "1", "AFFIRL_BODY_TIMEOUT": "1"})
+    server = Server(
+        tmp_path / "store",
+        tmp_path / "serve.log",
+        key=KEY,
+        env={"AFFIRL_HEADER_TIMEOUT": "1", "AFFIRL_BODY_TIMEOUT": "1"},
+    )
     try:
         server.wait_ready()
 
@@ -536,7 +612,7 @@ def test_slow_clients_are_cut_off(tmp_path: Path) -> None:
         cases = [  # (name, sent at once, then a byte at a time, the part that was too slow)
             ("silent", b"", b"", "headers"),
             ("headers a byte at a time", b"", headers * 40, "headers"),
-            ("a short body", headers + b"Content-Length: 1000\r\n\r\n{\"demo", b"", "body"),
+            ("a short body", headers + b'Content-Length: 1000\r\n\r\n{"demo', b"", "body"),
         ]
         sockets = [socket.create_connection(("127.0.0.1", server.port)) for _ in cases]
         for sock, (_, at_once, _, _) in zip(sockets, cases, strict=True):
@@ -561,10 +637,12 @@ def test_slow_clients_are_cut_off(tmp_path: Path) -> None:
 def test_form_bodies_are_refused_and_bodies_without_a_type_read_as_json(served: Server) -> None:
     before = served.http.get("/models").json()
     body = json.dumps({"demonstration": DEMOS["1204142227"]}).encode()
-    form = httpx.post(served.url + "/recognize", content=body,
-                      headers={"content-type": "application/x-www-form-urlencoded"})
-    _problem(form, 415, "must be JSON (application/json), not "
-                        "application/x-www-form-urlencoded")
+    form = httpx.post(
+        served.url + "/recognize",
+        content=body,
+        headers={"content-type": "application/x-www-form-urlencoded"},
+    )
+    _problem(form, 415, "must be JSON (application/json), not application/x-www-form-urlencoded")
     untyped = httpx.post(served.url + "/recognize", content=body)
     assert "content-type" not in untyped.request.headers
     assert untyped.status_code == 200, untyped.text[:500]

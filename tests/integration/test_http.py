@@ -29,25 +29,36 @@ MAX_FRAMES = 2000
 
 # One demonstration per intent of the sample that carries labelled segments.
 SYMBOLIC = {
-    "arranging_objects": "0510175554", "picking_objects": "0510175921",
-    "taking_food": "0510180342", "cleaning_objects": "0510181310",
-    "making_cereal": "1204142227", "taking_medicine": "1204143959",
-    "stacking_objects": "1204144736", "unstacking_objects": "1204145630",
+    "arranging_objects": "0510175554",
+    "picking_objects": "0510175921",
+    "taking_food": "0510180342",
+    "cleaning_objects": "0510181310",
+    "making_cereal": "1204142227",
+    "taking_medicine": "1204143959",
+    "stacking_objects": "1204144736",
+    "unstacking_objects": "1204145630",
     "microwaving_food": "1204150828",
 }
 # The qualitative model: one training and one test demonstration (relations) per intent.
 QUALITATIVE_TRAIN = ["0510180218", "0510181236", "1204142055", "0510182019"]
-QUALITATIVE_TEST = {"taking_food": "0510180342", "cleaning_objects": "0510181415",
-                    "making_cereal": "1204142500", "having_meal": "0510182137"}
-
+QUALITATIVE_TEST = {
+    "taking_food": "0510180342",
+    "cleaning_objects": "0510181415",
+    "making_cereal": "1204142500",
+    "having_meal": "0510182137",
+}
 
 
 def qualitative_request() -> dict:
     """The qualitative model's training request: one demonstration per intent, with the
     default features (the observed events and the O-PrO classes among them)."""
-    return {"id": "qual", "levels": ["qualitative"], "method": "likelihood",
-            "demonstrations": [DEMOS[i] for i in QUALITATIVE_TRAIN],
-            "description": "four intents, relations only"}
+    return {
+        "id": "qual",
+        "levels": ["qualitative"],
+        "method": "likelihood",
+        "demonstrations": [DEMOS[i] for i in QUALITATIVE_TRAIN],
+        "description": "four intents, relations only",
+    }
 
 
 def server_at(store: Path, log: Path, *args: str, **kwargs) -> Server:
@@ -117,8 +128,11 @@ def test_recognize_every_intent_at_the_symbolic_level(server) -> None:
 
 def test_curl_style_bare_demonstration(server) -> None:
     path = SAMPLE_DEMOS / f"{SYMBOLIC['making_cereal']}.json"
-    r = httpx.post(server["server"].url + "/recognize?method=likelihood",
-                   content=path.read_bytes(), headers={"content-type": "application/json"})
+    r = httpx.post(
+        server["server"].url + "/recognize?method=likelihood",
+        content=path.read_bytes(),
+        headers={"content-type": "application/json"},
+    )
     assert r.status_code == 200 and r.json()["intent"] == "making_cereal"
 
 
@@ -163,23 +177,33 @@ def test_train_a_qualitative_model_and_recognise_with_it(server, qualitative_mod
     # same and the key object is learned, not read from the order (the cleaning video: a
     # training video lists the microwave before the cloth).
     demo = DEMOS[QUALITATIVE_TEST["cleaning_objects"]]
-    answers = [http.post("/recognize", json={"demonstration": d, "model": "qual",
-                                              "level": "qualitative"}).json()
-               for d in (demo, {**demo, "objects": demo["objects"][::-1]})]
+    answers = [
+        http.post(
+            "/recognize", json={"demonstration": d, "model": "qual", "level": "qualitative"}
+        ).json()
+        for d in (demo, {**demo, "objects": demo["objects"][::-1]})
+    ]
     microwave = next(o["id"] for o in demo["objects"] if o["type"] == "microwave")
     assert answers[0]["key_object"] == answers[1]["key_object"] == microwave
-    assert [r["intent"] for r in answers[1]["ranking"]] == \
-        [r["intent"] for r in answers[0]["ranking"]]
-    assert [r["score"] for r in answers[1]["ranking"]] == \
-        pytest.approx([r["score"] for r in answers[0]["ranking"]])
+    assert [r["intent"] for r in answers[1]["ranking"]] == [
+        r["intent"] for r in answers[0]["ranking"]
+    ]
+    assert [r["score"] for r in answers[1]["ranking"]] == pytest.approx(
+        [r["score"] for r in answers[0]["ranking"]]
+    )
     # Nor does a remote standing by that no hand takes.
     others = ["head", "right_hand", "left_hand", *(o["id"] for o in demo["objects"])]
-    watched = {**demo, "objects": [*demo["objects"], {"id": "o9", "type": "remote"}],
-               "relations": [{"frame": r["frame"],
-                              "pairs": r["pairs"] | {f"{e}|o9": "near" for e in others}}
-                             for r in demo["relations"]]}
-    bystander = http.post("/recognize", json={"demonstration": watched, "model": "qual",
-                                              "level": "qualitative"}).json()
+    watched = {
+        **demo,
+        "objects": [*demo["objects"], {"id": "o9", "type": "remote"}],
+        "relations": [
+            {"frame": r["frame"], "pairs": r["pairs"] | {f"{e}|o9": "near" for e in others}}
+            for r in demo["relations"]
+        ],
+    }
+    bystander = http.post(
+        "/recognize", json={"demonstration": watched, "model": "qual", "level": "qualitative"}
+    ).json()
     assert bystander["trajectory"]["untouched"] == ["o9"]
     assert bystander["trajectory"]["steps"] == answers[0]["trajectory"]["steps"]
     assert bystander["ranking"] == answers[0]["ranking"]
@@ -195,24 +219,40 @@ def test_advice_endpoints(server, qualitative_model) -> None:
     objects = {o["id"]: o["type"] for o in demo["objects"]}
     segment = demo["segments"][2]
     relations = [f for f in demo["relations"] if segment["start"] <= f["frame"] <= segment["end"]]
-    action = http.post("/advice/action", json={"objects": objects, "relations": relations,
-                                               "previous_action": demo["segments"][1]["action"]})
+    action = http.post(
+        "/advice/action",
+        json={
+            "objects": objects,
+            "relations": relations,
+            "previous_action": demo["segments"][1]["action"],
+        },
+    )
     assert action.status_code == 200, action.text
     advice = action.json()
     assert advice["action"] in advice["action_marginals"]
     assert set(advice["affordances"]) == set(objects)
     state = http.get("/advice/state").json()
     assert state["vocabulary"] == ["touch", "near", "medium", "far"] and "px" in state["units"]
-    frames = [{"frame": i, "joints": {"right_hand": [400 - 12 * i, 200, 0], "head": [0, 0, 0]},
-               "objects": {"o1": [50, 200, 0]}} for i in range(40)]
-    segmented = http.post("/advice/state", json={"objects": {"o1": "cup"}, "frames": frames,
-                                                 "units": "px", "min_duration": 5}).json()
+    frames = [
+        {
+            "frame": i,
+            "joints": {"right_hand": [400 - 12 * i, 200, 0], "head": [0, 0, 0]},
+            "objects": {"o1": [50, 200, 0]},
+        }
+        for i in range(40)
+    ]
+    segmented = http.post(
+        "/advice/state",
+        json={"objects": {"o1": "cup"}, "frames": frames, "units": "px", "min_duration": 5},
+    ).json()
     assert len(segmented["relations"]) == 40 and len(segmented["segments"]) >= 2
-    reward = http.post("/advice/reward", json={
-        "demonstrations": [DEMOS[i] for i in ("1204142055", "1204142227")]}).json()
+    reward = http.post(
+        "/advice/reward", json={"demonstrations": [DEMOS[i] for i in ("1204142055", "1204142227")]}
+    ).json()
     assert reward["demonstrations"] == 2 and max(reward["weights"].values()) == 1.0
-    qualitative_reward = http.post("/advice/reward", json={
-        "demonstrations": [DEMOS["0510182019"]], "level": "qualitative"})
+    qualitative_reward = http.post(
+        "/advice/reward", json={"demonstrations": [DEMOS["0510182019"]], "level": "qualitative"}
+    )
     assert qualitative_reward.status_code == 200, qualitative_reward.text
     intent = http.get("/advice/intent", params={"model": "qual"}).json()
     level = intent["levels"]["qualitative"]
@@ -242,35 +282,97 @@ def _spoon() -> dict:
 
 BAD = [
     # (name, method, path, request kwargs, status, text in the detail)
-    ("schema fault", "post", "/recognize",
-     {"json": {"demonstration": {**DEMOS["0510175411"], "objects": []}}}, 422,
-     "body.demonstration.objects"),
-    ("NaN coordinate (JSON token NaN)", "post", "/recognize",
-     {"content": _nan_body(), "headers": {"content-type": "application/json"}}, 422,
-     "body.demonstration.frames[0].joints.head[0]: Input should be a finite number"),
-    ("unknown field", "post", "/recognize",
-     {"json": {"demonstration": {**DEMOS["0510175411"], "colour": "red"}}}, 422,
-     "body.demonstration.colour: Extra inputs are not permitted"),
-    ("unknown model", "post", "/recognize",
-     {"json": {"demonstration": DEMOS["0510175411"], "model": "nope"}}, 404,
-     "unknown model 'nope'; known: default, qual"),
-    ("unknown object type", "post", "/recognize", {"json": _spoon()}, 404,
-     "unknown object type 'spoon'; known: book, bowl"),
-    ("body over the limit", "post", "/recognize",
-     {"content": b" " * (MAX_BODY + 1), "headers": {"content-type": "application/json"}}, 413,
-     f"the limit is {MAX_BODY} bytes"),
-    ("too many frames", "post", "/recognize",
-     {"json": {"demonstration": {**DEMOS["0510182019"], "relations": [
-         {"frame": i, "pairs": {}} for i in range(MAX_FRAMES + 1)]}}}, 413,
-     f"has {MAX_FRAMES + 1} relations; the limit is {MAX_FRAMES}"),
-    ("deeply nested JSON", "post", "/recognize",
-     {"content": b'{"demonstration": ' + b"[" * 50_000,
-      "headers": {"content-type": "application/json"}}, 422, "nested too deeply"),
-    ("not JSON", "post", "/recognize",
-     {"content": b"<xml/>", "headers": {"content-type": "application/xml"}}, 415, "JSON"),
+    (
+        "schema fault",
+        "post",
+        "/recognize",
+        {"json": {"demonstration": {**DEMOS["0510175411"], "objects": []}}},
+        422,
+        "body.demonstration.objects",
+    ),
+    (
+        "NaN coordinate (JSON token NaN)",
+        "post",
+        "/recognize",
+        {"content": _nan_body(), "headers": {"content-type": "application/json"}},
+        422,
+        "body.demonstration.frames[0].joints.head[0]: Input should be a finite number",
+    ),
+    (
+        "unknown field",
+        "post",
+        "/recognize",
+        {"json": {"demonstration": {**DEMOS["0510175411"], "colour": "red"}}},
+        422,
+        "body.demonstration.colour: Extra inputs are not permitted",
+    ),
+    (
+        "unknown model",
+        "post",
+        "/recognize",
+        {"json": {"demonstration": DEMOS["0510175411"], "model": "nope"}},
+        404,
+        "unknown model 'nope'; known: default, qual",
+    ),
+    (
+        "unknown object type",
+        "post",
+        "/recognize",
+        {"json": _spoon()},
+        404,
+        "unknown object type 'spoon'; known: book, bowl",
+    ),
+    (
+        "body over the limit",
+        "post",
+        "/recognize",
+        {"content": b" " * (MAX_BODY + 1), "headers": {"content-type": "application/json"}},
+        413,
+        f"the limit is {MAX_BODY} bytes",
+    ),
+    (
+        "too many frames",
+        "post",
+        "/recognize",
+        {
+            "json": {
+                "demonstration": {
+                    **DEMOS["0510182019"],
+                    "relations": [{"frame": i, "pairs": {}} for i in range(MAX_FRAMES + 1)],
+                }
+            }
+        },
+        413,
+        f"has {MAX_FRAMES + 1} relations; the limit is {MAX_FRAMES}",
+    ),
+    (
+        "deeply nested JSON",
+        "post",
+        "/recognize",
+        {
+            "content": b'{"demonstration": ' + b"[" * 50_000,
+            "headers": {"content-type": "application/json"},
+        },
+        422,
+        "nested too deeply",
+    ),
+    (
+        "not JSON",
+        "post",
+        "/recognize",
+        {"content": b"<xml/>", "headers": {"content-type": "application/xml"}},
+        415,
+        "JSON",
+    ),
     ("write without a key", "post", "/models", {"json": {"id": "x"}}, 401, "X-API-Key"),
-    ("delete the default model", "delete", "/models/default", {"headers": HEADERS}, 409,
-     "cannot be deleted"),
+    (
+        "delete the default model",
+        "delete",
+        "/models/default",
+        {"headers": HEADERS},
+        409,
+        "cannot be deleted",
+    ),
     ("unknown job", "get", "/jobs/" + "0" * 32, {}, 404, "unknown job"),
 ]
 
@@ -289,12 +391,18 @@ def test_bad_inputs_table(server, qualitative_model) -> None:
 def test_parallel_requests_match_sequential(server, qualitative_model) -> None:
     demo = DEMOS["1204142055"]
     objects = {o["id"]: o["type"] for o in demo["objects"]}
-    calls = [("/recognize", {"demonstration": DEMOS[SYMBOLIC[i]]}) for i in
-             ("taking_food", "stacking_objects", "microwaving_food")]
-    calls += [("/recognize", {"demonstration": DEMOS[d], "model": "qual",
-                              "level": "qualitative"}) for d in ("0510180342", "1204142500")]
-    calls += [("/advice/action", {"objects": objects, "relations": demo["relations"][i:i + 40]})
-              for i in (0, 100, 200)]
+    calls = [
+        ("/recognize", {"demonstration": DEMOS[SYMBOLIC[i]]})
+        for i in ("taking_food", "stacking_objects", "microwaving_food")
+    ]
+    calls += [
+        ("/recognize", {"demonstration": DEMOS[d], "model": "qual", "level": "qualitative"})
+        for d in ("0510180342", "1204142500")
+    ]
+    calls += [
+        ("/advice/action", {"objects": objects, "relations": demo["relations"][i : i + 40]})
+        for i in (0, 100, 200)
+    ]
 
     def call(item):
         path, body = item
@@ -308,12 +416,15 @@ def test_parallel_requests_match_sequential(server, qualitative_model) -> None:
     assert parallel == sequential * 2
 
 
-def test_restart_serves_what_was_stored(server, qualitative_model, store: Path,
-                                        tmp_path: Path) -> None:
+def test_restart_serves_what_was_stored(
+    server, qualitative_model, store: Path, tmp_path: Path
+) -> None:
     old = server["server"]
     models = old.http.get("/models").json()
-    answers = [stable(recognize(old.http, "0510182137", model="qual")),
-               stable(recognize(old.http, SYMBOLIC["taking_food"]))]
+    answers = [
+        stable(recognize(old.http, "0510182137", model="qual")),
+        stable(recognize(old.http, SYMBOLIC["taking_food"])),
+    ]
     old.stop()
     new = server_at(store, tmp_path / "restarted.log")
     server["server"] = new
@@ -321,19 +432,26 @@ def test_restart_serves_what_was_stored(server, qualitative_model, store: Path,
     assert ready["checks"]["default_model"]["state"] == "ready"
     assert not ready["checks"]["default_model"].get("progress")  # loaded, not retrained
     assert new.http.get("/models").json() == models
-    assert [stable(recognize(new.http, "0510182137", model="qual")),
-            stable(recognize(new.http, SYMBOLIC["taking_food"]))] == answers
+    assert [
+        stable(recognize(new.http, "0510182137", model="qual")),
+        stable(recognize(new.http, SYMBOLIC["taking_food"])),
+    ] == answers
 
 
-def test_several_workers_share_the_store(server, qualitative_model, store: Path,
-                                         tmp_path: Path) -> None:
+def test_several_workers_share_the_store(
+    server, qualitative_model, store: Path, tmp_path: Path
+) -> None:
     """Two uvicorn workers: a model trained through one is served by both, and the job can
     be polled through either."""
     multi = server_at(store, tmp_path / "workers.log", "--workers", "2")
     try:
         multi.wait_ready()
-        body = {"id": "by-workers", "levels": ["symbolic"], "method": "likelihood",
-                "demonstrations": [DEMOS[SYMBOLIC[i]] for i in ("taking_food", "making_cereal")]}
+        body = {
+            "id": "by-workers",
+            "levels": ["symbolic"],
+            "method": "likelihood",
+            "demonstrations": [DEMOS[SYMBOLIC[i]] for i in ("taking_food", "making_cereal")],
+        }
         r = multi.http.post("/models", json=body, headers=HEADERS)
         assert r.status_code == 202, r.text
         # New connections are spread over the workers by the kernel.
@@ -347,22 +465,25 @@ def test_several_workers_share_the_store(server, qualitative_model, store: Path,
         for _ in range(6):
             r = httpx.get(f"{multi.url}/models/by-workers")
             assert r.status_code == 200, r.text
-        assert "by-workers" in [m["id"] for m in server["server"].http.get("/models").json()
-                                ["models"]]
+        assert "by-workers" in [
+            m["id"] for m in server["server"].http.get("/models").json()["models"]
+        ]
         assert multi.http.delete("/models/by-workers", headers=HEADERS).status_code == 204
     finally:
         multi.stop()
 
 
-def test_a_separate_advisor_service_gives_the_same_answers(server, qualitative_model,
-                                                           tmp_path: Path) -> None:
+def test_a_separate_advisor_service_gives_the_same_answers(
+    server, qualitative_model, tmp_path: Path
+) -> None:
     """A learner whose backend calls a second service's /advice endpoints (--advisor-url)
     trains the same model and recognises the same way as the in-process one."""
     advisor = server_at(tmp_path / "advisor-store", tmp_path / "advisor.log", levels="none")
     try:
         advisor.wait_ready()
-        learner = server_at(tmp_path / "learner-store", tmp_path / "learner.log",
-                         "--advisor-url", advisor.url)
+        learner = server_at(
+            tmp_path / "learner-store", tmp_path / "learner.log", "--advisor-url", advisor.url
+        )
         try:
             ready = learner.wait_ready()
             assert ready["checks"]["advisor"]["kind"] == f"remote {advisor.url}"
@@ -370,13 +491,17 @@ def test_a_separate_advisor_service_gives_the_same_answers(server, qualitative_m
             assert r.status_code == 202, r.text
             assert wait_job(learner.http, r.json())["state"] == "succeeded"
             local = server["server"].http
-            assert learner.http.get("/models/qual").json()["levels"] == \
-                local.get("/models/qual").json()["levels"]
+            assert (
+                learner.http.get("/models/qual").json()["levels"]
+                == local.get("/models/qual").json()["levels"]
+            )
             for demo_id in ("0510180342", "0510182137"):
-                assert stable(recognize(learner.http, demo_id, model="qual")) == \
-                    stable(recognize(local, demo_id, model="qual"))
-            assert stable(recognize(learner.http, SYMBOLIC["making_cereal"])) == \
-                stable(recognize(local, SYMBOLIC["making_cereal"]))
+                assert stable(recognize(learner.http, demo_id, model="qual")) == stable(
+                    recognize(local, demo_id, model="qual")
+                )
+            assert stable(recognize(learner.http, SYMBOLIC["making_cereal"])) == stable(
+                recognize(local, SYMBOLIC["making_cereal"])
+            )
             spoon = learner.http.post("/recognize", json=_spoon())
             assert spoon.status_code == 404 and "bowl" in spoon.json()["detail"]
         finally:

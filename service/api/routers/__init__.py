@@ -12,21 +12,23 @@ _WHY = {
     403: "writes disabled (AFFIRL_API_KEY unset)",
     404: "unknown model, job or object type (the known ones are listed)",
     408: "the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, "
-         "AFFIRL_BODY_TIMEOUT)",
+    "AFFIRL_BODY_TIMEOUT)",
     409: "conflict with the stored models, or with a training job that will store the model",
     413: "body, frames or objects over the limits",
     415: "the body is not JSON (application/json; a body without a type is read as JSON)",
     422: "invalid request (field paths in errors)",
     503: "Advisor or default model not ready, inference over its time limit, or this worker "
-         "at its limit of concurrent requests with bodies (see Retry-After)",
+    "at its limit of concurrent requests with bodies (see Retry-After)",
 }
 
 
 def problems(*statuses: int) -> dict[int | str, dict[str, Any]]:
     """OpenAPI ``responses`` for the given error statuses, all problem+json."""
     return {
-        status: {"model": ProblemDetails, "description": _WHY.get(status, "error"),
-                 "content": {PROBLEM_JSON: {"schema": {"$ref": "#/components/schemas/"
-                                                                 "ProblemDetails"}}}}
+        status: {
+            "model": ProblemDetails,
+            "description": _WHY.get(status, "error"),
+            "content": {PROBLEM_JSON: {"schema": {"$ref": "#/components/schemas/ProblemDetails"}}},
+        }
         for status in statuses
     }

@@ -24,12 +24,21 @@ from service.api.schemas import (
     StateResponse,
 )
 
-router = APIRouter(prefix="/advice", tags=["advice"], route_class=ProblemRoute,
-                   dependencies=[ReadKey], responses=problems(401, 408, 413, 415, 422, 503))
+router = APIRouter(
+    prefix="/advice",
+    tags=["advice"],
+    route_class=ProblemRoute,
+    dependencies=[ReadKey],
+    responses=problems(401, 408, 413, 415, 422, 503),
+)
 
 
-@router.post("/action", response_model=ActionAdviceResponse, responses=problems(404),
-             summary="Action advice: MLN marginals of a segment's action and affordances")
+@router.post(
+    "/action",
+    response_model=ActionAdviceResponse,
+    responses=problems(404),
+    summary="Action advice: MLN marginals of a segment's action and affordances",
+)
 def action_advice(body: ActionAdviceRequest, advice: AdviceDep) -> ActionAdviceResponse:
     """The base action of one segment and each object's affordance, as MLN marginals.
 
@@ -39,22 +48,32 @@ def action_advice(body: ActionAdviceRequest, advice: AdviceDep) -> ActionAdviceR
     return advice.action_advice(body)
 
 
-@router.get("/state", response_model=StateAdviceResponse,
-            summary="State advice: the QDC vocabulary and region boundaries")
+@router.get(
+    "/state",
+    response_model=StateAdviceResponse,
+    summary="State advice: the QDC vocabulary and region boundaries",
+)
 def state_advice(advice: AdviceDep) -> StateAdviceResponse:
     """The QDC relations, nearest first, and their upper bounds for every unit."""
     return advice.state_advice()
 
 
-@router.post("/state", response_model=StateResponse,
-             summary="Metric frames -> per-frame relations and symbolic segmentation")
+@router.post(
+    "/state",
+    response_model=StateResponse,
+    summary="Metric frames -> per-frame relations and symbolic segmentation",
+)
 def state(body: StateRequest, advice: AdviceDep) -> StateResponse:
     """Abstract metric frames into QDC relations and segment them into symbolic states."""
     return advice.state(body)
 
 
-@router.post("/reward", response_model=RewardAdviceResponse, responses=problems(404),
-             summary="Reward advice: one-shot initial reward weights")
+@router.post(
+    "/reward",
+    response_model=RewardAdviceResponse,
+    responses=problems(404),
+    summary="Reward advice: one-shot initial reward weights",
+)
 def reward_advice(body: RewardAdviceRequest, advice: AdviceDep) -> RewardAdviceResponse:
     """Initial reward weights for demonstrations of one intent, from the first trajectory.
 
@@ -63,8 +82,12 @@ def reward_advice(body: RewardAdviceRequest, advice: AdviceDep) -> RewardAdviceR
     return advice.reward_advice(body)
 
 
-@router.get("/intent", response_model=IntentAdviceResponse, responses=problems(404),
-            summary="Intent advice of a model: AHP matrices, priorities, consistency")
+@router.get(
+    "/intent",
+    response_model=IntentAdviceResponse,
+    responses=problems(404),
+    summary="Intent advice of a model: AHP matrices, priorities, consistency",
+)
 def intent_advice_of_model(
     advice: AdviceDep,
     model: Annotated[ModelId, Query(description="model id")] = "default",
@@ -73,8 +96,9 @@ def intent_advice_of_model(
     return advice.intent_advice_for(model, level)
 
 
-@router.post("/intent", response_model=IntentAdviceOut,
-             summary="Intent advice for given reward weights")
+@router.post(
+    "/intent", response_model=IntentAdviceOut, summary="Intent advice for given reward weights"
+)
 def intent_advice(body: IntentAdviceRequest, advice: AdviceDep) -> IntentAdviceOut:
     """Saaty pairwise comparisons of intents under each criterion, from their weights."""
     return advice.intent_advice(body)

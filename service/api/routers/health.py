@@ -43,6 +43,14 @@ async def ready(backend: BackendDep) -> Ready | Response:
     result = await anyio.to_thread.run_sync(backend.readiness)
     if result.ready:
         return result
-    return problem_response(503, "not ready yet: see checks", title="Not ready",
-                            slug="not-ready", instance="/ready", checks=result.checks,
-                            ready=False, headers={"Retry-After": "2"}, retry_after=2)
+    return problem_response(
+        503,
+        "not ready yet: see checks",
+        title="Not ready",
+        slug="not-ready",
+        instance="/ready",
+        checks=result.checks,
+        ready=False,
+        headers={"Retry-After": "2"},
+        retry_after=2,
+    )

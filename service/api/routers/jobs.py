@@ -11,8 +11,13 @@ from service.api.deps import ReadKey, TrainingDep
 from service.api.routers import problems
 from service.api.schemas import JobOut
 
-router = APIRouter(prefix="/jobs", tags=["models"], route_class=ProblemRoute,
-                   dependencies=[ReadKey], responses=problems(401, 404, 422, 503))
+router = APIRouter(
+    prefix="/jobs",
+    tags=["models"],
+    route_class=ProblemRoute,
+    dependencies=[ReadKey],
+    responses=problems(401, 404, 422, 503),
+)
 
 
 @router.get("/{job_id}", response_model=JobOut, summary="State, progress and error of a job")

@@ -12,17 +12,24 @@ from service.api.deps import ModelsDep, ReadKey, TrainingDep, WriteKey
 from service.api.routers import problems
 from service.api.schemas import JobOut, Level, ModelDetail, ModelList, TrainRequest
 
-router = APIRouter(prefix="/models", tags=["models"], route_class=ProblemRoute,
-                   responses=problems(401, 503))
+router = APIRouter(
+    prefix="/models", tags=["models"], route_class=ProblemRoute, responses=problems(401, 503)
+)
 
 ModelPath = Annotated[str, Path(max_length=64, description="model id")]
 
 
-@router.post("", response_model=JobOut, status_code=status.HTTP_202_ACCEPTED,
-             dependencies=[WriteKey], responses=problems(403, 404, 408, 409, 413, 415, 422),
-             summary="Train a model from demonstrations (background job)")
-def train(body: TrainRequest, training: TrainingDep, response: Response,
-          request: Request) -> JobOut:
+@router.post(
+    "",
+    response_model=JobOut,
+    status_code=status.HTTP_202_ACCEPTED,
+    dependencies=[WriteKey],
+    responses=problems(403, 404, 408, 409, 413, 415, 422),
+    summary="Train a model from demonstrations (background job)",
+)
+def train(
+    body: TrainRequest, training: TrainingDep, response: Response, request: Request
+) -> JobOut:
     """Start training; poll the returned job (``Location``) until it succeeds or fails.
 
     The model is stored (atomically) only when training succeeds. The id ``default`` is
@@ -45,27 +52,43 @@ def list_models(models: ModelsDep) -> ModelList:
     return models.list_models()
 
 
-@router.get("/{model_id}", response_model=ModelDetail, dependencies=[ReadKey],
-            responses=problems(404, 422), summary="A model's intents, weights and training data")
+@router.get(
+    "/{model_id}",
+    response_model=ModelDetail,
+    dependencies=[ReadKey],
+    responses=problems(404, 422),
+    summary="A model's intents, weights and training data",
+)
 def model_detail(model_id: ModelPath, models: ModelsDep) -> ModelDetail:
     return models.detail(model_id)
 
 
-@router.get("/{model_id}/reward.png", dependencies=[ReadKey], response_class=Response,
-            responses={200: {"content": {"image/png": {}}, "description": "PNG bar charts"},
-                       **problems(404, 422)},
-            summary="Plot of the model's reward weights")
+@router.get(
+    "/{model_id}/reward.png",
+    dependencies=[ReadKey],
+    response_class=Response,
+    responses={
+        200: {"content": {"image/png": {}}, "description": "PNG bar charts"},
+        **problems(404, 422),
+    },
+    summary="Plot of the model's reward weights",
+)
 def reward_png(
-    model_id: ModelPath, models: ModelsDep,
+    model_id: ModelPath,
+    models: ModelsDep,
     level: Annotated[Level | None, Query(description="default: the most abstract")] = None,
 ) -> Response:
     return Response(models.reward_png(model_id, level), media_type="image/png")
 
 
-@router.delete("/{model_id}", status_code=status.HTTP_204_NO_CONTENT, response_class=Response,
-               dependencies=[WriteKey], responses=problems(403, 404, 409, 422),
-               summary="Delete a stored model (not the default one)")
+@router.delete(
+    "/{model_id}",
+    status_code=status.HTTP_204_NO_CONTENT,
+    response_class=Response,
+    dependencies=[WriteKey],
+    responses=problems(403, 404, 409, 422),
+    summary="Delete a stored model (not the default one)",
+)
 def delete_model(model_id: ModelPath, models: ModelsDep) -> Response:
     models.delete(model_id)
     return Response(status_code=status.HTTP_204_NO_CONTENT)
-

@@ -11,8 +11,13 @@ from service.api.deps import AdviceDep, ReadKey
 from service.api.routers import problems
 from service.api.schemas import ObjectKnowledgeOut, ObjectTypes
 
-router = APIRouter(prefix="/ontology", tags=["ontology"], route_class=ProblemRoute,
-                   dependencies=[ReadKey], responses=problems(401, 503))
+router = APIRouter(
+    prefix="/ontology",
+    tags=["ontology"],
+    route_class=ProblemRoute,
+    dependencies=[ReadKey],
+    responses=problems(401, 503),
+)
 
 
 @router.get("/objects", response_model=ObjectTypes, summary="Known object types")
@@ -20,8 +25,12 @@ def object_types(advice: AdviceDep) -> ObjectTypes:
     return advice.object_types()
 
 
-@router.get("/objects/{object_type}", response_model=ObjectKnowledgeOut,
-            responses=problems(404, 422), summary="Properties and classes of an object type")
+@router.get(
+    "/objects/{object_type}",
+    response_model=ObjectKnowledgeOut,
+    responses=problems(404, 422),
+    summary="Properties and classes of an object type",
+)
 def object_knowledge(
     object_type: Annotated[str, Path(max_length=64)], advice: AdviceDep
 ) -> ObjectKnowledgeOut:

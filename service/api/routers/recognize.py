@@ -11,12 +11,20 @@ from service.api.deps import ReadKey, RecognitionDep
 from service.api.routers import problems
 from service.api.schemas import Level, Method, ModelId, RecognizeRequest, RecognizeResponse
 
-router = APIRouter(tags=["recognition"], route_class=ProblemRoute, dependencies=[ReadKey],
-                   responses=problems(401, 408, 413, 415, 422))
+router = APIRouter(
+    tags=["recognition"],
+    route_class=ProblemRoute,
+    dependencies=[ReadKey],
+    responses=problems(401, 408, 413, 415, 422),
+)
 
 
-@router.post("/recognize", response_model=RecognizeResponse, responses=problems(404, 503),
-             summary="Recognise the intent of a demonstration")
+@router.post(
+    "/recognize",
+    response_model=RecognizeResponse,
+    responses=problems(404, 503),
+    summary="Recognise the intent of a demonstration",
+)
 def recognize(
     body: RecognizeRequest,
     recognition: RecognitionDep,

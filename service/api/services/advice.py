@@ -38,8 +38,12 @@ class AdviceService:
                 checks.frame_count(len(items), part, part)
         try:
             return Demonstration.model_validate(
-                {"id": "advice", "objects": [{"id": o, "type": t} for o, t in objects.items()],
-                 **parts})
+                {
+                    "id": "advice",
+                    "objects": [{"id": o, "type": t} for o, t in objects.items()],
+                    **parts,
+                }
+            )
         except ValidationError as exc:
             raise invalid_from(exc) from None
 
@@ -50,25 +54,30 @@ class AdviceService:
         if previous is not None:
             previous = normalise_action(previous)
             if previous not in ACTIONS:
-                raise InvalidInput(f"previous_action: unknown action {previous!r}; expected "
-                                   f"one of {', '.join(ACTIONS)}")
+                raise InvalidInput(
+                    f"previous_action: unknown action {previous!r}; expected "
+                    f"one of {', '.join(ACTIONS)}"
+                )
         objects = dict(req.objects)
         if req.summary is not None:
             ctx.checks.object_count(objects)
             if set(req.summary.objects) != set(objects):
-                raise InvalidInput("summary.objects must summarise exactly the objects "
-                                   f"({', '.join(objects)})")
+                raise InvalidInput(
+                    f"summary.objects must summarise exactly the objects ({', '.join(objects)})"
+                )
             if req.summary.end < req.summary.start:
                 raise InvalidInput("summary: end is before start")
-            summary = SegmentSummary(req.summary.start, req.summary.end, {
-                o: ObjectSummary(**req.summary.objects[o].model_dump()) for o in objects})
+            summary = SegmentSummary(
+                req.summary.start,
+                req.summary.end,
+                {o: ObjectSummary(**req.summary.objects[o].model_dump()) for o in objects},
+            )
         else:
             if req.relations is not None:
                 demo = self._advice_demo(objects, relations=list(req.relations))
                 relations: list[RelationFrame] = list(demo.relations or [])
             else:
-                demo = self._advice_demo(objects, frames=list(req.frames or []),
-                                         units=req.units)
+                demo = self._advice_demo(objects, frames=list(req.frames or []), units=req.units)
                 boundaries = ctx.advisor.state_advice(req.units).boundaries
                 relations = abstract_frames(demo.frames or [], demo.object_ids, boundaries)
             summary = summarise(RelationTracks.from_relations(relations, list(objects)))
@@ -87,9 +96,12 @@ class AdviceService:
         boundaries = self.context.advisor.state_advice(req.units).boundaries
         relations = abstract_frames(demo.frames or [], demo.object_ids, boundaries)
         spans = SCAE(min_duration=req.min_duration).segment(demo, relations)
-        return s.StateResponse(units=req.units, boundaries=mappers.boundaries_out(boundaries),
-                               relations=relations,
-                               segments=[s.Span(start=a, end=b) for a, b in spans])
+        return s.StateResponse(
+            units=req.units,
+            boundaries=mappers.boundaries_out(boundaries),
+            relations=relations,
+            segments=[s.Span(start=a, end=b) for a, b in spans],
+        )
 
     # -- /advice/reward ----------------------------------------------------------------------
     def reward_advice(self, req: s.RewardAdviceRequest) -> s.RewardAdviceResponse:
@@ -99,8 +111,10 @@ class AdviceService:
         demos = list(req.demonstrations or [])
         intents = sorted({d.intent for d in demos if d.intent})
         if len(intents) > 1:
-            raise InvalidInput(f"the reward advice is for demonstrations of one intent; these "
-                               f"are labelled {', '.join(intents)}")
+            raise InvalidInput(
+                f"the reward advice is for demonstrations of one intent; these "
+                f"are labelled {', '.join(intents)}"
+            )
         trajectories: list[SymbolicTrajectory] = []
         for i, demo in enumerate(demos):
             where = f"demonstrations[{i}]"
@@ -116,8 +130,11 @@ class AdviceService:
         if not walks:
             raise InvalidInput("no demonstration gave a trajectory with steps")
         w0 = ctx.advisor.reward_advice(episodes.mdp, walks[0], req.unsought)
-        return s.RewardAdviceResponse(weights=dict(zip(space.names, w0.tolist(), strict=True)),
-                                      demonstrations=len(demos), steps=len(walks[0]))
+        return s.RewardAdviceResponse(
+            weights=dict(zip(space.names, w0.tolist(), strict=True)),
+            demonstrations=len(demos),
+            steps=len(walks[0]),
+        )
 
     def _reward_from_episode(self, episode: s.Episode, unsought: float) -> s.RewardAdviceResponse:
         n_features = len(episode.feature_names)
@@ -127,29 +144,39 @@ class AdviceService:
         n_actions = len(episode.steps[0].features)
         for t, step in enumerate(episode.steps):
             if len(step.features) != n_actions:
-                raise InvalidInput(f"episode.steps[{t}].features has {len(step.features)} "
-                                   f"actions; steps[0] has {n_actions}")
+                raise InvalidInput(
+                    f"episode.steps[{t}].features has {len(step.features)} "
+                    f"actions; steps[0] has {n_actions}"
+                )
             if step.action >= n_actions:
-                raise InvalidInput(f"episode.steps[{t}].action {step.action} is not one of "
-                                   f"the {n_actions} actions")
-            bad = next((a for a, row in enumerate(step.features) if len(row) != n_features),
-                       None)
+                raise InvalidInput(
+                    f"episode.steps[{t}].action {step.action} is not one of the {n_actions} actions"
+                )
+            bad = next((a for a, row in enumerate(step.features) if len(row) != n_features), None)
             if bad is not None:
-                raise InvalidInput(f"episode.steps[{t}].features[{bad}] does not have one value "
-                                   f"per feature ({n_features})")
+                raise InvalidInput(
+                    f"episode.steps[{t}].features[{bad}] does not have one value "
+                    f"per feature ({n_features})"
+                )
         # The steps' states, each once per step, form a CA-MDP just large enough for the
         # advice, which reads only the features of the trajectory's states (and their names,
         # to send them on to a remote Advisor).
         n_steps = len(episode.steps)
-        mdp = CAMDP(states=tuple(range(n_steps)), actions=tuple(map(str, range(n_actions))),
-                    next_state=np.full((n_steps, n_actions), EXIT),
-                    features=np.array([step.features for step in episode.steps], dtype=float),
-                    feature_names=tuple(episode.feature_names), gamma=0.0)
+        mdp = CAMDP(
+            states=tuple(range(n_steps)),
+            actions=tuple(map(str, range(n_actions))),
+            next_state=np.full((n_steps, n_actions), EXIT),
+            features=np.array([step.features for step in episode.steps], dtype=float),
+            feature_names=tuple(episode.feature_names),
+            gamma=0.0,
+        )
         walk = [(t, step.action) for t, step in enumerate(episode.steps)]
         w0 = self.context.advisor.reward_advice(mdp, walk, unsought)
         return s.RewardAdviceResponse(
             weights=dict(zip(episode.feature_names, w0.tolist(), strict=True)),
-            demonstrations=1, steps=len(walk))
+            demonstrations=1,
+            steps=len(walk),
+        )
 
     # -- /advice/intent ----------------------------------------------------------------------
     def intent_advice_for(self, model_id: str, level: str | None) -> s.IntentAdviceResponse:
@@ -158,8 +185,14 @@ class AdviceService:
             raise unknown(f"level of model {m.id!r}", level, m.recognizers, "level")
         levels = [level] if level else [lv for lv in LEVELS if lv in m.recognizers]
         advisor = self.context.advisor
-        out = {lv: s.IntentAdviceOut(**advisor.intent_advice(
-            m.recognizers[lv].weights_, m.recognizers[lv].feature_names_)) for lv in levels}
+        out = {
+            lv: s.IntentAdviceOut(
+                **advisor.intent_advice(
+                    m.recognizers[lv].weights_, m.recognizers[lv].feature_names_
+                )
+            )
+            for lv in levels
+        }
         return s.IntentAdviceResponse(model=m.id, levels=out)
 
     def intent_advice(self, req: s.IntentAdviceRequest) -> s.IntentAdviceOut:

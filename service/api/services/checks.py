@@ -20,16 +20,22 @@ class RequestChecks:
 
     def limits(self, demo: Demonstration, where: str) -> None:
         """413 for a demonstration over the frame or object limits."""
-        self.count(len(demo.objects), self.settings.max_objects, f"{where}.objects",
-                   "objects", "AFFIRL_MAX_OBJECTS")
+        self.count(
+            len(demo.objects),
+            self.settings.max_objects,
+            f"{where}.objects",
+            "objects",
+            "AFFIRL_MAX_OBJECTS",
+        )
         for part in ("frames", "relations", "segments"):
             items = getattr(demo, part) or []
             self.frame_count(len(items), f"{where}.{part}", part)
 
     def object_count(self, objects: Mapping[str, str]) -> None:
         """413 for more objects than AFFIRL_MAX_OBJECTS."""
-        self.count(len(objects), self.settings.max_objects, "objects", "objects",
-                   "AFFIRL_MAX_OBJECTS")
+        self.count(
+            len(objects), self.settings.max_objects, "objects", "objects", "AFFIRL_MAX_OBJECTS"
+        )
 
     def frame_count(self, n: int, field: str, what: str) -> None:
         """413 for more frames (relations, segments, steps) than AFFIRL_MAX_FRAMES."""
@@ -38,12 +44,17 @@ class RequestChecks:
     @staticmethod
     def count(n: int, limit: int, field: str, what: str, variable: str) -> None:
         if n > limit:
-            raise PayloadTooLarge(f"{field} has {n} {what}; the limit is {limit} ({variable})",
-                                  limit=limit, size=n, field=field)
+            raise PayloadTooLarge(
+                f"{field} has {n} {what}; the limit is {limit} ({variable})",
+                limit=limit,
+                size=n,
+                field=field,
+            )
 
     def object_types(self, demo: Demonstration, where: str) -> None:
-        self.types(demo.object_types, [f"{where}.objects[{i}].type"
-                                       for i in range(len(demo.objects))])
+        self.types(
+            demo.object_types, [f"{where}.objects[{i}].type" for i in range(len(demo.objects))]
+        )
 
     def types(self, objects: Mapping[str, str], fields: Sequence[str]) -> None:
         """404 naming the known types for an object type the ontology does not describe."""
@@ -56,5 +67,8 @@ class RequestChecks:
         """503 when the Advisor failed to load (training needs its O-PrO classes)."""
         status = self.advisor.status()
         if status.get("state") == "failed":
-            raise Unavailable(f"the Advisor is not available: {status.get('error')}",
-                              retry_after=60, title="Advisor unavailable")
+            raise Unavailable(
+                f"the Advisor is not available: {status.get('error')}",
+                retry_after=60,
+                title="Advisor unavailable",
+            )

@@ -22,8 +22,7 @@ class ModelService:
     def __init__(self, context: ServiceContext) -> None:
         self.context = context
         self._plot_lock = threading.Lock()
-        self._plots: collections.OrderedDict[tuple[str, str], bytes] = \
-            collections.OrderedDict()
+        self._plots: collections.OrderedDict[tuple[str, str], bytes] = collections.OrderedDict()
 
     def get(self, model_id: str | None, field: str | None = None) -> IntentModel:
         """The model ``model_id`` (default: the default model), or the problem that says why
@@ -34,21 +33,29 @@ class ModelService:
         if found is not None:
             return found
         if model_id == DEFAULT_MODEL and ctx.default.state in ("pending", "training"):
-            raise Unavailable("the default model is being trained from the bundled sample "
-                              "(first start only); see /ready", retry_after=10,
-                              title="Default model not ready")
+            raise Unavailable(
+                "the default model is being trained from the bundled sample "
+                "(first start only); see /ready",
+                retry_after=10,
+                title="Default model not ready",
+            )
         if model_id == DEFAULT_MODEL and ctx.default.state == "failed":
-            raise Unavailable(f"the default model could not be prepared: "
-                              f"{ctx.default.detail}", retry_after=60,
-                              title="Default model unavailable")
+            raise Unavailable(
+                f"the default model could not be prepared: {ctx.default.detail}",
+                retry_after=60,
+                title="Default model unavailable",
+            )
         refused = ctx.store.error(model_id)
         if refused:
-            raise NotFound(f"model {model_id!r} is stored but refused: {refused}",
-                           known=ctx.store.ids())
+            raise NotFound(
+                f"model {model_id!r} is stored but refused: {refused}", known=ctx.store.ids()
+            )
         job = ctx.jobs.active(model_id)
         if job is not None:
-            raise NotFound(f"model {model_id!r} is still being trained (job {job.id}; poll "
-                           f"/jobs/{job.id})", known=ctx.store.ids())
+            raise NotFound(
+                f"model {model_id!r} is still being trained (job {job.id}; poll /jobs/{job.id})",
+                known=ctx.store.ids(),
+            )
         raise unknown("model", model_id, ctx.store.ids(), field)
 
     def list_models(self) -> s.ModelList:
@@ -73,8 +80,11 @@ class ModelService:
 
             with tempfile.TemporaryDirectory() as tmp:
                 path = Path(tmp) / "reward.png"
-                reward_weights(mappers.weights_by_feature(rec), path,
-                               f"Reward weights of model {m.id} ({level})")
+                reward_weights(
+                    mappers.weights_by_feature(rec),
+                    path,
+                    f"Reward weights of model {m.id} ({level})",
+                )
                 png = path.read_bytes()
             self._plots[key] = png
             while len(self._plots) > PLOTS_KEPT:
@@ -85,17 +95,22 @@ class ModelService:
         """Delete a stored model, or refuse (409) while a training job will store it: a
         delete that a finishing job undid would be a 204 that did not happen."""
         if model_id == DEFAULT_MODEL:
-            raise Conflict("the default model cannot be deleted: the service rebuilds it from "
-                           "the bundled sample and serves it when no model is named")
+            raise Conflict(
+                "the default model cannot be deleted: the service rebuilds it from "
+                "the bundled sample and serves it when no model is named"
+            )
         store, jobs = self.context.store, self.context.jobs
 
         def no_job_will_store_it() -> None:
             job = jobs.active(model_id)
             if job is not None:
-                raise Conflict(f"model {model_id!r} is being trained by job {job.id} "
-                               f"({job.state}), which will store it when it succeeds; delete "
-                               f"it after the job has ended (poll /jobs/{job.id})",
-                               job=job.id, job_state=job.state)
+                raise Conflict(
+                    f"model {model_id!r} is being trained by job {job.id} "
+                    f"({job.state}), which will store it when it succeeds; delete "
+                    f"it after the job has ended (poll /jobs/{job.id})",
+                    job=job.id,
+                    job_state=job.state,
+                )
 
         if not store.delete(model_id, check=no_job_will_store_it):
             raise unknown("model", model_id, store.ids())

@@ -29,17 +29,23 @@ class RecognitionService:
         ctx.checks.object_types(demo, "demonstration")  # the features are by O-PrO class
         level, model_level = model.level_for(demo, requested)
         # The intent label is never seen; below the symbolic level no label is, either.
-        seen = (demo.model_copy(update={"intent": None}) if level == "symbolic"
-                else demo.without_labels())
+        seen = (
+            demo.model_copy(update={"intent": None})
+            if level == "symbolic"
+            else demo.without_labels()
+        )
         trajectory = ctx.scae.trajectory(seen, mappers.level_of(level))
         abstracted = time.perf_counter()
         recognition = model.recognizers[model_level].rank(trajectory, req.method)
         ranked = time.perf_counter()
-        timing = s.Timing(total_ms=mappers.ms(ranked - began),
-                          abstraction_ms=mappers.ms(abstracted - began),
-                          ranking_ms=mappers.ms(ranked - abstracted))
-        return mappers.recognize_response(demo, model, level, model_level, trajectory,
-                                          recognition, timing)
+        timing = s.Timing(
+            total_ms=mappers.ms(ranked - began),
+            abstraction_ms=mappers.ms(abstracted - began),
+            ranking_ms=mappers.ms(ranked - abstracted),
+        )
+        return mappers.recognize_response(
+            demo, model, level, model_level, trajectory, recognition, timing
+        )
 
     @staticmethod
     def _default_level(model: IntentModel, demo: Demonstration) -> str:

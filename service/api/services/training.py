@@ -20,24 +20,28 @@ class TrainingService:
     def __init__(self, context: ServiceContext) -> None:
         self.context = context
 
-    def recognizer_factory(self, method: str, contact_events: bool = True
-                           ) -> Callable[[], IntentRecognizer]:
+    def recognizer_factory(
+        self, method: str, contact_events: bool = True
+    ) -> Callable[[], IntentRecognizer]:
         """What makes each level's recognizer: the Reward advice comes from the Advisor."""
         features = FeatureSpace() if contact_events else FeatureSpace(events=())
         advisor = self.context.advisor
-        return lambda: IntentRecognizer(method=method, features=features,
-                                        reward_advisor=advisor)
+        return lambda: IntentRecognizer(method=method, features=features, reward_advisor=advisor)
 
     def submit(self, req: s.TrainRequest, done: Callable[[], None] = lambda: None) -> s.JobOut:
         """Queue a training job; ``done`` is called when it has ended (the request's
         admission is held until then, since the job holds its demonstrations)."""
         ctx = self.context
         if req.id == DEFAULT_MODEL:
-            raise Conflict("the id 'default' is reserved for the model trained from the bundled "
-                           "sample; choose another id")
+            raise Conflict(
+                "the id 'default' is reserved for the model trained from the bundled "
+                "sample; choose another id"
+            )
         if ctx.store.get(req.id) is not None and not req.replace:
-            raise Conflict(f"model {req.id!r} already exists; send \"replace\": true to "
-                           "replace it, or DELETE /models/{id} first")
+            raise Conflict(
+                f'model {req.id!r} already exists; send "replace": true to '
+                "replace it, or DELETE /models/{id} first"
+            )
         busy = ctx.jobs.active(req.id)
         if busy is not None:
             raise Conflict(f"model {req.id!r} is already being trained by job {busy.id}")
@@ -49,7 +53,8 @@ class TrainingService:
         if not usable:
             raise InvalidInput(
                 f"nothing to train at {', '.join(levels)}: the demonstrations need intent "
-                "labels and segments (symbolic), relations (qualitative) or frames (metric)")
+                "labels and segments (symbolic), relations (qualitative) or frames (metric)"
+            )
         # the Advisor gives the objects' O-PrO classes at every level
         ctx.checks.advisor_up()
         for i, demo in enumerate(req.demonstrations):
@@ -61,20 +66,28 @@ class TrainingService:
             model = train_model(
                 req.demonstrations,
                 ctx.advisor,
-                model_id=req.id, levels=list(usable), description=req.description,
+                model_id=req.id,
+                levels=list(usable),
+                description=req.description,
                 recognizer=self.recognizer_factory(req.method, req.contact_events),
                 progress=lambda message: ctx.jobs.report(job, message),
             )
             entry = ctx.store.save(model)
             ctx.jobs.report(job, f"stored as {entry.file}")
-            return {"model": model.id, "levels": sorted(model.recognizers),
-                    "intents": model.intents, "href": f"/models/{model.id}"}
+            return {
+                "model": model.id,
+                "levels": sorted(model.recognizers),
+                "intents": model.intents,
+                "href": f"/models/{model.id}",
+            }
 
         return mappers.job_out(ctx.jobs.submit(req.id, work, done))
 
     def job(self, job_id: str) -> s.JobOut:
         job = self.context.jobs.get(job_id)
         if job is None:
-            raise NotFound(f"unknown job {job_id!r} (jobs are kept for the {JobManager.KEEP} "
-                           "most recent trainings)")
+            raise NotFound(
+                f"unknown job {job_id!r} (jobs are kept for the {JobManager.KEEP} "
+                "most recent trainings)"
+            )
         return mappers.job_out(job)
