@@ -34,6 +34,10 @@ that attracts the sweeps (they 2-cycle).  The sweeps are then damped and Newton 
 that fails too a :class:`ValueIterationWarning` is issued and the last iterate is used.  With
 moderate rewards (``beta |w.phi| / (1 - gamma)`` of a few units) it converges like the other.
 
+One cohesive thing, hence one module longer than most: the soft Bellman solution, its
+forward-mode gradient and the estimator that maximises the likelihood through them share
+their intermediate arrays.
+
 The "extension" of the paper is that the optimiser starts from the Advisor's one-shot Reward
 advice ``A_r`` (``w0``) instead of a random vector, see :meth:`MLIRL.fit`.
 """

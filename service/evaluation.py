@@ -8,7 +8,9 @@ Levels: ``symbolic`` reads the ground-truth segments and labels (the paper's ass
 SCAE segments them and the MLN infers actions and affordances. Below the symbolic level the
 MLN of a fold is learned from labelled segments of that fold's training demonstrations only
 (under ``lodo``, from the other ``mln_folds`` groups of them, so a test demonstration's labels
-are never read and the MLN is learned a handful of times rather than once per video).
+are never read and the MLN is learned a handful of times rather than once per video); under
+``split`` (``train=``), from the training set. Every result carries the plain baseline of its
+level on the same folds (:mod:`service.baselines`).
 """
 
 from __future__ import annotations

@@ -16,6 +16,9 @@ pracmln keeps module-level state during inference (``exact.global_enumAsk``,
 ``fastconj.global_fastConjGrounding``) and the RNG above is shared, so it is not re-entrant:
 hold :data:`PRACMLN_LOCK` around any use.
 
+It is longer than the project's other modules on purpose: every third-party quirk lives here
+and nowhere else, most of its length the bounded SampleSAT that replaces pracmln's.
+
 Observed but not patched (the engine avoids or checks them): ``GibbsSampler`` crashes
 (unhashable ``GroundLit``); learning with ``CLL``/``DCLL`` crashes (``None`` truth value);
 ``MLNQuery.run``/``MLNLearn.run`` catch ``SystemExit`` and print (the engine calls the
