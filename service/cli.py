@@ -10,7 +10,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from service.bench import PARTS
-from service.domain import LEVELS
+from service.domain import LEVELS, METHODS
 
 DESCRIPTION = """\
 affordance-irl: recognise the intent behind a human-object demonstration.
@@ -222,7 +222,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     ev.add_argument(
         "--method",
-        choices=["likelihood", "ahp", "nn"],
+        choices=[*METHODS, "nn"],
         default="likelihood",
         help="ranking: posterior under each intent's policy, or the paper's AHP; "
         "nn is a baseline (1-nearest-neighbour over label sequences)",

@@ -10,12 +10,15 @@ learner turns into rewards. These types import nothing of the stages.
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field, replace
-from typing import Any, Literal
+from typing import Any, Literal, get_args
 
 import numpy as np
 
 #: The ranking methods of the recognizer (``irl.hir.ranking``).
-METHODS: tuple[str, ...] = ("likelihood", "ahp")
+Method = Literal["likelihood", "ahp"]
+METHODS: tuple[str, ...] = get_args(Method)
+#: What a stored model may be called (the store's file names and the API's paths use it).
+MODEL_ID_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_.\-]{0,63}$"
 
 
 @dataclass(frozen=True)
@@ -117,7 +120,7 @@ class SegmentSummary:
 
 Source = Literal["label", "inference"]
 Level = Literal["symbolic", "qualitative", "metric"]
-LEVELS: tuple[str, ...] = ("symbolic", "qualitative", "metric")
+LEVELS: tuple[str, ...] = get_args(Level)
 
 
 @dataclass(frozen=True)

@@ -28,6 +28,7 @@ from dataclasses import asdict, dataclass, field
 from functools import partial
 from multiprocessing import get_context
 from pathlib import Path
+from typing import Any
 
 from tqdm import tqdm
 
@@ -510,9 +511,19 @@ def _trajectories(
     return [per_group[group_of[fold[0]]] for fold in folds]
 
 
-def _summarise(protocol, level, method, predictions, folds, skipped, notes, synthetic, model):
+def _summarise(
+    protocol: str,
+    level: str,
+    method: str,
+    predictions: list[Prediction],
+    folds: list[dict[str, Any]],
+    skipped: int,
+    notes: list[str],
+    synthetic: bool,
+    model: IntentRecognizer | None,
+) -> EvaluationResult:
     per_intent: dict[str, dict[str, int]] = defaultdict(lambda: {"n": 0, "correct": 0})
-    confusion: dict[str, Counter] = defaultdict(Counter)
+    confusion: dict[str, Counter[str]] = defaultdict(Counter)
     for p in predictions:
         per_intent[p.intent]["n"] += 1
         per_intent[p.intent]["correct"] += int(p.correct)

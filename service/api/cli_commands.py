@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from service.domain import LEVELS
+from service.domain import LEVELS, METHODS
 
 LOG_LEVELS = ("critical", "error", "warning", "info", "debug")
 
@@ -76,7 +76,7 @@ def register(subparsers: Any) -> None:
         help="base URL of an affirl service (AFFIRL_SERVER); default: in-process",
     )
     rc.add_argument("--model", help="intent model id (default: default)")
-    rc.add_argument("--method", choices=["likelihood", "ahp"], help="default: the model's")
+    rc.add_argument("--method", choices=METHODS, help="default: the model's")
     rc.add_argument("--level", choices=LEVELS, help="default: the most abstract present")
     rc.add_argument(
         "--models", type=Path, metavar="DIR", help="in-process: the model store (AFFIRL_MODELS)"

@@ -13,9 +13,8 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from service.demonstration import Demonstration, Identifier, MetricFrame, RelationFrame
+from service.domain import MODEL_ID_PATTERN, Level, Method
 
-Level = Literal["symbolic", "qualitative", "metric"]
-Method = Literal["likelihood", "ahp"]
 QDCLabel = Literal["touch", "near", "medium", "far"]
 Units = Literal["m", "mm", "px"]
 FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
@@ -24,7 +23,7 @@ ModelId = Annotated[
     Field(
         min_length=1,
         max_length=64,
-        pattern=r"^[A-Za-z0-9][A-Za-z0-9_.\-]{0,63}$",
+        pattern=MODEL_ID_PATTERN,
         examples=["default"],
     ),
 ]

@@ -19,13 +19,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from service.domain import MODEL_ID_PATTERN
 from service.models import IntentModel
 
 log = logging.getLogger("affirl.store")
 
 MANIFEST = "manifest.json"
 FORMAT = "model-store/v1"
-MODEL_ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.\-]{0,63}$")
+MODEL_ID = re.compile(MODEL_ID_PATTERN)
 _MODEL_FILE = re.compile(r"^(?P<id>.+)\.(?P<digest>[0-9a-f]{16})\.json$")
 _TMP_PREFIX = ".tmp-"
 FAILPOINT_ENV = "AFFIRL_FAILPOINT"
