@@ -104,7 +104,7 @@ def cmd_learn_mln(args: argparse.Namespace) -> int:
 
 def cmd_trajectory(args: argparse.Namespace) -> int:
     from service.advisor.advisor import Advisor
-    from service.data.loaders import repair_issues
+    from service.data.json_files import repair_issues
     from service.demonstration import Demonstration
     from service.scae.engine import SCAE
 

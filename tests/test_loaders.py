@@ -11,14 +11,9 @@ import numpy as np
 import pytest
 
 from service.data import SAMPLE_ANNOTATIONS, SAMPLE_DEMOS, SAMPLE_ROOT
-from service.data.loaders import (
-    SKELETON_VALUES,
-    LoadError,
-    LoadIssue,
-    detect_and_load,
-    load_cad120,
-    load_demonstrations,
-)
+from service.data.cad120_files import SKELETON_VALUES
+from service.data.loaders import detect_and_load, load_cad120, load_demonstrations
+from service.data.reports import LoadError, LoadIssue
 from service.vocabulary import INTENTS, JOINTS
 
 VALID = {

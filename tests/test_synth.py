@@ -7,8 +7,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from service.data.loaders import LoadReport, load_cad120
-from service.data.synth import SCRIPTS, generate
+from service.data.loaders import load_cad120
+from service.data.reports import LoadReport
+from service.data.synth import generate
+from service.data.synth_scripts import SCRIPTS
 from service.demonstration import Demonstration
 from service.vocabulary import INTENTS, JOINTS
 
