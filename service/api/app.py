@@ -11,9 +11,14 @@ from __future__ import annotations
 import logging
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
+from pathlib import Path
 from typing import Any
 
+import swagger_ui_bundle
 from fastapi import FastAPI
+from fastapi.openapi.docs import get_redoc_html, get_swagger_ui_html
+from fastapi.responses import HTMLResponse
+from fastapi.staticfiles import StaticFiles
 
 from service.api import bodies, problems
 from service.api.admission import Admission
@@ -62,6 +67,8 @@ def create_app(settings: Settings | None = None, *, backend: Backend | None = No
         description=DESCRIPTION,
         openapi_tags=TAGS,
         lifespan=lifespan,
+        docs_url=None,  # served below from the package: no page of the service uses a CDN
+        redoc_url=None,
     )
     app.router.route_class = bodies.ProblemRoute
     app.state.settings = settings
@@ -80,7 +87,45 @@ def create_app(settings: Settings | None = None, *, backend: Backend | None = No
     for module in (recognize, advice, ontology, models, jobs, health):
         app.include_router(module.router)
     _problem_media_types(app)
+    _offline_docs(app)
     return app
+
+
+STATIC = Path(__file__).resolve().parent / "static"
+
+
+def _offline_docs(app: FastAPI) -> None:
+    """``/docs`` (Swagger UI, from the swagger-ui-bundle package) and ``/redoc`` (ReDoc,
+    vendored under static/redoc) with every asset served by the service itself, so the pages
+    work on a network without internet access."""
+    app.mount(
+        "/static/swagger-ui",
+        StaticFiles(directory=swagger_ui_bundle.swagger_ui_path),
+        name="swagger-ui",
+    )
+    app.mount("/static/redoc", StaticFiles(directory=STATIC / "redoc"), name="redoc")
+
+    @app.get("/docs", include_in_schema=False)
+    def swagger_ui() -> HTMLResponse:
+        return get_swagger_ui_html(
+            openapi_url=app.openapi_url or "/openapi.json",
+            title=f"{app.title} - API docs",
+            swagger_js_url="/static/swagger-ui/swagger-ui-bundle.js",
+            swagger_css_url="/static/swagger-ui/swagger-ui.css",
+            swagger_favicon_url="/static/swagger-ui/favicon-32x32.png",
+            # Swagger UI would ask validator.swagger.io to check the document
+            swagger_ui_parameters={"validatorUrl": None},
+        )
+
+    @app.get("/redoc", include_in_schema=False)
+    def redoc() -> HTMLResponse:
+        return get_redoc_html(
+            openapi_url=app.openapi_url or "/openapi.json",
+            title=f"{app.title} - API reference",
+            redoc_js_url="/static/redoc/redoc.standalone.js",
+            redoc_favicon_url="/static/swagger-ui/favicon-32x32.png",
+            with_google_fonts=False,
+        )
 
 
 def _problem_media_types(app: FastAPI) -> None:
