@@ -69,6 +69,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
             cross_fit=args.cross_fit,
             jobs=args.jobs,
             train=train,
+            early=args.early,
         )
     except ValueError as exc:
         raise SystemExit(f"error: {exc}") from None
@@ -259,6 +260,14 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="N",
         help="below the symbolic level, learn N folds' MLNs at once, each in its own "
         "process (default: one per CPU; 1: one after the other)",
+    )
+    ev.add_argument(
+        "--early",
+        action="store_true",
+        help="also rank every test demonstration after 10%%, 25%%, 50%% and 75%% of its "
+        "frames (of its segments at the symbolic level): accuracy at each and the median "
+        "fraction at which the top intent becomes right and stays right (JSON 'early', "
+        "--plots LEVEL_METHOD_early.png); below the symbolic level it infers each part again",
     )
     ev.add_argument("--quiet", action="store_true", help="no progress bars")
     ev.set_defaults(func=cmd_evaluate)

@@ -16,13 +16,15 @@ from __future__ import annotations
 import contextlib
 import hashlib
 import json
+import math
 import os
 import shutil
+import statistics
 import tempfile
 from collections import Counter, defaultdict
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from functools import partial
 from multiprocessing import get_context
 from pathlib import Path
@@ -46,7 +48,7 @@ from service.domain import LEVELS, SymbolicTrajectory
 from service.models import LEVEL_PARTS, eligible
 from service.recognizer import IntentRecognizer
 from service.runtime import single_threaded_blas
-from service.scae.engine import SCAE
+from service.scae.engine import SCAE, LevelUnavailable
 
 PROTOCOLS = ("loso", "lodo")  # and "split", with a training set of its own
 # the plain baseline every evaluation reports beside the method (service/baselines.py)
@@ -55,6 +57,9 @@ BASELINES = {
     "qualitative": "1-NN over relation statistics",
     "metric": "1-NN over relation statistics (QDC of the frames)",
 }
+# the fractions of each test demonstration ``--early`` ranks (of its frames, or of its
+# segments at the symbolic level); the last is the whole demonstration
+EARLY_FRACTIONS = (0.1, 0.25, 0.5, 0.75, 1.0)
 
 
 @dataclass
@@ -83,6 +88,9 @@ class EvaluationResult:
     notes: list[str] = field(default_factory=list)
     synthetic: bool = False
     intent_weights: dict[str, dict[str, float]] = field(default_factory=dict)
+    # with ``early``: the ranking after the first fractions of each test demonstration
+    # (:func:`early_summary`)
+    early: dict | None = None
 
     @property
     def baseline(self) -> str:
@@ -117,6 +125,18 @@ class EvaluationResult:
         lines.append(f"{'intent':<22}{'n':>4}{'correct':>9}")
         for intent, row in sorted(self.per_intent.items()):
             lines.append(f"{intent:<22}{row['n']:>4}{row['correct']:>9}")
+        if self.early:
+            lines.append(
+                f"{'observed':<12}" + "".join(f"{f:>8.0%}" for f in self.early["fractions"])
+            )
+            lines.append(
+                f"{'accuracy':<12}" + "".join(f"{a:>8.1%}" for a in self.early["accuracy"])
+            )
+            lines.append(
+                f"median fraction observed when the top intent becomes right and stays right: "
+                f"{self.early['median_decided_fraction']:.1%} ({self.early['never_decided']} "
+                f"of {self.early['n']} wrong on the whole demonstration, counted as 100%)"
+            )
         lines += [f"note: {n}" for n in self.notes]
         return "\n".join(lines)
 
@@ -247,6 +267,7 @@ def evaluate(
     cross_fit: bool = False,
     jobs: int | None = None,
     train: Sequence[Demonstration] | None = None,
+    early: bool = False,
 ) -> EvaluationResult:
     """Cross-validated recognition accuracy of ``method`` at ``level``, with the plain
     nearest-neighbour baseline of the level (:func:`baseline_bag`) on the same folds.
@@ -260,6 +281,12 @@ def evaluate(
     ``cross_fit``: below the symbolic level, infer each training demonstration's trajectory
     with an MLN that did not see its labels either (one more MLN per pair of groups), so the
     recognizer learns from trajectories as noisy as the test one's.
+
+    ``early``: also rank every test demonstration after each of :data:`EARLY_FRACTIONS` of
+    it (:func:`prefix`), with the fold's model learned from whole training demonstrations,
+    into ``EvaluationResult.early`` (:func:`early_summary`); below the symbolic level each
+    prefix is inferred by SCAE and the fold's MLN again, so this costs several inferences
+    per test demonstration.
     """
     if level not in LEVELS:
         raise ValueError(f"unknown level {level!r}; use one of {LEVELS}")
@@ -342,7 +369,7 @@ def evaluate(
                 f"object's type does not offer, so never inferred; first: "
                 f"{unoffered[0]}"
             )
-    trajectories = _trajectories(
+    trajectories, scaes = _trajectories(
         usable,
         folds,
         used,
@@ -356,6 +383,7 @@ def evaluate(
     from_labels = _from_labels(labelled_only, ontology) if labelled_only else []
     bags = baseline_bags(usable, level, ontology)
     predictions: list[Prediction] = []
+    seen: dict[str, list[str | None]] = {}
     fold_rows = []
     bar = tqdm(
         total=sum(map(len, folds)),
@@ -380,6 +408,13 @@ def evaluate(
             best = ranking.best
             predicted = ranking.ranked[0][0]
             ok = best == (usable[i].intent,)
+            if early:
+                seen[usable[i].id] = [
+                    _top(model, method, t)
+                    for t in _prefix_trajectories(
+                        trajectories[k][i], usable[i], level, scaes[k], EARLY_FRACTIONS
+                    )
+                ]
             correct += ok
             baseline_correct += baseline.predict(bags[i]) == usable[i].intent
             predictions.append(
@@ -417,7 +452,109 @@ def evaluate(
     final = (shown if isinstance(shown, IntentRecognizer) else IntentRecognizer()).fit(
         [trajectories[0][i] for i in learned], [usable[i].labelled_intent for i in learned]
     )
-    return _summarise(used, level, method, predictions, fold_rows, skipped, notes, synthetic, final)
+    result = _summarise(
+        used, level, method, predictions, fold_rows, skipped, notes, synthetic, final
+    )
+    if early:
+        truth = {p.id: p.intent for p in predictions}
+        result.early = early_summary(EARLY_FRACTIONS, truth, seen)
+    return result
+
+
+def _head(items: Sequence, fraction: float) -> int:
+    """How many of ``items`` the first ``fraction`` is: ceil(fraction * n), at least one of a
+    non-empty sequence (rounded first, so 0.1 * 30 is 3 and not 4)."""
+    return max(1, math.ceil(round(fraction * len(items), 6))) if items else 0
+
+
+def prefix(demo: Demonstration, fraction: float) -> Demonstration:
+    """What a robot has seen of ``demo`` when ``fraction`` of it has been observed: its first
+    ceil(fraction * n) relation frames and metric frames, without labels (a partial video
+    has no segments yet)."""
+    return demo.without_labels().model_copy(
+        update={
+            name: items[: _head(items, fraction)] if items else items
+            for name in ("relations", "frames")
+            if (items := getattr(demo, name)) is not None
+        }
+    )
+
+
+def _prefix_trajectories(
+    full: SymbolicTrajectory,
+    demo: Demonstration,
+    level: str,
+    scae: SCAE | None,
+    fractions: Sequence[float],
+) -> list[SymbolicTrajectory | None]:
+    """The trajectory after each fraction of ``demo``: at the symbolic level its first
+    labelled segments, below it the prefix's frames through the fold's SCAE and MLN (None
+    where nothing can be inferred from so few frames). The whole demonstration is ``full``,
+    the trajectory the plain evaluation ranks."""
+    out: list[SymbolicTrajectory | None] = []
+    for fraction in fractions:
+        if fraction >= 1:
+            out.append(full)
+        elif level == "symbolic":
+            out.append(replace(full, steps=full.steps[: _head(full.steps, fraction)]))
+        else:
+            assert scae is not None  # _trajectories keeps one per fold below the symbolic level
+            try:
+                out.append(scae.trajectory(prefix(demo, fraction), level))
+            except LevelUnavailable:
+                out.append(None)
+    return out
+
+
+def _top(
+    model: IntentRecognizer | NearestNeighbour,
+    method: str,
+    trajectory: SymbolicTrajectory | None,
+) -> str | None:
+    """The top intent for ``trajectory`` as the confusion matrix names it (``tie:a+b`` for a
+    tie, which is not right); None for a prefix with no steps, which is not right either."""
+    if trajectory is None or not trajectory.steps:
+        return None
+    ranking = model.rank(trajectory, method).ranking
+    return _label(ranking.ranked[0][0], [b for b in ranking.best if b != ranking.ranked[0][0]])
+
+
+def _label(predicted: str, tied_with: Sequence[str]) -> str:
+    return "tie:" + "+".join(sorted([predicted, *tied_with])) if tied_with else predicted
+
+
+def decided_fraction(fractions: Sequence[float], correct: Sequence[bool]) -> float | None:
+    """The smallest of ``fractions`` from which every larger one is right (the top intent
+    becomes right and stays right); None when the whole demonstration is ranked wrong."""
+    decided = None
+    for fraction, ok in reversed(list(zip(fractions, correct, strict=True))):
+        if not ok:
+            break
+        decided = fraction
+    return decided
+
+
+def early_summary(
+    fractions: Sequence[float], truth: dict[str, str], seen: dict[str, list[str | None]]
+) -> dict:
+    """Accuracy at each fraction observed and the median fraction at which the top intent is
+    decided (:func:`decided_fraction`), over the demonstrations of ``truth`` (id -> intent),
+    from ``seen`` (id -> top intent at each fraction). A demonstration ranked wrong on the
+    whole of it counts as decided at 1.0 in the median, and is counted in ``never_decided``."""
+    right = {i: [top == truth[i] for top in seen[i]] for i in truth}
+    correct = [sum(right[i][j] for i in truth) for j in range(len(fractions))]
+    decided = [decided_fraction(fractions, right[i]) for i in truth]
+    return {
+        "fractions": list(fractions),
+        "accuracy": [c / len(truth) if truth else 0.0 for c in correct],
+        "correct": correct,
+        "n": len(truth),
+        "median_decided_fraction": (
+            statistics.median(1.0 if d is None else d for d in decided) if decided else 1.0
+        ),
+        "never_decided": sum(d is None for d in decided),
+        "per_demonstration": {i: seen[i] for i in truth},
+    }
 
 
 def _fold_name(protocol: str, first: Demonstration) -> str:
@@ -455,10 +592,12 @@ def _trajectories(
     progress: bool,
     cross_fit: bool = False,
     jobs: int = 1,
-) -> list[list[SymbolicTrajectory]]:
-    """Per fold, the symbolic trajectory of every usable demonstration at ``level``."""
+) -> tuple[list[list[SymbolicTrajectory]], list[SCAE | None]]:
+    """Per fold, the symbolic trajectory of every usable demonstration at ``level``, and the
+    SCAE (with the MLN learned without the fold's test group) that inferred the test ones,
+    to infer parts of them again (None at the symbolic level, which reads labels)."""
     if level == "symbolic":
-        return [_from_labels(usable, ontology)] * len(folds)
+        return [_from_labels(usable, ontology)] * len(folds), [None] * len(folds)
     # Each fold's MLN is learned from a group of training demonstrations: the other subjects
     # (loso), the other `mln_folds` groups of demonstrations (lodo), the training set (split).
     if protocol == "loso":
@@ -492,6 +631,7 @@ def _trajectories(
         held_outs += [frozenset({g, h}) for g in tested for h in range(len(groups)) if h != g]
     learn_folds(ontology, [training_without(h) for h in held_outs], jobs, progress)
     per_group: dict[int, list[SymbolicTrajectory]] = {}
+    own_of: dict[int, SCAE] = {}
     for g in tqdm(tested, desc=f"MLN per fold ({level})", disable=not progress, unit="fold"):
         # The test group's demonstrations are inferred by the MLN learned without them. So
         # that the recognizer learns from trajectories as noisy as those it is tested on,
@@ -501,11 +641,15 @@ def _trajectories(
         own = scae_without(frozenset({g}))
         if own is None:
             raise ValueError("no labelled segments with relations to learn the MLN from")
+        own_of[g] = own
         per_group[g] = []
         for i, d in enumerate(usable):
             scae = scae_without(frozenset({g, group_of[i]})) if cross_fit else None
             per_group[g].append((scae or own).trajectory(d.without_labels(), level))
-    return [per_group[group_of[fold[0]]] for fold in folds]
+    return (
+        [per_group[group_of[fold[0]]] for fold in folds],
+        [own_of[group_of[fold[0]]] for fold in folds],
+    )
 
 
 def _summarise(protocol, level, method, predictions, folds, skipped, notes, synthetic, model):
@@ -514,10 +658,7 @@ def _summarise(protocol, level, method, predictions, folds, skipped, notes, synt
     for p in predictions:
         per_intent[p.intent]["n"] += 1
         per_intent[p.intent]["correct"] += int(p.correct)
-        label = (
-            "tie:" + "+".join(sorted([p.predicted, *p.tied_with])) if p.tied_with else p.predicted
-        )
-        confusion[p.intent][label] += 1
+        confusion[p.intent][_label(p.predicted, p.tied_with)] += 1
     n = len(predictions)
     weights = {}
     if model is not None:

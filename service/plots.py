@@ -1,8 +1,9 @@
-"""Figures of an evaluation (matplotlib, PNG): learned rewards, intent scores, confusion."""
+"""Figures of an evaluation (matplotlib, PNG): learned rewards, intent scores, confusion, and
+accuracy against the fraction of each test demonstration observed (``--early``)."""
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import matplotlib
@@ -103,7 +104,51 @@ def confusion(result: EvaluationResult, path: Path) -> Path:
     return path
 
 
+def early_figure(results: Sequence[EvaluationResult]) -> plt.Figure:
+    """Accuracy against the fraction of each test demonstration observed, one line per
+    evaluation run with ``early`` (a level and method), its baseline's accuracy on whole
+    demonstrations dotted in the same colour for reference."""
+    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    cmap = plt.get_cmap("tab10")
+    for k, result in enumerate(r for r in results if r.early):
+        early = result.early or {}
+        percent = [100 * f for f in early["fractions"]]
+        ax.plot(
+            percent,
+            [100 * a for a in early["accuracy"]],
+            marker="o",
+            color=cmap(k % 10),
+            label=f"{result.level} / {result.method}",
+        )
+        ax.axhline(
+            100 * result.baseline_accuracy,
+            color=cmap(k % 10),
+            linestyle=":",
+            linewidth=1,
+            label=f"{result.baseline}, whole demonstration",
+        )
+    ax.set_xlim(0, 100)
+    ax.set_ylim(0, 100)
+    ax.set_xlabel("% of the demonstration observed (frames; segments at the symbolic level)")
+    ax.set_ylabel("% top intent right")
+    ax.grid(color="#dddddd", linewidth=0.5)
+    ax.legend(fontsize=7, loc="lower right")
+    tag = " — SYNTHETIC DATA" if any(r.synthetic for r in results) else ""
+    ax.set_title(f"Recognition before the end ({results[0].protocol}){tag}", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def early(result: EvaluationResult, path: Path) -> Path:
+    fig = early_figure([result])
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def evaluation_plots(result: EvaluationResult, folder: str | Path) -> list[Path]:
+    """The figures of ``result`` in ``folder``, named by level and method so that runs of
+    several can share it (``LEVEL_METHOD_early.png`` too, when it was evaluated ``early``)."""
     out = Path(folder)
     out.mkdir(parents=True, exist_ok=True)
     stem = f"{result.level}_{result.method}"
@@ -115,4 +160,4 @@ def evaluation_plots(result: EvaluationResult, folder: str | Path) -> list[Path]
         ),
         intent_scores(result, out / f"{stem}_intent_scores.png"),
         confusion(result, out / f"{stem}_confusion.png"),
-    ]
+    ] + ([early(result, out / f"{stem}_early.png")] if result.early else [])

@@ -61,6 +61,16 @@ def test_evaluate_writes_json_and_prints_a_table(tmp_path, capsys):
     result = json.loads(out.read_text())
     assert result["n"] == 6 and f"{result['n']}" in printed
     assert "picking_objects" in printed
+    assert result["early"] is None  # only with --early
+
+    plots = tmp_path / "plots"
+    argv = ["evaluate", str(data), "--early", "--json", str(out), "--plots", str(plots)]
+    assert main([*argv, "--quiet"]) == 0
+    early = json.loads(out.read_text())["early"]
+    assert early["fractions"] == [0.1, 0.25, 0.5, 0.75, 1.0] and early["n"] == 6
+    assert early["accuracy"][-1] == result["accuracy"]
+    assert (plots / "symbolic_likelihood_early.png").read_bytes()[:4] == b"\x89PNG"
+    assert "median fraction observed" in capsys.readouterr().out
 
 
 def test_evaluate_without_contact_events_reaches_the_recognizer(monkeypatch):

@@ -1,12 +1,22 @@
 import json
+import math
 from functools import partial
 
 import pytest
 
 from service import evaluation
 from service.advisor.mln_evidence import object_properties
-from service.evaluation import evaluate, folds_of, write_json
-from service.plots import evaluation_plots, reward_weights_figure
+from service.evaluation import (
+    EARLY_FRACTIONS,
+    decided_fraction,
+    early_summary,
+    evaluate,
+    folds_of,
+    prefix,
+    write_json,
+)
+from service.plots import early_figure, evaluation_plots, reward_weights_figure
+from service.scae.engine import LevelUnavailable
 
 
 @pytest.fixture(scope="module")
@@ -18,6 +28,7 @@ def result(sample, ontology):
         method="likelihood",
         ontology=ontology,
         progress=False,
+        early=True,  # ranks prefixes besides; the whole demonstrations as without it
     )
 
 
@@ -80,7 +91,7 @@ def test_json_has_the_documented_keys(result, tmp_path):
 
 def test_plots_are_written(result, tmp_path):
     paths = evaluation_plots(result, tmp_path)
-    assert len(paths) == 3
+    assert [p.name for p in paths][-1] == "symbolic_likelihood_early.png" and len(paths) == 4
     assert all(p.stat().st_size > 5000 and p.read_bytes()[:4] == b"\x89PNG" for p in paths)
 
 
@@ -185,3 +196,75 @@ def test_a_training_set_of_its_own_is_the_cross_subject_fold(sample, ontology, r
             ontology=ontology,
             progress=False,
         )
+
+
+def test_early_ranks_every_fraction_and_the_whole_one_as_the_plain_evaluation(result):
+    early = result.early
+    assert early["fractions"] == list(EARLY_FRACTIONS) and early["n"] == result.n
+    assert len(early["accuracy"]) == len(early["correct"]) == len(EARLY_FRACTIONS)
+    assert early["accuracy"][-1] == result.accuracy
+    assert early["correct"] == [round(a * result.n) for a in early["accuracy"]]
+    assert set(early["per_demonstration"]) == {p.id for p in result.predictions}
+    for p in result.predictions:
+        tops = early["per_demonstration"][p.id]
+        assert len(tops) == len(EARLY_FRACTIONS)
+        assert (tops[-1] == p.intent) == p.correct
+    assert "median fraction observed" in result.table()
+    assert json.loads(json.dumps(result.to_json()))["early"]["n"] == result.n
+
+
+def test_a_symbolic_prefix_is_the_first_labelled_segments(sample):
+    demo = next(d for d in sample if d.segments and len(d.segments) >= 10)
+    full = evaluation.SCAE(None).trajectory(demo, "symbolic")
+    parts = evaluation._prefix_trajectories(full, demo, "symbolic", None, EARLY_FRACTIONS)
+    n = len(demo.segments)
+    assert [len(t.steps) for t in parts] == [math.ceil(round(f * n, 6)) for f in EARLY_FRACTIONS]
+    assert parts[-1] is full and parts[0].steps == full.steps[: len(parts[0].steps)]
+    assert evaluation._head(range(30), 0.1) == 3 and evaluation._head(range(3), 0.1) == 1
+
+
+def test_below_the_symbolic_level_a_prefix_is_the_first_frames_without_labels(sample):
+    demo = next(d for d in sample if d.segments and d.relations)
+    half = prefix(demo, 0.5)
+    assert half.segments is None and half.intent is None
+    assert half.relations == demo.relations[: math.ceil(len(demo.relations) / 2)]
+
+    class FewFrames:
+        """An SCAE that infers nothing from fewer than a third of the relation frames."""
+
+        def trajectory(self, cut, level):
+            if len(cut.relations) < len(demo.relations) / 3:
+                raise LevelUnavailable("too few frames")
+            return evaluation.SCAE(None).trajectory(demo, "symbolic")
+
+    full = evaluation.SCAE(None).trajectory(demo, "symbolic")
+    parts = evaluation._prefix_trajectories(full, demo, "qualitative", FewFrames(), EARLY_FRACTIONS)
+    assert parts[:2] == [None, None] and parts[-1] is full
+    assert evaluation._top(None, "likelihood", None) is None  # counted wrong, not ranked
+
+
+def test_the_decided_fraction_is_where_the_top_intent_becomes_right_and_stays_right():
+    fractions = (0.1, 0.25, 0.5, 0.75, 1.0)
+    assert decided_fraction(fractions, [True, False, True, True, True]) == 0.5
+    assert decided_fraction(fractions, [True] * 5) == 0.1
+    assert decided_fraction(fractions, [True, True, True, True, False]) is None
+    truth = {"a": "x", "b": "x", "c": "y", "d": "y"}
+    seen = {
+        "a": ["x", "x", "x", "x", "x"],  # decided at 0.1
+        "b": [None, "y", "x", "x", "x"],  # at 0.5
+        "c": ["y", "x", "tie:x+y", "y", "y"],  # at 0.75 (a tie is not right)
+        "d": ["y", "y", "y", "y", "x"],  # never: counted as 1.0
+    }
+    summary = early_summary(fractions, truth, seen)
+    assert summary["correct"] == [3, 2, 3, 4, 3]
+    assert summary["accuracy"] == [0.75, 0.5, 0.75, 1.0, 0.75]
+    assert summary["median_decided_fraction"] == (0.5 + 0.75) / 2
+    assert summary["never_decided"] == 1 and summary["per_demonstration"] == seen
+
+
+def test_the_early_figure_draws_a_line_per_run_beside_its_baseline(result):
+    fig = early_figure([result])
+    ax = fig.axes[0]
+    lines = ax.get_lines()
+    assert list(lines[0].get_ydata()) == [100 * a for a in result.early["accuracy"]]
+    assert lines[1].get_ydata()[0] == 100 * result.baseline_accuracy
