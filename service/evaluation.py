@@ -15,30 +15,17 @@ level on the same folds (:mod:`service.baselines`).
 
 from __future__ import annotations
 
-import contextlib
-import hashlib
 import json
-import math
 import os
-import shutil
-import statistics
-import tempfile
 from collections import Counter, defaultdict
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import asdict, dataclass, field, replace
-from functools import partial
-from multiprocessing import get_context
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
 from tqdm import tqdm
 
-from mln_rules import RULES_DIR
 from service.advisor.advisor import Advisor, unoffered_labels
-from service.advisor.mln_engine import MLNEngine
-from service.advisor.mln_evidence import object_properties
-from service.advisor.mln_training import evidence_version, learn
 from service.advisor.ontology import OntologyKB
 from service.baselines import (
     CosineNearestNeighbour,
@@ -48,10 +35,11 @@ from service.baselines import (
 )
 from service.demonstration import Demonstration
 from service.domain import LEVELS, SymbolicTrajectory
+from service.early import EARLY_FRACTIONS, early_summary, label_of, prefix_trajectories, top_of
+from service.fold_mlns import learn_folds, learned_advisor
 from service.models import LEVEL_PARTS, eligible
 from service.recognizer import IntentRecognizer
-from service.runtime import single_threaded_blas
-from service.scae.engine import SCAE, LevelUnavailable
+from service.scae.engine import SCAE
 
 PROTOCOLS = ("loso", "lodo")  # and "split", with a training set of its own
 # the plain baseline every evaluation reports beside the method (service/baselines.py)
@@ -62,7 +50,6 @@ BASELINES = {
 }
 # the fractions of each test demonstration ``--early`` ranks (of its frames, or of its
 # segments at the symbolic level); the last is the whole demonstration
-EARLY_FRACTIONS = (0.1, 0.25, 0.5, 0.75, 1.0)
 
 
 @dataclass
@@ -159,101 +146,6 @@ def folds_of(demos: Sequence[Demonstration], protocol: str) -> tuple[str, list[l
             [i for i, d in enumerate(demos) if (d.subject or "unknown") == s] for s in subjects
         ]
     return "lodo", [[i] for i in range(len(demos))]
-
-
-def _mln_cache_dir() -> Path:
-    base = os.environ.get("AFFIRL_CACHE") or Path.home() / ".cache" / "affordance-irl"
-    return Path(base) / "mln"
-
-
-def _fold_folder(training: Sequence[Demonstration]) -> Path:
-    """Where the MLNs learned from ``training`` are cached: keyed by the training set's
-    content, the rule templates and the source of the evidence code."""
-    digest = hashlib.sha256()
-    for demo in sorted(training, key=lambda d: d.id):
-        parts = {"id", "objects", "segments", "relations"}
-        if demo.frames:
-            parts |= {"units", "frames"}
-        digest.update(demo.model_dump_json(include=parts).encode())
-    for name in ("action", "affordance"):
-        digest.update((RULES_DIR / f"{name}.mln").read_bytes())
-    digest.update(evidence_version().encode())
-    return _mln_cache_dir() / digest.hexdigest()[:20]
-
-
-def _is_learned(folder: Path) -> bool:
-    # a cache entry appears whole (see _learn_fold); the affordance network is written last
-    return (folder / "affordance.learned.mln").exists()
-
-
-def _learn_fold(
-    training: Sequence[Demonstration], properties: Callable[[str], list[str]], folder: Path
-) -> None:
-    """Learn both MLNs into a fresh folder and rename it to ``folder``, so a cache entry is
-    always complete (another process may finish the same fold first)."""
-    folder.parent.mkdir(parents=True, exist_ok=True)
-    work = Path(tempfile.mkdtemp(prefix="mln-", dir=folder.parent))
-    learn(training, properties, out_dir=work)
-    if folder.exists():
-        shutil.rmtree(work)
-    else:
-        work.rename(folder)
-
-
-def _learn_fold_quietly(
-    training: Sequence[Demonstration], properties: dict[str, list[str]], folder: Path
-) -> None:
-    """:func:`_learn_fold` in a worker process: a fold without labelled segments to learn
-    from is left for the caller, which reports it."""
-    single_threaded_blas()
-    with contextlib.suppress(ValueError):
-        _learn_fold(training, properties.__getitem__, folder)
-
-
-def learn_folds(
-    ontology: OntologyKB,
-    trainings: Sequence[Sequence[Demonstration]],
-    jobs: int,
-    progress: bool = True,
-) -> None:
-    """Learn, ``jobs`` at a time, the MLNs of the training sets not cached yet (each is an
-    independent pracmln run of several minutes)."""
-    missing = {}
-    for training in trainings:
-        folder = _fold_folder(training)
-        if not _is_learned(folder):
-            missing[folder] = training
-    if jobs < 2 or len(missing) < 2:
-        return  # learned one after the other, when first asked for
-    types = {o.type for training in missing.values() for d in training for o in d.objects}
-    properties = {t: object_properties(ontology, t) for t in sorted(types)}
-    # spawn: the worker starts clean, not as a copy of this process's threads and Java bridge
-    with ProcessPoolExecutor(min(jobs, len(missing)), mp_context=get_context("spawn")) as pool:
-        futures = [
-            pool.submit(_learn_fold_quietly, training, properties, folder)
-            for folder, training in missing.items()
-        ]
-        for future in tqdm(
-            as_completed(futures),
-            total=len(futures),
-            unit="MLN",
-            desc=f"learning MLNs ({min(jobs, len(missing))} at a time)",
-            disable=not progress,
-        ):
-            future.result()
-
-
-def learned_advisor(ontology: OntologyKB, training: Sequence[Demonstration]) -> Advisor:
-    """An Advisor whose MLNs are learned from ``training``'s labelled segments (cached on disk,
-    see :func:`_fold_folder`, so the same fold is learned once)."""
-    folder = _fold_folder(training)
-    if not _is_learned(folder):
-        _learn_fold(training, partial(object_properties, ontology), folder)
-    return Advisor(
-        ontology,
-        MLNEngine.from_file(folder / "action.learned.mln"),
-        MLNEngine.from_file(folder / "affordance.learned.mln"),
-    )
 
 
 def evaluate(
@@ -413,8 +305,8 @@ def evaluate(
             ok = best == (usable[i].intent,)
             if early:
                 seen[usable[i].id] = [
-                    _top(model, method, t)
-                    for t in _prefix_trajectories(
+                    top_of(model, method, t)
+                    for t in prefix_trajectories(
                         trajectories[k][i], usable[i], level, scaes[k], EARLY_FRACTIONS
                     )
                 ]
@@ -462,102 +354,6 @@ def evaluate(
         truth = {p.id: p.intent for p in predictions}
         result.early = early_summary(EARLY_FRACTIONS, truth, seen)
     return result
-
-
-def _head(items: Sequence, fraction: float) -> int:
-    """How many of ``items`` the first ``fraction`` is: ceil(fraction * n), at least one of a
-    non-empty sequence (rounded first, so 0.1 * 30 is 3 and not 4)."""
-    return max(1, math.ceil(round(fraction * len(items), 6))) if items else 0
-
-
-def prefix(demo: Demonstration, fraction: float) -> Demonstration:
-    """What a robot has seen of ``demo`` when ``fraction`` of it has been observed: its first
-    ceil(fraction * n) relation frames and metric frames, without labels (a partial video
-    has no segments yet)."""
-    return demo.without_labels().model_copy(
-        update={
-            name: items[: _head(items, fraction)] if items else items
-            for name in ("relations", "frames")
-            if (items := getattr(demo, name)) is not None
-        }
-    )
-
-
-def _prefix_trajectories(
-    full: SymbolicTrajectory,
-    demo: Demonstration,
-    level: str,
-    scae: SCAE | None,
-    fractions: Sequence[float],
-) -> list[SymbolicTrajectory | None]:
-    """The trajectory after each fraction of ``demo``: at the symbolic level its first
-    labelled segments, below it the prefix's frames through the fold's SCAE and MLN (None
-    where nothing can be inferred from so few frames). The whole demonstration is ``full``,
-    the trajectory the plain evaluation ranks."""
-    out: list[SymbolicTrajectory | None] = []
-    for fraction in fractions:
-        if fraction >= 1:
-            out.append(full)
-        elif level == "symbolic":
-            out.append(replace(full, steps=full.steps[: _head(full.steps, fraction)]))
-        else:
-            assert scae is not None  # _trajectories keeps one per fold below the symbolic level
-            try:
-                out.append(scae.trajectory(prefix(demo, fraction), level))
-            except LevelUnavailable:
-                out.append(None)
-    return out
-
-
-def _top(
-    model: IntentRecognizer | NearestNeighbour,
-    method: str,
-    trajectory: SymbolicTrajectory | None,
-) -> str | None:
-    """The top intent for ``trajectory`` as the confusion matrix names it (``tie:a+b`` for a
-    tie, which is not right); None for a prefix with no steps, which is not right either."""
-    if trajectory is None or not trajectory.steps:
-        return None
-    ranking = model.rank(trajectory, method).ranking
-    return _label(ranking.ranked[0][0], [b for b in ranking.best if b != ranking.ranked[0][0]])
-
-
-def _label(predicted: str, tied_with: Sequence[str]) -> str:
-    return "tie:" + "+".join(sorted([predicted, *tied_with])) if tied_with else predicted
-
-
-def decided_fraction(fractions: Sequence[float], correct: Sequence[bool]) -> float | None:
-    """The smallest of ``fractions`` from which every larger one is right (the top intent
-    becomes right and stays right); None when the whole demonstration is ranked wrong."""
-    decided = None
-    for fraction, ok in reversed(list(zip(fractions, correct, strict=True))):
-        if not ok:
-            break
-        decided = fraction
-    return decided
-
-
-def early_summary(
-    fractions: Sequence[float], truth: dict[str, str], seen: dict[str, list[str | None]]
-) -> dict:
-    """Accuracy at each fraction observed and the median fraction at which the top intent is
-    decided (:func:`decided_fraction`), over the demonstrations of ``truth`` (id -> intent),
-    from ``seen`` (id -> top intent at each fraction). A demonstration ranked wrong on the
-    whole of it counts as decided at 1.0 in the median, and is counted in ``never_decided``."""
-    right = {i: [top == truth[i] for top in seen[i]] for i in truth}
-    correct = [sum(right[i][j] for i in truth) for j in range(len(fractions))]
-    decided = [decided_fraction(fractions, right[i]) for i in truth]
-    return {
-        "fractions": list(fractions),
-        "accuracy": [c / len(truth) if truth else 0.0 for c in correct],
-        "correct": correct,
-        "n": len(truth),
-        "median_decided_fraction": (
-            statistics.median(1.0 if d is None else d for d in decided) if decided else 1.0
-        ),
-        "never_decided": sum(d is None for d in decided),
-        "per_demonstration": {i: seen[i] for i in truth},
-    }
 
 
 def _fold_name(protocol: str, first: Demonstration) -> str:
@@ -671,7 +467,7 @@ def _summarise(
     for p in predictions:
         per_intent[p.intent]["n"] += 1
         per_intent[p.intent]["correct"] += int(p.correct)
-        confusion[p.intent][_label(p.predicted, p.tied_with)] += 1
+        confusion[p.intent][label_of(p.predicted, p.tied_with)] += 1
     n = len(predictions)
     weights = {}
     if model is not None:

@@ -4,19 +4,12 @@ from functools import partial
 
 import pytest
 
-from service import evaluation
+from service import early, fold_mlns
 from service.advisor.mln_evidence import object_properties
-from service.evaluation import (
-    EARLY_FRACTIONS,
-    decided_fraction,
-    early_summary,
-    evaluate,
-    folds_of,
-    prefix,
-    write_json,
-)
+from service.early import EARLY_FRACTIONS, decided_fraction, early_summary, prefix
+from service.evaluation import evaluate, folds_of, write_json
 from service.plots import early_figure, evaluation_plots, reward_weights_figure
-from service.scae.engine import LevelUnavailable
+from service.scae.engine import SCAE, LevelUnavailable
 
 
 @pytest.fixture(scope="module")
@@ -152,15 +145,15 @@ def test_folds_learned_in_parallel_are_those_learned_one_by_one(
     monkeypatch.setenv("AFFIRL_CACHE", str(tmp_path / "cache"))
     labelled = [d for d in sample if d.segments and d.relations]
     folds = [[_head(labelled[0], 120)], [_head(labelled[1], 120)]]
-    evaluation.learn_folds(ontology, folds, jobs=2, progress=False)
-    folders = [evaluation._fold_folder(f) for f in folds]
+    fold_mlns.learn_folds(ontology, folds, jobs=2, progress=False)
+    folders = [fold_mlns.fold_folder(f) for f in folds]
     assert all(
         (f / "action.learned.mln").exists() and (f / "affordance.learned.mln").exists()
         for f in folders
     )
     # the same fold learned here, in this process, gives the same networks
     alone = tmp_path / "alone"
-    evaluation._learn_fold(folds[0], partial(object_properties, ontology), alone)
+    fold_mlns.learn_fold(folds[0], partial(object_properties, ontology), alone)
     for name in ("action.learned.mln", "affordance.learned.mln"):
         assert (alone / name).read_text() == (folders[0] / name).read_text()
 
@@ -168,9 +161,9 @@ def test_folds_learned_in_parallel_are_those_learned_one_by_one(
     def no_learning(*args, **kwargs):
         raise AssertionError("learned a cached fold again")
 
-    monkeypatch.setattr(evaluation, "_learn_fold", no_learning)
-    evaluation.learn_folds(ontology, folds, jobs=2, progress=False)
-    learned = evaluation.learned_advisor(ontology, folds[1])
+    monkeypatch.setattr(fold_mlns, "learn_fold", no_learning)
+    fold_mlns.learn_folds(ontology, folds, jobs=2, progress=False)
+    learned = fold_mlns.learned_advisor(ontology, folds[1])
     assert learned.action_engine.text == (folders[1] / "action.learned.mln").read_text()
 
 
@@ -215,12 +208,12 @@ def test_early_ranks_every_fraction_and_the_whole_one_as_the_plain_evaluation(re
 
 def test_a_symbolic_prefix_is_the_first_labelled_segments(sample):
     demo = next(d for d in sample if d.segments and len(d.segments) >= 10)
-    full = evaluation.SCAE(None).trajectory(demo, "symbolic")
-    parts = evaluation._prefix_trajectories(full, demo, "symbolic", None, EARLY_FRACTIONS)
+    full = SCAE(None).trajectory(demo, "symbolic")
+    parts = early.prefix_trajectories(full, demo, "symbolic", None, EARLY_FRACTIONS)
     n = len(demo.segments)
     assert [len(t.steps) for t in parts] == [math.ceil(round(f * n, 6)) for f in EARLY_FRACTIONS]
     assert parts[-1] is full and parts[0].steps == full.steps[: len(parts[0].steps)]
-    assert evaluation._head(range(30), 0.1) == 3 and evaluation._head(range(3), 0.1) == 1
+    assert early.head_count(range(30), 0.1) == 3 and early.head_count(range(3), 0.1) == 1
 
 
 def test_below_the_symbolic_level_a_prefix_is_the_first_frames_without_labels(sample):
@@ -235,12 +228,12 @@ def test_below_the_symbolic_level_a_prefix_is_the_first_frames_without_labels(sa
         def trajectory(self, cut, level):
             if len(cut.relations) < len(demo.relations) / 3:
                 raise LevelUnavailable("too few frames")
-            return evaluation.SCAE(None).trajectory(demo, "symbolic")
+            return SCAE(None).trajectory(demo, "symbolic")
 
-    full = evaluation.SCAE(None).trajectory(demo, "symbolic")
-    parts = evaluation._prefix_trajectories(full, demo, "qualitative", FewFrames(), EARLY_FRACTIONS)
+    full = SCAE(None).trajectory(demo, "symbolic")
+    parts = early.prefix_trajectories(full, demo, "qualitative", FewFrames(), EARLY_FRACTIONS)
     assert parts[:2] == [None, None] and parts[-1] is full
-    assert evaluation._top(None, "likelihood", None) is None  # counted wrong, not ranked
+    assert early.top_of(None, "likelihood", None) is None  # counted wrong, not ranked
 
 
 def test_the_decided_fraction_is_where_the_top_intent_becomes_right_and_stays_right():

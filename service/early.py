@@ -1,0 +1,118 @@
+"""Early recognition: the ranking of a demonstration seen only in part (``--early``).
+
+A prefix is the first fraction of a demonstration's labelled segments (symbolic level) or of
+its frames (below it, without labels); it goes through the fold's SCAE and model as the whole
+demonstration does. A demonstration is decided from the smallest fraction from which every
+larger one is ranked right.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+from collections.abc import Sequence
+from dataclasses import replace
+
+from service.baselines import NearestNeighbour
+from service.demonstration import Demonstration
+from service.domain import SymbolicTrajectory
+from service.recognizer import IntentRecognizer
+from service.scae.engine import SCAE, LevelUnavailable
+
+EARLY_FRACTIONS = (0.1, 0.25, 0.5, 0.75, 1.0)
+
+
+def head_count(items: Sequence, fraction: float) -> int:
+    """How many of ``items`` the first ``fraction`` is: ceil(fraction * n), at least one of a
+    non-empty sequence (rounded first, so 0.1 * 30 is 3 and not 4)."""
+    return max(1, math.ceil(round(fraction * len(items), 6))) if items else 0
+
+
+def prefix(demo: Demonstration, fraction: float) -> Demonstration:
+    """What a robot has seen of ``demo`` when ``fraction`` of it has been observed: its first
+    ceil(fraction * n) relation frames and metric frames, without labels (a partial video
+    has no segments yet)."""
+    return demo.without_labels().model_copy(
+        update={
+            name: items[: head_count(items, fraction)] if items else items
+            for name in ("relations", "frames")
+            if (items := getattr(demo, name)) is not None
+        }
+    )
+
+
+def prefix_trajectories(
+    full: SymbolicTrajectory,
+    demo: Demonstration,
+    level: str,
+    scae: SCAE | None,
+    fractions: Sequence[float],
+) -> list[SymbolicTrajectory | None]:
+    """The trajectory after each fraction of ``demo``: at the symbolic level its first
+    labelled segments, below it the prefix's frames through the fold's SCAE and MLN (None
+    where nothing can be inferred from so few frames). The whole demonstration is ``full``,
+    the trajectory the plain evaluation ranks."""
+    out: list[SymbolicTrajectory | None] = []
+    for fraction in fractions:
+        if fraction >= 1:
+            out.append(full)
+        elif level == "symbolic":
+            out.append(replace(full, steps=full.steps[: head_count(full.steps, fraction)]))
+        else:
+            assert scae is not None  # _trajectories keeps one per fold below the symbolic level
+            try:
+                out.append(scae.trajectory(prefix(demo, fraction), level))
+            except LevelUnavailable:
+                out.append(None)
+    return out
+
+
+def top_of(
+    model: IntentRecognizer | NearestNeighbour,
+    method: str,
+    trajectory: SymbolicTrajectory | None,
+) -> str | None:
+    """The top intent for ``trajectory`` as the confusion matrix names it (``tie:a+b`` for a
+    tie, which is not right); None for a prefix with no steps, which is not right either."""
+    if trajectory is None or not trajectory.steps:
+        return None
+    ranking = model.rank(trajectory, method).ranking
+    return label_of(ranking.ranked[0][0], [b for b in ranking.best if b != ranking.ranked[0][0]])
+
+
+def label_of(predicted: str, tied_with: Sequence[str]) -> str:
+    return "tie:" + "+".join(sorted([predicted, *tied_with])) if tied_with else predicted
+
+
+def decided_fraction(fractions: Sequence[float], correct: Sequence[bool]) -> float | None:
+    """The smallest of ``fractions`` from which every larger one is right (the top intent
+    becomes right and stays right); None when the whole demonstration is ranked wrong."""
+    decided = None
+    for fraction, ok in reversed(list(zip(fractions, correct, strict=True))):
+        if not ok:
+            break
+        decided = fraction
+    return decided
+
+
+def early_summary(
+    fractions: Sequence[float], truth: dict[str, str], seen: dict[str, list[str | None]]
+) -> dict:
+    """Accuracy at each fraction observed and the median fraction at which the top intent is
+    decided (:func:`decided_fraction`), over the demonstrations of ``truth`` (id -> intent),
+    from ``seen`` (id -> top intent at each fraction). A demonstration ranked wrong on the
+    whole of it counts as decided at 1.0 in the median, and is counted in ``never_decided``."""
+    right = {i: [top == truth[i] for top in seen[i]] for i in truth}
+    correct = [sum(right[i][j] for i in truth) for j in range(len(fractions))]
+    decided = [decided_fraction(fractions, right[i]) for i in truth]
+    return {
+        "fractions": list(fractions),
+        "accuracy": [c / len(truth) if truth else 0.0 for c in correct],
+        "correct": correct,
+        "n": len(truth),
+        "median_decided_fraction": (
+            statistics.median(1.0 if d is None else d for d in decided) if decided else 1.0
+        ),
+        "never_decided": sum(d is None for d in decided),
+        "per_demonstration": {i: seen[i] for i in truth},
+    }

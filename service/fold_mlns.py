@@ -1,0 +1,125 @@
+"""The MLNs an evaluation learns per fold, from that fold's training demonstrations only.
+
+Each fold's networks are learned once and cached on disk, keyed by the training set's
+content, the rule templates and the source of the evidence code, so a repeated evaluation
+reuses them; several folds are learned at once, each in a process of its own.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import os
+import shutil
+import tempfile
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from functools import partial
+from multiprocessing import get_context
+from pathlib import Path
+
+from tqdm import tqdm
+
+from mln_rules import RULES_DIR
+from service.advisor.advisor import Advisor
+from service.advisor.mln_engine import MLNEngine
+from service.advisor.mln_evidence import object_properties
+from service.advisor.mln_training import evidence_version, learn
+from service.advisor.ontology import OntologyKB
+from service.demonstration import Demonstration
+from service.runtime import single_threaded_blas
+
+
+def _mln_cache_dir() -> Path:
+    base = os.environ.get("AFFIRL_CACHE") or Path.home() / ".cache" / "affordance-irl"
+    return Path(base) / "mln"
+
+
+def fold_folder(training: Sequence[Demonstration]) -> Path:
+    """Where the MLNs learned from ``training`` are cached: keyed by the training set's
+    content, the rule templates and the source of the evidence code."""
+    digest = hashlib.sha256()
+    for demo in sorted(training, key=lambda d: d.id):
+        parts = {"id", "objects", "segments", "relations"}
+        if demo.frames:
+            parts |= {"units", "frames"}
+        digest.update(demo.model_dump_json(include=parts).encode())
+    for name in ("action", "affordance"):
+        digest.update((RULES_DIR / f"{name}.mln").read_bytes())
+    digest.update(evidence_version().encode())
+    return _mln_cache_dir() / digest.hexdigest()[:20]
+
+
+def _is_learned(folder: Path) -> bool:
+    # a cache entry appears whole (see learn_fold); the affordance network is written last
+    return (folder / "affordance.learned.mln").exists()
+
+
+def learn_fold(
+    training: Sequence[Demonstration], properties: Callable[[str], list[str]], folder: Path
+) -> None:
+    """Learn both MLNs into a fresh folder and rename it to ``folder``, so a cache entry is
+    always complete (another process may finish the same fold first)."""
+    folder.parent.mkdir(parents=True, exist_ok=True)
+    work = Path(tempfile.mkdtemp(prefix="mln-", dir=folder.parent))
+    learn(training, properties, out_dir=work)
+    if folder.exists():
+        shutil.rmtree(work)
+    else:
+        work.rename(folder)
+
+
+def _learn_fold_quietly(
+    training: Sequence[Demonstration], properties: dict[str, list[str]], folder: Path
+) -> None:
+    """:func:`learn_fold` in a worker process: a fold without labelled segments to learn
+    from is left for the caller, which reports it."""
+    single_threaded_blas()
+    with contextlib.suppress(ValueError):
+        learn_fold(training, properties.__getitem__, folder)
+
+
+def learn_folds(
+    ontology: OntologyKB,
+    trainings: Sequence[Sequence[Demonstration]],
+    jobs: int,
+    progress: bool = True,
+) -> None:
+    """Learn, ``jobs`` at a time, the MLNs of the training sets not cached yet (each is an
+    independent pracmln run of several minutes)."""
+    missing = {}
+    for training in trainings:
+        folder = fold_folder(training)
+        if not _is_learned(folder):
+            missing[folder] = training
+    if jobs < 2 or len(missing) < 2:
+        return  # learned one after the other, when first asked for
+    types = {o.type for training in missing.values() for d in training for o in d.objects}
+    properties = {t: object_properties(ontology, t) for t in sorted(types)}
+    # spawn: the worker starts clean, not as a copy of this process's threads and Java bridge
+    with ProcessPoolExecutor(min(jobs, len(missing)), mp_context=get_context("spawn")) as pool:
+        futures = [
+            pool.submit(_learn_fold_quietly, training, properties, folder)
+            for folder, training in missing.items()
+        ]
+        for future in tqdm(
+            as_completed(futures),
+            total=len(futures),
+            unit="MLN",
+            desc=f"learning MLNs ({min(jobs, len(missing))} at a time)",
+            disable=not progress,
+        ):
+            future.result()
+
+
+def learned_advisor(ontology: OntologyKB, training: Sequence[Demonstration]) -> Advisor:
+    """An Advisor whose MLNs are learned from ``training``'s labelled segments (cached on disk,
+    see :func:`fold_folder`, so the same fold is learned once)."""
+    folder = fold_folder(training)
+    if not _is_learned(folder):
+        learn_fold(training, partial(object_properties, ontology), folder)
+    return Advisor(
+        ontology,
+        MLNEngine.from_file(folder / "action.learned.mln"),
+        MLNEngine.from_file(folder / "affordance.learned.mln"),
+    )
