@@ -41,6 +41,9 @@ from service.vocabulary import (
 )
 
 SCHEMA: Literal["demonstration/v1"] = "demonstration/v1"
+# What joins the faults the model-level check finds, each starting with its field's path: a
+# character no fault's reason contains, so a reason may have "; " in it and stay whole.
+FAULT_SEPARATOR = "\n"
 
 Identifier = Annotated[str, Field(min_length=1, max_length=64, pattern=r"^[A-Za-z0-9_.\-]+$")]
 Coordinate = Annotated[float, Field(allow_inf_nan=False)]
@@ -254,7 +257,7 @@ class Demonstration(_Strict):
     def _consistent(self) -> Demonstration:
         faults = list(self._faults())
         if faults:
-            raise ValueError("; ".join(faults))
+            raise ValueError(FAULT_SEPARATOR.join(faults))
         return self
 
     def _faults(self) -> Iterator[str]:
@@ -290,8 +293,8 @@ class Demonstration(_Strict):
             for part in parts:
                 if part not in entities:
                     yield (
-                        f"relations[{i}].pairs[{key!r}]: unknown entity {part!r} "
-                        f"(objects: {', '.join(ids)}; or a joint name)"
+                        f"relations[{i}].pairs[{key!r}]: unknown entity {part!r}; an entity "
+                        f"is an object id ({', '.join(ids)}) or a joint ({', '.join(JOINTS)})"
                     )
         for i, fr in enumerate(self.frames or []):
             for oid in fr.objects:

@@ -1104,3 +1104,14 @@ def test_cli_recognize_in_process(client: TestClient, tmp_path: Path, monkeypatc
         "/recognize", json={"demonstration": DEMOS[SYMBOLIC], "method": "likelihood"}
     ).json()
     assert _stable(answer) == _stable(served)
+
+
+def test_an_unknown_entity_is_one_problem_that_lists_the_joints(client: TestClient) -> None:
+    demo = copy.deepcopy(DEMOS[RELATIONS_ONLY])
+    demo["relations"][0]["pairs"]["right_hand|o3"] = "near"
+    body = problem(client.post("/recognize", json=demo), 422)
+    unknown = [e for e in body["errors"] if "unknown entity" in e["reason"]]
+    assert len(body["errors"]) == 1 and len(unknown) == 1  # not split at its "; "
+    reason = unknown[0]["reason"]
+    assert "'o3'" in reason and "right_hand" in reason and "left_foot" in reason
+    assert unknown[0]["field"] == 'body.demonstration.relations[0].pairs["right_hand|o3"]'

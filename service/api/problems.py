@@ -26,6 +26,7 @@ from pydantic import ValidationError
 from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.responses import JSONResponse, Response
 
+from service.demonstration import FAULT_SEPARATOR
 from service.errors import InferenceTimeout, UnknownObjectType
 
 log = logging.getLogger("affirl.api")
@@ -236,7 +237,7 @@ def field_errors(
         if kind == "value_error":
             message = message.removeprefix("Value error, ")
             pieces = []
-            for piece in message.split("; "):
+            for piece in message.split(FAULT_SEPARATOR):
                 m = _PATH_PREFIX.match(piece)
                 if m:
                     pieces.append(((*loc, *_parse_path(m.group(1))), m.group(2)))

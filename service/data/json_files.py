@@ -13,7 +13,7 @@ from pathlib import Path
 from pydantic import ValidationError
 
 from service.data.reports import Issues, LoadIssue
-from service.demonstration import Demonstration
+from service.demonstration import FAULT_SEPARATOR, Demonstration
 
 __all__ = ["line_at", "read_demonstration_file", "repair_issues"]
 
@@ -68,10 +68,10 @@ def _schema_faults(exc: ValidationError, text: str) -> Iterator[tuple[int, str]]
             where = ".".join(str(p) for p in loc)
             yield line_at(text, loc), f"{where}: {msg}"
             continue
-        # Model-level checks (Demonstration._consistent) join several faults with "; ", each
-        # starting with the field path it concerns: split them and locate each one.
+        # Model-level checks (Demonstration._consistent) join several faults, each starting
+        # with the field path it concerns: split them and locate each one.
         msg = msg.removeprefix("Value error, ")
-        for part in msg.split("; "):
+        for part in msg.split(FAULT_SEPARATOR):
             yield line_at(text, _path_in_message(part)), part
 
 
