@@ -27,8 +27,9 @@ sys.exit(m.version('ruff') != '$RUFF_VERSION')" 2>/dev/null; then
   "$gen/bin/pip" install --quiet "openapi-python-client==$OPC_VERSION" "ruff==$RUFF_VERSION"
 fi
 
-echo "writing clients/openapi.json"
+echo "writing clients/openapi.json and clients/demonstration-v1.schema.json"
 "$venv/bin/affirl" openapi --out "$here/openapi.json"
+"$venv/bin/affirl" openapi --demonstration-schema --out "$here/demonstration-v1.schema.json"
 
 echo "generating the Python client in clients/python"
 # The generator runs `ruff` from PATH on its output: the pinned one in its own virtualenv.

@@ -55,15 +55,20 @@ class _Strict(BaseModel):
 
 
 class DemoObject(_Strict):
-    id: Identifier
-    type: Annotated[str, Field(min_length=1, max_length=64)]
+    id: Identifier = Field(description="the object's id in pair keys and frames; not a joint name")
+    type: Annotated[str, Field(min_length=1, max_length=64)] = Field(
+        description="an object type the ontology knows (GET /ontology/objects), e.g. bowl, cup"
+    )
 
 
 class Segment(_Strict):
-    start: Annotated[int, Field(ge=0)]
-    end: Annotated[int, Field(ge=0)]
-    action: str
-    affordances: dict[str, str] = Field(default_factory=dict)
+    start: Annotated[int, Field(ge=0)] = Field(description="first frame, inclusive")
+    end: Annotated[int, Field(ge=0)] = Field(description="last frame, inclusive; >= start")
+    action: str = Field(description=f"the sub-activity, one of: {', '.join(ACTIONS)}")
+    affordances: dict[str, str] = Field(
+        default_factory=dict,
+        description=f"object id -> its affordance in the segment, one of: {', '.join(AFFORDANCES)}",
+    )
 
     @field_validator("action")
     @classmethod
@@ -94,8 +99,14 @@ class Segment(_Strict):
 
 
 class RelationFrame(_Strict):
-    frame: Annotated[int, Field(ge=0)]
-    pairs: dict[str, str]
+    frame: Annotated[int, Field(ge=0)] = Field(description="frame number; frames increase")
+    pairs: dict[str, str] = Field(
+        description="'A|B' (two entities: object ids or joint names) -> their QDC relation",
+        json_schema_extra={
+            "propertyNames": {"pattern": r"^[^|]+\|[^|]+$"},
+            "additionalProperties": {"enum": list(QDC)},
+        },
+    )
 
     @field_validator("pairs")
     @classmethod
@@ -110,9 +121,15 @@ class RelationFrame(_Strict):
 
 
 class MetricFrame(_Strict):
-    frame: Annotated[int, Field(ge=0)]
-    joints: dict[str, Point] = Field(default_factory=dict)
-    objects: dict[str, Point] = Field(default_factory=dict)
+    frame: Annotated[int, Field(ge=0)] = Field(description="frame number; frames increase")
+    joints: dict[str, Point] = Field(
+        default_factory=dict,
+        description="joint name -> its position, [x, y] or [x, y, z] in the demonstration's units",
+        json_schema_extra={"propertyNames": {"enum": list(JOINTS)}},
+    )
+    objects: dict[str, Point] = Field(
+        default_factory=dict, description="object id -> its position (a box centre in pixels)"
+    )
 
     @field_validator("joints")
     @classmethod
@@ -213,15 +230,27 @@ class Demonstration(_Strict):
 
     schema_: Literal["demonstration/v1"] = Field(SCHEMA, alias="schema")
     id: Identifier
-    subject: Annotated[str, Field(max_length=64)] | None = None
-    intent: Annotated[str, Field(max_length=64)] | None = None
-    objects: Annotated[list[DemoObject], Field(min_length=1)]
+    subject: Annotated[str, Field(max_length=64)] | None = Field(
+        None, description="who demonstrated (for training and evaluation; never recognised on)"
+    )
+    intent: Annotated[str, Field(max_length=64)] | None = Field(
+        None, description="the high-level activity (a label for training; never read to recognise)"
+    )
+    objects: Annotated[list[DemoObject], Field(min_length=1)] = Field(
+        description="the objects, with ids unique and different from the joint names"
+    )
     units: Literal["m", "mm", "px"] = Field(
         "m", description="unit of the metric frames' coordinates (metres, millimetres, pixels)"
     )
-    segments: list[Segment] | None = None
-    relations: list[RelationFrame] | None = None
-    frames: list[MetricFrame] | None = None
+    segments: list[Segment] | None = Field(
+        None, description="labelled segments (the symbolic level), in time order, not overlapping"
+    )
+    relations: list[RelationFrame] | None = Field(
+        None, description="per-frame qualitative relations (the qualitative level)"
+    )
+    frames: list[MetricFrame] | None = Field(
+        None, description="per-frame joint and object positions (the metric level)"
+    )
 
     model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
 
@@ -361,3 +390,16 @@ class Demonstration(_Strict):
         """The same demonstration with its intent and segments removed (what a recogniser sees
         when it must not use ground truth)."""
         return self.model_copy(update={"intent": None, "segments": None})
+
+
+def json_schema() -> dict[str, Any]:
+    """The JSON Schema of demonstration/v1, from the model (what the service validates; the
+    checks across fields, such as known entities in pair keys, are said in the descriptions
+    and in docs/demonstration-v1.md)."""
+    schema = Demonstration.model_json_schema(by_alias=True)
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "$id": "demonstration-v1.json",
+        **schema,
+        "title": "demonstration/v1",
+    }

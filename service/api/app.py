@@ -23,7 +23,7 @@ from fastapi.staticfiles import StaticFiles
 from service.api import bodies, problems
 from service.api.admission import Admission
 from service.api.backend import Backend
-from service.api.routers import advice, health, jobs, models, ontology, recognize
+from service.api.routers import advice, formats, health, jobs, models, ontology, recognize
 from service.api.routers.health import VERSION
 from service.api.settings import Settings
 
@@ -43,6 +43,7 @@ TAGS = [
     {"name": "recognition", "description": "Intents of demonstrations"},
     {"name": "advice", "description": "The Advisor's state, action, reward and intent advice"},
     {"name": "ontology", "description": "O-PrO object knowledge"},
+    {"name": "formats", "description": "The demonstration/v1 format as JSON Schema"},
     {"name": "models", "description": "Intent models and their training jobs"},
     {"name": "health", "description": "Liveness and readiness"},
 ]
@@ -84,7 +85,7 @@ def create_app(settings: Settings | None = None, *, backend: Backend | None = No
         max_bytes=settings.concurrent_bytes,
         max_body=settings.max_body,
     )
-    for module in (recognize, advice, ontology, models, jobs, health):
+    for module in (recognize, advice, ontology, models, jobs, health, formats):
         app.include_router(module.router)
     _problem_media_types(app)
     _offline_docs(app)

@@ -92,6 +92,12 @@ def register(subparsers: Any) -> None:
         description="The OpenAPI 3 document the clients are generated from.",
     )
     oa.add_argument("--out", type=Path, metavar="FILE", help="write it here (default: stdout)")
+    oa.add_argument(
+        "--demonstration-schema",
+        action="store_true",
+        help="print the JSON Schema of demonstration/v1 instead (served at "
+        "/schemas/demonstration-v1.json)",
+    )
     oa.set_defaults(func=cmd_openapi)
 
 
@@ -264,9 +270,12 @@ def _table(answer: dict) -> str:
 def cmd_openapi(args: argparse.Namespace) -> int:
     from service.api.app import create_app
     from service.api.settings import Settings
+    from service.demonstration import json_schema
 
     # Building the app does no I/O (the backend starts in the lifespan), so this is fast.
-    document = create_app(Settings.from_env()).openapi()
+    document = (
+        json_schema() if args.demonstration_schema else create_app(Settings.from_env()).openapi()
+    )
     text = json.dumps(document, indent=2, ensure_ascii=False) + "\n"
     if args.out:
         args.out.parent.mkdir(parents=True, exist_ok=True)

@@ -276,6 +276,27 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/schemas/demonstration-v1.json": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * The demonstration/v1 format as JSON Schema
+         * @description The JSON Schema of demonstration/v1 (draft 2020-12), generated from the model the
+         *     service validates with; docs/demonstration-v1.md in the repository explains every field.
+         */
+        get: operations["demonstration_schema_schemas_demonstration_v1_json_get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
 }
 export type webhooks = Record<string, never>;
 export interface components {
@@ -368,9 +389,15 @@ export interface components {
         };
         /** DemoObject */
         DemoObject: {
-            /** Id */
+            /**
+             * Id
+             * @description the object's id in pair keys and frames; not a joint name
+             */
             id: string;
-            /** Type */
+            /**
+             * Type
+             * @description an object type the ontology knows (GET /ontology/objects), e.g. bowl, cup
+             */
             type: string;
         };
         /**
@@ -391,11 +418,20 @@ export interface components {
             schema: "demonstration/v1";
             /** Id */
             id: string;
-            /** Subject */
+            /**
+             * Subject
+             * @description who demonstrated (for training and evaluation; never recognised on)
+             */
             subject?: string | null;
-            /** Intent */
+            /**
+             * Intent
+             * @description the high-level activity (a label for training; never read to recognise)
+             */
             intent?: string | null;
-            /** Objects */
+            /**
+             * Objects
+             * @description the objects, with ids unique and different from the joint names
+             */
             objects: components["schemas"]["DemoObject"][];
             /**
              * Units
@@ -404,11 +440,20 @@ export interface components {
              * @enum {string}
              */
             units: "m" | "mm" | "px";
-            /** Segments */
+            /**
+             * Segments
+             * @description labelled segments (the symbolic level), in time order, not overlapping
+             */
             segments?: components["schemas"]["Segment"][] | null;
-            /** Relations */
+            /**
+             * Relations
+             * @description per-frame qualitative relations (the qualitative level)
+             */
             relations?: components["schemas"]["RelationFrame"][] | null;
-            /** Frames */
+            /**
+             * Frames
+             * @description per-frame joint and object positions (the metric level)
+             */
             frames?: components["schemas"]["MetricFrame"][] | null;
         };
         /** Driver */
@@ -597,13 +642,22 @@ export interface components {
         };
         /** MetricFrame */
         MetricFrame: {
-            /** Frame */
+            /**
+             * Frame
+             * @description frame number; frames increase
+             */
             frame: number;
-            /** Joints */
+            /**
+             * Joints
+             * @description joint name -> its position, [x, y] or [x, y, z] in the demonstration's units
+             */
             joints?: {
                 [key: string]: number[];
             };
-            /** Objects */
+            /**
+             * Objects
+             * @description object id -> its position (a box centre in pixels)
+             */
             objects?: {
                 [key: string]: number[];
             };
@@ -923,11 +977,17 @@ export interface components {
         };
         /** RelationFrame */
         RelationFrame: {
-            /** Frame */
+            /**
+             * Frame
+             * @description frame number; frames increase
+             */
             frame: number;
-            /** Pairs */
+            /**
+             * Pairs
+             * @description 'A|B' (two entities: object ids or joint names) -> their QDC relation
+             */
             pairs: {
-                [key: string]: string;
+                [key: string]: "touch" | "near" | "medium" | "far";
             };
         };
         /**
@@ -969,13 +1029,25 @@ export interface components {
         };
         /** Segment */
         Segment: {
-            /** Start */
+            /**
+             * Start
+             * @description first frame, inclusive
+             */
             start: number;
-            /** End */
+            /**
+             * End
+             * @description last frame, inclusive; >= start
+             */
             end: number;
-            /** Action */
+            /**
+             * Action
+             * @description the sub-activity, one of: reaching, moving, pouring, eating, drinking, opening, placing, closing, scrubbing, null
+             */
             action: string;
-            /** Affordances */
+            /**
+             * Affordances
+             * @description object id -> its affordance in the segment, one of: reachable, movable, pourable, pourto, containable, drinkable, openable, placeable, closeable, scrubbable, scrubber, stationary
+             */
             affordances?: {
                 [key: string]: string;
             };
@@ -2309,6 +2381,28 @@ export interface operations {
                 };
                 content: {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+        };
+    };
+    demonstration_schema_schemas_demonstration_v1_json_get: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": {
+                        [key: string]: unknown;
+                    };
                 };
             };
         };

@@ -16,6 +16,9 @@ from .action_advice_response_summary_additional_property import ActionAdviceResp
 from .boundaries import Boundaries
 from .demo_object import DemoObject
 from .demonstration import Demonstration
+from .demonstration_schema_schemas_demonstration_v1_json_get_response_demonstration_schema_schemas_demonstration_v1_json_get import (
+    DemonstrationSchemaSchemasDemonstrationV1JsonGetResponseDemonstrationSchemaSchemasDemonstrationV1JsonGet,
+)
 from .demonstration_units import DemonstrationUnits
 from .driver import Driver
 from .episode import Episode
@@ -73,6 +76,7 @@ from .recognize_response_model_level import RecognizeResponseModelLevel
 from .recognize_response_reward_weights import RecognizeResponseRewardWeights
 from .relation_frame import RelationFrame
 from .relation_frame_pairs import RelationFramePairs
+from .relation_frame_pairs_additional_property import RelationFramePairsAdditionalProperty
 from .reward_advice_request import RewardAdviceRequest
 from .reward_advice_request_level_type_0 import RewardAdviceRequestLevelType0
 from .reward_advice_response import RewardAdviceResponse
@@ -120,6 +124,7 @@ __all__ = (
     "ActionAdviceResponseSummaryAdditionalProperty",
     "Boundaries",
     "Demonstration",
+    "DemonstrationSchemaSchemasDemonstrationV1JsonGetResponseDemonstrationSchemaSchemasDemonstrationV1JsonGet",
     "DemonstrationUnits",
     "DemoObject",
     "Driver",
@@ -178,6 +183,7 @@ __all__ = (
     "RecognizeResponseRewardWeights",
     "RelationFrame",
     "RelationFramePairs",
+    "RelationFramePairsAdditionalProperty",
     "RewardAdviceRequest",
     "RewardAdviceRequestLevelType0",
     "RewardAdviceResponse",

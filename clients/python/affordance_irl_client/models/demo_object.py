@@ -12,8 +12,8 @@ T = TypeVar("T", bound="DemoObject")
 class DemoObject:
     """
     Attributes:
-        id (str):
-        type_ (str):
+        id (str): the object's id in pair keys and frames; not a joint name
+        type_ (str): an object type the ontology knows (GET /ontology/objects), e.g. bowl, cup
     """
 
     id: str

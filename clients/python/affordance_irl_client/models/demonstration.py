@@ -29,15 +29,15 @@ class Demonstration:
 
         Attributes:
             id (str):
-            objects (list[DemoObject]):
+            objects (list[DemoObject]): the objects, with ids unique and different from the joint names
             schema (Literal['demonstration/v1'] | Unset):  Default: 'demonstration/v1'.
-            subject (None | str | Unset):
-            intent (None | str | Unset):
+            subject (None | str | Unset): who demonstrated (for training and evaluation; never recognised on)
+            intent (None | str | Unset): the high-level activity (a label for training; never read to recognise)
             units (DemonstrationUnits | Unset): unit of the metric frames' coordinates (metres, millimetres, pixels)
                 Default: DemonstrationUnits.M.
-            segments (list[Segment] | None | Unset):
-            relations (list[RelationFrame] | None | Unset):
-            frames (list[MetricFrame] | None | Unset):
+            segments (list[Segment] | None | Unset): labelled segments (the symbolic level), in time order, not overlapping
+            relations (list[RelationFrame] | None | Unset): per-frame qualitative relations (the qualitative level)
+            frames (list[MetricFrame] | None | Unset): per-frame joint and object positions (the metric level)
     """
 
     id: str

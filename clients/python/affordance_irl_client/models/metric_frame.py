@@ -19,9 +19,9 @@ T = TypeVar("T", bound="MetricFrame")
 class MetricFrame:
     """
     Attributes:
-        frame (int):
-        joints (MetricFrameJoints | Unset):
-        objects (MetricFrameObjects | Unset):
+        frame (int): frame number; frames increase
+        joints (MetricFrameJoints | Unset): joint name -> its position, [x, y] or [x, y, z] in the demonstration's units
+        objects (MetricFrameObjects | Unset): object id -> its position (a box centre in pixels)
     """
 
     frame: int

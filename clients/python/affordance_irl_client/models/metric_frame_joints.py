@@ -11,6 +11,8 @@ T = TypeVar("T", bound="MetricFrameJoints")
 
 @_attrs_define
 class MetricFrameJoints:
+    """joint name -> its position, [x, y] or [x, y, z] in the demonstration's units"""
+
     additional_properties: dict[str, list[float]] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:

@@ -11,6 +11,8 @@ T = TypeVar("T", bound="MetricFrameObjects")
 
 @_attrs_define
 class MetricFrameObjects:
+    """object id -> its position (a box centre in pixels)"""
+
     additional_properties: dict[str, list[float]] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:

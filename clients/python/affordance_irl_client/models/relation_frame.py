@@ -16,8 +16,8 @@ T = TypeVar("T", bound="RelationFrame")
 class RelationFrame:
     """
     Attributes:
-        frame (int):
-        pairs (RelationFramePairs):
+        frame (int): frame number; frames increase
+        pairs (RelationFramePairs): 'A|B' (two entities: object ids or joint names) -> their QDC relation
     """
 
     frame: int

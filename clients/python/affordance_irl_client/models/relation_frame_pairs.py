@@ -6,17 +6,22 @@ from typing import Any, TypeVar
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
+from ..models.relation_frame_pairs_additional_property import RelationFramePairsAdditionalProperty
+
 T = TypeVar("T", bound="RelationFramePairs")
 
 
 @_attrs_define
 class RelationFramePairs:
-    additional_properties: dict[str, str] = _attrs_field(init=False, factory=dict)
+    """'A|B' (two entities: object ids or joint names) -> their QDC relation"""
+
+    additional_properties: dict[str, RelationFramePairsAdditionalProperty] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
 
         field_dict: dict[str, Any] = {}
-        field_dict.update(self.additional_properties)
+        for prop_name, prop in self.additional_properties.items():
+            field_dict[prop_name] = prop.value
 
         return field_dict
 
@@ -25,17 +30,23 @@ class RelationFramePairs:
         d = dict(src_dict)
         relation_frame_pairs = cls()
 
-        relation_frame_pairs.additional_properties = d
+        additional_properties = {}
+        for prop_name, prop_dict in d.items():
+            additional_property = RelationFramePairsAdditionalProperty(prop_dict)
+
+            additional_properties[prop_name] = additional_property
+
+        relation_frame_pairs.additional_properties = additional_properties
         return relation_frame_pairs
 
     @property
     def additional_keys(self) -> list[str]:
         return list(self.additional_properties.keys())
 
-    def __getitem__(self, key: str) -> str:
+    def __getitem__(self, key: str) -> RelationFramePairsAdditionalProperty:
         return self.additional_properties[key]
 
-    def __setitem__(self, key: str, value: str) -> None:
+    def __setitem__(self, key: str, value: RelationFramePairsAdditionalProperty) -> None:
         self.additional_properties[key] = value
 
     def __delitem__(self, key: str) -> None:

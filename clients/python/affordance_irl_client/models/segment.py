@@ -18,10 +18,13 @@ T = TypeVar("T", bound="Segment")
 class Segment:
     """
     Attributes:
-        start (int):
-        end (int):
-        action (str):
-        affordances (SegmentAffordances | Unset):
+        start (int): first frame, inclusive
+        end (int): last frame, inclusive; >= start
+        action (str): the sub-activity, one of: reaching, moving, pouring, eating, drinking, opening, placing, closing,
+            scrubbing, null
+        affordances (SegmentAffordances | Unset): object id -> its affordance in the segment, one of: reachable,
+            movable, pourable, pourto, containable, drinkable, openable, placeable, closeable, scrubbable, scrubber,
+            stationary
     """
 
     start: int

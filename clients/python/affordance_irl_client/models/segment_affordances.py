@@ -11,6 +11,11 @@ T = TypeVar("T", bound="SegmentAffordances")
 
 @_attrs_define
 class SegmentAffordances:
+    """object id -> its affordance in the segment, one of: reachable, movable, pourable, pourto, containable, drinkable,
+    openable, placeable, closeable, scrubbable, scrubber, stationary
+
+    """
+
     additional_properties: dict[str, str] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
