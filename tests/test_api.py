@@ -132,6 +132,8 @@ def test_health_and_ready(client: TestClient) -> None:
         "present": True,
         "levels": ["symbolic"],
     }
+    # it was trained on this start: what training was doing is not told once it is done
+    assert "progress" not in checks["default_model"]
 
 
 def test_recognize_wrapped_bare_and_query_options(client: TestClient) -> None:

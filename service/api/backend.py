@@ -174,8 +174,8 @@ class Backend:
         default: dict[str, Any] = {"state": self.default.state}
         if self.default.detail:
             default["detail"] = self.default.detail
-        if self.default.progress:
-            default["progress"] = self.default.progress[-1]
+        if self.default.progress and self.default.state == "training":
+            default["progress"] = self.default.progress[-1]  # what it is doing, while it is
         if self.context.opened and self.default.state != "disabled":
             present = self.store.get(DEFAULT_MODEL)
             default["present"] = present is not None

@@ -222,8 +222,8 @@ def _recognize_local(body: dict, args: argparse.Namespace) -> tuple[int, dict]:
     needs_default = (request.model or DEFAULT_MODEL) == DEFAULT_MODEL
     if needs_default and not (settings.models / "manifest.json").exists():
         print(
-            "training the default model from the bundled sample (first use only; this "
-            "takes a minute or two)...",
+            f"training the default model from the bundled sample into {settings.models} "
+            "(first use only; --models or AFFIRL_MODELS choose another store)...",
             file=sys.stderr,
             flush=True,
         )
