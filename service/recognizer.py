@@ -40,6 +40,7 @@ class Recognition:
     reward_weights: dict[str, float]  # the demonstration's own MLIRL weights
     seconds: float
     key_object: str | None  # the object the "key:" features are about
+    undecided: str | None = None  # why the ranking does not decide, if it does not
 
     @property
     def intent(self) -> str:
@@ -188,6 +189,7 @@ class IntentRecognizer:
             weights,
             time.perf_counter() - began,
             self.key_objects_.of(trajectory),
+            _undecided(ranking, trajectory, episodes),
         )
 
     def predict(self, trajectories: Sequence[SymbolicTrajectory]) -> list[str]:
@@ -260,3 +262,27 @@ class IntentRecognizer:
 def _scene(trajectory: SymbolicTrajectory) -> set[str]:
     """The O-PrO classes of the objects a trajectory handles."""
     return set(trajectory.classes.values())
+
+
+# Jeffreys' scale: a likelihood ratio under 10^0.5 is "not worth more than a bare mention".
+BARE_MENTION = 10**0.5
+
+
+def _undecided(ranking: Ranking, trajectory: SymbolicTrajectory, episodes: Episodes) -> str | None:
+    """Why the evidence does not decide the intent, or None when it does: intents tie, no hand
+    handles any object, no step activates an affordance or an event, or (likelihood) the top
+    intent is less than :data:`BARE_MENTION` times as probable as the next."""
+    if len(ranking.best) > 1:
+        return f"{', '.join(ranking.best)} tie for first place"
+    if trajectory.level != "symbolic" and set(trajectory.objects) <= set(trajectory.untouched):
+        return "no hand handles any object"
+    s, a = np.asarray(episodes.demos[0], dtype=np.int64).reshape(-1, 2).T
+    if not episodes.mdp.features[s, a].any():
+        return "no step activates an affordance or an event"
+    scores = [score for _, score in ranking.ranked]
+    if ranking.method == "likelihood" and len(scores) > 1 and scores[0] < BARE_MENTION * scores[1]:
+        return (
+            f"{ranking.ranked[0][0]} is only {scores[0] / max(scores[1], 1e-300):.2f} times as "
+            f"probable as {ranking.ranked[1][0]} (under 10^0.5: not worth more than a mention)"
+        )
+    return None

@@ -121,7 +121,8 @@ def recognize_response(
         model_level=level_of(model_level),
         intent=recognition.intent,
         best=list(ranking.best),
-        decided=len(ranking.best) == 1,
+        decided=recognition.undecided is None,
+        undecided=recognition.undecided,
         ranking=ranked(ranking.ranked, ranking.ties),
         ties=[list(t) for t in ranking.ties],
         drivers=[

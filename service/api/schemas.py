@@ -155,7 +155,15 @@ class RecognizeResponse(Response):
     model_level: Level = Field(description="level of the model's recognizer that ranked it")
     intent: str = Field(description="the intent ranked first")
     best: list[str] = Field(description="every intent tied for first place")
-    decided: bool = Field(description="false when several intents tie for first place")
+    decided: bool = Field(
+        description="false when the evidence does not decide the intent (see undecided)"
+    )
+    undecided: str | None = Field(
+        None,
+        description="why it is not decided: intents tie for first place, no hand handles any "
+        "object, no step activates an affordance or an event, or (likelihood) the top intent is "
+        "less than 10^0.5 times as probable as the next (Jeffreys: a bare mention)",
+    )
     ranking: list[RankedIntent]
     ties: list[list[str]]
     drivers: list[Driver] = Field(description="the features that drove the decision")

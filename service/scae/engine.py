@@ -105,7 +105,11 @@ class SCAE:
         the MLN): the objects the activity handles (id -> type), the frame spans (default:
         SCAE's symbolic states) and each span's summary over those objects, read against
         the frame before it (None for a span without relation frames)."""
-        tracks = self._handled(demo, relations)
+        return self._windows(demo, self._handled(demo, relations), spans)
+
+    def _windows(
+        self, demo: Demonstration, tracks: RelationTracks, spans: list[tuple[int, int]] | None
+    ) -> tuple[dict[str, str], list[tuple[int, int]], list[SegmentSummary | None]]:
         spans = segment_spans(tracks, self.min_duration) if spans is None else spans
         objects = {o: demo.object_types[o] for o in tracks.objects}
         return objects, spans, span_summaries(tracks, spans)
@@ -143,8 +147,15 @@ class SCAE:
         relations = self.relations(demo, level)
         if self.advisor is None:
             raise LevelUnavailable("below the symbolic level SCAE needs an Advisor")
-        objects, summaries = self.states(demo, relations)
-        untouched = tuple(o for o in demo.object_ids if o not in objects)
+        tracks = RelationTracks.from_relations(relations, demo.object_ids)
+        objects, _, windows = self._windows(demo, tracks.handled(self.min_duration), None)
+        summaries = [s for s in windows if s is not None]
+        if tracks.held_objects(self.min_duration):
+            untouched = tuple(o for o in demo.object_ids if o not in objects)
+        else:
+            # no hand handles anything: the states are over every object (there is no other
+            # choice) and every one is untouched, which the recognizer reads as no evidence
+            untouched = tuple(demo.object_ids)
         return SymbolicTrajectory(
             demo.id,
             level,

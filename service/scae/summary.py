@@ -97,11 +97,7 @@ class RelationTracks:
         def held(touching: np.ndarray) -> bool:
             return _longest_run(touching) >= min_duration
 
-        taken = {
-            o
-            for o, column in zip(self.objects, (self.hand == TOUCH).T, strict=True)
-            if held(column)
-        }
+        taken = self.held_objects(min_duration)
         keep = taken | {
             o
             for k, pair in enumerate(self.pairs)
@@ -120,6 +116,14 @@ class RelationTracks:
             self.head[:, kept],
             self.between[:, columns],
         )
+
+    def held_objects(self, min_duration: int) -> set[str]:
+        """The objects a hand touches for ``min_duration`` frames in a row at least."""
+        return {
+            o
+            for o, column in zip(self.objects, (self.hand == TOUCH).T, strict=True)
+            if _longest_run(column) >= min_duration
+        }
 
     def window(self, start: int, end: int) -> RelationTracks:
         """The frames in [start, end] (frame numbers, inclusive)."""

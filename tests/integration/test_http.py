@@ -508,3 +508,29 @@ def test_a_separate_advisor_service_gives_the_same_answers(
             learner.stop()
     finally:
         advisor.stop()
+
+
+def test_thin_evidence_is_not_decided(server, qualitative_model) -> None:
+    http = server["server"].http
+    demo = DEMOS[QUALITATIVE_TEST["having_meal"]]
+    options = {"model": "qual", "level": "qualitative"}
+
+    def answer(changed: dict) -> dict:
+        r = http.post("/recognize", json={"demonstration": {**demo, **changed}, **options})
+        assert r.status_code == 200, r.text
+        return r.json()
+
+    # no hand ever touches anything: every object is untouched, nothing is decided
+    far = [
+        {"frame": r["frame"], "pairs": dict.fromkeys(r["pairs"], "far")} for r in demo["relations"]
+    ]
+    untouched = answer({"relations": far})
+    assert untouched["decided"] is False
+    assert untouched["undecided"] == "no hand handles any object"
+    assert untouched["trajectory"]["untouched"] == [o["id"] for o in demo["objects"]]
+    # three frames: whatever the ranking, the answer says why it does not decide
+    short = answer({"relations": demo["relations"][:3]})
+    assert short["decided"] is False and short["undecided"]
+    # the whole demonstration is decided
+    whole = answer({})
+    assert whole["decided"] is True and whole["undecided"] is None

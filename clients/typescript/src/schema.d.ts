@@ -930,9 +930,14 @@ export interface components {
             best: string[];
             /**
              * Decided
-             * @description false when several intents tie for first place
+             * @description false when the evidence does not decide the intent (see undecided)
              */
             decided: boolean;
+            /**
+             * Undecided
+             * @description why it is not decided: intents tie for first place, no hand handles any object, no step activates an affordance or an event, or (likelihood) the top intent is less than 10^0.5 times as probable as the next (Jeffreys: a bare mention)
+             */
+            undecided?: string | null;
             /** Ranking */
             ranking: components["schemas"]["RankedIntent"][];
             /** Ties */

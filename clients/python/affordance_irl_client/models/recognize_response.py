@@ -34,7 +34,7 @@ class RecognizeResponse:
         model_level (RecognizeResponseModelLevel): level of the model's recognizer that ranked it
         intent (str): the intent ranked first
         best (list[str]): every intent tied for first place
-        decided (bool): false when several intents tie for first place
+        decided (bool): false when the evidence does not decide the intent (see undecided)
         ranking (list[RankedIntent]):
         ties (list[list[str]]):
         drivers (list[Driver]): the features that drove the decision
@@ -49,6 +49,9 @@ class RecognizeResponse:
             started on the frame segments[2] ends on (a CAD-120 labelling glitch); that frame stays with segments[2]'; empty
             when nothing was
         timing (Timing):
+        undecided (None | str | Unset): why it is not decided: intents tie for first place, no hand handles any object,
+            no step activates an affordance or an event, or (likelihood) the top intent is less than 10^0.5 times as
+            probable as the next (Jeffreys: a bare mention)
         labelled_intent (None | str | Unset): the demonstration's own intent label, echoed; never used
     """
 
@@ -69,6 +72,7 @@ class RecognizeResponse:
     details: RecognizeResponseDetails
     warnings: list[str]
     timing: Timing
+    undecided: None | str | Unset = UNSET
     labelled_intent: None | str | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -118,6 +122,12 @@ class RecognizeResponse:
 
         timing = self.timing.to_dict()
 
+        undecided: None | str | Unset
+        if isinstance(self.undecided, Unset):
+            undecided = UNSET
+        else:
+            undecided = self.undecided
+
         labelled_intent: None | str | Unset
         if isinstance(self.labelled_intent, Unset):
             labelled_intent = UNSET
@@ -147,6 +157,8 @@ class RecognizeResponse:
                 "timing": timing,
             }
         )
+        if undecided is not UNSET:
+            field_dict["undecided"] = undecided
         if labelled_intent is not UNSET:
             field_dict["labelled_intent"] = labelled_intent
 
@@ -216,6 +228,15 @@ class RecognizeResponse:
 
         timing = Timing.from_dict(d.pop("timing"))
 
+        def _parse_undecided(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        undecided = _parse_undecided(d.pop("undecided", UNSET))
+
         def _parse_labelled_intent(data: object) -> None | str | Unset:
             if data is None:
                 return data
@@ -243,6 +264,7 @@ class RecognizeResponse:
             details=details,
             warnings=warnings,
             timing=timing,
+            undecided=undecided,
             labelled_intent=labelled_intent,
         )
 
