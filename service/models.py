@@ -9,6 +9,7 @@ computes, uses the qualitative recognizer when the model has no metric one).
 from __future__ import annotations
 
 import datetime as dt
+from collections import Counter
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -133,13 +134,20 @@ def train_model(
             else [d for d in demos if not eligible(d, level) and eligible(d, "symbolic")]
         )
         trajectories += [scae.trajectory(d, "symbolic") for d in from_labels]
-        recognizers[level] = recognizer().fit(
-            trajectories, [d.labelled_intent for d in (*usable, *from_labels)]
-        )
+        trained = [d.labelled_intent for d in (*usable, *from_labels)]
+        recognizers[level] = recognizer().fit(trajectories, trained)
+        left_out = _left_out(demos, set(trained), level)
+        if progress and left_out:
+            progress(
+                f"left out of the {level} level: "
+                + "; ".join(f"{intent} ({why})" for intent, why in left_out.items())
+            )
         by_level[level] = {
             "demonstrations": len(usable),
             "from_labels": len(from_labels),
-            "intents": sorted({d.labelled_intent for d in usable}),
+            "intents": sorted(set(trained)),
+            "demonstrations_per_intent": dict(sorted(Counter(trained).items())),
+            "left_out": left_out,
             "subjects": sorted({d.subject or "unknown" for d in usable}),
         }
     if not recognizers:
@@ -148,3 +156,14 @@ def train_model(
             "relations (qualitative) or frames (metric)"
         )
     return IntentModel(model_id, recognizers, summary, description)
+
+
+def _left_out(demos: Sequence[Demonstration], trained: set[str], level: str) -> dict[str, str]:
+    """The intents of ``demos`` a level was not trained on, each with why."""
+    labelled = Counter(d.intent for d in demos if d.intent)
+    return {
+        intent: f"none of its {n} demonstrations has the {LEVEL_PARTS[level]} the {level} "
+        "level learns from"
+        for intent, n in sorted(labelled.items())
+        if intent not in trained
+    }

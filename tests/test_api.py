@@ -1117,3 +1117,22 @@ def test_an_unknown_entity_is_one_problem_that_lists_the_joints(client: TestClie
     reason = unknown[0]["reason"]
     assert "'o3'" in reason and "right_hand" in reason and "left_foot" in reason
     assert unknown[0]["field"] == 'body.demonstration.relations[0].pairs["right_hand|o3"]'
+
+
+def test_training_says_which_intents_a_level_left_out(client: TestClient) -> None:
+    labelled = [DEMOS[i] for i in ("0510175411", "0510180218")]  # arranging, taking food
+    meal = {**DEMOS[RELATIONS_ONLY], "id": "meal"}  # having_meal, relations only
+    r = client.post(
+        "/models",
+        json={"id": "partial", "demonstrations": [*labelled, meal], "levels": ["symbolic"]},
+        headers={"X-API-Key": KEY},
+    )
+    job = wait_job(client, r.json())
+    assert job["state"] == "succeeded", job
+    why = "none of its 1 demonstrations has the segments the symbolic level learns from"
+    trained = job["result"]["trained"]["symbolic"]
+    assert trained["left_out"] == {"having_meal": why}
+    assert trained["demonstrations_per_intent"] == {"arranging_objects": 1, "taking_food": 1}
+    assert any("left out of the symbolic level: having_meal" in p for p in job["progress"])
+    detail = client.get("/models/partial").json()
+    assert detail["training"]["levels"]["symbolic"]["left_out"] == {"having_meal": why}

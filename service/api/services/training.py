@@ -78,6 +78,8 @@ class TrainingService:
                 "model": model.id,
                 "levels": sorted(model.recognizers),
                 "intents": model.intents,
+                # per level: the intents trained from how many demonstrations, those left out
+                "trained": model.training["levels"],
                 "href": f"/models/{model.id}",
             }
 
