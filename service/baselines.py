@@ -18,6 +18,7 @@ import numpy as np
 from irl.hir.ranking import Ranking, make_ranking
 from service.demonstration import Demonstration, RelationFrame
 from service.domain import SymbolicTrajectory
+from service.vocabulary import HANDS
 
 
 def _tokens(trajectory: SymbolicTrajectory) -> list[tuple]:
@@ -63,7 +64,7 @@ class NearestNeighbour:
 # a cosine 1-nearest-neighbour over bags of the demonstration's labels (symbolic level) or of
 # its relation statistics by object type (below it).
 
-HEAD_AND_HANDS = frozenset({"head", "right_hand", "left_hand"})
+HEAD_AND_HANDS = frozenset({"head", *HANDS})
 
 
 def label_bag(demo: Demonstration) -> Counter[str]:

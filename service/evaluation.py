@@ -264,19 +264,23 @@ def evaluate(
                 f"object's type does not offer, so never inferred; first: "
                 f"{unoffered[0]}"
             )
+    # the committed Advisor, for what does not depend on a fold: the objects' O-PrO classes
+    # of labelled trajectories and the State advice of the baseline's metric relations
+    reader = SCAE(Advisor.load(ontology=ontology))
     trajectories, scaes = _trajectories(
         usable,
         folds,
         used,
         level,
         ontology,
+        reader,
         mln_folds,
         progress,
         cross_fit,
         jobs or os.cpu_count() or 1,
     )
-    from_labels = _from_labels(labelled_only, ontology) if labelled_only else []
-    bags = baseline_bags(usable, level, ontology)
+    from_labels = [reader.trajectory(d, "symbolic") for d in labelled_only]
+    bags = baseline_bags(usable, level, reader)
     predictions: list[Prediction] = []
     seen: dict[str, list[str | None]] = {}
     fold_rows = []
@@ -360,9 +364,7 @@ def _fold_name(protocol: str, first: Demonstration) -> str:
     return {"loso": first.subject or "unknown", "lodo": first.id}.get(protocol, "test set")
 
 
-def baseline_bags(
-    demos: Sequence[Demonstration], level: str, ontology: OntologyKB
-) -> list[Counter[str]]:
+def baseline_bags(demos: Sequence[Demonstration], level: str, reader: SCAE) -> list[Counter[str]]:
     """What the level's plain baseline compares (:mod:`service.baselines`): label bags at
     the symbolic level, relation statistics below it (of the relations SCAE abstracts from
     the metric frames with the State advice, at the metric level)."""
@@ -370,15 +372,7 @@ def baseline_bags(
         return [label_bag(d) for d in demos]
     if level == "qualitative":
         return [relation_bag(d, d.relations or []) for d in demos]
-    scae = SCAE(Advisor.load(ontology=ontology))
-    return [relation_bag(d, scae.relations(d, "metric")) for d in demos]
-
-
-def _from_labels(demos: Sequence[Demonstration], ontology: OntologyKB) -> list[SymbolicTrajectory]:
-    """The demonstrations' symbolic trajectories: their labels, and from the Advisor their
-    objects' O-PrO classes (no Action advice)."""
-    scae = SCAE(Advisor.load(ontology=ontology))
-    return [scae.trajectory(d, "symbolic") for d in demos]
+    return [relation_bag(d, reader.relations(d, "metric")) for d in demos]
 
 
 def _trajectories(
@@ -387,6 +381,7 @@ def _trajectories(
     protocol: str,
     level: str,
     ontology: OntologyKB,
+    reader: SCAE,
     mln_folds: int,
     progress: bool,
     cross_fit: bool = False,
@@ -396,7 +391,9 @@ def _trajectories(
     SCAE (with the MLN learned without the fold's test group) that inferred the test ones,
     to infer parts of them again (None at the symbolic level, which reads labels)."""
     if level == "symbolic":
-        return [_from_labels(usable, ontology)] * len(folds), [None] * len(folds)
+        return [[reader.trajectory(d, "symbolic") for d in usable]] * len(folds), [None] * len(
+            folds
+        )
     # Each fold's MLN is learned from a group of training demonstrations: the other subjects
     # (loso), the other `mln_folds` groups of demonstrations (lodo), the training set (split).
     if protocol == "loso":

@@ -173,13 +173,13 @@ class IntentRecognizer:
                 episodes.mdp, episodes.demos[0], self.weights_, self.beta, self.backup, scene
             )
         else:
-            advice = self.intent_advice_
+            judgements = self.intent_advice_
             ranking = rank_by_ahp(
                 self.weights_,
                 own,
                 self.feature_names_,
-                advice.priorities,
-                advice.consistency_ratios,
+                judgements.priorities,
+                judgements.consistency_ratios,
                 scene,
             )
         weights = dict(zip(self.feature_names_, own.round(6).tolist(), strict=True))

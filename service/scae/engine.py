@@ -92,7 +92,12 @@ class SCAE:
     ) -> tuple[dict[str, str], list[SegmentSummary]]:
         """The objects the activity handles (id -> type) and the summaries of the symbolic
         states over them, as recognition asks the Advisor about them."""
-        objects, _, summaries = self.windows(demo, relations)
+        return self._states(demo, RelationTracks.from_relations(relations, demo.object_ids))
+
+    def _states(
+        self, demo: Demonstration, tracks: RelationTracks
+    ) -> tuple[dict[str, str], list[SegmentSummary]]:
+        objects, _, summaries = self._windows(demo, tracks.handled(self.min_duration), None)
         return objects, [s for s in summaries if s is not None]
 
     def windows(
@@ -148,8 +153,7 @@ class SCAE:
         if self.advisor is None:
             raise LevelUnavailable("below the symbolic level SCAE needs an Advisor")
         tracks = RelationTracks.from_relations(relations, demo.object_ids)
-        objects, _, windows = self._windows(demo, tracks.handled(self.min_duration), None)
-        summaries = [s for s in windows if s is not None]
+        objects, summaries = self._states(demo, tracks)
         if tracks.held_objects(self.min_duration):
             untouched = tuple(o for o in demo.object_ids if o not in objects)
         else:
