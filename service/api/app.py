@@ -23,7 +23,16 @@ from fastapi.staticfiles import StaticFiles
 from service.api import bodies, problems
 from service.api.admission import Admission
 from service.api.backend import Backend
-from service.api.routers import advice, formats, health, jobs, models, ontology, recognize
+from service.api.routers import (
+    advice,
+    formats,
+    health,
+    jobs,
+    models,
+    ontology,
+    recognize,
+    streams,
+)
 from service.api.routers.health import VERSION
 from service.api.settings import Settings
 
@@ -41,6 +50,7 @@ at all; any other type is refused with 415. Every error is `application/problem+
 
 TAGS = [
     {"name": "recognition", "description": "Intents of demonstrations"},
+    {"name": "streams", "description": "Recognition that follows frames as they arrive"},
     {"name": "advice", "description": "The Advisor's state, action, reward and intent advice"},
     {"name": "ontology", "description": "O-PrO object knowledge"},
     {"name": "formats", "description": "The demonstration/v1 format as JSON Schema"},
@@ -85,8 +95,9 @@ def create_app(settings: Settings | None = None, *, backend: Backend | None = No
         max_bytes=settings.concurrent_bytes,
         max_body=settings.max_body,
     )
-    for module in (recognize, advice, ontology, models, jobs, health, formats):
+    for module in (recognize, streams, advice, ontology, models, jobs, health, formats):
         app.include_router(module.router)
+    app.include_router(streams.sockets)
     _problem_media_types(app)
     _offline_docs(app)
     return app

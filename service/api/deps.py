@@ -18,6 +18,7 @@ from service.api.problems import Forbidden, Unauthorized
 from service.api.services.advice import AdviceService
 from service.api.services.models import ModelService
 from service.api.services.recognition import RecognitionService
+from service.api.services.streams import StreamService
 from service.api.services.training import TrainingService
 from service.api.settings import Settings
 
@@ -46,6 +47,10 @@ async def get_recognition(request: Request) -> RecognitionService:
     return request.app.state.backend.recognition
 
 
+async def get_streams(request: Request) -> StreamService:
+    return request.app.state.backend.streams
+
+
 async def get_advice(request: Request) -> AdviceService:
     return request.app.state.backend.advice
 
@@ -61,6 +66,7 @@ async def get_training(request: Request) -> TrainingService:
 SettingsDep = Annotated[Settings, Depends(get_settings)]
 BackendDep = Annotated[Backend, Depends(get_backend)]
 RecognitionDep = Annotated[RecognitionService, Depends(get_recognition)]
+StreamsDep = Annotated[StreamService, Depends(get_streams)]
 AdviceDep = Annotated[AdviceService, Depends(get_advice)]
 ModelsDep = Annotated[ModelService, Depends(get_models)]
 TrainingDep = Annotated[TrainingService, Depends(get_training)]

@@ -77,9 +77,11 @@ def ranked(
     return out
 
 
-def trajectory_out(trajectory: SymbolicTrajectory) -> s.TrajectoryOut:
+def trajectory_out(trajectory: SymbolicTrajectory, open_end: bool = False) -> s.TrajectoryOut:
+    """``open_end``: the last state is a stream's, still open (marked provisional)."""
     steps = []
-    for step in trajectory.steps:
+    last = len(trajectory.steps) - 1
+    for i, step in enumerate(trajectory.steps):
         steps.append(
             s.StepOut(
                 start=step.start,
@@ -92,6 +94,7 @@ def trajectory_out(trajectory: SymbolicTrajectory) -> s.TrajectoryOut:
                 summary={o: vars(v) for o, v in step.summary.objects.items()}
                 if step.summary
                 else None,
+                provisional=open_end and i == last,
             )
         )
     return s.TrajectoryOut(
@@ -111,6 +114,7 @@ def recognize_response(
     trajectory: SymbolicTrajectory,
     recognition: Recognition,
     timing: s.Timing,
+    open_end: bool = False,
 ) -> s.RecognizeResponse:
     ranking = recognition.ranking
     return s.RecognizeResponse(
@@ -131,7 +135,7 @@ def recognize_response(
         ],
         key_object=recognition.key_object,
         reward_weights=recognition.reward_weights,
-        trajectory=trajectory_out(trajectory),
+        trajectory=trajectory_out(trajectory, open_end),
         details=plain(ranking.details),
         labelled_intent=demo.intent,
         warnings=[str(r) for r in demo.repairs],

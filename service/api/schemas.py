@@ -12,7 +12,13 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from service.demonstration import Demonstration, Identifier, MetricFrame, RelationFrame
+from service.demonstration import (
+    Demonstration,
+    DemoObject,
+    Identifier,
+    MetricFrame,
+    RelationFrame,
+)
 from service.domain import MODEL_ID_PATTERN, Level, Method
 
 QDCLabel = Literal["touch", "near", "medium", "far"]
@@ -126,6 +132,11 @@ class StepOut(Response):
     summary: dict[str, dict[str, Any]] | None = Field(
         None, description="inferred steps: the SCAE summary of each object's relations"
     )
+    provisional: bool = Field(
+        False,
+        description="streams: the last state, still open (later frames may extend it, cut "
+        "it or change its action); always false for a whole demonstration",
+    )
 
 
 class TrajectoryOut(Response):
@@ -191,6 +202,60 @@ class RecognizeResponse(Response):
         examples=[[]],
     )
     timing: Timing
+
+
+# --------------------------------------------------------------------------------------------
+# /streams
+
+StreamLevel = Literal["qualitative", "metric"]
+
+
+class StreamOpenRequest(Request):
+    """What a stream follows: the objects (as in a demonstration/v1) and the kind of frames
+    its chunks carry; the model, method and level it is recognised with."""
+
+    objects: Annotated[list[DemoObject], Field(min_length=1)] = Field(
+        description="the objects of the demonstration, as in demonstration/v1",
+        examples=[[{"id": "o1", "type": "bowl"}, {"id": "o2", "type": "milk"}]],
+    )
+    level: StreamLevel = Field(
+        "qualitative",
+        description="qualitative: chunks carry per-frame relations (`relations`); metric: "
+        "skeleton and object positions (`frames`, in `units`)",
+    )
+    units: Units = Field("m", description="units of metric frames")
+    model: ModelId = Field("default", description="intent model id")
+    method: Method | None = Field(None, description="ranking method (default: the model's)")
+    id: Identifier | None = Field(
+        None, description="a name for the demonstration, echoed as demonstration_id"
+    )
+
+
+class StreamChunk(Request):
+    """The next frames of a stream: per-frame relations (level qualitative) or metric frames
+    (level metric), as in demonstration/v1, numbered after the stream's last frame."""
+
+    relations: list[RelationFrame] | None = None
+    frames: list[MetricFrame] | None = None
+
+
+class StreamOut(Response):
+    id: str = Field(description="the stream's id, in its URLs")
+    model: str
+    method: Method
+    level: StreamLevel
+    objects: list[DemoObject]
+    units: Units
+    frames_seen: int = Field(description="frames received so far")
+    last_frame: int | None = Field(description="number of the last frame received")
+    max_frames: int = Field(description="most frames the stream takes (AFFIRL_MAX_STREAM_FRAMES)")
+    idle_timeout: float = Field(
+        description="seconds without a chunk after which the stream expires (AFFIRL_STREAM_IDLE)"
+    )
+    recognition: RecognizeResponse | None = Field(
+        description="the ranking of the frames so far, as /recognize answers it (its last "
+        "state marked provisional); null before the first frame"
+    )
 
 
 # --------------------------------------------------------------------------------------------

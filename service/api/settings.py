@@ -82,6 +82,19 @@ class Settings(BaseModel):
         "more are answered 503 (AFFIRL_MAX_CONCURRENT_BYTES; unset: "
         "AFFIRL_MAX_BODY)",
     )
+    max_streams: Annotated[int, Field(ge=1)] = Field(
+        256,
+        description="most streams open at once, all workers together (AFFIRL_MAX_STREAMS)",
+    )
+    max_stream_frames: Annotated[int, Field(ge=1)] = Field(
+        20_000,
+        description="most frames one stream takes (AFFIRL_MAX_STREAM_FRAMES)",
+    )
+    stream_idle: Annotated[float, Field(gt=0)] = Field(
+        300.0,
+        description="seconds a stream may go without a chunk before it expires "
+        "(AFFIRL_STREAM_IDLE)",
+    )
     header_timeout: Annotated[float, Field(gt=0)] = Field(
         10.0,
         description="seconds a request's headers may take to arrive, from its "

@@ -77,6 +77,18 @@ def fsync_dir(folder: Path) -> None:
         os.close(fd)
 
 
+@contextlib.contextmanager
+def exclusive_flock(path: Path) -> Iterator[None]:
+    """An exclusive ``flock`` on ``path`` (created if need be), shared with other processes
+    and, each call opening the file anew, with other threads of this one."""
+    with open(path, "a+b") as handle:
+        fcntl.flock(handle.fileno(), fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle.fileno(), fcntl.LOCK_UN)
+
+
 @dataclass(frozen=True)
 class Entry:
     """One manifest entry."""
@@ -248,12 +260,8 @@ class ModelStore:
     @contextlib.contextmanager
     def _exclusive(self) -> Iterator[None]:
         """The thread lock plus an exclusive flock shared with other processes."""
-        with self._lock, open(self.root / ".lock", "a+b") as handle:
-            fcntl.flock(handle.fileno(), fcntl.LOCK_EX)
-            try:
-                yield
-            finally:
-                fcntl.flock(handle.fileno(), fcntl.LOCK_UN)
+        with self._lock, exclusive_flock(self.root / ".lock"):
+            yield
 
     def _manifest_stat(self) -> tuple[int, int, int] | None:
         try:

@@ -10,7 +10,7 @@ advice otherwise. SCAE never talks to pracmln or the ontology directly.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Hashable, Mapping, MutableMapping
 from typing import Protocol, cast
 
 from service.demonstration import Demonstration, RelationFrame
@@ -150,9 +150,24 @@ class SCAE:
                 classes=self._classes(demo.object_types),
             )
         relations = self.relations(demo, level)
+        return self.trajectory_of_tracks(
+            demo, level, RelationTracks.from_relations(relations, demo.object_ids)
+        )
+
+    def trajectory_of_tracks(
+        self,
+        demo: Demonstration,
+        level: Level,
+        tracks: RelationTracks,
+        advised: MutableMapping[Hashable, SymbolicStep] | None = None,
+    ) -> SymbolicTrajectory:
+        """The trajectory below the symbolic level from the relation tracks of ``demo``'s
+        objects. ``advised`` keeps the steps inferred for earlier, shorter versions of the
+        same tracks (a stream's before its last chunk), by the query that gave them: a state
+        with the same frames, summary, objects and previous action keeps its Action advice,
+        so only the open end is asked again."""
         if self.advisor is None:
             raise LevelUnavailable("below the symbolic level SCAE needs an Advisor")
-        tracks = RelationTracks.from_relations(relations, demo.object_ids)
         objects, summaries = self._states(demo, tracks)
         if tracks.held_objects(self.min_duration):
             untouched = tuple(o for o in demo.object_ids if o not in objects)
@@ -164,7 +179,7 @@ class SCAE:
             demo.id,
             level,
             objects,
-            self._infer_steps(objects, summaries),
+            self._infer_steps(objects, summaries, {} if advised is None else advised),
             demo.intent,
             untouched,
             self._classes(objects),
@@ -177,15 +192,21 @@ class SCAE:
         return {o: self.advisor.object_class(t) for o, t in objects.items()}
 
     def _infer_steps(
-        self, objects: dict[str, str], summaries: list[SegmentSummary]
+        self,
+        objects: dict[str, str],
+        summaries: list[SegmentSummary],
+        advised: MutableMapping[Hashable, SymbolicStep],
     ) -> tuple[SymbolicStep, ...]:
         assert self.advisor is not None, "inference needs the Advisor (trajectory checks)"
         steps: list[SymbolicStep] = []
         previous: str | None = None
+        handled = tuple(sorted(objects.items()))
         for summary in summaries:
-            advice = self.advisor.action_advice(objects, summary, previous)
-            steps.append(
-                SymbolicStep(
+            query = (handled, summary.start, summary.end, summary.key(), previous)
+            step = advised.get(query)
+            if step is None:
+                advice = self.advisor.action_advice(objects, summary, previous)
+                step = advised[query] = SymbolicStep(
                     summary.start,
                     summary.end,
                     advice.action,
@@ -195,6 +216,6 @@ class SCAE:
                     advice.action_marginals,
                     advice.affordance_marginals,
                 )
-            )
-            previous = advice.action
+            steps.append(step)
+            previous = step.action
         return tuple(steps)

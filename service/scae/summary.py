@@ -82,6 +82,20 @@ class RelationTracks:
         frames = np.array([r.frame for r in relations], dtype=np.int64)
         return cls(frames, tuple(objects), pairs, hand, head, between)
 
+    def extended(self, later: RelationTracks) -> RelationTracks:
+        """These tracks followed by ``later``'s frames (the same objects): a frame's ranks
+        depend on that frame only, so tracks grow chunk by chunk as a stream arrives."""
+        if later.objects != self.objects:
+            raise ValueError("tracks of different objects cannot be joined")
+        return RelationTracks(
+            np.concatenate([self.frames, later.frames]),
+            self.objects,
+            self.pairs,
+            np.concatenate([self.hand, later.hand]),
+            np.concatenate([self.head, later.head]),
+            np.concatenate([self.between, later.between]),
+        )
+
     def key_matrix(self) -> np.ndarray:
         """The relations whose changes delimit symbolic states: hand-object and object-object."""
         return np.concatenate([self.hand, self.between], axis=1)

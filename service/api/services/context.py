@@ -1,6 +1,6 @@
 """What the services share: the settings, the Advisor, SCAE over it, the request checks,
-the default model's state and, once the backend has started, the model store and the job
-manager."""
+the default model's state and, once the backend has started, the model store, the job
+manager and the open streams."""
 
 from __future__ import annotations
 
@@ -13,6 +13,7 @@ from service.api.problems import Unavailable
 from service.api.services.checks import RequestChecks
 from service.api.settings import Settings
 from service.api.store import ModelStore
+from service.api.streams import StreamJournal
 from service.models import IntentModel
 from service.scae.engine import SCAE
 
@@ -40,10 +41,17 @@ class ServiceContext:
         self.default = DefaultState("disabled" if not settings.default_levels else "pending")
         self._store: ModelStore | None = None
         self._jobs: JobManager | None = None
+        self._streams: StreamJournal | None = None
 
     def open(self) -> None:
-        self._store = ModelStore(self.settings.models, self._load_model)
-        self._jobs = JobManager(self.settings.models / "jobs")
+        settings = self.settings
+        self._store = ModelStore(settings.models, self._load_model)
+        self._jobs = JobManager(settings.models / "jobs")
+        self._streams = StreamJournal(
+            settings.models / "streams",
+            max_streams=settings.max_streams,
+            idle=settings.stream_idle,
+        )
 
     def close(self) -> None:
         if self._jobs is not None:
@@ -64,6 +72,12 @@ class ServiceContext:
         if self._jobs is None:
             raise Unavailable("the service is starting", retry_after=1)
         return self._jobs
+
+    @property
+    def streams(self) -> StreamJournal:
+        if self._streams is None:
+            raise Unavailable("the service is starting", retry_after=1)
+        return self._streams
 
     def _load_model(self, data: dict[str, Any]) -> IntentModel:
         model = IntentModel.from_dict(data)

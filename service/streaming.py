@@ -1,0 +1,115 @@
+"""Recognition that follows a demonstration as it arrives, chunk by chunk.
+
+A :class:`StreamFollower` keeps what the frames so far made: SCAE's relation tracks (a chunk's
+frames are appended; metric frames are abstracted as they come, a frame's relations depend on
+that frame only), the trajectory (a state whose summary and previous action did not change
+keeps its Action advice: only the open end is asked again) and the last ranking (a chunk that
+changes no step's action, affordances or summary changes no feature, so the ranking stands).
+After the last frame its ranking is that of :meth:`IntentModel.recognize` on the whole
+demonstration.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Hashable
+
+from service.demonstration import Demonstration
+from service.domain import Level, SymbolicStep, SymbolicTrajectory
+from service.recognizer import IntentRecognizer, Recognition
+from service.scae.engine import SCAE, LevelUnavailable
+from service.scae.qdc import abstract_frames
+from service.scae.summary import RelationTracks
+
+STREAM_LEVELS: tuple[Level, ...] = ("qualitative", "metric")
+
+
+class StreamFollower:
+    """One demonstration followed as it arrives at ``level`` (qualitative: chunks of
+    per-frame relations; metric: chunks of skeleton and object frames). ``header`` is the
+    demonstration without frames: its id, objects and units."""
+
+    def __init__(self, header: Demonstration, level: Level, scae: SCAE) -> None:
+        if level not in STREAM_LEVELS:
+            raise LevelUnavailable(
+                f"a stream carries frames: level {level!r} is not one of {', '.join(STREAM_LEVELS)}"
+                " (labelled segments are recognised whole by /recognize)"
+            )
+        self.header = header
+        self.level = level
+        self.scae = scae
+        self.frames_seen = 0
+        self.last_frame: int | None = None
+        self._tracks: RelationTracks | None = None
+        self._trajectory: SymbolicTrajectory | None = None
+        self._advised: dict[Hashable, SymbolicStep] = {}
+        self._ranked: tuple[Hashable, Recognition] | None = None
+
+    @property
+    def part(self) -> str:
+        """The demonstration/v1 field this stream's chunks carry."""
+        return "relations" if self.level == "qualitative" else "frames"
+
+    def extend(self, chunk: Demonstration) -> None:
+        """Append a chunk: ``header`` with the next frames in :attr:`part` (validated, and
+        following :attr:`last_frame`; the caller checks both)."""
+        if self.level == "qualitative":
+            relations = list(chunk.relations or [])
+        else:
+            assert self.scae.advisor is not None, "metric frames need the State advice"
+            boundaries = self.scae.advisor.state_advice(self.header.units).boundaries
+            relations = abstract_frames(chunk.frames or [], self.header.object_ids, boundaries)
+        if not relations:
+            return
+        chunk_tracks = RelationTracks.from_relations(relations, self.header.object_ids)
+        tracks = chunk_tracks if self._tracks is None else self._tracks.extended(chunk_tracks)
+        # the Advisor may time out: nothing changes until the whole chunk is taken in
+        trajectory = self.scae.trajectory_of_tracks(self.header, self.level, tracks, self._advised)
+        self._tracks, self._trajectory = tracks, trajectory
+        self.frames_seen += len(relations)
+        self.last_frame = relations[-1].frame
+
+    @property
+    def trajectory(self) -> SymbolicTrajectory | None:
+        """The trajectory of the frames so far (None before the first); its last state is
+        still open: later frames may extend it or cut it."""
+        return self._trajectory
+
+    def rank(self, recognizer: IntentRecognizer, method: str) -> Recognition | None:
+        """The ranking of the frames so far (None before the first)."""
+        trajectory = self._trajectory
+        if trajectory is None:
+            return None
+        key = (id(recognizer), method, _ranking_key(trajectory))
+        if self._ranked is not None and self._ranked[0] == key:
+            return dataclasses.replace(self._ranked[1], trajectory=trajectory)
+        recognition = recognizer.rank(trajectory, method)
+        self._ranked = (key, recognition)
+        return recognition
+
+
+def _ranking_key(trajectory: SymbolicTrajectory) -> Hashable:
+    """What the ranking of a trajectory depends on: everything but the frame numbers."""
+
+    def marginals(table: dict | None) -> Hashable:
+        if table is None:
+            return None
+        return tuple(
+            sorted((k, marginals(v) if isinstance(v, dict) else v) for k, v in table.items())
+        )
+
+    return (
+        tuple(sorted(trajectory.objects.items())),
+        trajectory.untouched,
+        tuple(sorted(trajectory.classes.items())),
+        tuple(
+            (
+                step.action,
+                tuple(sorted(step.affordances.items())),
+                step.summary.key() if step.summary is not None else None,
+                marginals(step.action_marginals),
+                marginals(step.affordance_marginals),
+            )
+            for step in trajectory.steps
+        ),
+    )

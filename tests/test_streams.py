@@ -1,0 +1,256 @@
+"""Streams in process (FastAPI TestClient over the real backend): a stream fed chunk by
+chunk ends with /recognize's answer; refused chunks leave it as it was; limits, expiry and
+the WebSocket."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import time
+
+import pytest
+from fastapi.testclient import TestClient
+from test_api import KEY, problem, settings, wait_ready
+
+from service.advisor.advisor import Advisor
+from service.api.app import create_app
+from service.data import SAMPLE_DEMOS
+from service.data.loaders import load_cad120
+from service.data.synth import generate
+from service.demonstration import Demonstration
+from service.scae.engine import SCAE
+from service.streaming import StreamFollower
+
+pytestmark = pytest.mark.java  # HermiT reasons the ontology
+
+DEMOS = {p.stem: json.loads(p.read_text()) for p in sorted(SAMPLE_DEMOS.glob("*.json"))}
+TRAIN = ["0510180218", "0510181236", "1204142055", "0510182019"]  # one per intent
+TESTS = ["0510180342", "0510181415"]  # taking_food (microwave, bowl), cleaning (+ cloth)
+MODEL = "qual"
+
+
+@pytest.fixture(scope="module")
+def client(tmp_path_factory) -> TestClient:
+    app = create_app(
+        settings(tmp_path_factory.mktemp("store"), max_frames=2000, max_stream_frames=700)
+    )
+    with TestClient(app) as c:
+        wait_ready(c)
+        body = {
+            "id": MODEL,
+            "levels": ["qualitative"],
+            "demonstrations": [DEMOS[i] for i in TRAIN],
+        }
+        r = c.post("/models", json=body, headers={"X-API-Key": KEY})
+        assert r.status_code == 202, r.text
+        job = r.json()
+        while job["state"] in ("queued", "running"):
+            time.sleep(0.2)
+            job = c.get(f"/jobs/{job['id']}").json()
+        assert job["state"] == "succeeded", job
+        yield c
+
+
+def open_stream(client: TestClient, demo: dict, **options) -> dict:
+    r = client.post("/streams", json={"objects": demo["objects"], "model": MODEL, **options})
+    assert r.status_code == 201, r.text
+    assert r.headers["location"] == f"/streams/{r.json()['id']}"
+    return r.json()
+
+
+def feed(client: TestClient, stream: dict, part: str, frames: list, chunk: int) -> list[dict]:
+    answers = []
+    for i in range(0, len(frames), chunk):
+        r = client.post(f"/streams/{stream['id']}/frames", json={part: frames[i : i + chunk]})
+        assert r.status_code == 200, r.text
+        answers.append(r.json())
+    return answers
+
+
+def comparable(recognition: dict) -> dict:
+    """An answer without what differs between two runs or between a stream and a whole
+    demonstration (timings, the open end's mark)."""
+    out = {
+        k: v
+        for k, v in recognition.items()
+        if k not in ("timing", "demonstration_id", "labelled_intent")
+    }
+    out["trajectory"] = dict(out["trajectory"], demonstration_id=None)
+    out["trajectory"]["steps"] = [
+        {k: v for k, v in step.items() if k != "provisional"} for step in out["trajectory"]["steps"]
+    ]
+    return out
+
+
+@pytest.mark.parametrize("demo_id", TESTS)
+@pytest.mark.parametrize("chunk", [30, 7])
+def test_a_stream_ends_with_the_answer_of_recognize(client, demo_id, chunk) -> None:
+    demo = DEMOS[demo_id]
+    whole = client.post(
+        "/recognize", json={"demonstration": demo, "model": MODEL, "level": "qualitative"}
+    ).json()
+    stream = open_stream(client, demo)
+    assert stream["recognition"] is None and stream["frames_seen"] == 0
+    answers = feed(client, stream, "relations", demo["relations"], chunk)
+    last = answers[-1]
+    assert last["frames_seen"] == len(demo["relations"])
+    assert last["last_frame"] == demo["relations"][-1]["frame"]
+    assert comparable(last["recognition"]) == comparable(whole)
+    steps = last["recognition"]["trajectory"]["steps"]
+    assert [s["provisional"] for s in steps] == [False] * (len(steps) - 1) + [True]
+    assert not any(s["provisional"] for s in whole["trajectory"]["steps"])
+    # the rankings along the way are rankings of the frames so far
+    seen = [a["recognition"]["trajectory"]["steps"][-1]["end"] for a in answers]
+    assert seen == sorted(seen) and seen[-1] == demo["relations"][-1]["frame"]
+    now = client.get(f"/streams/{stream['id']}").json()
+    assert comparable(now.pop("recognition")) == comparable(last.pop("recognition"))
+    assert now == last
+    assert client.delete(f"/streams/{stream['id']}").status_code == 204
+
+
+def test_a_metric_stream_ends_with_the_answer_of_recognize(client, tmp_path) -> None:
+    """SYNTHETIC metric frames (no bundled video has skeletons): abstracted chunk by chunk,
+    they end where the whole demonstration's abstraction does."""
+    generate(tmp_path, subjects=("Synth1",), videos_per_intent=1, seed=3)
+    demo = next(d for d in load_cad120(tmp_path).demonstrations if d.intent == "taking_food")
+    body = json.loads(demo.without_labels().model_dump_json(by_alias=True, exclude_none=True))
+    whole = client.post(
+        "/recognize", json={"demonstration": body, "model": MODEL, "level": "metric"}
+    )
+    assert whole.status_code == 200, whole.text
+    stream = open_stream(client, body, level="metric", units=body["units"])
+    last = feed(client, stream, "frames", body["frames"], 30)[-1]
+    assert last["recognition"]["level"] == "metric"
+    assert comparable(last["recognition"]) == comparable(whole.json())
+
+
+def test_refused_chunks_leave_the_stream_as_it_was(client) -> None:
+    demo = DEMOS[TESTS[0]]
+    relations = demo["relations"]
+    stream = open_stream(client, demo)
+    url = f"/streams/{stream['id']}/frames"
+    first = feed(client, stream, "relations", relations[:60], 60)[-1]
+
+    def unchanged() -> None:
+        now = client.get(f"/streams/{stream['id']}").json()
+        assert (now["frames_seen"], now["last_frame"]) == (60, relations[59]["frame"])
+        assert comparable(now["recognition"]) == comparable(first["recognition"])
+
+    repeated = problem(client.post(url, json={"relations": relations[30:60]}), 409)
+    assert "does not follow the stream's last frame" in repeated["detail"]
+    assert repeated["last_frame"] == relations[59]["frame"]
+    unchanged()
+    stranger = [dict(relations[60], pairs={**relations[60]["pairs"], "o9|o1": "far"})]
+    body = problem(client.post(url, json={"relations": stranger}), 422)
+    assert "o9" in body["detail"] and "relations[0]" in body["errors"][0]["field"]
+    unchanged()
+    backwards = [relations[61], relations[60]]
+    assert "increase" in problem(client.post(url, json={"relations": backwards}), 422)["detail"]
+    unchanged()
+    wrong_part = problem(client.post(url, json={"frames": []}), 422)
+    assert "takes relations" in wrong_part["detail"]
+    assert "no frames" in problem(client.post(url, json={"relations": []}), 422)["detail"]
+    too_many = problem(client.post(url, json={"relations": relations[60:] * 2}), 413)
+    assert "AFFIRL_MAX_STREAM_FRAMES" in too_many["detail"]
+    unchanged()
+    assert problem(client.post(url, json={"relations": [], "x": 1}), 422)["errors"]
+    # and the stream goes on from where it was
+    rest = feed(client, stream, "relations", relations[60:], 200)[-1]
+    assert rest["frames_seen"] == len(relations)
+
+
+def test_opening_a_stream_checks_what_it_follows(client) -> None:
+    objects = DEMOS[TESTS[0]]["objects"]
+    assert (
+        "unknown model"
+        in problem(client.post("/streams", json={"objects": objects, "model": "nope"}), 404)[
+            "detail"
+        ]
+    )
+    body = problem(
+        client.post("/streams", json={"objects": [{"id": "o1", "type": "Toaster"}]}), 404
+    )
+    assert "Toaster" in body["detail"] and body["known"]
+    twice = [{"id": "o1", "type": "bowl"}, {"id": "o1", "type": "cup"}]
+    assert "duplicate" in problem(client.post("/streams", json={"objects": twice}), 422)["detail"]
+    body = problem(client.post("/streams", json={"objects": objects, "level": "symbolic"}), 422)
+    assert body["errors"][0]["field"] == "body.level"
+    body = problem(client.post("/streams", json={"objects": objects, "model": "default"}), 422)
+    assert "no recognizer for the qualitative level" in body["detail"]
+
+
+def test_unknown_closed_expired_and_too_many_streams(client, tmp_path) -> None:
+    assert "unknown stream" in problem(client.get("/streams/0123456789abcdef"), 404)["detail"]
+    assert problem(client.post("/streams/../frames", json={"relations": []}), 404)
+    stream = open_stream(client, DEMOS[TESTS[0]])
+    assert client.delete(f"/streams/{stream['id']}").status_code == 204
+    problem(client.delete(f"/streams/{stream['id']}"), 404)
+    problem(client.get(f"/streams/{stream['id']}"), 404)
+
+    store = tmp_path / "store"  # the same models, none of the open streams
+    shutil.copytree(
+        client.app.state.settings.models, store, ignore=shutil.ignore_patterns("streams")
+    )
+    app = create_app(settings(store, stream_idle=0.5, max_streams=2))
+    with TestClient(app) as other:
+        wait_ready(other)
+        objects = {"objects": DEMOS[TESTS[0]]["objects"], "model": MODEL}
+        streams = [other.post("/streams", json=objects).json() for _ in range(2)]
+        full = problem(other.post("/streams", json=objects), 429)
+        assert "AFFIRL_MAX_STREAMS" in full["detail"] and full["limit"] == 2
+        time.sleep(0.7)
+        expired = problem(other.get(f"/streams/{streams[0]['id']}"), 410)
+        assert "AFFIRL_STREAM_IDLE" in expired["detail"]
+        # idle streams no longer count against the limit
+        assert other.post("/streams", json=objects).status_code == 201
+
+
+def test_the_websocket_answers_every_chunk(client) -> None:
+    demo = DEMOS[TESTS[1]]
+    relations = demo["relations"]
+    stream = open_stream(client, demo)
+    with client.websocket_connect(f"/streams/{stream['id']}/ws") as ws:
+        answers = []
+        for i in range(0, len(relations), 30):
+            ws.send_text(json.dumps({"relations": relations[i : i + 30]}))
+            answers.append(ws.receive_json())
+        ws.send_text(json.dumps({"relations": relations[:30]}))
+        refused = ws.receive_json()
+        assert refused["status"] == 409 and "does not follow" in refused["detail"]
+        ws.send_text("{not json")
+        assert ws.receive_json()["status"] == 422
+        ws.send_text(json.dumps({"relations": [{"frame": 1}]}))
+        assert ws.receive_json()["errors"][0]["field"].startswith("body.relations[0]")
+    assert answers[-1]["frames_seen"] == len(relations)
+    whole = client.post(
+        "/recognize", json={"demonstration": demo, "model": MODEL, "level": "qualitative"}
+    ).json()
+    assert comparable(answers[-1]["recognition"]) == comparable(whole)
+    with client.websocket_connect("/streams/0123456789abcdef/ws") as ws:
+        assert ws.receive_json()["status"] == 404
+
+
+def test_closed_states_keep_their_action_advice(ontology) -> None:
+    """Each chunk asks the Advisor about the open end only: no query is asked twice."""
+    advisor = Advisor.load(ontology=ontology)
+    asked: list[tuple] = []
+
+    class Counting:
+        def __getattr__(self, name):
+            return getattr(advisor, name)
+
+        def action_advice(self, objects, summary, previous_action=None):
+            asked.append((summary.start, summary.end, summary.key(), previous_action))
+            return advisor.action_advice(objects, summary, previous_action)
+
+    demo = Demonstration.model_validate(DEMOS[TESTS[0]]).without_labels()
+    scae = SCAE(Counting())
+    follower = StreamFollower(demo.model_copy(update={"relations": None}), "qualitative", scae)
+    relations = demo.relations or []
+    chunks = range(0, len(relations), 30)
+    for i in chunks:
+        follower.extend(demo.model_copy(update={"relations": relations[i : i + 30]}))
+    assert follower.trajectory == SCAE(advisor).trajectory(demo, "qualitative")
+    assert len(asked) == len(set(asked))
+    steps = len(follower.trajectory.steps)
+    assert len(asked) < len(chunks) * steps / 2  # re-asking every state would ask this many
