@@ -15,7 +15,7 @@ loaders, the CLI, ``POST /recognize``) can report it as a warning naming the fie
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
@@ -219,6 +219,17 @@ def resolve_boundary_glitches(segments: list[Any]) -> tuple[list[Any], list[Repa
     return resolved, repairs
 
 
+def object_id_faults(ids: Sequence[str]) -> Iterator[tuple[int, str]]:
+    """(index, reason) of every object id that repeats an earlier one or is a joint name."""
+    seen: set[str] = set()
+    for i, oid in enumerate(ids):
+        if oid in seen:
+            yield i, f"duplicate id {oid!r}"
+        if oid in JOINTS:
+            yield i, f"{oid!r} is a joint name; use another id"
+        seen.add(oid)
+
+
 class Demonstration(_Strict):
     """One demonstration of a high-level activity (an intent).
 
@@ -293,13 +304,9 @@ class Demonstration(_Strict):
         if not (self.frames or self.relations or self.segments):
             yield "the demonstration is empty: give at least one of frames, relations, segments"
         ids = [o.id for o in self.objects]
-        seen: set[str] = set()
-        for i, oid in enumerate(ids):
-            if oid in seen:
-                yield f"objects[{i}].id: duplicate id {oid!r}"
-            if oid in JOINTS:
-                yield f"objects[{i}].id: {oid!r} is a joint name; use another id"
-            seen.add(oid)
+        seen = set(ids)
+        for i, reason in object_id_faults(ids):
+            yield f"objects[{i}].id: {reason}"
         entities = set(JOINTS) | seen
         for name in ("relations", "frames"):
             frames = getattr(self, name) or []

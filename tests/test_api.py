@@ -843,6 +843,90 @@ def test_action_advice_from_relations_frames_and_summary(client: TestClient) -> 
     assert by_frames.json()["summary"]["o1"]["approached"] is True
 
 
+def test_objects_as_a_demonstration_lists_them_or_as_a_map_give_the_same_answers(
+    client: TestClient,
+) -> None:
+    """Issue 18: a demonstration's objects, sent as they are, are the map's objects."""
+    demo = DEMOS[SYMBOLIC]
+    as_map = {o["id"]: o["type"] for o in demo["objects"]}
+    relations = [f for f in demo["relations"] if 40 <= f["frame"] <= 90]
+    answers = [
+        client.post("/advice/action", json={"objects": objects, "relations": relations})
+        for objects in (demo["objects"], as_map)
+    ]
+    assert all(r.status_code == 200 for r in answers), answers[0].text
+    by_list, by_map = (r.json() for r in answers)
+    by_list.pop("cached")
+    assert by_map.pop("cached") is True  # the very query the list form asked
+    assert by_list.pop("seconds") >= 0 and by_map.pop("seconds") >= 0
+    assert by_list == by_map and set(by_list["affordance_marginals"]) == set(as_map)
+    frames = [
+        {"frame": i, "joints": {"right_hand": [0.9 - 0.03 * i, 0, 1]}, "objects": {"o1": [0, 0, 1]}}
+        for i in range(30)
+    ]
+    states = [
+        client.post("/advice/state", json={"objects": objects, "frames": frames})
+        for objects in ([{"id": "o1", "type": "cup"}], {"o1": "cup"})
+    ]
+    assert states[0].status_code == 200, states[0].text
+    assert states[0].json() == states[1].json()
+
+
+OBJECT_FAULTS = [
+    ("not a list nor a map", "cup", 422, "body.objects", "a list of {id, type}, or as a map"),
+    ("an empty list", [], 422, "body.objects", "at least 1 item"),
+    ("an item without a type", [{"id": "o1"}], 422, "body.objects[0].type", "Field required"),
+    (
+        "an item with an unknown field",
+        [{"id": "o1", "type": "cup", "colour": "red"}],
+        422,
+        "body.objects[0].colour",
+        "Extra inputs",
+    ),
+    (
+        "a duplicate id in the list",
+        [{"id": "o1", "type": "cup"}, {"id": "o1", "type": "bowl"}],
+        422,
+        "body.objects[1].id",
+        "duplicate id 'o1'",
+    ),
+    (
+        "a joint name as an id in the list",
+        [{"id": "head", "type": "cup"}],
+        422,
+        "body.objects[0].id",
+        "'head' is a joint name",
+    ),
+    ("a joint name as an id in the map", {"head": "cup"}, 422, "body.objects.head", "joint name"),
+    ("a type that is not a string", {"o1": 5}, 422, "body.objects.o1", "valid string"),
+    (
+        "an unknown type in the list",
+        [{"id": "o1", "type": "cup"}, {"id": "o2", "type": "spoon"}],
+        404,
+        "objects[1].type",
+        "unknown object type 'spoon'; known: ",
+    ),
+    ("an unknown type in the map", {"o1": "spoon"}, 404, "objects.o1", "unknown object type"),
+]
+
+
+@pytest.mark.parametrize("path", ["/advice/action", "/advice/state"])
+@pytest.mark.parametrize(
+    ("name", "objects", "status", "field", "reason"),
+    OBJECT_FAULTS,
+    ids=[f[0] for f in OBJECT_FAULTS],
+)
+def test_bad_objects_in_either_form_are_problems_naming_the_field(
+    client: TestClient, path, name, objects, status, field, reason
+) -> None:
+    frame = {"frame": 0, "joints": {"right_hand": [0, 0, 1]}, "objects": {"o1": [0, 0, 1]}}
+    body = problem(client.post(path, json={"objects": objects, "frames": [frame]}), status)
+    if status == 422:
+        assert [(e["field"], reason in e["reason"]) for e in body["errors"]] == [(field, True)]
+    else:
+        assert body["field"] == field and reason in body["detail"] and "cup" in body["known"]
+
+
 def test_state_advice(client: TestClient) -> None:
     units = client.get("/advice/state").json()
     assert units["vocabulary"] == ["touch", "near", "medium", "far"]

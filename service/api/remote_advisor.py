@@ -33,7 +33,7 @@ try:
     )
     from affordance_irl_client.models import (
         ActionAdviceRequest,
-        ActionAdviceRequestObjects,
+        DemoObject,
         Episode,
         EpisodeStep,
         IntentAdviceRequest,
@@ -248,7 +248,7 @@ class RemoteAdvisor:
         previous_action: str | None = None,
     ) -> ActionAdvice:
         body = ActionAdviceRequest(
-            objects=ActionAdviceRequestObjects.from_dict(dict(objects)),
+            objects=[DemoObject(id=o, type_=t) for o, t in objects.items()],
             summary=SegmentSummaryIn(
                 start=summary.start,
                 end=summary.end,

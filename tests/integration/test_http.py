@@ -377,6 +377,24 @@ BAD = [
 ]
 
 
+def test_advice_takes_a_demonstrations_objects_as_they_are(server) -> None:
+    """Issue 18: a demonstration's objects list, sent verbatim, is read as the map form."""
+    http = server["server"].http
+    demo = DEMOS["1204142055"]
+    relations = demo["relations"][100:140]
+    by_list, by_map = (
+        http.post("/advice/action", json={"objects": objects, "relations": relations})
+        for objects in (demo["objects"], {o["id"]: o["type"] for o in demo["objects"]})
+    )
+    assert by_list.status_code == 200, by_list.text
+    assert stable(by_list.json()) == stable(by_map.json())
+    assert list(by_list.json()["affordances"]) == [o["id"] for o in demo["objects"]]
+    twice = [*demo["objects"], demo["objects"][0]]
+    r = http.post("/advice/action", json={"objects": twice, "relations": relations})
+    assert r.status_code == 422, r.text
+    assert r.json()["errors"][0]["field"] == f"body.objects[{len(twice) - 1}].id"
+
+
 def test_bad_inputs_table(server, qualitative_model) -> None:
     http = server["server"].http
     before = http.get("/models").json()

@@ -309,12 +309,9 @@ export interface components {
         ActionAdviceRequest: {
             /**
              * Objects
-             * @description object id -> O-PrO object type
-             * @example {
-             *       "o1": "bowl"
-             *     }
+             * @description the objects, in a demonstration's form (a list of {id, type}) or as a map id -> type; an id is not a joint name, a type is one the ontology knows (GET /ontology/objects)
              */
-            objects: {
+            objects: components["schemas"]["DemoObject"][] | {
                 [key: string]: string;
             };
             /** Relations */
@@ -1094,12 +1091,9 @@ export interface components {
         StateRequest: {
             /**
              * Objects
-             * @description object id -> O-PrO object type
-             * @example {
-             *       "o1": "bowl"
-             *     }
+             * @description the objects, in a demonstration's form (a list of {id, type}) or as a map id -> type; an id is not a joint name, a type is one the ontology knows (GET /ontology/objects)
              */
-            objects: {
+            objects: components["schemas"]["DemoObject"][] | {
                 [key: string]: string;
             };
             /** Frames */

@@ -28,11 +28,18 @@ class AdviceService:
         self.context = context
         self.models = models
 
-    def _advice_demo(self, objects: Mapping[str, str], **parts: Any) -> Demonstration:
-        """The request's objects and frames as a demonstration, for its consistency checks
-        (pair entities, increasing frame numbers, object ids)."""
+    def _objects(self, objects: s.RequestObjects) -> dict[str, str]:
+        """A request's objects (id -> type), within the limit and of types the ontology knows,
+        each unknown one named where the request has it."""
         checks = self.context.checks
         checks.object_count(objects)
+        checks.types(objects, [format_loc(("objects", *loc)) for loc in objects.locs])
+        return dict(objects)
+
+    def _advice_demo(self, objects: Mapping[str, str], **parts: Any) -> Demonstration:
+        """The request's objects and frames as a demonstration, for its consistency checks
+        (pair entities, increasing frame numbers)."""
+        checks = self.context.checks
         for part, items in parts.items():
             if isinstance(items, list):
                 checks.frame_count(len(items), part, part)
@@ -58,9 +65,8 @@ class AdviceService:
                     f"previous_action: unknown action {previous!r}; expected "
                     f"one of {', '.join(ACTIONS)}"
                 )
-        objects = dict(req.objects)
+        objects = self._objects(req.objects)
         if req.summary is not None:
-            ctx.checks.object_count(objects)
             if set(req.summary.objects) != set(objects):
                 raise InvalidInput(
                     f"summary.objects must summarise exactly the objects ({', '.join(objects)})"
@@ -81,7 +87,6 @@ class AdviceService:
                 boundaries = ctx.advisor.state_advice(req.units).boundaries
                 relations = abstract_frames(demo.frames or [], demo.object_ids, boundaries)
             summary = summarise(RelationTracks.from_relations(relations, list(objects)))
-        ctx.checks.types(objects, [format_loc(("objects", o)) for o in objects])
         advice = ctx.advisor.action_advice(objects, summary, previous)
         return mappers.action_advice_out(advice, summary)
 
@@ -92,7 +97,9 @@ class AdviceService:
         return mappers.state_advice_out(units, vocabulary)
 
     def state(self, req: s.StateRequest) -> s.StateResponse:
-        demo = self._advice_demo(dict(req.objects), frames=list(req.frames), units=req.units)
+        demo = self._advice_demo(
+            self._objects(req.objects), frames=list(req.frames), units=req.units
+        )
         boundaries = self.context.advisor.state_advice(req.units).boundaries
         relations = abstract_frames(demo.frames or [], demo.object_ids, boundaries)
         spans = SCAE(min_duration=req.min_duration).segment(demo, relations)

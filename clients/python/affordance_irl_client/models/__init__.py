@@ -1,7 +1,7 @@
 """Contains all the data models used in inputs/outputs"""
 
 from .action_advice_request import ActionAdviceRequest
-from .action_advice_request_objects import ActionAdviceRequestObjects
+from .action_advice_request_objects_type_1 import ActionAdviceRequestObjectsType1
 from .action_advice_request_units import ActionAdviceRequestUnits
 from .action_advice_response import ActionAdviceResponse
 from .action_advice_response_action_marginals import ActionAdviceResponseActionMarginals
@@ -90,7 +90,7 @@ from .span import Span
 from .state_advice_response import StateAdviceResponse
 from .state_advice_response_units import StateAdviceResponseUnits
 from .state_request import StateRequest
-from .state_request_objects import StateRequestObjects
+from .state_request_objects_type_1 import StateRequestObjectsType1
 from .state_request_units import StateRequestUnits
 from .state_response import StateResponse
 from .step_out import StepOut
@@ -112,7 +112,7 @@ from .trajectory_out_objects import TrajectoryOutObjects
 
 __all__ = (
     "ActionAdviceRequest",
-    "ActionAdviceRequestObjects",
+    "ActionAdviceRequestObjectsType1",
     "ActionAdviceRequestUnits",
     "ActionAdviceResponse",
     "ActionAdviceResponseActionMarginals",
@@ -197,7 +197,7 @@ __all__ = (
     "StateAdviceResponse",
     "StateAdviceResponseUnits",
     "StateRequest",
-    "StateRequestObjects",
+    "StateRequestObjectsType1",
     "StateRequestUnits",
     "StateResponse",
     "StepOut",

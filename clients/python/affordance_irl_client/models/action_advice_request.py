@@ -9,7 +9,8 @@ from ..models.action_advice_request_units import ActionAdviceRequestUnits
 from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
-    from ..models.action_advice_request_objects import ActionAdviceRequestObjects
+    from ..models.action_advice_request_objects_type_1 import ActionAdviceRequestObjectsType1
+    from ..models.demo_object import DemoObject
     from ..models.metric_frame import MetricFrame
     from ..models.relation_frame import RelationFrame
     from ..models.segment_summary_in import SegmentSummaryIn
@@ -24,7 +25,9 @@ class ActionAdviceRequest:
     (abstracted with the State advice for ``units``) or an SCAE summary of it.
 
         Attributes:
-            objects (ActionAdviceRequestObjects): object id -> O-PrO object type
+            objects (ActionAdviceRequestObjectsType1 | list[DemoObject]): the objects, in a demonstration's form (a list of
+                {id, type}) or as a map id -> type; an id is not a joint name, a type is one the ontology knows (GET
+                /ontology/objects)
             relations (list[RelationFrame] | None | Unset):
             frames (list[MetricFrame] | None | Unset):
             units (ActionAdviceRequestUnits | Unset):  Default: ActionAdviceRequestUnits.M.
@@ -32,7 +35,7 @@ class ActionAdviceRequest:
             previous_action (None | str | Unset): base action of the segment before (none for the first)
     """
 
-    objects: ActionAdviceRequestObjects
+    objects: ActionAdviceRequestObjectsType1 | list[DemoObject]
     relations: list[RelationFrame] | None | Unset = UNSET
     frames: list[MetricFrame] | None | Unset = UNSET
     units: ActionAdviceRequestUnits | Unset = ActionAdviceRequestUnits.M
@@ -42,7 +45,15 @@ class ActionAdviceRequest:
     def to_dict(self) -> dict[str, Any]:
         from ..models.segment_summary_in import SegmentSummaryIn  # noqa: PLC0415
 
-        objects = self.objects.to_dict()
+        objects: dict[str, Any] | list[dict[str, Any]]
+        if isinstance(self.objects, list):
+            objects = []
+            for objects_type_0_item_data in self.objects:
+                objects_type_0_item = objects_type_0_item_data.to_dict()
+                objects.append(objects_type_0_item)
+
+        else:
+            objects = self.objects.to_dict()
 
         relations: list[dict[str, Any]] | None | Unset
         if isinstance(self.relations, Unset):
@@ -108,13 +119,35 @@ class ActionAdviceRequest:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
-        from ..models.action_advice_request_objects import ActionAdviceRequestObjects  # noqa: PLC0415
+        from ..models.action_advice_request_objects_type_1 import ActionAdviceRequestObjectsType1  # noqa: PLC0415
+        from ..models.demo_object import DemoObject  # noqa: PLC0415
         from ..models.metric_frame import MetricFrame  # noqa: PLC0415
         from ..models.relation_frame import RelationFrame  # noqa: PLC0415
         from ..models.segment_summary_in import SegmentSummaryIn  # noqa: PLC0415
 
         d = dict(src_dict)
-        objects = ActionAdviceRequestObjects.from_dict(d.pop("objects"))
+
+        def _parse_objects(data: object) -> ActionAdviceRequestObjectsType1 | list[DemoObject]:
+            try:
+                if not isinstance(data, list):
+                    raise TypeError()
+                objects_type_0 = []
+                _objects_type_0 = data
+                for objects_type_0_item_data in _objects_type_0:
+                    objects_type_0_item = DemoObject.from_dict(objects_type_0_item_data)
+
+                    objects_type_0.append(objects_type_0_item)
+
+                return objects_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            if not isinstance(data, dict):
+                raise TypeError()
+            objects_type_1 = ActionAdviceRequestObjectsType1.from_dict(data)
+
+            return objects_type_1
+
+        objects = _parse_objects(d.pop("objects"))
 
         def _parse_relations(data: object) -> list[RelationFrame] | None | Unset:
             if data is None:

@@ -6,12 +6,12 @@ from typing import Any, TypeVar
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
-T = TypeVar("T", bound="ActionAdviceRequestObjects")
+T = TypeVar("T", bound="StateRequestObjectsType1")
 
 
 @_attrs_define
-class ActionAdviceRequestObjects:
-    """object id -> O-PrO object type"""
+class StateRequestObjectsType1:
+    """the short form: object id -> O-PrO object type"""
 
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -25,10 +25,10 @@ class ActionAdviceRequestObjects:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         d = dict(src_dict)
-        action_advice_request_objects = cls()
+        state_request_objects_type_1 = cls()
 
-        action_advice_request_objects.additional_properties = d
-        return action_advice_request_objects
+        state_request_objects_type_1.additional_properties = d
+        return state_request_objects_type_1
 
     @property
     def additional_keys(self) -> list[str]:

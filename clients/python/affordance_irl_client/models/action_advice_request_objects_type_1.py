@@ -6,12 +6,12 @@ from typing import Any, TypeVar
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
-T = TypeVar("T", bound="StateRequestObjects")
+T = TypeVar("T", bound="ActionAdviceRequestObjectsType1")
 
 
 @_attrs_define
-class StateRequestObjects:
-    """object id -> O-PrO object type"""
+class ActionAdviceRequestObjectsType1:
+    """the short form: object id -> O-PrO object type"""
 
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -25,10 +25,10 @@ class StateRequestObjects:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         d = dict(src_dict)
-        state_request_objects = cls()
+        action_advice_request_objects_type_1 = cls()
 
-        state_request_objects.additional_properties = d
-        return state_request_objects
+        action_advice_request_objects_type_1.additional_properties = d
+        return action_advice_request_objects_type_1
 
     @property
     def additional_keys(self) -> list[str]:
