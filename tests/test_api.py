@@ -34,6 +34,7 @@ from service.cli import build_parser
 from service.data import SAMPLE_DEMOS
 from service.models import IntentModel, train_model
 from service.scae.summary import RelationTracks, summarise
+from service.vocabulary import JOINTS
 
 pytestmark = pytest.mark.java  # HermiT reasons the ontology
 
@@ -925,6 +926,111 @@ def test_bad_objects_in_either_form_are_problems_naming_the_field(
         assert [(e["field"], reason in e["reason"]) for e in body["errors"]] == [(field, True)]
     else:
         assert body["field"] == field and reason in body["detail"] and "cup" in body["known"]
+
+
+def step_request(demo: dict, trajectory, k: int) -> dict:
+    """The Action advice request for step ``k`` of ``trajectory`` (of ``demo``): the step's
+    relations over the trajectory's objects, the frame before it and the previous action."""
+    step = trajectory.steps[k]
+    objects = [{"id": o, "type": t} for o, t in trajectory.objects.items()]
+    entities = set(trajectory.objects) | set(JOINTS)
+
+    def kept(frame: dict) -> dict:
+        pairs = {p: r for p, r in frame["pairs"].items() if set(p.split("|")) <= entities}
+        return {"frame": frame["frame"], "pairs": pairs}
+
+    relations = [kept(f) for f in demo["relations"] if step.start <= f["frame"] <= step.end]
+    before = [kept(f) for f in demo["relations"] if f["frame"] < step.start]
+    return {
+        "objects": objects,
+        "relations": relations,
+        **({"previous_relations": before[-1]} if before else {}),
+        **({"previous_action": trajectory.steps[k - 1].action} if k else {}),
+    }
+
+
+def test_action_advice_with_its_context_is_the_recognizers_step_for_every_step(
+    client: TestClient,
+) -> None:
+    """Issue 19, item 3: a step of SCAE's trajectory, sent with the frame before it and the
+    previous step's action, gets the step's action and marginals; without the frame before,
+    the answer says it read the segment as a first state."""
+    demo = DEMOS[SYMBOLIC]
+    scae = client.app.state.backend.scae
+    trajectory = scae.trajectory(schemas.Demonstration.model_validate(demo), "qualitative")
+    assert len(trajectory.steps) >= 5
+    for k, step in enumerate(trajectory.steps):
+        r = client.post("/advice/action", json=step_request(demo, trajectory, k))
+        assert r.status_code == 200, r.text
+        advice = r.json()
+        assert advice["segment"] == {"start": step.start, "end": step.end}
+        assert advice["action"] == step.action, k
+        assert advice["action_marginals"] == step.action_marginals, k
+        assert advice["affordance_marginals"] == step.affordance_marginals, k
+        assert advice["affordances"] == step.affordances, k
+        assert advice["summary"] == {o: vars(v) for o, v in step.summary.objects.items()}
+        previous = trajectory.steps[k - 1] if k else None
+        assert advice["context"] == {
+            "previous_frame": previous.end if previous else None,
+            "previous_action": previous.action if previous else None,
+        }
+    # Without the frame before, a step's entry is read from its own first frame, and the
+    # answer says so: on this video, some steps then get another action (issue 19's case).
+    alone = [
+        client.post(
+            "/advice/action", json={**step_request(demo, trajectory, k), "previous_relations": None}
+        ).json()
+        for k in range(1, len(trajectory.steps))
+    ]
+    assert all(a["context"]["previous_frame"] is None for a in alone)
+    assert [a["context"]["previous_action"] for a in alone] == [
+        s.action for s in trajectory.steps[:-1]
+    ]
+    assert any(a["action"] != s.action for a, s in zip(alone, trajectory.steps[1:], strict=True))
+
+
+def test_the_frame_before_a_segment_is_checked_as_its_frames_are(client: TestClient) -> None:
+    frames = [{"frame": i, "pairs": {"right_hand|o1": "touch"}} for i in (5, 6)]
+    base = {"objects": [{"id": "o1", "type": "cup"}], "relations": frames}
+    cases = [
+        (
+            {"previous_relations": {"frame": 4, "pairs": {"right_hand|o9": "far"}}},
+            'body.previous_relations.pairs["right_hand|o9"]',
+            "unknown entity 'o9'",
+        ),
+        (
+            {"previous_relations": {"frame": 5, "pairs": {}}},
+            None,
+            "previous_relations.frame: 5 is not before the segment's first frame (5)",
+        ),
+        (
+            {"previous_frame": {"frame": 4}},
+            "body.previous_frame",
+            "the frame before the segment goes with frames",
+        ),
+        (
+            {"previous_relations": {"frame": 4, "pairs": {"right_hand|o1": "close"}}},
+            "body.previous_relations.pairs",
+            "QDC",
+        ),
+    ]
+    for extra, field, reason in cases:
+        body = problem(client.post("/advice/action", json={**base, **extra}), 422)
+        assert reason in body["detail"], body
+        if field is not None:
+            assert [e["field"] for e in body["errors"]] == [field], body
+    metric = [
+        {"frame": i, "joints": {"right_hand": [0.02 * i, 0, 1]}, "objects": {"o1": [0, 0, 1]}}
+        for i in (5, 6)
+    ]
+    before = {"frame": 4, "joints": {"right_hand": [0.9, 0, 1]}, "objects": {"o1": [0, 0, 1]}}
+    entered = client.post(
+        "/advice/action",
+        json={"objects": {"o1": "cup"}, "frames": metric, "previous_frame": before},
+    ).json()
+    assert entered["context"]["previous_frame"] == 4
+    assert entered["summary"]["o1"]["hand_contact_made"] is True
+    assert entered["segment"] == {"start": 5, "end": 6}
 
 
 def test_state_advice(client: TestClient) -> None:

@@ -155,13 +155,16 @@ def state_advice_out(
     )
 
 
-def action_advice_out(advice: ActionAdvice, summary: SegmentSummary) -> s.ActionAdviceResponse:
+def action_advice_out(
+    advice: ActionAdvice, summary: SegmentSummary, context: s.AdviceContext
+) -> s.ActionAdviceResponse:
     return s.ActionAdviceResponse(
         action=advice.action,
         action_marginals=advice.action_marginals,
         affordances=advice.activated(),
         affordance_marginals=advice.affordance_marginals,
         segment={"start": summary.start, "end": summary.end},
+        context=context,
         summary={o: vars(v) for o, v in summary.objects.items()},
         seconds=advice.seconds,
         cached=advice.cached,

@@ -216,13 +216,20 @@ def _scalar_input(value: Any) -> Any:
     return None  # large or structured inputs are not echoed back
 
 
+Loc = tuple[str | int, ...]
+
+
 def field_errors(
-    errors: Iterable[Mapping[str, Any]], prefix: Sequence[str | int] = ()
+    errors: Iterable[Mapping[str, Any]],
+    prefix: Sequence[str | int] = (),
+    moved: tuple[Loc, Loc] | None = None,
 ) -> list[dict[str, Any]]:
     """pydantic error dicts -> ``{field, pointer, reason, type[, input]}`` (at most MAX_ERRORS).
 
     A model-level ``value_error`` that joins several faults, each prefixed with its path (as
-    demonstration/v1 does), becomes one error per fault at that path.
+    demonstration/v1 does), becomes one error per fault at that path. ``moved`` (from, to)
+    puts the faults under ``from`` at ``to`` instead: where a part of the request was checked
+    as a part of another model.
     """
     out: list[dict[str, Any]] = []
     for err in errors:
@@ -244,6 +251,8 @@ def field_errors(
                 else:
                     pieces.append((tuple(loc), piece))
         for where, reason in pieces:
+            if moved is not None and where[: len(moved[0])] == moved[0]:
+                where = (*moved[1], *where[len(moved[0]) :])
             entry = {
                 "field": format_loc(where) or "body",
                 "pointer": json_pointer(where),
@@ -273,9 +282,14 @@ def validation_problem(errors: list[dict[str, Any]], instance: str | None = None
     )
 
 
-def invalid_from(exc: ValidationError, prefix: Sequence[str | int] = ("body",)) -> InvalidInput:
-    """A pydantic error raised while building domain objects from a request, as a 422."""
-    errors = field_errors(exc.errors(include_url=False), prefix)
+def invalid_from(
+    exc: ValidationError,
+    prefix: Sequence[str | int] = ("body",),
+    moved: tuple[Loc, Loc] | None = None,
+) -> InvalidInput:
+    """A pydantic error raised while building domain objects from a request, as a 422
+    (``moved`` as in :func:`field_errors`)."""
+    errors = field_errors(exc.errors(include_url=False), prefix, moved)
     shown = "; ".join(f"{e['field']}: {e['reason']}" for e in errors[:3])
     return InvalidInput(f"{len(errors)} problem(s) in the request: {shown}", errors=errors)
 

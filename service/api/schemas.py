@@ -319,17 +319,39 @@ class SegmentSummaryIn(Request):
     objects: dict[Identifier, ObjectSummaryIn] = Field(min_length=1)
 
 
+CONTEXT = (
+    "A segment's summary reads its frames (relations, or metric frames: from the first to "
+    'the last given) and the frame before it, as the "before" of the contacts made or '
+    "broken, the approach and the retreat; /recognize summarises each of its states so."
+)
+
+
 class ActionAdviceRequest(Request):
     """One segment: its objects and exactly one of its per-frame relations, its metric frames
-    (abstracted with the State advice for ``units``) or an SCAE summary of it."""
+    (abstracted with the State advice for ``units``) or an SCAE summary of it, with the
+    context the recogniser reads it in: the frame before it and the action of the state
+    before."""
 
     objects: Objects
     relations: list[RelationFrame] | None = Field(None, min_length=1)
     frames: list[MetricFrame] | None = Field(None, min_length=1)
     units: Units = "m"
     summary: SegmentSummaryIn | None = None
+    previous_relations: RelationFrame | None = Field(
+        None,
+        description=f"{CONTEXT} With relations: the relations of the frame before the "
+        "segment. Without it (the first state of a demonstration), the segment's first frame "
+        "is its own before (the answer's context says which was assumed).",
+    )
+    previous_frame: MetricFrame | None = Field(
+        None,
+        description=f"{CONTEXT} With frames: the metric frame before the segment. Without it, "
+        "the segment's first frame is its own before.",
+    )
     previous_action: str | None = Field(
-        None, description="base action of the segment before (none for the first)"
+        None,
+        description="base action of the state before, as the recogniser gives it the MLN "
+        "(none: the segment is read as the first state of its activity)",
     )
 
     @model_validator(mode="after")
@@ -340,7 +362,25 @@ class ActionAdviceRequest(Request):
                 "give exactly one of relations, frames or summary"
                 + (f" (got {', '.join(given)})" if given else "")
             )
+        for context, source in (("previous_relations", "relations"), ("previous_frame", "frames")):
+            if getattr(self, context) is not None and given[0] != source:
+                raise ValueError(f"{context}: the frame before the segment goes with {source}")
         return self
+
+
+class AdviceContext(Response):
+    """The context the segment was read in, given or assumed."""
+
+    previous_frame: int | None = Field(
+        description="the frame read as the segment's before (previous_relations or "
+        "previous_frame); null: none was given, so the segment's first frame is its own "
+        "before, as for a demonstration's first state (or a summary was given, which carries "
+        "its changes)"
+    )
+    previous_action: str | None = Field(
+        description="the action of the state before, as given to the MLN; null: none was "
+        "given, the segment was read as the first state of its activity"
+    )
 
 
 class ActionAdviceResponse(Response):
@@ -349,6 +389,7 @@ class ActionAdviceResponse(Response):
     affordances: dict[str, str] = Field(description="each object's most probable affordance")
     affordance_marginals: dict[str, dict[str, float]]
     segment: dict[str, int] = Field(description="start and end frame of the segment")
+    context: AdviceContext
     summary: dict[str, dict[str, Any]]
     seconds: float
     cached: bool

@@ -395,6 +395,40 @@ def test_advice_takes_a_demonstrations_objects_as_they_are(server) -> None:
     assert r.json()["errors"][0]["field"] == f"body.objects[{len(twice) - 1}].id"
 
 
+def test_advice_on_a_step_with_its_context_is_the_recognizers(server, qualitative_model) -> None:
+    """Issue 19, item 3, over HTTP: a step of /recognize's trajectory, sent to /advice/action
+    with the frame before it and the previous step's action, gets the step's answer."""
+    http = server["server"].http
+    demo = DEMOS[QUALITATIVE_TEST["taking_food"]]
+    trajectory = recognize(http, demo["id"], model="qual", level="qualitative")["trajectory"]
+    steps, objects = trajectory["steps"], trajectory["objects"]
+    k = len(steps) // 2
+    assert k > 0 and set(objects) == {o["id"] for o in demo["objects"]}
+    step = steps[k]
+    relations = [f for f in demo["relations"] if step["start"] <= f["frame"] <= step["end"]]
+    before = [f for f in demo["relations"] if f["frame"] < step["start"]][-1]
+    r = http.post(
+        "/advice/action",
+        json={
+            "objects": [{"id": o, "type": t} for o, t in objects.items()],
+            "relations": relations,
+            "previous_relations": before,
+            "previous_action": steps[k - 1]["action"],
+        },
+    )
+    assert r.status_code == 200, r.text
+    advice = r.json()
+    assert (advice["action"], advice["action_marginals"]) == (
+        step["action"],
+        step["action_marginals"],
+    )
+    assert advice["affordance_marginals"] == step["affordance_marginals"]
+    assert advice["context"] == {
+        "previous_frame": before["frame"],
+        "previous_action": steps[k - 1]["action"],
+    }
+
+
 def test_bad_inputs_table(server, qualitative_model) -> None:
     http = server["server"].http
     before = http.get("/models").json()

@@ -41,8 +41,17 @@ export interface paths {
          * Action advice: MLN marginals of a segment's action and affordances
          * @description The base action of one segment and each object's affordance, as MLN marginals.
          *
-         *     Give the segment's objects (id -> type) and exactly one of: its per-frame QDC
-         *     ``relations``, its metric ``frames`` (+ ``units``), or an SCAE ``summary``.
+         *     Give the segment's objects (a demonstration's list of ``{id, type}``, or a map id ->
+         *     type) and exactly one of: its per-frame QDC ``relations``, its metric ``frames``
+         *     (+ ``units``), or an SCAE ``summary``.
+         *
+         *     A segment is read as ``/recognize`` reads each state of a trajectory: its summary reads
+         *     its own frames and the frame before it (``previous_relations``, ``previous_frame``) for
+         *     the contacts made or broken, the approach and the retreat, and the MLN is given the
+         *     action of the state before (``previous_action``). With a step of a trajectory's frames,
+         *     the frame before it, the previous step's action and the trajectory's objects (those the
+         *     activity handles), the answer is that step's. Without them, the segment is read as a
+         *     first state; ``context`` says which context the answer assumed.
          */
         post: operations["action_advice_advice_action_post"];
         delete?: never;
@@ -304,7 +313,9 @@ export interface components {
         /**
          * ActionAdviceRequest
          * @description One segment: its objects and exactly one of its per-frame relations, its metric frames
-         *     (abstracted with the State advice for ``units``) or an SCAE summary of it.
+         *     (abstracted with the State advice for ``units``) or an SCAE summary of it, with the
+         *     context the recogniser reads it in: the frame before it and the action of the state
+         *     before.
          */
         ActionAdviceRequest: {
             /**
@@ -325,9 +336,13 @@ export interface components {
              */
             units: "m" | "mm" | "px";
             summary?: components["schemas"]["SegmentSummaryIn"] | null;
+            /** @description A segment's summary reads its frames (relations, or metric frames: from the first to the last given) and the frame before it, as the "before" of the contacts made or broken, the approach and the retreat; /recognize summarises each of its states so. With relations: the relations of the frame before the segment. Without it (the first state of a demonstration), the segment's first frame is its own before (the answer's context says which was assumed). */
+            previous_relations?: components["schemas"]["RelationFrame"] | null;
+            /** @description A segment's summary reads its frames (relations, or metric frames: from the first to the last given) and the frame before it, as the "before" of the contacts made or broken, the approach and the retreat; /recognize summarises each of its states so. With frames: the metric frame before the segment. Without it, the segment's first frame is its own before. */
+            previous_frame?: components["schemas"]["MetricFrame"] | null;
             /**
              * Previous Action
-             * @description base action of the segment before (none for the first)
+             * @description base action of the state before, as the recogniser gives it the MLN (none: the segment is read as the first state of its activity)
              */
             previous_action?: string | null;
         };
@@ -362,6 +377,7 @@ export interface components {
             segment: {
                 [key: string]: number;
             };
+            context: components["schemas"]["AdviceContext"];
             /** Summary */
             summary: {
                 [key: string]: {
@@ -372,6 +388,22 @@ export interface components {
             seconds: number;
             /** Cached */
             cached: boolean;
+        };
+        /**
+         * AdviceContext
+         * @description The context the segment was read in, given or assumed.
+         */
+        AdviceContext: {
+            /**
+             * Previous Frame
+             * @description the frame read as the segment's before (previous_relations or previous_frame); null: none was given, so the segment's first frame is its own before, as for a demonstration's first state (or a summary was given, which carries its changes)
+             */
+            previous_frame: number | null;
+            /**
+             * Previous Action
+             * @description the action of the state before, as given to the MLN; null: none was given, the segment was read as the first state of its activity
+             */
+            previous_action: string | null;
         };
         /** Boundaries */
         Boundaries: {

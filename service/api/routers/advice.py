@@ -42,8 +42,17 @@ router = APIRouter(
 def action_advice(body: ActionAdviceRequest, advice: AdviceDep) -> ActionAdviceResponse:
     """The base action of one segment and each object's affordance, as MLN marginals.
 
-    Give the segment's objects (id -> type) and exactly one of: its per-frame QDC
-    ``relations``, its metric ``frames`` (+ ``units``), or an SCAE ``summary``.
+    Give the segment's objects (a demonstration's list of ``{id, type}``, or a map id ->
+    type) and exactly one of: its per-frame QDC ``relations``, its metric ``frames``
+    (+ ``units``), or an SCAE ``summary``.
+
+    A segment is read as ``/recognize`` reads each state of a trajectory: its summary reads
+    its own frames and the frame before it (``previous_relations``, ``previous_frame``) for
+    the contacts made or broken, the approach and the retreat, and the MLN is given the
+    action of the state before (``previous_action``). With a step of a trajectory's frames,
+    the frame before it, the previous step's action and the trajectory's objects (those the
+    activity handles), the answer is that step's. Without them, the segment is read as a
+    first state; ``context`` says which context the answer assumed.
     """
     return advice.action_advice(body)
 

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from typing import Any
+from collections.abc import Mapping, Sequence
+from typing import Any, TypeVar
 
 import numpy as np
 from pydantic import ValidationError
@@ -11,16 +11,19 @@ from pydantic import ValidationError
 from irl.camdp import CAMDP, EXIT
 from service.api import mappers
 from service.api import schemas as s
-from service.api.problems import InvalidInput, format_loc, invalid_from, unknown
+from service.api.problems import InvalidInput, Loc, format_loc, invalid_from, unknown
 from service.api.services.context import ServiceContext
 from service.api.services.models import ModelService
-from service.demonstration import Demonstration, RelationFrame
+from service.demonstration import Demonstration, MetricFrame, RelationFrame
 from service.domain import LEVELS, ObjectSummary, SegmentSummary, SymbolicTrajectory
 from service.episodes import FeatureSpace, build_episodes, fit_layout
 from service.scae.engine import SCAE
 from service.scae.qdc import abstract_frames
-from service.scae.summary import RelationTracks, summarise
+from service.scae.summary import RelationTracks, span_summaries
 from service.vocabulary import ACTIONS, QDC, normalise_action
+
+# A segment's frames are relations or metric frames, and the frame before it is the same kind.
+FrameT = TypeVar("FrameT", RelationFrame, MetricFrame)
 
 
 class AdviceService:
@@ -36,9 +39,15 @@ class AdviceService:
         checks.types(objects, [format_loc(("objects", *loc)) for loc in objects.locs])
         return dict(objects)
 
-    def _advice_demo(self, objects: Mapping[str, str], **parts: Any) -> Demonstration:
+    def _advice_demo(
+        self,
+        objects: Mapping[str, str],
+        parts: Mapping[str, Any],
+        moved: tuple[Loc, Loc] | None = None,
+    ) -> Demonstration:
         """The request's objects and frames as a demonstration, for its consistency checks
-        (pair entities, increasing frame numbers)."""
+        (pair entities, increasing frame numbers); ``moved`` places the faults found in a
+        part at the request's field (see field_errors)."""
         checks = self.context.checks
         for part, items in parts.items():
             if isinstance(items, list):
@@ -52,7 +61,60 @@ class AdviceService:
                 }
             )
         except ValidationError as exc:
-            raise invalid_from(exc) from None
+            raise invalid_from(exc, moved=moved) from None
+
+    def _window(
+        self,
+        objects: Mapping[str, str],
+        part: str,
+        frames: Sequence[FrameT],
+        before: FrameT | None,
+        field: str,
+        units: str,
+    ) -> list[FrameT]:
+        """A segment's checked frames (its ``part``, relations or metric frames) with the
+        frame before it first, when the request gives one (in ``field``)."""
+        self._advice_demo(objects, {part: list(frames), "units": units})
+        if before is None:
+            return list(frames)
+        self._advice_demo(
+            objects, {part: [before], "units": units}, (("body", part, 0), ("body", field))
+        )
+        if before.frame >= frames[0].frame:
+            raise InvalidInput(
+                f"{field}.frame: {before.frame} is not before the segment's first frame "
+                f"({frames[0].frame})"
+            )
+        window = [before]
+        window.extend(frames)
+        return window
+
+    def _segment_summary(
+        self, req: s.ActionAdviceRequest, objects: Mapping[str, str]
+    ) -> tuple[SegmentSummary, int | None]:
+        """The segment's summary as SCAE summarises each state (span_summaries: over the
+        segment's frames, the frame before it the "before" of its changes), and the number
+        of that frame (None when the request gives none)."""
+        ids = list(objects)
+        before: RelationFrame | MetricFrame | None
+        if req.relations is not None:
+            segment = [r.frame for r in req.relations]
+            before = req.previous_relations
+            relations = self._window(
+                objects, "relations", req.relations, before, "previous_relations", req.units
+            )
+        else:
+            segment = [f.frame for f in req.frames or []]
+            before = req.previous_frame
+            frames = self._window(
+                objects, "frames", req.frames or [], before, "previous_frame", req.units
+            )
+            boundaries = self.context.advisor.state_advice(req.units).boundaries
+            relations = abstract_frames(frames, ids, boundaries)
+        tracks = RelationTracks.from_relations(relations, ids)
+        (summary,) = span_summaries(tracks, [(segment[0], segment[-1])])
+        assert summary is not None, "the span holds the segment's own frames"
+        return summary, None if before is None else before.frame
 
     # -- /advice/action ----------------------------------------------------------------------
     def action_advice(self, req: s.ActionAdviceRequest) -> s.ActionAdviceResponse:
@@ -78,17 +140,12 @@ class AdviceService:
                 req.summary.end,
                 {o: ObjectSummary(**req.summary.objects[o].model_dump()) for o in objects},
             )
+            before = None
         else:
-            if req.relations is not None:
-                demo = self._advice_demo(objects, relations=list(req.relations))
-                relations: list[RelationFrame] = list(demo.relations or [])
-            else:
-                demo = self._advice_demo(objects, frames=list(req.frames or []), units=req.units)
-                boundaries = ctx.advisor.state_advice(req.units).boundaries
-                relations = abstract_frames(demo.frames or [], demo.object_ids, boundaries)
-            summary = summarise(RelationTracks.from_relations(relations, list(objects)))
+            summary, before = self._segment_summary(req, objects)
         advice = ctx.advisor.action_advice(objects, summary, previous)
-        return mappers.action_advice_out(advice, summary)
+        context = s.AdviceContext(previous_frame=before, previous_action=previous)
+        return mappers.action_advice_out(advice, summary, context)
 
     # -- /advice/state -----------------------------------------------------------------------
     def state_advice(self) -> s.StateAdviceResponse:
@@ -98,7 +155,7 @@ class AdviceService:
 
     def state(self, req: s.StateRequest) -> s.StateResponse:
         demo = self._advice_demo(
-            self._objects(req.objects), frames=list(req.frames), units=req.units
+            self._objects(req.objects), {"frames": list(req.frames), "units": req.units}
         )
         boundaries = self.context.advisor.state_advice(req.units).boundaries
         relations = abstract_frames(demo.frames or [], demo.object_ids, boundaries)

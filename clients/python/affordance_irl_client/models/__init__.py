@@ -13,6 +13,7 @@ from .action_advice_response_affordances import ActionAdviceResponseAffordances
 from .action_advice_response_segment import ActionAdviceResponseSegment
 from .action_advice_response_summary import ActionAdviceResponseSummary
 from .action_advice_response_summary_additional_property import ActionAdviceResponseSummaryAdditionalProperty
+from .advice_context import AdviceContext
 from .boundaries import Boundaries
 from .demo_object import DemoObject
 from .demonstration import Demonstration
@@ -122,6 +123,7 @@ __all__ = (
     "ActionAdviceResponseSegment",
     "ActionAdviceResponseSummary",
     "ActionAdviceResponseSummaryAdditionalProperty",
+    "AdviceContext",
     "Boundaries",
     "Demonstration",
     "DemonstrationSchemaSchemasDemonstrationV1JsonGetResponseDemonstrationSchemaSchemasDemonstrationV1JsonGet",

@@ -22,7 +22,9 @@ T = TypeVar("T", bound="ActionAdviceRequest")
 @_attrs_define
 class ActionAdviceRequest:
     """One segment: its objects and exactly one of its per-frame relations, its metric frames
-    (abstracted with the State advice for ``units``) or an SCAE summary of it.
+    (abstracted with the State advice for ``units``) or an SCAE summary of it, with the
+    context the recogniser reads it in: the frame before it and the action of the state
+    before.
 
         Attributes:
             objects (ActionAdviceRequestObjectsType1 | list[DemoObject]): the objects, in a demonstration's form (a list of
@@ -32,7 +34,17 @@ class ActionAdviceRequest:
             frames (list[MetricFrame] | None | Unset):
             units (ActionAdviceRequestUnits | Unset):  Default: ActionAdviceRequestUnits.M.
             summary (None | SegmentSummaryIn | Unset):
-            previous_action (None | str | Unset): base action of the segment before (none for the first)
+            previous_relations (None | RelationFrame | Unset): A segment's summary reads its frames (relations, or metric
+                frames: from the first to the last given) and the frame before it, as the "before" of the contacts made or
+                broken, the approach and the retreat; /recognize summarises each of its states so. With relations: the relations
+                of the frame before the segment. Without it (the first state of a demonstration), the segment's first frame is
+                its own before (the answer's context says which was assumed).
+            previous_frame (MetricFrame | None | Unset): A segment's summary reads its frames (relations, or metric frames:
+                from the first to the last given) and the frame before it, as the "before" of the contacts made or broken, the
+                approach and the retreat; /recognize summarises each of its states so. With frames: the metric frame before the
+                segment. Without it, the segment's first frame is its own before.
+            previous_action (None | str | Unset): base action of the state before, as the recogniser gives it the MLN (none:
+                the segment is read as the first state of its activity)
     """
 
     objects: ActionAdviceRequestObjectsType1 | list[DemoObject]
@@ -40,9 +52,13 @@ class ActionAdviceRequest:
     frames: list[MetricFrame] | None | Unset = UNSET
     units: ActionAdviceRequestUnits | Unset = ActionAdviceRequestUnits.M
     summary: None | SegmentSummaryIn | Unset = UNSET
+    previous_relations: None | RelationFrame | Unset = UNSET
+    previous_frame: MetricFrame | None | Unset = UNSET
     previous_action: None | str | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.metric_frame import MetricFrame  # noqa: PLC0415
+        from ..models.relation_frame import RelationFrame  # noqa: PLC0415
         from ..models.segment_summary_in import SegmentSummaryIn  # noqa: PLC0415
 
         objects: dict[str, Any] | list[dict[str, Any]]
@@ -91,6 +107,22 @@ class ActionAdviceRequest:
         else:
             summary = self.summary
 
+        previous_relations: dict[str, Any] | None | Unset
+        if isinstance(self.previous_relations, Unset):
+            previous_relations = UNSET
+        elif isinstance(self.previous_relations, RelationFrame):
+            previous_relations = self.previous_relations.to_dict()
+        else:
+            previous_relations = self.previous_relations
+
+        previous_frame: dict[str, Any] | None | Unset
+        if isinstance(self.previous_frame, Unset):
+            previous_frame = UNSET
+        elif isinstance(self.previous_frame, MetricFrame):
+            previous_frame = self.previous_frame.to_dict()
+        else:
+            previous_frame = self.previous_frame
+
         previous_action: None | str | Unset
         if isinstance(self.previous_action, Unset):
             previous_action = UNSET
@@ -112,6 +144,10 @@ class ActionAdviceRequest:
             field_dict["units"] = units
         if summary is not UNSET:
             field_dict["summary"] = summary
+        if previous_relations is not UNSET:
+            field_dict["previous_relations"] = previous_relations
+        if previous_frame is not UNSET:
+            field_dict["previous_frame"] = previous_frame
         if previous_action is not UNSET:
             field_dict["previous_action"] = previous_action
 
@@ -217,6 +253,40 @@ class ActionAdviceRequest:
 
         summary = _parse_summary(d.pop("summary", UNSET))
 
+        def _parse_previous_relations(data: object) -> None | RelationFrame | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                previous_relations_type_0 = RelationFrame.from_dict(data)
+
+                return previous_relations_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(None | RelationFrame | Unset, data)
+
+        previous_relations = _parse_previous_relations(d.pop("previous_relations", UNSET))
+
+        def _parse_previous_frame(data: object) -> MetricFrame | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                previous_frame_type_0 = MetricFrame.from_dict(data)
+
+                return previous_frame_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(MetricFrame | None | Unset, data)
+
+        previous_frame = _parse_previous_frame(d.pop("previous_frame", UNSET))
+
         def _parse_previous_action(data: object) -> None | str | Unset:
             if data is None:
                 return data
@@ -232,6 +302,8 @@ class ActionAdviceRequest:
             frames=frames,
             units=units,
             summary=summary,
+            previous_relations=previous_relations,
+            previous_frame=previous_frame,
             previous_action=previous_action,
         )
 

@@ -12,6 +12,7 @@ if TYPE_CHECKING:
     from ..models.action_advice_response_affordances import ActionAdviceResponseAffordances
     from ..models.action_advice_response_segment import ActionAdviceResponseSegment
     from ..models.action_advice_response_summary import ActionAdviceResponseSummary
+    from ..models.advice_context import AdviceContext
 
 
 T = TypeVar("T", bound="ActionAdviceResponse")
@@ -26,6 +27,7 @@ class ActionAdviceResponse:
         affordances (ActionAdviceResponseAffordances): each object's most probable affordance
         affordance_marginals (ActionAdviceResponseAffordanceMarginals):
         segment (ActionAdviceResponseSegment): start and end frame of the segment
+        context (AdviceContext): The context the segment was read in, given or assumed.
         summary (ActionAdviceResponseSummary):
         seconds (float):
         cached (bool):
@@ -36,6 +38,7 @@ class ActionAdviceResponse:
     affordances: ActionAdviceResponseAffordances
     affordance_marginals: ActionAdviceResponseAffordanceMarginals
     segment: ActionAdviceResponseSegment
+    context: AdviceContext
     summary: ActionAdviceResponseSummary
     seconds: float
     cached: bool
@@ -52,6 +55,8 @@ class ActionAdviceResponse:
 
         segment = self.segment.to_dict()
 
+        context = self.context.to_dict()
+
         summary = self.summary.to_dict()
 
         seconds = self.seconds
@@ -67,6 +72,7 @@ class ActionAdviceResponse:
                 "affordances": affordances,
                 "affordance_marginals": affordance_marginals,
                 "segment": segment,
+                "context": context,
                 "summary": summary,
                 "seconds": seconds,
                 "cached": cached,
@@ -82,6 +88,7 @@ class ActionAdviceResponse:
         from ..models.action_advice_response_affordances import ActionAdviceResponseAffordances  # noqa: PLC0415
         from ..models.action_advice_response_segment import ActionAdviceResponseSegment  # noqa: PLC0415
         from ..models.action_advice_response_summary import ActionAdviceResponseSummary  # noqa: PLC0415
+        from ..models.advice_context import AdviceContext  # noqa: PLC0415
 
         d = dict(src_dict)
         action = d.pop("action")
@@ -93,6 +100,8 @@ class ActionAdviceResponse:
         affordance_marginals = ActionAdviceResponseAffordanceMarginals.from_dict(d.pop("affordance_marginals"))
 
         segment = ActionAdviceResponseSegment.from_dict(d.pop("segment"))
+
+        context = AdviceContext.from_dict(d.pop("context"))
 
         summary = ActionAdviceResponseSummary.from_dict(d.pop("summary"))
 
@@ -106,6 +115,7 @@ class ActionAdviceResponse:
             affordances=affordances,
             affordance_marginals=affordance_marginals,
             segment=segment,
+            context=context,
             summary=summary,
             seconds=seconds,
             cached=cached,

@@ -99,13 +99,24 @@ def sync_detailed(
 
      The base action of one segment and each object's affordance, as MLN marginals.
 
-    Give the segment's objects (id -> type) and exactly one of: its per-frame QDC
-    ``relations``, its metric ``frames`` (+ ``units``), or an SCAE ``summary``.
+    Give the segment's objects (a demonstration's list of ``{id, type}``, or a map id ->
+    type) and exactly one of: its per-frame QDC ``relations``, its metric ``frames``
+    (+ ``units``), or an SCAE ``summary``.
+
+    A segment is read as ``/recognize`` reads each state of a trajectory: its summary reads
+    its own frames and the frame before it (``previous_relations``, ``previous_frame``) for
+    the contacts made or broken, the approach and the retreat, and the MLN is given the
+    action of the state before (``previous_action``). With a step of a trajectory's frames,
+    the frame before it, the previous step's action and the trajectory's objects (those the
+    activity handles), the answer is that step's. Without them, the segment is read as a
+    first state; ``context`` says which context the answer assumed.
 
     Args:
         body (ActionAdviceRequest): One segment: its objects and exactly one of its per-frame
             relations, its metric frames
-            (abstracted with the State advice for ``units``) or an SCAE summary of it.
+            (abstracted with the State advice for ``units``) or an SCAE summary of it, with the
+            context the recogniser reads it in: the frame before it and the action of the state
+            before.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -135,13 +146,24 @@ def sync(
 
      The base action of one segment and each object's affordance, as MLN marginals.
 
-    Give the segment's objects (id -> type) and exactly one of: its per-frame QDC
-    ``relations``, its metric ``frames`` (+ ``units``), or an SCAE ``summary``.
+    Give the segment's objects (a demonstration's list of ``{id, type}``, or a map id ->
+    type) and exactly one of: its per-frame QDC ``relations``, its metric ``frames``
+    (+ ``units``), or an SCAE ``summary``.
+
+    A segment is read as ``/recognize`` reads each state of a trajectory: its summary reads
+    its own frames and the frame before it (``previous_relations``, ``previous_frame``) for
+    the contacts made or broken, the approach and the retreat, and the MLN is given the
+    action of the state before (``previous_action``). With a step of a trajectory's frames,
+    the frame before it, the previous step's action and the trajectory's objects (those the
+    activity handles), the answer is that step's. Without them, the segment is read as a
+    first state; ``context`` says which context the answer assumed.
 
     Args:
         body (ActionAdviceRequest): One segment: its objects and exactly one of its per-frame
             relations, its metric frames
-            (abstracted with the State advice for ``units``) or an SCAE summary of it.
+            (abstracted with the State advice for ``units``) or an SCAE summary of it, with the
+            context the recogniser reads it in: the frame before it and the action of the state
+            before.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -166,13 +188,24 @@ async def asyncio_detailed(
 
      The base action of one segment and each object's affordance, as MLN marginals.
 
-    Give the segment's objects (id -> type) and exactly one of: its per-frame QDC
-    ``relations``, its metric ``frames`` (+ ``units``), or an SCAE ``summary``.
+    Give the segment's objects (a demonstration's list of ``{id, type}``, or a map id ->
+    type) and exactly one of: its per-frame QDC ``relations``, its metric ``frames``
+    (+ ``units``), or an SCAE ``summary``.
+
+    A segment is read as ``/recognize`` reads each state of a trajectory: its summary reads
+    its own frames and the frame before it (``previous_relations``, ``previous_frame``) for
+    the contacts made or broken, the approach and the retreat, and the MLN is given the
+    action of the state before (``previous_action``). With a step of a trajectory's frames,
+    the frame before it, the previous step's action and the trajectory's objects (those the
+    activity handles), the answer is that step's. Without them, the segment is read as a
+    first state; ``context`` says which context the answer assumed.
 
     Args:
         body (ActionAdviceRequest): One segment: its objects and exactly one of its per-frame
             relations, its metric frames
-            (abstracted with the State advice for ``units``) or an SCAE summary of it.
+            (abstracted with the State advice for ``units``) or an SCAE summary of it, with the
+            context the recogniser reads it in: the frame before it and the action of the state
+            before.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -200,13 +233,24 @@ async def asyncio(
 
      The base action of one segment and each object's affordance, as MLN marginals.
 
-    Give the segment's objects (id -> type) and exactly one of: its per-frame QDC
-    ``relations``, its metric ``frames`` (+ ``units``), or an SCAE ``summary``.
+    Give the segment's objects (a demonstration's list of ``{id, type}``, or a map id ->
+    type) and exactly one of: its per-frame QDC ``relations``, its metric ``frames``
+    (+ ``units``), or an SCAE ``summary``.
+
+    A segment is read as ``/recognize`` reads each state of a trajectory: its summary reads
+    its own frames and the frame before it (``previous_relations``, ``previous_frame``) for
+    the contacts made or broken, the approach and the retreat, and the MLN is given the
+    action of the state before (``previous_action``). With a step of a trajectory's frames,
+    the frame before it, the previous step's action and the trajectory's objects (those the
+    activity handles), the answer is that step's. Without them, the segment is read as a
+    first state; ``context`` says which context the answer assumed.
 
     Args:
         body (ActionAdviceRequest): One segment: its objects and exactly one of its per-frame
             relations, its metric frames
-            (abstracted with the State advice for ``units``) or an SCAE summary of it.
+            (abstracted with the State advice for ``units``) or an SCAE summary of it, with the
+            context the recogniser reads it in: the frame before it and the action of the state
+            before.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
