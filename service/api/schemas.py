@@ -10,7 +10,16 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    GetCoreSchemaHandler,
+    TypeAdapter,
+    ValidationError,
+    model_validator,
+)
+from pydantic_core import InitErrorDetails, PydanticCustomError, core_schema
 
 from service.demonstration import (
     Demonstration,
@@ -18,6 +27,7 @@ from service.demonstration import (
     Identifier,
     MetricFrame,
     RelationFrame,
+    object_id_faults,
 )
 from service.domain import MODEL_ID_PATTERN, Level, Method
 
@@ -34,9 +44,93 @@ ModelId = Annotated[
     ),
 ]
 ObjectType = Annotated[str, Field(min_length=1, max_length=64, examples=["bowl"])]
-Objects = Annotated[
+_ObjectList = Annotated[
+    list[DemoObject],
+    Field(
+        min_length=1,
+        description="a demonstration's form: a list of {id, type}, the ids unique",
+        examples=[[{"id": "o1", "type": "bowl"}]],
+    ),
+]
+_ObjectMap = Annotated[
     dict[Identifier, ObjectType],
-    Field(min_length=1, description="object id -> O-PrO object type", examples=[{"o1": "bowl"}]),
+    Field(
+        min_length=1,
+        description="the short form: object id -> O-PrO object type",
+        examples=[{"o1": "bowl"}],
+    ),
+]
+_OBJECT_FORMS: dict[type, TypeAdapter[Any]] = {
+    list: TypeAdapter(_ObjectList),
+    dict: TypeAdapter(_ObjectMap),
+}
+
+
+class RequestObjects(dict[str, str]):
+    """A request's objects, id -> type, normalised from either form they may come in: a
+    demonstration's list of ``{id, type}`` (so its objects can be sent as they are) or the
+    map ``{id: type}``. Every endpoint that takes objects takes this type, so both forms
+    are read and refused the same way everywhere.
+
+    ``locs`` locates each object's type in the request, relative to the field, for the
+    problems about it (an unknown type), in the form the request used.
+    """
+
+    locs: tuple[tuple[str | int, ...], ...]
+
+    @classmethod
+    def __get_pydantic_core_schema__(
+        cls, source: Any, handler: GetCoreSchemaHandler
+    ) -> core_schema.CoreSchema:
+        # The union gives the OpenAPI document both forms; the validation is the function's,
+        # which picks the form by the input's shape, so a fault is reported at its path
+        # (objects[1].id) rather than once per form under the union's labels.
+        return core_schema.no_info_wrap_validator_function(
+            cls._validate, handler.generate_schema(_ObjectList | _ObjectMap)
+        )
+
+    @classmethod
+    def _validate(cls, value: Any, _: core_schema.ValidatorFunctionWrapHandler) -> RequestObjects:
+        if isinstance(value, RequestObjects):
+            return value
+        form = next((f for f in _OBJECT_FORMS if isinstance(value, f)), None)
+        if form is None:
+            raise PydanticCustomError(
+                "objects_form",
+                "give the objects as a demonstration does, a list of {id, type}, or as a map "
+                "id -> type",
+            )
+        valid = _OBJECT_FORMS[form].validate_python(value)
+        if isinstance(valid, list):
+            ids = [o.id for o in valid]
+            out = cls((o.id, o.type) for o in valid)
+            id_locs: list[tuple[str | int, ...]] = [(i, "id") for i in range(len(ids))]
+            out.locs = tuple((i, "type") for i in range(len(ids)))
+        else:
+            ids = list(valid)
+            out = cls(valid)
+            id_locs = [(o,) for o in ids]
+            out.locs = tuple(id_locs)
+        faults = [
+            InitErrorDetails(
+                type=PydanticCustomError("object_id", reason),
+                loc=id_locs[i],
+                input=ids[i],
+            )
+            for i, reason in object_id_faults(ids)
+        ]
+        if faults:
+            raise ValidationError.from_exception_data(cls.__name__, faults)
+        return out
+
+
+Objects = Annotated[
+    RequestObjects,
+    Field(
+        description="the objects, in a demonstration's form (a list of {id, type}) or as a map "
+        "id -> type; an id is not a joint name, a type is one the ontology knows "
+        "(GET /ontology/objects)"
+    ),
 ]
 
 
@@ -284,17 +378,39 @@ class SegmentSummaryIn(Request):
     objects: dict[Identifier, ObjectSummaryIn] = Field(min_length=1)
 
 
+CONTEXT = (
+    "A segment's summary reads its frames (relations, or metric frames: from the first to "
+    'the last given) and the frame before it, as the "before" of the contacts made or '
+    "broken, the approach and the retreat; /recognize summarises each of its states so."
+)
+
+
 class ActionAdviceRequest(Request):
     """One segment: its objects and exactly one of its per-frame relations, its metric frames
-    (abstracted with the State advice for ``units``) or an SCAE summary of it."""
+    (abstracted with the State advice for ``units``) or an SCAE summary of it, with the
+    context the recogniser reads it in: the frame before it and the action of the state
+    before."""
 
     objects: Objects
     relations: list[RelationFrame] | None = Field(None, min_length=1)
     frames: list[MetricFrame] | None = Field(None, min_length=1)
     units: Units = "m"
     summary: SegmentSummaryIn | None = None
+    previous_relations: RelationFrame | None = Field(
+        None,
+        description=f"{CONTEXT} With relations: the relations of the frame before the "
+        "segment. Without it (the first state of a demonstration), the segment's first frame "
+        "is its own before (the answer's context says which was assumed).",
+    )
+    previous_frame: MetricFrame | None = Field(
+        None,
+        description=f"{CONTEXT} With frames: the metric frame before the segment. Without it, "
+        "the segment's first frame is its own before.",
+    )
     previous_action: str | None = Field(
-        None, description="base action of the segment before (none for the first)"
+        None,
+        description="base action of the state before, as the recogniser gives it the MLN "
+        "(none: the segment is read as the first state of its activity)",
     )
 
     @model_validator(mode="after")
@@ -305,7 +421,25 @@ class ActionAdviceRequest(Request):
                 "give exactly one of relations, frames or summary"
                 + (f" (got {', '.join(given)})" if given else "")
             )
+        for context, source in (("previous_relations", "relations"), ("previous_frame", "frames")):
+            if getattr(self, context) is not None and given[0] != source:
+                raise ValueError(f"{context}: the frame before the segment goes with {source}")
         return self
+
+
+class AdviceContext(Response):
+    """The context the segment was read in, given or assumed."""
+
+    previous_frame: int | None = Field(
+        description="the frame read as the segment's before (previous_relations or "
+        "previous_frame); null: none was given, so the segment's first frame is its own "
+        "before, as for a demonstration's first state (or a summary was given, which carries "
+        "its changes)"
+    )
+    previous_action: str | None = Field(
+        description="the action of the state before, as given to the MLN; null: none was "
+        "given, the segment was read as the first state of its activity"
+    )
 
 
 class ActionAdviceResponse(Response):
@@ -314,6 +448,7 @@ class ActionAdviceResponse(Response):
     affordances: dict[str, str] = Field(description="each object's most probable affordance")
     affordance_marginals: dict[str, dict[str, float]]
     segment: dict[str, int] = Field(description="start and end frame of the segment")
+    context: AdviceContext
     summary: dict[str, dict[str, Any]]
     seconds: float
     cached: bool

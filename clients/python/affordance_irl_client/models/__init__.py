@@ -1,7 +1,7 @@
 """Contains all the data models used in inputs/outputs"""
 
 from .action_advice_request import ActionAdviceRequest
-from .action_advice_request_objects import ActionAdviceRequestObjects
+from .action_advice_request_objects_type_1 import ActionAdviceRequestObjectsType1
 from .action_advice_request_units import ActionAdviceRequestUnits
 from .action_advice_response import ActionAdviceResponse
 from .action_advice_response_action_marginals import ActionAdviceResponseActionMarginals
@@ -13,6 +13,7 @@ from .action_advice_response_affordances import ActionAdviceResponseAffordances
 from .action_advice_response_segment import ActionAdviceResponseSegment
 from .action_advice_response_summary import ActionAdviceResponseSummary
 from .action_advice_response_summary_additional_property import ActionAdviceResponseSummaryAdditionalProperty
+from .advice_context import AdviceContext
 from .boundaries import Boundaries
 from .demo_object import DemoObject
 from .demonstration import Demonstration
@@ -90,7 +91,7 @@ from .span import Span
 from .state_advice_response import StateAdviceResponse
 from .state_advice_response_units import StateAdviceResponseUnits
 from .state_request import StateRequest
-from .state_request_objects import StateRequestObjects
+from .state_request_objects_type_1 import StateRequestObjectsType1
 from .state_request_units import StateRequestUnits
 from .state_response import StateResponse
 from .step_out import StepOut
@@ -112,7 +113,7 @@ from .trajectory_out_objects import TrajectoryOutObjects
 
 __all__ = (
     "ActionAdviceRequest",
-    "ActionAdviceRequestObjects",
+    "ActionAdviceRequestObjectsType1",
     "ActionAdviceRequestUnits",
     "ActionAdviceResponse",
     "ActionAdviceResponseActionMarginals",
@@ -122,6 +123,7 @@ __all__ = (
     "ActionAdviceResponseSegment",
     "ActionAdviceResponseSummary",
     "ActionAdviceResponseSummaryAdditionalProperty",
+    "AdviceContext",
     "Boundaries",
     "Demonstration",
     "DemonstrationSchemaSchemasDemonstrationV1JsonGetResponseDemonstrationSchemaSchemasDemonstrationV1JsonGet",
@@ -197,7 +199,7 @@ __all__ = (
     "StateAdviceResponse",
     "StateAdviceResponseUnits",
     "StateRequest",
-    "StateRequestObjects",
+    "StateRequestObjectsType1",
     "StateRequestUnits",
     "StateResponse",
     "StepOut",
