@@ -32,9 +32,26 @@ echo "writing clients/openapi.json and clients/demonstration-v1.schema.json"
 "$venv/bin/affirl" openapi --demonstration-schema --out "$here/demonstration-v1.schema.json"
 
 echo "generating the Python client in clients/python"
+# openapi-python-client 0.29.1 types every operation with a security requirement as needing an
+# AuthenticatedClient, even when `{}` among the requirements makes the key optional (the reads:
+# keyed only when the server sets AFFIRL_READ_KEY). It reads a copy without the optional ones,
+# so those functions take a Client or an AuthenticatedClient.
+python_doc=$(mktemp --suffix=.json)
+trap 'rm -f "$python_doc"' EXIT
+"$venv/bin/python" - "$here/openapi.json" "$python_doc" <<'PY'
+import json, sys
+document = json.load(open(sys.argv[1], encoding="utf-8"))
+for operations in document["paths"].values():
+    for operation in operations.values():
+        if {} in operation.get("security", []):
+            del operation["security"]
+json.dump(document, open(sys.argv[2], "w", encoding="utf-8"))
+PY
 # The generator runs `ruff` from PATH on its output: the pinned one in its own virtualenv.
+# python-templates/ holds the templates that replace the generator's (the README).
 (cd "$here" && PATH="$gen/bin:$PATH" RUFF_NO_CACHE=true "$gen/bin/openapi-python-client" generate \
-  --path openapi.json --config python-config.yaml --meta pdm --output-path python --overwrite)
+  --path "$python_doc" --config python-config.yaml --meta pdm --output-path python --overwrite \
+  --custom-template-path python-templates)
 
 echo "generating the TypeScript types in clients/typescript/src/schema.d.ts"
 ts=$here/typescript

@@ -23,6 +23,7 @@ from fastapi.staticfiles import StaticFiles
 from service.api import bodies, problems
 from service.api.admission import Admission
 from service.api.backend import Backend
+from service.api.deps import READ_SCHEME
 from service.api.routers import advice, formats, health, jobs, models, ontology, recognize
 from service.api.routers.health import VERSION
 from service.api.settings import Settings
@@ -87,7 +88,7 @@ def create_app(settings: Settings | None = None, *, backend: Backend | None = No
     )
     for module in (recognize, advice, ontology, models, jobs, health, formats):
         app.include_router(module.router)
-    _problem_media_types(app)
+    _document(app)
     _offline_docs(app)
     return app
 
@@ -129,9 +130,12 @@ def _offline_docs(app: FastAPI) -> None:
         )
 
 
-def _problem_media_types(app: FastAPI) -> None:
-    """Errors are documented as ``application/problem+json`` only: FastAPI also lists
-    ``application/json`` for a response declared with a model, which would be untrue."""
+def _document(app: FastAPI) -> None:
+    """Two corrections to the document FastAPI writes. Errors are documented as
+    ``application/problem+json`` only: FastAPI also lists ``application/json`` for a response
+    declared with a model, which would be untrue. And the read key is optional (``{}`` among
+    the requirements, OpenAPI's "no key will do"): FastAPI declares every security dependency
+    required, but reads need a key only on a server that sets AFFIRL_READ_KEY."""
     generate = app.openapi
 
     def openapi() -> dict[str, Any]:
@@ -144,6 +148,8 @@ def _problem_media_types(app: FastAPI) -> None:
                         content = response.get("content", {})
                         if problems.PROBLEM_JSON in content:
                             content.pop("application/json", None)
+                    if operation.get("security") == [{READ_SCHEME: []}]:
+                        operation["security"] = [{}, {READ_SCHEME: []}]
         return schema
 
     # replacing the method is how FastAPI documents customising the OpenAPI document

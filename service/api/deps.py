@@ -23,11 +23,23 @@ from service.api.settings import Settings
 
 API_KEY_HEADER = "X-API-Key"
 
-# auto_error=False: a missing key is reported by our own problem documents, not FastAPI's.
-api_key = APIKeyHeader(
+# Two schemes on one header, because the document must tell a required key (writes) from one
+# a server may ask for (reads, only with AFFIRL_READ_KEY): app.py declares the read scheme
+# optional. auto_error=False: a missing key is reported by our own problem documents.
+WRITE_SCHEME = "WriteKey"
+READ_SCHEME = "ReadKey"
+write_key = APIKeyHeader(
     name=API_KEY_HEADER,
+    scheme_name=WRITE_SCHEME,
     auto_error=False,
-    description="AFFIRL_API_KEY for writes; AFFIRL_READ_KEY (when set) or the write key for reads",
+    description="the server's AFFIRL_API_KEY: needed for POST and DELETE /models",
+)
+read_key = APIKeyHeader(
+    name=API_KEY_HEADER,
+    scheme_name=READ_SCHEME,
+    auto_error=False,
+    description="needed for reads only when the server sets AFFIRL_READ_KEY: that key or "
+    "AFFIRL_API_KEY",
 )
 
 
@@ -78,7 +90,7 @@ _HINT = {"WWW-Authenticate": f'APIKey header="{API_KEY_HEADER}"'}
 
 
 async def require_write_key(
-    settings: SettingsDep, key: Annotated[str | None, Security(api_key)] = None
+    settings: SettingsDep, key: Annotated[str | None, Security(write_key)] = None
 ) -> None:
     if not settings.writes_enabled:
         raise Forbidden(
@@ -99,7 +111,7 @@ async def require_write_key(
 
 
 async def require_read_key(
-    settings: SettingsDep, key: Annotated[str | None, Security(api_key)] = None
+    settings: SettingsDep, key: Annotated[str | None, Security(read_key)] = None
 ) -> None:
     if settings.read_key is None or not settings.read_key.get_secret_value():
         return

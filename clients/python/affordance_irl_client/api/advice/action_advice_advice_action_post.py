@@ -92,7 +92,7 @@ def _build_response(
 
 def sync_detailed(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     body: ActionAdviceRequest,
 ) -> Response[ActionAdviceResponse | ProblemDetails]:
     """Action advice: MLN marginals of a segment's action and affordances
@@ -128,7 +128,7 @@ def sync_detailed(
 
 def sync(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     body: ActionAdviceRequest,
 ) -> ActionAdviceResponse | ProblemDetails | None:
     """Action advice: MLN marginals of a segment's action and affordances
@@ -159,7 +159,7 @@ def sync(
 
 async def asyncio_detailed(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     body: ActionAdviceRequest,
 ) -> Response[ActionAdviceResponse | ProblemDetails]:
     """Action advice: MLN marginals of a segment's action and affordances
@@ -193,7 +193,7 @@ async def asyncio_detailed(
 
 async def asyncio(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     body: ActionAdviceRequest,
 ) -> ActionAdviceResponse | ProblemDetails | None:
     """Action advice: MLN marginals of a segment's action and affordances

@@ -103,7 +103,7 @@ def _build_response(
 
 def sync_detailed(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     model: str | Unset = "default",
     level: IntentAdviceOfModelAdviceIntentGetLevelType0 | None | Unset = UNSET,
 ) -> Response[IntentAdviceResponse | ProblemDetails]:
@@ -136,7 +136,7 @@ def sync_detailed(
 
 def sync(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     model: str | Unset = "default",
     level: IntentAdviceOfModelAdviceIntentGetLevelType0 | None | Unset = UNSET,
 ) -> IntentAdviceResponse | ProblemDetails | None:
@@ -164,7 +164,7 @@ def sync(
 
 async def asyncio_detailed(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     model: str | Unset = "default",
     level: IntentAdviceOfModelAdviceIntentGetLevelType0 | None | Unset = UNSET,
 ) -> Response[IntentAdviceResponse | ProblemDetails]:
@@ -195,7 +195,7 @@ async def asyncio_detailed(
 
 async def asyncio(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     model: str | Unset = "default",
     level: IntentAdviceOfModelAdviceIntentGetLevelType0 | None | Unset = UNSET,
 ) -> IntentAdviceResponse | ProblemDetails | None:

@@ -92,7 +92,7 @@ def _build_response(
 
 def sync_detailed(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     body: RewardAdviceRequest,
 ) -> Response[ProblemDetails | RewardAdviceResponse]:
     """Reward advice: one-shot initial reward weights
@@ -126,7 +126,7 @@ def sync_detailed(
 
 def sync(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     body: RewardAdviceRequest,
 ) -> ProblemDetails | RewardAdviceResponse | None:
     """Reward advice: one-shot initial reward weights
@@ -155,7 +155,7 @@ def sync(
 
 async def asyncio_detailed(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     body: RewardAdviceRequest,
 ) -> Response[ProblemDetails | RewardAdviceResponse]:
     """Reward advice: one-shot initial reward weights
@@ -187,7 +187,7 @@ async def asyncio_detailed(
 
 async def asyncio(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     body: RewardAdviceRequest,
 ) -> ProblemDetails | RewardAdviceResponse | None:
     """Reward advice: one-shot initial reward weights

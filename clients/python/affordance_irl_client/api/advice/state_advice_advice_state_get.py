@@ -77,7 +77,7 @@ def _build_response(
 
 def sync_detailed(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
 ) -> Response[ProblemDetails | StateAdviceResponse]:
     """State advice: the QDC vocabulary and region boundaries
 
@@ -102,7 +102,7 @@ def sync_detailed(
 
 def sync(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
 ) -> ProblemDetails | StateAdviceResponse | None:
     """State advice: the QDC vocabulary and region boundaries
 
@@ -123,7 +123,7 @@ def sync(
 
 async def asyncio_detailed(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
 ) -> Response[ProblemDetails | StateAdviceResponse]:
     """State advice: the QDC vocabulary and region boundaries
 
@@ -146,7 +146,7 @@ async def asyncio_detailed(
 
 async def asyncio(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
 ) -> ProblemDetails | StateAdviceResponse | None:
     """State advice: the QDC vocabulary and region boundaries
 

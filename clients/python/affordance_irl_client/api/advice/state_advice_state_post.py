@@ -87,7 +87,7 @@ def _build_response(
 
 def sync_detailed(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     body: StateRequest,
 ) -> Response[ProblemDetails | StateResponse]:
     """Metric frames -> per-frame relations and symbolic segmentation
@@ -118,7 +118,7 @@ def sync_detailed(
 
 def sync(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     body: StateRequest,
 ) -> ProblemDetails | StateResponse | None:
     """Metric frames -> per-frame relations and symbolic segmentation
@@ -144,7 +144,7 @@ def sync(
 
 async def asyncio_detailed(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     body: StateRequest,
 ) -> Response[ProblemDetails | StateResponse]:
     """Metric frames -> per-frame relations and symbolic segmentation
@@ -173,7 +173,7 @@ async def asyncio_detailed(
 
 async def asyncio(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     body: StateRequest,
 ) -> ProblemDetails | StateResponse | None:
     """Metric frames -> per-frame relations and symbolic segmentation

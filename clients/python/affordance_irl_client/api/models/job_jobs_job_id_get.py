@@ -73,7 +73,7 @@ def _build_response(
 def sync_detailed(
     job_id: str,
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
 ) -> Response[JobOut | ProblemDetails]:
     """State, progress and error of a job
 
@@ -105,7 +105,7 @@ def sync_detailed(
 def sync(
     job_id: str,
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
 ) -> JobOut | ProblemDetails | None:
     """State, progress and error of a job
 
@@ -132,7 +132,7 @@ def sync(
 async def asyncio_detailed(
     job_id: str,
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
 ) -> Response[JobOut | ProblemDetails]:
     """State, progress and error of a job
 
@@ -162,7 +162,7 @@ async def asyncio_detailed(
 async def asyncio(
     job_id: str,
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
 ) -> JobOut | ProblemDetails | None:
     """State, progress and error of a job
 

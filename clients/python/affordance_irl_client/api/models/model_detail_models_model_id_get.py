@@ -73,7 +73,7 @@ def _build_response(
 def sync_detailed(
     model_id: str,
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
 ) -> Response[ModelDetail | ProblemDetails]:
     """A model's intents, weights and training data
 
@@ -102,7 +102,7 @@ def sync_detailed(
 def sync(
     model_id: str,
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
 ) -> ModelDetail | ProblemDetails | None:
     """A model's intents, weights and training data
 
@@ -126,7 +126,7 @@ def sync(
 async def asyncio_detailed(
     model_id: str,
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
 ) -> Response[ModelDetail | ProblemDetails]:
     """A model's intents, weights and training data
 
@@ -153,7 +153,7 @@ async def asyncio_detailed(
 async def asyncio(
     model_id: str,
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
 ) -> ModelDetail | ProblemDetails | None:
     """A model's intents, weights and training data
 

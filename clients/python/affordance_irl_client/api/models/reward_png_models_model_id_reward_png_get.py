@@ -82,7 +82,7 @@ def _build_response(*, client: AuthenticatedClient | Client, response: httpx.Res
 def sync_detailed(
     model_id: str,
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     level: None | RewardPngModelsModelIdRewardPngGetLevelType0 | Unset = UNSET,
 ) -> Response[ProblemDetails]:
     """Plot of the model's reward weights
@@ -115,7 +115,7 @@ def sync_detailed(
 def sync(
     model_id: str,
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     level: None | RewardPngModelsModelIdRewardPngGetLevelType0 | Unset = UNSET,
 ) -> ProblemDetails | None:
     """Plot of the model's reward weights
@@ -143,7 +143,7 @@ def sync(
 async def asyncio_detailed(
     model_id: str,
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     level: None | RewardPngModelsModelIdRewardPngGetLevelType0 | Unset = UNSET,
 ) -> Response[ProblemDetails]:
     """Plot of the model's reward weights
@@ -174,7 +174,7 @@ async def asyncio_detailed(
 async def asyncio(
     model_id: str,
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     level: None | RewardPngModelsModelIdRewardPngGetLevelType0 | Unset = UNSET,
 ) -> ProblemDetails | None:
     """Plot of the model's reward weights

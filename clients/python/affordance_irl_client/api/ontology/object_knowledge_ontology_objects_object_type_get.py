@@ -73,7 +73,7 @@ def _build_response(
 def sync_detailed(
     object_type: str,
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
 ) -> Response[ObjectKnowledgeOut | ProblemDetails]:
     """Properties and classes of an object type
 
@@ -104,7 +104,7 @@ def sync_detailed(
 def sync(
     object_type: str,
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
 ) -> ObjectKnowledgeOut | ProblemDetails | None:
     """Properties and classes of an object type
 
@@ -130,7 +130,7 @@ def sync(
 async def asyncio_detailed(
     object_type: str,
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
 ) -> Response[ObjectKnowledgeOut | ProblemDetails]:
     """Properties and classes of an object type
 
@@ -159,7 +159,7 @@ async def asyncio_detailed(
 async def asyncio(
     object_type: str,
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
 ) -> ObjectKnowledgeOut | ProblemDetails | None:
     """Properties and classes of an object type
 

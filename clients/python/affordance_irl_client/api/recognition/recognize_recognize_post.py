@@ -127,7 +127,7 @@ def _build_response(
 
 def sync_detailed(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     body: RecognizeRequest,
     model: None | str | Unset = UNSET,
     method: None | RecognizeRecognizePostMethodType0 | Unset = UNSET,
@@ -173,7 +173,7 @@ def sync_detailed(
 
 def sync(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     body: RecognizeRequest,
     model: None | str | Unset = UNSET,
     method: None | RecognizeRecognizePostMethodType0 | Unset = UNSET,
@@ -214,7 +214,7 @@ def sync(
 
 async def asyncio_detailed(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     body: RecognizeRequest,
     model: None | str | Unset = UNSET,
     method: None | RecognizeRecognizePostMethodType0 | Unset = UNSET,
@@ -258,7 +258,7 @@ async def asyncio_detailed(
 
 async def asyncio(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     body: RecognizeRequest,
     model: None | str | Unset = UNSET,
     method: None | RecognizeRecognizePostMethodType0 | Unset = UNSET,
