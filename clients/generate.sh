@@ -56,7 +56,10 @@ PY
 echo "generating the TypeScript types in clients/typescript/src/schema.d.ts"
 ts=$here/typescript
 [[ -d $ts/node_modules ]] || npm ci --prefix "$ts" --no-audit --no-fund
-(cd "$ts" && node_modules/.bin/openapi-typescript ../openapi.json --output src/schema.d.ts)
+# Without --default-non-nullable false a property with a default would be required in request
+# bodies too (TrainRequest.replace, a demonstration's units), though the service fills it in.
+(cd "$ts" && node_modules/.bin/openapi-typescript ../openapi.json --default-non-nullable false \
+  --output src/schema.d.ts)
 # src/index.ts must still compile against the new types.
 (cd "$ts" && node_modules/.bin/tsc -p . --noEmit)
 echo "clients regenerated; commit clients/openapi.json, clients/python and clients/typescript/src"

@@ -721,6 +721,27 @@ def test_writes_disabled_without_a_key_and_keyed_reads(tmp_path: Path) -> None:
         assert keyed.get("/models", headers={"X-API-Key": key}).status_code == 503
 
 
+def test_the_document_says_which_key_is_required(tmp_path: Path) -> None:
+    """Writes require the key; reads accept one and need it only with AFFIRL_READ_KEY (``{}``
+    among the requirements: no key will do), the health checks and the schema take none."""
+    document = TestClient(create_app(settings(tmp_path))).get("/openapi.json").json()
+    security = {
+        (method.upper(), path): operation.get("security")
+        for path, operations in document["paths"].items()
+        for method, operation in operations.items()
+    }
+    writes = {("POST", "/models"), ("DELETE", "/models/{model_id}")}
+    open_ = {("GET", "/health"), ("GET", "/ready"), ("GET", "/schemas/demonstration-v1.json")}
+    assert {op: security[op] for op in writes} == dict.fromkeys(writes, [{"WriteKey": []}])
+    assert {op: security[op] for op in open_} == dict.fromkeys(open_, None)
+    reads = set(security) - writes - open_
+    assert ("POST", "/recognize") in reads and ("GET", "/jobs/{job_id}") in reads
+    assert {op: security[op] for op in reads} == dict.fromkeys(reads, [{}, {"ReadKey": []}])
+    schemes = document["components"]["securitySchemes"]
+    assert {s["name"] for s in schemes.values()} == {"X-API-Key"}
+    assert "AFFIRL_READ_KEY" in schemes["ReadKey"]["description"]
+
+
 # --------------------------------------------------------------------------------------------
 # models and jobs
 

@@ -13,6 +13,8 @@ import os
 import re
 import shutil
 import subprocess
+import sys
+from pathlib import Path
 
 import httpx
 import pytest
@@ -50,6 +52,19 @@ def test_served_document_is_the_committed_one(service: str) -> None:
             "the served OpenAPI document differs from clients/openapi.json "
             f"(paths only in one: {paths}; schemas only in one: {schemas}): {REGENERATE}"
         )
+
+
+def readme_code(readme: Path, language: str, comment: str) -> str:
+    """The README's ``language`` blocks, in order, as one program; a ``comment`` line before
+    each says where it comes from, so a traceback names the block."""
+    text = readme.read_text(encoding="utf-8")
+    blocks = [
+        f"{comment} {readme.relative_to(REPO)}, line {text.count(chr(10), 0, m.start()) + 2}\n"
+        f"{m[1]}"
+        for m in re.finditer(rf"^```{language}\n(.*?)^```$", text, re.DOTALL | re.MULTILINE)
+    ]
+    assert blocks, f"{readme} has no {language} blocks"
+    return "\n".join(blocks)
 
 
 def test_committed_clients_cover_the_document() -> None:
@@ -122,7 +137,47 @@ def test_python_client(service: str, monkeypatch: pytest.MonkeyPatch) -> None:
         assert isinstance(missing.parsed, ProblemDetails) and missing.parsed.detail
 
 
-def test_typescript_client(service: str) -> None:
+def test_python_readme(service: str, tmp_path: Path) -> None:
+    """clients/python/README.md's blocks run as shown, from the repository's root (where the
+    sample path they default to is), with the service's address and key."""
+    template = CLIENTS / "python-templates" / "README.md.jinja"
+    readme = CLIENTS / "python" / "README.md"
+    # The template uses no Jinja, so rendering it is a copy: the committed README is current.
+    assert readme.read_text(encoding="utf-8") == template.read_text(encoding="utf-8"), REGENERATE
+    script = tmp_path / "readme.py"
+    script.write_text(readme_code(readme, "python", "#"), encoding="utf-8")
+    env = {
+        **os.environ,
+        "AFFIRL_URL": service,
+        "AFFIRL_API_KEY": KEY,
+        "PYTHONPATH": str(CLIENTS / "python"),  # the client as committed, not as installed
+    }
+    run = subprocess.run(
+        [sys.executable, str(script)],
+        cwd=REPO,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert run.returncode == 0, f"the README's Python failed:\n{run.stdout}\n{run.stderr}"
+    readme_printed(run.stdout)
+
+
+def readme_printed(out: str) -> None:
+    """What both READMEs print: an answer, a trained model's answer, a 422 naming the field
+    and the reason, a 404 listing the model it trained."""
+    assert re.search(r"^intent: \w+ decided: (True|true|False|false)$", out, re.MULTILINE), out
+    assert re.search(r"^my-model says: \w+$", out, re.MULTILINE), out
+    assert "left out of the symbolic level: having_meal" in out, out
+    assert re.search(r"^422 Invalid request$", out, re.MULTILINE), out
+    assert re.search(r"^  body\.demonstration\.segments\[1\]: overlaps .+$", out, re.MULTILINE)
+    assert re.search(r"^404 .*no-such-model.* known: .*my-model", out, re.MULTILINE), out
+
+
+@pytest.fixture(scope="module")
+def node() -> str:
+    """Node, once the TypeScript client is built into dist/ (what `npm run build` does)."""
     node = shutil.which("node")
     if node is None:
         pytest.skip("node is not on PATH (Node 20 runs the TypeScript client)")
@@ -131,7 +186,6 @@ def test_typescript_client(service: str) -> None:
             "clients/typescript/node_modules is missing: run `make install` "
             "(npm ci --prefix clients/typescript)"
         )
-    # Build src/index.ts into dist/ (what `npm run build` does), then run the live test on it.
     build = subprocess.run(
         [node, "node_modules/typescript/bin/tsc", "-p", "."],
         cwd=TS,
@@ -141,6 +195,10 @@ def test_typescript_client(service: str) -> None:
     )
     assert build.returncode == 0, f"tsc failed:\n{build.stdout}\n{build.stderr}"
     shutil.copy(TS / "src" / "schema.d.ts", TS / "dist" / "schema.d.ts")
+    return node
+
+
+def test_typescript_client(service: str, node: str) -> None:
     env = {**os.environ, "AFFIRL_URL": service, "AFFIRL_API_KEY": KEY, "AFFIRL_DEMO": str(DEMO)}
     run = subprocess.run(
         [node, "--test", "test/live.test.mjs"],
@@ -155,3 +213,41 @@ def test_typescript_client(service: str) -> None:
     counts = dict(re.findall(r"^# (pass|fail|skipped) (\d+)$", run.stdout, re.MULTILINE))
     assert counts.get("fail") == "0" and counts.get("skipped") == "0", output
     assert int(counts.get("pass", 0)) >= 4, output
+
+
+def test_typescript_readme(service: str, node: str) -> None:
+    """clients/typescript/README.md's blocks type-check as one module with the package's
+    compiler options against the built client (imported by its package name, as a user
+    would), and run as shown from the repository's root."""
+    folder = TS / "dist" / "readme"  # dist/: built, not committed; inside the package, so
+    folder.mkdir(exist_ok=True)  # "affordance-irl-client" resolves to it
+    (folder / "readme.mts").write_text(readme_code(TS / "README.md", "ts", "//"), encoding="utf-8")
+    (folder / "tsconfig.json").write_text(
+        json.dumps(
+            {
+                "extends": "../../tsconfig.json",
+                "compilerOptions": {"rootDir": ".", "outDir": ".", "declaration": False},
+                "files": ["readme.mts"],
+                    "include": [],  # not the package's src: the README imports dist/
+            }
+        ),
+        encoding="utf-8",
+    )
+    build = subprocess.run(
+        [node, str(TS / "node_modules" / "typescript" / "bin" / "tsc"), "-p", str(folder)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert build.returncode == 0, f"the README's TypeScript does not compile:\n{build.stdout}"
+    env = {**os.environ, "AFFIRL_URL": service, "AFFIRL_API_KEY": KEY}
+    run = subprocess.run(
+        [node, str(folder / "readme.mjs")],
+        cwd=REPO,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert run.returncode == 0, f"the README's TypeScript failed:\n{run.stdout}\n{run.stderr}"
+    readme_printed(run.stdout)

@@ -326,7 +326,7 @@ export interface components {
              * @default m
              * @enum {string}
              */
-            units: "m" | "mm" | "px";
+            units?: "m" | "mm" | "px";
             summary?: components["schemas"]["SegmentSummaryIn"] | null;
             /**
              * Previous Action
@@ -415,7 +415,7 @@ export interface components {
              * @default demonstration/v1
              * @constant
              */
-            schema: "demonstration/v1";
+            schema?: "demonstration/v1";
             /** Id */
             id: string;
             /**
@@ -439,7 +439,7 @@ export interface components {
              * @default m
              * @enum {string}
              */
-            units: "m" | "mm" | "px";
+            units?: "m" | "mm" | "px";
             /**
              * Segments
              * @description labelled segments (the symbolic level), in time order, not overlapping
@@ -523,7 +523,7 @@ export interface components {
              * @default ok
              * @constant
              */
-            status: "ok";
+            status?: "ok";
             /** Version */
             version: string;
         };
@@ -690,7 +690,7 @@ export interface components {
              * Default
              * @default default
              */
-            default: string;
+            default?: string;
         };
         /** ModelSummary */
         ModelSummary: {
@@ -707,22 +707,22 @@ export interface components {
              * Description
              * @default
              */
-            description: string;
+            description?: string;
             /**
              * Created
              * @default
              */
-            created: string;
+            created?: string;
             /**
              * Intents
              * @default []
              */
-            intents: string[];
+            intents?: string[];
             /**
              * Levels
              * @default []
              */
-            levels: string[];
+            levels?: string[];
             stored?: components["schemas"]["StoredInfo"] | null;
         };
         /** ObjectKnowledgeOut */
@@ -819,7 +819,7 @@ export interface components {
              * Type
              * @default about:blank
              */
-            type: string;
+            type?: string;
             /** Title */
             title: string;
             /** Status */
@@ -1013,7 +1013,7 @@ export interface components {
              * @description weight of features never activated
              * @default -0.5
              */
-            unsought: number;
+            unsought?: number;
         };
         /** RewardAdviceResponse */
         RewardAdviceResponse: {
@@ -1109,13 +1109,13 @@ export interface components {
              * @default m
              * @enum {string}
              */
-            units: "m" | "mm" | "px";
+            units?: "m" | "mm" | "px";
             /**
              * Min Duration
              * @description shortest symbolic state, in frames
              * @default 10
              */
-            min_duration: number;
+            min_duration?: number;
         };
         /** StateResponse */
         StateResponse: {
@@ -1208,26 +1208,26 @@ export interface components {
              * Description
              * @default
              */
-            description: string;
+            description?: string;
             /**
              * Method
              * @description the model's default ranking method
              * @default ahp
              * @enum {string}
              */
-            method: "likelihood" | "ahp";
+            method?: "likelihood" | "ahp";
             /**
              * Contact Events
              * @description below the symbolic level, also reward the events SCAE observes: contacts between objects made, broken and holding at the end, a hand's grasp and release, an object raised to the head
              * @default true
              */
-            contact_events: boolean;
+            contact_events?: boolean;
             /**
              * Replace
              * @description replace a stored model with the same id
              * @default false
              */
-            replace: boolean;
+            replace?: boolean;
         };
         /** TrajectoryOut */
         TrajectoryOut: {
