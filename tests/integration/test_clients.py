@@ -67,6 +67,23 @@ def readme_code(readme: Path, language: str, comment: str) -> str:
     return "\n".join(blocks)
 
 
+def readme_env(service: str) -> dict[str, str]:
+    """The service's address and key; no AFFIRL_DEMO, so the READMEs' default path is read."""
+    env = {k: v for k, v in os.environ.items() if k != "AFFIRL_DEMO"}
+    return {**env, "AFFIRL_URL": service, "AFFIRL_API_KEY": KEY}
+
+
+def readme_printed(out: str) -> None:
+    """What both READMEs print: an answer, a trained model's answer, a 422 naming the field
+    and the reason, a 404 listing the model it trained."""
+    assert re.search(r"^intent: \w+ decided: (True|true|False|false)$", out, re.MULTILINE), out
+    assert re.search(r"^my-model says: \w+$", out, re.MULTILINE), out
+    assert "left out of the symbolic level: having_meal" in out, out
+    assert re.search(r"^422 Invalid request$", out, re.MULTILINE), out
+    assert re.search(r"^  body\.demonstration\.segments\[1\]: overlaps .+$", out, re.MULTILINE), out
+    assert re.search(r"^404 .*no-such-model.* known: .*my-model", out, re.MULTILINE), out
+
+
 def test_committed_clients_cover_the_document() -> None:
     """Both generated clients were generated from the committed document (cheap checks)."""
     document = json.loads((CLIENTS / "openapi.json").read_text(encoding="utf-8"))
@@ -146,12 +163,8 @@ def test_python_readme(service: str, tmp_path: Path) -> None:
     assert readme.read_text(encoding="utf-8") == template.read_text(encoding="utf-8"), REGENERATE
     script = tmp_path / "readme.py"
     script.write_text(readme_code(readme, "python", "#"), encoding="utf-8")
-    env = {
-        **os.environ,
-        "AFFIRL_URL": service,
-        "AFFIRL_API_KEY": KEY,
-        "PYTHONPATH": str(CLIENTS / "python"),  # the client as committed, not as installed
-    }
+    # the client as committed, not as installed
+    env = {**readme_env(service), "PYTHONPATH": str(CLIENTS / "python")}
     run = subprocess.run(
         [sys.executable, str(script)],
         cwd=REPO,
@@ -162,17 +175,6 @@ def test_python_readme(service: str, tmp_path: Path) -> None:
     )
     assert run.returncode == 0, f"the README's Python failed:\n{run.stdout}\n{run.stderr}"
     readme_printed(run.stdout)
-
-
-def readme_printed(out: str) -> None:
-    """What both READMEs print: an answer, a trained model's answer, a 422 naming the field
-    and the reason, a 404 listing the model it trained."""
-    assert re.search(r"^intent: \w+ decided: (True|true|False|false)$", out, re.MULTILINE), out
-    assert re.search(r"^my-model says: \w+$", out, re.MULTILINE), out
-    assert "left out of the symbolic level: having_meal" in out, out
-    assert re.search(r"^422 Invalid request$", out, re.MULTILINE), out
-    assert re.search(r"^  body\.demonstration\.segments\[1\]: overlaps .+$", out, re.MULTILINE)
-    assert re.search(r"^404 .*no-such-model.* known: .*my-model", out, re.MULTILINE), out
 
 
 @pytest.fixture(scope="module")
@@ -228,7 +230,7 @@ def test_typescript_readme(service: str, node: str) -> None:
                 "extends": "../../tsconfig.json",
                 "compilerOptions": {"rootDir": ".", "outDir": ".", "declaration": False},
                 "files": ["readme.mts"],
-                    "include": [],  # not the package's src: the README imports dist/
+                "include": [],  # not the package's src: the README imports dist/
             }
         ),
         encoding="utf-8",
@@ -240,11 +242,10 @@ def test_typescript_readme(service: str, node: str) -> None:
         timeout=120,
     )
     assert build.returncode == 0, f"the README's TypeScript does not compile:\n{build.stdout}"
-    env = {**os.environ, "AFFIRL_URL": service, "AFFIRL_API_KEY": KEY}
     run = subprocess.run(
         [node, str(folder / "readme.mjs")],
         cwd=REPO,
-        env=env,
+        env=readme_env(service),
         capture_output=True,
         text=True,
         timeout=300,
