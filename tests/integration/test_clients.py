@@ -3,7 +3,8 @@
 One ``affirl serve`` per module (uvicorn subprocess on a free loopback port, a temporary model
 store, a symbolic-only default model so it is ready in seconds). It serves the committed
 OpenAPI document, and answers the same calls through the Python client (clients/python) and
-the TypeScript client (clients/typescript, run with node).
+the TypeScript client (clients/typescript, run with node); the code of both clients' READMEs
+runs against it as shown.
 """
 
 from __future__ import annotations
