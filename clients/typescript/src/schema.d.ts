@@ -334,7 +334,7 @@ export interface components {
              * @default m
              * @enum {string}
              */
-            units: "m" | "mm" | "px";
+            units?: "m" | "mm" | "px";
             summary?: components["schemas"]["SegmentSummaryIn"] | null;
             /** @description A segment's summary reads its frames (relations, or metric frames: from the first to the last given) and the frame before it, as the "before" of the contacts made or broken, the approach and the retreat; /recognize summarises each of its states so. With relations: the relations of the frame before the segment. Without it (the first state of a demonstration), the segment's first frame is its own before (the answer's context says which was assumed). */
             previous_relations?: components["schemas"]["RelationFrame"] | null;
@@ -444,7 +444,7 @@ export interface components {
              * @default demonstration/v1
              * @constant
              */
-            schema: "demonstration/v1";
+            schema?: "demonstration/v1";
             /** Id */
             id: string;
             /**
@@ -468,7 +468,7 @@ export interface components {
              * @default m
              * @enum {string}
              */
-            units: "m" | "mm" | "px";
+            units?: "m" | "mm" | "px";
             /**
              * Segments
              * @description labelled segments (the symbolic level), in time order, not overlapping
@@ -552,7 +552,7 @@ export interface components {
              * @default ok
              * @constant
              */
-            status: "ok";
+            status?: "ok";
             /** Version */
             version: string;
         };
@@ -719,7 +719,7 @@ export interface components {
              * Default
              * @default default
              */
-            default: string;
+            default?: string;
         };
         /** ModelSummary */
         ModelSummary: {
@@ -736,22 +736,22 @@ export interface components {
              * Description
              * @default
              */
-            description: string;
+            description?: string;
             /**
              * Created
              * @default
              */
-            created: string;
+            created?: string;
             /**
              * Intents
              * @default []
              */
-            intents: string[];
+            intents?: string[];
             /**
              * Levels
              * @default []
              */
-            levels: string[];
+            levels?: string[];
             stored?: components["schemas"]["StoredInfo"] | null;
         };
         /** ObjectKnowledgeOut */
@@ -848,7 +848,7 @@ export interface components {
              * Type
              * @default about:blank
              */
-            type: string;
+            type?: string;
             /** Title */
             title: string;
             /** Status */
@@ -1042,7 +1042,7 @@ export interface components {
              * @description weight of features never activated
              * @default -0.5
              */
-            unsought: number;
+            unsought?: number;
         };
         /** RewardAdviceResponse */
         RewardAdviceResponse: {
@@ -1135,13 +1135,13 @@ export interface components {
              * @default m
              * @enum {string}
              */
-            units: "m" | "mm" | "px";
+            units?: "m" | "mm" | "px";
             /**
              * Min Duration
              * @description shortest symbolic state, in frames
              * @default 10
              */
-            min_duration: number;
+            min_duration?: number;
         };
         /** StateResponse */
         StateResponse: {
@@ -1234,26 +1234,26 @@ export interface components {
              * Description
              * @default
              */
-            description: string;
+            description?: string;
             /**
              * Method
              * @description the model's default ranking method
              * @default ahp
              * @enum {string}
              */
-            method: "likelihood" | "ahp";
+            method?: "likelihood" | "ahp";
             /**
              * Contact Events
              * @description below the symbolic level, also reward the events SCAE observes: contacts between objects made, broken and holding at the end, a hand's grasp and release, an object raised to the head
              * @default true
              */
-            contact_events: boolean;
+            contact_events?: boolean;
             /**
              * Replace
              * @description replace a stored model with the same id
              * @default false
              */
-            replace: boolean;
+            replace?: boolean;
         };
         /** TrajectoryOut */
         TrajectoryOut: {

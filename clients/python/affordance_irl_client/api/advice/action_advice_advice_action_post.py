@@ -92,7 +92,7 @@ def _build_response(
 
 def sync_detailed(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     body: ActionAdviceRequest,
 ) -> Response[ActionAdviceResponse | ProblemDetails]:
     """Action advice: MLN marginals of a segment's action and affordances
@@ -139,7 +139,7 @@ def sync_detailed(
 
 def sync(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     body: ActionAdviceRequest,
 ) -> ActionAdviceResponse | ProblemDetails | None:
     """Action advice: MLN marginals of a segment's action and affordances
@@ -181,7 +181,7 @@ def sync(
 
 async def asyncio_detailed(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     body: ActionAdviceRequest,
 ) -> Response[ActionAdviceResponse | ProblemDetails]:
     """Action advice: MLN marginals of a segment's action and affordances
@@ -226,7 +226,7 @@ async def asyncio_detailed(
 
 async def asyncio(
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
     body: ActionAdviceRequest,
 ) -> ActionAdviceResponse | ProblemDetails | None:
     """Action advice: MLN marginals of a segment's action and affordances
