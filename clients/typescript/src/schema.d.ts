@@ -28,6 +28,68 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/streams": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        /**
+         * Open a stream
+         * @description Open a stream of frames about ``objects``, recognised with ``model`` and ``method``.
+         *     Streams are shared by the service's workers; one expires after AFFIRL_STREAM_IDLE
+         *     seconds without a chunk.
+         */
+        post: operations["open_stream_streams_post"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/streams/{stream_id}/frames": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        /**
+         * Append frames to a stream and rank its intents
+         * @description Append the next chunk of frames (``relations`` for a qualitative stream, ``frames``
+         *     for a metric one, numbered after the stream's last frame) and answer the ranking of
+         *     all frames so far. A refused chunk leaves the stream as it was.
+         */
+        post: operations["append_frames_streams__stream_id__frames_post"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/streams/{stream_id}": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /** A stream and its current ranking */
+        get: operations["get_stream_streams__stream_id__get"];
+        put?: never;
+        post?: never;
+        /** Close a stream */
+        delete: operations["close_stream_streams__stream_id__delete"];
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/advice/action": {
         parameters: {
             query?: never;
@@ -1189,6 +1251,12 @@ export interface components {
                     [key: string]: unknown;
                 };
             } | null;
+            /**
+             * Provisional
+             * @description streams: the last state, still open (later frames may extend it, cut it or change its action); always false for a whole demonstration
+             * @default false
+             */
+            provisional?: boolean;
         };
         /** StoredInfo */
         StoredInfo: {
@@ -1200,6 +1268,119 @@ export interface components {
             bytes: number;
             /** Stored */
             stored: string;
+        };
+        /**
+         * StreamChunk
+         * @description The next frames of a stream: per-frame relations (level qualitative) or metric frames
+         *     (level metric), as in demonstration/v1, numbered after the stream's last frame.
+         */
+        StreamChunk: {
+            /** Relations */
+            relations?: components["schemas"]["RelationFrame"][] | null;
+            /** Frames */
+            frames?: components["schemas"]["MetricFrame"][] | null;
+        };
+        /**
+         * StreamOpenRequest
+         * @description What a stream follows: the objects (as in a demonstration/v1) and the kind of frames
+         *     its chunks carry; the model, method and level it is recognised with.
+         */
+        StreamOpenRequest: {
+            /**
+             * Objects
+             * @description the objects of the demonstration, as in demonstration/v1
+             * @example [
+             *       {
+             *         "id": "o1",
+             *         "type": "bowl"
+             *       },
+             *       {
+             *         "id": "o2",
+             *         "type": "milk"
+             *       }
+             *     ]
+             */
+            objects: components["schemas"]["DemoObject"][];
+            /**
+             * Level
+             * @description qualitative: chunks carry per-frame relations (`relations`); metric: skeleton and object positions (`frames`, in `units`)
+             * @default qualitative
+             * @enum {string}
+             */
+            level?: "qualitative" | "metric";
+            /**
+             * Units
+             * @description units of metric frames
+             * @default m
+             * @enum {string}
+             */
+            units?: "m" | "mm" | "px";
+            /**
+             * Model
+             * @description intent model id
+             * @default default
+             * @example default
+             */
+            model?: string;
+            /**
+             * Method
+             * @description ranking method (default: the model's)
+             */
+            method?: ("likelihood" | "ahp") | null;
+            /**
+             * Id
+             * @description a name for the demonstration, echoed as demonstration_id
+             */
+            id?: string | null;
+        };
+        /** StreamOut */
+        StreamOut: {
+            /**
+             * Id
+             * @description the stream's id, in its URLs
+             */
+            id: string;
+            /** Model */
+            model: string;
+            /**
+             * Method
+             * @enum {string}
+             */
+            method: "likelihood" | "ahp";
+            /**
+             * Level
+             * @enum {string}
+             */
+            level: "qualitative" | "metric";
+            /** Objects */
+            objects: components["schemas"]["DemoObject"][];
+            /**
+             * Units
+             * @enum {string}
+             */
+            units: "m" | "mm" | "px";
+            /**
+             * Frames Seen
+             * @description frames received so far
+             */
+            frames_seen: number;
+            /**
+             * Last Frame
+             * @description number of the last frame received
+             */
+            last_frame: number | null;
+            /**
+             * Max Frames
+             * @description most frames the stream takes (AFFIRL_MAX_STREAM_FRAMES)
+             */
+            max_frames: number;
+            /**
+             * Idle Timeout
+             * @description seconds without a chunk after which the stream expires (AFFIRL_STREAM_IDLE)
+             */
+            idle_timeout: number;
+            /** @description the ranking of the frames so far, as /recognize answers it (its last state marked provisional); null before the first frame */
+            recognition: components["schemas"]["RecognizeResponse"] | null;
         };
         /** Timing */
         Timing: {
@@ -1326,7 +1507,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job or object type (the known ones are listed) */
+            /** @description unknown model, job, object type or stream (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;
@@ -1382,6 +1563,389 @@ export interface operations {
             };
         };
     };
+    open_stream_streams_post: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/json": components["schemas"]["StreamOpenRequest"];
+            };
+        };
+        responses: {
+            /** @description Successful Response */
+            201: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["StreamOut"];
+                };
+            };
+            /** @description API key missing or wrong */
+            401: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description unknown model, job, object type or stream (the known ones are listed) */
+            404: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            408: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description body, frames or objects over the limits */
+            413: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description the body is not JSON (application/json; a body without a type is read as JSON) */
+            415: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description invalid request (field paths in errors) */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description AFFIRL_MAX_STREAMS streams are open */
+            429: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
+            503: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+        };
+    };
+    append_frames_streams__stream_id__frames_post: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                /** @description the id POST /streams answered */
+                stream_id: string;
+            };
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/json": components["schemas"]["StreamChunk"];
+            };
+        };
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["StreamOut"];
+                };
+            };
+            /** @description API key missing or wrong */
+            401: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description unknown model, job, object type or stream (the known ones are listed) */
+            404: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            408: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description conflict with the stored models, with a training job that will store the model, or with a stream's frames (a chunk's frames must follow its last frame) */
+            409: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description the stream expired: no chunk came for AFFIRL_STREAM_IDLE seconds */
+            410: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description body, frames or objects over the limits */
+            413: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description the body is not JSON (application/json; a body without a type is read as JSON) */
+            415: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description invalid request (field paths in errors) */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
+            503: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+        };
+    };
+    get_stream_streams__stream_id__get: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                /** @description the id POST /streams answered */
+                stream_id: string;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["StreamOut"];
+                };
+            };
+            /** @description API key missing or wrong */
+            401: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description unknown model, job, object type or stream (the known ones are listed) */
+            404: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            408: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description the stream expired: no chunk came for AFFIRL_STREAM_IDLE seconds */
+            410: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description body, frames or objects over the limits */
+            413: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description the body is not JSON (application/json; a body without a type is read as JSON) */
+            415: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description invalid request (field paths in errors) */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
+            503: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+        };
+    };
+    close_stream_streams__stream_id__delete: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                /** @description the id POST /streams answered */
+                stream_id: string;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            204: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content?: never;
+            };
+            /** @description API key missing or wrong */
+            401: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description unknown model, job, object type or stream (the known ones are listed) */
+            404: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            408: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description the stream expired: no chunk came for AFFIRL_STREAM_IDLE seconds */
+            410: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description body, frames or objects over the limits */
+            413: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description the body is not JSON (application/json; a body without a type is read as JSON) */
+            415: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description invalid request (field paths in errors) */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+        };
+    };
     action_advice_advice_action_post: {
         parameters: {
             query?: never;
@@ -1413,7 +1977,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job or object type (the known ones are listed) */
+            /** @description unknown model, job, object type or stream (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;
@@ -1652,7 +2216,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job or object type (the known ones are listed) */
+            /** @description unknown model, job, object type or stream (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;
@@ -1740,7 +2304,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job or object type (the known ones are listed) */
+            /** @description unknown model, job, object type or stream (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;
@@ -1941,7 +2505,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job or object type (the known ones are listed) */
+            /** @description unknown model, job, object type or stream (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;
@@ -2048,7 +2612,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job or object type (the known ones are listed) */
+            /** @description unknown model, job, object type or stream (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;
@@ -2066,7 +2630,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description conflict with the stored models, or with a training job that will store the model */
+            /** @description conflict with the stored models, with a training job that will store the model, or with a stream's frames (a chunk's frames must follow its last frame) */
             409: {
                 headers: {
                     [name: string]: unknown;
@@ -2143,7 +2707,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job or object type (the known ones are listed) */
+            /** @description unknown model, job, object type or stream (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;
@@ -2209,7 +2773,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job or object type (the known ones are listed) */
+            /** @description unknown model, job, object type or stream (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;
@@ -2218,7 +2782,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description conflict with the stored models, or with a training job that will store the model */
+            /** @description conflict with the stored models, with a training job that will store the model, or with a stream's frames (a chunk's frames must follow its last frame) */
             409: {
                 headers: {
                     [name: string]: unknown;
@@ -2280,7 +2844,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job or object type (the known ones are listed) */
+            /** @description unknown model, job, object type or stream (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;
@@ -2338,7 +2902,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job or object type (the known ones are listed) */
+            /** @description unknown model, job, object type or stream (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;

@@ -103,6 +103,15 @@ from .step_out_source import StepOutSource
 from .step_out_summary_type_0 import StepOutSummaryType0
 from .step_out_summary_type_0_additional_property import StepOutSummaryType0AdditionalProperty
 from .stored_info import StoredInfo
+from .stream_chunk import StreamChunk
+from .stream_open_request import StreamOpenRequest
+from .stream_open_request_level import StreamOpenRequestLevel
+from .stream_open_request_method_type_0 import StreamOpenRequestMethodType0
+from .stream_open_request_units import StreamOpenRequestUnits
+from .stream_out import StreamOut
+from .stream_out_level import StreamOutLevel
+from .stream_out_method import StreamOutMethod
+from .stream_out_units import StreamOutUnits
 from .timing import Timing
 from .train_request import TrainRequest
 from .train_request_levels_type_0_item import TrainRequestLevelsType0Item
@@ -211,6 +220,15 @@ __all__ = (
     "StepOutSummaryType0",
     "StepOutSummaryType0AdditionalProperty",
     "StoredInfo",
+    "StreamChunk",
+    "StreamOpenRequest",
+    "StreamOpenRequestLevel",
+    "StreamOpenRequestMethodType0",
+    "StreamOpenRequestUnits",
+    "StreamOut",
+    "StreamOutLevel",
+    "StreamOutMethod",
+    "StreamOutUnits",
     "Timing",
     "TrainRequest",
     "TrainRequestLevelsType0Item",

@@ -31,6 +31,8 @@ class StepOut:
         action_marginals (None | StepOutActionMarginalsType0 | Unset):
         affordance_marginals (None | StepOutAffordanceMarginalsType0 | Unset):
         summary (None | StepOutSummaryType0 | Unset): inferred steps: the SCAE summary of each object's relations
+        provisional (bool | Unset): streams: the last state, still open (later frames may extend it, cut it or change
+            its action); always false for a whole demonstration Default: False.
     """
 
     start: int
@@ -41,6 +43,7 @@ class StepOut:
     action_marginals: None | StepOutActionMarginalsType0 | Unset = UNSET
     affordance_marginals: None | StepOutAffordanceMarginalsType0 | Unset = UNSET
     summary: None | StepOutSummaryType0 | Unset = UNSET
+    provisional: bool | Unset = False
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -82,6 +85,8 @@ class StepOut:
         else:
             summary = self.summary
 
+        provisional = self.provisional
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -99,6 +104,8 @@ class StepOut:
             field_dict["affordance_marginals"] = affordance_marginals
         if summary is not UNSET:
             field_dict["summary"] = summary
+        if provisional is not UNSET:
+            field_dict["provisional"] = provisional
 
         return field_dict
 
@@ -171,6 +178,8 @@ class StepOut:
 
         summary = _parse_summary(d.pop("summary", UNSET))
 
+        provisional = d.pop("provisional", UNSET)
+
         step_out = cls(
             start=start,
             end=end,
@@ -180,6 +189,7 @@ class StepOut:
             action_marginals=action_marginals,
             affordance_marginals=affordance_marginals,
             summary=summary,
+            provisional=provisional,
         )
 
         step_out.additional_properties = d

@@ -1,0 +1,9 @@
+from enum import StrEnum
+
+
+class StreamOutLevel(StrEnum):
+    METRIC = "metric"
+    QUALITATIVE = "qualitative"
+
+    def __str__(self) -> str:
+        return str(self.value)
