@@ -9,6 +9,7 @@ import warnings
 from collections.abc import Sequence
 from pathlib import Path
 
+from service.api.cli_commands import load_data
 from service.bench import PARTS
 from service.domain import LEVELS, METHODS
 
@@ -20,17 +21,6 @@ A demonstration (demonstration/v1 JSON, or a CAD-120 annotation folder) goes thr
 MLN inference with pracmln) and an extended MLIRL agent whose per-intent reward weights over
 object affordances rank the intents.
 """
-
-
-def _load(path: Path, strict: bool):
-    from service.data.loaders import detect_and_load
-
-    report = detect_and_load(path, strict=strict)
-    for issue in report.issues:
-        print(f"warning: {issue}", file=sys.stderr)
-    if not report.demonstrations:
-        raise SystemExit(f"error: no demonstration could be loaded from {path}")
-    return report
 
 
 def _is_synthetic(path: Path) -> bool:
@@ -53,8 +43,8 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
                 "baseline has none (use --method likelihood or ahp)"
             )
         recognizer = partial(IntentRecognizer, method=args.method, features=FeatureSpace(events=()))
-    report = _load(args.data, args.strict)
-    train = _load(args.train, args.strict).demonstrations if args.train else None
+    report = load_data(args.data, args.strict)
+    train = load_data(args.train, args.strict).demonstrations if args.train else None
     synthetic = _is_synthetic(args.data) or bool(args.train and _is_synthetic(args.train))
     try:
         result = evaluate(
@@ -93,7 +83,7 @@ def cmd_learn_mln(args: argparse.Namespace) -> int:
     from service.advisor.mln_training import learn
     from service.advisor.ontology import OntologyKB
 
-    report = _load(args.data, args.strict)
+    report = load_data(args.data, args.strict)
     ontology = OntologyKB.load(args.owl)
     for problem in unoffered_labels(report.demonstrations, ontology):
         print(f"warning: {problem}", file=sys.stderr)
@@ -377,7 +367,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     from service.api.cli_commands import register
 
-    register(sub)  # serve, recognize, openapi
+    register(sub)  # serve, recognize, train, openapi
     return parser
 
 

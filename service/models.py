@@ -9,8 +9,9 @@ computes, uses the qualitative recognizer when the model has no metric one).
 from __future__ import annotations
 
 import datetime as dt
+import hashlib
 from collections import Counter
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -26,6 +27,8 @@ FALLBACK = {
     "symbolic": ("symbolic",),
 }
 FORMAT = "intent-model/v1"
+# wraps the demonstrations a level reads, with a description of the pass (a progress bar)
+Track = Callable[[Sequence[Demonstration], str], Iterable[Demonstration]]
 
 
 def eligible(demo: Demonstration, level: str) -> bool:
@@ -107,24 +110,31 @@ def train_model(
     description: str = "",
     recognizer: Callable[[], IntentRecognizer] = IntentRecognizer,
     progress: Callable[[str], None] | None = None,
+    track: Track | None = None,
 ) -> IntentModel:
     """Fit a recognizer at every requested level the demonstrations support.
 
     Without an Advisor only the symbolic level can be trained. Below the symbolic level the
     training trajectories come from SCAE and the Advisor's MLN, as at recognition time.
+    ``track`` wraps each level's demonstrations as SCAE reads them (e.g. in a progress bar).
     """
     scae = SCAE(advisor)
     recognizers: dict[str, IntentRecognizer] = {}
     by_level: dict[str, dict[str, Any]] = {}
-    summary = {"demonstrations": len(demos), "levels": by_level}
+    summary = {
+        "demonstrations": len(demos),
+        "data_sha256": data_fingerprint(demos),
+        "levels": by_level,
+    }
     for level in levels:
         usable = [d for d in demos if eligible(d, level)]
         if not usable or (level != "symbolic" and advisor is None):
             continue
         if progress:
             progress(f"training the {level} level on {len(usable)} demonstrations")
+        read = track(usable, f"{level} level") if track else usable
         trajectories = [
-            scae.trajectory(d if level == "symbolic" else d.without_labels(), level) for d in usable
+            scae.trajectory(d if level == "symbolic" else d.without_labels(), level) for d in read
         ]
         # demonstrations without the level's part still show what their intent does, from
         # their labels (as `affirl evaluate` learns from them)
@@ -156,6 +166,15 @@ def train_model(
             "relations (qualitative) or frames (metric)"
         )
     return IntentModel(model_id, recognizers, summary, description)
+
+
+def data_fingerprint(demos: Sequence[Demonstration]) -> str:
+    """The SHA-256 of a training set, over each demonstration's JSON in sorted order, so the
+    same demonstrations give the same fingerprint in whatever order they were read or sent."""
+    digest = hashlib.sha256(b"training-data/v1")
+    for document in sorted(d.model_dump_json(by_alias=True, exclude_none=True) for d in demos):
+        digest.update(hashlib.sha256(document.encode()).digest())
+    return digest.hexdigest()
 
 
 def _left_out(demos: Sequence[Demonstration], trained: set[str], level: str) -> dict[str, str]:

@@ -32,7 +32,8 @@ from service.api.settings import Settings
 from service.api.store import ModelStore
 from service.cli import build_parser
 from service.data import SAMPLE_DEMOS
-from service.models import IntentModel, train_model
+from service.demonstration import Demonstration
+from service.models import IntentModel, data_fingerprint, train_model
 from service.scae.summary import RelationTracks, summarise
 
 pytestmark = pytest.mark.java  # HermiT reasons the ontology
@@ -761,6 +762,9 @@ def test_train_use_and_delete_a_model(client: TestClient) -> None:
     ]
     weights = detail["levels"]["symbolic"]["weights"]["taking_food"]
     assert set(weights) == set(detail["levels"]["symbolic"]["feature_names"])
+    # the training data's fingerprint, as `affirl train` stores it too
+    sent = [Demonstration.model_validate(d) for d in demos]
+    assert detail["training"]["data_sha256"] == data_fingerprint(sent)
     listed = {m["id"]: m for m in client.get("/models").json()["models"]}
     assert listed["small"]["available"] and listed["default"]["available"]
     answer = client.post(

@@ -1,4 +1,5 @@
-"""The service's commands of the ``affirl`` CLI: ``serve``, ``recognize``, ``openapi``.
+"""The service's commands of the ``affirl`` CLI: ``serve``, ``recognize``, ``train``,
+``openapi``.
 
 ``service/cli.py`` calls :func:`register` on its subparsers; this module also runs on its
 own (``python -m service.api.cli_commands serve ...``), which the integration tests use.
@@ -11,17 +12,19 @@ import argparse
 import json
 import logging
 import os
+import re
 import sys
 from pathlib import Path
 from typing import Any
 
-from service.domain import LEVELS, METHODS
+from service.domain import LEVELS, METHODS, MODEL_ID_PATTERN
 
 LOG_LEVELS = ("critical", "error", "warning", "info", "debug")
 
 
 def register(subparsers: Any) -> None:
-    """Add ``serve``, ``recognize`` and ``openapi`` to an argparse subparsers object."""
+    """Add ``serve``, ``recognize``, ``train`` and ``openapi`` to an argparse subparsers
+    object."""
     sv = subparsers.add_parser(
         "serve",
         help="run the HTTP service (FastAPI on uvicorn)",
@@ -85,6 +88,82 @@ def register(subparsers: Any) -> None:
     rc.add_argument("--timeout", type=float, default=120.0, help="HTTP timeout in seconds")
     rc.add_argument("--json", action="store_true", help="print the whole answer as JSON")
     rc.set_defaults(func=cmd_recognize)
+
+    tn = subparsers.add_parser(
+        "train",
+        help="train an intent model into the model store the service serves",
+        description="Learn an intent model from DATA, as POST /models does (the same "
+        "checks, training and atomic store write, without the request body's size limit), "
+        "and store it as NAME in the model store (--models) that `affirl serve --models DIR` "
+        'serves: then POST /recognize with "model": NAME, or `affirl recognize FILE '
+        "--model NAME --models DIR`. Below the symbolic level the training trajectories are "
+        "inferred by SCAE and the service's learned MLNs (--rules-dir), as at recognition "
+        "time. The stored model records its training data's SHA-256 (training.data_sha256 "
+        "in GET /models/NAME) and, with --evaluate, each level's cross-validated accuracy "
+        "(training.evaluation).",
+    )
+    tn.add_argument(
+        "data",
+        type=Path,
+        metavar="DATA",
+        help="a folder of demonstration/v1 JSON files (searched recursively), a CAD-120 "
+        "annotation root (SubjectN_annotations folders), or a folder with both",
+    )
+    tn.add_argument(
+        "--name",
+        required=True,
+        help="the model's id: 1 to 64 letters, digits, '_', '.' or '-', starting with a "
+        "letter or digit; 'default' is reserved",
+    )
+    tn.add_argument(
+        "--models",
+        type=Path,
+        metavar="DIR",
+        help="model store directory (AFFIRL_MODELS; default ~/.local/share/affordance-irl/models)",
+    )
+    tn.add_argument(
+        "--levels",
+        type=_levels,
+        metavar="LEVELS",
+        help=f"comma-separated levels to train, of {','.join(LEVELS)} (default: every "
+        "level the demonstrations carry)",
+    )
+    tn.add_argument(
+        "--method",
+        choices=METHODS,
+        default="ahp",
+        help="the model's default ranking method (default: ahp)",
+    )
+    tn.add_argument("--description", default="", help="a description stored with the model")
+    tn.add_argument(
+        "--no-contact-events",
+        action="store_true",
+        help="below the symbolic level, reward affordances only, not also the events SCAE observes",
+    )
+    tn.add_argument(
+        "--replace", action="store_true", help="replace a stored model with the same NAME"
+    )
+    tn.add_argument(
+        "--evaluate",
+        action="store_true",
+        help="also cross-validate each level as `affirl evaluate` does (leave one subject "
+        "out; leave one demonstration out when DATA has a single subject) and store the "
+        "accuracy with the model; below the symbolic level this learns an MLN per fold",
+    )
+    tn.add_argument(
+        "--rules-dir",
+        type=Path,
+        metavar="DIR",
+        help="folder of the learned MLNs (AFFIRL_RULES_DIR; default mln_rules/): "
+        "the one the service will serve with",
+    )
+    tn.add_argument(
+        "--strict",
+        action="store_true",
+        help="stop at the first malformed file instead of reporting and skipping",
+    )
+    tn.add_argument("--quiet", action="store_true", help="no progress bars")
+    tn.set_defaults(func=cmd_train)
 
     oa = subparsers.add_parser(
         "openapi",
@@ -261,6 +340,119 @@ def _table(answer: dict) -> str:
         f"  {len(answer['trajectory']['steps'])} steps, {answer['timing']['total_ms']:.0f} ms"
     )
     return "\n".join(lines)
+
+
+# --------------------------------------------------------------------------------------------
+# train
+
+
+def load_data(path: Path, strict: bool) -> Any:
+    """The demonstrations under ``path`` (a LoadReport), its problems printed as warnings."""
+    from service.data.loaders import detect_and_load
+
+    report = detect_and_load(path, strict=strict)
+    for issue in report.issues:
+        print(f"warning: {issue}", file=sys.stderr)
+    if not report.demonstrations:
+        raise SystemExit(f"error: no demonstration could be loaded from {path}")
+    return report
+
+
+def _levels(text: str) -> list[str]:
+    levels = [v.strip() for v in text.split(",") if v.strip()]
+    unknown = [v for v in levels if v not in LEVELS]
+    if unknown or not levels:
+        raise argparse.ArgumentTypeError(
+            f"unknown levels {', '.join(unknown) or repr(text)}; use some of {', '.join(LEVELS)}"
+        )
+    return levels
+
+
+def cmd_train(args: argparse.Namespace) -> int:
+    from pydantic import ValidationError
+    from tqdm import tqdm
+
+    from service.api import schemas
+    from service.api.backend import Backend
+    from service.api.problems import Problem
+    from service.api.services.context import ADVISOR_WAIT
+    from service.api.settings import Settings
+
+    if not re.match(MODEL_ID_PATTERN, args.name):
+        print(
+            f"error: --name {args.name!r} is not a model id: 1 to 64 letters, digits, "
+            "'_', '.' or '-', starting with a letter or digit",
+            file=sys.stderr,
+        )
+        return 2
+    report = load_data(args.data, args.strict)
+    try:
+        request = schemas.TrainRequest(
+            id=args.name,
+            demonstrations=list(report.demonstrations),
+            levels=args.levels,
+            description=args.description,
+            method=args.method,
+            contact_events=not args.no_contact_events,
+            replace=args.replace,
+        )
+    except ValidationError as exc:
+        for err in exc.errors(include_url=False):
+            where = ".".join(map(str, err["loc"]))
+            print(f"error: {where}: {err['msg']}", file=sys.stderr)
+        return 2
+    # no default model: this process only trains the one asked for
+    settings = Settings.from_env(
+        models=args.models, rules_dir=args.rules_dir, default_levels="none"
+    )
+    backend = Backend(settings)
+
+    def say(message: str) -> None:
+        tqdm.write(message, file=sys.stderr)
+
+    def bar(demos: Any, what: str) -> Any:
+        return tqdm(demos, desc=what, unit="demo", disable=args.quiet, file=sys.stderr)
+
+    try:
+        backend.start(background=False)
+        backend.advisor.wait(ADVISOR_WAIT)  # the checks read the objects' O-PrO classes
+        levels = backend.training.prepare(request, remedy="--replace replaces it")
+        say(
+            f"training model {args.name!r} ({', '.join(levels)}) from "
+            f"{len(request.demonstrations)} demonstrations in {args.data}"
+        )
+        result = backend.training.train(
+            request, levels, say, track=bar if not args.quiet else None, evaluate=args.evaluate
+        )
+    except Problem as exc:
+        print(f"error ({exc.status}): {exc.detail}", file=sys.stderr)
+        for err in exc.extensions.get("errors") or []:
+            print(f"  {err['field']}: {err['reason']}", file=sys.stderr)
+        return 1
+    finally:
+        backend.close()
+    print(
+        f"stored model {result['model']} ({', '.join(result['levels'])}; intents "
+        f"{', '.join(result['intents'])}) in {settings.models}"
+    )
+    for level, ev in result.get("evaluation", {}).items():
+        if ev["protocol"] is None:
+            print(f"  {level}: not cross-validated: {ev['error']}")
+            continue
+        fallback = (
+            f"; {ev['requested']} requested, {ev['protocol']} used: DATA has a single subject"
+            if ev["protocol"] != ev["requested"]
+            else ""
+        )
+        print(
+            f"  {level}: {ev['accuracy']:.1%} of {ev['n']} correct under {ev['protocol']} "
+            f"({ev['method']}; baseline {ev['baseline']['accuracy']:.1%}{fallback})"
+        )
+    print(
+        f"serve it: affirl serve --models {settings.models}, then POST /recognize with "
+        f'"model": "{result["model"]}"'
+    )
+    return 0
 
 
 # --------------------------------------------------------------------------------------------

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any
 
 from service.api import mappers
@@ -10,9 +10,10 @@ from service.api import schemas as s
 from service.api.jobs import Job, JobManager
 from service.api.problems import Conflict, InvalidInput, NotFound
 from service.api.services.context import ADVISOR_WAIT, DEFAULT_MODEL, ServiceContext
+from service.demonstration import Demonstration
 from service.domain import LEVELS
 from service.episodes import FeatureSpace
-from service.models import eligible, train_model
+from service.models import Track, eligible, train_model
 from service.recognizer import IntentRecognizer
 
 
@@ -32,24 +33,37 @@ class TrainingService:
         """Queue a training job; ``done`` is called when it has ended (the request's
         admission is held until then, since the job holds its demonstrations)."""
         ctx = self.context
+        levels = self.prepare(req)
+
+        def work(job: Job) -> dict[str, Any]:
+            return self.train(req, levels, lambda message: ctx.jobs.report(job, message))
+
+        return mappers.job_out(ctx.jobs.submit(req.id, work, done))
+
+    def prepare(
+        self,
+        req: s.TrainRequest,
+        remedy: str = 'send "replace": true to replace it, or DELETE /models/{id} first',
+    ) -> list[str]:
+        """Check a training request (``POST /models`` and ``affirl train`` alike) before any
+        work: its id, the limits, the levels its demonstrations can train and their object
+        types. Returns those levels; raises the problem that says what is wrong. ``remedy``
+        says how the caller replaces a stored model."""
+        ctx = self.context
         if req.id == DEFAULT_MODEL:
             raise Conflict(
                 "the id 'default' is reserved for the model trained from the bundled "
                 "sample; choose another id"
             )
         if ctx.store.get(req.id) is not None and not req.replace:
-            raise Conflict(
-                f'model {req.id!r} already exists; send "replace": true to '
-                "replace it, or DELETE /models/{id} first"
-            )
+            raise Conflict(f"model {req.id!r} already exists; {remedy}")
         busy = ctx.jobs.active(req.id)
         if busy is not None:
             raise Conflict(f"model {req.id!r} is already being trained by job {busy.id}")
         for i, demo in enumerate(req.demonstrations):
             ctx.checks.limits(demo, f"demonstrations[{i}]")
         levels = list(req.levels) if req.levels else list(LEVELS)
-        usable = {lv: [d for d in req.demonstrations if eligible(d, lv)] for lv in levels}
-        usable = {lv: ds for lv, ds in usable.items() if ds}
+        usable = [lv for lv in levels if any(eligible(d, lv) for d in req.demonstrations)]
         if not usable:
             raise InvalidInput(
                 f"nothing to train at {', '.join(levels)}: the demonstrations need intent "
@@ -60,30 +74,54 @@ class TrainingService:
         for i, demo in enumerate(req.demonstrations):
             if any(eligible(demo, lv) for lv in usable):
                 ctx.checks.object_types(demo, f"demonstrations[{i}]")
+        return usable
 
-        def work(job: Job) -> dict[str, Any]:
-            ctx.advisor.wait(ADVISOR_WAIT)
-            model = train_model(
-                req.demonstrations,
-                ctx.advisor,
-                model_id=req.id,
-                levels=list(usable),
-                description=req.description,
-                recognizer=self.recognizer_factory(req.method, req.contact_events),
-                progress=lambda message: ctx.jobs.report(job, message),
-            )
-            entry = ctx.store.save(model)
-            ctx.jobs.report(job, f"stored as {entry.file}")
-            return {
-                "model": model.id,
-                "levels": sorted(model.recognizers),
-                "intents": model.intents,
-                # per level: the intents trained from how many demonstrations, those left out
-                "trained": model.training["levels"],
-                "href": f"/models/{model.id}",
+    def train(
+        self,
+        req: s.TrainRequest,
+        levels: Sequence[str],
+        progress: Callable[[str], None],
+        *,
+        track: Track | None = None,
+        evaluate: bool = False,
+    ) -> dict[str, Any]:
+        """Train the model ``req`` asks for at ``levels`` (as :meth:`prepare` returned them),
+        store it, and return what a job reports as its result. ``track`` wraps each level's
+        demonstrations as they are read (a progress bar); ``evaluate`` also stores each
+        level's cross-validated accuracy (:func:`cross_validation`)."""
+        ctx = self.context
+        ctx.advisor.wait(ADVISOR_WAIT)
+        recognizer = self.recognizer_factory(req.method, req.contact_events)
+        model = train_model(
+            req.demonstrations,
+            ctx.advisor,
+            model_id=req.id,
+            levels=levels,
+            description=req.description,
+            recognizer=recognizer,
+            progress=progress,
+            track=track,
+        )
+        if evaluate:
+            model.training["evaluation"] = {
+                level: cross_validation(
+                    req.demonstrations, level, req.method, recognizer, progress, track is not None
+                )
+                for level in model.recognizers
             }
-
-        return mappers.job_out(ctx.jobs.submit(req.id, work, done))
+        entry = ctx.store.save(model)
+        progress(f"stored as {entry.file}")
+        result = {
+            "model": model.id,
+            "levels": sorted(model.recognizers),
+            "intents": model.intents,
+            # per level: the intents trained from how many demonstrations, those left out
+            "trained": model.training["levels"],
+            "href": f"/models/{model.id}",
+        }
+        if evaluate:
+            result["evaluation"] = model.training["evaluation"]
+        return result
 
     def job(self, job_id: str) -> s.JobOut:
         job = self.context.jobs.get(job_id)
@@ -93,3 +131,45 @@ class TrainingService:
                 "most recent trainings)"
             )
         return mappers.job_out(job)
+
+
+def cross_validation(
+    demos: Sequence[Demonstration],
+    level: str,
+    method: str,
+    recognizer: Callable[[], IntentRecognizer],
+    progress: Callable[[str], None],
+    bars: bool,
+) -> dict[str, Any]:
+    """A level's accuracy under ``affirl evaluate``'s protocol: leave one subject out, or
+    leave one demonstration out when the data has a single subject (and then says so)."""
+    # imported here: the harness loads the ontology, which serving a model never needs
+    from service.evaluation import evaluate
+
+    try:
+        result = evaluate(
+            demos,
+            protocol="loso",
+            level=level,
+            method=method,
+            recognizer=recognizer,
+            progress=bars,
+        )
+    except ValueError as exc:  # e.g. a single demonstration at this level
+        progress(f"not cross-validated at the {level} level: {exc}")
+        return {"requested": "loso", "protocol": None, "error": str(exc)}
+    progress(
+        f"cross-validated at the {level} level ({result.protocol}): "
+        f"{result.accuracy:.1%} of {result.n} demonstrations"
+    )
+    return {
+        "requested": "loso",
+        "protocol": result.protocol,
+        "method": method,
+        "n": result.n,
+        "skipped": result.skipped,
+        "accuracy": result.accuracy,
+        "baseline": {"name": result.baseline, "accuracy": result.baseline_accuracy},
+        "folds": [{k: f[k] for k in ("test", "train", "n", "correct")} for f in result.folds],
+        "notes": result.notes,
+    }
