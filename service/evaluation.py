@@ -42,6 +42,11 @@ from service.recognizer import IntentRecognizer
 from service.scae.engine import SCAE
 
 PROTOCOLS = ("loso", "lodo")  # and "split", with a training set of its own
+PROTOCOL_NAMES = {
+    "loso": "leave one subject out",
+    "lodo": "leave one demonstration out",
+    "split": "trained on a separate set, tested on this one",
+}
 # the plain baseline every evaluation reports beside the method (service/baselines.py)
 BASELINES = {
     "symbolic": "1-NN over label bags",
@@ -81,10 +86,22 @@ class EvaluationResult:
     # with ``early``: the ranking after the first fractions of each test demonstration
     # (:func:`early_summary`)
     early: dict | None = None
+    # the protocol asked for, when ``protocol`` is not it (loso on a single subject)
+    requested: str | None = None
+    # which demonstrations ``intent_weights`` were learned from (none of the folds' models)
+    weights_from: str = ""
 
     @property
     def baseline(self) -> str:
         return BASELINES[self.level]
+
+    @property
+    def protocol_text(self) -> str:
+        """The protocol used, in words, and the one asked for when it fell back."""
+        used = f"{self.protocol} ({PROTOCOL_NAMES[self.protocol]})"
+        if self.requested and self.requested != self.protocol:
+            return f"{self.requested} requested; {used} used because the data has a single subject"
+        return used
 
     @property
     def baseline_accuracy(self) -> float:
@@ -354,10 +371,35 @@ def evaluate(
     result = _summarise(
         used, level, method, predictions, fold_rows, skipped, notes, synthetic, final
     )
+    result.requested = protocol if train is None and used != protocol else None
+    result.weights_from = _weights_from(used, level, [usable[i] for i in learned], fold_rows[0])
     if early:
         truth = {p.id: p.intent for p in predictions}
         result.early = early_summary(EARLY_FRACTIONS, truth, seen)
     return result
+
+
+def _weights_from(
+    protocol: str, level: str, learned: Sequence[Demonstration], first_fold: dict[str, Any]
+) -> str:
+    """Which demonstrations the shown reward weights were learned from, in words: all the
+    evaluated ones (the training set of a split), below the symbolic level as the first
+    fold's MLN inferred them."""
+    subjects = ", ".join(sorted({d.subject or "unknown" for d in learned}))
+    if protocol == "split":
+        text = f"learned from the {len(learned)} training demonstrations ({subjects})"
+        mln = "the MLN learned from them"
+    else:
+        text = (
+            f"learned from all {len(learned)} evaluated demonstrations ({subjects}), "
+            "not from one fold's training set"
+        )
+        mln = (
+            f"the MLN learned without {first_fold['test']}"
+            if protocol == "loso"
+            else f"the MLN learned without {first_fold['test']} and the rest of its MLN group"
+        )
+    return text if level == "symbolic" else f"{text}; trajectories inferred by {mln}"
 
 
 def _fold_name(protocol: str, first: Demonstration) -> str:

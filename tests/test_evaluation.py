@@ -50,7 +50,8 @@ def test_single_subject_falls_back_to_leave_one_out_and_says_so(sample, ontology
     result = evaluate(
         subject1, protocol="loso", level="symbolic", method="ahp", ontology=ontology, progress=False
     )
-    assert result.protocol == "lodo"
+    assert result.protocol == "lodo" and result.requested == "loso"
+    assert result.protocol_text.startswith("loso requested; lodo")
     assert any("leave-one-demonstration-out" in n for n in result.notes)
     assert len(result.folds) == result.n == 28 and result.skipped == 3  # having_meal: no labels
 
@@ -82,6 +83,14 @@ def test_json_has_the_documented_keys(result, tmp_path):
     assert set(data["folds"][0]) >= {"test", "n", "accuracy"}
 
 
+def test_the_shown_weights_say_which_demonstrations_they_come_from(result):
+    assert result.requested is None  # loso, as asked
+    assert result.weights_from == (
+        "learned from all 56 evaluated demonstrations (Subject1, Subject3), "
+        "not from one fold's training set"
+    )
+
+
 def test_plots_are_written(result, tmp_path):
     paths = evaluation_plots(result, tmp_path)
     assert [p.name for p in paths][-1] == "symbolic_likelihood_early.png" and len(paths) == 4
@@ -92,7 +101,7 @@ def test_plots_are_written(result, tmp_path):
 def test_the_reward_charts_share_one_named_feature_axis(result, n_intents):
     weights = dict(sorted(result.intent_weights.items())[:n_intents])
     features = list(next(iter(weights.values())))
-    fig = reward_weights_figure(weights, "t")
+    fig = reward_weights_figure(weights, "t", result.weights_from)
     assert [ax.get_title() for ax in fig.axes] == sorted(weights)
     named = [
         ax

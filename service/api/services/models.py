@@ -83,7 +83,8 @@ class ModelService:
                 reward_weights(
                     mappers.weights_by_feature(rec),
                     path,
-                    f"Reward weights of model {m.id} ({level})",
+                    f"Reward weights of model {m.id} at the {level} level",
+                    _trained_from(m, level),
                 )
                 png = path.read_bytes()
             self._plots[key] = png
@@ -114,3 +115,20 @@ class ModelService:
 
         if not store.delete(model_id, check=no_job_will_store_it):
             raise unknown("model", model_id, store.ids())
+
+
+def _trained_from(model: IntentModel, level: str) -> str:
+    """Which demonstrations a level's weights were learned from, as the model's training
+    summary records it (models stored before it was recorded say so)."""
+    trained = model.training.get("levels", {}).get(level)
+    if not trained:
+        return "learned from the model's training demonstrations (not recorded in detail)"
+    text = (
+        f"learned from all {trained['demonstrations']} training demonstrations of the model "
+        f"with this level's data (subjects {', '.join(trained['subjects'])})"
+    )
+    if trained.get("from_labels"):
+        text += f" and {trained['from_labels']} more from their labelled segments"
+    if model.training.get("data_sha256"):
+        text += f"; training data SHA-256 {model.training['data_sha256'][:16]}"
+    return text + ", not a cross-validation fold"
