@@ -9,8 +9,8 @@ import pytest
 
 from service.api.store import ModelStore
 from service.cli import main
-from service.data import SAMPLE_DEMOS
-from service.data.loaders import load_demonstrations
+from service.data import SAMPLE_DEMOS, SAMPLE_ROOT
+from service.data.loaders import detect_and_load, load_demonstrations
 from service.evaluation import evaluate
 from service.models import data_fingerprint
 
@@ -65,6 +65,18 @@ def test_train_stores_a_model_with_its_data_fingerprint_and_cross_validation(tmp
     assert main(["recognize", str(demo), "--model", "mine", "--models", store, "--json"]) == 0
     answer = json.loads(capsys.readouterr().out)
     assert answer["model"] == "mine" and answer["method"] == "ahp"
+
+
+@pytest.mark.java  # the Advisor (HermiT) gives the objects' O-PrO classes
+def test_train_from_a_cad120_annotation_root(tmp_path, capsys):
+    root = tmp_path / "cad120"
+    shutil.copytree(SAMPLE_ROOT / "Subject1_annotations", root / "Subject1_annotations")
+    assert train(tmp_path, root, "--name", "cad") == 0
+    model = ModelStore(tmp_path / "store").get("cad")
+    demos = detect_and_load(root).demonstrations
+    assert model.training["data_sha256"] == data_fingerprint(demos)
+    assert model.training["levels"]["symbolic"]["subjects"] == ["Subject1"]
+    assert len(model.intents) == 9  # every labelled activity of the sample's Subject1
 
 
 @pytest.mark.java  # the Advisor (HermiT) gives the objects' O-PrO classes
