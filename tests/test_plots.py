@@ -115,7 +115,7 @@ def test_a_stored_models_reward_figure_names_its_training_set(sample):
     model = train_model(sample[:12], None, model_id="m", levels=["symbolic"])
     text = _trained_from(model, "symbolic")
     trained = model.training["levels"]["symbolic"]
-    assert f"all {trained['demonstrations']} training demonstrations" in text
+    assert f"the model's {trained['demonstrations']} training demonstrations" in text
     assert "Subject3" in text and model.training["data_sha256"][:16] in text
     assert "not a cross-validation fold" in text
     older = train_model(sample[:12], None, model_id="m", levels=["symbolic"])

@@ -124,8 +124,8 @@ def _trained_from(model: IntentModel, level: str) -> str:
     if not trained:
         return "learned from the model's training demonstrations (not recorded in detail)"
     text = (
-        f"learned from all {trained['demonstrations']} training demonstrations of the model "
-        f"with this level's data (subjects {', '.join(trained['subjects'])})"
+        f"learned from the model's {trained['demonstrations']} training demonstrations that "
+        f"carry this level's data (subjects {', '.join(trained['subjects'])})"
     )
     if trained.get("from_labels"):
         text += f" and {trained['from_labels']} more from their labelled segments"
