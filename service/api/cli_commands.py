@@ -17,14 +17,15 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from service.api.replay import add_replay_parser
 from service.domain import LEVELS, METHODS, MODEL_ID_PATTERN
 
 LOG_LEVELS = ("critical", "error", "warning", "info", "debug")
 
 
 def register(subparsers: Any) -> None:
-    """Add ``serve``, ``recognize``, ``train`` and ``openapi`` to an argparse subparsers
-    object."""
+    """Add ``serve``, ``recognize``, ``replay``, ``train`` and ``openapi`` to an argparse
+    subparsers object."""
     sv = subparsers.add_parser(
         "serve",
         help="run the HTTP service (FastAPI on uvicorn)",
@@ -164,6 +165,8 @@ def register(subparsers: Any) -> None:
     )
     tn.add_argument("--quiet", action="store_true", help="no progress bars")
     tn.set_defaults(func=cmd_train)
+
+    add_replay_parser(subparsers)
 
     oa = subparsers.add_parser(
         "openapi",
