@@ -148,6 +148,9 @@ def cmd_bench(args: argparse.Namespace) -> int:
         seconds=args.seconds,
         clients=args.clients,
         workers=args.workers,
+        streams=args.streams,
+        fps=args.fps,
+        chunk=args.chunk,
         parts=args.only or PARTS,
     )
     report = run(load_demonstrations(SAMPLE_DEMOS).demonstrations, options)
@@ -317,7 +320,9 @@ def build_parser() -> argparse.ArgumentParser:
         "naive pracmln; MLN weight learning through the adapter beside "
         "pracmln's own MLN.learn; training every sample intent with MLIRL beside "
         "irl-maxent; "
-        "throughput of several workers under concurrent clients with peak RSS. "
+        "throughput of several workers under concurrent clients with peak RSS; "
+        "streams fed chunk by chunk in-process and over HTTP, and many at once at the "
+        "camera's rate on several workers. "
         "Prints a table with the targets and writes the figures as JSON.",
     )
     be.add_argument("--json", type=Path, metavar="OUT.json", help="write the figures here")
@@ -363,6 +368,11 @@ def build_parser() -> argparse.ArgumentParser:
     be.add_argument("--seconds", type=float, default=20.0, help="throughput duration (20)")
     be.add_argument("--clients", type=int, default=32, help="concurrent clients (32)")
     be.add_argument("--workers", type=int, default=2, help="uvicorn workers (2)")
+    be.add_argument(
+        "--streams", type=int, default=100, help="concurrent streams (streaming part; 100)"
+    )
+    be.add_argument("--fps", type=float, default=30.0, help="frames/s of each stream (30)")
+    be.add_argument("--chunk", type=int, default=30, help="frames per stream chunk (30)")
     be.set_defaults(func=cmd_bench)
 
     from service.api.cli_commands import register

@@ -129,11 +129,15 @@ def consistency_ratio(matrix: np.ndarray) -> float:
     below ``n`` for a consistent matrix, so the result is clipped at 0.
     """
     m = _check_pairwise(matrix)
-    n = m.shape[0]
+    return 0.0 if m.shape[0] <= 2 else ratio_of(priorities(m)[1], m.shape[0])
+
+
+def ratio_of(lambda_max: float, n: int) -> float:
+    """:func:`consistency_ratio` from the Perron root of an ``n x n`` matrix (the
+    eigenproblem, solved once for the priorities, is the cost of both)."""
     if n <= 2:
         return 0.0
-    _, lam = priorities(m)
-    ci = (lam - n) / (n - 1)
+    ci = (lambda_max - n) / (n - 1)
     return max(0.0, float(ci / random_index(n)))
 
 
@@ -235,8 +239,8 @@ def rank(
         raise ValueError(f"local priorities have shape {local.shape}, expected {aw.shape}")
     crs = {name: float(ratios[name]) for name in criteria}
     criteria_matrix = saaty_pairwise(ow, scale)
-    w, _ = priorities(criteria_matrix)
-    crs[CRITERIA_KEY] = consistency_ratio(criteria_matrix)
+    w, lambda_max = priorities(criteria_matrix)
+    crs[CRITERIA_KEY] = ratio_of(lambda_max, len(ow))
 
     return AHPResult(
         alternatives=alternatives,

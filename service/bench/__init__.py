@@ -5,7 +5,8 @@ Parts (each can be run alone with ``--only``): ``recognize`` (``/recognize`` in-
 over HTTP, warm and cold), ``mln`` (MLN queries through the adapter, cold and cached, beside
 naive pracmln), ``mln-learning`` (MLN weight learning through the adapter beside pracmln's
 own), ``training`` (MLIRL beside irl-maxent), ``throughput`` (several workers,
-concurrent clients, peak RSS).
+concurrent clients, peak RSS), ``streaming`` (a stream fed chunk by chunk in-process and over
+HTTP; many streams at once at the camera's rate on several workers, peak RSS).
 """
 
 from __future__ import annotations
@@ -26,7 +27,7 @@ from .timing import Timing, ratio
 if TYPE_CHECKING:
     from service.api.settings import Settings
 
-PARTS = ("recognize", "mln", "mln-learning", "training", "throughput")
+PARTS = ("recognize", "mln", "mln-learning", "training", "throughput", "streaming")
 WARM = "warm"
 FIRST_SIGHT = "cold: fresh process, each demonstration once"
 CACHE_OFF = "cold: MLN cache off"
@@ -43,6 +44,9 @@ class Options:
     seconds: float = 20.0
     clients: int = 32
     workers: int = 2
+    streams: int = 100
+    fps: float = 30.0
+    chunk: int = 30
     parts: Sequence[str] = PARTS
 
 
@@ -86,7 +90,7 @@ def run(
     targets: list[Target] = []
     with tempfile.TemporaryDirectory(prefix="affirl-bench-") as tmp:
         work = Path(tmp)
-        if "recognize" in options.parts or "throughput" in options.parts:
+        if {"recognize", "throughput", "streaming"} & set(options.parts):
             _prepare_store(work, say)
         if "recognize" in options.parts:
             report["recognize"], found = _recognize(demos, work, options, say)
@@ -102,6 +106,9 @@ def run(
             targets += found
         if "throughput" in options.parts:
             report["throughput"], found = _throughput(demos, work, options, say)
+            targets += found
+        if "streaming" in options.parts:
+            report["streaming"], found = _streaming(demos, work, options, say)
             targets += found
     say("\ntargets")
     for target in targets:
@@ -303,3 +310,64 @@ def _throughput(demos, work: Path, options: Options, say) -> tuple[dict, list[Ta
     out = asdict(result)
     out["latency"] = result.latency.as_dict()
     return out, targets
+
+
+def _streaming(demos, work: Path, options: Options, say) -> tuple[dict, list[Target]]:
+    from service.api.backend import Backend
+
+    from . import recognition as rec
+    from . import streaming
+
+    followed = [d for d in demos if d.relations]
+    say(f"streams in chunks of {options.chunk} frames, in-process ...")
+    backend = Backend(_settings(work / "store"))
+    backend.start(background=False)
+    try:
+        timings = [streaming.in_process(backend, followed, options.chunk)]
+    finally:
+        backend.close()
+    say("streams over HTTP (affirl serve on loopback, one keep-alive connection) ...")
+    server = rec.start_server(work / "store", work / "streams.log")
+    try:
+        timings.append(streaming.over_http(server, followed, options.chunk))
+    finally:
+        server.stop()
+    say(
+        f"{options.streams} concurrent streams at {options.fps:g} frames/s on "
+        f"{options.workers} workers, {options.seconds:g} s ..."
+    )
+    env = {"AFFIRL_MAX_STREAMS": str(2 * options.streams)}
+    server = rec.start_server(
+        work / "store", work / "streams-load.log", workers=options.workers, env=env
+    )
+    try:
+        rec.warm_up(server, rec.bodies(followed, "qualitative"), options.workers)
+        load = streaming.concurrent(
+            server, followed, options.streams, options.fps, options.chunk, options.seconds
+        )
+    finally:
+        server.stop()
+    for t in timings:
+        say("  " + t.row())
+    for row in load.rows():
+        say("  " + row)
+    local, http = timings
+    period_ms = 1e3 * options.chunk / options.fps
+    targets = [
+        Target(f"stream chunk ({options.chunk} frames) in-process p50", _ms(local), 5, "ms"),
+        Target(f"stream chunk ({options.chunk} frames) HTTP p50", _ms(http), 15, "ms"),
+        Target(f"stream chunk ({options.chunk} frames) HTTP p99", _ms(http, "p99_s"), 50, "ms"),
+        Target(
+            f"{options.streams} streams at {options.fps:g} fps: worst lag",
+            1e3 * load.worst_lag_s,
+            period_ms,
+            "ms",
+        ),
+        Target(f"{options.streams} streams: errors", load.errors, 0, ""),
+    ]
+    targets += [
+        Target(f"peak RSS under streams, {name}", mb, 600, "MB")
+        for name, mb in load.peak_rss_mb.items()
+    ]
+    concurrent = asdict(load) | {"latency": load.latency.as_dict()}
+    return {"timings": [t.as_dict() for t in timings], "concurrent": concurrent}, targets

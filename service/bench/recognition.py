@@ -146,7 +146,7 @@ def throughput(
             t.join()
         return time.perf_counter() - began
 
-    _warm_up(server, payloads, workers)
+    warm_up(server, payloads, workers)
     elapsed = run(clients, seconds, record=True)
     rss = {f"worker {k + 1}": v / 1e6 for k, v in enumerate(server.peak_rss_bytes().values())}
     errors = sum(n for code, n in statuses.items() if code != "200")
@@ -163,7 +163,7 @@ def throughput(
     )
 
 
-def _warm_up(
+def warm_up(
     server: LocalServer,
     payloads: Sequence[bytes],
     workers: int,
