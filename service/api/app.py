@@ -17,13 +17,22 @@ from typing import Any
 import swagger_ui_bundle
 from fastapi import FastAPI
 from fastapi.openapi.docs import get_redoc_html, get_swagger_ui_html
-from fastapi.responses import HTMLResponse
+from fastapi.responses import FileResponse, HTMLResponse, RedirectResponse
 from fastapi.staticfiles import StaticFiles
 
 from service.api import bodies, problems
 from service.api.admission import Admission
 from service.api.backend import Backend
-from service.api.routers import advice, formats, health, jobs, models, ontology, recognize
+from service.api.routers import (
+    advice,
+    formats,
+    health,
+    jobs,
+    models,
+    ontology,
+    recognize,
+    samples,
+)
 from service.api.routers.health import VERSION
 from service.api.settings import Settings
 
@@ -43,6 +52,7 @@ TAGS = [
     {"name": "recognition", "description": "Intents of demonstrations"},
     {"name": "advice", "description": "The Advisor's state, action, reward and intent advice"},
     {"name": "ontology", "description": "O-PrO object knowledge"},
+    {"name": "samples", "description": "The bundled sample's demonstrations, to try"},
     {"name": "formats", "description": "The demonstration/v1 format as JSON Schema"},
     {"name": "models", "description": "Intent models and their training jobs"},
     {"name": "health", "description": "Liveness and readiness"},
@@ -85,10 +95,11 @@ def create_app(settings: Settings | None = None, *, backend: Backend | None = No
         max_bytes=settings.concurrent_bytes,
         max_body=settings.max_body,
     )
-    for module in (recognize, advice, ontology, models, jobs, health, formats):
+    for module in (recognize, advice, ontology, models, jobs, health, formats, samples):
         app.include_router(module.router)
     _problem_media_types(app)
     _offline_docs(app)
+    _recognition_page(app)
     return app
 
 
@@ -127,6 +138,29 @@ def _offline_docs(app: FastAPI) -> None:
             redoc_favicon_url="/static/swagger-ui/favicon-32x32.png",
             with_google_fonts=False,
         )
+
+
+# The page may reach its own origin only, whatever a sample or a dropped file contains; inline
+# SVG is drawn by the script, so no inline script or style is needed either.
+PAGE_POLICY = (
+    "default-src 'none'; script-src 'self'; style-src 'self'; img-src 'self' data:; "
+    "connect-src 'self'; base-uri 'none'; form-action 'none'; frame-ancestors 'none'"
+)
+
+
+def _recognition_page(app: FastAPI) -> None:
+    """``/ui``: a page that recognises a sample or a dropped demonstration through the public
+    API and draws the answer (plain files under static/ui: no build step, no other host)."""
+    page = STATIC / "ui"
+    app.mount("/static/ui", StaticFiles(directory=page), name="ui")
+
+    @app.get("/ui", include_in_schema=False)
+    def recognition_page() -> FileResponse:
+        return FileResponse(page / "index.html", headers={"Content-Security-Policy": PAGE_POLICY})
+
+    @app.get("/", include_in_schema=False)
+    def home() -> RedirectResponse:
+        return RedirectResponse("/ui")
 
 
 def _problem_media_types(app: FastAPI) -> None:

@@ -23,6 +23,7 @@ from service.api.services.context import (
 )
 from service.api.services.models import ModelService
 from service.api.services.recognition import RecognitionService
+from service.api.services.samples import SampleService
 from service.api.services.training import TrainingService
 from service.api.settings import Settings
 from service.api.store import ModelStore
@@ -49,9 +50,10 @@ def advisor_for(settings: Settings) -> AdvisorClient:
 
 class Backend:
     """Everything behind the routes: the services (``recognition``, ``advice``, ``models``,
-    ``training``) over one :class:`ServiceContext`. ``start`` opens the store and, in the
-    background, loads the Advisor and makes sure the default model exists; nothing happens
-    at construction, so building the app (e.g. for ``affirl openapi``) is free."""
+    ``training``, ``samples``) over one :class:`ServiceContext`. ``start`` opens the store
+    and, in the background, loads the Advisor and makes sure the default model exists;
+    nothing happens at construction, so building the app (e.g. for ``affirl openapi``) is
+    free."""
 
     def __init__(self, settings: Settings, advisor: AdvisorClient | None = None) -> None:
         self.settings = settings
@@ -61,6 +63,7 @@ class Backend:
         self.training = TrainingService(self.context)
         self.recognition = RecognitionService(self.context, self.models)
         self.advice = AdviceService(self.context, self.models)
+        self.samples = SampleService()
         self._ready_thread: threading.Thread | None = None
 
     @property

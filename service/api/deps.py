@@ -18,6 +18,7 @@ from service.api.problems import Forbidden, Unauthorized
 from service.api.services.advice import AdviceService
 from service.api.services.models import ModelService
 from service.api.services.recognition import RecognitionService
+from service.api.services.samples import SampleService
 from service.api.services.training import TrainingService
 from service.api.settings import Settings
 
@@ -58,12 +59,17 @@ async def get_training(request: Request) -> TrainingService:
     return request.app.state.backend.training
 
 
+async def get_samples(request: Request) -> SampleService:
+    return request.app.state.backend.samples
+
+
 SettingsDep = Annotated[Settings, Depends(get_settings)]
 BackendDep = Annotated[Backend, Depends(get_backend)]
 RecognitionDep = Annotated[RecognitionService, Depends(get_recognition)]
 AdviceDep = Annotated[AdviceService, Depends(get_advice)]
 ModelsDep = Annotated[ModelService, Depends(get_models)]
 TrainingDep = Annotated[TrainingService, Depends(get_training)]
+SamplesDep = Annotated[SampleService, Depends(get_samples)]
 
 
 def _matches(given: str | None, *secrets: str | None) -> bool:

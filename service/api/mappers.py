@@ -139,6 +139,24 @@ def recognize_response(
     )
 
 
+# -- /samples --------------------------------------------------------------------------------
+def sample_summary(demo: Demonstration, size: int) -> s.SampleSummary:
+    span = demo.frame_span()
+    if span is None:  # labelled segments only: they are in time order
+        segments = demo.segments or []
+        span = (segments[0].start, segments[-1].end)
+    return s.SampleSummary(
+        id=demo.id,
+        intent=demo.intent,
+        subject=demo.subject,
+        levels=[level_of(lv) for lv in demo.levels],
+        objects=list(demo.objects),
+        first_frame=span[0],
+        last_frame=span[1],
+        bytes=size,
+    )
+
+
 # -- /advice ---------------------------------------------------------------------------------
 def boundaries_out(boundaries: QDCBoundaries) -> s.Boundaries:
     return s.Boundaries(

@@ -12,7 +12,13 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from service.demonstration import Demonstration, Identifier, MetricFrame, RelationFrame
+from service.demonstration import (
+    Demonstration,
+    DemoObject,
+    Identifier,
+    MetricFrame,
+    RelationFrame,
+)
 from service.domain import MODEL_ID_PATTERN, Level, Method
 
 QDCLabel = Literal["touch", "near", "medium", "far"]
@@ -453,6 +459,27 @@ class JobOut(Response):
     finished: str | None = None
     error: dict[str, Any] | None = Field(None, description="a problem document when failed")
     result: dict[str, Any] | None = None
+
+
+# --------------------------------------------------------------------------------------------
+# /samples
+
+
+class SampleSummary(Response):
+    """One demonstration of the bundled CAD-120 sample (``GET /samples/{id}`` gives it)."""
+
+    id: str = Field(description="the demonstration's id")
+    intent: str | None = Field(description="its intent label (echoed by /recognize, never read)")
+    subject: str | None
+    levels: list[Level] = Field(description="the levels it carries, most concrete first")
+    objects: list[DemoObject]
+    first_frame: int
+    last_frame: int
+    bytes: int = Field(description="size of the demonstration/v1 document")
+
+
+class SampleList(Response):
+    samples: list[SampleSummary]
 
 
 # --------------------------------------------------------------------------------------------

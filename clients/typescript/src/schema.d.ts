@@ -297,6 +297,47 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/samples": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * The bundled sample's demonstrations
+         * @description Each demonstration of the bundled CAD-120 sample: its intent label, subject, levels,
+         *     objects and frames.
+         */
+        get: operations["list_samples_samples_get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/samples/{sample_id}": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * One demonstration of the bundled sample
+         * @description The file as bundled, ready to send to ``/recognize``.
+         */
+        get: operations["sample_samples__sample_id__get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
 }
 export type webhooks = Record<string, never>;
 export interface components {
@@ -1031,6 +1072,45 @@ export interface components {
              * @description steps of the first trajectory the advice comes from
              */
             steps: number;
+        };
+        /** SampleList */
+        SampleList: {
+            /** Samples */
+            samples: components["schemas"]["SampleSummary"][];
+        };
+        /**
+         * SampleSummary
+         * @description One demonstration of the bundled CAD-120 sample (``GET /samples/{id}`` gives it).
+         */
+        SampleSummary: {
+            /**
+             * Id
+             * @description the demonstration's id
+             */
+            id: string;
+            /**
+             * Intent
+             * @description its intent label (echoed by /recognize, never read)
+             */
+            intent: string | null;
+            /** Subject */
+            subject: string | null;
+            /**
+             * Levels
+             * @description the levels it carries, most concrete first
+             */
+            levels: ("symbolic" | "qualitative" | "metric")[];
+            /** Objects */
+            objects: components["schemas"]["DemoObject"][];
+            /** First Frame */
+            first_frame: number;
+            /** Last Frame */
+            last_frame: number;
+            /**
+             * Bytes
+             * @description size of the demonstration/v1 document
+             */
+            bytes: number;
         };
         /** Segment */
         Segment: {
@@ -2408,6 +2488,85 @@ export interface operations {
                     "application/json": {
                         [key: string]: unknown;
                     };
+                };
+            };
+        };
+    };
+    list_samples_samples_get: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["SampleList"];
+                };
+            };
+            /** @description API key missing or wrong */
+            401: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+        };
+    };
+    sample_samples__sample_id__get: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                /** @description the demonstration's id */
+                sample_id: string;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description the demonstration/v1 document, as bundled */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["Demonstration"];
+                };
+            };
+            /** @description API key missing or wrong */
+            401: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description unknown model, job or object type (the known ones are listed) */
+            404: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description invalid request (field paths in errors) */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
         };

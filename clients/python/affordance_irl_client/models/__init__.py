@@ -82,6 +82,9 @@ from .reward_advice_request_level_type_0 import RewardAdviceRequestLevelType0
 from .reward_advice_response import RewardAdviceResponse
 from .reward_advice_response_weights import RewardAdviceResponseWeights
 from .reward_png_models_model_id_reward_png_get_level_type_0 import RewardPngModelsModelIdRewardPngGetLevelType0
+from .sample_list import SampleList
+from .sample_summary import SampleSummary
+from .sample_summary_levels_item import SampleSummaryLevelsItem
 from .segment import Segment
 from .segment_affordances import SegmentAffordances
 from .segment_summary_in import SegmentSummaryIn
@@ -189,6 +192,9 @@ __all__ = (
     "RewardAdviceResponse",
     "RewardAdviceResponseWeights",
     "RewardPngModelsModelIdRewardPngGetLevelType0",
+    "SampleList",
+    "SampleSummary",
+    "SampleSummaryLevelsItem",
     "Segment",
     "SegmentAffordances",
     "SegmentSummaryIn",
