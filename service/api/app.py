@@ -141,9 +141,10 @@ def _offline_docs(app: FastAPI) -> None:
 
 
 # The page may reach its own origin only, whatever a sample or a dropped file contains; inline
-# SVG is drawn by the script, so no inline script or style is needed either.
+# SVG is drawn by the script, so no inline script or style is needed either. Images: the
+# empty favicon (data:) and the reward plots, fetched with the API key and shown as blob:.
 PAGE_POLICY = (
-    "default-src 'none'; script-src 'self'; style-src 'self'; img-src 'self' data:; "
+    "default-src 'none'; script-src 'self'; style-src 'self'; img-src 'self' data: blob:; "
     "connect-src 'self'; base-uri 'none'; form-action 'none'; frame-ancestors 'none'"
 )
 

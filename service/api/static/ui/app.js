@@ -296,7 +296,7 @@ async function renderWeights(r) {
   for (const w of Object.values(own)) counts.set(w, (counts.get(w) ?? 0) + 1);
   const unseen = [...counts].reduce((a, b) => (b[1] > a[1] ? b : a))[0];
   const features = Object.keys(own).filter((f) => own[f] !== unseen || drivers.has(f))
-    .sort((a, b) => own[b] - own[a]).slice(0, 40);
+    .sort((a, b) => own[b] - own[a]).slice(0, 24);
   const top = Math.max(...features.flatMap((f) => [Math.abs(own[f]), Math.abs(winner[f] ?? 0)]), 1e-12);
   const bar = (value, cls) => {
     const b = el("div", { class: `bar ${cls} ${value < 0 ? "negative" : "positive"}` });
@@ -318,6 +318,7 @@ async function renderWeights(r) {
 
 async function loadSamples() {
   const { samples } = await api("/samples");
+  const chosen = $("sample").value;
   const byIntent = Map.groupBy(samples, (s) => s.intent ?? "unlabelled");
   const select = $("sample");
   select.replaceChildren(el("option", { value: "" }, "(none: use the file)"));
@@ -325,16 +326,20 @@ async function loadSamples() {
     select.append(el("optgroup", { label: intent }, ...group.map((s) => el("option", { value: s.id },
       `${s.id} · ${s.subject ?? ""} · ${s.levels.join("+")} · ${s.objects.map((o) => o.type).join(", ")}`))));
   }
+  // a reload (a key typed) keeps the choice
   const first = samples.find((s) => s.levels.includes("qualitative")) ?? samples[0];
-  if (first) select.value = first.id;
+  const keep = samples.some((s) => s.id === chosen);
+  select.value = keep ? chosen : (first?.id ?? "");
 }
 
 async function loadModels() {
   const { models, default: fallback } = await api("/models");
   const select = $("model");
+  const chosen = select.value;
   const available = models.filter((m) => m.available);
   select.replaceChildren(...available.map((m) => el("option", { value: m.id }, m.id)));
-  if (available.some((m) => m.id === fallback)) select.value = fallback;
+  const keep = available.find((m) => m.id === chosen) ?? available.find((m) => m.id === fallback);
+  if (keep) select.value = keep.id;
   const list = models.map((m) => {
     const item = el("li", {}, el("strong", {}, m.id), m.available
       ? ` · ${m.levels.join(", ")} · ${m.intents.length} intents · ${m.description}`
@@ -414,13 +419,24 @@ function wireDrop() {
   });
 }
 
-const load = () => Promise.all([loadSamples(), loadModels()]).catch(showProblem);
+// Both reads end before a problem is shown, so the message is the last word on the page.
+async function load() {
+  $("problem").hidden = true;
+  const results = await Promise.allSettled([loadSamples(), loadModels()]);
+  const failed = results.find((r) => r.status === "rejected");
+  if (failed) showProblem(failed.reason);
+}
+
+// The key is kept for this tab only (sessionStorage), so a reload does not ask for it again.
+const KEY_ITEM = "affirl-api-key";
 
 async function start() {
   wireDrop();
   $("form").addEventListener("submit", recognise);
+  $("key").value = sessionStorage.getItem(KEY_ITEM) ?? "";
   // a key typed after a 401 reloads what the page could not read without it
   $("key").addEventListener("change", () => {
+    sessionStorage.setItem(KEY_ITEM, $("key").value.trim());
     state.models.clear();
     load();
   });

@@ -1,0 +1,176 @@
+"""The recognition page in a real browser: headless Chromium, driven by Playwright, against a
+real ``affirl serve`` on loopback with keyed reads.
+
+The page is loaded, a bundled sample is chosen and recognised; the ranking, the timeline and
+the weights must be drawn, the intent shown must be the API's own answer for the same body,
+the console must stay free of errors and no request may leave the server's origin. A
+screenshot is saved under the test's temporary folder, and also to ``AFFIRL_UI_SCREENSHOT``
+when that is set (the README's docs/ui.png is made so). Skipped only where no Chromium is
+installed (``make install`` installs Debian's ``chromium`` as root).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+from pathlib import Path
+
+import httpx
+import pytest
+from live import Server
+
+from service.data import SAMPLE_DEMOS
+
+KEY = "browser-write-key"
+READ_KEY = "browser-read-key"
+# relations and labelled segments: recognised at the symbolic level (the fast default model)
+# with the hands' relations drawn beneath
+SAMPLE = "0510180342"
+# As the machine's notes advise for a closed network: without the background-networking
+# flags Chromium keeps trying hosts it cannot reach.
+CHROMIUM_FLAGS = [
+    "--no-sandbox",  # as root, Chromium refuses to start with its sandbox
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
+
+
+def chromium() -> str | None:
+    found = os.environ.get("AFFIRL_CHROMIUM")
+    if found:
+        return found
+    return next(filter(None, map(shutil.which, ("chromium", "chromium-browser"))), None)
+
+
+@pytest.fixture(scope="module")
+def browser_path() -> str:
+    path = chromium()
+    if path is None:
+        pytest.skip(
+            "no Chromium installed (chromium or chromium-browser on PATH, or AFFIRL_CHROMIUM): "
+            "`apt-get install chromium`; `make install` does it when run as root"
+        )
+    return path
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory):
+    logs = tmp_path_factory.mktemp("logs")
+    with Server(
+        tmp_path_factory.mktemp("store"),
+        logs / "server.log",
+        key=KEY,
+        env={"AFFIRL_READ_KEY": READ_KEY},
+    ) as live:
+        live.wait_ready()
+        yield live
+
+
+def test_the_page_draws_the_recognition_the_api_gives(
+    browser_path: str,  # first: without a browser, no server is started to be skipped
+    server: Server,
+    tmp_path: Path,
+) -> None:
+    from playwright.sync_api import sync_playwright
+
+    body = {"demonstration": json.loads((SAMPLE_DEMOS / f"{SAMPLE}.json").read_text())}
+    answer = httpx.post(
+        f"{server.url}/recognize", json=body, headers={"X-API-Key": READ_KEY}, timeout=120
+    ).json()
+
+    errors: list[str] = []
+    elsewhere: list[str] = []
+    with sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=browser_path, args=CHROMIUM_FLAGS)
+        try:
+            page = browser.new_page(viewport={"width": 1200, "height": 900})
+            page.set_default_timeout(120_000)  # the machine may be busy with other tests
+            page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+            page.on("pageerror", lambda e: errors.append(str(e)))
+            page.on(
+                "request",
+                lambda r: (
+                    None
+                    if r.url.startswith((server.url + "/", "data:", "blob:"))
+                    else elsewhere.append(r.url)
+                ),
+            )
+            page.goto(f"{server.url}/")  # redirected to /ui
+
+            # reads are keyed: without the key the page says so, readably
+            problem = page.locator("#problem")
+            problem.wait_for(state="visible")
+            assert "X-API-Key" in problem.inner_text()
+            errors.clear()  # the 401s the browser logged are the point of this step
+            page.fill("#key", READ_KEY)
+            page.press("#key", "Tab")  # leaving the field changes it: the page reads again
+            page.wait_for_selector(f"#sample option[value='{SAMPLE}']", state="attached")
+
+            page.select_option("#sample", SAMPLE)
+            page.click("#run")
+            page.wait_for_function(
+                "() => document.querySelector('#ranking .rank-row')"
+                " || !document.querySelector('#problem').hidden"
+            )
+            assert problem.is_hidden(), problem.inner_text()
+            page.wait_for_selector("#weights .weight-row")  # drawn once the model is read
+
+            shown = page.get_attribute("#verdict .verdict", "data-intent")
+            assert shown == answer["intent"]
+            ranking = page.eval_on_selector_all(
+                "#ranking .rank-row", "rows => rows.map(r => r.dataset.intent)"
+            )
+            assert ranking == [r["intent"] for r in answer["ranking"]]
+            decided = "decided" if answer["decided"] else "undecided"
+            assert page.inner_text("#verdict .badge") == decided
+
+            steps = page.eval_on_selector_all(
+                "#timeline g.step", "bands => bands.map(b => b.dataset.action)"
+            )
+            assert steps == [s["action"] for s in answer["trajectory"]["steps"]]
+            pairs = page.eval_on_selector_all(
+                "#timeline g.relation-row", "rows => rows.map(r => r.dataset.pair)"
+            )
+            assert "right_hand|o1" in pairs and "left_hand|o2" in pairs
+            assert page.locator("#timeline rect.qdc-touch").count() > 0
+            assert page.locator("#drivers .driver-row").count() == len(answer["drivers"])
+
+            assert page.input_value("#sample") == SAMPLE  # the reads again kept the choice
+
+            shot = tmp_path / "ui.png"
+            page.screenshot(path=shot, full_page=True)
+            assert shot.stat().st_size > 10_000
+            target = os.environ.get("AFFIRL_UI_SCREENSHOT")
+            if target:
+                page.screenshot(path=target, full_page=True)
+
+            # the model's reward plot, fetched with the key
+            page.click("#model-list button.link")
+            page.wait_for_function(
+                "() => document.querySelector('#model-plot img')?.naturalWidth > 0"
+            )
+            assert errors == []
+
+            # a file that is no demonstration: the problem names the field, nothing is thrown
+            page.set_input_files(
+                "#file",
+                files=[
+                    {
+                        "name": "bad.json",
+                        "mimeType": "application/json",
+                        "buffer": b'{"schema": "demonstration/v1", "id": "x"}',
+                    }
+                ],
+            )
+            page.click("#run")
+            problem.wait_for(state="visible")
+            assert "demonstration.objects" in problem.inner_text()
+        finally:
+            browser.close()
+    assert elsewhere == []
+    assert not [e for e in errors if "Failed to load resource" not in e]  # only the 422
