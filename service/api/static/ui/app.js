@@ -289,9 +289,9 @@ async function renderWeights(r) {
   }
   const own = r.reward_weights;
   const drivers = new Set(r.drivers.map((d) => d.feature));
-  // The features the demonstration activates and the drivers: the others keep the weight
-  // given to the features never seen, the most common value, and would be hundreds of
-  // equal bars.
+  // The features whose weight is not the demonstration's most common one (that of the
+  // features it never activates, in practice) and the drivers: the others would be hundreds
+  // of equal bars.
   const counts = new Map();
   for (const w of Object.values(own)) counts.set(w, (counts.get(w) ?? 0) + 1);
   const unseen = [...counts].reduce((a, b) => (b[1] > a[1] ? b : a))[0];
@@ -311,7 +311,7 @@ async function renderWeights(r) {
     el("p", { class: "legend" }, el("span", {}, el("i", { class: "swatch own" }), "this demonstration"),
       el("span", {}, el("i", { class: "swatch winner" }), `${r.intent} (the model's)`)),
     ...rows,
-    el("p", { class: "note" }, `${left} more features, at the weight of those the demonstration never activates (${fmt(unseen, 2)}), are left out.`));
+    el("p", { class: "note" }, `${left} more features, all at the demonstration's most common weight (${fmt(unseen, 2)}), are left out.`));
 }
 
 // -- the page's inputs -----------------------------------------------------------------------
