@@ -176,6 +176,11 @@ function pairRows(relations) {
 
 function renderTimeline(trajectory, relations) {
   const steps = trajectory.steps;
+  if (!steps.length && !relations) {
+    const why = trajectory.untouched?.length ? `: no hand handles ${trajectory.untouched.join(", ")}` : "";
+    $("timeline").replaceChildren(el("p", { class: "note" }, `No state to draw${why}.`));
+    return;
+  }
   const objects = Object.keys(trajectory.objects);
   const pairs = relations ? pairRows(relations) : [];
   const frames = steps.flatMap((s) => [s.start, s.end]).concat(relations ? relations.map((f) => f.frame) : []);
