@@ -17,7 +17,7 @@ from typing import Any
 import swagger_ui_bundle
 from fastapi import FastAPI
 from fastapi.openapi.docs import get_redoc_html, get_swagger_ui_html
-from fastapi.responses import HTMLResponse
+from fastapi.responses import FileResponse, HTMLResponse, RedirectResponse
 from fastapi.staticfiles import StaticFiles
 
 from service.api import bodies, problems
@@ -32,6 +32,7 @@ from service.api.routers import (
     models,
     ontology,
     recognize,
+    samples,
     streams,
 )
 from service.api.routers.health import VERSION
@@ -54,6 +55,7 @@ TAGS = [
     {"name": "streams", "description": "Recognition that follows frames as they arrive"},
     {"name": "advice", "description": "The Advisor's state, action, reward and intent advice"},
     {"name": "ontology", "description": "O-PrO object knowledge"},
+    {"name": "samples", "description": "The bundled sample's demonstrations, to try"},
     {"name": "formats", "description": "The demonstration/v1 format as JSON Schema"},
     {"name": "models", "description": "Intent models and their training jobs"},
     {"name": "health", "description": "Liveness and readiness"},
@@ -96,11 +98,12 @@ def create_app(settings: Settings | None = None, *, backend: Backend | None = No
         max_bytes=settings.concurrent_bytes,
         max_body=settings.max_body,
     )
-    for module in (recognize, streams, advice, ontology, models, jobs, health, formats):
+    for module in (recognize, streams, advice, ontology, models, jobs, health, formats, samples):
         app.include_router(module.router)
     app.include_router(streams.sockets)
     _document(app)
     _offline_docs(app)
+    _recognition_page(app)
     return app
 
 
@@ -139,6 +142,30 @@ def _offline_docs(app: FastAPI) -> None:
             redoc_favicon_url="/static/swagger-ui/favicon-32x32.png",
             with_google_fonts=False,
         )
+
+
+# The page may reach its own origin only, whatever a sample or a dropped file contains; inline
+# SVG is drawn by the script, so no inline script or style is needed either. Images: the
+# empty favicon (data:) and the reward plots, fetched with the API key and shown as blob:.
+PAGE_POLICY = (
+    "default-src 'none'; script-src 'self'; style-src 'self'; img-src 'self' data: blob:; "
+    "connect-src 'self'; base-uri 'none'; form-action 'none'; frame-ancestors 'none'"
+)
+
+
+def _recognition_page(app: FastAPI) -> None:
+    """``/ui``: a page that recognises a sample or a dropped demonstration through the public
+    API and draws the answer (plain files under static/ui: no build step, no other host)."""
+    page = STATIC / "ui"
+    app.mount("/static/ui", StaticFiles(directory=page), name="ui")
+
+    @app.get("/ui", include_in_schema=False)
+    def recognition_page() -> FileResponse:
+        return FileResponse(page / "index.html", headers={"Content-Security-Policy": PAGE_POLICY})
+
+    @app.get("/", include_in_schema=False)
+    def home() -> RedirectResponse:
+        return RedirectResponse("/ui")
 
 
 def _document(app: FastAPI) -> None:
