@@ -3141,7 +3141,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job or object type (the known ones are listed) */
+            /** @description unknown model, job, object type or stream (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;

@@ -68,7 +68,7 @@ def _build_response(
 def sync_detailed(
     sample_id: str,
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
 ) -> Response[Demonstration | ProblemDetails]:
     """One demonstration of the bundled sample
 
@@ -99,7 +99,7 @@ def sync_detailed(
 def sync(
     sample_id: str,
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
 ) -> Demonstration | ProblemDetails | None:
     """One demonstration of the bundled sample
 
@@ -125,7 +125,7 @@ def sync(
 async def asyncio_detailed(
     sample_id: str,
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
 ) -> Response[Demonstration | ProblemDetails]:
     """One demonstration of the bundled sample
 
@@ -154,7 +154,7 @@ async def asyncio_detailed(
 async def asyncio(
     sample_id: str,
     *,
-    client: AuthenticatedClient,
+    client: AuthenticatedClient | Client,
 ) -> Demonstration | ProblemDetails | None:
     """One demonstration of the bundled sample
 
