@@ -355,6 +355,9 @@ def _streaming(demos, work: Path, options: Options, say) -> tuple[dict, list[Tar
     period_ms = 1e3 * options.chunk / options.fps
     targets = [
         Target(f"stream chunk ({options.chunk} frames) in-process p50", _ms(local), 5, "ms"),
+        Target(
+            f"stream chunk ({options.chunk} frames) in-process p99", _ms(local, "p99_s"), 50, "ms"
+        ),
         Target(f"stream chunk ({options.chunk} frames) HTTP p50", _ms(http), 15, "ms"),
         Target(f"stream chunk ({options.chunk} frames) HTTP p99", _ms(http, "p99_s"), 50, "ms"),
         Target(

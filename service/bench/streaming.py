@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import threading
 import time
+from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -82,13 +83,14 @@ class Concurrent:
     worst_lag_s: float  # how late the last chunk of the worst stream was sent
     latency: Timing
     peak_rss_mb: dict[str, float]
+    statuses: dict[str, int]  # chunk answers by status, and failed opens
 
     def rows(self) -> list[str]:
         rss = ", ".join(f"{k} {v:.0f} MB" for k, v in self.peak_rss_mb.items())
         return [
             f"{self.streams} streams at {self.fps:g} frames/s in chunks of {self.chunk}, "
             f"{self.seconds:.0f} s: {self.chunks} chunks, {self.errors} errors, worst lag "
-            f"{1e3 * self.worst_lag_s:.0f} ms",
+            f"{1e3 * self.worst_lag_s:.0f} ms; answers {self.statuses}",
             self.latency.row(),
             f"peak RSS: {rss}",
         ]
@@ -110,7 +112,7 @@ def concurrent(
     lock = threading.Lock()
     latencies: list[float] = []
     lags: list[float] = []
-    errors = [0]
+    statuses: Counter[str] = Counter()
     demo_chunks = [chunked(d, chunk) for d in demos]
     openings = [_opening(d) for d in demos]
 
@@ -122,7 +124,13 @@ def concurrent(
             while due < stop:
                 which = d % len(demos)
                 d += 1
-                stream = http.post("/streams", json=openings[which]).json()["id"]
+                opened = http.post("/streams", json=openings[which])
+                if opened.status_code != 201:
+                    with lock:
+                        statuses[f"open {opened.status_code}"] += 1
+                    due += period
+                    continue
+                stream = opened.json()["id"]
                 for frames in demo_chunks[which]:
                     if due >= stop:
                         break
@@ -131,16 +139,18 @@ def concurrent(
                     body = json.dumps({"relations": frames}).encode()
                     began = time.perf_counter()
                     try:
-                        status = http.post(
-                            f"/streams/{stream}/frames",
-                            content=body,
-                            headers={"content-type": "application/json"},
-                        ).status_code
-                    except httpx.HTTPError:
-                        status = 0
+                        status = str(
+                            http.post(
+                                f"/streams/{stream}/frames",
+                                content=body,
+                                headers={"content-type": "application/json"},
+                            ).status_code
+                        )
+                    except httpx.HTTPError as exc:
+                        status = type(exc).__name__
                     with lock:
                         latencies.append(time.perf_counter() - began)
-                        errors[0] += status != 200
+                        statuses[status] += 1
                     due += period
                 http.delete(f"/streams/{stream}")
         with lock:
@@ -161,8 +171,9 @@ def concurrent(
         chunk,
         seconds,
         len(latencies),
-        errors[0],
+        sum(n for status, n in statuses.items() if status != "200"),
         max(lags, default=0.0),
         Timing.of(f"stream chunk latency, {streams} concurrent streams", latencies),
         rss,
+        dict(statuses),
     )
