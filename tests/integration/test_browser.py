@@ -24,8 +24,8 @@ from service.data import SAMPLE_DEMOS
 
 KEY = "browser-write-key"
 READ_KEY = "browser-read-key"
-# relations and labelled segments: recognised at the symbolic level (the fast default model)
-# with the hands' relations drawn beneath
+# relations and labelled segments: recognised at the symbolic level with the hands' relations
+# drawn beneath, and streamed at the qualitative level
 SAMPLE = "0510180342"
 # As the machine's notes advise for a closed network: without the background-networking
 # flags Chromium keeps trying hosts it cannot reach.
@@ -66,6 +66,7 @@ def server(tmp_path_factory):
         logs / "server.log",
         key=KEY,
         env={"AFFIRL_READ_KEY": READ_KEY},
+        levels="symbolic,qualitative",  # a stream is recognised below the symbolic level
     ) as live:
         live.wait_ready()
         yield live
@@ -174,3 +175,50 @@ def test_the_page_draws_the_recognition_the_api_gives(
             browser.close()
     assert elsewhere == []
     assert not [e for e in errors if "Failed to load resource" not in e]  # only the 422
+
+
+def test_the_page_follows_a_stream(browser_path: str, server: Server) -> None:
+    """ "Play as a stream" sends the sample's relations 30 frames at a time and redraws after
+    each answer; the last drawing is /recognize's answer on the whole demonstration."""
+    from playwright.sync_api import sync_playwright
+
+    demo = json.loads((SAMPLE_DEMOS / f"{SAMPLE}.json").read_text())
+    answer = httpx.post(
+        f"{server.url}/recognize",
+        json={"demonstration": demo, "level": "qualitative"},
+        headers={"X-API-Key": READ_KEY},
+        timeout=120,
+    ).json()
+    errors: list[str] = []
+    with sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=browser_path, args=CHROMIUM_FLAGS)
+        try:
+            page = browser.new_page(viewport={"width": 1200, "height": 900})
+            page.set_default_timeout(120_000)
+            page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+            page.on("pageerror", lambda e: errors.append(str(e)))
+            page.goto(f"{server.url}/ui")
+            page.wait_for_selector("body[data-ready='true']", state="attached")
+            page.fill("#key", READ_KEY)
+            page.press("#key", "Tab")
+            page.wait_for_selector(f"#sample option[value='{SAMPLE}']", state="attached")
+            page.select_option("#sample", SAMPLE)
+            page.click("#stream")
+            page.wait_for_function(
+                "() => document.querySelector('#status').textContent.startsWith('stream: ')"
+            )
+            # drawn while it runs: a provisional ranking before the last frame
+            assert page.locator("#ranking .rank-row").count() > 0
+            page.wait_for_function(
+                "() => document.querySelector('#status').textContent.startsWith('stream ended')"
+                " || !document.querySelector('#problem').hidden"
+            )
+            assert page.locator("#problem").is_hidden(), page.inner_text("#problem")
+            assert page.get_attribute("#verdict .verdict", "data-intent") == answer["intent"]
+            steps = page.eval_on_selector_all(
+                "#timeline g.step", "bands => bands.map(b => b.dataset.action)"
+            )
+            assert steps == [s["action"] for s in answer["trajectory"]["steps"]]
+        finally:
+            browser.close()
+    assert [e for e in errors if "Failed to load resource" not in e] == []

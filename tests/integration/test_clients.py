@@ -21,6 +21,8 @@ import httpx
 import pytest
 from live import REPO, Server
 
+from service.data import SAMPLE_DEMOS
+
 CLIENTS = REPO / "clients"
 TS = CLIENTS / "typescript"
 DEMO = REPO / "service" / "data" / "cad120" / "demos" / "1204144410.json"
@@ -176,6 +178,10 @@ def test_python_readme(service: str, tmp_path: Path) -> None:
     )
     assert run.returncode == 0, f"the README's Python failed:\n{run.stdout}\n{run.stderr}"
     readme_printed(run.stdout)
+    # the stream's answers, the last after all of the demonstration's frames
+    followed = json.loads((SAMPLE_DEMOS / "0510182019.json").read_text(encoding="utf-8"))
+    answers = re.findall(r"^after (\d+) frames: \w+ \((?:not yet )?decided\)$", run.stdout, re.M)
+    assert answers and int(answers[-1]) == len(followed["relations"]), run.stdout
 
 
 @pytest.fixture(scope="module")

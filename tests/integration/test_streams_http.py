@@ -220,10 +220,15 @@ def test_two_workers_serve_one_stream(server, store: Path, tmp_path: Path) -> No
         stream = open_stream(multi.http, demo)
         relations = demo["relations"]
         for i in range(0, len(relations), 40):
-            with httpx.Client(base_url=multi.url, timeout=120) as fresh:
-                chunk = {"relations": relations[i : i + 40]}
-                r = fresh.post(f"/streams/{stream}/frames", json=chunk)
-                assert r.status_code == 200, r.text
+            chunk = {"relations": relations[i : i + 40]}
+            deadline = time.monotonic() + 120
+            while True:  # a worker still loading its Advisor says so, and when to retry
+                with httpx.Client(base_url=multi.url, timeout=120) as fresh:
+                    r = fresh.post(f"/streams/{stream}/frames", json=chunk)
+                if r.status_code != 503 or time.monotonic() > deadline:
+                    break
+                time.sleep(float(r.headers.get("retry-after", 1)))
+            assert r.status_code == 200, r.text
         assert comparable(r.json()["recognition"]) == comparable(whole(multi.http, demo))
     finally:
         multi.stop()

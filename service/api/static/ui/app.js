@@ -1,6 +1,6 @@
 // The recognition page: it reads the same public API as every client (GET /models,
-// GET /samples, POST /recognize...) and draws one /recognize answer with render(), so a
-// stream of answers can later be drawn by calling render() again for each one.
+// GET /samples, POST /recognize, /streams...) and draws one /recognize answer with render();
+// a stream's answers are drawn by calling render() again for each one.
 
 const SVG = "http://www.w3.org/2000/svg";
 const QDC = ["touch", "near", "medium", "far"];
@@ -23,13 +23,12 @@ class Problem extends Error {
   }
 }
 
-async function api(path, { body, as = "json" } = {}) {
+async function api(path, { body, as = "json", method } = {}) {
   const headers = {};
   const key = $("key").value.trim();
   if (key) headers["X-API-Key"] = key;
-  const init = { headers };
+  const init = { headers, method: method ?? (body === undefined ? "GET" : "POST") };
   if (body !== undefined) {
-    init.method = "POST";
     headers["Content-Type"] = "application/json";
     init.body = JSON.stringify(body);
   }
@@ -44,6 +43,7 @@ async function api(path, { body, as = "json" } = {}) {
     }
     throw new Problem(response.status, doc);
   }
+  if (response.status === 204) return null;
   return as === "blob" ? response.blob() : response.json();
 }
 
@@ -408,6 +408,52 @@ async function recognise(event) {
   }
 }
 
+// -- a stream: the demonstration sent as a camera would, the answer redrawn after each chunk --
+
+const CHUNK = 30; // frames: one second of CAD-120 video
+const FPS = 30;
+
+async function playStream() {
+  $("problem").hidden = true;
+  $("run").disabled = $("stream").disabled = true;
+  let stream = null;
+  try {
+    const demonstration = await chosenDemonstration();
+    const part = demonstration.relations?.length ? "relations" : "frames";
+    if (!demonstration[part]?.length) throw new Error("a stream needs per-frame relations or metric frames");
+    const opening = {
+      objects: demonstration.objects,
+      level: part === "relations" ? "qualitative" : "metric",
+      units: demonstration.units || "m",
+      id: demonstration.id,
+      model: $("model").value || "default",
+    };
+    if ($("method").value) opening.method = $("method").value;
+    stream = await api("/streams", { body: opening });
+    const all = await relationsOf(demonstration).catch(() => null);
+    const frames = demonstration[part];
+    const began = performance.now();
+    for (let i = 0; i < frames.length; i += CHUNK) {
+      // each chunk leaves when its last frame would have been recorded
+      const due = began + ((i + CHUNK) * 1000) / FPS;
+      await new Promise((done) => setTimeout(done, Math.max(0, due - performance.now())));
+      const answer = await api(`/streams/${stream.id}/frames`, { body: { [part]: frames.slice(i, i + CHUNK) } });
+      $("status").textContent = `stream: ${answer.frames_seen} of ${frames.length} frames`;
+      if (answer.recognition) {
+        state.relations = all && all.filter((r) => r.frame <= answer.last_frame);
+        render(answer.recognition);
+      }
+    }
+    $("status").textContent = `stream ended: ${frames.length} frames of ${demonstration.id}`;
+  } catch (error) {
+    $("status").textContent = "";
+    showProblem(error);
+  } finally {
+    if (stream) await api(`/streams/${stream.id}`, { method: "DELETE" }).catch(() => null);
+    $("run").disabled = $("stream").disabled = false;
+  }
+}
+
 function wireDrop() {
   const drop = $("drop");
   drop.addEventListener("dragover", (e) => { e.preventDefault(); drop.classList.add("over"); });
@@ -438,6 +484,7 @@ const KEY_ITEM = "affirl-api-key";
 async function start() {
   wireDrop();
   $("form").addEventListener("submit", recognise);
+  $("stream").addEventListener("click", playStream);
   $("key").value = sessionStorage.getItem(KEY_ITEM) ?? "";
   // a key typed after a 401 reloads what the page could not read without it
   $("key").addEventListener("change", () => {
