@@ -154,6 +154,10 @@ class SymbolicTrajectory:
     untouched: tuple[str, ...] = ()
     # each object's O-PrO class (the Advisor's background knowledge), when SCAE had an Advisor
     classes: dict[str, str] = field(default_factory=dict)
+    # False for what is seen of a demonstration still going on (an early recognition's prefix,
+    # a stream before its last chunk): its end is where observing stopped, not the
+    # demonstrator, so it is no choice of theirs
+    complete: bool = True
 
     @property
     def actions(self) -> list[str]:

@@ -57,11 +57,13 @@ def prefix_trajectories(
         if fraction >= 1:
             out.append(full)
         elif level == "symbolic":
-            out.append(replace(full, steps=full.steps[: head_count(full.steps, fraction)]))
+            steps = full.steps[: head_count(full.steps, fraction)]
+            out.append(replace(full, steps=steps, complete=False))
         else:
             assert scae is not None  # _trajectories keeps one per fold below the symbolic level
             try:
-                out.append(scae.trajectory(prefix(demo, fraction), level))
+                seen = scae.trajectory(prefix(demo, fraction), level)
+                out.append(replace(seen, complete=False))
             except LevelUnavailable:
                 out.append(None)
     return out

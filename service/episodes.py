@@ -380,7 +380,7 @@ def _steps(
             focus = key_object if key_object in objects else objects[0]
         previous = step.action
         before = step.summary
-    if out:
+    if out and trajectory.complete:
         # The end of a demonstration is a choice too: the demonstrator stops (does nothing
         # more) where another intent would go on, e.g. arranging vs unstacking.
         focus_after = bool(placed - {focus})

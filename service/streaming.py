@@ -5,8 +5,9 @@ frames are appended; metric frames are abstracted as they come, a frame's relati
 that frame only), the trajectory (a state whose summary and previous action did not change
 keeps its Action advice: only the open end is asked again) and the last ranking (a chunk that
 changes no step's action, affordances or summary changes no feature, so the ranking stands).
-After the last frame its ranking is that of :meth:`IntentModel.recognize` on the whole
-demonstration.
+Until a chunk says the demonstration has ended, its end is only where observing has got to,
+no choice of the demonstrator's (``SymbolicTrajectory.complete``); once ended, its ranking is
+that of :meth:`IntentModel.recognize` on the whole demonstration.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Hashable
 
-from service.demonstration import Demonstration
+from service.demonstration import Demonstration, RelationFrame
 from service.domain import Level, SymbolicStep, SymbolicTrajectory
 from service.recognizer import IntentRecognizer, Recognition
 from service.scae.engine import SCAE, LevelUnavailable
@@ -50,29 +51,42 @@ class StreamFollower:
         """The demonstration/v1 field this stream's chunks carry."""
         return "relations" if self.level == "qualitative" else "frames"
 
-    def extend(self, chunk: Demonstration) -> None:
+    @property
+    def ended(self) -> bool:
+        """Whether the demonstration has ended (a chunk said so): the stream is complete."""
+        return self._trajectory is not None and self._trajectory.complete
+
+    def extend(self, chunk: Demonstration | None, end: bool = False) -> None:
         """Append a chunk: ``header`` with the next frames in :attr:`part` (validated, and
-        following :attr:`last_frame`; the caller checks both)."""
-        if self.level == "qualitative":
-            relations = list(chunk.relations or [])
-        else:
-            assert self.scae.advisor is not None, "metric frames need the State advice"
-            boundaries = self.scae.advisor.state_advice(self.header.units).boundaries
-            relations = abstract_frames(chunk.frames or [], self.header.object_ids, boundaries)
+        following :attr:`last_frame`; the caller checks both). ``end``: the demonstration
+        ends with this chunk (which may have no frames): its end is then the demonstrator's
+        stopping, a choice the ranking weighs as /recognize does; until then it is only where
+        observing has got to."""
+        relations = self._relations(chunk) if chunk is not None else []
         if not relations:
+            if end and self._trajectory is not None:
+                self._trajectory = dataclasses.replace(self._trajectory, complete=True)
             return
         chunk_tracks = RelationTracks.from_relations(relations, self.header.object_ids)
         tracks = chunk_tracks if self._tracks is None else self._tracks.extended(chunk_tracks)
         # the Advisor may time out: nothing changes until the whole chunk is taken in
         trajectory = self.scae.trajectory_of_tracks(self.header, self.level, tracks, self._advised)
-        self._tracks, self._trajectory = tracks, trajectory
+        self._tracks = tracks
+        self._trajectory = dataclasses.replace(trajectory, complete=end)
         self.frames_seen += len(relations)
         self.last_frame = relations[-1].frame
 
+    def _relations(self, chunk: Demonstration) -> list[RelationFrame]:
+        if self.level == "qualitative":
+            return list(chunk.relations or [])
+        assert self.scae.advisor is not None, "metric frames need the State advice"
+        boundaries = self.scae.advisor.state_advice(self.header.units).boundaries
+        return abstract_frames(chunk.frames or [], self.header.object_ids, boundaries)
+
     @property
     def trajectory(self) -> SymbolicTrajectory | None:
-        """The trajectory of the frames so far (None before the first); its last state is
-        still open: later frames may extend it or cut it."""
+        """The trajectory of the frames so far (None before the first); until the stream has
+        ended its last state is still open: later frames may extend it or cut it."""
         return self._trajectory
 
     def rank(self, recognizer: IntentRecognizer, method: str) -> Recognition | None:
@@ -99,6 +113,7 @@ def _ranking_key(trajectory: SymbolicTrajectory) -> Hashable:
         )
 
     return (
+        trajectory.complete,
         tuple(sorted(trajectory.objects.items())),
         trajectory.untouched,
         tuple(sorted(trajectory.classes.items())),

@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import shutil
 import time
+from dataclasses import replace
 
 import pytest
 from fastapi.testclient import TestClient
@@ -58,10 +59,14 @@ def open_stream(client: TestClient, demo: dict, **options) -> dict:
     return r.json()
 
 
-def feed(client: TestClient, stream: dict, part: str, frames: list, chunk: int) -> list[dict]:
+def feed(
+    client: TestClient, stream: dict, part: str, frames: list, chunk: int, end: bool = True
+) -> list[dict]:
+    """``frames`` in chunks; the last one ends the demonstration when ``end``."""
     answers = []
     for i in range(0, len(frames), chunk):
-        r = client.post(f"/streams/{stream['id']}/frames", json={part: frames[i : i + chunk]})
+        body = {part: frames[i : i + chunk], "end": end and i + chunk >= len(frames)}
+        r = client.post(f"/streams/{stream['id']}/frames", json=body)
         assert r.status_code == 200, r.text
         answers.append(r.json())
     return answers
@@ -96,9 +101,11 @@ def test_a_stream_ends_with_the_answer_of_recognize(client, demo_id, chunk) -> N
     assert last["frames_seen"] == len(demo["relations"])
     assert last["last_frame"] == demo["relations"][-1]["frame"]
     assert comparable(last["recognition"]) == comparable(whole)
-    steps = last["recognition"]["trajectory"]["steps"]
+    assert last["ended"] and not any(
+        s["provisional"] for s in last["recognition"]["trajectory"]["steps"]
+    )
+    steps = answers[-2]["recognition"]["trajectory"]["steps"]  # before the end
     assert [s["provisional"] for s in steps] == [False] * (len(steps) - 1) + [True]
-    assert not any(s["provisional"] for s in whole["trajectory"]["steps"])
     # the rankings along the way are rankings of the frames so far
     seen = [a["recognition"]["trajectory"]["steps"][-1]["end"] for a in answers]
     assert seen == sorted(seen) and seen[-1] == demo["relations"][-1]["frame"]
@@ -129,7 +136,7 @@ def test_refused_chunks_leave_the_stream_as_it_was(client) -> None:
     relations = demo["relations"]
     stream = open_stream(client, demo)
     url = f"/streams/{stream['id']}/frames"
-    first = feed(client, stream, "relations", relations[:60], 60)[-1]
+    first = feed(client, stream, "relations", relations[:60], 60, end=False)[-1]
 
     def unchanged() -> None:
         now = client.get(f"/streams/{stream['id']}").json()
@@ -150,6 +157,7 @@ def test_refused_chunks_leave_the_stream_as_it_was(client) -> None:
     wrong_part = problem(client.post(url, json={"frames": []}), 422)
     assert "takes relations" in wrong_part["detail"]
     assert "no frames" in problem(client.post(url, json={"relations": []}), 422)["detail"]
+    problem(client.post(url, json={"relations": relations[60:] * 2, "end": True}), 413)
     too_many = problem(client.post(url, json={"relations": relations[60:] * 2}), 413)
     assert "AFFIRL_MAX_STREAM_FRAMES" in too_many["detail"]
     unchanged()
@@ -212,11 +220,12 @@ def test_the_websocket_answers_every_chunk(client) -> None:
     with client.websocket_connect(f"/streams/{stream['id']}/ws") as ws:
         answers = []
         for i in range(0, len(relations), 30):
-            ws.send_text(json.dumps({"relations": relations[i : i + 30]}))
+            end = i + 30 >= len(relations)
+            ws.send_text(json.dumps({"relations": relations[i : i + 30], "end": end}))
             answers.append(ws.receive_json())
         ws.send_text(json.dumps({"relations": relations[:30]}))
         refused = ws.receive_json()
-        assert refused["status"] == 409 and "does not follow" in refused["detail"]
+        assert refused["status"] == 409 and "has ended" in refused["detail"]
         ws.send_text("{not json")
         assert ws.receive_json()["status"] == 422
         ws.send_text(json.dumps({"relations": [{"frame": 1}]}))
@@ -250,7 +259,40 @@ def test_closed_states_keep_their_action_advice(ontology) -> None:
     chunks = range(0, len(relations), 30)
     for i in chunks:
         follower.extend(demo.model_copy(update={"relations": relations[i : i + 30]}))
-    assert follower.trajectory == SCAE(advisor).trajectory(demo, "qualitative")
+    assert follower.trajectory == replace(
+        SCAE(advisor).trajectory(demo, "qualitative"), complete=False
+    )
     assert len(asked) == len(set(asked))
     steps = len(follower.trajectory.steps)
     assert len(asked) < len(chunks) * steps / 2  # re-asking every state would ask this many
+
+
+def test_a_stream_ends_when_a_chunk_says_so(client) -> None:
+    """Before its end a stream's end is where observing has got to (no choice of the
+    demonstrator's); a chunk with end: true, frames or none, completes it, and then it
+    equals /recognize and takes no more frames."""
+    demo = DEMOS[TESTS[1]]
+    relations = demo["relations"]
+    whole = client.post(
+        "/recognize", json={"demonstration": demo, "model": MODEL, "level": "qualitative"}
+    ).json()
+    stream = open_stream(client, demo)
+    url = f"/streams/{stream['id']}/frames"
+    assert (
+        "no frames" in problem(client.post(url, json={"relations": [], "end": True}), 422)["detail"]
+    )
+    going = client.post(url, json={"relations": relations}).json()
+    assert not going["ended"] and going["recognition"]["trajectory"]["steps"][-1]["provisional"]
+    # the same states, but the end is not weighed as the demonstrator's stopping
+    assert going["recognition"]["trajectory"] == {
+        **whole["trajectory"],
+        "demonstration_id": going["recognition"]["trajectory"]["demonstration_id"],
+        "steps": going["recognition"]["trajectory"]["steps"],
+    }
+    assert going["recognition"]["details"] != whole["details"]
+    ended = client.post(url, json={"relations": [], "end": True}).json()
+    assert ended["ended"] and ended["frames_seen"] == len(relations)
+    assert comparable(ended["recognition"]) == comparable(whole)
+    after = problem(client.post(url, json={"relations": [dict(relations[-1], frame=10**6)]}), 409)
+    assert "has ended" in after["detail"]
+    assert client.get(f"/streams/{stream['id']}").json()["ended"]

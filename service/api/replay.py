@@ -104,7 +104,10 @@ def _replay(
             if args.fps:  # each chunk leaves when its last frame would have been recorded
                 time.sleep(max(0.0, began + (i + args.chunk) / args.fps - time.monotonic()))
             answer = _answer(
-                http.post(f"{url}/frames", json={part: frames[i : i + args.chunk]}),
+                http.post(
+                    f"{url}/frames",
+                    json={part: frames[i : i + args.chunk], "end": i + args.chunk >= len(frames)},
+                ),
                 f"sending frames {i}-{min(i + args.chunk, len(frames)) - 1}",
             )
             recognition = answer["recognition"]

@@ -331,6 +331,13 @@ class StreamChunk(Request):
 
     relations: list[RelationFrame] | None = None
     frames: list[MetricFrame] | None = None
+    end: bool = Field(
+        False,
+        description="the demonstration ends with this chunk (which may then carry no "
+        "frames): the ranking weighs its end as the demonstrator's stopping, as /recognize "
+        "does, and the stream takes no more frames. Until then its end is only where "
+        "observing has got to",
+    )
 
 
 class StreamOut(Response):
@@ -341,6 +348,7 @@ class StreamOut(Response):
     objects: list[DemoObject]
     units: Units
     frames_seen: int = Field(description="frames received so far")
+    ended: bool = Field(description="a chunk said the demonstration ended (end: true)")
     last_frame: int | None = Field(description="number of the last frame received")
     max_frames: int = Field(description="most frames the stream takes (AFFIRL_MAX_STREAM_FRAMES)")
     idle_timeout: float = Field(
@@ -348,7 +356,8 @@ class StreamOut(Response):
     )
     recognition: RecognizeResponse | None = Field(
         description="the ranking of the frames so far, as /recognize answers it (its last "
-        "state marked provisional); null before the first frame"
+        "state marked provisional until the stream has ended; once ended, /recognize's "
+        "answer on the whole demonstration); null before the first frame"
     )
 
 

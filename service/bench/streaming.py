@@ -23,10 +23,12 @@ from .timing import Timing
 MODEL = "default"
 
 
-def chunked(demo: Demonstration, chunk: int) -> list[list[dict[str, Any]]]:
-    """The demonstration's per-frame relations as chunks of ``chunk`` frames (JSON-ready)."""
+def chunked(demo: Demonstration, chunk: int) -> list[tuple[list[dict[str, Any]], bool]]:
+    """The demonstration's per-frame relations as chunks of ``chunk`` frames (JSON-ready),
+    each with whether the demonstration ends with it."""
     relations = [r.model_dump() for r in demo.relations or []]
-    return [relations[i : i + chunk] for i in range(0, len(relations), chunk)]
+    starts = range(0, len(relations), chunk)
+    return [(relations[i : i + chunk], i + chunk >= len(relations)) for i in starts]
 
 
 def _opening(demo: Demonstration) -> dict[str, Any]:
@@ -41,9 +43,10 @@ def in_process(backend: Backend, demos: Sequence[Demonstration], chunk: int) -> 
     for record in (False, True):
         for demo in demos:
             stream = streams.open(StreamOpenRequest.model_validate(_opening(demo)))
-            for frames in chunked(demo, chunk):
+            for frames, end in chunked(demo, chunk):
                 began = time.perf_counter()
-                streams.append(stream.id, StreamChunk.model_validate({"relations": frames}))
+                body = {"relations": frames, "end": end}
+                streams.append(stream.id, StreamChunk.model_validate(body))
                 if record:
                     samples.append(time.perf_counter() - began)
             streams.close(stream.id)
@@ -57,8 +60,8 @@ def over_http(server: LocalServer, demos: Sequence[Demonstration], chunk: int) -
         for record in (False, True):
             for demo in demos:
                 stream = http.post("/streams", json=_opening(demo)).json()["id"]
-                for frames in chunked(demo, chunk):
-                    body = json.dumps({"relations": frames}).encode()
+                for frames, end in chunked(demo, chunk):
+                    body = json.dumps({"relations": frames, "end": end}).encode()
                     began = time.perf_counter()
                     r = http.post(
                         f"/streams/{stream}/frames",
@@ -131,12 +134,12 @@ def concurrent(
                     due += period
                     continue
                 stream = opened.json()["id"]
-                for frames in demo_chunks[which]:
+                for frames, end in demo_chunks[which]:
                     if due >= stop:
                         break
                     time.sleep(max(0.0, due - time.monotonic()))
                     lag = max(0.0, time.monotonic() - due)
-                    body = json.dumps({"relations": frames}).encode()
+                    body = json.dumps({"relations": frames, "end": end}).encode()
                     began = time.perf_counter()
                     try:
                         status = str(

@@ -90,7 +90,8 @@ def test_a_real_stream_ends_with_the_answer_of_recognize(server, demo_id) -> Non
     stream = open_stream(server.http, demo)
     relations = demo["relations"]
     for i in range(0, len(relations), 30):
-        r = server.http.post(f"/streams/{stream}/frames", json={"relations": relations[i : i + 30]})
+        body = {"relations": relations[i : i + 30], "end": i + 30 >= len(relations)}
+        r = server.http.post(f"/streams/{stream}/frames", json=body)
         assert r.status_code == 200, r.text
     last = r.json()
     assert last["frames_seen"] == len(relations)
@@ -162,7 +163,9 @@ def test_the_websocket_pushes_a_ranking_per_chunk(server) -> None:
     answers = []
     with connect(f"ws://127.0.0.1:{server.port}/streams/{stream}/ws") as ws:
         for i in range(0, len(relations), 30):
-            ws.send(json.dumps({"relations": relations[i : i + 30]}))
+            ws.send(
+                json.dumps({"relations": relations[i : i + 30], "end": i + 30 >= len(relations)})
+            )
             answers.append(json.loads(ws.recv(timeout=60)))
         ws.send(json.dumps({"relations": relations[:1]}))
         assert json.loads(ws.recv(timeout=60))["status"] == 409
@@ -220,7 +223,7 @@ def test_two_workers_serve_one_stream(server, store: Path, tmp_path: Path) -> No
         stream = open_stream(multi.http, demo)
         relations = demo["relations"]
         for i in range(0, len(relations), 40):
-            chunk = {"relations": relations[i : i + 40]}
+            chunk = {"relations": relations[i : i + 40], "end": i + 40 >= len(relations)}
             deadline = time.monotonic() + 120
             while True:  # a worker still loading its Advisor says so, and when to retry
                 with httpx.Client(base_url=multi.url, timeout=120) as fresh:

@@ -1359,6 +1359,12 @@ export interface components {
             relations?: components["schemas"]["RelationFrame"][] | null;
             /** Frames */
             frames?: components["schemas"]["MetricFrame"][] | null;
+            /**
+             * End
+             * @description the demonstration ends with this chunk (which may then carry no frames): the ranking weighs its end as the demonstrator's stopping, as /recognize does, and the stream takes no more frames. Until then its end is only where observing has got to
+             * @default false
+             */
+            end?: boolean;
         };
         /**
          * StreamOpenRequest
@@ -1445,6 +1451,11 @@ export interface components {
              */
             frames_seen: number;
             /**
+             * Ended
+             * @description a chunk said the demonstration ended (end: true)
+             */
+            ended: boolean;
+            /**
              * Last Frame
              * @description number of the last frame received
              */
@@ -1459,7 +1470,7 @@ export interface components {
              * @description seconds without a chunk after which the stream expires (AFFIRL_STREAM_IDLE)
              */
             idle_timeout: number;
-            /** @description the ranking of the frames so far, as /recognize answers it (its last state marked provisional); null before the first frame */
+            /** @description the ranking of the frames so far, as /recognize answers it (its last state marked provisional until the stream has ended; once ended, /recognize's answer on the whole demonstration); null before the first frame */
             recognition: components["schemas"]["RecognizeResponse"] | null;
         };
         /** Timing */

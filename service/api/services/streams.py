@@ -46,8 +46,8 @@ class StreamService:
         began = time.perf_counter()
         with self.context.streams.stream(stream_id) as entry:
             follower = self._follower(entry)
-            frames = self._checked(entry, follower, chunk)
-            follower.extend(frames)
+            frames = self._checked(follower, chunk)
+            follower.extend(frames, chunk.end)
             entry.append(chunk.model_dump_json(exclude_none=True).encode())
             return self._out(entry, follower, began)
 
@@ -85,10 +85,14 @@ class StreamService:
             entry.state = StreamFollower(header, meta["level"], self.context.scae)
         follower: StreamFollower = entry.state
         for line in entry.unseen():
-            follower.extend(self._frames(follower, s.StreamChunk.model_validate_json(line)))
+            chunk = s.StreamChunk.model_validate_json(line)
+            follower.extend(self._frames(follower, chunk), chunk.end)
         return follower
 
-    def _frames(self, follower: StreamFollower, chunk: s.StreamChunk) -> Demonstration:
+    def _frames(self, follower: StreamFollower, chunk: s.StreamChunk) -> Demonstration | None:
+        """The chunk's frames as a demonstration (None for an end without frames)."""
+        if not getattr(chunk, follower.part):
+            return None
         header = follower.header
         return self._demonstration(
             {
@@ -99,12 +103,16 @@ class StreamService:
             }
         )
 
-    def _checked(
-        self, entry: StreamEntry, follower: StreamFollower, chunk: s.StreamChunk
-    ) -> Demonstration:
-        """The chunk's frames as a demonstration, or the problem that refuses the chunk (the
-        stream then stays as it was)."""
+    def _checked(self, follower: StreamFollower, chunk: s.StreamChunk) -> Demonstration | None:
+        """The chunk's frames as a demonstration (None for an end without frames), or the
+        problem that refuses the chunk (the stream then stays as it was)."""
         part = follower.part
+        if follower.ended:
+            raise Conflict(
+                "the stream has ended (a chunk said end: true) and takes no more frames; "
+                "open a new one with POST /streams",
+                last_frame=follower.last_frame,
+            )
         other = "frames" if part == "relations" else "relations"
         frames = getattr(chunk, part)
         if getattr(chunk, other) is not None:
@@ -113,10 +121,13 @@ class StreamService:
                 f"(the level is chosen when the stream is opened)",
                 errors=[_error(other, f"a {follower.level} stream takes {part}")],
             )
+        if not frames and chunk.end and follower.frames_seen:
+            return None
         if not frames:
             raise InvalidInput(
                 f"body.{part}: the chunk has no frames; send the next frames as "
-                f'{{"{part}": [...]}}',
+                f'{{"{part}": [...]}} (a chunk that only ends the stream, '
+                '{"end": true}, comes after its frames)',
                 errors=[_error(part, "the chunk has no frames")],
             )
         limit = self.context.settings.max_stream_frames
@@ -162,7 +173,7 @@ class StreamService:
                 follower.trajectory,
                 ranked,
                 timing,
-                open_end=True,
+                open_end=not follower.ended,
             )
         return s.StreamOut(
             id=entry.id,
@@ -172,6 +183,7 @@ class StreamService:
             objects=list(follower.header.objects),
             units=follower.header.units,
             frames_seen=follower.frames_seen,
+            ended=follower.ended,
             last_frame=follower.last_frame,
             max_frames=settings.max_stream_frames,
             idle_timeout=settings.stream_idle,

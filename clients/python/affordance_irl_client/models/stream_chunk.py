@@ -23,10 +23,14 @@ class StreamChunk:
         Attributes:
             relations (list[RelationFrame] | None | Unset):
             frames (list[MetricFrame] | None | Unset):
+            end (bool | Unset): the demonstration ends with this chunk (which may then carry no frames): the ranking weighs
+                its end as the demonstrator's stopping, as /recognize does, and the stream takes no more frames. Until then its
+                end is only where observing has got to Default: False.
     """
 
     relations: list[RelationFrame] | None | Unset = UNSET
     frames: list[MetricFrame] | None | Unset = UNSET
+    end: bool | Unset = False
 
     def to_dict(self) -> dict[str, Any]:
         relations: list[dict[str, Any]] | None | Unset
@@ -53,6 +57,8 @@ class StreamChunk:
         else:
             frames = self.frames
 
+        end = self.end
+
         field_dict: dict[str, Any] = {}
 
         field_dict.update({})
@@ -60,6 +66,8 @@ class StreamChunk:
             field_dict["relations"] = relations
         if frames is not UNSET:
             field_dict["frames"] = frames
+        if end is not UNSET:
+            field_dict["end"] = end
 
         return field_dict
 
@@ -114,9 +122,12 @@ class StreamChunk:
 
         frames = _parse_frames(d.pop("frames", UNSET))
 
+        end = d.pop("end", UNSET)
+
         stream_chunk = cls(
             relations=relations,
             frames=frames,
+            end=end,
         )
 
         return stream_chunk

@@ -29,11 +29,13 @@ class StreamOut:
         objects (list[DemoObject]):
         units (StreamOutUnits):
         frames_seen (int): frames received so far
+        ended (bool): a chunk said the demonstration ended (end: true)
         last_frame (int | None): number of the last frame received
         max_frames (int): most frames the stream takes (AFFIRL_MAX_STREAM_FRAMES)
         idle_timeout (float): seconds without a chunk after which the stream expires (AFFIRL_STREAM_IDLE)
         recognition (None | RecognizeResponse): the ranking of the frames so far, as /recognize answers it (its last
-            state marked provisional); null before the first frame
+            state marked provisional until the stream has ended; once ended, /recognize's answer on the whole
+            demonstration); null before the first frame
     """
 
     id: str
@@ -43,6 +45,7 @@ class StreamOut:
     objects: list[DemoObject]
     units: StreamOutUnits
     frames_seen: int
+    ended: bool
     last_frame: int | None
     max_frames: int
     idle_timeout: float
@@ -69,6 +72,8 @@ class StreamOut:
 
         frames_seen = self.frames_seen
 
+        ended = self.ended
+
         last_frame: int | None
         last_frame = self.last_frame
 
@@ -93,6 +98,7 @@ class StreamOut:
                 "objects": objects,
                 "units": units,
                 "frames_seen": frames_seen,
+                "ended": ended,
                 "last_frame": last_frame,
                 "max_frames": max_frames,
                 "idle_timeout": idle_timeout,
@@ -126,6 +132,8 @@ class StreamOut:
         units = StreamOutUnits(d.pop("units"))
 
         frames_seen = d.pop("frames_seen")
+
+        ended = d.pop("ended")
 
         def _parse_last_frame(data: object) -> int | None:
             if data is None:
@@ -161,6 +169,7 @@ class StreamOut:
             objects=objects,
             units=units,
             frames_seen=frames_seen,
+            ended=ended,
             last_frame=last_frame,
             max_frames=max_frames,
             idle_timeout=idle_timeout,

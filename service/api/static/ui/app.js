@@ -437,7 +437,8 @@ async function playStream() {
       // each chunk leaves when its last frame would have been recorded
       const due = began + ((i + CHUNK) * 1000) / FPS;
       await new Promise((done) => setTimeout(done, Math.max(0, due - performance.now())));
-      const answer = await api(`/streams/${stream.id}/frames`, { body: { [part]: frames.slice(i, i + CHUNK) } });
+      const chunk = { [part]: frames.slice(i, i + CHUNK), end: i + CHUNK >= frames.length };
+      const answer = await api(`/streams/${stream.id}/frames`, { body: chunk });
       $("status").textContent = `stream: ${answer.frames_seen} of ${frames.length} frames`;
       if (answer.recognition) {
         state.relations = all && all.filter((r) => r.frame <= answer.last_frame);
