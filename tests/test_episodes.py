@@ -1,3 +1,5 @@
+from dataclasses import replace
+
 import numpy as np
 
 from service.domain import ObjectSummary, SegmentSummary, SymbolicStep, SymbolicTrajectory
@@ -59,6 +61,16 @@ def test_episodes_end_with_the_demonstrator_stopping(sample):
     last_state, last_action = demo_pairs[-1]
     assert episodes.mdp.actions[last_action] == END_ACTION
     assert episodes.mdp.next_state[last_state, last_action] == -1
+
+
+def test_a_demonstration_still_going_on_has_no_stop(sample):
+    """A part (an early recognition's, a stream's before its end) ends where observing
+    stopped: the demonstrator chose no end."""
+    demo = next(d for d in sample if d.intent == "picking_objects")
+    seen = replace(SCAE().trajectory(demo), complete=False)
+    episodes = build_episodes([seen], FeatureSpace())
+    assert len(episodes.demos[0]) == len(demo.segments)
+    assert END_ACTION not in [episodes.mdp.actions[a] for _, a in episodes.demos[0]]
 
 
 def test_alternatives_activate_the_canonical_affordance(sample):
