@@ -70,7 +70,8 @@ def test_a_demonstration_still_going_on_has_no_stop(sample):
     seen = replace(SCAE().trajectory(demo), complete=False)
     episodes = build_episodes([seen], FeatureSpace())
     assert len(episodes.demos[0]) == len(demo.segments)
-    assert END_ACTION not in [episodes.mdp.actions[a] for _, a in episodes.demos[0]]
+    actions = [episodes.mdp.actions[a] for _, a in episodes.demos[0]]
+    assert actions == [segment.action for segment in demo.segments]  # and no stop after them
 
 
 def test_alternatives_activate_the_canonical_affordance(sample):
