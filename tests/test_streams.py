@@ -10,6 +10,7 @@ import time
 from dataclasses import replace
 
 import pytest
+from answers import comparable
 from fastapi.testclient import TestClient
 from test_api import KEY, problem, settings, wait_ready
 
@@ -70,21 +71,6 @@ def feed(
         assert r.status_code == 200, r.text
         answers.append(r.json())
     return answers
-
-
-def comparable(recognition: dict) -> dict:
-    """An answer without what differs between two runs or between a stream and a whole
-    demonstration (timings, the open end's mark)."""
-    out = {
-        k: v
-        for k, v in recognition.items()
-        if k not in ("timing", "demonstration_id", "labelled_intent")
-    }
-    out["trajectory"] = dict(out["trajectory"], demonstration_id=None)
-    out["trajectory"]["steps"] = [
-        {k: v for k, v in step.items() if k != "provisional"} for step in out["trajectory"]["steps"]
-    ]
-    return out
 
 
 @pytest.mark.parametrize("demo_id", TESTS)

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import httpx
 import pytest
+from answers import comparable
 from live import REPO, Server, wait_job
 from websockets.sync.client import connect
 
@@ -58,18 +59,6 @@ def whole(http: httpx.Client, demo: dict) -> dict:
     )
     assert r.status_code == 200, r.text
     return r.json()
-
-
-def comparable(recognition: dict) -> dict:
-    """What a stream's last answer shares with /recognize's (not timings, not the open end's
-    mark, not the echoed label)."""
-    differ = ("timing", "demonstration_id", "labelled_intent")
-    out = {k: v for k, v in recognition.items() if k not in differ}
-    out["trajectory"] = dict(out["trajectory"], demonstration_id=None)
-    out["trajectory"]["steps"] = [
-        {k: v for k, v in step.items() if k != "provisional"} for step in out["trajectory"]["steps"]
-    ]
-    return out
 
 
 def open_stream(http: httpx.Client, demo: dict) -> str:
