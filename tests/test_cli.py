@@ -244,3 +244,19 @@ def test_evaluate_and_trajectory_warn_of_a_resolved_boundary_glitch(tmp_path, ca
     printed = capsys.readouterr()
     assert "11 steps at the symbolic level" in printed.out
     assert f"warning: {path}:" in printed.err and "segments[1].start: 61 moved to 62" in printed.err
+
+
+@pytest.mark.java
+def test_recognize_says_where_it_stores_the_default_model(tmp_path, capsys, monkeypatch):
+    """Issue 19, item 7: the first in-process recognition says which store the default model
+    is trained into, and gives no time it did not measure; later ones train nothing."""
+    monkeypatch.setenv("AFFIRL_DEFAULT_LEVELS", "symbolic")
+    store = tmp_path / "store"
+    demo = str(SAMPLE_DEMOS / "1204144410.json")
+    assert main(["recognize", demo, "--models", str(store)]) == 0
+    first = capsys.readouterr()
+    assert f"training the default model from the bundled sample into {store}" in first.err
+    assert "minute" not in first.err and "second" not in first.err
+    assert "stacking_objects" in first.out
+    assert main(["recognize", demo, "--models", str(store)]) == 0
+    assert "training" not in capsys.readouterr().err
