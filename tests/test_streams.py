@@ -282,3 +282,21 @@ def test_a_stream_ends_when_a_chunk_says_so(client) -> None:
     after = problem(client.post(url, json={"relations": [dict(relations[-1], frame=10**6)]}), 409)
     assert "has ended" in after["detail"]
     assert client.get(f"/streams/{stream['id']}").json()["ended"]
+
+
+def test_keyed_reads_key_the_streams_and_their_websocket(client, tmp_path) -> None:
+    store = tmp_path / "store"
+    shutil.copytree(
+        client.app.state.settings.models, store, ignore=shutil.ignore_patterns("streams")
+    )
+    with TestClient(create_app(settings(store, read_key="reader"))) as keyed:
+        wait_ready(keyed)
+        opening = {"objects": DEMOS[TESTS[0]]["objects"], "model": MODEL}
+        problem(keyed.post("/streams", json=opening), 401)
+        stream = keyed.post("/streams", json=opening, headers={"X-API-Key": "reader"}).json()
+        with keyed.websocket_connect(f"/streams/{stream['id']}/ws") as ws:
+            assert ws.receive_json()["status"] == 401
+        chunk = {"relations": DEMOS[TESTS[0]]["relations"][:30]}
+        with keyed.websocket_connect(f"/streams/{stream['id']}/ws?key=reader") as ws:
+            ws.send_text(json.dumps(chunk))
+            assert ws.receive_json()["frames_seen"] == 30
