@@ -109,6 +109,8 @@ async def stream_socket(websocket: WebSocket, stream_id: str) -> None:
                 chunk = StreamChunk.model_validate(decode_json(text.encode()))
                 answer = await run_in_threadpool(streams.append, stream_id, chunk)
                 await websocket.send_text(answer.model_dump_json())
+            except WebSocketDisconnect:
+                raise
             except Exception as exc:  # noqa: BLE001 - answered as the HTTP API would
                 await websocket.send_json(await _problem(websocket, exc))
     except WebSocketDisconnect:
