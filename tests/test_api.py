@@ -982,7 +982,7 @@ def test_action_advice_with_its_context_is_the_recognizers_step_for_every_step(
     the answer says it read the segment as a first state."""
     demo = DEMOS[SYMBOLIC]
     scae = client.app.state.backend.scae
-    trajectory = scae.trajectory(schemas.Demonstration.model_validate(demo), "qualitative")
+    trajectory = scae.trajectory(Demonstration.model_validate(demo), "qualitative")
     assert len(trajectory.steps) >= 5
     for k, step in enumerate(trajectory.steps):
         r = client.post("/advice/action", json=step_request(demo, trajectory, k))
@@ -1099,7 +1099,7 @@ def test_remote_advisor_gives_the_in_process_answers(client: TestClient) -> None
         assert {u: a.boundaries for u, a in remote.state_units().items()} == {
             u: a.boundaries for u, a in local.state_units().items()
         }
-        demo = schemas.Demonstration.model_validate(DEMOS[SYMBOLIC])
+        demo = Demonstration.model_validate(DEMOS[SYMBOLIC])
         tracks = RelationTracks.from_relations(demo.relations, demo.object_ids)
         summary = summarise(tracks.window(40, 90))
         a, b = (c.action_advice(demo.object_types, summary, "reaching") for c in (local, remote))

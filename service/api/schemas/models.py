@@ -1,0 +1,83 @@
+"""``/models`` and ``/jobs``: training and the stored models."""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal
+
+from pydantic import Field
+
+from service.api.schemas.base import ModelId, Request, Response
+from service.demonstration import Demonstration
+from service.domain import Level, Method
+
+
+class TrainRequest(Request):
+    id: ModelId
+    demonstrations: list[Demonstration] = Field(min_length=1)
+    levels: list[Level] | None = Field(
+        None, description="levels to train (default: every level the demonstrations carry)"
+    )
+    description: Annotated[str, Field(max_length=500)] = ""
+    method: Method = Field("ahp", description="the model's default ranking method")
+    contact_events: bool = Field(
+        True,
+        description="below the symbolic level, also reward the events SCAE observes: "
+        "contacts between objects made, broken and holding at the end, a hand's grasp and "
+        "release, an object raised to the head",
+    )
+    replace: bool = Field(False, description="replace a stored model with the same id")
+
+
+class StoredInfo(Response):
+    file: str
+    sha256: str
+    bytes: int
+    stored: str
+
+
+class ModelSummary(Response):
+    id: str
+    available: bool
+    error: str | None = Field(None, description="why a stored model is refused")
+    description: str = ""
+    created: str = ""
+    intents: list[str] = []
+    levels: list[str] = []
+    stored: StoredInfo | None = None
+
+
+class ModelList(Response):
+    models: list[ModelSummary]
+    default: str = "default"
+
+
+class LevelDetail(Response):
+    method: str
+    beta: float
+    gamma: float
+    feature_names: list[str]
+    weights: dict[str, dict[str, float]] = Field(description="intent -> feature -> weight")
+    training: dict[str, Any]
+
+
+class ModelDetail(Response):
+    id: str
+    description: str
+    created: str
+    intents: list[str]
+    levels: dict[str, LevelDetail]
+    training: dict[str, Any]
+    stored: StoredInfo | None = None
+
+
+class JobOut(Response):
+    id: str
+    kind: Literal["train"]
+    model: str
+    state: Literal["queued", "running", "succeeded", "failed"]
+    progress: list[str]
+    created: str
+    started: str | None = None
+    finished: str | None = None
+    error: dict[str, Any] | None = Field(None, description="a problem document when failed")
+    result: dict[str, Any] | None = None
