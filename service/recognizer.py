@@ -125,7 +125,13 @@ class IntentRecognizer:
         if len(trajectories) != len(intents):
             raise ValueError("need one intent label per trajectory")
         by_intent: dict[str, list[SymbolicTrajectory]] = defaultdict(list)
-        for trajectory, intent in zip(trajectories, intents, strict=True):
+        # In a canonical order, so the model does not depend on the order the demonstrations
+        # come in: the Reward advice starts from an intent's first one, and the feature space
+        # lists the features in the order it meets them.
+        labelled = sorted(
+            zip(trajectories, intents, strict=True), key=lambda pair: pair[0].demonstration_id
+        )
+        for trajectory, intent in labelled:
             if trajectory.steps:
                 by_intent[intent].append(trajectory)
         if not by_intent:

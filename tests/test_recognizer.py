@@ -138,3 +138,16 @@ def test_bad_parameters_are_refused(labelled):
         IntentRecognizer(method="vote").fit(trajectories, intents)
     with pytest.raises(ValueError, match="one intent label per trajectory"):
         IntentRecognizer().fit(trajectories, intents[:-1])
+
+
+def test_the_model_does_not_depend_on_the_order_of_its_demonstrations(sample):
+    """The same demonstrations in another order (an upload's, a folder's) give the same
+    model: the Reward advice starts from each intent's first one in a canonical order."""
+    labelled = [d for d in sample if d.segments]
+    trajectories = [SCAE().trajectory(d, "symbolic") for d in labelled]
+    intents = [d.intent for d in labelled]
+    forward = IntentRecognizer().fit(trajectories, intents)
+    backward = IntentRecognizer().fit(trajectories[::-1], intents[::-1])
+    assert forward.feature_names_ == backward.feature_names_
+    for intent, weights in forward.weights_.items():
+        np.testing.assert_array_equal(weights, backward.weights_[intent])
