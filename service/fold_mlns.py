@@ -74,9 +74,26 @@ def _learn_fold_quietly(
 ) -> None:
     """:func:`learn_fold` in a worker process: a fold without labelled segments to learn
     from is left for the caller, which reports it."""
-    single_threaded_blas()
     with contextlib.suppress(ValueError):
-        learn_fold(training, properties.__getitem__, folder)
+        _learn_fold_apart(training, properties, folder)
+
+
+def _learn_fold_apart(
+    training: Sequence[Demonstration], properties: dict[str, list[str]], folder: Path
+) -> None:
+    single_threaded_blas()
+    learn_fold(training, properties.__getitem__, folder)
+
+
+def learn_apart(
+    training: Sequence[Demonstration], properties: dict[str, list[str]], folder: Path
+) -> None:
+    """:func:`learn_fold` in a process of its own (spawned: it starts clean), so pracmln's
+    learning, neither thread-safe nor short, stays off the caller's threads (a service
+    answering requests). ``properties``: each object type's MLN property constants. Raises
+    the ValueError of a training set without labelled segments with relations."""
+    with ProcessPoolExecutor(1, mp_context=get_context("spawn")) as pool:
+        pool.submit(_learn_fold_apart, training, properties, folder).result()
 
 
 def learn_folds(

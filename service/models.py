@@ -47,6 +47,9 @@ class IntentModel:
     training: dict = field(default_factory=dict)
     description: str = ""
     created: str = field(default_factory=lambda: dt.datetime.now(dt.UTC).isoformat())
+    # the model's own learned MLNs (.learned.mln texts by network: action, affordance), when
+    # it was trained with them; None: the service's
+    networks: dict[str, str] | None = None
 
     @property
     def intents(self) -> list[str]:
@@ -83,6 +86,7 @@ class IntentModel:
             "description": self.description,
             "training": self.training,
             "levels": {lv: r.to_dict() for lv, r in self.recognizers.items()},
+            **({"networks": self.networks} if self.networks else {}),
         }
 
     @classmethod
@@ -98,6 +102,7 @@ class IntentModel:
             training=data.get("training", {}),
             description=data.get("description", ""),
             created=data.get("created", ""),
+            networks=data.get("networks"),
         )
 
 

@@ -144,3 +144,45 @@ def test_the_fingerprint_is_of_the_data_not_its_order():
     demos = load_demonstrations(SAMPLE_DEMOS).demonstrations[:5]
     assert data_fingerprint(demos) == data_fingerprint(list(reversed(demos)))
     assert data_fingerprint(demos) != data_fingerprint(demos[:4])
+
+
+@pytest.mark.java  # HermiT, and pracmln learning in a process of its own
+def test_train_learns_the_mlns_into_the_model_and_the_service_recognises_with_them(tmp_path):
+    """--learn-mln: the MLN weights are learned from DATA's labelled segments, stored in the
+    model, and the service infers a new demonstration's steps with them, not with its own."""
+    from fastapi.testclient import TestClient
+    from test_api import wait_ready
+
+    from service.advisor.advisor import Advisor
+    from service.api.app import create_app
+    from service.api.settings import Settings
+    from service.demonstration import Demonstration
+    from service.scae.engine import SCAE
+
+    data = folder(tmp_path, TWO_SUBJECTS)
+    args = ["--name", "mine", "--levels", "qualitative", "--learn-mln"]
+    assert train(tmp_path, data, *args) == 0
+    model = ModelStore(tmp_path / "store").get("mine")
+    assert model is not None and model.networks is not None
+    assert model.training["mln"]["learned_from"] == len(TWO_SUBJECTS)
+    shipped = (Path(__file__).parent.parent / "mln_rules" / "action.learned.mln").read_text()
+    assert model.networks["action"] != shipped  # learned from these four, not the bundled 62
+    rules = tmp_path / "rules"
+    rules.mkdir()
+    for name, text in model.networks.items():
+        (rules / f"{name}.learned.mln").write_text(text)
+
+    test = Demonstration.model_validate_json((SAMPLE_DEMOS / "0510180342.json").read_text())
+    own = SCAE(Advisor.load(rules_dir=rules)).trajectory(test.without_labels(), "qualitative")
+    settings = Settings(models=tmp_path / "store", default_levels=())
+    with TestClient(create_app(settings)) as client:
+        body = {"demonstration": test.model_dump(mode="json", by_alias=True, exclude_none=True)}
+        wait_ready(client)
+        answer = client.post("/recognize", json={**body, "model": "mine", "level": "qualitative"})
+    assert answer.status_code == 200, answer.text
+    steps = answer.json()["trajectory"]["steps"]
+    assert [s["action"] for s in steps] == own.actions
+    assert [s["action_marginals"] for s in steps] == [s.action_marginals for s in own.steps]
+    # and not those of the service's own networks, which read the same states otherwise
+    shipped_steps = SCAE(Advisor.load()).trajectory(test.without_labels(), "qualitative").steps
+    assert [s["action_marginals"] for s in steps] != [s.action_marginals for s in shipped_steps]

@@ -16,6 +16,7 @@ import logging
 import threading
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
+from pathlib import Path
 from typing import Any, Protocol
 
 import numpy as np
@@ -69,6 +70,10 @@ class AdvisorClient(Protocol):
     def object_knowledge(self, object_type: str) -> dict[str, Any]: ...
 
     def object_class(self, object_type: str) -> str: ...
+
+    def with_networks(self, rules_dir: Path) -> AdvisorClient:
+        """This Advisor with the learned MLNs of ``rules_dir`` instead of its own (a model's),
+        the same ontology and the same serialisation of the calls."""
 
     def close(self) -> None: ...
 
@@ -253,6 +258,25 @@ class InProcessAdvisor:
 
     def object_class(self, object_type: str) -> str:
         return self._require().object_class(object_type)
+
+    def with_networks(self, rules_dir: Path) -> InProcessAdvisor:
+        base = self._require()
+        settings = self._settings
+        twin = InProcessAdvisor(
+            settings,
+            lambda: Advisor.load(
+                rules_dir=rules_dir,
+                time_limit_s=settings.inference_timeout,
+                cache_size=settings.mln_cache,
+                ontology=base.ontology,  # reasoned once, for every model
+            ),
+        )
+        twin._lock = self._lock  # pracmln and owlready2 are one resource, whatever the MLN
+        twin._started = True
+        with self._lock.hold(None):  # pracmln parses the networks
+            twin._load()
+        twin._require()  # a network that does not parse is said now
+        return twin
 
     def close(self) -> None:
         pass

@@ -99,8 +99,9 @@ def register(subparsers: Any) -> None:
         'serves: then POST /recognize with "model": NAME, or `affirl recognize FILE '
         "--model NAME --models DIR`. Below the symbolic level the training trajectories are "
         "inferred by SCAE and the service's learned MLNs (--rules-dir), as at recognition "
-        "time. The stored model records its training data's SHA-256 (training.data_sha256 "
-        "in GET /models/NAME) and, with --evaluate, each level's cross-validated accuracy "
+        "time, or with MLNs learned from DATA and stored in the model (--learn-mln). The "
+        "stored model records its training data's SHA-256 (training.data_sha256 in GET "
+        "/models/NAME) and, with --evaluate, each level's cross-validated accuracy "
         "(training.evaluation).",
     )
     tn.add_argument(
@@ -150,6 +151,14 @@ def register(subparsers: Any) -> None:
         help="also cross-validate each level as `affirl evaluate` does (leave one subject "
         "out; leave one demonstration out when DATA has a single subject) and store the "
         "accuracy with the model; below the symbolic level this learns an MLN per fold",
+    )
+    tn.add_argument(
+        "--learn-mln",
+        action="store_true",
+        help="below the symbolic level, first learn the MLN weights from DATA's labelled "
+        "segments (as `affirl learn-mln` does, in a process of its own), infer the "
+        "training trajectories with them and store them in the model: the service then "
+        "recognises with the model's own MLNs, whatever --rules-dir it serves with",
     )
     tn.add_argument(
         "--rules-dir",
@@ -425,7 +434,12 @@ def cmd_train(args: argparse.Namespace) -> int:
             f"{len(request.demonstrations)} demonstrations in {args.data}"
         )
         result = backend.training.train(
-            request, levels, say, track=bar if not args.quiet else None, evaluate=args.evaluate
+            request,
+            levels,
+            say,
+            track=bar if not args.quiet else None,
+            evaluate=args.evaluate,
+            learn_mln=args.learn_mln,
         )
     except Problem as exc:
         print(f"error ({exc.status}): {exc.detail}", file=sys.stderr)

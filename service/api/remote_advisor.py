@@ -13,6 +13,7 @@ import json
 import threading
 import time
 from collections.abc import Mapping, Sequence
+from pathlib import Path
 from typing import Any
 
 import httpx
@@ -318,6 +319,15 @@ class RemoteAdvisor:
         if object_type not in self._classes:
             self._classes[object_type] = self.object_knowledge(object_type)["owl_class"]
         return self._classes[object_type]
+
+    def with_networks(self, rules_dir: Path) -> RemoteAdvisor:
+        raise Unavailable(
+            "this model carries its own MLNs (affirl train --learn-mln), which only an Advisor "
+            "in this process can use; this service's Advisor is another service's "
+            f"({self.description}): serve the model without AFFIRL_ADVISOR_URL",
+            retry_after=None,
+            title="Model needs an in-process Advisor",
+        )
 
     def close(self) -> None:
         self._client.get_httpx_client().close()

@@ -4,6 +4,10 @@ manager and the open streams."""
 
 from __future__ import annotations
 
+import hashlib
+import json
+import threading
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -12,7 +16,7 @@ from service.api.jobs import JobManager
 from service.api.problems import Unavailable
 from service.api.services.checks import RequestChecks
 from service.api.settings import Settings
-from service.api.store import ModelStore
+from service.api.store import ModelStore, atomic_write
 from service.api.streams import StreamJournal
 from service.models import IntentModel
 from service.scae.engine import SCAE
@@ -42,6 +46,8 @@ class ServiceContext:
         self._store: ModelStore | None = None
         self._jobs: JobManager | None = None
         self._streams: StreamJournal | None = None
+        self._networks: dict[str, tuple[AdvisorClient, SCAE]] = {}
+        self._networks_lock = threading.Lock()
 
     def open(self) -> None:
         settings = self.settings
@@ -78,6 +84,36 @@ class ServiceContext:
         if self._streams is None:
             raise Unavailable("the service is starting", retry_after=1)
         return self._streams
+
+    def advisor_for(self, model: IntentModel) -> AdvisorClient:
+        """The Advisor that reads below the symbolic level for ``model``: the service's, or
+        one with the model's own MLNs."""
+        return self._with_networks(model)[0]
+
+    def scae_for(self, model: IntentModel) -> SCAE:
+        """SCAE over :meth:`advisor_for` ``model``."""
+        return self._with_networks(model)[1]
+
+    def networks_advisor(self, networks: Mapping[str, str]) -> tuple[AdvisorClient, SCAE]:
+        """The Advisor (and SCAE over it) with these learned MLN texts, built once per
+        distinct networks: they are written under ``<models>/networks/<digest>``."""
+        digest = hashlib.sha256(json.dumps(dict(networks), sort_keys=True).encode()).hexdigest()[
+            :20
+        ]
+        with self._networks_lock:
+            if digest not in self._networks:
+                folder = self.settings.models / "networks" / digest
+                folder.mkdir(parents=True, exist_ok=True)
+                for name in ("action", "affordance"):
+                    atomic_write(folder / f"{name}.learned.mln", networks[name].encode())
+                advisor = self.advisor.with_networks(folder)
+                self._networks[digest] = (advisor, SCAE(advisor))
+            return self._networks[digest]
+
+    def _with_networks(self, model: IntentModel) -> tuple[AdvisorClient, SCAE]:
+        if not model.networks:
+            return self.advisor, self.scae
+        return self.networks_advisor(model.networks)
 
     def _load_model(self, data: dict[str, Any]) -> IntentModel:
         model = IntentModel.from_dict(data)

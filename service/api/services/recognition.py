@@ -34,7 +34,7 @@ class RecognitionService:
             if level == "symbolic"
             else demo.without_labels()
         )
-        trajectory = ctx.scae.trajectory(seen, mappers.level_of(level))
+        trajectory = ctx.scae_for(model).trajectory(seen, mappers.level_of(level))
         abstracted = time.perf_counter()
         recognition = model.recognizers[model_level].rank(trajectory, req.method)
         ranked = time.perf_counter()

@@ -82,7 +82,8 @@ class StreamService:
         meta = entry.meta
         if entry.state is None:
             header = self._header(meta["objects"], meta["units"], meta["name"] or entry.id)
-            entry.state = StreamFollower(header, meta["level"], self.context.scae)
+            scae = self.context.scae_for(self.models.get(meta["model"], "model"))
+            entry.state = StreamFollower(header, meta["level"], scae)
         follower: StreamFollower = entry.state
         for line in entry.unseen():
             chunk = s.StreamChunk.model_validate_json(line)

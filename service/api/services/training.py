@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import hashlib
+import tempfile
 from collections.abc import Callable, Sequence
+from pathlib import Path
 from typing import Any
 
 from service.api import mappers
@@ -84,17 +87,25 @@ class TrainingService:
         *,
         track: Track | None = None,
         evaluate: bool = False,
+        learn_mln: bool = False,
     ) -> dict[str, Any]:
         """Train the model ``req`` asks for at ``levels`` (as :meth:`prepare` returned them),
         store it, and return what a job reports as its result. ``track`` wraps each level's
         demonstrations as they are read (a progress bar); ``evaluate`` also stores each
-        level's cross-validated accuracy (:func:`cross_validation`)."""
+        level's cross-validated accuracy (:func:`cross_validation`); ``learn_mln`` learns
+        the MLNs from the demonstrations' labelled segments first, infers the training
+        trajectories below the symbolic level with them and stores them in the model, which
+        is then recognised with them."""
         ctx = self.context
         ctx.advisor.wait(ADVISOR_WAIT)
         recognizer = self.recognizer_factory(req.method, req.contact_events)
+        advisor, networks = ctx.advisor, None
+        if learn_mln and any(level != "symbolic" for level in levels):
+            networks = self.learn_networks(req.demonstrations, progress)
+            advisor = ctx.networks_advisor(networks)[0]
         model = train_model(
             req.demonstrations,
-            ctx.advisor,
+            advisor,
             model_id=req.id,
             levels=levels,
             description=req.description,
@@ -102,6 +113,15 @@ class TrainingService:
             progress=progress,
             track=track,
         )
+        if networks:
+            model.networks = networks
+            model.training["mln"] = {
+                "learned_from": sum(1 for d in req.demonstrations if d.segments and d.relations),
+                "sha256": {
+                    name: hashlib.sha256(text.encode()).hexdigest()
+                    for name, text in networks.items()
+                },
+            }
         if evaluate:
             model.training["evaluation"] = {
                 level: cross_validation(
@@ -122,6 +142,30 @@ class TrainingService:
         if evaluate:
             result["evaluation"] = model.training["evaluation"]
         return result
+
+    def learn_networks(
+        self, demos: Sequence[Demonstration], progress: Callable[[str], None]
+    ) -> dict[str, str]:
+        """Both MLNs learned from ``demos``' labelled segments with relations (the texts of
+        ``action.learned.mln`` and ``affordance.learned.mln``)."""
+        from service.fold_mlns import learn_apart  # the learning harness; serving needs none
+
+        learnable = [d for d in demos if d.segments and d.relations]
+        if not learnable:
+            raise InvalidInput(
+                "learning the MLNs needs demonstrations with labelled segments and per-frame "
+                "relations; these have none (train without --learn-mln to use the service's)"
+            )
+        types = sorted({o.type for d in learnable for o in d.objects})
+        properties = {t: self.context.advisor.object_knowledge(t)["mln_properties"] for t in types}
+        progress(f"learning the MLNs from the labelled segments of {len(learnable)} demonstrations")
+        with tempfile.TemporaryDirectory(prefix="affirl-mln-") as work:
+            folder = Path(work) / "learned"
+            learn_apart(learnable, properties, folder)
+            return {
+                name: (folder / f"{name}.learned.mln").read_text(encoding="utf-8")
+                for name in ("action", "affordance")
+            }
 
     def job(self, job_id: str) -> s.JobOut:
         job = self.context.jobs.get(job_id)
