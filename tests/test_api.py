@@ -1351,3 +1351,20 @@ def test_training_says_which_intents_a_level_left_out(client: TestClient) -> Non
     assert any("left out of the symbolic level: having_meal" in p for p in job["progress"])
     detail = client.get("/models/partial").json()
     assert detail["training"]["levels"]["symbolic"]["left_out"] == {"having_meal": why}
+
+
+def test_post_models_learns_the_mlns_into_the_model_when_asked(client: TestClient) -> None:
+    """learn_mln: the MLNs learned from the demonstrations' labelled segments go into the
+    model (the CLI's --learn-mln, tests/test_train_cli.py, checks recognition uses them);
+    asked of demonstrations without labelled segments it is refused before any job."""
+    demos = [DEMOS[i] for i in ("0510180218", "0510181236")]  # segments and relations
+    body = {"id": "own-mln", "demonstrations": demos, "levels": ["qualitative"]}
+    r = client.post("/models", json={**body, "learn_mln": True}, headers={"X-API-Key": KEY})
+    job = wait_job(client, r.json())
+    assert job["state"] == "succeeded", job
+    assert any("learning the MLNs" in p for p in job["progress"])
+    mln = client.get("/models/own-mln").json()["training"]["mln"]
+    assert mln["learned_from"] == 2 and set(mln["sha256"]) == {"action", "affordance"}
+    bare = {**body, "id": "no-mln", "demonstrations": [DEMOS[RELATIONS_ONLY]], "learn_mln": True}
+    refused = problem(client.post("/models", json=bare, headers={"X-API-Key": KEY}), 422)
+    assert refused["detail"].startswith("learn_mln: ")

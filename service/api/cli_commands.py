@@ -407,6 +407,7 @@ def cmd_train(args: argparse.Namespace) -> int:
             method=args.method,
             contact_events=not args.no_contact_events,
             replace=args.replace,
+            learn_mln=args.learn_mln,
         )
     except ValidationError as exc:
         for err in exc.errors(include_url=False):
@@ -439,7 +440,6 @@ def cmd_train(args: argparse.Namespace) -> int:
             say,
             track=bar if not args.quiet else None,
             evaluate=args.evaluate,
-            learn_mln=args.learn_mln,
         )
     except Problem as exc:
         print(f"error ({exc.status}): {exc.detail}", file=sys.stderr)

@@ -1526,6 +1526,12 @@ export interface components {
              * @default false
              */
             replace?: boolean;
+            /**
+             * Learn Mln
+             * @description below the symbolic level, first learn the MLN weights from the demonstrations' labelled segments (with per-frame relations), infer the training trajectories with them and store them in the model, which is then recognised with them (training.mln says from how many); default: the service's MLNs
+             * @default false
+             */
+            learn_mln?: boolean;
         };
         /** TrajectoryOut */
         TrajectoryOut: {

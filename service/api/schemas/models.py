@@ -26,6 +26,13 @@ class TrainRequest(Request):
         "release, an object raised to the head",
     )
     replace: bool = Field(False, description="replace a stored model with the same id")
+    learn_mln: bool = Field(
+        False,
+        description="below the symbolic level, first learn the MLN weights from the "
+        "demonstrations' labelled segments (with per-frame relations), infer the training "
+        "trajectories with them and store them in the model, which is then recognised with "
+        "them (training.mln says from how many); default: the service's MLNs",
+    )
 
 
 class StoredInfo(Response):

@@ -72,6 +72,12 @@ class TrainingService:
                 f"nothing to train at {', '.join(levels)}: the demonstrations need intent "
                 "labels and segments (symbolic), relations (qualitative) or frames (metric)"
             )
+        if req.learn_mln and set(usable) - {"symbolic"} and not _learnable(req.demonstrations):
+            raise InvalidInput(
+                "learn_mln: learning the MLNs needs demonstrations with labelled segments and "
+                "per-frame relations, and these have none; train without it to use the "
+                "service's MLNs"
+            )
         # the Advisor gives the objects' O-PrO classes at every level
         ctx.checks.advisor_up()
         for i, demo in enumerate(req.demonstrations):
@@ -87,21 +93,20 @@ class TrainingService:
         *,
         track: Track | None = None,
         evaluate: bool = False,
-        learn_mln: bool = False,
     ) -> dict[str, Any]:
         """Train the model ``req`` asks for at ``levels`` (as :meth:`prepare` returned them),
         store it, and return what a job reports as its result. ``track`` wraps each level's
         demonstrations as they are read (a progress bar); ``evaluate`` also stores each
-        level's cross-validated accuracy (:func:`cross_validation`); ``learn_mln`` learns
-        the MLNs from the demonstrations' labelled segments first, infers the training
-        trajectories below the symbolic level with them and stores them in the model, which
-        is then recognised with them."""
+        level's cross-validated accuracy (:func:`cross_validation`). With ``req.learn_mln`` the
+        MLNs are learned from the demonstrations' labelled segments first, infer the training
+        trajectories below the symbolic level and are stored in the model, which is then
+        recognised with them."""
         ctx = self.context
         ctx.advisor.wait(ADVISOR_WAIT)
         recognizer = self.recognizer_factory(req.method, req.contact_events)
         advisor, networks = ctx.advisor, None
-        if learn_mln and any(level != "symbolic" for level in levels):
-            networks = self.learn_networks(req.demonstrations, progress)
+        if req.learn_mln and any(level != "symbolic" for level in levels):
+            networks = self._learn_networks(req.demonstrations, progress)
             advisor = ctx.networks_advisor(networks)[0]
         model = train_model(
             req.demonstrations,
@@ -116,7 +121,7 @@ class TrainingService:
         if networks:
             model.networks = networks
             model.training["mln"] = {
-                "learned_from": sum(1 for d in req.demonstrations if d.segments and d.relations),
+                "learned_from": len(_learnable(req.demonstrations)),
                 "sha256": {
                     name: hashlib.sha256(text.encode()).hexdigest()
                     for name, text in networks.items()
@@ -143,19 +148,15 @@ class TrainingService:
             result["evaluation"] = model.training["evaluation"]
         return result
 
-    def learn_networks(
+    def _learn_networks(
         self, demos: Sequence[Demonstration], progress: Callable[[str], None]
     ) -> dict[str, str]:
         """Both MLNs learned from ``demos``' labelled segments with relations (the texts of
-        ``action.learned.mln`` and ``affordance.learned.mln``)."""
+        ``action.learned.mln`` and ``affordance.learned.mln``; :meth:`prepare` checked there
+        are some)."""
         from service.fold_mlns import learn_apart  # the learning harness; serving needs none
 
-        learnable = [d for d in demos if d.segments and d.relations]
-        if not learnable:
-            raise InvalidInput(
-                "learning the MLNs needs demonstrations with labelled segments and per-frame "
-                "relations; these have none (train without --learn-mln to use the service's)"
-            )
+        learnable = _learnable(demos)
         types = sorted({o.type for d in learnable for o in d.objects})
         properties = {t: self.context.advisor.object_knowledge(t)["mln_properties"] for t in types}
         progress(f"learning the MLNs from the labelled segments of {len(learnable)} demonstrations")
@@ -175,6 +176,11 @@ class TrainingService:
                 "most recent trainings)"
             )
         return mappers.job_out(job)
+
+
+def _learnable(demos: Sequence[Demonstration]) -> list[Demonstration]:
+    """The demonstrations the MLNs learn from: labelled segments with per-frame relations."""
+    return [d for d in demos if d.segments and d.relations]
 
 
 def cross_validation(

@@ -30,6 +30,10 @@ class TrainRequest:
             objects made, broken and holding at the end, a hand's grasp and release, an object raised to the head Default:
             True.
         replace (bool | Unset): replace a stored model with the same id Default: False.
+        learn_mln (bool | Unset): below the symbolic level, first learn the MLN weights from the demonstrations'
+            labelled segments (with per-frame relations), infer the training trajectories with them and store them in the
+            model, which is then recognised with them (training.mln says from how many); default: the service's MLNs
+            Default: False.
     """
 
     id: str
@@ -39,6 +43,7 @@ class TrainRequest:
     method: TrainRequestMethod | Unset = TrainRequestMethod.AHP
     contact_events: bool | Unset = True
     replace: bool | Unset = False
+    learn_mln: bool | Unset = False
 
     def to_dict(self) -> dict[str, Any]:
         id = self.id
@@ -70,6 +75,8 @@ class TrainRequest:
 
         replace = self.replace
 
+        learn_mln = self.learn_mln
+
         field_dict: dict[str, Any] = {}
 
         field_dict.update(
@@ -88,6 +95,8 @@ class TrainRequest:
             field_dict["contact_events"] = contact_events
         if replace is not UNSET:
             field_dict["replace"] = replace
+        if learn_mln is not UNSET:
+            field_dict["learn_mln"] = learn_mln
 
         return field_dict
 
@@ -140,6 +149,8 @@ class TrainRequest:
 
         replace = d.pop("replace", UNSET)
 
+        learn_mln = d.pop("learn_mln", UNSET)
+
         train_request = cls(
             id=id,
             demonstrations=demonstrations,
@@ -148,6 +159,7 @@ class TrainRequest:
             method=method,
             contact_events=contact_events,
             replace=replace,
+            learn_mln=learn_mln,
         )
 
         return train_request
