@@ -9,9 +9,11 @@ computes, uses the qualitative recognizer when the model has no metric one).
 from __future__ import annotations
 
 import datetime as dt
+import functools
 import hashlib
+import json
 from collections import Counter
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -36,6 +38,11 @@ def eligible(demo: Demonstration, level: str) -> bool:
     return bool(demo.intent) and bool(getattr(demo, LEVEL_PARTS[level]))
 
 
+def networks_digest(networks: Mapping[str, str]) -> str:
+    """A short digest of learned MLN texts (by network name)."""
+    return hashlib.sha256(json.dumps(dict(networks), sort_keys=True).encode()).hexdigest()[:20]
+
+
 class ModelLevelUnavailable(ValueError):
     pass
 
@@ -50,6 +57,12 @@ class IntentModel:
     # the model's own learned MLNs (.learned.mln texts by network: action, affordance), when
     # it was trained with them; None: the service's
     networks: dict[str, str] | None = None
+
+    @functools.cached_property
+    def networks_digest(self) -> str | None:
+        """What tells the model's own MLNs from others' (None without any): computed once,
+        as recognition asks for it on every request."""
+        return networks_digest(self.networks) if self.networks else None
 
     @property
     def intents(self) -> list[str]:

@@ -39,8 +39,6 @@ class StreamFollower:
         self.header = header
         self.level = level
         self.scae = scae
-        self.frames_seen = 0
-        self.last_frame: int | None = None
         self._tracks: RelationTracks | None = None
         self._trajectory: SymbolicTrajectory | None = None
         self._advised: dict[Hashable, SymbolicStep] = {}
@@ -73,8 +71,14 @@ class StreamFollower:
         trajectory = self.scae.trajectory_of_tracks(self.header, self.level, tracks, self._advised)
         self._tracks = tracks
         self._trajectory = dataclasses.replace(trajectory, complete=end)
-        self.frames_seen += len(relations)
-        self.last_frame = relations[-1].frame
+
+    @property
+    def frames_seen(self) -> int:
+        return 0 if self._tracks is None else len(self._tracks.frames)
+
+    @property
+    def last_frame(self) -> int | None:
+        return None if self._tracks is None else int(self._tracks.frames[-1])
 
     def _relations(self, chunk: Demonstration) -> list[RelationFrame]:
         if self.level == "qualitative":

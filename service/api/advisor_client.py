@@ -28,12 +28,14 @@ from service.api.settings import Settings
 from service.domain import ActionAdvice, SegmentSummary, StateAdvice
 from service.errors import InferenceTimeout
 from service.runtime import freeze_loaded_objects
+from service.scae.engine import Advice
 
 log = logging.getLogger("affirl.backend")
 
 
-class AdvisorClient(Protocol):
-    """What the services need from the Advisor, wherever it runs."""
+class AdvisorClient(Advice, Protocol):
+    """What the services need from the Advisor, wherever it runs: what SCAE asks of it
+    (:class:`service.scae.engine.Advice`) and more."""
 
     description: str
 
@@ -46,16 +48,7 @@ class AdvisorClient(Protocol):
     def status(self) -> dict[str, Any]:
         """``{"ready": bool, ...}`` with details for /ready."""
 
-    def state_advice(self, unit: str) -> StateAdvice: ...
-
     def state_units(self) -> dict[str, StateAdvice]: ...
-
-    def action_advice(
-        self,
-        objects: Mapping[str, str],
-        summary: SegmentSummary,
-        previous_action: str | None = None,
-    ) -> ActionAdvice: ...
 
     def reward_advice(
         self, mdp: CAMDP, first_trajectory: Sequence[tuple[int, int]], unsought: float = -0.5
@@ -68,8 +61,6 @@ class AdvisorClient(Protocol):
     def object_types(self) -> list[str]: ...
 
     def object_knowledge(self, object_type: str) -> dict[str, Any]: ...
-
-    def object_class(self, object_type: str) -> str: ...
 
     def with_networks(self, rules_dir: Path) -> AdvisorClient:
         """This Advisor with the learned MLNs of ``rules_dir`` instead of its own (a model's),
@@ -142,7 +133,14 @@ class InProcessAdvisor:
 
     description = "in-process"
 
-    def __init__(self, settings: Settings, loader: Callable[[], Advisor] | None = None) -> None:
+    def __init__(
+        self,
+        settings: Settings,
+        loader: Callable[[], Advisor] | None = None,
+        lock: FairLock | None = None,
+    ) -> None:
+        """``lock`` serialises the calls: another Advisor's, when this one shares its
+        pracmln and owlready2 (:meth:`with_networks`)."""
         self._settings = settings
         self._loader = loader or (
             lambda: Advisor.load(
@@ -155,7 +153,7 @@ class InProcessAdvisor:
         self._error: str | None = None
         self._done = threading.Event()
         self._started = False
-        self._lock = FairLock()
+        self._lock = lock or FairLock()
         self._seconds: float | None = None
 
     def start(self) -> None:
@@ -270,8 +268,8 @@ class InProcessAdvisor:
                 cache_size=settings.mln_cache,
                 ontology=base.ontology,  # reasoned once, for every model
             ),
+            lock=self._lock,  # pracmln and owlready2 are one resource, whatever the MLN
         )
-        twin._lock = self._lock  # pracmln and owlready2 are one resource, whatever the MLN
         twin._started = True
         with self._lock.hold(None):  # pracmln parses the networks
             twin._load()

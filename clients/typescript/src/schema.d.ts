@@ -1374,7 +1374,7 @@ export interface components {
         StreamOpenRequest: {
             /**
              * Objects
-             * @description the objects of the demonstration, as in demonstration/v1
+             * @description the objects of the demonstration: its list of {id, type}, as in demonstration/v1, or the map id -> type
              * @example [
              *       {
              *         "id": "o1",
@@ -1386,7 +1386,9 @@ export interface components {
              *       }
              *     ]
              */
-            objects: components["schemas"]["DemoObject"][];
+            objects: components["schemas"]["DemoObject"][] | {
+                [key: string]: string;
+            };
             /**
              * Level
              * @description qualitative: chunks carry per-frame relations (`relations`); metric: skeleton and object positions (`frames`, in `units`)

@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Literal
 
 from pydantic import Field
 
-from service.api.schemas.base import ModelId, Request, Response, Units
+from service.api.schemas.base import ModelId, Request, RequestObjects, Response, Units
 from service.api.schemas.recognition import RecognizeResponse
 from service.demonstration import DemoObject, Identifier, MetricFrame, RelationFrame
 from service.domain import Method
@@ -18,8 +18,9 @@ class StreamOpenRequest(Request):
     """What a stream follows: the objects (as in a demonstration/v1) and the kind of frames
     its chunks carry; the model, method and level it is recognised with."""
 
-    objects: Annotated[list[DemoObject], Field(min_length=1)] = Field(
-        description="the objects of the demonstration, as in demonstration/v1",
+    objects: RequestObjects = Field(
+        description="the objects of the demonstration: its list of {id, type}, as in "
+        "demonstration/v1, or the map id -> type",
         examples=[[{"id": "o1", "type": "bowl"}, {"id": "o2", "type": "milk"}]],
     )
     level: StreamLevel = Field(

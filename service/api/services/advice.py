@@ -11,7 +11,7 @@ from pydantic import ValidationError
 from irl.camdp import CAMDP, EXIT
 from service.api import mappers
 from service.api import schemas as s
-from service.api.problems import InvalidInput, Loc, format_loc, invalid_from, unknown
+from service.api.problems import InvalidInput, Loc, invalid_from, unknown
 from service.api.services.context import ServiceContext
 from service.api.services.models import ModelService
 from service.demonstration import Demonstration, MetricFrame, RelationFrame
@@ -30,14 +30,6 @@ class AdviceService:
     def __init__(self, context: ServiceContext, models: ModelService) -> None:
         self.context = context
         self.models = models
-
-    def _objects(self, objects: s.RequestObjects) -> dict[str, str]:
-        """A request's objects (id -> type), within the limit and of types the ontology knows,
-        each unknown one named where the request has it."""
-        checks = self.context.checks
-        checks.object_count(objects)
-        checks.types(objects, [format_loc(("objects", *loc)) for loc in objects.locs])
-        return dict(objects)
 
     def _advice_demo(
         self,
@@ -127,7 +119,7 @@ class AdviceService:
                     f"previous_action: unknown action {previous!r}; expected "
                     f"one of {', '.join(ACTIONS)}"
                 )
-        objects = self._objects(req.objects)
+        objects = self.context.checks.request_objects(req.objects)
         if req.summary is not None:
             if set(req.summary.objects) != set(objects):
                 raise InvalidInput(
@@ -155,7 +147,8 @@ class AdviceService:
 
     def state(self, req: s.StateRequest) -> s.StateResponse:
         demo = self._advice_demo(
-            self._objects(req.objects), {"frames": list(req.frames), "units": req.units}
+            self.context.checks.request_objects(req.objects),
+            {"frames": list(req.frames), "units": req.units},
         )
         boundaries = self.context.advisor.state_advice(req.units).boundaries
         relations = abstract_frames(demo.frames or [], demo.object_ids, boundaries)

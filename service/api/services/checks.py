@@ -5,7 +5,8 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 
 from service.api.advisor_client import AdvisorClient
-from service.api.problems import PayloadTooLarge, Unavailable, unknown
+from service.api.problems import PayloadTooLarge, Unavailable, format_loc, unknown
+from service.api.schemas import RequestObjects
 from service.api.settings import Settings
 from service.demonstration import Demonstration
 
@@ -30,6 +31,13 @@ class RequestChecks:
         for part in ("frames", "relations", "segments"):
             items = getattr(demo, part) or []
             self.frame_count(len(items), f"{where}.{part}", part)
+
+    def request_objects(self, objects: RequestObjects) -> dict[str, str]:
+        """A request's objects (id -> type), within the limit and of types the ontology
+        knows, each unknown one named where the request has it."""
+        self.object_count(objects)
+        self.types(objects, [format_loc(("objects", *loc)) for loc in objects.locs])
+        return dict(objects)
 
     def object_count(self, objects: Mapping[str, str]) -> None:
         """413 for more objects than AFFIRL_MAX_OBJECTS."""

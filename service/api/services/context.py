@@ -4,8 +4,6 @@ manager and the open streams."""
 
 from __future__ import annotations
 
-import hashlib
-import json
 import threading
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -18,7 +16,7 @@ from service.api.services.checks import RequestChecks
 from service.api.settings import Settings
 from service.api.store import ModelStore, atomic_write
 from service.api.streams import StreamJournal
-from service.models import IntentModel
+from service.models import IntentModel, networks_digest
 from service.scae.engine import SCAE
 
 DEFAULT_MODEL = "default"
@@ -94,12 +92,13 @@ class ServiceContext:
         """SCAE over :meth:`advisor_for` ``model``."""
         return self._with_networks(model)[1]
 
-    def networks_advisor(self, networks: Mapping[str, str]) -> tuple[AdvisorClient, SCAE]:
+    def networks_advisor(
+        self, networks: Mapping[str, str], digest: str | None = None
+    ) -> tuple[AdvisorClient, SCAE]:
         """The Advisor (and SCAE over it) with these learned MLN texts, built once per
-        distinct networks: they are written under ``<models>/networks/<digest>``."""
-        digest = hashlib.sha256(json.dumps(dict(networks), sort_keys=True).encode()).hexdigest()[
-            :20
-        ]
+        distinct networks (``digest``: their :func:`networks_digest`, when known): they are
+        written under ``<models>/networks/<digest>``."""
+        digest = digest or networks_digest(networks)
         with self._networks_lock:
             if digest not in self._networks:
                 folder = self.settings.models / "networks" / digest
@@ -113,7 +112,7 @@ class ServiceContext:
     def _with_networks(self, model: IntentModel) -> tuple[AdvisorClient, SCAE]:
         if not model.networks:
             return self.advisor, self.scae
-        return self.networks_advisor(model.networks)
+        return self.networks_advisor(model.networks, model.networks_digest)
 
     def _load_model(self, data: dict[str, Any]) -> IntentModel:
         model = IntentModel.from_dict(data)

@@ -13,7 +13,7 @@ from service.api.problems import Conflict, InvalidInput, invalid_from
 from service.api.services.context import ServiceContext
 from service.api.services.models import ModelService
 from service.api.streams import StreamEntry
-from service.demonstration import Demonstration
+from service.demonstration import Demonstration, DemoObject
 from service.streaming import StreamFollower
 
 
@@ -24,10 +24,8 @@ class StreamService:
 
     def open(self, req: s.StreamOpenRequest) -> s.StreamOut:
         ctx = self.context
-        objects = [o.model_dump() for o in req.objects]
-        header = self._header(objects, req.units)
-        ctx.checks.limits(header, "body")
-        ctx.checks.object_types(header, "body")
+        objects = [{"id": o, "type": t} for o, t in ctx.checks.request_objects(req.objects).items()]
+        header = _header(objects, req.units, "stream")
         model = self.models.get(req.model, "model")
         _, model_level = model.level_for(header, req.level)
         meta = {
@@ -59,15 +57,6 @@ class StreamService:
         self.context.streams.close(stream_id)
 
     # -- internals --------------------------------------------------------------------------
-    def _header(
-        self, objects: list[dict[str, Any]], units: str, name: str = "stream"
-    ) -> Demonstration:
-        """The stream's demonstration without frames (its objects checked as a
-        demonstration's are, with one empty frame: a demonstration has some)."""
-        empty = {"relations": [{"frame": 0, "pairs": {}}]}
-        demo = self._demonstration({"id": name, "objects": objects, "units": units, **empty})
-        return demo.model_copy(update={"relations": None})
-
     @staticmethod
     def _demonstration(parts: dict[str, Any]) -> Demonstration:
         """``parts`` as a demonstration (its checks: object ids, pair entities, frames)."""
@@ -81,7 +70,7 @@ class StreamService:
         workers recorded."""
         meta = entry.meta
         if entry.state is None:
-            header = self._header(meta["objects"], meta["units"], meta["name"] or entry.id)
+            header = _header(meta["objects"], meta["units"], meta["name"] or entry.id)
             scae = self.context.scae_for(self.models.get(meta["model"], "model"))
             entry.state = StreamFollower(header, meta["level"], scae)
         follower: StreamFollower = entry.state
@@ -190,6 +179,14 @@ class StreamService:
             idle_timeout=settings.stream_idle,
             recognition=recognition,
         )
+
+
+def _header(objects: list[dict[str, str]], units: str, name: str) -> Demonstration:
+    """The stream's demonstration before its frames: its objects are a request's, checked
+    (RequestObjects), and it has no frames yet, which a demonstration/v1 document may not."""
+    return Demonstration.model_construct(
+        id=name, objects=[DemoObject(**o) for o in objects], units=units
+    )
 
 
 def _error(part: str, reason: str) -> dict[str, Any]:

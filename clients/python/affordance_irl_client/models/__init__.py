@@ -110,6 +110,7 @@ from .stream_chunk import StreamChunk
 from .stream_open_request import StreamOpenRequest
 from .stream_open_request_level import StreamOpenRequestLevel
 from .stream_open_request_method_type_0 import StreamOpenRequestMethodType0
+from .stream_open_request_objects_type_1 import StreamOpenRequestObjectsType1
 from .stream_open_request_units import StreamOpenRequestUnits
 from .stream_out import StreamOut
 from .stream_out_level import StreamOutLevel
@@ -230,6 +231,7 @@ __all__ = (
     "StreamOpenRequest",
     "StreamOpenRequestLevel",
     "StreamOpenRequestMethodType0",
+    "StreamOpenRequestObjectsType1",
     "StreamOpenRequestUnits",
     "StreamOut",
     "StreamOutLevel",

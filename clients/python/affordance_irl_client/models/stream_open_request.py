@@ -12,6 +12,7 @@ from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
     from ..models.demo_object import DemoObject
+    from ..models.stream_open_request_objects_type_1 import StreamOpenRequestObjectsType1
 
 
 T = TypeVar("T", bound="StreamOpenRequest")
@@ -23,7 +24,8 @@ class StreamOpenRequest:
     its chunks carry; the model, method and level it is recognised with.
 
         Attributes:
-            objects (list[DemoObject]): the objects of the demonstration, as in demonstration/v1
+            objects (list[DemoObject] | StreamOpenRequestObjectsType1): the objects of the demonstration: its list of {id,
+                type}, as in demonstration/v1, or the map id -> type
             level (StreamOpenRequestLevel | Unset): qualitative: chunks carry per-frame relations (`relations`); metric:
                 skeleton and object positions (`frames`, in `units`) Default: StreamOpenRequestLevel.QUALITATIVE.
             units (StreamOpenRequestUnits | Unset): units of metric frames Default: StreamOpenRequestUnits.M.
@@ -32,7 +34,7 @@ class StreamOpenRequest:
             id (None | str | Unset): a name for the demonstration, echoed as demonstration_id
     """
 
-    objects: list[DemoObject]
+    objects: list[DemoObject] | StreamOpenRequestObjectsType1
     level: StreamOpenRequestLevel | Unset = StreamOpenRequestLevel.QUALITATIVE
     units: StreamOpenRequestUnits | Unset = StreamOpenRequestUnits.M
     model: str | Unset = "default"
@@ -40,10 +42,15 @@ class StreamOpenRequest:
     id: None | str | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
-        objects = []
-        for objects_item_data in self.objects:
-            objects_item = objects_item_data.to_dict()
-            objects.append(objects_item)
+        objects: dict[str, Any] | list[dict[str, Any]]
+        if isinstance(self.objects, list):
+            objects = []
+            for objects_type_0_item_data in self.objects:
+                objects_type_0_item = objects_type_0_item_data.to_dict()
+                objects.append(objects_type_0_item)
+
+        else:
+            objects = self.objects.to_dict()
 
         level: str | Unset = UNSET
         if not isinstance(self.level, Unset):
@@ -92,14 +99,31 @@ class StreamOpenRequest:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.demo_object import DemoObject  # noqa: PLC0415
+        from ..models.stream_open_request_objects_type_1 import StreamOpenRequestObjectsType1  # noqa: PLC0415
 
         d = dict(src_dict)
-        objects = []
-        _objects = d.pop("objects")
-        for objects_item_data in _objects:
-            objects_item = DemoObject.from_dict(objects_item_data)
 
-            objects.append(objects_item)
+        def _parse_objects(data: object) -> list[DemoObject] | StreamOpenRequestObjectsType1:
+            try:
+                if not isinstance(data, list):
+                    raise TypeError()
+                objects_type_0 = []
+                _objects_type_0 = data
+                for objects_type_0_item_data in _objects_type_0:
+                    objects_type_0_item = DemoObject.from_dict(objects_type_0_item_data)
+
+                    objects_type_0.append(objects_type_0_item)
+
+                return objects_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            if not isinstance(data, dict):
+                raise TypeError()
+            objects_type_1 = StreamOpenRequestObjectsType1.from_dict(data)
+
+            return objects_type_1
+
+        objects = _parse_objects(d.pop("objects"))
 
         _level = d.pop("level", UNSET)
         level: StreamOpenRequestLevel | Unset
