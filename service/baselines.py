@@ -37,13 +37,19 @@ def edit_distance(a: Sequence, b: Sequence) -> int:
 @dataclass(frozen=True)
 class BaselineResult:
     ranking: Ranking
+    confidence: None = None  # a baseline learns nothing of how sure it is
+    undecided: str = "a baseline has no calibrated confidence"
+    decided: bool = False
 
 
 class NearestNeighbour:
     """``fit``/``rank`` like :class:`service.recognizer.IntentRecognizer`."""
 
     def fit(
-        self, trajectories: Sequence[SymbolicTrajectory], intents: Sequence[str]
+        self,
+        trajectories: Sequence[SymbolicTrajectory],
+        intents: Sequence[str],
+        groups: Sequence[str] | None = None,  # what the recognizer calibrates by; unused
     ) -> NearestNeighbour:
         self.examples_ = [(_tokens(t), i) for t, i in zip(trajectories, intents, strict=True)]
         self.intents_ = sorted(set(intents))

@@ -30,48 +30,56 @@ def _is_synthetic(path: Path) -> bool:
 def cmd_evaluate(args: argparse.Namespace) -> int:
     from service.evaluation import evaluate, write_json
 
-    recognizer = None
-    if args.no_contact_events:
-        from functools import partial
-
-        from service.episodes import FeatureSpace
-        from service.recognizer import IntentRecognizer
-
-        if args.method == "nn":
-            raise SystemExit(
-                "error: --no-contact-events drops reward features; the nn "
-                "baseline has none (use --method likelihood or ahp)"
-            )
-        recognizer = partial(IntentRecognizer, method=args.method, features=FeatureSpace(events=()))
+    methods = list(METHODS) if args.method == "both" else [args.method]
+    if args.no_contact_events and args.method == "nn":
+        raise SystemExit(
+            "error: --no-contact-events drops reward features; the nn "
+            "baseline has none (use --method likelihood or ahp)"
+        )
     report = load_data(args.data, args.strict)
     train = load_data(args.train, args.strict).demonstrations if args.train else None
     synthetic = _is_synthetic(args.data) or bool(args.train and _is_synthetic(args.train))
-    try:
-        result = evaluate(
-            report.demonstrations,
-            protocol=args.protocol,
-            level=args.level,
-            method=args.method,
-            mln_folds=args.mln_folds,
-            recognizer=recognizer,
-            progress=not args.quiet,
-            synthetic=synthetic,
-            cross_fit=args.cross_fit,
-            jobs=args.jobs,
-            train=train,
-            early=args.early,
-        )
-    except ValueError as exc:
-        raise SystemExit(f"error: {exc}") from None
-    print(result.table())
-    if args.json:
-        write_json(result, args.json)
-        print(f"wrote {args.json}")
-    if args.plots:
-        from service.plots import evaluation_plots
+    results = []
+    for method in methods:
+        recognizer = None
+        if args.no_contact_events:
+            from functools import partial
 
-        for path in evaluation_plots(result, args.plots):
-            print(f"wrote {path}")
+            from service.episodes import FeatureSpace
+            from service.recognizer import IntentRecognizer
+
+            recognizer = partial(IntentRecognizer, method=method, features=FeatureSpace(events=()))
+        try:
+            result = evaluate(
+                report.demonstrations,
+                protocol=args.protocol,
+                level=args.level,
+                method=method,
+                mln_folds=args.mln_folds,
+                recognizer=recognizer,
+                progress=not args.quiet,
+                synthetic=synthetic,
+                cross_fit=args.cross_fit,
+                jobs=args.jobs,
+                train=train,
+                early=args.early,
+                open_set=args.open_set,
+            )
+        except ValueError as exc:
+            raise SystemExit(f"error: {exc}") from None
+        print(result.table())
+        results.append(result)
+        if args.plots:
+            from service.plots import evaluation_plots
+
+            for path in evaluation_plots(result, args.plots):
+                print(f"wrote {path}")
+    if args.json:
+        if len(results) == 1:
+            write_json(results[0], args.json)
+        else:
+            args.json.write_text(json.dumps({r.method: r.to_json() for r in results}, indent=2))
+        print(f"wrote {args.json}")
     return 0
 
 
@@ -216,10 +224,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     ev.add_argument(
         "--method",
-        choices=[*METHODS, "nn"],
+        choices=[*METHODS, "both", "nn"],
         default="likelihood",
-        help="ranking: posterior under each intent's policy, or the paper's AHP; "
-        "nn is a baseline (1-nearest-neighbour over label sequences)",
+        help="ranking: posterior under each intent's policy, or the paper's AHP; both: one "
+        "after the other (--json then writes an object with one result per method); nn is a "
+        "baseline (1-nearest-neighbour over label sequences)",
     )
     ev.add_argument("--json", type=Path, metavar="OUT.json", help="write the results here")
     ev.add_argument(
@@ -261,6 +270,14 @@ def build_parser() -> argparse.ArgumentParser:
         "frames (of its segments at the symbolic level): accuracy at each and the median "
         "fraction at which the top intent becomes right and stays right (JSON 'early', "
         "--plots LEVEL_METHOD_early.png); below the symbolic level it infers each part again",
+    )
+    ev.add_argument(
+        "--open-set",
+        action="store_true",
+        help="also leave each intent out of training in turn, in every fold, and report the "
+        "share of its demonstrations answered 'none of these' beside the accuracy on the "
+        "other intents with and without that answer (JSON 'open_set'); trains a model per "
+        "intent and fold, so it takes about as many times longer",
     )
     ev.add_argument("--quiet", action="store_true", help="no progress bars")
     ev.set_defaults(func=cmd_evaluate)

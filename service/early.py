@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 import statistics
 from collections.abc import Sequence
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 from service.baselines import NearestNeighbour
 from service.demonstration import Demonstration
@@ -69,17 +69,30 @@ def prefix_trajectories(
     return out
 
 
+@dataclass(frozen=True)
+class EarlyAnswer:
+    """What a recognition of a part answers: its top intent as the confusion matrix names it
+    (None: nothing inferred), with its confidence and whether it is decided."""
+
+    top: str | None
+    confidence: float | None = None
+    decided: bool = False
+
+
 def top_of(
     model: IntentRecognizer | NearestNeighbour,
     method: str,
     trajectory: SymbolicTrajectory | None,
-) -> str | None:
-    """The top intent for ``trajectory`` as the confusion matrix names it (``tie:a+b`` for a
-    tie, which is not right); None for a prefix with no steps, which is not right either."""
+) -> EarlyAnswer:
+    """The answer for ``trajectory``: its top intent named as the confusion matrix names it
+    (``tie:a+b`` for a tie, which is not right); None for a prefix with no steps, which is
+    not right either."""
     if trajectory is None or not trajectory.steps:
-        return None
-    ranking = model.rank(trajectory, method).ranking
-    return label_of(ranking.ranked[0][0], [b for b in ranking.best if b != ranking.ranked[0][0]])
+        return EarlyAnswer(None)
+    recognition = model.rank(trajectory, method)
+    ranking = recognition.ranking
+    top = label_of(ranking.ranked[0][0], [b for b in ranking.best if b != ranking.ranked[0][0]])
+    return EarlyAnswer(top, recognition.confidence, recognition.decided)
 
 
 def label_of(predicted: str, tied_with: Sequence[str]) -> str:
@@ -98,23 +111,35 @@ def decided_fraction(fractions: Sequence[float], correct: Sequence[bool]) -> flo
 
 
 def early_summary(
-    fractions: Sequence[float], truth: dict[str, str], seen: dict[str, list[str | None]]
+    fractions: Sequence[float], truth: dict[str, str], seen: dict[str, list[EarlyAnswer]]
 ) -> dict:
-    """Accuracy at each fraction observed and the median fraction at which the top intent is
-    decided (:func:`decided_fraction`), over the demonstrations of ``truth`` (id -> intent),
-    from ``seen`` (id -> top intent at each fraction). A demonstration ranked wrong on the
-    whole of it counts as decided at 1.0 in the median, and is counted in ``never_decided``."""
-    right = {i: [top == truth[i] for top in seen[i]] for i in truth}
-    correct = [sum(right[i][j] for i in truth) for j in range(len(fractions))]
-    decided = [decided_fraction(fractions, right[i]) for i in truth]
+    """Accuracy at each fraction observed, the share of answers decided and how many of those
+    are right, and the median fraction at which the top intent is right and stays right
+    (:func:`decided_fraction`), over the demonstrations of ``truth`` (id -> intent), from
+    ``seen`` (id -> the answer at each fraction). A demonstration ranked wrong on the whole of
+    it counts as right from 1.0 in the median, and is counted in ``never_decided``."""
+    right = {i: [a.top == truth[i] for a in seen[i]] for i in truth}
+    steps = range(len(fractions))
+    correct = [sum(right[i][j] for i in truth) for j in steps]
+    decided = [sum(seen[i][j].decided for i in truth) for j in steps]
+    decided_right = [sum(seen[i][j].decided and right[i][j] for i in truth) for j in steps]
+    stays = [decided_fraction(fractions, right[i]) for i in truth]
     return {
         "fractions": list(fractions),
         "accuracy": [c / len(truth) if truth else 0.0 for c in correct],
         "correct": correct,
         "n": len(truth),
+        "decided": decided,
+        "decided_share": [d / len(truth) if truth else 0.0 for d in decided],
+        "decided_accuracy": [
+            r / d if d else None for r, d in zip(decided_right, decided, strict=True)
+        ],
         "median_decided_fraction": (
-            statistics.median(1.0 if d is None else d for d in decided) if decided else 1.0
+            statistics.median(1.0 if d is None else d for d in stays) if stays else 1.0
         ),
-        "never_decided": sum(d is None for d in decided),
-        "per_demonstration": {i: seen[i] for i in truth},
+        "never_decided": sum(d is None for d in stays),
+        "per_demonstration": {
+            i: [{"top": a.top, "confidence": a.confidence, "decided": a.decided} for a in seen[i]]
+            for i in truth
+        },
     }

@@ -63,6 +63,8 @@ COMPLEMENT: dict[str, str] = {
 }
 ANONYMOUS = "?"
 END_ACTION = "null"
+# what a transition feature calls the start and the end of a demonstration
+TRANSITION, START, END = "then", "start", "end"
 KEY, OTHER = "key", "other"
 CONTACT_MADE, CONTACT_BROKEN, IN_CONTACT_AT_END = "contact_made", "contact_broken", "contact_at_end"
 GRASPED, RELEASED, RAISED_TO_HEAD = "grasped", "released", "raised_to_head"
@@ -101,10 +103,14 @@ class FeatureSpace:
     events: tuple[str, ...] = CONTACT_EVENTS
     # What the features call the objects an affordance activates on: their O-PrO class
     # (``Cup:drinkable``; the classes are fitted by :func:`space_for`) and their role, the
-    # key object or another (``key:movable``). An activation counts for each.
-    by_class: bool = True
+    # key object or another (``key:movable``). An activation counts for each. None: as the
+    # level of the trajectories (:func:`space_for`).
+    by_class: bool | None = None
     by_role: bool = True
     classes: tuple[str, ...] = ()
+    # Features of consecutive steps (``then:placing>reaching``): the order of what is done,
+    # which counts of affordances lose (stacking against unstacking). None: as the level.
+    transitions: bool | None = None
 
     @cached_property
     def roles(self) -> tuple[str, ...]:
@@ -133,13 +139,34 @@ class FeatureSpace:
     @cached_property
     def names(self) -> tuple[str, ...]:
         if not self.ordered:
-            return self.kinds
-        return tuple(
-            f"{role}:{kind}{'|after' if after else ''}"
-            for role in self.roles
-            for after in (False, True)
-            for kind in self.kinds
+            return self.kinds + self.transition_names
+        return (
+            tuple(
+                f"{role}:{kind}{'|after' if after else ''}"
+                for role in self.roles
+                for after in (False, True)
+                for kind in self.kinds
+            )
+            + self.transition_names
         )
+
+    @cached_property
+    def transition_names(self) -> tuple[str, ...]:
+        if not self.transitions:
+            return ()
+        return tuple(
+            transition_name(before, action)
+            for before in (START, *ACTIONS)
+            for action in (*ACTIONS, END)
+        )
+
+    def with_transition(self, phi: np.ndarray, before: str | None, action: str) -> np.ndarray:
+        """``phi`` with the feature of ``action`` following ``before`` (None: the first
+        step) set, when the space has transitions."""
+        if self.transitions:
+            phi = phi.copy()
+            phi[self.index[transition_name(before or START, action)]] = 1.0
+        return phi
 
     def name(self, activation: Activation) -> str | None:
         if activation.affordance not in self.kinds:
@@ -164,8 +191,12 @@ class FeatureSpace:
 
     def affordance_of(self, feature: str) -> str:
         """The affordance (or contact event) a feature name is about (``key:movable|after`` ->
-        ``movable``)."""
-        return feature.split(":")[-1].split("|")[0]
+        ``movable``; a transition's is the action it leads to)."""
+        return feature.split(":")[-1].split("|")[0].split(">")[-1]
+
+
+def transition_name(before: str, action: str) -> str:
+    return f"{TRANSITION}:{before}>{action}"
 
 
 @dataclass(frozen=True)
@@ -369,7 +400,7 @@ def _steps(
         phi = space.vector(
             (_soft(step, roles, placed) if step.affordance_marginals else acts) + contacts
         )
-        out.append((state, step.action, phi))
+        out.append((state, step.action, space.with_transition(phi, previous, step.action)))
         progress |= {n for n in map(space.name, acts + contacts) if n}
         contact_made |= any(c.affordance == CONTACT_MADE for c in contacts)
         placed |= {o for o, a in pairs if a == "placeable"}
@@ -387,15 +418,33 @@ def _steps(
         end = EpisodeState(None, previous, tuple(sorted(progress)), 0, roles({focus}), focus_after)
         last = trajectory.steps[-1].summary
         at_end = contact_events(last, roles, contact_made, at_end=True) if space.events else []
-        out.append((end, END_ACTION, space.vector(at_end)))
+        out.append((end, END_ACTION, space.with_transition(space.vector(at_end), previous, END)))
     return out
+
+
+def reads_labels(trajectories: Sequence[SymbolicTrajectory]) -> bool:
+    """Whether every trajectory is read from labelled segments (the symbolic level)."""
+    return all(t.level == "symbolic" for t in trajectories)
 
 
 def space_for(trajectories: Sequence[SymbolicTrajectory], space: FeatureSpace) -> FeatureSpace:
     """``space`` as it applies to ``trajectories``: without contact events when no step has
     relations to see them in (labelled segments only), where they would always be 0; by the
     O-PrO classes of the trajectories' objects when the space is ``by_class`` (by key and
-    other objects when no trajectory says its objects' classes)."""
+    other objects when no trajectory says its objects' classes).
+
+    What the space leaves to the level (None): from labels, the objects count by role only
+    and consecutive steps are features. A label names one object of a step (CAD-120 labels
+    only object 1), so an object's type in labels says which object a person happened to
+    pick up, not what was done with it: a person is free to pick up a box, and the same
+    intent must be read whichever object of the same use they chose. Below the labels, where
+    the MLN infers every object's affordances, the classes carry what the inferences miss."""
+    from_labels = reads_labels(trajectories)
+    space = replace(
+        space,
+        by_class=(not from_labels) if space.by_class is None else space.by_class,
+        transitions=from_labels if space.transitions is None else space.transitions,
+    )
     if space.events and not any(step.summary for t in trajectories for step in t.steps):
         space = replace(space, events=())
     if space.by_class:
@@ -448,9 +497,10 @@ def build_episodes(
         if (state, action) in observed:
             return observed[(state, action)]
         canonical = CANONICAL_AFFORDANCE[action]
-        if canonical is None:
-            return np.zeros(len(space.names))
-        return space.vector([Activation(r, canonical, state.focus_after) for r in state.focus])
+        activations = (
+            [Activation(r, canonical, state.focus_after) for r in state.focus] if canonical else []
+        )
+        return space.with_transition(space.vector(activations), state.previous_action, action)
 
     with warnings.catch_warnings():
         # With base actions as the action set, the same action in the same state can

@@ -25,6 +25,7 @@ from typing import Any
 
 from tqdm import tqdm
 
+from irl.hir.calibration import expected_calibration_error, reliability
 from service.advisor.advisor import Advisor, unoffered_labels
 from service.advisor.ontology import OntologyKB
 from service.baselines import (
@@ -35,10 +36,17 @@ from service.baselines import (
 )
 from service.demonstration import Demonstration
 from service.domain import LEVELS, SymbolicTrajectory
-from service.early import EARLY_FRACTIONS, early_summary, label_of, prefix_trajectories, top_of
+from service.early import (
+    EARLY_FRACTIONS,
+    EarlyAnswer,
+    early_summary,
+    label_of,
+    prefix_trajectories,
+    top_of,
+)
 from service.fold_mlns import learn_folds, learned_advisor
 from service.models import LEVEL_PARTS, eligible
-from service.recognizer import IntentRecognizer
+from service.recognizer import DECIDE_AT, IntentRecognizer
 from service.scae.engine import SCAE
 
 PROTOCOLS = ("loso", "lodo")  # and "split", with a training set of its own
@@ -66,6 +74,11 @@ class Prediction:
     tied_with: list[str]
     correct: bool
     scores: dict[str, float]
+    # as /recognize answers: the calibrated probability that ``predicted`` is right, and
+    # whether it is decided (and why not)
+    confidence: float | None = None
+    decided: bool = False
+    undecided: str | None = None
 
 
 @dataclass
@@ -90,6 +103,10 @@ class EvaluationResult:
     requested: str | None = None
     # which demonstrations ``intent_weights`` were learned from (none of the folds' models)
     weights_from: str = ""
+    # how sure the answers were and how often rightly (:func:`confidence_summary`)
+    calibration: dict | None = None
+    # with ``open_set``: each intent left out of training in turn (:func:`open_set`)
+    open_set: dict | None = None
 
     @property
     def baseline(self) -> str:
@@ -129,6 +146,28 @@ class EvaluationResult:
                     f"{cell(f['correct'], f['n']):>20}"
                     f"{cell(f['baseline_correct'], f['n']):>20}"
                 )
+        if self.open_set and self.open_set["novel"]:
+            o = self.open_set
+            lines.append(
+                f"open set (each intent left out of training in turn): {o['none_of_these']}/"
+                f"{o['novel']} = {o['none_of_these_share']:.1%} of a left-out intent's "
+                f"demonstrations answered none of these; accuracy on the other intents "
+                f"{o['accuracy_with_rule']:.1%} with that answer, {o['accuracy_without_rule']:.1%} "
+                "without"
+            )
+        if self.calibration and self.calibration["with_confidence"]:
+            c = self.calibration
+            share = c["decided_accuracy"]
+            lines.append(
+                f"confidence: expected calibration error {c['ece']:.3f}; decided "
+                f"{c['decided']}/{self.n} = {c['decided_share']:.1%}, of which right "
+                + (
+                    f"{c['decided_right']}/{c['decided']} = {share:.1%}"
+                    if share is not None
+                    else "-"
+                )
+                + f" (decided from confidence {c['decide_at']:.2f})"
+            )
         lines.append(f"{'intent':<22}{'n':>4}{'correct':>9}")
         for intent, row in sorted(self.per_intent.items()):
             lines.append(f"{intent:<22}{row['n']:>4}{row['correct']:>9}")
@@ -138,6 +177,16 @@ class EvaluationResult:
             )
             lines.append(
                 f"{'accuracy':<12}" + "".join(f"{a:>8.1%}" for a in self.early["accuracy"])
+            )
+            lines.append(
+                f"{'decided':<12}" + "".join(f"{a:>8.1%}" for a in self.early["decided_share"])
+            )
+            lines.append(
+                f"{'  right':<12}"
+                + "".join(
+                    "       -" if a is None else f"{a:>8.1%}"
+                    for a in self.early["decided_accuracy"]
+                )
             )
             lines.append(
                 f"median fraction observed when the top intent becomes right and stays right: "
@@ -180,6 +229,7 @@ def evaluate(
     jobs: int | None = None,
     train: Sequence[Demonstration] | None = None,
     early: bool = False,
+    open_set: bool = False,
 ) -> EvaluationResult:
     """Cross-validated recognition accuracy of ``method`` at ``level``, with the plain
     nearest-neighbour baseline of the level (:func:`baseline_bag`) on the same folds.
@@ -199,6 +249,11 @@ def evaluate(
     into ``EvaluationResult.early`` (:func:`early_summary`); below the symbolic level each
     prefix is inferred by SCAE and the fold's MLN again, so this costs several inferences
     per test demonstration.
+
+    ``open_set``: also, in every fold, leave each training intent out in turn and answer the
+    fold's test demonstrations with that model: how many of the left-out intent's are
+    answered "none of these", and the accuracy on the others with and without that answer
+    (:func:`open_set_summary`).
     """
     if level not in LEVELS:
         raise ValueError(f"unknown level {level!r}; use one of {LEVELS}")
@@ -299,7 +354,8 @@ def evaluate(
     from_labels = [reader.trajectory(d, "symbolic") for d in labelled_only]
     bags = baseline_bags(usable, level, reader)
     predictions: list[Prediction] = []
-    seen: dict[str, list[str | None]] = {}
+    left_out: list[LeftOutAnswer] = []
+    seen: dict[str, list[EarlyAnswer]] = {}
     fold_rows = []
     bar = tqdm(
         total=sum(map(len, folds)),
@@ -313,14 +369,18 @@ def evaluate(
         intents = [usable[i].labelled_intent for i in train_idx]
         tested = {usable[i].subject for i in test} if used == "loso" else set()
         extra = [j for j, d in enumerate(labelled_only) if d.subject not in tested]
-        model = make().fit(
+        training = (
             [trajectories[k][i] for i in train_idx] + [from_labels[j] for j in extra],
             intents + [labelled_only[j].labelled_intent for j in extra],
+            [usable[i].subject or "unknown" for i in train_idx]
+            + [labelled_only[j].subject or "unknown" for j in extra],
         )
+        model = make().fit(*training)
         baseline = CosineNearestNeighbour().fit([bags[i] for i in train_idx], intents)
         correct = baseline_correct = 0
         for i in test:
-            ranking = model.rank(trajectories[k][i], method).ranking
+            recognition = model.rank(trajectories[k][i], method)
+            ranking = recognition.ranking
             best = ranking.best
             predicted = ranking.ranked[0][0]
             ok = best == (usable[i].intent,)
@@ -342,9 +402,19 @@ def evaluate(
                     [b for b in best if b != predicted],
                     ok,
                     ranking.scores,
+                    recognition.confidence,
+                    recognition.decided,
+                    recognition.undecided,
                 )
             )
             bar.update()
+        if open_set:
+            left_out += _left_out_answers(
+                make,
+                training,
+                [(trajectories[k][i], usable[i].labelled_intent) for i in test],
+                method,
+            )
         fold_rows.append(
             {
                 "test": _fold_name(used, usable[test[0]]),
@@ -373,10 +443,98 @@ def evaluate(
     )
     result.requested = protocol if train is None and used != protocol else None
     result.weights_from = _weights_from(used, level, [usable[i] for i in learned], fold_rows[0])
+    result.calibration = confidence_summary(predictions)
+    if open_set:
+        result.open_set = open_set_summary(left_out)
     if early:
         truth = {p.id: p.intent for p in predictions}
         result.early = early_summary(EARLY_FRACTIONS, truth, seen)
     return result
+
+
+@dataclass(frozen=True)
+class LeftOutAnswer:
+    """A test demonstration answered by a model that left ``left_out`` out of training."""
+
+    left_out: str
+    intent: str
+    none_of_these: bool
+    top_right: bool
+
+
+def _left_out_answers(
+    make: Callable[[], IntentRecognizer | NearestNeighbour],
+    training: tuple[list[SymbolicTrajectory], list[str], list[str]],
+    tests: Sequence[tuple[SymbolicTrajectory, str]],
+    method: str,
+) -> list[LeftOutAnswer]:
+    """The answers to ``tests`` of a model fitted without each training intent in turn."""
+    trajectories, intents, groups = training
+    answers = []
+    for intent in sorted(set(intents)):
+        kept = [i for i, y in enumerate(intents) if y != intent]
+        if len({intents[i] for i in kept}) < 2:
+            continue
+        model = make().fit(
+            [trajectories[i] for i in kept], [intents[i] for i in kept], [groups[i] for i in kept]
+        )
+        for trajectory, truth in tests:
+            recognition = model.rank(trajectory, method)
+            answers.append(
+                LeftOutAnswer(
+                    intent,
+                    truth,
+                    bool(getattr(recognition, "none_of_these", False)),
+                    recognition.ranking.best == (truth,),
+                )
+            )
+    return answers
+
+
+def open_set_summary(answers: Sequence[LeftOutAnswer]) -> dict:
+    """Of the demonstrations of a left-out intent, the share answered "none of these"; of
+    the others, the accuracy without the open-set rule (the top intent right) and with it
+    (right and not answered "none of these")."""
+    novel = [a for a in answers if a.intent == a.left_out]
+    known = [a for a in answers if a.intent != a.left_out]
+    by_intent: dict[str, list[LeftOutAnswer]] = defaultdict(list)
+    for a in novel:
+        by_intent[a.left_out].append(a)
+    return {
+        "novel": len(novel),
+        "none_of_these": sum(a.none_of_these for a in novel),
+        "none_of_these_share": sum(a.none_of_these for a in novel) / len(novel) if novel else None,
+        "known": len(known),
+        "accuracy_without_rule": sum(a.top_right for a in known) / len(known) if known else None,
+        "accuracy_with_rule": (
+            sum(a.top_right and not a.none_of_these for a in known) / len(known) if known else None
+        ),
+        "per_intent": {
+            i: {"n": len(a), "none_of_these": sum(x.none_of_these for x in a)}
+            for i, a in sorted(by_intent.items())
+        },
+    }
+
+
+def confidence_summary(predictions: Sequence[Prediction], decide_at: float = DECIDE_AT) -> dict:
+    """How sure the answers were and how often rightly: the expected calibration error of
+    the top intent's confidence, its reliability bins, and the share of answers decided and
+    right among those."""
+    rated = [p for p in predictions if p.confidence is not None]
+    decided = [p for p in predictions if p.decided]
+    right = sum(p.correct for p in decided)
+    confidences = [float(p.confidence or 0.0) for p in rated]
+    correct = [p.correct for p in rated]
+    return {
+        "decide_at": decide_at,
+        "with_confidence": len(rated),
+        "ece": expected_calibration_error(confidences, correct) if rated else None,
+        "reliability": reliability(confidences, correct),
+        "decided": len(decided),
+        "decided_share": len(decided) / len(predictions) if predictions else 0.0,
+        "decided_right": right,
+        "decided_accuracy": right / len(decided) if decided else None,
+    }
 
 
 def _weights_from(

@@ -220,6 +220,52 @@ def early(result: EvaluationResult, path: Path) -> Path:
     return path
 
 
+def calibration_figure(result: EvaluationResult) -> plt.Figure:
+    """The reliability diagram of ``result``'s confidences: per confidence bin, the share of
+    answers right against the mean confidence, with the count in each bar; a calibrated
+    model's bars reach the diagonal."""
+    fig, ax = plt.subplots(figsize=(5.2, 4.6))
+    summary = result.calibration or {}
+    bins = summary.get("reliability", [])
+    ax.plot([0, 1], [0, 1], color="#999999", linestyle=":", linewidth=1, label="calibrated")
+    for b in bins:
+        ax.bar(
+            (b["low"] + b["high"]) / 2,
+            b["accuracy"],
+            width=(b["high"] - b["low"]) * 0.9,
+            color=PALETTE[0],
+            alpha=0.8,
+        )
+        ax.text(
+            (b["low"] + b["high"]) / 2, b["accuracy"] + 0.02, str(b["n"]), ha="center", fontsize=7
+        )
+    ax.plot(
+        [b["confidence"] for b in bins],
+        [b["accuracy"] for b in bins],
+        marker="o",
+        color=PALETTE[1],
+        linewidth=1,
+        label="mean confidence of the bin",
+    )
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1.1)
+    ax.set_xlabel("confidence of the top intent")
+    ax.set_ylabel("share of those answers right")
+    ax.legend(fontsize=7, loc="upper left")
+    ece = summary.get("ece")
+    what = f"Calibration, ECE {ece:.3f}" if ece is not None else "Calibration: no confidences"
+    ax.set_title(_title(result, what), fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def calibration(result: EvaluationResult, path: Path) -> Path:
+    fig = calibration_figure(result)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def evaluation_plots(result: EvaluationResult, folder: str | Path) -> list[Path]:
     """The figures of ``result`` in ``folder``, named by level and method so that runs of
     several can share it (``LEVEL_METHOD_early.png`` too, when it was evaluated ``early``)."""
@@ -235,4 +281,5 @@ def evaluation_plots(result: EvaluationResult, folder: str | Path) -> list[Path]
         ),
         intent_scores(result, out / f"{stem}_intent_scores.png"),
         confusion(result, out / f"{stem}_confusion.png"),
+        calibration(result, out / f"{stem}_calibration.png"),
     ] + ([early(result, out / f"{stem}_early.png")] if result.early else [])

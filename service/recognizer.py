@@ -9,28 +9,84 @@ happens.
 
 from __future__ import annotations
 
+import math
 import time
 from collections import defaultdict
 from collections.abc import Sequence
-from dataclasses import dataclass
-from typing import Protocol
+from dataclasses import dataclass, replace
+from typing import Any, Protocol
 
 import numpy as np
 
 from irl import advice
 from irl.advice import IntentAdvice
 from irl.camdp import CAMDP
+from irl.discriminative import Problem, fit_jointly
+from irl.hir.calibration import calibrated, fit_temperature, log_scores, novelty_threshold
 from irl.hir.ranking import Ranking, rank_by_ahp, rank_by_likelihood
 from irl.hir.scene import SceneModel
-from irl.mlirl import MLIRL, Backup
+from irl.mlirl import MLIRL, Backup, log_likelihood
 from service.domain import METHODS, SymbolicTrajectory
-from service.episodes import Episodes, FeatureSpace, KeyObjects, build_episodes, fit_layout
+from service.episodes import (
+    Episodes,
+    FeatureSpace,
+    KeyObjects,
+    build_episodes,
+    fit_layout,
+    reads_labels,
+)
 
 
 class RewardAdvisor(Protocol):
     def reward_advice(
         self, mdp: CAMDP, first_trajectory: Sequence[tuple[int, int]]
     ) -> np.ndarray: ...
+
+
+# The confidence from which an answer is decided, unless the caller says otherwise
+# (AFFIRL_DECIDE_AT in the service).
+DECIDE_AT = 0.9
+# Fewer held-out rankings than this do not calibrate a confidence: the model then decides
+# nothing, and says why.
+MIN_HELD_OUT = 8
+# The parts of each held-out training demonstration the confidence of a part (an early
+# recognition, a stream before its end) is calibrated on, by states observed: the length of
+# a demonstration still going on is not known.
+PART_FRACTIONS = (0.25, 0.5, 0.75)
+
+
+@dataclass(frozen=True)
+class Calibration:
+    """What a model learned about how sure its rankings are, from rankings of its training
+    demonstrations by models that did not learn from them (:meth:`IntentRecognizer.fit`).
+
+    ``temperatures``: per method, the temperature of whole demonstrations and of parts of
+    them (:mod:`irl.hir.calibration`); ``novelty``: the fit (best per-step log-likelihood over
+    the intents) under which a demonstration is of none of the model's intents, None when it
+    could not be chosen; ``held_out``: how many held-out whole demonstrations it learned
+    from; ``scheme``: how they were held out, in words."""
+
+    temperatures: dict[str, dict[str, float]]
+    novelty: float | None
+    held_out: int
+    scheme: str
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "temperatures": self.temperatures,
+            "novelty": self.novelty,
+            "held_out": self.held_out,
+            "scheme": self.scheme,
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> Calibration:
+        return cls(
+            {m: dict(t) for m, t in data["temperatures"].items()},
+            data.get("novelty"),
+            int(data["held_out"]),
+            str(data["scheme"]),
+        )
 
 
 @dataclass(frozen=True)
@@ -41,10 +97,20 @@ class Recognition:
     seconds: float
     key_object: str | None  # the object the "key:" features are about
     undecided: str | None = None  # why the ranking does not decide, if it does not
+    # the calibrated probability that the top intent is right (None: the model has no
+    # calibration)
+    confidence: float | None = None
+    # the best per-step log-likelihood of the demonstration's actions over the intents
+    fit: float | None = None
+    none_of_these: bool = False  # the demonstration fits none of the model's intents
 
     @property
     def intent(self) -> str:
         return self.ranking.ranked[0][0]
+
+    @property
+    def decided(self) -> bool:
+        return self.undecided is None
 
 
 class IntentRecognizer:
@@ -66,7 +132,16 @@ class IntentRecognizer:
         scene: whether the ranking weighs in how likely each intent makes the
             demonstration's scene, the O-PrO classes of the objects it handles
             (:mod:`irl.hir.scene`, ``scene_``; only where the trajectories say their objects'
-            classes).
+            classes); None: below the symbolic level only, for the reason the symbolic
+            features count objects by role only (:func:`service.episodes.space_for`).
+        discriminative: when given, the ridge of a joint refinement of the intents'
+            weights after MLIRL, so that each training demonstration's own intent ranks it
+            first (:mod:`irl.discriminative`); None: each intent's MLIRL weights as they are.
+        calibrate: learn how sure the rankings are (``calibration_``) from rankings of the
+            training demonstrations by models that did not learn from them: leave one
+            group (subject) out when ``fit`` is given two groups or more, else
+            :data:`CALIBRATION_FOLDS` folds of demonstrations; and the fit under which a
+            demonstration is of none of the intents.
         reward_advisor: what gives the Reward advice (anything with a ``reward_advice`` of
             the signature of :func:`irl.advice.reward_advice`, e.g. a remote Advisor's
             client); default: :func:`irl.advice.reward_advice` itself, which is what the
@@ -86,7 +161,9 @@ class IntentRecognizer:
         random_state: int = 0,
         reward_advisor: RewardAdvisor | None = None,
         backup: Backup = "boltzmann",
-        scene: bool = True,
+        scene: bool | None = None,
+        discriminative: float | None = None,
+        calibrate: bool = True,
     ) -> None:
         self.method = method
         self.beta = beta
@@ -99,6 +176,8 @@ class IntentRecognizer:
         self.reward_advisor = reward_advisor
         self.backup = backup
         self.scene = scene
+        self.discriminative = discriminative
+        self.calibrate = calibrate
 
     def _learner(self) -> MLIRL:
         return MLIRL(
@@ -118,8 +197,27 @@ class IntentRecognizer:
         return self._learner().fit(episodes.mdp, demos, w0=w0).weights_
 
     def fit(
-        self, trajectories: Sequence[SymbolicTrajectory], intents: Sequence[str]
+        self,
+        trajectories: Sequence[SymbolicTrajectory],
+        intents: Sequence[str],
+        groups: Sequence[str] | None = None,
     ) -> IntentRecognizer:
+        """Learn each intent's reward from its trajectories; with ``calibrate``, also how
+        sure the rankings are, holding out each of ``groups`` (the trajectories' subjects)
+        in turn, or folds of trajectories when there are fewer than two groups."""
+        if groups is not None and len(groups) != len(trajectories):
+            raise ValueError("need one group per trajectory")
+        self._fit_rewards(trajectories, intents)
+        self.calibration_: Calibration | None = None
+        if self.calibrate:
+            self.calibration_ = self._calibrated(
+                list(trajectories), list(intents), list(groups) if groups else None
+            )
+        return self
+
+    def _fit_rewards(
+        self, trajectories: Sequence[SymbolicTrajectory], intents: Sequence[str]
+    ) -> None:
         if self.method not in METHODS:
             raise ValueError(f"unknown method {self.method!r}; use one of {METHODS}")
         if len(trajectories) != len(intents):
@@ -136,9 +234,8 @@ class IntentRecognizer:
                 by_intent[intent].append(trajectory)
         if not by_intent:
             raise ValueError("no trajectory with steps to learn from")
-        self.space_, self.key_objects_ = fit_layout(
-            [t for ts in by_intent.values() for t in ts], self.features or FeatureSpace()
-        )
+        fitted_on = [t for ts in by_intent.values() for t in ts]
+        self.space_, self.key_objects_ = fit_layout(fitted_on, self.features or FeatureSpace())
         self.weights_: dict[str, np.ndarray] = {}
         self.training_summary_: dict[str, dict] = {}
         for intent in sorted(by_intent):
@@ -153,17 +250,52 @@ class IntentRecognizer:
             }
         self.feature_names_ = self.space_.names
         self.scene_: SceneModel | None = None
-        if self.scene and self.space_.classes:
+        weigh_scene = self.scene if self.scene is not None else not reads_labels(fitted_on)
+        if weigh_scene and self.space_.classes:
             fitted = [(t, intent) for intent, ts in by_intent.items() for t in ts]
             self.scene_ = SceneModel.fit(
                 self.space_.classes,
                 [_scene(t) for t, _ in fitted],
                 [intent for _, intent in fitted],
             )
+        if self.discriminative:
+            self.weights_ = self._refined([p for p in labelled if p[0].steps])
         self.intent_advice_: IntentAdvice = advice.intent_advice(self.weights_, self.feature_names_)
-        return self
 
-    def rank(self, trajectory: SymbolicTrajectory, method: str | None = None) -> Recognition:
+    def _refined(self, labelled: Sequence[tuple[SymbolicTrajectory, str]]) -> dict[str, np.ndarray]:
+        """The MLIRL weights refined jointly, so that each training demonstration's own
+        intent ranks it first (:mod:`irl.discriminative`)."""
+        intents = sorted(self.weights_)
+        problems = []
+        for trajectory, intent in labelled:
+            episodes = build_episodes([trajectory], self.space_, self.gamma, keys=self.key_objects_)
+            scene = self.scene_.log_likelihood(_scene(trajectory)) if self.scene_ else None
+            problems.append(
+                Problem(
+                    episodes.mdp,
+                    episodes.demos[0],
+                    intents.index(intent),
+                    np.array([scene[i] for i in intents]) if scene else None,
+                )
+            )
+        refined = fit_jointly(
+            problems,
+            np.array([self.weights_[i] for i in intents]),
+            self.beta,
+            ridge=float(self.discriminative or 0),
+            backup=self.backup,
+        )
+        return dict(zip(intents, refined, strict=True))
+
+    def rank(
+        self,
+        trajectory: SymbolicTrajectory,
+        method: str | None = None,
+        decide_at: float = DECIDE_AT,
+    ) -> Recognition:
+        """The intents ranked for ``trajectory``, with the calibrated confidence of the top
+        one; decided when nothing stands in the way and the confidence is at least
+        ``decide_at``."""
         method = method or self.method
         if method not in METHODS:
             raise ValueError(f"unknown method {method!r}; use one of {METHODS}")
@@ -178,6 +310,7 @@ class IntentRecognizer:
             ranking = rank_by_likelihood(
                 episodes.mdp, episodes.demos[0], self.weights_, self.beta, self.backup, scene
             )
+            actions = ranking.details["log_likelihood"]
         else:
             judgements = self.intent_advice_
             ranking = rank_by_ahp(
@@ -188,6 +321,11 @@ class IntentRecognizer:
                 judgements.consistency_ratios,
                 scene,
             )
+            actions = self._log_likelihoods(episodes)
+        fit = max(actions.values()) / len(episodes.demos[0])
+        confidence = self._confidence(ranking, trajectory.complete)
+        novelty = self.calibration_.novelty if self.calibration_ else None
+        none_of_these = novelty is not None and fit < novelty
         weights = dict(zip(self.feature_names_, own.round(6).tolist(), strict=True))
         return Recognition(
             ranking,
@@ -195,11 +333,95 @@ class IntentRecognizer:
             weights,
             time.perf_counter() - began,
             self.key_objects_.of(trajectory),
-            _undecided(ranking, trajectory, episodes),
+            _undecided(
+                ranking, trajectory, episodes, confidence, decide_at, none_of_these, fit, novelty
+            ),
+            confidence,
+            fit,
+            none_of_these,
         )
+
+    def _log_likelihoods(self, episodes: Episodes) -> dict[str, float]:
+        """The log-likelihood of the demonstration's actions under each intent's policy."""
+        return {
+            intent: log_likelihood(
+                episodes.mdp, [episodes.demos[0]], w, self.beta, backup=self.backup
+            )
+            for intent, w in self.weights_.items()
+        }
+
+    def _confidence(self, ranking: Ranking, complete: bool) -> float | None:
+        """The calibrated probability that the ranking's top intent is right."""
+        calibration = getattr(self, "calibration_", None)
+        if calibration is None:
+            return None
+        temperature = calibration.temperatures[ranking.method]["whole" if complete else "partial"]
+        return float(calibrated(_log_scores(ranking), temperature)[0])
 
     def predict(self, trajectories: Sequence[SymbolicTrajectory]) -> list[str]:
         return [self.rank(t).intent for t in trajectories]
+
+    # -- calibration ------------------------------------------------------------------------
+    def _calibrated(
+        self,
+        trajectories: list[SymbolicTrajectory],
+        intents: list[str],
+        groups: list[str] | None,
+    ) -> Calibration | None:
+        """How sure the rankings are, learned from rankings of each training trajectory (and
+        of its parts) by a model fitted without it; and the novelty threshold, from the fits
+        of those trajectories under their own intent (known) and under the others only (as
+        if their intent had been left out of training)."""
+        labelled = [(t, y) for t, y in zip(trajectories, intents, strict=True) if t.steps]
+        folds, scheme = _held_out_folds(
+            [t.demonstration_id for t, _ in labelled],
+            [groups[i] for i, t in enumerate(trajectories) if t.steps] if groups else None,
+        )
+        rows: dict[tuple[str, str], list[tuple[np.ndarray, int]]] = defaultdict(list)
+        known: list[float] = []
+        novel: list[float] = []
+        for held in folds:
+            rest = [labelled[i] for i in range(len(labelled)) if i not in held]
+            if len({y for _, y in rest}) < 2:
+                continue
+            model = self._uncalibrated().fit(*_unzip(rest))
+            for i in held:
+                trajectory, intent = labelled[i]
+                if intent not in model.weights_:
+                    continue
+                for part in (trajectory, *_parts(trajectory)):
+                    kind = "whole" if part.complete else "partial"
+                    for method in METHODS:
+                        ranking = model.rank(part, method).ranking
+                        ranked = [name for name, _ in ranking.ranked]
+                        rows[(method, kind)].append((_log_scores(ranking), ranked.index(intent)))
+                        if kind == "whole" and method == "likelihood":
+                            # Each intent's reward is learned from its own demonstrations
+                            # alone, so the fit under the other intents is the fit a model
+                            # that never learned this intent would find.
+                            per_step = {
+                                name: ll / ranking.details["steps"]
+                                for name, ll in ranking.details["log_likelihood"].items()
+                            }
+                            known.append(max(per_step.values()))
+                            novel.append(max(v for n, v in per_step.items() if n != intent))
+        held_out = len(rows[("likelihood", "whole")])
+        if held_out < MIN_HELD_OUT or not rows[("likelihood", "partial")]:
+            return None
+        temperatures = {
+            method: {
+                kind: round(fit_temperature(*_unzip(rows[(method, kind)])), 6)
+                for kind in ("whole", "partial")
+            }
+            for method in METHODS
+        }
+        threshold = novelty_threshold(known, novel)
+        return Calibration(
+            temperatures, None if threshold is None else round(threshold, 6), held_out, scheme
+        )
+
+    def _uncalibrated(self) -> IntentRecognizer:
+        return IntentRecognizer(**(self.get_params() | {"calibrate": False}))
 
     # -- persistence ------------------------------------------------------------------------
     def get_params(self) -> dict:
@@ -213,6 +435,8 @@ class IntentRecognizer:
             "random_state": self.random_state,
             "backup": self.backup,
             "scene": self.scene,
+            "discriminative": self.discriminative,
+            "calibrate": self.calibrate,
             "features": self.features,
         }
 
@@ -226,6 +450,7 @@ class IntentRecognizer:
             "events": list(space.events),
             "classes": list(space.classes),
             "by_role": space.by_role,
+            "transitions": space.transitions,
         }
         return {
             "params": self.get_params() | {"features": features},
@@ -233,6 +458,7 @@ class IntentRecognizer:
             "feature_names": list(self.feature_names_),
             "key_objects": dict(self.key_objects_.strengths),
             "scene": self.scene_.to_dict() if self.scene_ else None,
+            "calibration": self.calibration_.to_dict() if self.calibration_ else None,
             "training": self.training_summary_,
         }
 
@@ -249,6 +475,7 @@ class IntentRecognizer:
             bool(classes),
             features.get("by_role", True),
             classes,
+            features.get("transitions", False),
         )
         model = cls(features=space, **params)
         model.space_ = space
@@ -262,6 +489,9 @@ class IntentRecognizer:
         # models stored before scenes were weighed in have none
         model.scene_ = SceneModel.from_dict(data["scene"]) if data.get("scene") else None
         model.intent_advice_ = advice.intent_advice(model.weights_, model.feature_names_)
+        # models stored before confidences were calibrated have none, and decide nothing
+        calibration = data.get("calibration")
+        model.calibration_ = Calibration.from_dict(calibration) if calibration else None
         return model
 
 
@@ -270,14 +500,62 @@ def _scene(trajectory: SymbolicTrajectory) -> set[str]:
     return set(trajectory.classes.values())
 
 
-# Jeffreys' scale: a likelihood ratio under 10^0.5 is "not worth more than a bare mention".
-BARE_MENTION = 10**0.5
+# Without subjects to hold out, the training demonstrations are held out in this many folds.
+CALIBRATION_FOLDS = 3
 
 
-def _undecided(ranking: Ranking, trajectory: SymbolicTrajectory, episodes: Episodes) -> str | None:
-    """Why the evidence does not decide the intent, or None when it does: intents tie, no hand
-    handles any object, no step activates an affordance or an event, or (likelihood) the top
-    intent is less than :data:`BARE_MENTION` times as probable as the next."""
+def _held_out_folds(ids: list[str], groups: list[str] | None) -> tuple[list[set[int]], str]:
+    """Which trajectories each calibration fold holds out, and the scheme in words: each
+    group (subject) in turn when there are two or more, else every CALIBRATION_FOLDS-th
+    trajectory in the order of their ids (so the folds do not depend on the order given)."""
+    if groups and len(set(groups)) > 1:
+        names = sorted(set(groups))
+        return (
+            [{i for i, g in enumerate(groups) if g == name} for name in names],
+            f"leave one subject out ({len(names)} subjects)",
+        )
+    order = sorted(range(len(ids)), key=lambda i: ids[i])
+    folds = [set(order[k::CALIBRATION_FOLDS]) for k in range(CALIBRATION_FOLDS)]
+    return [f for f in folds if f], f"{CALIBRATION_FOLDS} folds of demonstrations (one subject)"
+
+
+def _parts(trajectory: SymbolicTrajectory) -> list[SymbolicTrajectory]:
+    """What is seen of ``trajectory`` after each of PART_FRACTIONS of its states, as a
+    demonstration still going on."""
+    n = len(trajectory.steps)
+    cuts = sorted({max(1, math.ceil(f * n)) for f in PART_FRACTIONS})
+    return [replace(trajectory, steps=trajectory.steps[:k], complete=False) for k in cuts]
+
+
+def _unzip(pairs: Sequence[tuple[Any, Any]]) -> tuple[list[Any], list[Any]]:
+    return [a for a, _ in pairs], [b for _, b in pairs]
+
+
+def _log_scores(ranking: Ranking) -> np.ndarray:
+    """The ranking's log-scores, best first: the log-posterior's terms (the actions' and the
+    scene's log-likelihoods) or the log of AHP's priorities."""
+    names = [name for name, _ in ranking.ranked]
+    if ranking.method == "likelihood":
+        actions = ranking.details["log_likelihood"]
+        scene = ranking.details.get("scene_log_likelihood") or {}
+        return np.array([actions[n] + scene.get(n, 0.0) for n in names])
+    return log_scores([score for _, score in ranking.ranked])
+
+
+def _undecided(
+    ranking: Ranking,
+    trajectory: SymbolicTrajectory,
+    episodes: Episodes,
+    confidence: float | None,
+    decide_at: float,
+    none_of_these: bool,
+    fit: float,
+    novelty: float | None,
+) -> str | None:
+    """Why the answer is not decided, or None when it is: intents tie, no hand handles any
+    object, no step activates an affordance or an event, the demonstration fits none of the
+    intents, the model has no calibrated confidence, or the confidence is under
+    ``decide_at``."""
     if len(ranking.best) > 1:
         return f"{', '.join(ranking.best)} tie for first place"
     if trajectory.level != "symbolic" and set(trajectory.objects) <= set(trajectory.untouched):
@@ -285,10 +563,20 @@ def _undecided(ranking: Ranking, trajectory: SymbolicTrajectory, episodes: Episo
     s, a = np.asarray(episodes.demos[0], dtype=np.int64).reshape(-1, 2).T
     if not episodes.mdp.features[s, a].any():
         return "no step activates an affordance or an event"
-    scores = [score for _, score in ranking.ranked]
-    if ranking.method == "likelihood" and len(scores) > 1 and scores[0] < BARE_MENTION * scores[1]:
+    if none_of_these:
         return (
-            f"{ranking.ranked[0][0]} is only {scores[0] / max(scores[1], 1e-300):.2f} times as "
-            f"probable as {ranking.ranked[1][0]} (under 10^0.5: not worth more than a mention)"
+            f"none of these: the demonstration fits none of the model's intents (its best "
+            f"log-likelihood per step, {fit:.2f}, is under {novelty:.2f}, below which held-out "
+            "demonstrations of intents left out of training fell)"
+        )
+    if confidence is None:
+        return (
+            "the model has no calibrated confidence: it was learned from too few "
+            f"demonstrations to hold {MIN_HELD_OUT} out"
+        )
+    if confidence < decide_at:
+        return (
+            f"{ranking.ranked[0][0]} is right with probability {confidence:.2f}, under "
+            f"{decide_at:.2f}"
         )
     return None

@@ -17,7 +17,7 @@ from collections.abc import Hashable
 
 from service.demonstration import Demonstration, RelationFrame
 from service.domain import Level, SymbolicStep, SymbolicTrajectory
-from service.recognizer import IntentRecognizer, Recognition
+from service.recognizer import DECIDE_AT, IntentRecognizer, Recognition
 from service.scae.engine import SCAE, LevelUnavailable
 from service.scae.qdc import abstract_frames
 from service.scae.summary import RelationTracks
@@ -93,15 +93,17 @@ class StreamFollower:
         ended its last state is still open: later frames may extend it or cut it."""
         return self._trajectory
 
-    def rank(self, recognizer: IntentRecognizer, method: str) -> Recognition | None:
+    def rank(
+        self, recognizer: IntentRecognizer, method: str, decide_at: float = DECIDE_AT
+    ) -> Recognition | None:
         """The ranking of the frames so far (None before the first)."""
         trajectory = self._trajectory
         if trajectory is None:
             return None
-        key = (id(recognizer), method, _ranking_key(trajectory))
+        key = (id(recognizer), method, decide_at, _ranking_key(trajectory))
         if self._ranked is not None and self._ranked[0] == key:
             return dataclasses.replace(self._ranked[1], trajectory=trajectory)
-        recognition = recognizer.rank(trajectory, method)
+        recognition = recognizer.rank(trajectory, method, decide_at)
         self._ranked = (key, recognition)
         return recognition
 

@@ -164,8 +164,10 @@ def test_a_hand_grasping_and_releasing_and_an_object_at_the_head_are_events():
 
 def test_a_space_for_labelled_trajectories_has_no_contact_events(sample):
     labelled = [SCAE().trajectory(d) for d in sample if d.segments][:3]
-    # SCAE without an Advisor knows no O-PrO classes: the roles are key and other
-    assert space_for(labelled, FeatureSpace()) == FeatureSpace(events=(), by_class=False)
+    # labels alone count objects by role (key and other) and consecutive steps
+    assert space_for(labelled, FeatureSpace()) == FeatureSpace(
+        events=(), by_class=False, transitions=True
+    )
     with_relations = SymbolicTrajectory(
         "t",
         "qualitative",
@@ -174,7 +176,8 @@ def test_a_space_for_labelled_trajectories_has_no_contact_events(sample):
         classes={"o1": "Plate"},
     )
     fitted = space_for([*labelled, with_relations], FeatureSpace())
-    assert fitted == FeatureSpace(classes=("Plate",))
+    # relations below the labels: classes, no transitions
+    assert fitted == FeatureSpace(classes=("Plate",), by_class=True, transitions=False)
     assert {"Plate:movable", "key:movable", "other:contact_made|after"} <= set(fitted.names)
     by_class_only = space_for([with_relations], FeatureSpace(by_role=False))
     assert by_class_only.roles == ("Plate", "other")

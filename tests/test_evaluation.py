@@ -6,7 +6,7 @@ import pytest
 
 from service import early, fold_mlns
 from service.advisor.mln_evidence import object_properties
-from service.early import EARLY_FRACTIONS, decided_fraction, early_summary, prefix
+from service.early import EARLY_FRACTIONS, EarlyAnswer, decided_fraction, early_summary, prefix
 from service.evaluation import evaluate, folds_of, write_json
 from service.plots import early_figure, evaluation_plots, reward_weights_figure
 from service.scae.engine import SCAE, LevelUnavailable
@@ -91,9 +91,26 @@ def test_the_shown_weights_say_which_demonstrations_they_come_from(result):
     )
 
 
+def test_the_evaluation_reports_how_sure_its_answers_were(result):
+    """Every prediction carries its confidence and whether it is decided, as /recognize
+    answers; the summary has the calibration error, the decided share and how many of the
+    decided are right, which the table prints."""
+    assert all(p.confidence is not None and 0 <= p.confidence <= 1 for p in result.predictions)
+    assert all(p.decided == (p.undecided is None) for p in result.predictions)
+    calibration = result.calibration
+    decided = [p for p in result.predictions if p.decided]
+    assert calibration["decided"] == len(decided)
+    assert calibration["decided_right"] == sum(p.correct for p in decided)
+    assert 0 <= calibration["ece"] <= 1
+    assert sum(b["n"] for b in calibration["reliability"]) == result.n
+    assert "expected calibration error" in result.table()
+
+
 def test_plots_are_written(result, tmp_path):
     paths = evaluation_plots(result, tmp_path)
-    assert [p.name for p in paths][-1] == "symbolic_likelihood_early.png" and len(paths) == 4
+    names = [p.name for p in paths]
+    assert names[-1] == "symbolic_likelihood_early.png" and len(paths) == 5
+    assert "symbolic_likelihood_calibration.png" in names
     assert all(p.stat().st_size > 5000 and p.read_bytes()[:4] == b"\x89PNG" for p in paths)
 
 
@@ -210,7 +227,9 @@ def test_early_ranks_every_fraction_and_the_whole_one_as_the_plain_evaluation(re
     for p in result.predictions:
         tops = early["per_demonstration"][p.id]
         assert len(tops) == len(EARLY_FRACTIONS)
-        assert (tops[-1] == p.intent) == p.correct
+        assert (tops[-1]["top"] == p.intent) == p.correct
+        # the whole demonstration's answer is the plain evaluation's, confidence and all
+        assert (tops[-1]["confidence"], tops[-1]["decided"]) == (p.confidence, p.decided)
     assert "median fraction observed" in result.table()
     assert json.loads(json.dumps(result.to_json()))["early"]["n"] == result.n
 
@@ -242,7 +261,7 @@ def test_below_the_symbolic_level_a_prefix_is_the_first_frames_without_labels(sa
     full = SCAE(None).trajectory(demo, "symbolic")
     parts = early.prefix_trajectories(full, demo, "qualitative", FewFrames(), EARLY_FRACTIONS)
     assert parts[:2] == [None, None] and parts[-1] is full
-    assert early.top_of(None, "likelihood", None) is None  # counted wrong, not ranked
+    assert early.top_of(None, "likelihood", None).top is None  # counted wrong, not ranked
 
 
 def test_the_decided_fraction_is_where_the_top_intent_becomes_right_and_stays_right():
@@ -257,11 +276,19 @@ def test_the_decided_fraction_is_where_the_top_intent_becomes_right_and_stays_ri
         "c": ["y", "x", "tie:x+y", "y", "y"],  # at 0.75 (a tie is not right)
         "d": ["y", "y", "y", "y", "x"],  # never: counted as 1.0
     }
-    summary = early_summary(fractions, truth, seen)
+    # decided from 0.5 on, whatever the top: decided answers right are counted apart
+    answers = {
+        i: [EarlyAnswer(top, 0.95, k >= 2) for k, top in enumerate(tops)]
+        for i, tops in seen.items()
+    }
+    summary = early_summary(fractions, truth, answers)
     assert summary["correct"] == [3, 2, 3, 4, 3]
     assert summary["accuracy"] == [0.75, 0.5, 0.75, 1.0, 0.75]
+    assert summary["decided"] == [0, 0, 4, 4, 4]
+    assert summary["decided_accuracy"] == [None, None, 0.75, 1.0, 0.75]
     assert summary["median_decided_fraction"] == (0.5 + 0.75) / 2
-    assert summary["never_decided"] == 1 and summary["per_demonstration"] == seen
+    assert summary["never_decided"] == 1
+    assert [a["top"] for a in summary["per_demonstration"]["c"]] == seen["c"]
 
 
 def test_the_early_figure_draws_a_line_per_run_beside_its_baseline(result):

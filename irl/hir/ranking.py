@@ -107,7 +107,10 @@ def rank_by_likelihood(
     top = weights[intents[order[0]]]
     runner = weights[intents[order[1]]] if len(intents) > 1 else np.zeros_like(top)
     drivers = _top_drivers(mdp.feature_names, visited * (top - runner))
-    details = {"log_likelihood": dict(zip(intents, actions.tolist(), strict=True))}
+    details: dict[str, Any] = {
+        "log_likelihood": dict(zip(intents, actions.tolist(), strict=True)),
+        "steps": len(demo),
+    }
     if scene:
         details["scene_log_likelihood"] = {i: scene[i] for i in intents}
     return make_ranking("likelihood", intents, posterior, drivers, details)

@@ -17,7 +17,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from service.api.replay import add_replay_parser
+from service.api.replay import add_replay_parser, certainty
 from service.domain import LEVELS, METHODS, MODEL_ID_PATTERN
 
 LOG_LEVELS = ("critical", "error", "warning", "info", "debug")
@@ -335,8 +335,7 @@ def _table(answer: dict) -> str:
         f"{answer['demonstration_id']}: {answer['intent']} "
         f"({answer['method']}, {answer['level']} level, model {answer['model']})"
     ]
-    if not answer["decided"]:
-        lines.append(f"  undecided: {', '.join(answer['best'])} tie for first place")
+    lines.append(f"  {certainty(answer)}")
     for item in answer["ranking"]:
         lines.append(f"  {item['rank']:>2}. {item['intent']:<20} {item['score']:.4f}")
     if answer["drivers"]:

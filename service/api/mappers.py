@@ -125,8 +125,10 @@ def recognize_response(
         model_level=level_of(model_level),
         intent=recognition.intent,
         best=list(ranking.best),
-        decided=recognition.undecided is None,
+        confidence=recognition.confidence,
+        decided=recognition.decided,
         undecided=recognition.undecided,
+        none_of_these=recognition.none_of_these,
         ranking=ranked(ranking.ranked, ranking.ties),
         ties=[list(t) for t in ranking.ties],
         drivers=[

@@ -130,9 +130,18 @@ def _line(answer: dict[str, Any], total: int, seconds: float, final: bool = Fals
     if recognition is None:
         return f"{seen}  no state yet"
     top = recognition["ranking"][0]
-    decided = "decided" if recognition["decided"] else f"undecided: {recognition['undecided']}"
     head = "final " if final else ""
-    return f"{seen}  {head}{top['intent']:<20} {top['score']:.3f}  {decided}"
+    return f"{seen}  {head}{top['intent']:<20} {top['score']:.3f}  {certainty(recognition)}"
+
+
+def certainty(recognition: dict) -> str:
+    """How sure an answer is, in words: its confidence and whether it is decided, and why
+    not."""
+    confidence = recognition.get("confidence")
+    sure = "no calibrated confidence" if confidence is None else f"confidence {confidence:.2f}"
+    if recognition["decided"]:
+        return f"{sure}, decided"
+    return f"{sure}, undecided: {recognition['undecided']}"
 
 
 def _answer(response: httpx.Response, doing: str) -> dict[str, Any]:

@@ -125,6 +125,12 @@ class Settings(BaseModel):
         description="folder with action.learned.mln and affordance.learned.mln "
         "(AFFIRL_RULES_DIR); unset: the package's mln_rules/",
     )
+    decide_at: Annotated[float, Field(ge=0, le=1)] = Field(
+        0.9,
+        description="the calibrated confidence from which an answer is decided "
+        "(AFFIRL_DECIDE_AT): decided means the top intent is right at least this often on "
+        "people the model did not learn from",
+    )
     advisor_timeout: Annotated[float, Field(gt=0)] = Field(
         60.0,
         description="HTTP timeout in seconds for calls to a remote Advisor "

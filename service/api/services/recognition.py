@@ -36,7 +36,9 @@ class RecognitionService:
         )
         trajectory = ctx.scae_for(model).trajectory(seen, mappers.level_of(level))
         abstracted = time.perf_counter()
-        recognition = model.recognizers[model_level].rank(trajectory, req.method)
+        recognition = model.recognizers[model_level].rank(
+            trajectory, req.method, ctx.settings.decide_at
+        )
         ranked = time.perf_counter()
         timing = s.Timing(
             total_ms=mappers.ms(ranked - began),

@@ -147,7 +147,9 @@ class StreamService:
             model = self.models.get(meta["model"], "model")
             _, model_level = model.level_for(follower.header, follower.level)
             abstracted = time.perf_counter()
-            ranked = follower.rank(model.recognizers[model_level], meta["method"])
+            ranked = follower.rank(
+                model.recognizers[model_level], meta["method"], self.context.settings.decide_at
+            )
             done = time.perf_counter()
             assert ranked is not None
             timing = s.Timing(

@@ -120,8 +120,12 @@ function renderVerdict(r) {
   const decided = r.decided
     ? el("span", { class: "badge decided" }, "decided")
     : el("span", { class: "badge undecided" }, "undecided");
+  const sure = r.confidence == null
+    ? "no calibrated confidence"
+    : `confidence ${r.confidence.toFixed(2)}`;
   const box = el("div", { class: "verdict", "data-intent": r.intent },
-    el("span", { class: "intent" }, r.intent), decided);
+    el("span", { class: "intent" }, r.intent), decided,
+    el("span", { class: "confidence" }, sure));
   if (!r.decided && r.undecided) box.append(el("p", { class: "reason" }, `Why: ${r.undecided}`));
   const facts = [`demonstration ${r.demonstration_id}`, `model ${r.model} (${r.model_level} level)`,
     `method ${r.method}`, `recognised at the ${r.level} level`];
