@@ -369,13 +369,13 @@ def evaluate(
         intents = [usable[i].labelled_intent for i in train_idx]
         tested = {usable[i].subject for i in test} if used == "loso" else set()
         extra = [j for j, d in enumerate(labelled_only) if d.subject not in tested]
-        training = (
+        fold_training = (
             [trajectories[k][i] for i in train_idx] + [from_labels[j] for j in extra],
             intents + [labelled_only[j].labelled_intent for j in extra],
             [usable[i].subject or "unknown" for i in train_idx]
             + [labelled_only[j].subject or "unknown" for j in extra],
         )
-        model = make().fit(*training)
+        model = make().fit(*fold_training)
         baseline = CosineNearestNeighbour().fit([bags[i] for i in train_idx], intents)
         correct = baseline_correct = 0
         for i in test:
@@ -411,7 +411,7 @@ def evaluate(
         if open_set:
             left_out += _left_out_answers(
                 make,
-                training,
+                fold_training,
                 [(trajectories[k][i], usable[i].labelled_intent) for i in test],
                 method,
             )

@@ -163,7 +163,9 @@ def train_model(
         )
         trajectories += [scae.trajectory(d, "symbolic") for d in from_labels]
         trained = [d.labelled_intent for d in (*usable, *from_labels)]
-        recognizers[level] = recognizer().fit(trajectories, trained)
+        # the confidence is calibrated holding out one subject at a time
+        subjects = [d.subject or "unknown" for d in (*usable, *from_labels)]
+        recognizers[level] = recognizer().fit(trajectories, trained, subjects)
         left_out = _left_out(demos, set(trained), level)
         if progress and left_out:
             progress(

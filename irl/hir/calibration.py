@@ -36,7 +36,7 @@ TEMPERATURE_BOUNDS = (1e-2, 1e3)
 
 
 def log_scores(scores: Sequence[float] | np.ndarray) -> np.ndarray:
-    return np.log(np.maximum(np.asarray(scores, dtype=np.float64), SCORE_FLOOR))
+    return np.asarray(np.log(np.maximum(np.asarray(scores, dtype=np.float64), SCORE_FLOOR)))
 
 
 def calibrated(logs: np.ndarray, temperature: float) -> np.ndarray:
@@ -44,7 +44,7 @@ def calibrated(logs: np.ndarray, temperature: float) -> np.ndarray:
     z = np.asarray(logs, dtype=np.float64) / temperature
     z = z - z.max(axis=-1, keepdims=True)
     p = np.exp(z)
-    return p / p.sum(axis=-1, keepdims=True)
+    return np.asarray(p / p.sum(axis=-1, keepdims=True))
 
 
 def fit_temperature(logs: Sequence[np.ndarray], labels: Sequence[int]) -> float:

@@ -1061,15 +1061,25 @@ export interface components {
              */
             best: string[];
             /**
+             * Confidence
+             * @description the probability that the top intent is right, calibrated on rankings of the model's training demonstrations by models that did not learn from them (on parts of them for a demonstration still going on, a stream before its end); null when the model has no calibration (too few training demonstrations)
+             */
+            confidence: number | null;
+            /**
              * Decided
-             * @description false when the evidence does not decide the intent (see undecided)
+             * @description true when the confidence is at least the service's AFFIRL_DECIDE_AT (default 0.9) and nothing else stands in the way (see undecided)
              */
             decided: boolean;
             /**
              * Undecided
-             * @description why it is not decided: intents tie for first place, no hand handles any object, no step activates an affordance or an event, or (likelihood) the top intent is less than 10^0.5 times as probable as the next (Jeffreys: a bare mention)
+             * @description why it is not decided: intents tie for first place, no hand handles any object, no step activates an affordance or an event, the demonstration fits none of the model's intents (none_of_these), the model has no calibrated confidence, or the confidence is under AFFIRL_DECIDE_AT
              */
             undecided?: string | null;
+            /**
+             * None Of These
+             * @description the demonstration fits none of the model's intents: its actions' best log-likelihood per step under the intents' policies is below what held-out demonstrations of intents left out of training reached
+             */
+            none_of_these: boolean;
             /** Ranking */
             ranking: components["schemas"]["RankedIntent"][];
             /** Ties */

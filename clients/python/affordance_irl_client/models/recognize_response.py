@@ -34,7 +34,13 @@ class RecognizeResponse:
         model_level (RecognizeResponseModelLevel): level of the model's recognizer that ranked it
         intent (str): the intent ranked first
         best (list[str]): every intent tied for first place
-        decided (bool): false when the evidence does not decide the intent (see undecided)
+        confidence (float | None): the probability that the top intent is right, calibrated on rankings of the model's
+            training demonstrations by models that did not learn from them (on parts of them for a demonstration still going
+            on, a stream before its end); null when the model has no calibration (too few training demonstrations)
+        decided (bool): true when the confidence is at least the service's AFFIRL_DECIDE_AT (default 0.9) and nothing
+            else stands in the way (see undecided)
+        none_of_these (bool): the demonstration fits none of the model's intents: its actions' best log-likelihood per
+            step under the intents' policies is below what held-out demonstrations of intents left out of training reached
         ranking (list[RankedIntent]):
         ties (list[list[str]]):
         drivers (list[Driver]): the features that drove the decision
@@ -50,8 +56,8 @@ class RecognizeResponse:
             when nothing was
         timing (Timing):
         undecided (None | str | Unset): why it is not decided: intents tie for first place, no hand handles any object,
-            no step activates an affordance or an event, or (likelihood) the top intent is less than 10^0.5 times as
-            probable as the next (Jeffreys: a bare mention)
+            no step activates an affordance or an event, the demonstration fits none of the model's intents (none_of_these),
+            the model has no calibrated confidence, or the confidence is under AFFIRL_DECIDE_AT
         labelled_intent (None | str | Unset): the demonstration's own intent label, echoed; never used
     """
 
@@ -62,7 +68,9 @@ class RecognizeResponse:
     model_level: RecognizeResponseModelLevel
     intent: str
     best: list[str]
+    confidence: float | None
     decided: bool
+    none_of_these: bool
     ranking: list[RankedIntent]
     ties: list[list[str]]
     drivers: list[Driver]
@@ -91,7 +99,12 @@ class RecognizeResponse:
 
         best = self.best
 
+        confidence: float | None
+        confidence = self.confidence
+
         decided = self.decided
+
+        none_of_these = self.none_of_these
 
         ranking = []
         for ranking_item_data in self.ranking:
@@ -145,7 +158,9 @@ class RecognizeResponse:
                 "model_level": model_level,
                 "intent": intent,
                 "best": best,
+                "confidence": confidence,
                 "decided": decided,
+                "none_of_these": none_of_these,
                 "ranking": ranking,
                 "ties": ties,
                 "drivers": drivers,
@@ -188,7 +203,16 @@ class RecognizeResponse:
 
         best = cast(list[str], d.pop("best"))
 
+        def _parse_confidence(data: object) -> float | None:
+            if data is None:
+                return data
+            return cast(float | None, data)
+
+        confidence = _parse_confidence(d.pop("confidence"))
+
         decided = d.pop("decided")
+
+        none_of_these = d.pop("none_of_these")
 
         ranking = []
         _ranking = d.pop("ranking")
@@ -254,7 +278,9 @@ class RecognizeResponse:
             model_level=model_level,
             intent=intent,
             best=best,
+            confidence=confidence,
             decided=decided,
+            none_of_these=none_of_these,
             ranking=ranking,
             ties=ties,
             drivers=drivers,
