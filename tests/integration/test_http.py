@@ -583,6 +583,36 @@ def test_thin_evidence_is_not_decided(server, qualitative_model) -> None:
     # three frames: whatever the ranking, the answer says why it does not decide
     short = answer({"relations": demo["relations"][:3]})
     assert short["decided"] is False and short["undecided"]
-    # the whole demonstration is decided
+    # the whole demonstration: a model of four demonstrations cannot hold eight out to
+    # calibrate a confidence, so it decides nothing, and says so
     whole = answer({})
-    assert whole["decided"] is True and whole["undecided"] is None
+    assert whole["confidence"] is None and whole["decided"] is False
+    assert "no calibrated confidence" in whole["undecided"]
+
+
+def test_an_intent_the_model_does_not_have_is_none_of_these(server) -> None:
+    """A model trained over HTTP on both people's labelled segments of every intent but
+    arranging answers an arranging video "none of these", undecided, and still answers
+    a video of an intent it has without that answer."""
+    http = server["server"].http
+    labelled = [
+        {k: v for k, v in d.items() if k not in ("relations", "frames")}
+        for d in DEMOS.values()
+        if d.get("segments") and d.get("intent")
+    ]
+    request = {
+        "id": "no-arranging",
+        "levels": ["symbolic"],
+        "demonstrations": [d for d in labelled if d["intent"] != "arranging_objects"],
+    }
+    r = http.post("/models", json=request, headers=HEADERS)
+    assert r.status_code == 202, r.text
+    assert wait_job(http, r.json())["state"] == "succeeded"
+    for method in ("likelihood", "ahp"):
+        options = {"model": "no-arranging", "level": "symbolic", "method": method}
+        novel = recognize(http, SYMBOLIC["arranging_objects"], **options)
+        assert novel["none_of_these"] is True and novel["decided"] is False
+        assert novel["undecided"].startswith("none of these")
+        known = recognize(http, SYMBOLIC["making_cereal"], **options)
+        assert known["none_of_these"] is False and known["intent"] == "making_cereal"
+        assert known["confidence"] is not None
