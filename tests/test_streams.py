@@ -300,3 +300,39 @@ def test_keyed_reads_key_the_streams_and_their_websocket(client, tmp_path) -> No
         with keyed.websocket_connect(f"/streams/{stream['id']}/ws?key=reader") as ws:
             ws.send_text(json.dumps(chunk))
             assert ws.receive_json()["frames_seen"] == 30
+
+
+# A model that can calibrate its confidence: two people, four demonstrations of each of
+# three intents, none of them streamed below.
+CALIBRATED = {
+    "taking_food": ["0510180218", "0510180532", "0510144215", "0510144139"],
+    "cleaning_objects": ["0510181236", "0510181310", "0510144350", "0510144450"],
+    "making_cereal": ["1204142055", "1204142616", "1204173536", "1204173846"],
+}
+
+
+def test_a_streams_first_chunk_is_not_decided_and_every_answer_says_how_sure(client) -> None:
+    body = {
+        "id": "sure",
+        "levels": ["qualitative"],
+        "demonstrations": [DEMOS[i] for ids in CALIBRATED.values() for i in ids],
+    }
+    r = client.post("/models", json=body, headers={"X-API-Key": KEY})
+    assert r.status_code == 202, r.text
+    job = r.json()
+    while job["state"] in ("queued", "running"):
+        time.sleep(0.5)
+        job = client.get(f"/jobs/{job['id']}").json()
+    assert job["state"] == "succeeded", job
+    demo = DEMOS["0510180342"]  # taking food, not trained on
+    stream = open_stream(client, demo, model="sure")
+    answers = feed(client, stream, "relations", demo["relations"], 30)
+    first = answers[0]["recognition"]
+    assert first is None or (first["decided"] is False and first["undecided"])
+    ranked = [a["recognition"] for a in answers if a["recognition"]]
+    assert ranked and all(r["confidence"] is not None for r in ranked)
+    assert all(r["decided"] == (r["undecided"] is None) for r in ranked)
+    whole = client.post(
+        "/recognize", json={"demonstration": demo, "model": "sure", "level": "qualitative"}
+    ).json()
+    assert comparable(ranked[-1]) == comparable(whole)
