@@ -31,9 +31,9 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     from service.evaluation import evaluate, write_json
 
     methods = list(METHODS) if args.method == "both" else [args.method]
-    if args.no_contact_events and args.method == "nn":
+    if (args.no_contact_events or args.discriminative) and args.method == "nn":
         raise SystemExit(
-            "error: --no-contact-events drops reward features; the nn "
+            "error: --no-contact-events and --discriminative change the reward; the nn "
             "baseline has none (use --method likelihood or ahp)"
         )
     report = load_data(args.data, args.strict)
@@ -42,13 +42,18 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     results = []
     for method in methods:
         recognizer = None
-        if args.no_contact_events:
+        if args.no_contact_events or args.discriminative:
             from functools import partial
 
             from service.episodes import FeatureSpace
             from service.recognizer import IntentRecognizer
 
-            recognizer = partial(IntentRecognizer, method=method, features=FeatureSpace(events=()))
+            recognizer = partial(
+                IntentRecognizer,
+                method=method,
+                features=FeatureSpace(events=()) if args.no_contact_events else None,
+                discriminative=args.discriminative,
+            )
         try:
             result = evaluate(
                 report.demonstrations,
@@ -64,6 +69,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
                 train=train,
                 early=args.early,
                 open_set=args.open_set,
+                swap_objects=args.swap_objects,
             )
         except ValueError as exc:
             raise SystemExit(f"error: {exc}") from None
@@ -278,6 +284,22 @@ def build_parser() -> argparse.ArgumentParser:
         "share of its demonstrations answered 'none of these' beside the accuracy on the "
         "other intents with and without that answer (JSON 'open_set'); trains a model per "
         "intent and fold, so it takes about as many times longer",
+    )
+    ev.add_argument(
+        "--discriminative",
+        type=float,
+        metavar="RIDGE",
+        help="refine the intents' MLIRL weights jointly, so that each training "
+        "demonstration's own intent ranks it first, with this ridge towards the MLIRL weights "
+        "(e.g. 1.0); about ten times slower to train",
+    )
+    ev.add_argument(
+        "--swap-objects",
+        action="store_true",
+        help="also rank each test demonstration with its objects' types swapped for others "
+        "that O-PrO says offer the same affordances (a book for a plate, a medicine box for "
+        "a cereal box), types its intent's training demonstrations did not use where there "
+        "are such: how many answers stay right (JSON 'swapped')",
     )
     ev.add_argument("--quiet", action="store_true", help="no progress bars")
     ev.set_defaults(func=cmd_evaluate)

@@ -107,6 +107,8 @@ class EvaluationResult:
     calibration: dict | None = None
     # with ``open_set``: each intent left out of training in turn (:func:`open_set`)
     open_set: dict | None = None
+    # with ``swap_objects``: the test demonstrations with objects of the same use swapped in
+    swapped: dict | None = None
 
     @property
     def baseline(self) -> str:
@@ -146,6 +148,13 @@ class EvaluationResult:
                     f"{cell(f['correct'], f['n']):>20}"
                     f"{cell(f['baseline_correct'], f['n']):>20}"
                 )
+        if self.swapped and self.swapped["n"]:
+            w = self.swapped
+            lines.append(
+                f"objects swapped for others of the same use: {w['correct_swapped']}/{w['n']} "
+                f"right (as recorded {w['correct_as_recorded']}/{w['n']}; {w['changed']} "
+                "answers changed)"
+            )
         if self.open_set and self.open_set["novel"]:
             o = self.open_set
             lines.append(
@@ -230,6 +239,7 @@ def evaluate(
     train: Sequence[Demonstration] | None = None,
     early: bool = False,
     open_set: bool = False,
+    swap_objects: bool = False,
 ) -> EvaluationResult:
     """Cross-validated recognition accuracy of ``method`` at ``level``, with the plain
     nearest-neighbour baseline of the level (:func:`baseline_bag`) on the same folds.
@@ -254,6 +264,11 @@ def evaluate(
     fold's test demonstrations with that model: how many of the left-out intent's are
     answered "none of these", and the accuracy on the others with and without that answer
     (:func:`open_set_summary`).
+
+    ``swap_objects``: also rank every test demonstration whose objects can be swapped for
+    other types that offer the same affordances (:func:`same_use_swap`), preferring types
+    the fold's training demonstrations of its intent did not use: a recognizer that changes
+    its answer then has learned the objects, not the intent (``EvaluationResult.swapped``).
     """
     if level not in LEVELS:
         raise ValueError(f"unknown level {level!r}; use one of {LEVELS}")
@@ -355,6 +370,7 @@ def evaluate(
     bags = baseline_bags(usable, level, reader)
     predictions: list[Prediction] = []
     left_out: list[LeftOutAnswer] = []
+    swaps: list[tuple[bool, bool]] = []  # (right as recorded, right with objects swapped)
     seen: dict[str, list[EarlyAnswer]] = {}
     fold_rows = []
     bar = tqdm(
@@ -376,6 +392,9 @@ def evaluate(
             + [labelled_only[j].subject or "unknown" for j in extra],
         )
         model = make().fit(*fold_training)
+        used_types = _types_by_intent(
+            [usable[i] for i in train_idx] + [labelled_only[j] for j in extra]
+        )
         baseline = CosineNearestNeighbour().fit([bags[i] for i in train_idx], intents)
         correct = baseline_correct = 0
         for i in test:
@@ -384,6 +403,17 @@ def evaluate(
             best = ranking.best
             predicted = ranking.ranked[0][0]
             ok = best == (usable[i].intent,)
+            if swap_objects:
+                swapped = same_use_swap(usable[i], used_types, ontology)
+                if swapped is not None:
+                    seen_as = (
+                        reader.trajectory(swapped, "symbolic")
+                        if level == "symbolic"
+                        else (scaes[k] or reader).trajectory(swapped.without_labels(), level)
+                    )
+                    swaps.append(
+                        (ok, model.rank(seen_as, method).ranking.best == (usable[i].intent,))
+                    )
             if early:
                 seen[usable[i].id] = [
                     top_of(model, method, t)
@@ -446,10 +476,43 @@ def evaluate(
     result.calibration = confidence_summary(predictions)
     if open_set:
         result.open_set = open_set_summary(left_out)
+    if swap_objects:
+        result.swapped = {
+            "n": len(swaps),
+            "correct_as_recorded": sum(a for a, _ in swaps),
+            "correct_swapped": sum(b for _, b in swaps),
+            "changed": sum(a != b for a, b in swaps),
+        }
     if early:
         truth = {p.id: p.intent for p in predictions}
         result.early = early_summary(EARLY_FRACTIONS, truth, seen)
     return result
+
+
+def _types_by_intent(demos: Sequence[Demonstration]) -> dict[str, set[str]]:
+    used: dict[str, set[str]] = defaultdict(set)
+    for d in demos:
+        used[d.labelled_intent] |= {o.type for o in d.objects}
+    return used
+
+
+def same_use_swap(
+    demo: Demonstration, used: dict[str, set[str]], ontology: OntologyKB
+) -> Demonstration | None:
+    """``demo`` with each object's type replaced by another type O-PrO says offers the same
+    affordances, one that the training demonstrations of its intent did not use when there
+    is one (the first by name, so the swap is reproducible); None when no object has such a
+    type."""
+    offers = {t: ontology.object(t).affordances for t in ontology.known_types}
+    seen = used.get(demo.labelled_intent, set())
+    objects = []
+    for o in demo.objects:
+        alike = sorted(t for t in offers if t != o.type and offers[t] == offers.get(o.type))
+        unused = [t for t in alike if t not in seen]
+        objects.append(o.model_copy(update={"type": (unused or alike or [o.type])[0]}))
+    if [o.type for o in objects] == [o.type for o in demo.objects]:
+        return None
+    return demo.model_copy(update={"objects": objects})
 
 
 @dataclass(frozen=True)
