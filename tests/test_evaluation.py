@@ -9,6 +9,7 @@ from service.advisor.mln_evidence import object_properties
 from service.early import EARLY_FRACTIONS, EarlyAnswer, decided_fraction, early_summary, prefix
 from service.evaluation import evaluate, folds_of, write_json
 from service.plots import early_figure, evaluation_plots, reward_weights_figure
+from service.recognizer import IntentRecognizer
 from service.scae.engine import SCAE, LevelUnavailable
 
 
@@ -48,7 +49,14 @@ def test_the_label_bag_baseline_is_the_reference_one(result):
 def test_single_subject_falls_back_to_leave_one_out_and_says_so(sample, ontology):
     subject1 = [d for d in sample if d.subject == "Subject1"]
     result = evaluate(
-        subject1, protocol="loso", level="symbolic", method="ahp", ontology=ontology, progress=False
+        subject1,
+        protocol="loso",
+        level="symbolic",
+        method="ahp",
+        ontology=ontology,
+        progress=False,
+        # the protocol is under test, not the confidence: 28 folds need not calibrate
+        recognizer=lambda: IntentRecognizer(method="ahp", calibrate=False),
     )
     assert result.protocol == "lodo" and result.requested == "loso"
     assert result.protocol_text.startswith("loso requested; lodo")

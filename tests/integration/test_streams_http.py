@@ -188,7 +188,13 @@ def test_affirl_replay_prints_the_ranking_as_it_changes(
     final = lines[-1].split()
     assert final[0] == f"{len(demo['relations'])}/{len(demo['relations'])}"
     assert final[4:7] == ["final", expected["intent"], f"{expected['ranking'][0]['score']:.3f}"]
-    assert ("decided" if expected["decided"] else "undecided:") == final[7]
+    # then how sure, as /recognize answers it
+    sure = lines[-1].split(f"{expected['ranking'][0]['score']:.3f}", 1)[1].strip()
+    assert sure.endswith(", decided") == expected["decided"]
+    confidence = expected["confidence"]
+    assert sure.startswith(
+        "no calibrated confidence" if confidence is None else f"confidence {confidence:.2f}"
+    )
     assert len(lines) >= 2  # the ranking as it changed, then the final one
     assert set(streams.iterdir()) == before  # the stream is closed at the end
     bad = subprocess.run(
