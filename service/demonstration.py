@@ -45,6 +45,8 @@ SCHEMA: Literal["demonstration/v1"] = "demonstration/v1"
 # character no fault's reason contains, so a reason may have "; " in it and stay whole.
 FAULT_SEPARATOR = "\n"
 
+# Each use gives its own example: without one, documentation tools show the pattern itself
+# (ReDoc's sample for an id was "^A$").
 Identifier = Annotated[str, Field(min_length=1, max_length=64, pattern=r"^[A-Za-z0-9_.\-]+$")]
 Coordinate = Annotated[float, Field(allow_inf_nan=False)]
 Point = Annotated[list[Coordinate], Field(min_length=2, max_length=3)]
@@ -55,7 +57,9 @@ class _Strict(BaseModel):
 
 
 class DemoObject(_Strict):
-    id: Identifier = Field(description="the object's id in pair keys and frames; not a joint name")
+    id: Identifier = Field(
+        description="the object's id in pair keys and frames; not a joint name", examples=["o1"]
+    )
     type: Annotated[str, Field(min_length=1, max_length=64)] = Field(
         description="an object type the ontology knows (GET /ontology/objects), e.g. bowl, cup"
     )
@@ -240,7 +244,7 @@ class Demonstration(_Strict):
     """
 
     schema_: Literal["demonstration/v1"] = Field(SCHEMA, alias="schema")
-    id: Identifier
+    id: Identifier = Field(examples=["bowl-into-microwave-1"])
     subject: Annotated[str, Field(max_length=64)] | None = Field(
         None, description="who demonstrated (for training and evaluation; never recognised on)"
     )

@@ -64,3 +64,30 @@ def test_the_root_leads_to_the_page(client: TestClient) -> None:
     assert r.status_code in (302, 307) and r.headers["location"] == "/ui"
     paths = client.get("/openapi.json").json()["paths"]
     assert not any(p in ("/", "/ui") or p.startswith("/static") for p in paths)
+
+
+def _patterns_without_example(node: object, path: str, example: bool) -> list[str]:
+    """Where a string pattern has no example of its own or on the property holding it (an
+    ``anyOf`` of the pattern and null): those a documentation tool renders as the pattern."""
+    if isinstance(node, list):
+        return [
+            found
+            for i, item in enumerate(node)
+            for found in _patterns_without_example(item, f"{path}/{i}", example)
+        ]
+    if not isinstance(node, dict):
+        return []
+    example = example or "examples" in node or "example" in node
+    found = [path] if "pattern" in node and not example else []
+    for key, value in node.items():
+        if key == "propertyNames":  # a map's keys: shown as made-up names, not from the pattern
+            continue
+        # an example is of the schema it is on, so it covers only that schema's alternatives
+        inherited = example and key in ("anyOf", "oneOf")
+        found += _patterns_without_example(value, f"{path}/{key}", inherited)
+    return found
+
+
+def test_no_pattern_is_shown_as_an_example(client: TestClient) -> None:
+    document = client.get("/openapi.json").json()
+    assert _patterns_without_example(document, "", False) == []

@@ -14,7 +14,6 @@ from contextlib import asynccontextmanager
 from pathlib import Path
 from typing import Any
 
-import swagger_ui_bundle
 from fastapi import FastAPI
 from fastapi.openapi.docs import get_redoc_html, get_swagger_ui_html
 from fastapi.responses import FileResponse, HTMLResponse, RedirectResponse
@@ -111,14 +110,11 @@ STATIC = Path(__file__).resolve().parent / "static"
 
 
 def _offline_docs(app: FastAPI) -> None:
-    """``/docs`` (Swagger UI, from the swagger-ui-bundle package) and ``/redoc`` (ReDoc,
-    vendored under static/redoc) with every asset served by the service itself, so the pages
-    work on a network without internet access."""
-    app.mount(
-        "/static/swagger-ui",
-        StaticFiles(directory=swagger_ui_bundle.swagger_ui_path),
-        name="swagger-ui",
-    )
+    """``/docs`` (Swagger UI 5, vendored under static/swagger-ui: the one on PyPI is 4, which
+    cannot render OpenAPI 3.1) and ``/redoc`` (ReDoc, vendored under static/redoc) with every
+    asset served by the service itself, so the pages work on a network without internet
+    access."""
+    app.mount("/static/swagger-ui", StaticFiles(directory=STATIC / "swagger-ui"), name="swagger-ui")
     app.mount("/static/redoc", StaticFiles(directory=STATIC / "redoc"), name="redoc")
 
     @app.get("/docs", include_in_schema=False)

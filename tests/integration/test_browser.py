@@ -222,3 +222,65 @@ def test_the_page_follows_a_stream(browser_path: str, server: Server) -> None:
         finally:
             browser.close()
     assert [e for e in errors if "Failed to load resource" not in e] == []
+
+
+# what each page draws per operation, and how that names the operation
+_OPERATIONS = {
+    "/docs": (
+        ".opblock",
+        "ops => ops.map(o => o.querySelector('.opblock-summary-method').textContent.toLowerCase()"
+        " + ' ' + o.querySelector('.opblock-summary-path').dataset.path)",
+    ),
+    "/redoc": (
+        "[data-section-id^='operation/']",
+        "ops => ops.map(o => o.dataset.sectionId.slice('operation/'.length))",
+    ),
+}
+
+
+@pytest.mark.parametrize("page_path", sorted(_OPERATIONS))
+def test_the_api_docs_render_every_operation(
+    browser_path: str, server: Server, page_path: str
+) -> None:
+    """Swagger UI and ReDoc render the service's OpenAPI 3.1 document, every operation of it,
+    from the service's own assets: no request leaves its origin, the console stays clean."""
+    from playwright.sync_api import sync_playwright
+
+    document = httpx.get(f"{server.url}/openapi.json").json()
+    operations = [
+        (method, path, operation["operationId"])
+        for path, methods in document["paths"].items()
+        for method, operation in methods.items()
+    ]
+    expected = {
+        "/docs": sorted(f"{method} {path}" for method, path, _ in operations),
+        "/redoc": sorted(operation_id for _, _, operation_id in operations),
+    }[page_path]
+    selector, names = _OPERATIONS[page_path]
+    errors: list[str] = []
+    elsewhere: list[str] = []
+    with sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=browser_path, args=CHROMIUM_FLAGS)
+        try:
+            page = browser.new_page(viewport={"width": 1200, "height": 900})
+            page.set_default_timeout(120_000)
+            page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+            page.on("pageerror", lambda e: errors.append(str(e)))
+            page.on(
+                "request",
+                lambda r: (
+                    None
+                    if r.url.startswith((server.url + "/", "data:", "blob:"))
+                    else elsewhere.append(r.url)
+                ),
+            )
+            page.goto(f"{server.url}{page_path}")
+            page.wait_for_selector(selector)
+            assert sorted(page.eval_on_selector_all(selector, names)) == expected
+            text = page.inner_text("body")
+            assert "Unable to render" not in text
+            assert '"^' not in text  # no request sample made of a pattern
+        finally:
+            browser.close()
+    assert elsewhere == []
+    assert errors == []

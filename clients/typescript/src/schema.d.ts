@@ -524,6 +524,7 @@ export interface components {
             /**
              * Id
              * @description the object's id in pair keys and frames; not a joint name
+             * @example o1
              */
             id: string;
             /**
@@ -548,7 +549,10 @@ export interface components {
              * @constant
              */
             schema?: "demonstration/v1";
-            /** Id */
+            /**
+             * Id
+             * @example bowl-into-microwave-1
+             */
             id: string;
             /**
              * Subject
@@ -1418,6 +1422,7 @@ export interface components {
             /**
              * Id
              * @description a name for the demonstration, echoed as demonstration_id
+             * @example camera-1
              */
             id?: string | null;
         };

@@ -32,7 +32,9 @@ class StreamOpenRequest(Request):
     model: ModelId = Field("default", description="intent model id")
     method: Method | None = Field(None, description="ranking method (default: the model's)")
     id: Identifier | None = Field(
-        None, description="a name for the demonstration, echoed as demonstration_id"
+        None,
+        description="a name for the demonstration, echoed as demonstration_id",
+        examples=["camera-1"],
     )
 
 
