@@ -111,6 +111,9 @@ def test_the_page_draws_the_recognition_the_api_gives(
             page.fill("#key", READ_KEY)
             page.press("#key", "Tab")  # leaving the field changes it: the page reads again
             page.wait_for_selector(f"#sample option[value='{SAMPLE}']", state="attached")
+            # each option says its activity: the closed list shows the option, not its group
+            option = page.inner_text(f"#sample option[value='{SAMPLE}']")
+            assert option.startswith(f"{body['demonstration']['intent']} · {SAMPLE} · ")
 
             page.select_option("#sample", SAMPLE)
             page.click("#run")
@@ -171,6 +174,9 @@ def test_the_page_draws_the_recognition_the_api_gives(
             page.click("#run")
             problem.wait_for(state="visible")
             assert "demonstration.objects" in problem.inner_text()
+            # the sample's recognition is not left under the file's problem as if it were its
+            assert page.locator("#result").is_hidden()
+            assert page.locator("#verdict .verdict").is_hidden()
         finally:
             browser.close()
     assert elsewhere == []

@@ -64,6 +64,14 @@ function showProblem(error) {
   box.hidden = false;
 }
 
+// A recognition or a stream that failed: the answer drawn before is another demonstration's
+// (or this one's, unfinished), so it goes with the status and only the problem is left.
+function failed(error) {
+  $("status").textContent = "";
+  $("result").hidden = true;
+  showProblem(error);
+}
+
 // -- small DOM and SVG helpers ---------------------------------------------------------------
 
 function el(tag, attrs = {}, ...children) {
@@ -321,15 +329,18 @@ async function renderWeights(r) {
 
 // -- the page's inputs -----------------------------------------------------------------------
 
+const intentOf = (sample) => sample.intent ?? "unlabelled";
+
 async function loadSamples() {
   const { samples } = await api("/samples");
   const chosen = $("sample").value;
-  const byIntent = Map.groupBy(samples, (s) => s.intent ?? "unlabelled");
+  // the activity leads each option too: a closed list shows the chosen option, not its group
+  const byIntent = Map.groupBy(samples, intentOf);
   const select = $("sample");
   select.replaceChildren(el("option", { value: "" }, "(none: use the file)"));
   for (const [intent, group] of [...byIntent].sort()) {
     select.append(el("optgroup", { label: intent }, ...group.map((s) => el("option", { value: s.id },
-      `${s.id} · ${s.subject ?? ""} · ${s.levels.join("+")} · ${s.objects.map((o) => o.type).join(", ")}`))));
+      `${intentOf(s)} · ${s.id} · ${s.subject ?? ""} · ${s.levels.join("+")} · ${s.objects.map((o) => o.type).join(", ")}`))));
   }
   // a reload (a key typed) keeps the choice
   const first = samples.find((s) => s.levels.includes("qualitative")) ?? samples[0];
@@ -401,8 +412,7 @@ async function recognise(event) {
     render(recognition);
     $("status").textContent = `recognised ${recognition.demonstration_id}`;
   } catch (error) {
-    $("status").textContent = "";
-    showProblem(error);
+    failed(error);
   } finally {
     $("run").disabled = false;
   }
@@ -447,8 +457,7 @@ async function playStream() {
     }
     $("status").textContent = `stream ended: ${frames.length} frames of ${demonstration.id}`;
   } catch (error) {
-    $("status").textContent = "";
-    showProblem(error);
+    failed(error);
   } finally {
     if (stream) await api(`/streams/${stream.id}`, { method: "DELETE" }).catch(() => null);
     $("run").disabled = $("stream").disabled = false;
