@@ -219,7 +219,7 @@ def test_a_segment_on_the_previous_end_is_recognised_with_a_warning(
         httpx,
         "post",
         lambda url, **kw: client.post(
-            "/recognize", **{k: v for k, v in kw.items() if k in ("json", "headers")}
+            "/recognize", **{k: v for k, v in kw.items() if k in ("json", "params", "headers")}
         ),
     )
     args = build_parser().parse_args(["recognize", str(path), "--server", "http://x"])
@@ -232,7 +232,7 @@ def test_a_real_overlap_of_segments_is_still_refused(client: TestClient) -> None
     demo["segments"][3]["start"] -= 1  # two frames shared: not the boundary glitch
     body = problem(client.post("/recognize", json=demo), 422)
     (error,) = body["errors"]
-    assert error["field"] == "body.demonstration.segments[3]"
+    assert error["field"] == "body.segments[3]"  # where the bare document has it
     assert "overlaps or precedes segments[2]" in error["reason"]
 
 
@@ -477,14 +477,12 @@ def test_validation_errors_carry_field_paths(client: TestClient) -> None:
     demo["segments"][0]["action"] = "juggling"
     body = problem(client.post("/recognize", json=demo), 422)
     fields = {e["field"]: e for e in body["errors"]}
-    assert "body.demonstration.segments[0].action" in fields
-    assert (
-        fields["body.demonstration.segments[0].action"]["pointer"]
-        == "/demonstration/segments/0/action"
-    )
+    # a bare document's faults are at its own paths
+    assert fields["body.segments[0].action"]["pointer"] == "/segments/0/action"
     demo = copy.deepcopy(DEMOS[SYMBOLIC])
     demo["objects"].append({"id": "o1", "type": "cup"})
-    fields = {e["field"] for e in problem(client.post("/recognize", json=demo), 422)["errors"]}
+    wrapped = client.post("/recognize", json={"demonstration": demo})
+    fields = {e["field"] for e in problem(wrapped, 422)["errors"]}
     assert "body.demonstration.objects[2].id" in fields  # moved out of the model-level message
 
 
@@ -1288,7 +1286,7 @@ def test_cli_recognize_through_the_app(
         httpx,
         "post",
         lambda url, **kw: client.post(
-            "/recognize", **{k: v for k, v in kw.items() if k in ("json", "headers")}
+            "/recognize", **{k: v for k, v in kw.items() if k in ("json", "params", "headers")}
         ),
     )
     args = build_parser().parse_args(
@@ -1331,7 +1329,7 @@ def test_an_unknown_entity_is_one_problem_that_lists_the_joints(client: TestClie
     assert len(body["errors"]) == 1 and len(unknown) == 1  # not split at its "; "
     reason = unknown[0]["reason"]
     assert "'o3'" in reason and "right_hand" in reason and "left_foot" in reason
-    assert unknown[0]["field"] == 'body.demonstration.relations[0].pairs["right_hand|o3"]'
+    assert unknown[0]["field"] == 'body.relations[0].pairs["right_hand|o3"]'
 
 
 def test_training_says_which_intents_a_level_left_out(client: TestClient) -> None:

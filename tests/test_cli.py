@@ -246,6 +246,18 @@ def test_evaluate_and_trajectory_warn_of_a_resolved_boundary_glitch(tmp_path, ca
     assert f"warning: {path}:" in printed.err and "segments[1].start: 61 moved to 62" in printed.err
 
 
+def test_recognize_tells_a_near_miss_at_the_path_in_the_file(tmp_path, capsys):
+    demo = json.loads((SAMPLE_DEMOS / "1204144410.json").read_text())
+    demo["segment"] = demo.pop("segments")
+    path = tmp_path / "typo.json"
+    path.write_text(json.dumps(demo))
+    assert main(["recognize", str(path), "--models", str(tmp_path / "store")]) == 1
+    err = capsys.readouterr().err
+    # the service's path for the file sent as it is (affirl recognize --server sends it so)
+    assert "\n  body.segment: Extra inputs are not permitted; did you mean 'segments'?" in err
+    assert "demonstration.segment" not in err
+
+
 @pytest.mark.java
 def test_recognize_says_where_it_stores_the_default_model(tmp_path, capsys, monkeypatch):
     """Issue 19, item 7: the first in-process recognition says which store the default model
@@ -260,3 +272,4 @@ def test_recognize_says_where_it_stores_the_default_model(tmp_path, capsys, monk
     assert "stacking_objects" in first.out
     assert main(["recognize", demo, "--models", str(store)]) == 0
     assert "training" not in capsys.readouterr().err
+

@@ -178,8 +178,21 @@ def test_json_faults_reported_with_path_and_line(tmp_path: Path) -> None:
     assert invalid.path == tmp_path / "sub" / "c_invalid.json"
     text = invalid.path.read_text().splitlines()
     assert '"juggling"' in text[invalid.line - 1]
-    assert "segments.0.action" in invalid.message and "unknown action" in invalid.message
+    # the service's path style: "segments[0].action: unknown action", no "Value error, "
+    assert "segments[0].action: unknown action" in invalid.message
+    assert "Value error" not in invalid.message
     assert str(broken) == f"{tmp_path / 'b_broken.json'}:3: {broken.message}"
+
+
+def test_a_near_miss_of_a_field_name_is_told_the_name(tmp_path: Path) -> None:
+    bad = json.loads(json.dumps(VALID))
+    bad["segments"][0]["affordance"] = bad["segments"][0].pop("affordances")
+    path = tmp_path / "typo.json"
+    path.write_text(json.dumps(bad, indent=2))
+    (issue,) = load_demonstrations(tmp_path).issues
+    assert "segments[0].affordance: Extra inputs are not permitted" in issue.message
+    assert issue.message.endswith("did you mean 'affordances'?")
+    assert '"affordance"' in path.read_text().splitlines()[issue.line - 1]
 
 
 def test_json_model_level_fault_located(tmp_path: Path) -> None:

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import functools
 import json
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Mapping
 from typing import TYPE_CHECKING, Any
 
 import anyio
@@ -18,6 +18,8 @@ from starlette.responses import Response
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from service.api.problems import BODY_ERRORS, problem_response
+from service.api.schemas.base import Request as RequestBody
+from service.faults import moved, suggest
 
 if TYPE_CHECKING:
     from fastapi._compat import ModelField
@@ -87,9 +89,23 @@ class _ProblemRequest(Request):
             functools.partial(field.validate, data, {}, loc=("body",))
         )
         if errors:
-            self.scope[BODY_ERRORS] = errors
+            self.scope[BODY_ERRORS] = _as_sent(errors, field.field_info.annotation, data)
             value = _INVALID_BODY
         self._json = value
+
+
+def _as_sent(errors: Iterable[Mapping[str, Any]], model: Any, data: Any) -> list[dict[str, Any]]:
+    """The errors of validating the body ``data`` as ``model``, each near miss of a field
+    name told the name it may have meant, at the paths the user sent (a bare demonstration's
+    ``relation``, not ``demonstration.relation``)."""
+    inner = (
+        model.sent_at(data) if isinstance(model, type) and issubclass(model, RequestBody) else ()
+    )
+    move = (("body", *inner), ("body",))
+    return [
+        {**err, "loc": moved(tuple(err.get("loc", ())), move)}
+        for err in suggest(errors, model, root=("body",))
+    ]
 
 
 _INVALID_BODY = object()

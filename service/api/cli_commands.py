@@ -253,17 +253,16 @@ def cmd_recognize(args: argparse.Namespace) -> int:
     except (OSError, ValueError) as exc:
         print(f"error: cannot read {args.file}: {exc}", file=sys.stderr)
         return 2
-    body: dict[str, Any] = {"demonstration": document}
-    body.update(
-        {
-            k: v
-            for k, v in (("model", args.model), ("method", args.method), ("level", args.level))
-            if v
-        }
-    )
+    options = {
+        k: v
+        for k, v in (("model", args.model), ("method", args.method), ("level", args.level))
+        if v
+    }
     server = args.server or os.environ.get("AFFIRL_SERVER")
     status, answer = (
-        _recognize_remote(server, body, args) if server else _recognize_local(body, args)
+        _recognize_remote(server, document, options, args)
+        if server
+        else _recognize_local(document, options, args)
     )
     if status != 200:
         print(f"error ({status}): {answer.get('detail', answer)}", file=sys.stderr)
@@ -276,14 +275,22 @@ def cmd_recognize(args: argparse.Namespace) -> int:
     return 0
 
 
-def _recognize_remote(server: str, body: dict, args: argparse.Namespace) -> tuple[int, dict]:
+def _recognize_remote(
+    server: str, document: Any, options: dict[str, str], args: argparse.Namespace
+) -> tuple[int, dict]:
+    """The file sent as it is (the bare form, options in the query), so the service's faults
+    are at the file's paths."""
     import httpx
 
     key = args.api_key or os.environ.get("AFFIRL_READ_KEY")
     headers = {"X-API-Key": key} if key else {}
     try:
         response = httpx.post(
-            server.rstrip("/") + "/recognize", json=body, headers=headers, timeout=args.timeout
+            server.rstrip("/") + "/recognize",
+            json=document,
+            params=options,
+            headers=headers,
+            timeout=args.timeout,
         )
     except httpx.HTTPError as exc:
         return 503, {"detail": f"cannot reach {server}: {exc}"}
@@ -293,20 +300,28 @@ def _recognize_remote(server: str, body: dict, args: argparse.Namespace) -> tupl
         return response.status_code, {"detail": response.text[:500]}
 
 
-def _recognize_local(body: dict, args: argparse.Namespace) -> tuple[int, dict]:
+def _recognize_local(
+    document: Any, options: dict[str, str], args: argparse.Namespace
+) -> tuple[int, dict]:
     from pydantic import ValidationError
 
     from service.api import schemas
     from service.api.backend import DEFAULT_MODEL, Backend
     from service.api.problems import Problem, field_errors
     from service.api.settings import Settings
+    from service.faults import suggest
 
     try:
-        request = schemas.RecognizeRequest.model_validate(body)
+        request = schemas.RecognizeRequest.model_validate({"demonstration": document, **options})
     except ValidationError as exc:
         return 422, {
             "detail": "the demonstration is not valid demonstration/v1",
-            "errors": field_errors(exc.errors(include_url=False)),
+            # at the file's paths, as the service tells them for the file sent as it is
+            "errors": field_errors(
+                suggest(exc.errors(include_url=False), schemas.RecognizeRequest),
+                ("body",),
+                move=(("body", "demonstration"), ("body",)),
+            ),
         }
     settings = Settings.from_env(models=args.models)
     backend = Backend(settings)

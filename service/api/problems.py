@@ -26,8 +26,8 @@ from pydantic import ValidationError
 from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.responses import JSONResponse, Response
 
-from service.demonstration import FAULT_SEPARATOR
 from service.errors import InferenceTimeout, UnknownObjectType
+from service.faults import Loc, faults, format_loc, moved
 
 log = logging.getLogger("affirl.api")
 
@@ -167,43 +167,11 @@ def _phrase(status: int) -> str:
 # --------------------------------------------------------------------------------------------
 # validation errors -> field paths
 
-_IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
-# "objects[1].id: duplicate id" -- the model validators of demonstration/v1 prefix each fault
-# with the path of the field it is about; those paths are moved into the error's field.
-_PATH_PREFIX = re.compile(
-    r"^([A-Za-z_]\w*(?:\[(?:\d+|'[^']*'|\"[^\"]*\")\]|\.[A-Za-z_]\w*)*): (.+)$", re.S
-)
-_PATH_PART = re.compile(r"\[(\d+)\]|\['([^']*)'\]|\[\"([^\"]*)\"\]|\.?([A-Za-z_]\w*)")
-
-
-def format_loc(loc: Sequence[str | int]) -> str:
-    """``("body", "frames", 0, "joints", "head", 0)`` -> ``body.frames[0].joints.head[0]``."""
-    out = ""
-    for part in loc:
-        if isinstance(part, int):
-            out += f"[{part}]"
-        elif _IDENT.match(part):
-            out += f".{part}" if out else part
-        else:
-            out += f"[{json.dumps(part)}]"
-    return out
-
 
 def json_pointer(loc: Sequence[str | int]) -> str:
     """RFC 6901 pointer into the request body (the leading ``body`` is dropped)."""
     parts = list(loc[1:] if loc and loc[0] == "body" else loc)
     return "".join("/" + str(p).replace("~", "~0").replace("/", "~1") for p in parts)
-
-
-def _parse_path(text: str) -> list[str | int]:
-    parts: list[str | int] = []
-    for m in _PATH_PART.finditer(text):
-        index, single, double, name = m.groups()
-        if index is not None:
-            parts.append(int(index))
-        else:
-            parts.append(single if single is not None else double if double is not None else name)
-    return parts
 
 
 def _scalar_input(value: Any) -> Any:
@@ -216,55 +184,30 @@ def _scalar_input(value: Any) -> Any:
     return None  # large or structured inputs are not echoed back
 
 
-Loc = tuple[str | int, ...]
-
-
 def field_errors(
     errors: Iterable[Mapping[str, Any]],
     prefix: Sequence[str | int] = (),
-    moved: tuple[Loc, Loc] | None = None,
+    move: tuple[Loc, Loc] | None = None,
 ) -> list[dict[str, Any]]:
-    """pydantic error dicts -> ``{field, pointer, reason, type[, input]}`` (at most MAX_ERRORS).
-
-    A model-level ``value_error`` that joins several faults, each prefixed with its path (as
-    demonstration/v1 does), becomes one error per fault at that path. ``moved`` (from, to)
-    puts the faults under ``from`` at ``to`` instead: where a part of the request was checked
-    as a part of another model.
-    """
+    """pydantic error dicts -> ``{field, pointer, reason, type[, input]}`` (at most MAX_ERRORS),
+    one per fault (:func:`service.faults.faults`). ``move`` (from, to) puts the faults under
+    ``from`` at ``to`` instead: where a part of the request was checked as a part of another
+    model."""
     out: list[dict[str, Any]] = []
-    for err in errors:
-        loc = (*prefix, *err.get("loc", ()))
-        message = str(err.get("msg", ""))
-        kind = str(err.get("type", "value_error"))
-        if kind == "json_invalid":
-            ctx = err.get("ctx") or {}
-            message = f"invalid JSON: {ctx.get('error', message)}"
-            loc = loc[:1]
-        pieces: list[tuple[tuple[str | int, ...], str]] = [(tuple(loc), message)]
-        if kind == "value_error":
-            message = message.removeprefix("Value error, ")
-            pieces = []
-            for piece in message.split(FAULT_SEPARATOR):
-                m = _PATH_PREFIX.match(piece)
-                if m:
-                    pieces.append(((*loc, *_parse_path(m.group(1))), m.group(2)))
-                else:
-                    pieces.append((tuple(loc), piece))
-        for where, reason in pieces:
-            if moved is not None and where[: len(moved[0])] == moved[0]:
-                where = (*moved[1], *where[len(moved[0]) :])
-            entry = {
-                "field": format_loc(where) or "body",
-                "pointer": json_pointer(where),
-                "reason": reason,
-                "type": kind,
-            }
-            scalar = _scalar_input(err.get("input"))
-            if scalar is not None and kind != "json_invalid":
-                entry["input"] = scalar
-            out.append(entry)
-            if len(out) >= MAX_ERRORS:
-                return out
+    for fault in faults(errors, prefix):
+        where = moved(fault.loc, move)
+        entry = {
+            "field": format_loc(where) or "body",
+            "pointer": json_pointer(where),
+            "reason": fault.reason,
+            "type": fault.kind,
+        }
+        scalar = _scalar_input(fault.input)
+        if scalar is not None:
+            entry["input"] = scalar
+        out.append(entry)
+        if len(out) >= MAX_ERRORS:
+            break
     return out
 
 
@@ -285,11 +228,11 @@ def validation_problem(errors: list[dict[str, Any]], instance: str | None = None
 def invalid_from(
     exc: ValidationError,
     prefix: Sequence[str | int] = ("body",),
-    moved: tuple[Loc, Loc] | None = None,
+    move: tuple[Loc, Loc] | None = None,
 ) -> InvalidInput:
     """A pydantic error raised while building domain objects from a request, as a 422
-    (``moved`` as in :func:`field_errors`)."""
-    errors = field_errors(exc.errors(include_url=False), prefix, moved)
+    (``move`` as in :func:`field_errors`)."""
+    errors = field_errors(exc.errors(include_url=False), prefix, move)
     shown = "; ".join(f"{e['field']}: {e['reason']}" for e in errors[:3])
     return InvalidInput(f"{len(errors)} problem(s) in the request: {shown}", errors=errors)
 

@@ -15,6 +15,7 @@ from pydantic import ValidationError
 
 from service.data.reports import Issues
 from service.demonstration import SCHEMA, Demonstration, Segment, resolve_boundary
+from service.faults import faults
 from service.vocabulary import JOINTS
 
 __all__ = [
@@ -160,13 +161,8 @@ def load_activity(
         try:
             yield Demonstration.model_validate(data), video.line
         except ValidationError as exc:
-            for err in exc.errors(include_url=False):
-                where = ".".join(str(p) for p in err["loc"])
-                issues.add(
-                    label_file,
-                    video.line,
-                    f"video {video.id}: {where + ': ' if where else ''}{err['msg']}",
-                )
+            for fault in faults(exc.errors(include_url=False)):
+                issues.add(label_file, video.line, f"video {video.id}: {fault}")
 
 
 def _read_activity_labels(path: Path, issues: Issues) -> dict[str, _Video]:
@@ -240,9 +236,7 @@ def _read_labeling(path: Path, videos: dict[str, _Video], issues: Issues) -> Non
                 affordances={f"o{k}": a for k, a in enumerate(labels, start=1)},
             )
         except ValidationError as exc:
-            reasons = "; ".join(
-                e["msg"].removeprefix("Value error, ") for e in exc.errors(include_url=False)
-            )
+            reasons = "; ".join(map(str, faults(exc.errors(include_url=False))))
             issues.add(path, number, f"{reasons}; skipped")
             continue
         video.segments.append((number, segment))

@@ -13,7 +13,8 @@ from pathlib import Path
 from pydantic import ValidationError
 
 from service.data.reports import Issues, LoadIssue
-from service.demonstration import FAULT_SEPARATOR, Demonstration
+from service.demonstration import Demonstration
+from service.faults import faults, suggest
 
 __all__ = ["line_at", "read_demonstration_file", "repair_issues"]
 
@@ -60,41 +61,9 @@ def repair_issues(path: Path, text: str, demo: Demonstration) -> list[LoadIssue]
 
 
 def _schema_faults(exc: ValidationError, text: str) -> Iterator[tuple[int, str]]:
-    """(line, message) per pydantic error, located at the offending field in the JSON text."""
-    for err in exc.errors(include_url=False):
-        loc = tuple(err["loc"])
-        msg = err["msg"]
-        if loc:
-            where = ".".join(str(p) for p in loc)
-            yield line_at(text, loc), f"{where}: {msg}"
-            continue
-        # Model-level checks (Demonstration._consistent) join several faults, each starting
-        # with the field path it concerns: split them and locate each one.
-        msg = msg.removeprefix("Value error, ")
-        for part in msg.split(FAULT_SEPARATOR):
-            yield line_at(text, _path_in_message(part)), part
-
-
-_PATH_HEAD = re.compile(r"^([A-Za-z_]\w*)")
-_PATH_STEP = re.compile(r"\[(\d+)\]|\['((?:[^'\\]|\\.)*)'\]|\[\"([^\"]*)\"\]|\.([A-Za-z_]\w*)")
-
-
-def _path_in_message(message: str) -> tuple[str | int, ...]:
-    """The field path a model-level message starts with, e.g. ``segments[2].affordances['o9']``."""
-    head = _PATH_HEAD.match(message)
-    if head is None:
-        return ()
-    loc: list[str | int] = [head.group(1)]
-    pos = head.end()
-    while (step := _PATH_STEP.match(message, pos)) is not None:
-        index, single, double, attr = step.groups()
-        loc.append(
-            int(index)
-            if index is not None
-            else next(s for s in (single, double, attr) if s is not None)
-        )
-        pos = step.end()
-    return tuple(loc)
+    """(line, message) per fault, located at the offending field in the JSON text."""
+    for fault in faults(suggest(exc.errors(include_url=False), Demonstration)):
+        yield line_at(text, fault.loc), str(fault)
 
 
 _WS = re.compile(r"[ \t\n\r]*")

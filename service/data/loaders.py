@@ -33,6 +33,7 @@ from service.data.cad120_files import is_cad120_root, load_activity, subject_dir
 from service.data.json_files import line_at, read_demonstration_file
 from service.data.reports import Issues, LoadReport
 from service.demonstration import SCHEMA, Demonstration
+from service.faults import faults
 
 __all__ = [
     "CAD120_SOURCE",
@@ -205,7 +206,7 @@ def _joined(
         issues.add(
             *label_origin,
             f"video {demo.id}: the annotations do not fit {file} "
-            f"({exc.errors(include_url=False)[0]['msg']}); only the "
+            f"({next(faults(exc.errors(include_url=False)))}); only the "
             "file is used",
         )
         return demo

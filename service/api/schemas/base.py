@@ -123,6 +123,12 @@ Objects = Annotated[
 class Request(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
+    @classmethod
+    def sent_at(cls, data: Any) -> tuple[str, ...]:
+        """The field the body ``data`` stands for: () but for a body sent in a short form,
+        whose faults are told at the paths the user sent."""
+        return ()
+
 
 class Response(BaseModel):
     model_config = ConfigDict(frozen=True)

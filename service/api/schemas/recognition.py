@@ -24,17 +24,20 @@ class RecognizeRequest(Request):
         "demonstration carries). Labels are read only at the symbolic level.",
     )
 
-    @model_validator(mode="before")
     @classmethod
-    def _bare(cls, data: Any) -> Any:
+    def sent_at(cls, data: Any) -> tuple[str, ...]:
         # A body with the demonstration's own keys and no "demonstration" is the bare form.
-        if (
+        bare = (
             isinstance(data, dict)
             and "demonstration" not in data
             and ("objects" in data or data.get("schema") == "demonstration/v1")
-        ):
-            return {"demonstration": data}
-        return data
+        )
+        return ("demonstration",) if bare else ()
+
+    @model_validator(mode="before")
+    @classmethod
+    def _bare(cls, data: Any) -> Any:
+        return {"demonstration": data} if cls.sent_at(data) else data
 
 
 class RankedIntent(Response):

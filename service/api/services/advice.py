@@ -53,7 +53,7 @@ class AdviceService:
                 }
             )
         except ValidationError as exc:
-            raise invalid_from(exc, moved=moved) from None
+            raise invalid_from(exc, move=moved) from None
 
     def _window(
         self,
