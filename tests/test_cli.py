@@ -273,3 +273,16 @@ def test_recognize_says_where_it_stores_the_default_model(tmp_path, capsys, monk
     assert main(["recognize", demo, "--models", str(store)]) == 0
     assert "training" not in capsys.readouterr().err
 
+
+def test_replay_of_segments_only_says_what_a_stream_needs(tmp_path, capsys):
+    demo = json.loads((SAMPLE_DEMOS / "1204144410.json").read_text())
+    demo = {k: v for k, v in demo.items() if k not in ("relations", "frames")}
+    path = tmp_path / "labels.json"
+    path.write_text(json.dumps(demo))
+    assert main(["replay", str(path), "--server", "http://127.0.0.1:9"]) == 1
+    err = capsys.readouterr().err
+    assert "a stream needs per-frame relations or metric frames" in err
+    assert "level" not in err  # no level was asked for
+    assert f"affirl recognize {path}" in err
+    assert main(["replay", str(path), "--level", "metric", "--server", "http://127.0.0.1:9"]) == 1
+    assert "no frames to stream at the metric level (--level metric)" in capsys.readouterr().err

@@ -63,7 +63,13 @@ def cmd_replay(args: argparse.Namespace) -> int:
         part = "relations" if level == "qualitative" else "frames"
         frames = document.get(part) or []
         if not frames:
-            raise ReplayError(f"{args.file} has no {part} to stream at the {level} level")
+            raise ReplayError(
+                f"{args.file} has no {part} to stream at the {level} level (--level {level})"
+                if args.level
+                else f"{args.file} has neither relations nor frames: a stream needs per-frame "
+                "relations or metric frames (labelled segments alone are recognised whole: "
+                f"affirl recognize {args.file})"
+            )
         server = (args.server or os.environ.get("AFFIRL_SERVER") or "http://127.0.0.1:8000").rstrip(
             "/"
         )
