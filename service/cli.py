@@ -78,11 +78,17 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
 def cmd_learn_mln(args: argparse.Namespace) -> int:
     from functools import partial
 
+    from mln_rules import RULES_DIR
     from service.advisor.advisor import unoffered_labels
     from service.advisor.mln_evidence import object_properties
     from service.advisor.mln_training import learn
     from service.advisor.ontology import OntologyKB
 
+    if args.out.resolve() == RULES_DIR.resolve():
+        raise ValueError(
+            f"--out {args.out} is the package's mln_rules/, whose weights the service uses: "
+            "write to another folder (AFFIRL_RULES_DIR or affirl serve --rules-dir use it)"
+        )
     report = load_data(args.data, args.strict)
     ontology = OntologyKB.load(args.owl)
     for problem in unoffered_labels(report.demonstrations, ontology):
@@ -274,7 +280,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     data_arg(lm)
     lm.add_argument(
-        "--out", type=Path, default=None, help="output folder (default: the package's mln_rules/)"
+        "--out",
+        type=Path,
+        required=True,
+        help="output folder (required, and never the package's mln_rules/, whose weights the "
+        "service uses); then AFFIRL_RULES_DIR=DIR affirl serve (or --rules-dir DIR) uses them",
     )
     lm.add_argument(
         "--owl",
@@ -392,10 +402,6 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     warnings.filterwarnings("ignore", category=ValueIterationWarning)
     args = build_parser().parse_args(argv)
-    if getattr(args, "out", None) is None and args.command == "learn-mln":
-        from mln_rules import RULES_DIR
-
-        args.out = RULES_DIR
     try:
         return args.func(args)
     except (ValueError, FileNotFoundError) as exc:

@@ -163,6 +163,20 @@ def test_evaluate_reports_an_empty_folder(tmp_path, capsys):
         assert "no demonstration could be loaded" in str(exc)
 
 
+def test_learn_mln_never_writes_into_the_package(tmp_path, capsys):
+    """The package's mln_rules/ holds the weights the service uses: learn-mln writes only
+    where --out says, and --out may not be that folder."""
+    from mln_rules import RULES_DIR
+
+    shipped = {p: p.read_bytes() for p in RULES_DIR.glob("*.learned.mln")}
+    with pytest.raises(SystemExit) as exit_:
+        main(["learn-mln", str(SAMPLE_DEMOS)])
+    assert exit_.value.code == 2 and "--out" in capsys.readouterr().err
+    assert main(["learn-mln", str(SAMPLE_DEMOS), "--out", str(RULES_DIR / ".")]) == 2
+    assert "is the package's mln_rules/" in capsys.readouterr().err
+    assert shipped and {p: p.read_bytes() for p in RULES_DIR.glob("*.learned.mln")} == shipped
+
+
 @pytest.mark.java  # HermiT reasons the ontology
 def test_learn_mln_warns_about_labels_the_ontology_rules_out(tmp_path, capsys):
     demo = json.loads((SAMPLE_DEMOS / "1204150645.json").read_text())  # microwave and box

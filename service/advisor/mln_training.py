@@ -175,7 +175,7 @@ def learn_network(
 def learn(
     demos: Sequence[Demonstration],
     properties: Callable[[str], list[str]],
-    out_dir: str | Path = RULES_DIR,
+    out_dir: str | Path,
     templates_dir: str | Path = RULES_DIR,
     prior_stdev: float = 2.0,
     max_iter: int = 150,
