@@ -3,6 +3,7 @@ accuracy against the fraction of each test demonstration observed (``--early``).
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -11,6 +12,8 @@ import matplotlib
 matplotlib.use("Agg")  # files only; no display on servers and CI
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import Patch  # noqa: E402
 
 from service.evaluation import EvaluationResult  # noqa: E402
 
@@ -26,51 +29,84 @@ def _title(result: EvaluationResult, what: str) -> str:
     return f"{what} ({result.level} level, {result.method}; {result.protocol_text}){tag}"
 
 
+# Per intent: what a reader takes in at a glance (hundreds of features do not fit an axis
+# readably); every weight is in the JSON the figure names.
+TOP_FEATURES = 8
+PANEL_COLUMNS = 3
+
+
 def reward_weights(
-    weights: Mapping[str, Mapping[str, float]], path: Path, title: str, source: str
+    weights: Mapping[str, Mapping[str, float]], path: Path, title: str, source: str, table: str
 ) -> Path:
-    """One bar chart per intent of its reward weights over the features (paper Figure 4a)."""
-    fig = reward_weights_figure(weights, title, source)
+    """Each intent's reward weights that matter most (paper Figure 4a, cut to what reads)."""
+    fig = reward_weights_figure(weights, title, source, table)
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
 
 
 def reward_weights_figure(
-    weights: Mapping[str, Mapping[str, float]], title: str, source: str
+    weights: Mapping[str, Mapping[str, float]], title: str, source: str, table: str
 ) -> plt.Figure:
-    """The intents' charts one above the other on one feature axis, named once at the
-    bottom, and on one weight scale: a feature's weights line up and compare across intents.
-    ``source`` says which demonstrations the weights were learned from."""
+    """One panel per intent, in a grid on one weight scale: the TOP_FEATURES features whose
+    weights depart most from the intent's median weight, largest departure first, as bars
+    named beside them, with the median dashed. MLIRL leaves the features an intent's
+    demonstrations never activate near one common weight, the median; what the recognizer
+    tells intents apart by is what departs from it. ``source`` says which demonstrations
+    the weights were learned from, ``table`` where every weight is."""
     intents = sorted(weights)
-    features = list(next(iter(weights.values()))) if weights else []
-    rows = max(1, len(intents))
+    columns = min(PANEL_COLUMNS, max(1, len(intents)))
+    rows = max(1, -(-len(intents) // columns))
     fig, axes = plt.subplots(
         rows,
-        1,
-        figsize=(14, 1.7 * rows + 2.2),
+        columns,
+        figsize=(5.6 * columns, (0.24 * TOP_FEATURES + 0.9) * rows + 2.0),
         squeeze=False,
         sharex=True,
-        sharey=True,
-        layout="constrained",  # keeps the suptitle clear of the first panel
+        layout="constrained",
     )
-    x = np.arange(len(features))
-    for ax, intent in zip(axes[:, 0], intents, strict=False):
-        values = np.array([weights[intent][f] for f in features])
-        ax.bar(x, values, color=np.where(values >= 0, POSITIVE, NEGATIVE))
-        ax.axhline(0, color="black", linewidth=0.6)
+    features = 0
+    for ax, intent in zip(axes.flat, intents, strict=False):
+        names = list(weights[intent])
+        values = np.array([weights[intent][f] for f in names])
+        features = max(features, len(names))
+        median = float(np.median(values)) if len(values) else 0.0
+        top = np.argsort(-np.abs(values - median), kind="stable")[:TOP_FEATURES]
+        y = np.arange(len(top))
+        ax.barh(y, values[top], color=np.where(values[top] >= 0, POSITIVE, NEGATIVE))
+        ax.axvline(0, color="black", linewidth=0.6)
+        ax.axvline(median, color="black", linewidth=0.9, linestyle="--")
+        ax.set_yticks(y, [names[i] for i in top], fontsize=7)
+        ax.set_ylim(TOP_FEATURES - 0.5, -0.5)  # the largest departure on top, panels alike
         ax.set_title(intent, fontsize=9)
-        ax.set_ylabel("weight", fontsize=8)
-        ax.tick_params(labelsize=7)
+        ax.tick_params(axis="x", labelsize=7, labelbottom=True)
         ax.grid(axis="x", color="#dddddd", linewidth=0.5)
         ax.set_axisbelow(True)
-    axes[-1, 0].set_xticks(x, features, rotation=90, fontsize=6)
-    axes[-1, 0].set_xlabel("reward feature")
-    fig.suptitle(
-        f"{title}\n{source}\nreward weight per feature, one panel per intent, the same "
-        "y scale in every panel",
-        fontsize=10,
+    for ax in axes.flat[len(intents) :]:
+        fig.delaxes(ax)
+    for ax in fig.axes[-columns:]:
+        ax.set_xlabel("reward weight", fontsize=8)
+    fig.legend(
+        handles=[
+            Patch(color=POSITIVE, label="weight > 0 (the intent seeks it)"),
+            Patch(color=NEGATIVE, label="weight < 0 (the intent avoids it)"),
+            Line2D([], [], color="black", linestyle="--", label="the intent's median weight"),
+        ],
+        loc="outside lower center",
+        ncols=3,
+        fontsize=8,
+        frameon=False,
     )
+    lines = [
+        title,
+        source,
+        f"per intent, the {TOP_FEATURES} of its {features} features whose weights depart most "
+        f"from its median weight, on the same scale in every panel; every weight: {table}",
+    ]
+    fontsize = 10
+    # wrapped to the figure's width: a line wider than the figure is cut at both edges
+    width = int(fig.get_figwidth() * 72 / (0.62 * fontsize))
+    fig.suptitle("\n".join(textwrap.fill(line, width) for line in lines), fontsize=fontsize)
     return fig
 
 
@@ -232,6 +268,7 @@ def evaluation_plots(result: EvaluationResult, folder: str | Path) -> list[Path]
             out / f"{stem}_reward_weights.png",
             _title(result, "Learned reward weights"),
             f"The weights are {result.weights_from}.",
+            "the evaluation's JSON (--json), intent_weights",
         ),
         intent_scores(result, out / f"{stem}_intent_scores.png"),
         confusion(result, out / f"{stem}_confusion.png"),

@@ -8,7 +8,13 @@ from service import early, fold_mlns
 from service.advisor.mln_evidence import object_properties
 from service.early import EARLY_FRACTIONS, decided_fraction, early_summary, prefix
 from service.evaluation import evaluate, folds_of, write_json
-from service.plots import early_figure, evaluation_plots, reward_weights_figure
+from service.plots import (
+    PANEL_COLUMNS,
+    TOP_FEATURES,
+    early_figure,
+    evaluation_plots,
+    reward_weights_figure,
+)
 from service.scae.engine import SCAE, LevelUnavailable
 
 
@@ -98,19 +104,17 @@ def test_plots_are_written(result, tmp_path):
 
 
 @pytest.mark.parametrize("n_intents", [1, 4, 7])
-def test_the_reward_charts_share_one_named_feature_axis(result, n_intents):
+def test_the_reward_charts_show_each_intents_leading_features_on_one_scale(result, n_intents):
     weights = dict(sorted(result.intent_weights.items())[:n_intents])
-    features = list(next(iter(weights.values())))
-    fig = reward_weights_figure(weights, "t", result.weights_from)
+    fig = reward_weights_figure(weights, "t", result.weights_from, "the JSON")
     assert [ax.get_title() for ax in fig.axes] == sorted(weights)
-    named = [
-        ax
-        for ax in fig.axes
-        if [t.get_text() for t in ax.get_xticklabels()] == features
-        and ax.xaxis.get_tick_params()["labelbottom"]
-    ]
-    assert named == [fig.axes[-1]]  # every bar of a feature above its name at the bottom
+    for ax, intent in zip(fig.axes, sorted(weights), strict=True):
+        named = [t.get_text() for t in ax.get_yticklabels()]
+        assert 0 < len(named) <= TOP_FEATURES and set(named) <= set(weights[intent])
     assert all(ax.get_xlim() == fig.axes[-1].get_xlim() for ax in fig.axes)
+    # the weight scale is named under the bottom panel of every column
+    columns = min(PANEL_COLUMNS, n_intents)
+    assert [ax.get_xlabel() for ax in fig.axes[-columns:]] == ["reward weight"] * columns
 
 
 def test_loso_folds_follow_subjects(sample):

@@ -2,12 +2,19 @@
 the matplotlib Figure objects, not on pixels."""
 
 import matplotlib.colors as mcolors
+import numpy as np
 import pytest
 
 from service.api.services.models import _trained_from
 from service.evaluation import EvaluationResult, Prediction
 from service.models import train_model
-from service.plots import PALETTE, early_figure, intent_scores_figure, reward_weights_figure
+from service.plots import (
+    PALETTE,
+    TOP_FEATURES,
+    early_figure,
+    intent_scores_figure,
+    reward_weights_figure,
+)
 
 INTENTS = [f"intent_{k}" for k in range(10)]  # CAD-120 has ten: more than the palette
 
@@ -49,22 +56,70 @@ def weights() -> dict[str, dict[str, float]]:
 
 
 def test_reward_figure_says_where_the_weights_come_from_on_one_scale():
-    fig = reward_weights_figure(weights(), "Learned reward weights", "from fold X's training set")
+    fig = reward_weights_figure(
+        weights(), "Learned reward weights", "from fold X's training set", "the JSON"
+    )
     suptitle = fig.get_suptitle()
     assert "Learned reward weights" in suptitle and "from fold X's training set" in suptitle
-    assert "the same y scale in every panel" in suptitle
+    assert "on the same scale in every panel" in suptitle and "every weight: the JSON" in suptitle
     axes = fig.axes
     assert [ax.get_title() for ax in axes] == ["cleaning", "eating", "stacking"]
-    assert all(ax.get_ylabel() == "weight" for ax in axes)
-    assert len({ax.get_ylim() for ax in axes}) == 1  # shared, so small weights look small
-    low, high = axes[0].get_ylim()
+    assert len({ax.get_xlim() for ax in axes}) == 1  # shared, so small weights look small
+    low, high = axes[0].get_xlim()
     assert low <= -2.0 and high >= 0.5
-    assert axes[-1].get_xlabel() == "reward feature"
-    # the suptitle sits above the first panel's title, not on it
+    assert all(ax.get_xlabel() == "reward weight" for ax in axes)
+    # the two colours and the dashed line are explained
+    (legend,) = fig.legends
+    assert [t.get_text() for t in legend.get_texts()] == [
+        "weight > 0 (the intent seeks it)",
+        "weight < 0 (the intent avoids it)",
+        "the intent's median weight",
+    ]
+
+
+def _extents(texts, renderer):
+    return [t.get_window_extent(renderer) for t in texts if t.get_visible() and t.get_text()]
+
+
+def _drawn_x_labels(ax):
+    """The x tick labels drawn: matplotlib keeps labels for ticks beyond the limits, undrawn."""
+    low, high = ax.get_xlim()
+    return [
+        label
+        for tick, label in zip(ax.get_xticks(), ax.get_xticklabels(), strict=True)
+        if low <= tick <= high
+    ]
+
+
+def test_reward_figure_reads_with_hundreds_of_features():
+    """A model's figure (9 intents, 270 features): per intent only the features that depart
+    most from its median, named horizontally; no label overlaps another or leaves the
+    figure, and the title is whole (it was cut at both edges, the x labels a smear)."""
+    rng = np.random.default_rng(0)
+    names = [f"MicrowaveOven:feature_{k}|after" for k in range(270)]
+    intents = {f"intent_number_{i}": rng.normal(-0.5, 0.3, len(names)) for i in range(9)}
+    model = {i: dict(zip(names, v.tolist(), strict=True)) for i, v in intents.items()}
+    source = "learned from the model's 56 training demonstrations " * 6  # a long line
+    fig = reward_weights_figure(model, "Reward weights of model m", source, "GET /models/m")
     fig.canvas.draw()
     renderer = fig.canvas.get_renderer()
-    above = fig._suptitle.get_window_extent(renderer)
-    assert above.y0 >= axes[0].title.get_window_extent(renderer).y1
+    whole = fig.bbox
+    labels = []
+    for ax, values in zip(fig.axes, (intents[i] for i in sorted(intents)), strict=True):
+        shown = [t.get_text() for t in ax.get_yticklabels()]
+        assert len(shown) == TOP_FEATURES  # bounded, whatever the number of features
+        departure = np.abs(values - np.median(values))
+        assert shown[0] == names[int(np.argmax(departure))]  # the largest first
+        labels += _extents(ax.get_yticklabels() + _drawn_x_labels(ax), renderer)
+        labels += _extents([ax.title, ax.xaxis.label], renderer)
+    for k, box in enumerate(labels):
+        assert whole.x0 <= box.x0 and box.x1 <= whole.x1 and whole.y0 <= box.y0
+        assert not any(box.overlaps(other) for other in labels[k + 1 :]), box
+    title = fig._suptitle.get_window_extent(renderer)
+    assert whole.x0 <= title.x0 and title.x1 <= whole.x1 and title.y1 <= whole.y1
+    assert not any(title.overlaps(box) for box in labels)
+    legend = fig.legends[0].get_window_extent(renderer)
+    assert not any(legend.overlaps(box) for box in labels)
 
 
 def test_intent_scores_mark_predicted_and_true_intent_on_a_0_to_1_scale():

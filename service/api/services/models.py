@@ -85,6 +85,7 @@ class ModelService:
                     path,
                     f"Reward weights of model {m.id} at the {level} level",
                     _trained_from(m, level),
+                    f"GET /models/{m.id} (levels.{level}.weights)",
                 )
                 png = path.read_bytes()
             self._plots[key] = png
