@@ -295,7 +295,14 @@ def build_parser() -> argparse.ArgumentParser:
     )
     lm.set_defaults(func=cmd_learn_mln)
 
-    tr = sub.add_parser("trajectory", help="show the symbolic trajectory of a demonstration")
+    tr = sub.add_parser(
+        "trajectory",
+        help="show the symbolic trajectory of a demonstration",
+        description="What SCAE and the Advisor make of one demonstration/v1 file: its "
+        "symbolic states (frames, base action, each object's affordance, from the labels "
+        "at the symbolic level or inferred by the MLN below it), without a service or a "
+        "model. Below the symbolic level HermiT reasons the ontology first (a Java runtime).",
+    )
     tr.add_argument("file", type=Path, help="a demonstration/v1 JSON file")
     tr.add_argument("--level", choices=LEVELS, help="default: the most abstract one present")
     tr.add_argument(
@@ -315,10 +322,33 @@ def build_parser() -> argparse.ArgumentParser:
         "intent's sub-activity script; labelled synthetic.",
     )
     sy.add_argument("out", type=Path, help="output folder (new or already synthetic)")
-    sy.add_argument("--subjects", nargs="+", default=["Synth1", "Synth2"])
-    sy.add_argument("--left-handed", nargs="*", default=["Synth2"])
-    sy.add_argument("--videos-per-intent", type=int, default=3)
-    sy.add_argument("--seed", type=int, default=0)
+    sy.add_argument(
+        "--subjects",
+        nargs="+",
+        default=["Synth1", "Synth2"],
+        metavar="NAME",
+        help="the synthetic people, one folder of videos each (default: Synth1 Synth2)",
+    )
+    sy.add_argument(
+        "--left-handed",
+        nargs="*",
+        default=["Synth2"],
+        metavar="NAME",
+        help="which of them act with the left hand (default: Synth2; none: the flag alone)",
+    )
+    sy.add_argument(
+        "--videos-per-intent",
+        type=int,
+        default=3,
+        metavar="N",
+        help="videos of each intent per person (default: 3)",
+    )
+    sy.add_argument(
+        "--seed",
+        type=int,
+        default=0,
+        help="random seed: the same arguments write the same bytes (default: 0)",
+    )
     sy.set_defaults(func=cmd_synth)
 
     be = sub.add_parser(

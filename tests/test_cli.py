@@ -29,6 +29,18 @@ def test_help_explains_every_command(capsys):
         assert "usage: affirl" in out
 
 
+def test_every_command_has_a_description_and_every_option_a_help_text():
+    import argparse
+
+    from service.cli import build_parser
+
+    (commands,) = (a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    for name, command in commands.choices.items():
+        assert command.description, f"affirl {name} has no description"
+        silent = [a.dest for a in command._actions if a.help is None]
+        assert not silent, f"affirl {name}: no help text for {silent}"
+
+
 def test_console_script_runs():
     out = subprocess.run(
         [sys.executable, "-m", "service.cli", "--help"], capture_output=True, text=True, check=True

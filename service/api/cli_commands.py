@@ -64,7 +64,9 @@ def register(subparsers: Any) -> None:
         metavar="DIR",
         help="folder of the learned MLNs (AFFIRL_RULES_DIR; default mln_rules/)",
     )
-    sv.add_argument("--log-level", choices=LOG_LEVELS, default="info")
+    sv.add_argument(
+        "--log-level", choices=LOG_LEVELS, default="info", help="uvicorn's (default: info)"
+    )
     sv.set_defaults(func=cmd_serve)
 
     rc = subparsers.add_parser(

@@ -13,7 +13,10 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import httpx
@@ -290,3 +293,77 @@ def test_the_api_docs_render_every_operation(
             browser.close()
     assert elsewhere == []
     assert errors == []
+
+
+# The README's WebSocket examples, run as written against the server above (keyed reads).
+README = Path(__file__).resolve().parents[2] / "README.md"
+STREAMED = "0510182019"  # the demonstration the examples follow
+
+
+def _readme_block(language: str, marker: str) -> str:
+    """The README's ``language`` block that contains ``marker``."""
+    blocks = re.findall(rf"^```{language}\n(.*?)^```$", README.read_text(), re.S | re.M)
+    (block,) = [b for b in blocks if marker in b]
+    return block
+
+
+def _streamed_intent(server: Server) -> str:
+    demo = json.loads((SAMPLE_DEMOS / f"{STREAMED}.json").read_text())
+    r = httpx.post(
+        f"{server.url}/recognize",
+        json={"demonstration": demo, "level": "qualitative"},
+        headers={"X-API-Key": READ_KEY},
+        timeout=120,
+    )
+    return r.json()["intent"]
+
+
+def test_the_readmes_python_websocket_example_follows_a_stream(server: Server) -> None:
+    code = _readme_block("python", "websockets.sync.client")
+    run = subprocess.run(
+        [sys.executable, "-c", code],
+        cwd=README.parent,
+        env={
+            **os.environ,
+            "AFFIRL_SERVICE": server.url.removeprefix("http://"),
+            "AFFIRL_READ_KEY": READ_KEY,
+        },
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert run.returncode == 0, run.stderr
+    frames, intent = run.stdout.split("\n")[-2].split()
+    demo = json.loads((SAMPLE_DEMOS / f"{STREAMED}.json").read_text())
+    assert int(frames) == len(demo["relations"])
+    assert intent == _streamed_intent(server)  # the stream's end is /recognize's answer
+
+
+def test_the_readmes_browser_websocket_example_follows_a_stream(
+    browser_path: str, server: Server
+) -> None:
+    from playwright.sync_api import sync_playwright
+
+    code = _readme_block("js", "new WebSocket(")
+    placeholder = 'const key = "";'
+    assert placeholder in code  # where a reader puts the read key
+    code = code.replace(placeholder, f"const key = {json.dumps(READ_KEY)};")
+    demo = json.loads((SAMPLE_DEMOS / f"{STREAMED}.json").read_text())
+    printed: list[str] = []
+    errors: list[str] = []
+    with sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=browser_path, args=CHROMIUM_FLAGS)
+        try:
+            page = browser.new_page()
+            page.set_default_timeout(120_000)
+            page.on("console", lambda m: (errors if m.type == "error" else printed).append(m.text))
+            page.goto(f"{server.url}/ui")  # the service's origin, its page's policy
+            done = f"{len(demo['relations'])} "
+            with page.expect_console_message(lambda m: m.text.startswith(done)):
+                page.evaluate(f"async (demo) => {{ {code} }}", demo)
+        finally:
+            browser.close()
+    # the page's own reads without its key field filled are 401s; nothing else may fail
+    assert [e for e in errors if "Failed to load resource" not in e] == []
+    last = next(t for t in reversed(printed) if t.startswith(f"{len(demo['relations'])} "))
+    assert last.split()[1] == _streamed_intent(server)

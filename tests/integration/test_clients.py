@@ -78,13 +78,17 @@ def readme_env(service: str) -> dict[str, str]:
 
 def readme_printed(out: str) -> None:
     """What both READMEs print: an answer, a trained model's answer, a 422 naming the field
-    and the reason, a 404 listing the model it trained."""
+    and the reason, a 404 listing the model it trained, a stream's answers to its end."""
     assert re.search(r"^intent: \w+ decided: (True|true|False|false)$", out, re.MULTILINE), out
     assert re.search(r"^my-model says: \w+$", out, re.MULTILINE), out
     assert "left out of the symbolic level: having_meal" in out, out
     assert re.search(r"^422 Invalid request$", out, re.MULTILINE), out
     assert re.search(r"^  body\.demonstration\.segments\[1\]: overlaps .+$", out, re.MULTILINE), out
     assert re.search(r"^404 .*no-such-model.* known: .*my-model", out, re.MULTILINE), out
+    # the stream's answers, the last after all of the demonstration's frames
+    followed = json.loads((SAMPLE_DEMOS / "0510182019.json").read_text(encoding="utf-8"))
+    answers = re.findall(r"^after (\d+) frames: \w+ \((?:not yet )?decided\)$", out, re.M)
+    assert answers and int(answers[-1]) == len(followed["relations"]), out
 
 
 def test_committed_clients_cover_the_document() -> None:
@@ -178,10 +182,6 @@ def test_python_readme(service: str, tmp_path: Path) -> None:
     )
     assert run.returncode == 0, f"the README's Python failed:\n{run.stdout}\n{run.stderr}"
     readme_printed(run.stdout)
-    # the stream's answers, the last after all of the demonstration's frames
-    followed = json.loads((SAMPLE_DEMOS / "0510182019.json").read_text(encoding="utf-8"))
-    answers = re.findall(r"^after (\d+) frames: \w+ \((?:not yet )?decided\)$", run.stdout, re.M)
-    assert answers and int(answers[-1]) == len(followed["relations"]), run.stdout
 
 
 @pytest.fixture(scope="module")
