@@ -15,6 +15,7 @@ loaders, the CLI, ``POST /recognize``) can report it as a warning naming the fie
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Annotated, Any, Literal
@@ -32,7 +33,9 @@ from pydantic import (
 )
 
 from service.vocabulary import (
+    ACTION_NAMES,
     ACTIONS,
+    AFFORDANCE_NAMES,
     AFFORDANCES,
     JOINTS,
     QDC,
@@ -56,6 +59,41 @@ class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
+def keys_matching(schema: dict[str, Any]) -> None:
+    """A map keyed by a constrained string as JSON Schema has it: pydantic writes the key's
+    pattern as patternProperties, which leaves every key that does not match it free; the
+    pattern belongs in propertyNames, the values' schema in additionalProperties."""
+    patterns = schema.pop("patternProperties", None)
+    if patterns:
+        ((pattern, values),) = patterns.items()
+        schema["propertyNames"] = {**schema.get("propertyNames", {}), "pattern": pattern}
+        schema["additionalProperties"] = values
+
+
+def given(
+    names: Sequence[str], *, exactly_one: bool = False, requires: Mapping[str, str] | None = None
+) -> dict[str, Any]:
+    """JSON Schema for a rule across fields that a model validator checks: at least one (or
+    exactly one) of ``names`` is given, that is present, not null and not an empty list, so
+    that a client generated from the document knows it too. Written as the ``not`` of what
+    is refused (none given; two given), which generators leave out of the types they make,
+    rather than as ``anyOf``/``oneOf`` alternatives, which they turn into one type each.
+    ``requires`` maps a field to one it may only come with."""
+    absent = {"anyOf": [{"type": "null"}, {"type": "array", "maxItems": 0}]}
+    present = {"not": absent}
+    refused: list[dict[str, Any]] = [{"properties": dict.fromkeys(names, absent)}]
+    if exactly_one:
+        refused += [
+            {"required": [a, b], "properties": {a: present, b: present}}
+            for a, b in itertools.combinations(names, 2)
+        ]
+    refused += [
+        {"required": [field], "properties": {field: present, other: absent}}
+        for field, other in (requires or {}).items()
+    ]
+    return {"not": {"anyOf": refused}}
+
+
 class DemoObject(_Strict):
     id: Identifier = Field(
         description="the object's id in pair keys and frames; not a joint name", examples=["o1"]
@@ -68,10 +106,16 @@ class DemoObject(_Strict):
 class Segment(_Strict):
     start: Annotated[int, Field(ge=0)] = Field(description="first frame, inclusive")
     end: Annotated[int, Field(ge=0)] = Field(description="last frame, inclusive; >= start")
-    action: str = Field(description=f"the sub-activity, one of: {', '.join(ACTIONS)}")
+    # str checked by the validators below (which read the aliases and say what is known);
+    # the document states the same vocabularies as enums
+    action: str = Field(
+        description=f"the sub-activity, one of: {', '.join(ACTIONS)}",
+        json_schema_extra={"enum": list(ACTION_NAMES)},
+    )
     affordances: dict[str, str] = Field(
         default_factory=dict,
         description=f"object id -> its affordance in the segment, one of: {', '.join(AFFORDANCES)}",
+        json_schema_extra={"additionalProperties": {"enum": list(AFFORDANCE_NAMES)}},
     )
 
     @field_validator("action")
@@ -252,7 +296,9 @@ class Demonstration(_Strict):
         None, description="the high-level activity (a label for training; never read to recognise)"
     )
     objects: Annotated[list[DemoObject], Field(min_length=1)] = Field(
-        description="the objects, with ids unique and different from the joint names"
+        description="the objects, with ids unique and different from the joint names",
+        # what JSON Schema can say of unique ids: no object twice
+        json_schema_extra={"uniqueItems": True},
     )
     units: Literal["m", "mm", "px"] = Field(
         "m", description="unit of the metric frames' coordinates (metres, millimetres, pixels)"
@@ -267,7 +313,12 @@ class Demonstration(_Strict):
         None, description="per-frame joint and object positions (the metric level)"
     )
 
-    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+    model_config = ConfigDict(
+        extra="forbid",
+        frozen=True,
+        populate_by_name=True,
+        json_schema_extra=given(("segments", "relations", "frames")),
+    )
 
     # What validation changed (see resolve_boundary); private, so not part of the format, but
     # like any pydantic private attribute it takes part in ==: a repaired demonstration is not

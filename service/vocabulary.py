@@ -42,6 +42,8 @@ ACTIONS: tuple[str, ...] = (
     "null",
 )
 ACTION_ALIASES: dict[str, str] = {"cleaning": "scrubbing"}
+# every name read as an action: the vocabulary and its aliases (the OpenAPI document's enum)
+ACTION_NAMES: tuple[str, ...] = (*ACTIONS, *ACTION_ALIASES)
 
 AFFORDANCES: tuple[str, ...] = (
     "reachable",
@@ -58,6 +60,7 @@ AFFORDANCES: tuple[str, ...] = (
     "stationary",
 )
 AFFORDANCE_ALIASES: dict[str, str] = {"cleanable": "scrubbable", "closable": "closeable"}
+AFFORDANCE_NAMES: tuple[str, ...] = (*AFFORDANCES, *AFFORDANCE_ALIASES)
 
 # The paper's reward features: its 11 affordance labels minus pourable and scrubbable, which
 # pourto and scrubber make redundant (its assumption 1); stationary is "no affordance active".

@@ -5,6 +5,7 @@ from pathlib import Path
 
 import pytest
 from fastapi.testclient import TestClient
+from jsonschema import Draft202012Validator
 
 from service.api.app import create_app
 from service.api.settings import Settings
@@ -91,3 +92,81 @@ def _patterns_without_example(node: object, path: str, example: bool) -> list[st
 def test_no_pattern_is_shown_as_an_example(client: TestClient) -> None:
     document = client.get("/openapi.json").json()
     assert _patterns_without_example(document, "", False) == []
+
+
+def _component(document: dict, name: str) -> Draft202012Validator:
+    """A validator of the document's component ``name``, its references resolved in it."""
+    return Draft202012Validator(
+        {"$ref": f"#/components/schemas/{name}", "components": document["components"]}
+    )
+
+
+def test_the_document_states_the_rules_across_fields(client: TestClient) -> None:
+    """What the service refuses a client can know from the document: a demonstration with
+    none of its three parts, advice on a segment given no way or two ways."""
+    document = client.get("/openapi.json").json()
+    demo = {"id": "d", "objects": [{"id": "o1", "type": "cup"}]}
+    demonstration = _component(document, "Demonstration")
+    assert not demonstration.is_valid(demo)
+    assert not demonstration.is_valid({**demo, "segments": [], "relations": None})
+    assert demonstration.is_valid({**demo, "relations": [{"frame": 1, "pairs": {}}]})
+    advice = _component(document, "ActionAdviceRequest")
+    relations = [{"frame": 1, "pairs": {}}]
+    assert advice.is_valid({"objects": {"o1": "cup"}, "relations": relations, "frames": None})
+    assert not advice.is_valid({"objects": {"o1": "cup"}})
+    assert not advice.is_valid(
+        {"objects": {"o1": "cup"}, "relations": relations, "frames": [{"frame": 1}]}
+    )
+    # the map form of objects: its keys are ids, not any string
+    assert not advice.is_valid({"objects": {"o 1": "cup"}, "relations": relations})
+    assert not advice.is_valid(
+        {"objects": {"o1": "cup"}, "relations": relations, "previous_action": "juggling"}
+    )
+    before = {"frame": 0, "pairs": {}}
+    assert advice.is_valid(
+        {"objects": {"o1": "cup"}, "relations": relations, "previous_relations": before}
+    )
+    assert not advice.is_valid(
+        {"objects": {"o1": "cup"}, "frames": [{"frame": 1}], "previous_relations": before}
+    )
+    reward = _component(document, "RewardAdviceRequest")
+    episode = {"feature_names": ["f"], "steps": [{"action": 0, "features": [[0.0]]}]}
+    with_relations = {**demo, "relations": relations}
+    assert reward.is_valid({"episode": episode}) and reward.is_valid(
+        {"demonstrations": [with_relations]}
+    )
+    assert not reward.is_valid({"episode": episode, "demonstrations": [with_relations]})
+    assert not demonstration.is_valid({**with_relations, "objects": demo["objects"] * 2})
+    segment = _component(document, "Segment")
+    assert segment.is_valid({"start": 0, "end": 1, "action": "cleaning"})  # an alias, read
+    assert not segment.is_valid({"start": 0, "end": 1, "action": "juggling"})
+    assert not segment.is_valid(
+        {"start": 0, "end": 1, "action": "moving", "affordances": {"o1": "edible"}}
+    )
+
+
+def test_the_document_states_the_servers_limits(tmp_path: Path) -> None:
+    settings = Settings(models=tmp_path, max_objects=3, max_frames=50, max_stream_frames=70)
+    document = TestClient(create_app(settings)).get("/openapi.json").json()
+    demo = {"id": "d", "objects": [{"id": f"o{i}", "type": "cup"} for i in range(4)]}
+    assert not _component(document, "Demonstration").is_valid(
+        {**demo, "relations": [{"frame": 1, "pairs": {}}]}
+    )
+    frames = [{"frame": i, "pairs": {}} for i in range(51)]
+    demo = {"id": "d", "objects": [{"id": "o1", "type": "cup"}]}
+    assert not _component(document, "Demonstration").is_valid({**demo, "relations": frames})
+    assert _component(document, "Demonstration").is_valid({**demo, "relations": frames[:50]})
+    chunk = _component(document, "StreamChunk")
+    assert chunk.is_valid({"relations": frames}) and not chunk.is_valid({"relations": frames * 2})
+    opening = _component(document, "StreamOpenRequest")
+    assert not opening.is_valid({"objects": {f"o{i}": "cup" for i in range(4)}})
+    # answers are not bound by them
+    answer = document["components"]["schemas"]["StreamOut"]["properties"]["objects"]
+    assert "maxItems" not in answer
+
+
+def test_every_status_an_operation_answers_is_documented(client: TestClient) -> None:
+    # an unknown object type is a 404 wherever objects are taken
+    for path in ("/advice/state", "/advice/action", "/recognize", "/streams"):
+        responses = client.get("/openapi.json").json()["paths"][path]["post"]["responses"]
+        assert "404" in responses, path

@@ -100,7 +100,7 @@ def create_app(settings: Settings | None = None, *, backend: Backend | None = No
     for module in (recognize, streams, advice, ontology, models, jobs, health, formats, samples):
         app.include_router(module.router)
     app.include_router(streams.sockets)
-    _document(app)
+    _document(app, settings)
     _offline_docs(app)
     _recognition_page(app)
     return app
@@ -164,18 +164,20 @@ def _recognition_page(app: FastAPI) -> None:
         return RedirectResponse("/ui")
 
 
-def _document(app: FastAPI) -> None:
-    """Two corrections to the document FastAPI writes. Errors are documented as
+def _document(app: FastAPI, settings: Settings) -> None:
+    """Three corrections to the document FastAPI writes. Errors are documented as
     ``application/problem+json`` only: FastAPI also lists ``application/json`` for a response
-    declared with a model, which would be untrue. And the read key is optional (``{}`` among
+    declared with a model, which would be untrue. The read key is optional (``{}`` among
     the requirements, OpenAPI's "no key will do"): FastAPI declares every security dependency
-    required, but reads need a key only on a server that sets AFFIRL_READ_KEY."""
+    required, but reads need a key only on a server that sets AFFIRL_READ_KEY. And the
+    server's limits are stated (:func:`_limits`)."""
     generate = app.openapi
 
     def openapi() -> dict[str, Any]:
         schema = app.openapi_schema
         if schema is None:
             schema = generate()  # the document FastAPI keeps as app.openapi_schema
+            _limits(schema, settings)
             for operations in schema.get("paths", {}).values():
                 for operation in operations.values():
                     for response in operation.get("responses", {}).values():
@@ -188,6 +190,49 @@ def _document(app: FastAPI) -> None:
 
     # replacing the method is how FastAPI documents customising the OpenAPI document
     app.openapi = openapi  # type: ignore[method-assign]
+
+
+def _limits(document: dict[str, Any], settings: Settings) -> None:
+    """``maxItems`` (``maxProperties`` for the map form of objects) on the parts of request
+    bodies the server refuses past its limits (413): objects past AFFIRL_MAX_OBJECTS,
+    frames, relations or segments past AFFIRL_MAX_FRAMES, a stream chunk's frames past
+    AFFIRL_MAX_STREAM_FRAMES. Only schemas requests use: answers are not bound by them."""
+    schemas = document.get("components", {}).get("schemas", {})
+    frames = {"frames": settings.max_frames, "relations": settings.max_frames}
+    limits = {"objects": settings.max_objects, "segments": settings.max_frames}
+    for name in _request_schemas(document):
+        stream = {k: settings.max_stream_frames for k in frames} if name == "StreamChunk" else {}
+        for field, part in schemas[name].get("properties", {}).items():
+            limit = {**limits, **frames, **stream}.get(field)
+            for form in (part, *part.get("anyOf", ())):
+                if limit is not None and form.get("type") == "array":
+                    form["maxItems"] = limit
+                elif limit is not None and form.get("type") == "object":
+                    form["maxProperties"] = limit
+
+
+def _request_schemas(document: dict[str, Any]) -> set[str]:
+    """The component schemas request bodies refer to, directly or through others."""
+    schemas = document.get("components", {}).get("schemas", {})
+    found: set[str] = set()
+
+    def refs(node: Any) -> None:
+        if isinstance(node, dict):
+            ref = node.get("$ref", "")
+            name = ref.removeprefix("#/components/schemas/")
+            if ref.startswith("#/components/schemas/") and name not in found:
+                found.add(name)
+                refs(schemas.get(name))
+            for value in node.values():
+                refs(value)
+        elif isinstance(node, list):
+            for value in node:
+                refs(value)
+
+    for operations in document.get("paths", {}).values():
+        for operation in operations.values():
+            refs(operation.get("requestBody"))
+    return found
 
 
 def create_app_from_env() -> FastAPI:

@@ -446,8 +446,9 @@ export interface components {
             /**
              * Previous Action
              * @description base action of the state before, as the recogniser gives it the MLN (none: the segment is read as the first state of its activity)
+             * @enum {unknown}
              */
-            previous_action?: string | null;
+            previous_action?: "reaching" | "moving" | "pouring" | "eating" | "drinking" | "opening" | "placing" | "closing" | "scrubbing" | "null" | "cleaning" | null;
         };
         /** ActionAdviceResponse */
         ActionAdviceResponse: {
@@ -1222,14 +1223,15 @@ export interface components {
             /**
              * Action
              * @description the sub-activity, one of: reaching, moving, pouring, eating, drinking, opening, placing, closing, scrubbing, null
+             * @enum {string}
              */
-            action: string;
+            action: "reaching" | "moving" | "pouring" | "eating" | "drinking" | "opening" | "placing" | "closing" | "scrubbing" | "null" | "cleaning";
             /**
              * Affordances
              * @description object id -> its affordance in the segment, one of: reachable, movable, pourable, pourto, containable, drinkable, openable, placeable, closeable, scrubbable, scrubber, stationary
              */
             affordances?: {
-                [key: string]: string;
+                [key: string]: "reachable" | "movable" | "pourable" | "pourto" | "containable" | "drinkable" | "openable" | "placeable" | "closeable" | "scrubbable" | "scrubber" | "stationary" | "cleanable" | "closable";
             };
         };
         /** SegmentSummaryIn */
@@ -2235,6 +2237,15 @@ export interface operations {
             };
             /** @description API key missing or wrong */
             401: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description unknown model, job, object type or stream (the known ones are listed) */
+            404: {
                 headers: {
                     [name: string]: unknown;
                 };

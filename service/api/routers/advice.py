@@ -70,6 +70,7 @@ def state_advice(advice: AdviceDep) -> StateAdviceResponse:
 @router.post(
     "/state",
     response_model=StateResponse,
+    responses=problems(404),
     summary="Metric frames -> per-frame relations and symbolic segmentation",
 )
 def state(body: StateRequest, advice: AdviceDep) -> StateResponse:

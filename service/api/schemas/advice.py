@@ -4,11 +4,19 @@ from __future__ import annotations
 
 from typing import Annotated, Any
 
-from pydantic import Field, model_validator
+from pydantic import ConfigDict, Field, model_validator
 
 from service.api.schemas.base import FiniteFloat, Objects, QDCLabel, Request, Response, Units
-from service.demonstration import Demonstration, Identifier, MetricFrame, RelationFrame
+from service.demonstration import (
+    Demonstration,
+    Identifier,
+    MetricFrame,
+    RelationFrame,
+    given,
+    keys_matching,
+)
 from service.domain import Level
+from service.vocabulary import ACTION_NAMES
 
 
 class ObjectSummaryIn(Request):
@@ -30,7 +38,9 @@ class ObjectSummaryIn(Request):
 class SegmentSummaryIn(Request):
     start: Annotated[int, Field(ge=0)]
     end: Annotated[int, Field(ge=0)]
-    objects: dict[Identifier, ObjectSummaryIn] = Field(min_length=1)
+    objects: dict[Identifier, ObjectSummaryIn] = Field(
+        min_length=1, json_schema_extra=keys_matching
+    )
 
 
 CONTEXT = (
@@ -45,6 +55,14 @@ class ActionAdviceRequest(Request):
     (abstracted with the State advice for ``units``) or an SCAE summary of it, with the
     context the recogniser reads it in: the frame before it and the action of the state
     before."""
+
+    model_config = ConfigDict(
+        json_schema_extra=given(
+            ("relations", "frames", "summary"),
+            exactly_one=True,
+            requires={"previous_relations": "relations", "previous_frame": "frames"},
+        )
+    )
 
     objects: Objects
     relations: list[RelationFrame] | None = Field(None, min_length=1)
@@ -66,6 +84,7 @@ class ActionAdviceRequest(Request):
         None,
         description="base action of the state before, as the recogniser gives it the MLN "
         "(none: the segment is read as the first state of its activity)",
+        json_schema_extra={"enum": [*ACTION_NAMES, None]},
     )
 
     @model_validator(mode="after")
@@ -158,6 +177,10 @@ class Episode(Request):
 
 class RewardAdviceRequest(Request):
     """Demonstrations of one intent, or (the learner's form) one episode of a CA-MDP."""
+
+    model_config = ConfigDict(
+        json_schema_extra=given(("demonstrations", "episode"), exactly_one=True)
+    )
 
     demonstrations: list[Demonstration] | None = Field(None, min_length=1)
     level: Level | None = Field(None, description="default: each demonstration's best level")

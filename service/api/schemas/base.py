@@ -14,7 +14,7 @@ from pydantic import (
 )
 from pydantic_core import InitErrorDetails, PydanticCustomError, core_schema
 
-from service.demonstration import DemoObject, Identifier, object_id_faults
+from service.demonstration import DemoObject, Identifier, keys_matching, object_id_faults
 from service.domain import MODEL_ID_PATTERN
 
 QDCLabel = Literal["touch", "near", "medium", "far"]
@@ -36,6 +36,7 @@ _ObjectList = Annotated[
         min_length=1,
         description="a demonstration's form: a list of {id, type}, the ids unique",
         examples=[[{"id": "o1", "type": "bowl"}]],
+        json_schema_extra={"uniqueItems": True},
     ),
 ]
 _ObjectMap = Annotated[
@@ -44,6 +45,7 @@ _ObjectMap = Annotated[
         min_length=1,
         description="the short form: object id -> O-PrO object type",
         examples=[{"o1": "bowl"}],
+        json_schema_extra=keys_matching,
     ),
 ]
 _OBJECT_FORMS: dict[type, TypeAdapter[Any]] = {

@@ -2,6 +2,7 @@
 
 from .action_advice_request import ActionAdviceRequest
 from .action_advice_request_objects_type_1 import ActionAdviceRequestObjectsType1
+from .action_advice_request_previous_action import ActionAdviceRequestPreviousAction
 from .action_advice_request_units import ActionAdviceRequestUnits
 from .action_advice_response import ActionAdviceResponse
 from .action_advice_response_action_marginals import ActionAdviceResponseActionMarginals
@@ -87,7 +88,9 @@ from .sample_list import SampleList
 from .sample_summary import SampleSummary
 from .sample_summary_levels_item import SampleSummaryLevelsItem
 from .segment import Segment
+from .segment_action import SegmentAction
 from .segment_affordances import SegmentAffordances
+from .segment_affordances_additional_property import SegmentAffordancesAdditionalProperty
 from .segment_summary_in import SegmentSummaryIn
 from .segment_summary_in_objects import SegmentSummaryInObjects
 from .span import Span
@@ -127,6 +130,7 @@ from .trajectory_out_objects import TrajectoryOutObjects
 __all__ = (
     "ActionAdviceRequest",
     "ActionAdviceRequestObjectsType1",
+    "ActionAdviceRequestPreviousAction",
     "ActionAdviceRequestUnits",
     "ActionAdviceResponse",
     "ActionAdviceResponseActionMarginals",
@@ -208,7 +212,9 @@ __all__ = (
     "SampleSummary",
     "SampleSummaryLevelsItem",
     "Segment",
+    "SegmentAction",
     "SegmentAffordances",
+    "SegmentAffordancesAdditionalProperty",
     "SegmentSummaryIn",
     "SegmentSummaryInObjects",
     "Span",

@@ -5,6 +5,7 @@ from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 from attrs import define as _attrs_define
 
+from ..models.action_advice_request_previous_action import ActionAdviceRequestPreviousAction
 from ..models.action_advice_request_units import ActionAdviceRequestUnits
 from ..types import UNSET, Unset
 
@@ -43,8 +44,8 @@ class ActionAdviceRequest:
                 from the first to the last given) and the frame before it, as the "before" of the contacts made or broken, the
                 approach and the retreat; /recognize summarises each of its states so. With frames: the metric frame before the
                 segment. Without it, the segment's first frame is its own before.
-            previous_action (None | str | Unset): base action of the state before, as the recogniser gives it the MLN (none:
-                the segment is read as the first state of its activity)
+            previous_action (ActionAdviceRequestPreviousAction | None | str | Unset): base action of the state before, as
+                the recogniser gives it the MLN (none: the segment is read as the first state of its activity)
     """
 
     objects: ActionAdviceRequestObjectsType1 | list[DemoObject]
@@ -54,7 +55,7 @@ class ActionAdviceRequest:
     summary: None | SegmentSummaryIn | Unset = UNSET
     previous_relations: None | RelationFrame | Unset = UNSET
     previous_frame: MetricFrame | None | Unset = UNSET
-    previous_action: None | str | Unset = UNSET
+    previous_action: ActionAdviceRequestPreviousAction | None | str | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
         from ..models.metric_frame import MetricFrame  # noqa: PLC0415
@@ -126,6 +127,8 @@ class ActionAdviceRequest:
         previous_action: None | str | Unset
         if isinstance(self.previous_action, Unset):
             previous_action = UNSET
+        elif isinstance(self.previous_action, ActionAdviceRequestPreviousAction):
+            previous_action = self.previous_action.value
         else:
             previous_action = self.previous_action
 
@@ -287,12 +290,20 @@ class ActionAdviceRequest:
 
         previous_frame = _parse_previous_frame(d.pop("previous_frame", UNSET))
 
-        def _parse_previous_action(data: object) -> None | str | Unset:
+        def _parse_previous_action(data: object) -> ActionAdviceRequestPreviousAction | None | str | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
                 return data
-            return cast(None | str | Unset, data)
+            try:
+                if not isinstance(data, str):
+                    raise TypeError()
+                previous_action_type_3 = ActionAdviceRequestPreviousAction(data)
+
+                return previous_action_type_3
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(ActionAdviceRequestPreviousAction | None | str | Unset, data)
 
         previous_action = _parse_previous_action(d.pop("previous_action", UNSET))
 

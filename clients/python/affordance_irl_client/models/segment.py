@@ -5,6 +5,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 
 from attrs import define as _attrs_define
 
+from ..models.segment_action import SegmentAction
 from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
@@ -20,8 +21,8 @@ class Segment:
     Attributes:
         start (int): first frame, inclusive
         end (int): last frame, inclusive; >= start
-        action (str): the sub-activity, one of: reaching, moving, pouring, eating, drinking, opening, placing, closing,
-            scrubbing, null
+        action (SegmentAction): the sub-activity, one of: reaching, moving, pouring, eating, drinking, opening, placing,
+            closing, scrubbing, null
         affordances (SegmentAffordances | Unset): object id -> its affordance in the segment, one of: reachable,
             movable, pourable, pourto, containable, drinkable, openable, placeable, closeable, scrubbable, scrubber,
             stationary
@@ -29,7 +30,7 @@ class Segment:
 
     start: int
     end: int
-    action: str
+    action: SegmentAction
     affordances: SegmentAffordances | Unset = UNSET
 
     def to_dict(self) -> dict[str, Any]:
@@ -37,7 +38,7 @@ class Segment:
 
         end = self.end
 
-        action = self.action
+        action = self.action.value
 
         affordances: dict[str, Any] | Unset = UNSET
         if not isinstance(self.affordances, Unset):
@@ -66,7 +67,7 @@ class Segment:
 
         end = d.pop("end")
 
-        action = d.pop("action")
+        action = SegmentAction(d.pop("action"))
 
         _affordances = d.pop("affordances", UNSET)
         affordances: SegmentAffordances | Unset

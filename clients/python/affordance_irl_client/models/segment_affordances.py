@@ -6,6 +6,8 @@ from typing import Any, TypeVar
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
+from ..models.segment_affordances_additional_property import SegmentAffordancesAdditionalProperty
+
 T = TypeVar("T", bound="SegmentAffordances")
 
 
@@ -16,12 +18,13 @@ class SegmentAffordances:
 
     """
 
-    additional_properties: dict[str, str] = _attrs_field(init=False, factory=dict)
+    additional_properties: dict[str, SegmentAffordancesAdditionalProperty] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
 
         field_dict: dict[str, Any] = {}
-        field_dict.update(self.additional_properties)
+        for prop_name, prop in self.additional_properties.items():
+            field_dict[prop_name] = prop.value
 
         return field_dict
 
@@ -30,17 +33,23 @@ class SegmentAffordances:
         d = dict(src_dict)
         segment_affordances = cls()
 
-        segment_affordances.additional_properties = d
+        additional_properties = {}
+        for prop_name, prop_dict in d.items():
+            additional_property = SegmentAffordancesAdditionalProperty(prop_dict)
+
+            additional_properties[prop_name] = additional_property
+
+        segment_affordances.additional_properties = additional_properties
         return segment_affordances
 
     @property
     def additional_keys(self) -> list[str]:
         return list(self.additional_properties.keys())
 
-    def __getitem__(self, key: str) -> str:
+    def __getitem__(self, key: str) -> SegmentAffordancesAdditionalProperty:
         return self.additional_properties[key]
 
-    def __setitem__(self, key: str, value: str) -> None:
+    def __setitem__(self, key: str, value: SegmentAffordancesAdditionalProperty) -> None:
         self.additional_properties[key] = value
 
     def __delitem__(self, key: str) -> None:
