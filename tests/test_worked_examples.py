@@ -69,8 +69,9 @@ def test_each_example_gets_the_documented_answer(client: TestClient, row: dict) 
     assert answer["level"] == row["level"]
     first, second = answer["ranking"][:2]
     assert (first["intent"], second["intent"]) == (row["intent"], row["second"])
-    assert first["score"] == pytest.approx(float(row["score"]), abs=0.005)
-    assert second["score"] == pytest.approx(float(row["second_score"]), abs=0.005)
+    # as the document rounds them, with room for another BLAS's last digits
+    assert first["score"] == pytest.approx(float(row["score"]), abs=0.001)
+    assert second["score"] == pytest.approx(float(row["second_score"]), abs=0.001)
     assert answer["intent"] == row["intent"]
 
 
