@@ -92,11 +92,17 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
 def cmd_learn_mln(args: argparse.Namespace) -> int:
     from functools import partial
 
+    from mln_rules import RULES_DIR
     from service.advisor.advisor import unoffered_labels
     from service.advisor.mln_evidence import object_properties
     from service.advisor.mln_training import learn
     from service.advisor.ontology import OntologyKB
 
+    if args.out.resolve() == RULES_DIR.resolve():
+        raise ValueError(
+            f"--out {args.out} is the package's mln_rules/, whose weights the service uses: "
+            "write to another folder (AFFIRL_RULES_DIR or affirl serve --rules-dir use it)"
+        )
     report = load_data(args.data, args.strict)
     ontology = OntologyKB.load(args.owl)
     for problem in unoffered_labels(report.demonstrations, ontology):
@@ -313,7 +319,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     data_arg(lm)
     lm.add_argument(
-        "--out", type=Path, default=None, help="output folder (default: the package's mln_rules/)"
+        "--out",
+        type=Path,
+        required=True,
+        help="output folder (required, and never the package's mln_rules/, whose weights the "
+        "service uses); then AFFIRL_RULES_DIR=DIR affirl serve (or --rules-dir DIR) uses them",
     )
     lm.add_argument(
         "--owl",
@@ -324,7 +334,14 @@ def build_parser() -> argparse.ArgumentParser:
     )
     lm.set_defaults(func=cmd_learn_mln)
 
-    tr = sub.add_parser("trajectory", help="show the symbolic trajectory of a demonstration")
+    tr = sub.add_parser(
+        "trajectory",
+        help="show the symbolic trajectory of a demonstration",
+        description="What SCAE and the Advisor make of one demonstration/v1 file: its "
+        "symbolic states (frames, base action, each object's affordance, from the labels "
+        "at the symbolic level or inferred by the MLN below it), without a service or a "
+        "model. Below the symbolic level HermiT reasons the ontology first (a Java runtime).",
+    )
     tr.add_argument("file", type=Path, help="a demonstration/v1 JSON file")
     tr.add_argument("--level", choices=LEVELS, help="default: the most abstract one present")
     tr.add_argument(
@@ -344,10 +361,33 @@ def build_parser() -> argparse.ArgumentParser:
         "intent's sub-activity script; labelled synthetic.",
     )
     sy.add_argument("out", type=Path, help="output folder (new or already synthetic)")
-    sy.add_argument("--subjects", nargs="+", default=["Synth1", "Synth2"])
-    sy.add_argument("--left-handed", nargs="*", default=["Synth2"])
-    sy.add_argument("--videos-per-intent", type=int, default=3)
-    sy.add_argument("--seed", type=int, default=0)
+    sy.add_argument(
+        "--subjects",
+        nargs="+",
+        default=["Synth1", "Synth2"],
+        metavar="NAME",
+        help="the synthetic people, one folder of videos each (default: Synth1 Synth2)",
+    )
+    sy.add_argument(
+        "--left-handed",
+        nargs="*",
+        default=["Synth2"],
+        metavar="NAME",
+        help="which of them act with the left hand (default: Synth2; none: the flag alone)",
+    )
+    sy.add_argument(
+        "--videos-per-intent",
+        type=int,
+        default=3,
+        metavar="N",
+        help="videos of each intent per person (default: 3)",
+    )
+    sy.add_argument(
+        "--seed",
+        type=int,
+        default=0,
+        help="random seed: the same arguments write the same bytes (default: 0)",
+    )
     sy.set_defaults(func=cmd_synth)
 
     be = sub.add_parser(
@@ -431,10 +471,6 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     warnings.filterwarnings("ignore", category=ValueIterationWarning)
     args = build_parser().parse_args(argv)
-    if getattr(args, "out", None) is None and args.command == "learn-mln":
-        from mln_rules import RULES_DIR
-
-        args.out = RULES_DIR
     try:
         return args.func(args)
     except (ValueError, FileNotFoundError) as exc:

@@ -29,6 +29,18 @@ def test_help_explains_every_command(capsys):
         assert "usage: affirl" in out
 
 
+def test_every_command_has_a_description_and_every_option_a_help_text():
+    import argparse
+
+    from service.cli import build_parser
+
+    (commands,) = (a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    for name, command in commands.choices.items():
+        assert command.description, f"affirl {name} has no description"
+        silent = [a.dest for a in command._actions if a.help is None]
+        assert not silent, f"affirl {name}: no help text for {silent}"
+
+
 def test_console_script_runs():
     out = subprocess.run(
         [sys.executable, "-m", "service.cli", "--help"], capture_output=True, text=True, check=True
@@ -163,6 +175,20 @@ def test_evaluate_reports_an_empty_folder(tmp_path, capsys):
         assert "no demonstration could be loaded" in str(exc)
 
 
+def test_learn_mln_never_writes_into_the_package(tmp_path, capsys):
+    """The package's mln_rules/ holds the weights the service uses: learn-mln writes only
+    where --out says, and --out may not be that folder."""
+    from mln_rules import RULES_DIR
+
+    shipped = {p: p.read_bytes() for p in RULES_DIR.glob("*.learned.mln")}
+    with pytest.raises(SystemExit) as exit_:
+        main(["learn-mln", str(SAMPLE_DEMOS)])
+    assert exit_.value.code == 2 and "--out" in capsys.readouterr().err
+    assert main(["learn-mln", str(SAMPLE_DEMOS), "--out", str(RULES_DIR / ".")]) == 2
+    assert "is the package's mln_rules/" in capsys.readouterr().err
+    assert shipped and {p: p.read_bytes() for p in RULES_DIR.glob("*.learned.mln")} == shipped
+
+
 @pytest.mark.java  # HermiT reasons the ontology
 def test_learn_mln_warns_about_labels_the_ontology_rules_out(tmp_path, capsys):
     demo = json.loads((SAMPLE_DEMOS / "1204150645.json").read_text())  # microwave and box
@@ -246,6 +272,18 @@ def test_evaluate_and_trajectory_warn_of_a_resolved_boundary_glitch(tmp_path, ca
     assert f"warning: {path}:" in printed.err and "segments[1].start: 61 moved to 62" in printed.err
 
 
+def test_recognize_tells_a_near_miss_at_the_path_in_the_file(tmp_path, capsys):
+    demo = json.loads((SAMPLE_DEMOS / "1204144410.json").read_text())
+    demo["segment"] = demo.pop("segments")
+    path = tmp_path / "typo.json"
+    path.write_text(json.dumps(demo))
+    assert main(["recognize", str(path), "--models", str(tmp_path / "store")]) == 1
+    err = capsys.readouterr().err
+    # the service's path for the file sent as it is (affirl recognize --server sends it so)
+    assert "\n  body.segment: Extra inputs are not permitted; did you mean 'segments'?" in err
+    assert "demonstration.segment" not in err
+
+
 @pytest.mark.java
 def test_recognize_says_where_it_stores_the_default_model(tmp_path, capsys, monkeypatch):
     """Issue 19, item 7: the first in-process recognition says which store the default model
@@ -260,3 +298,17 @@ def test_recognize_says_where_it_stores_the_default_model(tmp_path, capsys, monk
     assert "stacking_objects" in first.out
     assert main(["recognize", demo, "--models", str(store)]) == 0
     assert "training" not in capsys.readouterr().err
+
+
+def test_replay_of_segments_only_says_what_a_stream_needs(tmp_path, capsys):
+    demo = json.loads((SAMPLE_DEMOS / "1204144410.json").read_text())
+    demo = {k: v for k, v in demo.items() if k not in ("relations", "frames")}
+    path = tmp_path / "labels.json"
+    path.write_text(json.dumps(demo))
+    assert main(["replay", str(path), "--server", "http://127.0.0.1:9"]) == 1
+    err = capsys.readouterr().err
+    assert "a stream needs per-frame relations or metric frames" in err
+    assert "level" not in err  # no level was asked for
+    assert f"affirl recognize {path}" in err
+    assert main(["replay", str(path), "--level", "metric", "--server", "http://127.0.0.1:9"]) == 1
+    assert "no frames to stream at the metric level (--level metric)" in capsys.readouterr().err

@@ -13,7 +13,10 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import httpx
@@ -111,6 +114,9 @@ def test_the_page_draws_the_recognition_the_api_gives(
             page.fill("#key", READ_KEY)
             page.press("#key", "Tab")  # leaving the field changes it: the page reads again
             page.wait_for_selector(f"#sample option[value='{SAMPLE}']", state="attached")
+            # each option says its activity: the closed list shows the option, not its group
+            option = page.inner_text(f"#sample option[value='{SAMPLE}']")
+            assert option.startswith(f"{body['demonstration']['intent']} · {SAMPLE} · ")
 
             page.select_option("#sample", SAMPLE)
             page.click("#run")
@@ -171,6 +177,9 @@ def test_the_page_draws_the_recognition_the_api_gives(
             page.click("#run")
             problem.wait_for(state="visible")
             assert "demonstration.objects" in problem.inner_text()
+            # the sample's recognition is not left under the file's problem as if it were its
+            assert page.locator("#result").is_hidden()
+            assert page.locator("#verdict .verdict").is_hidden()
         finally:
             browser.close()
     assert elsewhere == []
@@ -222,3 +231,139 @@ def test_the_page_follows_a_stream(browser_path: str, server: Server) -> None:
         finally:
             browser.close()
     assert [e for e in errors if "Failed to load resource" not in e] == []
+
+
+# what each page draws per operation, and how that names the operation
+_OPERATIONS = {
+    "/docs": (
+        ".opblock",
+        "ops => ops.map(o => o.querySelector('.opblock-summary-method').textContent.toLowerCase()"
+        " + ' ' + o.querySelector('.opblock-summary-path').dataset.path)",
+    ),
+    "/redoc": (
+        "[data-section-id^='operation/']",
+        "ops => ops.map(o => o.dataset.sectionId.slice('operation/'.length))",
+    ),
+}
+
+
+@pytest.mark.parametrize("page_path", sorted(_OPERATIONS))
+def test_the_api_docs_render_every_operation(
+    browser_path: str, server: Server, page_path: str
+) -> None:
+    """Swagger UI and ReDoc render the service's OpenAPI 3.1 document, every operation of it,
+    from the service's own assets: no request leaves its origin, the console stays clean."""
+    from playwright.sync_api import sync_playwright
+
+    document = httpx.get(f"{server.url}/openapi.json").json()
+    operations = [
+        (method, path, operation["operationId"])
+        for path, methods in document["paths"].items()
+        for method, operation in methods.items()
+    ]
+    expected = {
+        "/docs": sorted(f"{method} {path}" for method, path, _ in operations),
+        "/redoc": sorted(operation_id for _, _, operation_id in operations),
+    }[page_path]
+    selector, names = _OPERATIONS[page_path]
+    errors: list[str] = []
+    elsewhere: list[str] = []
+    with sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=browser_path, args=CHROMIUM_FLAGS)
+        try:
+            page = browser.new_page(viewport={"width": 1200, "height": 900})
+            page.set_default_timeout(120_000)
+            page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+            page.on("pageerror", lambda e: errors.append(str(e)))
+            page.on(
+                "request",
+                lambda r: (
+                    None
+                    if r.url.startswith((server.url + "/", "data:", "blob:"))
+                    else elsewhere.append(r.url)
+                ),
+            )
+            page.goto(f"{server.url}{page_path}")
+            page.wait_for_selector(selector)
+            assert sorted(page.eval_on_selector_all(selector, names)) == expected
+            text = page.inner_text("body")
+            assert "Unable to render" not in text
+            assert '"^' not in text  # no request sample made of a pattern
+        finally:
+            browser.close()
+    assert elsewhere == []
+    assert errors == []
+
+
+# The README's WebSocket examples, run as written against the server above (keyed reads).
+README = Path(__file__).resolve().parents[2] / "README.md"
+STREAMED = "0510182019"  # the demonstration the examples follow
+
+
+def _readme_block(language: str, marker: str) -> str:
+    """The README's ``language`` block that contains ``marker``."""
+    blocks = re.findall(rf"^```{language}\n(.*?)^```$", README.read_text(), re.S | re.M)
+    (block,) = [b for b in blocks if marker in b]
+    return block
+
+
+def _streamed_intent(server: Server) -> str:
+    demo = json.loads((SAMPLE_DEMOS / f"{STREAMED}.json").read_text())
+    r = httpx.post(
+        f"{server.url}/recognize",
+        json={"demonstration": demo, "level": "qualitative"},
+        headers={"X-API-Key": READ_KEY},
+        timeout=120,
+    )
+    return r.json()["intent"]
+
+
+def test_the_readmes_python_websocket_example_follows_a_stream(server: Server) -> None:
+    code = _readme_block("python", "websockets.sync.client")
+    run = subprocess.run(
+        [sys.executable, "-c", code],
+        cwd=README.parent,
+        env={
+            **os.environ,
+            "AFFIRL_SERVICE": server.url.removeprefix("http://"),
+            "AFFIRL_READ_KEY": READ_KEY,
+        },
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert run.returncode == 0, run.stderr
+    frames, intent = run.stdout.split("\n")[-2].split()
+    demo = json.loads((SAMPLE_DEMOS / f"{STREAMED}.json").read_text())
+    assert int(frames) == len(demo["relations"])
+    assert intent == _streamed_intent(server)  # the stream's end is /recognize's answer
+
+
+def test_the_readmes_browser_websocket_example_follows_a_stream(
+    browser_path: str, server: Server
+) -> None:
+    from playwright.sync_api import sync_playwright
+
+    code = _readme_block("js", "new WebSocket(")
+    placeholder = 'const key = "";'
+    assert placeholder in code  # where a reader puts the read key
+    code = code.replace(placeholder, f"const key = {json.dumps(READ_KEY)};")
+    demo = json.loads((SAMPLE_DEMOS / f"{STREAMED}.json").read_text())
+    printed: list[str] = []
+    errors: list[str] = []
+    with sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=browser_path, args=CHROMIUM_FLAGS)
+        try:
+            page = browser.new_page()
+            page.set_default_timeout(120_000)
+            page.on("console", lambda m: (errors if m.type == "error" else printed).append(m.text))
+            page.goto(f"{server.url}/ui")  # the service's origin, its page's policy
+            done = f"{len(demo['relations'])} "
+            with page.expect_console_message(lambda m: m.text.startswith(done)):
+                page.evaluate(f"async (demo) => {{ {code} }}", demo)
+        finally:
+            browser.close()
+    # the page's own reads without its key field filled are 401s; nothing else may fail
+    assert [e for e in errors if "Failed to load resource" not in e] == []
+    last = next(t for t in reversed(printed) if t.startswith(f"{len(demo['relations'])} "))
+    assert last.split()[1] == _streamed_intent(server)
