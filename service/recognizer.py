@@ -312,14 +312,8 @@ class IntentRecognizer:
             )
             actions = ranking.details["log_likelihood"]
         else:
-            judgements = self.intent_advice_
             ranking = rank_by_ahp(
-                self.weights_,
-                own,
-                self.feature_names_,
-                judgements.priorities,
-                judgements.consistency_ratios,
-                scene,
+                episodes.mdp, episodes.demos[0], self.weights_, self.beta, self.backup, scene
             )
             actions = self._log_likelihoods(episodes)
         fit = max(actions.values()) / len(episodes.demos[0])

@@ -127,17 +127,20 @@ def test_rank_validates_inputs() -> None:
         rank(PROFILES, np.ones(5), INTENTS, ("a", "a", "b", "c", "d"))
 
 
-def test_ahp_ranking_with_the_models_precomputed_priorities_is_the_same() -> None:
-    from irl.hir.ahp import consistency_ratio, local_priorities
+def test_ahp_over_decisions_weighs_the_ones_that_tell_the_intents_apart() -> None:
+    """Two decisions: at the first the intents disagree on the action taken, at the second
+    both actions do the same, so every intent explains it alike and it weighs least."""
+    from irl.camdp import CAMDP
     from irl.hir.ranking import rank_by_ahp
 
-    rng = np.random.default_rng(4)
-    names = [f"f{k}" for k in range(6)]
-    weights = {f"intent{i}": rng.normal(size=6) for i in range(4)}
-    local, matrices = local_priorities(np.array(list(weights.values())))
-    ratios = {n: consistency_ratio(m) for n, m in zip(names, matrices, strict=True)}
-    for _ in range(5):
-        own = rng.normal(size=6)
-        fresh = rank_by_ahp(weights, own, names)
-        known = rank_by_ahp(weights, own, names, local, ratios)
-        assert known.ranked == fresh.ranked and known.details == fresh.details
+    features = np.array([[[1.0, 0.0], [0.0, 1.0]], [[1.0, 1.0], [1.0, 1.0]]])
+    mdp = CAMDP(
+        ("s0", "s1"), ("a0", "a1"), np.array([[1, 1], [-1, -1]]), features, ("f0", "f1"), 0.9
+    )
+    weights = {"seeks_f0": np.array([1.0, -1.0]), "seeks_f1": np.array([-1.0, 1.0])}
+    ranking = rank_by_ahp(mdp, [(0, 0), (1, 0)], weights, 2.0)
+    assert ranking.ranked[0][0] == "seeks_f0"
+    criteria = ranking.details["criteria_weights"]
+    assert criteria["step 0"] > criteria["step 1"]
+    assert sum(ranking.scores.values()) == pytest.approx(1.0)
+    assert ranking.drivers[0][0] == "f0"  # the feature of the decision that decided

@@ -1,6 +1,7 @@
 import numpy as np
 import pytest
 
+from irl.camdp import CAMDP
 from irl.hir.ranking import rank_by_ahp
 from irl.hir.scene import SceneModel
 
@@ -31,13 +32,22 @@ def test_the_scene_round_trips_and_rejects_unlabelled_scenes(model):
         SceneModel.fit(("Cup",), [{"Cup"}], [])
 
 
-def test_the_scene_reorders_an_ahp_ranking_it_disagrees_with(model):
-    weights = {"having_meal": np.array([1.0, 0.2]), "taking_medicine": np.array([0.2, 1.0])}
-    observed = np.array([1.0, 0.9])
-    plain = rank_by_ahp(weights, observed, ["a", "b"])
+def test_the_scene_reorders_an_ahp_ranking_it_disagrees_with():
+    # one decision: the action taken seeks what having a meal values a little more
+    mdp = CAMDP(
+        ("s",),
+        ("a0", "a1"),
+        np.array([[-1, -1]]),
+        np.array([[[1.0, 0.0], [0.0, 1.0]]]),
+        ("f0", "f1"),
+        0.9,
+    )
+    weights = {"having_meal": np.array([1.0, 0.2]), "taking_medicine": np.array([0.6, 1.0])}
+    plain = rank_by_ahp(mdp, [(0, 0)], weights, 1.0)
     assert plain.ranked[0][0] == "having_meal"
-    scene = model.log_likelihood({"Cup", "MedicineBox"})
-    weighed = rank_by_ahp(weights, observed, ["a", "b"], scene=scene)
+    # a scene twenty times likelier under taking medicine (AHP's 9:1 does not outweigh it)
+    scene = {"having_meal": np.log(0.01), "taking_medicine": np.log(0.2)}
+    weighed = rank_by_ahp(mdp, [(0, 0)], weights, 1.0, scene=scene)
     assert weighed.ranked[0][0] == "taking_medicine"
     # the plain priorities times the scene's likelihood under each intent, renormalised
     product = {i: plain.scores[i] * np.exp(scene[i]) for i in weights}

@@ -4,8 +4,10 @@ Two rankings over the same learned reward weights:
 
 - ``likelihood``: the posterior over intents, uniform prior, from the log-likelihood of the
   demonstration's state-action pairs under each intent's Boltzmann policy (eq. 6-7);
-- ``ahp``: the paper's section 5.4, ``R_i = sum_j a_ij w_j`` with ``a_ij`` from the intents'
-  weights and ``w_j`` from the demonstration's own MLIRL weights (:func:`irl.hir.ahp.rank`).
+- ``ahp``: the paper's section 5.4, ``R_i = sum_j a_ij w_j`` (:func:`irl.hir.ahp.rank`) over
+  the demonstration's decisions: ``a_ij`` from pairwise comparisons of how probable each
+  intent's policy makes the action taken at decision ``j``, ``w_j`` from pairwise comparisons
+  of how much the intents differ on it.
 
 Either may weigh in how likely each intent makes the demonstration's scene (which kinds of
 object it handles, :mod:`irl.hir.scene`): added to the log-likelihood, or multiplying the AHP
@@ -22,7 +24,7 @@ import numpy as np
 
 from irl.camdp import CAMDP
 from irl.hir import ahp
-from irl.mlirl import Backup, log_likelihood
+from irl.mlirl import Backup, log_likelihood, policy
 
 TIE_RTOL = 1e-6
 
@@ -117,39 +119,35 @@ def rank_by_likelihood(
 
 
 def rank_by_ahp(
+    mdp: CAMDP,
+    demo: Sequence[tuple[int, int]],
     weights: Mapping[str, np.ndarray],
-    observed_weights: np.ndarray,
-    criteria: Sequence[str],
-    local: np.ndarray | None = None,
-    ratios: Mapping[str, float] | None = None,
+    beta: float,
+    backup: Backup = "boltzmann",
     scene: Mapping[str, float] | None = None,
 ) -> Ranking:
-    """AHP scores over the criteria the demonstration values (positive own weight), times
-    each intent's likelihood of the ``scene`` when given; drivers are ``a_top,j * w_j``, the
-    criteria's shares of the top score. ``local`` and ``ratios``: the intents' local
-    priorities over all criteria and the criteria's consistency ratios, when already known
-    (they do not depend on the demonstration)."""
+    """The paper's section 5.4, ``R_i = sum_j a_ij w_j`` (:func:`irl.hir.ahp.rank`), with the
+    demonstration's decisions as the criteria: on each demonstrated (state, action) the
+    intents are compared pairwise by the log-probability their Boltzmann policy gives the
+    action taken (``a_ij``), and the decisions are compared pairwise by how far apart the
+    intents are on them (``w_j``: a decision every intent explains alike says nothing of
+    which one it serves). The affordances enter through the rewards that make the policies;
+    times each intent's likelihood of the ``scene`` when given. Drivers: the features of the
+    decisions, each weighed by its decision's share of the top score."""
     intents = list(weights)
-    # The decision's criteria are the affordance features the demonstration itself values;
-    # the many it does not would otherwise share the criteria weight and credit the intents
-    # that seek what this demonstrator avoided.
-    chosen = np.flatnonzero(np.asarray(observed_weights) > 0)
-    if chosen.size == 0:
-        chosen = np.arange(len(criteria))
-    names = [criteria[int(j)] for j in chosen]
-    table = np.array([weights[i] for i in intents])[:, chosen]
-    known = local is not None and ratios is not None
-    result = ahp.rank(
-        table,
-        np.asarray(observed_weights)[chosen],
-        intents,
-        names,
-        local=local[:, chosen] if local is not None and known else None,
-        ratios=ratios if known else None,
+    s, a = np.asarray(demo, dtype=np.int64).reshape(-1, 2).T
+    log_policy = np.array(
+        [
+            np.log(np.maximum(policy(mdp, weights[i], beta, backup=backup)[s, a], 1e-300))
+            for i in intents
+        ]
     )
+    spread = log_policy.max(axis=0) - log_policy.min(axis=0)
+    decisions = [f"step {t}" for t in range(len(s))]
+    result = ahp.rank(log_policy, spread, intents, decisions)
     scores = result.scores
-    details = {
-        "criteria_weights": dict(zip(names, result.criteria_weights.tolist(), strict=True)),
+    details: dict[str, Any] = {
+        "criteria_weights": dict(zip(decisions, result.criteria_weights.tolist(), strict=True)),
         "consistency_ratios": result.consistency_ratios,
         "inconsistent": result.inconsistent,
     }
@@ -159,5 +157,8 @@ def rank_by_ahp(
         scores = scores / scores.sum() if scores.sum() > 0 else scores
         details["scene_log_likelihood"] = {i: scene[i] for i in intents}
     best = int(np.argmax(scores))
-    contributions = result.local_priorities[best] * result.criteria_weights
-    return make_ranking("ahp", intents, scores, _top_drivers(names, contributions), details)
+    shares = result.local_priorities[best] * result.criteria_weights
+    contributions = shares @ mdp.features[s, a]
+    return make_ranking(
+        "ahp", intents, scores, _top_drivers(mdp.feature_names, contributions), details
+    )
