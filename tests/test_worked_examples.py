@@ -1,7 +1,8 @@
 """The worked examples of docs/demonstration-v1.md are recognised as the document says: each
 file of docs/examples/ gets the answer and the runner-up of its row, with their scores; the
 metric file's positions give the qualitative file's relations; and the two variants the text
-tells of (the cup listed at the symbolic level, the head left out) get the answers it gives."""
+tells of (the cup listed at the symbolic level, the head left out) get the answers it gives,
+with the confidences it gives."""
 
 from __future__ import annotations
 
@@ -103,16 +104,21 @@ def test_the_metric_positions_give_the_qualitative_relations(client: TestClient)
 def test_the_variants_the_text_tells_of(client: TestClient) -> None:
     text = " ".join(DOC.read_text().split())  # as read, whatever the line breaks
     symbolic = example("symbolic")
+    as_listed = recognise(client, symbolic)
     symbolic["objects"].append({"id": "o3", "type": "cup"})
-    answer = recognise(client, symbolic)
-    assert answer["intent"] == "taking_food"
-    assert f"`taking_food` {answer['ranking'][0]['score']:.2f}" in text
+    with_cup = recognise(client, symbolic)
+    assert with_cup["ranking"] == as_listed["ranking"]  # the cup changes nothing
+    assert f"({as_listed['confidence']:.3f} for the symbolic file, decided" in text
+    assert as_listed["decided"]
+    qualitative = recognise(client, example("qualitative"))
+    assert f"{qualitative['confidence']:.2f} for the qualitative" in text
+    assert not qualitative["decided"]
     headless = copy.deepcopy(example("qualitative"))
     for frame in headless["relations"]:
         frame["pairs"] = {k: v for k, v in frame["pairs"].items() if not k.startswith("head|")}
     first, second = recognise(client, headless)["ranking"][:2]
-    assert first["intent"] == "taking_food"
-    assert f"`taking_food` by {first['score']:.3f} to {second['score']:.3f}" in text
+    assert first["intent"] == "microwaving_food"
+    assert f"`microwaving_food`, by {first['score']:.3f} to {second['score']:.3f}" in text
 
 
 def test_the_files_are_what_the_phase_table_writes(tmp_path: Path, monkeypatch) -> None:
