@@ -103,11 +103,15 @@ def reward_weights_figure(
         f"per intent, the {TOP_FEATURES} of its {features} features whose weights depart most "
         f"from its median weight, on the same scale in every panel; every weight: {table}",
     ]
-    fontsize = 10
-    # wrapped to the figure's width: a line wider than the figure is cut at both edges
-    width = int(fig.get_figwidth() * 72 / (0.62 * fontsize))
-    fig.suptitle("\n".join(textwrap.fill(line, width) for line in lines), fontsize=fontsize)
+    fig.suptitle(wrapped(fig, lines, 10), fontsize=10)
     return fig
+
+
+def wrapped(fig: plt.Figure, lines: Sequence[str], fontsize: float) -> str:
+    """``lines`` wrapped to the figure's width: a line wider than the figure is cut at both
+    edges."""
+    width = int(fig.get_figwidth() * 72 / (0.62 * fontsize))
+    return "\n".join(textwrap.fill(line, width) for line in lines)
 
 
 def intent_scores(result: EvaluationResult, path: Path) -> Path:
@@ -290,7 +294,7 @@ def calibration_figure(result: EvaluationResult) -> plt.Figure:
     ax.legend(fontsize=7, loc="upper left")
     ece = summary.get("ece")
     what = f"Calibration, ECE {ece:.3f}" if ece is not None else "Calibration: no confidences"
-    ax.set_title(_title(result, what), fontsize=9)
+    ax.set_title(wrapped(fig, [_title(result, what)], 9), fontsize=9)
     fig.tight_layout()
     return fig
 

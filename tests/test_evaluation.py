@@ -11,6 +11,7 @@ from service.evaluation import evaluate, folds_of, write_json
 from service.plots import (
     PANEL_COLUMNS,
     TOP_FEATURES,
+    calibration_figure,
     early_figure,
     evaluation_plots,
     reward_weights_figure,
@@ -309,3 +310,14 @@ def test_the_early_figure_draws_a_line_per_run_beside_its_baseline(result):
     lines = ax.get_lines()
     assert list(lines[0].get_ydata()) == [100 * a for a in result.early["accuracy"]]
     assert lines[1].get_ydata()[0] == 100 * result.baseline_accuracy
+
+
+def test_the_calibration_figure_draws_the_reliability_bins_under_a_whole_title(result):
+    fig = calibration_figure(result)
+    ax = fig.axes[0]
+    bins = result.calibration["reliability"]
+    assert [round(p.get_height(), 9) for p in ax.patches] == [round(b["accuracy"], 9) for b in bins]
+    renderer = fig.canvas.get_renderer()
+    title = ax.title.get_window_extent(renderer)
+    page = fig.bbox
+    assert page.x0 <= title.x0 and title.x1 <= page.x1 and title.y1 <= page.y1
