@@ -7,6 +7,7 @@ unless ``AFFIRL_READ_KEY`` is set; then they need that key (or the write key).
 
 from __future__ import annotations
 
+import hashlib
 import hmac
 from typing import Annotated
 
@@ -138,3 +139,13 @@ async def require_read_key(
 
 WriteKey = Depends(require_write_key)
 ReadKey = Depends(require_read_key)
+
+
+def client_of(settings: Settings, key: str | None, address: str | None) -> str:
+    """Who a request is from, for per-client bounds: its API key when it is one of the
+    server's (a digest, never the key), else its address (a key the server does not know
+    would let one client pass for many)."""
+    keys = [k.get_secret_value() for k in (settings.api_key, settings.read_key) if k]
+    if key and _matches(key, *keys):
+        return "key:" + hashlib.sha256(key.encode()).hexdigest()[:16]
+    return f"address:{address or '?'}"

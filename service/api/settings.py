@@ -86,6 +86,12 @@ class Settings(BaseModel):
         256,
         description="most streams open at once, all workers together (AFFIRL_MAX_STREAMS)",
     )
+    max_streams_per_client: Annotated[int, Field(ge=1)] = Field(
+        32,
+        description="most streams one client has open at once, all workers together; a "
+        "client is its API key when it sends a valid one, else its address "
+        "(AFFIRL_MAX_STREAMS_PER_CLIENT)",
+    )
     max_stream_frames: Annotated[int, Field(ge=1)] = Field(
         20_000,
         description="most frames one stream takes (AFFIRL_MAX_STREAM_FRAMES)",
@@ -104,6 +110,11 @@ class Settings(BaseModel):
         30.0,
         description="seconds a request's body may take to arrive after its headers; "
         "then 408 (AFFIRL_BODY_TIMEOUT)",
+    )
+    body_stall_timeout: Annotated[float, Field(gt=0)] = Field(
+        5.0,
+        description="seconds a request's body may go without a byte arriving; then 408 "
+        "(AFFIRL_BODY_STALL_TIMEOUT)",
     )
     inference_timeout: Annotated[float, Field(gt=0)] = Field(
         10.0,

@@ -79,14 +79,19 @@ def fsync_dir(folder: Path) -> None:
 
 @contextlib.contextmanager
 def exclusive_flock(path: Path) -> Iterator[None]:
-    """An exclusive ``flock`` on ``path`` (created if need be), shared with other processes
-    and, each call opening the file anew, with other threads of this one."""
-    with open(path, "a+b") as handle:
-        fcntl.flock(handle.fileno(), fcntl.LOCK_EX)
+    """An exclusive ``flock`` on ``path`` (created if need be, never a symbolic link),
+    shared with other processes and, each call opening the file anew, with other threads of
+    this one."""
+    # never through a symbolic link: a lock file is the store's own (ELOOP otherwise)
+    fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW | os.O_CLOEXEC, 0o644)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
         try:
             yield
         finally:
-            fcntl.flock(handle.fileno(), fcntl.LOCK_UN)
+            fcntl.flock(fd, fcntl.LOCK_UN)
+    finally:
+        os.close(fd)
 
 
 @dataclass(frozen=True)

@@ -10,11 +10,11 @@ from __future__ import annotations
 import json
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Path, Response, WebSocket, WebSocketDisconnect
+from fastapi import APIRouter, Path, Request, Response, WebSocket, WebSocketDisconnect
 from starlette.concurrency import run_in_threadpool
 
 from service.api.bodies import ProblemRoute, decode_json
-from service.api.deps import API_KEY_HEADER, ReadKey, StreamsDep, require_read_key
+from service.api.deps import API_KEY_HEADER, ReadKey, StreamsDep, client_of, require_read_key
 from service.api.problems import Problem
 from service.api.routers import problems
 from service.api.schemas import StreamChunk, StreamOpenRequest, StreamOut
@@ -38,11 +38,19 @@ StreamId = Annotated[str, Path(description="the id POST /streams answered")]
     responses=problems(404, 429, 503),
     summary="Open a stream",
 )
-def open_stream(body: StreamOpenRequest, streams: StreamsDep, response: Response) -> StreamOut:
+def open_stream(
+    body: StreamOpenRequest, streams: StreamsDep, response: Response, request: Request
+) -> StreamOut:
     """Open a stream of frames about ``objects``, recognised with ``model`` and ``method``.
     Streams are shared by the service's workers; one expires after AFFIRL_STREAM_IDLE
-    seconds without a chunk."""
-    opened = streams.open(body)
+    seconds without a chunk. One client (its API key, else its address) may have
+    AFFIRL_MAX_STREAMS_PER_CLIENT open at once."""
+    client = client_of(
+        request.app.state.settings,
+        request.headers.get(API_KEY_HEADER),
+        request.client.host if request.client else None,
+    )
+    opened = streams.open(body, client)
     response.headers["Location"] = f"/streams/{opened.id}"
     return opened
 

@@ -55,6 +55,7 @@ class ServiceContext:
             settings.models / "streams",
             max_streams=settings.max_streams,
             idle=settings.stream_idle,
+            per_client=settings.max_streams_per_client,
         )
 
     def close(self) -> None:

@@ -9,7 +9,7 @@ from pydantic import ValidationError
 
 from service.api import mappers
 from service.api import schemas as s
-from service.api.problems import Conflict, InvalidInput, invalid_from
+from service.api.problems import Conflict, InvalidInput, Problem, invalid_from
 from service.api.services.context import ServiceContext
 from service.api.services.models import ModelService
 from service.api.streams import StreamEntry
@@ -22,7 +22,8 @@ class StreamService:
         self.context = context
         self.models = models
 
-    def open(self, req: s.StreamOpenRequest) -> s.StreamOut:
+    def open(self, req: s.StreamOpenRequest, client: str = "") -> s.StreamOut:
+        """Open a stream for ``client`` (who it is from, for the per-client bound)."""
         ctx = self.context
         objects = [{"id": o, "type": t} for o, t in ctx.checks.request_objects(req.objects).items()]
         header = _header(objects, req.units, "stream")
@@ -36,7 +37,7 @@ class StreamService:
             "model": model.id,
             "method": req.method or model.recognizers[model_level].method,
         }
-        stream_id = ctx.streams.open(meta)
+        stream_id = ctx.streams.open(meta, client)
         with ctx.streams.stream(stream_id) as entry:
             return self._out(entry, self._follower(entry), time.perf_counter())
 
@@ -45,8 +46,9 @@ class StreamService:
         with self.context.streams.stream(stream_id) as entry:
             follower = self._follower(entry)
             frames = self._checked(follower, chunk)
-            follower.extend(frames, chunk.end)
-            entry.append(chunk.model_dump_json(exclude_none=True).encode())
+            # on disk first: a chunk the journal could not keep is refused, not half taken
+            with entry.appending(chunk.model_dump_json(exclude_none=True).encode()):
+                follower.extend(frames, chunk.end)
             return self._out(entry, follower, began)
 
     def get(self, stream_id: str) -> s.StreamOut:
@@ -75,9 +77,30 @@ class StreamService:
             entry.state = StreamFollower(header, meta["level"], scae)
         follower: StreamFollower = entry.state
         for line in entry.unseen():
-            chunk = s.StreamChunk.model_validate_json(line)
-            follower.extend(self._frames(follower, chunk), chunk.end)
+            follower.extend(*self._recorded(entry, follower, line))
         return follower
+
+    def _recorded(
+        self, entry: StreamEntry, follower: StreamFollower, line: bytes
+    ) -> tuple[Demonstration | None, bool]:
+        """A journal line's chunk as the follower takes it; 409 for one that is not a chunk
+        of this stream after the ones before (its checksum verified, it was written so)."""
+        try:
+            chunk = s.StreamChunk.model_validate_json(line)
+            frames = self._frames(follower, chunk)
+        except (ValueError, Problem) as exc:
+            raise entry.corrupt(f"holds a chunk this stream cannot take ({exc})") from None
+        relations = getattr(chunk, follower.part) or []
+        if follower.ended or (
+            relations
+            and follower.last_frame is not None
+            and relations[0].frame <= follower.last_frame
+        ):
+            raise entry.corrupt(
+                "holds a chunk that does not follow the one before it (frames must increase, "
+                "and nothing follows an end)"
+            )
+        return frames, chunk.end
 
     def _frames(self, follower: StreamFollower, chunk: s.StreamChunk) -> Demonstration | None:
         """The chunk's frames as a demonstration (None for an end without frames)."""

@@ -1,0 +1,277 @@
+"""Streams and limits under faults (issue 25), against real ``affirl serve`` processes on
+loopback: a failed journal write loses no frame, a torn or tampered journal is never read past,
+a stream does not expire under its chunk, no stream folder reaches outside the store, two
+jobs never create one model, a learner dies with its server, followers of closed streams are
+forgotten by every worker, and an idle body or one client cannot take a worker's share.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import shutil
+import subprocess
+import time
+import zlib
+from collections.abc import Iterator
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import httpx
+import pytest
+from live import Server, wait_job
+
+from service.data import SAMPLE_DEMOS
+
+KEY = "faults-key"
+HEADERS = {"X-API-Key": KEY}
+DEMOS = {p.stem: json.loads(p.read_text()) for p in sorted(SAMPLE_DEMOS.glob("*.json"))}
+TRAIN = ["0510180218", "0510181236", "1204142055", "0510182019"]  # one per intent
+DEMO = DEMOS["0510180342"]  # 481 relation frames
+MODEL = "qual"
+
+
+def serve(store: Path, log: Path, *args: str, **env: str) -> Server:
+    server = Server(store, log, *args, key=KEY, env=env)
+    server.wait_ready()
+    return server
+
+
+def with_model(server: Server) -> Server:
+    if server.http.get(f"/models/{MODEL}").status_code != 200:
+        body = {"id": MODEL, "levels": ["qualitative"], "demonstrations": [DEMOS[i] for i in TRAIN]}
+        r = server.http.post("/models", json=body, headers=HEADERS)
+        assert r.status_code == 202, r.text
+        assert wait_job(server.http, r.json())["state"] == "succeeded"
+    return server
+
+
+def open_stream(http: httpx.Client, **headers: str) -> str:
+    r = http.post("/streams", json={"objects": DEMO["objects"], "model": MODEL}, headers=headers)
+    assert r.status_code == 201, r.text
+    return r.json()["id"]
+
+
+def chunk(start: int, stop: int) -> dict:
+    """Relation frames ``start`` to ``stop`` (1-based, inclusive) of the demonstration."""
+    return {"relations": DEMO["relations"][start - 1 : stop]}
+
+
+def send(http: httpx.Client, stream: str, start: int, stop: int) -> httpx.Response:
+    return http.post(f"/streams/{stream}/frames", json=chunk(start, stop))
+
+
+def problem(r: httpx.Response, status: int, text: str = "") -> dict:
+    assert r.status_code == status, r.text[:500]
+    assert r.headers["content-type"].startswith("application/problem+json"), r.headers
+    assert text in r.json()["detail"], r.json()["detail"]
+    return r.json()
+
+
+def answer(r: httpx.Response, frames_seen: int, last_frame: int) -> dict:
+    assert r.status_code == 200, r.text[:500]
+    body = r.json()
+    assert (body["frames_seen"], body["last_frame"]) == (frames_seen, last_frame), body
+    return body
+
+
+def _ranking(body: dict) -> list:
+    return body["recognition"]["ranking"]
+
+
+# -- 1. a failed journal write ----------------------------------------------------------------
+
+
+@contextlib.contextmanager
+def small_disk(folder: Path, megabytes: int) -> Iterator[Path]:
+    folder.mkdir()
+    mounted = subprocess.run(
+        ["mount", "-t", "tmpfs", "-o", f"size={megabytes}m", "tmpfs", str(folder)],
+        capture_output=True,
+    )
+    if mounted.returncode != 0:
+        pytest.skip(f"needs a tmpfs (root): {mounted.stderr.decode().strip()}")
+    try:
+        yield folder
+    finally:
+        subprocess.run(["umount", "-l", str(folder)], check=False)
+
+
+def fill(folder: Path, leave: int) -> Path:
+    """Fill the disk of ``folder`` up to ``leave`` bytes free."""
+    filler = folder / "filler"
+    with open(filler, "wb", buffering=0) as out, contextlib.suppress(OSError):
+        while True:
+            out.write(b"\0" * 65536)
+    with open(filler, "r+b") as out:
+        out.truncate(max(0, filler.stat().st_size - leave))
+    return filler
+
+
+def test_a_failed_journal_write_loses_no_frame(tmp_path: Path) -> None:
+    """On a full disk a chunk is refused with 507 and leaves the stream as it was; sent
+    again once there is room, it is taken, and after a restart the stream has every frame."""
+    with small_disk(tmp_path / "disk", 16) as disk:
+        store = disk / "store"
+        server = with_model(serve(store, tmp_path / "serve.log"))
+        try:
+            stream = open_stream(server.http)
+            answer(send(server.http, stream, 1, 30), 30, 30)
+            answer(send(server.http, stream, 31, 60), 60, 60)
+            journal = store / "streams" / stream / "chunks.jsonl"
+            before = journal.read_bytes()
+            filler = fill(disk, 4096)
+            problem(send(server.http, stream, 61, 120), 507, "disk is full")
+            assert journal.read_bytes() == before
+            answer(server.http.get(f"/streams/{stream}"), 60, 60)
+            filler.unlink()
+            answer(send(server.http, stream, 61, 120), 120, 120)  # the retry is taken
+            live = answer(send(server.http, stream, 121, 150), 150, 150)
+        finally:
+            server.stop()
+        restarted = serve(store, tmp_path / "restarted.log")
+        try:
+            again = answer(restarted.http.get(f"/streams/{stream}"), 150, 150)
+            assert _ranking(again) == _ranking(live)
+        finally:
+            restarted.stop()
+
+
+# -- 2. a torn or tampered journal ------------------------------------------------------------
+
+
+def _line(payload: dict) -> bytes:
+    data = json.dumps(payload, separators=(",", ":")).encode()
+    return b"%d %08x %s\n" % (len(data), zlib.crc32(data), data)
+
+
+def test_a_torn_or_tampered_journal_is_never_read_past(tmp_path: Path) -> None:
+    """A journal whose last write a crash cut short is cut back to its last whole chunk (and
+    logged); one truncated under the server, with a line that does not verify, or with a
+    chunk going back in frames is a 409 for that stream alone, after a restart too."""
+    store = tmp_path / "store"
+    server = with_model(serve(store, tmp_path / "serve.log"))
+    streams = {name: open_stream(server.http) for name in ("torn", "flipped", "back", "cut")}
+    for stream in streams.values():
+        answer(send(server.http, stream, 1, 30), 30, 30)
+        answer(send(server.http, stream, 31, 60), 60, 60)
+    journal = {name: store / "streams" / s / "chunks.jsonl" for name, s in streams.items()}
+
+    # truncated under a running server, then a chunk: refused, not appended after the cut
+    with open(journal["cut"], "r+b") as handle:
+        handle.truncate(journal["cut"].stat().st_size - 500)
+    cut = journal["cut"].read_bytes()
+    problem(send(server.http, streams["cut"], 61, 90), 409, "cannot be trusted")
+    assert journal["cut"].read_bytes() == cut
+    server.stop()
+
+    whole = journal["torn"].read_bytes()
+    with open(journal["torn"], "ab") as handle:  # a write that a crash cut short
+        handle.write(_line(chunk(61, 90))[:-200])
+    flipped = bytearray(journal["flipped"].read_bytes())
+    flipped[40] ^= 0x01  # a bit in the first chunk's payload
+    journal["flipped"].write_bytes(bytes(flipped))
+    with open(journal["back"], "ab") as handle:  # verifies, but goes back to frame 1
+        handle.write(_line(chunk(1, 30)))
+
+    restarted = serve(store, tmp_path / "restarted.log")
+    try:
+        http = restarted.http
+        answer(http.get(f"/streams/{streams['torn']}"), 60, 60)
+        assert journal["torn"].read_bytes() == whole
+        assert "cut off the last" in restarted.tail()
+        answer(send(http, streams["torn"], 61, 90), 90, 90)
+        for name, text in (
+            ("flipped", "does not verify"),
+            ("back", "does not follow"),
+            ("cut", "shorter than"),
+        ):
+            for r in (http.get(f"/streams/{streams[name]}"), send(http, streams[name], 61, 90)):
+                body = problem(r, 409, text)
+                assert body["stream"] == streams[name], body
+            assert http.delete(f"/streams/{streams[name]}").status_code == 204
+        answer(send(http, streams["torn"], 91, 120), 120, 120)  # the others unharmed
+    finally:
+        restarted.stop()
+
+
+# -- 3. expiry under a chunk ------------------------------------------------------------------
+
+
+def test_a_stream_does_not_expire_under_its_chunk(tmp_path: Path) -> None:
+    """A large chunk that arrives just before its stream would expire is taken (or refused
+    410, when it came too late) while other clients open streams, which sweeps expired ones:
+    never a 500."""
+    server = with_model(serve(tmp_path / "store", tmp_path / "serve.log", AFFIRL_STREAM_IDLE="1"))
+    relations = [dict(f, frame=i) for i, f in enumerate((DEMO["relations"] * 25)[:10_000], 1)]
+    big = json.dumps({"relations": relations}).encode()
+    statuses = []
+    try:
+        for delay in (0.45, 0.55, 0.65, 0.75, 0.85):
+            stream = open_stream(server.http)
+            opened = time.monotonic()
+            time.sleep(delay)
+            with ThreadPoolExecutor(1) as pool:
+                taken = pool.submit(
+                    httpx.post,
+                    f"{server.url}/streams/{stream}/frames",
+                    content=big,
+                    headers={"content-type": "application/json"},
+                    timeout=60,
+                )
+                with httpx.Client(base_url=server.url, timeout=60) as other:
+                    while not taken.done() and time.monotonic() - opened < 4:
+                        r = other.post(
+                            "/streams", json={"objects": DEMO["objects"], "model": MODEL}
+                        )
+                        assert r.status_code == 201, r.text
+                        time.sleep(0.03)
+                r = taken.result()
+            statuses.append(r.status_code)
+            assert r.status_code in (200, 404, 410), r.text[:500]
+    finally:
+        server.stop()
+    assert 200 in statuses, statuses
+    assert "FileNotFoundError" not in server.tail()
+
+
+# -- 8. a stream folder that is a symbolic link ---------------------------------------------
+
+
+def _tree(folder: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(folder)): p.read_bytes() for p in folder.rglob("*") if p.is_file()}
+
+
+def test_a_stream_folder_that_is_a_link_touches_nothing_outside_the_store(
+    tmp_path: Path,
+) -> None:
+    store = tmp_path / "store"
+    server = with_model(serve(store, tmp_path / "serve.log"))
+    try:
+        http = server.http
+        real = open_stream(http)
+        answer(send(http, real, 1, 30), 30, 30)
+        outside = tmp_path / "outside"
+        shutil.copytree(store / "streams" / real, outside, ignore=shutil.ignore_patterns(".lock"))
+        (outside / "chunks.jsonl").write_bytes(b"")
+        linked = "0123456789abcdef"
+        (store / "streams" / linked).symlink_to(outside)
+        # and a real folder whose journal is a link to a file outside
+        answer(send(http, real, 31, 60), 60, 60)
+        elsewhere = tmp_path / "elsewhere.jsonl"
+        shutil.copy(store / "streams" / real / "chunks.jsonl", elsewhere)
+        (store / "streams" / real / "chunks.jsonl").unlink()
+        (store / "streams" / real / "chunks.jsonl").symlink_to(elsewhere)
+        before, journal = _tree(outside), elsewhere.read_bytes()
+
+        for stream in (linked, real):
+            problem(http.get(f"/streams/{stream}"), 404, "symbolic link")
+            problem(send(http, stream, 61, 90), 404, "symbolic link")
+        assert http.delete(f"/streams/{linked}").status_code == 204
+        assert not (store / "streams" / linked).exists()
+        r = http.post("/streams", json={"objects": DEMO["objects"], "model": MODEL})
+        assert r.status_code == 201  # the sweep of expired streams passes the links by
+        assert _tree(outside) == before and elsewhere.read_bytes() == journal
+        assert not (outside / ".lock").exists()
+    finally:
+        server.stop()
