@@ -261,6 +261,13 @@ class ModelStore:
         log.info("deleted model %s", model_id)
         return True
 
+    @contextlib.contextmanager
+    def exclusive(self) -> Iterator[None]:
+        """The lock every write takes (thread and process): what runs under it sees no
+        model stored or deleted meanwhile."""
+        with self._exclusive():
+            yield
+
     # -- internals --------------------------------------------------------------------------
     @contextlib.contextmanager
     def _exclusive(self) -> Iterator[None]:

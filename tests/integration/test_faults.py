@@ -275,3 +275,35 @@ def test_a_stream_folder_that_is_a_link_touches_nothing_outside_the_store(
         assert not (outside / ".lock").exists()
     finally:
         server.stop()
+
+
+# -- 7. two jobs for one new model --------------------------------------------------------
+
+
+def test_concurrent_requests_for_one_new_model_queue_one_job(tmp_path: Path) -> None:
+    """Four concurrent POST /models with one new id and replace false, over two workers:
+    exactly one is accepted, the others are 409, and the model stored is that job's."""
+    server = serve(tmp_path / "store", tmp_path / "serve.log", "--workers", "2")
+    body = {"levels": ["symbolic"], "demonstrations": [DEMOS[i] for i in TRAIN[:2]]}
+
+    def post(model_id: str) -> httpx.Response:
+        # a connection each, so that both workers take some
+        return httpx.post(
+            f"{server.url}/models", json={"id": model_id, **body}, headers=HEADERS, timeout=60
+        )
+
+    try:
+        with ThreadPoolExecutor(4) as pool:
+            for trial in range(8):
+                answers = list(pool.map(post, [f"new{trial}"] * 4))
+                accepted = [r for r in answers if r.status_code == 202]
+                assert len(accepted) == 1, [(r.status_code, r.text[:200]) for r in answers]
+                for r in answers:
+                    if r.status_code != 202:
+                        problem(r, 409, f"model 'new{trial}'")
+                job = wait_job(server.http, accepted[0].json())
+                assert job["state"] == "succeeded", job
+        ids = [m["id"] for m in server.http.get("/models").json()["models"]]
+        assert sorted(ids) == ["default"] + [f"new{t}" for t in range(8)]
+    finally:
+        server.stop()

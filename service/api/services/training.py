@@ -41,7 +41,25 @@ class TrainingService:
         def work(job: Job) -> dict[str, Any]:
             return self.train(req, levels, lambda message: ctx.jobs.report(job, message))
 
-        return mappers.job_out(ctx.jobs.submit(req.id, work, done))
+        # Checked again with the job recorded under the store's lock, which every worker's
+        # submissions take: of concurrent requests for one new model, exactly one is queued.
+        with ctx.store.exclusive():
+            self._vacant(req)
+            job = ctx.jobs.submit(req.id, work, done)
+        return mappers.job_out(job)
+
+    def _vacant(
+        self,
+        req: s.TrainRequest,
+        remedy: str = 'send "replace": true to replace it, or DELETE /models/{id} first',
+    ) -> None:
+        """409 when the model exists (unless replaced) or a job will store it."""
+        ctx = self.context
+        if ctx.store.get(req.id) is not None and not req.replace:
+            raise Conflict(f"model {req.id!r} already exists; {remedy}")
+        busy = ctx.jobs.active(req.id)
+        if busy is not None:
+            raise Conflict(f"model {req.id!r} is already being trained by job {busy.id}")
 
     def prepare(
         self,
@@ -58,11 +76,7 @@ class TrainingService:
                 "the id 'default' is reserved for the model trained from the bundled "
                 "sample; choose another id"
             )
-        if ctx.store.get(req.id) is not None and not req.replace:
-            raise Conflict(f"model {req.id!r} already exists; {remedy}")
-        busy = ctx.jobs.active(req.id)
-        if busy is not None:
-            raise Conflict(f"model {req.id!r} is already being trained by job {busy.id}")
+        self._vacant(req, remedy)
         for i, demo in enumerate(req.demonstrations):
             ctx.checks.limits(demo, f"demonstrations[{i}]")
         levels = list(req.levels) if req.levels else list(LEVELS)
