@@ -27,7 +27,7 @@ from service.advisor.mln_evidence import object_properties
 from service.advisor.mln_training import evidence_version, learn
 from service.advisor.ontology import OntologyKB
 from service.demonstration import Demonstration
-from service.runtime import single_threaded_blas
+from service.runtime import die_with_parent, single_threaded_blas
 
 
 def _mln_cache_dir() -> Path:
@@ -91,8 +91,11 @@ def learn_apart(
     """:func:`learn_fold` in a process of its own (spawned: it starts clean), so pracmln's
     learning, neither thread-safe nor short, stays off the caller's threads (a service
     answering requests). ``properties``: each object type's MLN property constants. Raises
-    the ValueError of a training set without labelled segments with relations."""
-    with ProcessPoolExecutor(1, mp_context=get_context("spawn")) as pool:
+    the ValueError of a training set without labelled segments with relations. The process
+    ends with the caller's, however that ends (:func:`die_with_parent`)."""
+    with ProcessPoolExecutor(
+        1, mp_context=get_context("spawn"), initializer=die_with_parent, initargs=(os.getpid(),)
+    ) as pool:
         pool.submit(_learn_fold_apart, training, properties, folder).result()
 
 

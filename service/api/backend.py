@@ -30,7 +30,7 @@ from service.api.settings import Settings
 from service.api.store import ModelStore
 from service.episodes import FeatureSpace
 from service.models import eligible, train_model
-from service.runtime import freeze_loaded_objects, single_threaded_blas
+from service.runtime import freeze_loaded_objects, single_threaded_blas, sweep_work_folders
 from service.scae.engine import SCAE
 
 log = logging.getLogger("affirl.backend")
@@ -84,6 +84,8 @@ class Backend:
     def start(self, *, background: bool = True) -> None:
         """Open the store; load the Advisor and the default model (in a thread, or here)."""
         single_threaded_blas()
+        for folder in sweep_work_folders():
+            log.warning("removed %s, left by a learning run whose server was killed", folder)
         self.context.open()
         self.advisor.start()
         if background:

@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import contextlib
 import json
+import os
 import shutil
+import signal
 import subprocess
 import time
 import zlib
@@ -307,3 +309,67 @@ def test_concurrent_requests_for_one_new_model_queue_one_job(tmp_path: Path) -> 
         assert sorted(ids) == ["default"] + [f"new{t}" for t in range(8)]
     finally:
         server.stop()
+
+
+# -- 6. an orphaned learner -------------------------------------------------------------------
+
+
+def _learners(pid: int) -> list[int]:
+    """The processes ``pid`` spawned to learn MLNs (multiprocessing's spawned workers)."""
+    found = []
+    for task in Path(f"/proc/{pid}/task").iterdir():
+        for child in map(int, (task / "children").read_text().split()):
+            with contextlib.suppress(FileNotFoundError):
+                if b"spawn_main" in Path(f"/proc/{child}/cmdline").read_bytes():
+                    found.append(child)
+    return found
+
+
+def _alive(pid: int) -> bool:
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().split()[2] != "Z"
+    except FileNotFoundError:
+        return False
+
+
+def test_a_learner_dies_with_its_server_and_its_folder_is_swept(tmp_path: Path) -> None:
+    """SIGKILL to the server during a learn_mln job ends the learning process it spawned, and
+    the next start removes the learner's work folder."""
+    tmp = tmp_path / "tmp"
+    tmp.mkdir()
+    env = {"TMPDIR": str(tmp)}
+    server = serve(tmp_path / "store", tmp_path / "serve.log", **env)
+    body = {
+        "id": "learned",
+        "levels": ["qualitative"],
+        "learn_mln": True,
+        "demonstrations": [DEMOS[i] for i in TRAIN],
+    }
+    learners: list[int] = []
+    try:
+        r = server.http.post("/models", json=body, headers=HEADERS)
+        assert r.status_code == 202, r.text
+        deadline = time.monotonic() + 60
+        while not learners:
+            assert time.monotonic() < deadline, server.tail()
+            time.sleep(0.1)
+            learners = _learners(server.proc.pid)
+        assert list(tmp.glob("affirl-mln-*")), list(tmp.iterdir())
+        os.kill(server.proc.pid, signal.SIGKILL)  # the server alone, as kill -9 would
+        server.proc.wait(15)
+        deadline = time.monotonic() + 10
+        while any(map(_alive, learners)) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert not any(map(_alive, learners)), learners
+    finally:
+        server.stop()
+        for pid in learners:  # at the code before the fix, they stayed
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(pid, signal.SIGKILL)
+    assert list(tmp.glob("affirl-mln-*"))
+    restarted = serve(tmp_path / "store", tmp_path / "restarted.log", **env)
+    try:
+        assert not list(tmp.glob("affirl-mln-*"))
+        assert "left by a learning run whose server was killed" in restarted.tail()
+    finally:
+        restarted.stop()

@@ -3,9 +3,7 @@
 from __future__ import annotations
 
 import hashlib
-import tempfile
 from collections.abc import Callable, Sequence
-from pathlib import Path
 from typing import Any
 
 from service.api import mappers
@@ -18,6 +16,7 @@ from service.domain import LEVELS
 from service.episodes import FeatureSpace
 from service.models import Track, eligible, train_model
 from service.recognizer import IntentRecognizer
+from service.runtime import work_folder
 
 
 class TrainingService:
@@ -174,8 +173,8 @@ class TrainingService:
         types = sorted({o.type for d in learnable for o in d.objects})
         properties = {t: self.context.advisor.object_knowledge(t)["mln_properties"] for t in types}
         progress(f"learning the MLNs from the labelled segments of {len(learnable)} demonstrations")
-        with tempfile.TemporaryDirectory(prefix="affirl-mln-") as work:
-            folder = Path(work) / "learned"
+        with work_folder() as work:  # swept at the next start if this process is killed
+            folder = work / "learned"
             learn_apart(learnable, properties, folder)
             return {
                 name: (folder / f"{name}.learned.mln").read_text(encoding="utf-8")
