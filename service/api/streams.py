@@ -262,6 +262,12 @@ class StreamJournal:
             shutil.rmtree(entry.folder, ignore_errors=True)
         self._forget(stream_id)
 
+    @property
+    def followed(self) -> frozenset[str]:
+        """The streams this worker keeps a follower of."""
+        with self._lock:
+            return frozenset(self._entries)
+
     # -- internals --------------------------------------------------------------------------
     def _folder(self, stream_id: str) -> Path:
         """The stream's folder, a real folder of the store (404 otherwise)."""

@@ -373,3 +373,32 @@ def test_a_learner_dies_with_its_server_and_its_folder_is_swept(tmp_path: Path) 
         assert "left by a learning run whose server was killed" in restarted.tail()
     finally:
         restarted.stop()
+
+
+# -- 4. followers of streams closed by another worker ----------------------------------------
+
+
+def test_every_worker_forgets_the_streams_closed_or_expired_in_another(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Two workers' journals over one store: a stream both follow, closed by one, and one
+    that expired and was swept by it, are forgotten by the other at its next request."""
+    from service.api import streams as journal_module
+
+    monkeypatch.setattr(journal_module, "PRUNE_EVERY", 0.0, raising=False)
+    root = tmp_path / "streams"
+    first, second = (journal_module.StreamJournal(root, max_streams=8, idle=0.5) for _ in range(2))
+    closed, expiring, kept = (first.open({"name": name}) for name in ("closed", "expiring", "kept"))
+    for worker in (first, second):
+        for stream in (closed, expiring, kept):
+            with worker.stream(stream) as entry:
+                entry.state = bytearray(1 << 20)  # a follower's memory
+    assert second.followed == {closed, expiring, kept}
+    first.close(closed)
+    time.sleep(0.6)
+    os.utime(root / kept / "chunks.jsonl")  # a chunk came: it stays open
+    first.open({"name": "next"})  # sweeps the expired one
+    assert not (root / expiring).exists()
+    with second.stream(kept):
+        pass
+    assert second.followed == {kept}
