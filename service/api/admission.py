@@ -2,11 +2,13 @@
 
 Each request is bounded (``AFFIRL_MAX_BODY``, frames, objects), but nothing else bounds how
 many arrive together, and a worker's memory follows the size of the bodies it holds (the
-measurements are in the README), so :class:`Admission` bounds the bodies in hand.
+measurements are in the README), so :class:`Admission` bounds the bodies in hand: their
+number, and their bytes as they arrive (a body declared but not sent holds nothing).
 """
 
 from __future__ import annotations
 
+import itertools
 import threading
 from collections.abc import Callable
 
@@ -19,14 +21,27 @@ RETRY_AFTER = 1  # seconds: a heavy request takes a second or two at the largest
 
 
 class _Ticket:
-    """One admitted request's share of the budget, released when its last holder is done."""
+    """One admitted request's share of the budget: the bytes of its body that have arrived,
+    released when its last holder is done."""
 
-    def __init__(self, owner: Admission, weight: int) -> None:
-        self._owner, self.weight, self._holders = owner, weight, 1
+    def __init__(self, owner: Admission, number: int) -> None:
+        self.owner, self.number, self.weight, self._holders = owner, number, 0, 1
+
+    def grow(self, size: int) -> bool:
+        """Count ``size`` more bytes of the body; False when they do not fit the budget (the
+        request is then refused). The oldest request in hand always grows, so one always
+        completes, whatever the others hold."""
+        owner = self.owner
+        with owner.lock:
+            if owner.bytes + size > owner.max_bytes and self.number != min(owner.tickets):
+                return False
+            self.weight += size
+            owner.bytes += size
+        return True
 
     def keep(self) -> Callable[[], None]:
         """One more holder; the returned function releases its hold (once)."""
-        with self._owner.lock:
+        with self.owner.lock:
             self._holders += 1
         released = threading.Event()
 
@@ -38,11 +53,11 @@ class _Ticket:
         return release
 
     def release(self) -> None:
-        with self._owner.lock:
+        with self.owner.lock:
             self._holders -= 1
             if self._holders == 0:
-                self._owner.count -= 1
-                self._owner.bytes -= self.weight
+                self.owner.tickets.discard(self.number)
+                self.owner.bytes -= self.weight
 
 
 class Admission:
@@ -50,13 +65,15 @@ class Admission:
 
     - a request with a body (every ``POST`` of the API: recognition, advice, training
       uploads) is admitted while the worker has fewer than ``max_concurrent`` such requests
-      in hand and their declared sizes, with its own, add up to at most ``max_bytes``; a
-      request is always admitted when none is in hand, so the bound never refuses what the
-      body limit allows;
+      in hand and the bytes of their bodies that have arrived, with its declared size, add
+      up to at most ``max_bytes``; a request is always admitted when none is in hand, so the
+      bound never refuses what the body limit allows;
     - otherwise it is answered at once, before its body is read, with 503 and
       ``Retry-After``;
-    - a body sent without ``Content-Length`` counts as ``max_body`` (it may grow to that); one
-      declared over ``max_body`` is not counted, since the request guard refuses it unread;
+    - its body counts as it arrives (the request guard calls :meth:`_Ticket.grow`), not as
+      declared: a client that declares a large body and sends nothing holds no bytes. A body
+      whose bytes would pass ``max_bytes`` is refused with the same 503 (the connection then
+      closed), unless its request is the oldest in hand, which always completes;
     - requests without a body (``GET``, ``DELETE``: health checks, reads) are never refused;
     - a training upload stays admitted until its job has ended, because the queued job holds
       its demonstrations (:func:`keep`).
@@ -67,17 +84,22 @@ class Admission:
         self.max_concurrent, self.max_bytes, self.max_body = max_concurrent, max_bytes, max_body
         # A threading lock, not asyncio's: a training job releases from its own thread.
         self.lock = threading.Lock()
-        self.count = 0
+        self.tickets: set[int] = set()  # the numbers of the requests in hand, in order
         self.bytes = 0
+        self._numbers = itertools.count()
+
+    @property
+    def count(self) -> int:
+        return len(self.tickets)
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        weight = self._weight(scope) if scope["type"] == "http" else None
-        if weight is None:
+        declared = self._declared(scope) if scope["type"] == "http" else None
+        if declared is None:
             await self.app(scope, receive, send)
             return
-        ticket = self._admit(weight)
+        ticket = self._admit(declared)
         if ticket is None:
-            await self._busy(scope.get("path"))(scope, receive, send)
+            await busy(self, scope.get("path"))(scope, receive, send)
             return
         scope[_SCOPE_KEY] = ticket
         try:
@@ -85,48 +107,55 @@ class Admission:
         finally:
             ticket.release()
 
-    def _weight(self, scope: Scope) -> int | None:
-        """What the request counts against ``max_bytes``; None: it is not counted."""
+    def _declared(self, scope: Scope) -> int | None:
+        """The body's declared size (0 when sent without one); None: it is not counted."""
         headers = dict(scope.get("headers") or [])
         declared = headers.get(b"content-length")
         if declared is None:
             chunked = b"chunked" in headers.get(b"transfer-encoding", b"").lower()
-            return self.max_body if chunked else None
+            return 0 if chunked else None
         try:
             size = int(declared)
         except ValueError:
             return None  # the request guard answers 400
         return size if 0 < size <= self.max_body else None
 
-    def _admit(self, weight: int) -> _Ticket | None:
+    def _admit(self, declared: int) -> _Ticket | None:
         with self.lock:
-            idle = self.count == 0
+            idle = not self.tickets
             if not idle and (
-                self.count >= self.max_concurrent or self.bytes + weight > self.max_bytes
+                self.count >= self.max_concurrent or self.bytes + declared > self.max_bytes
             ):
                 return None
-            self.count += 1
-            self.bytes += weight
-        return _Ticket(self, weight)
+            ticket = _Ticket(self, next(self._numbers))
+            self.tickets.add(ticket.number)
+        return ticket
 
-    def _busy(self, instance: str | None) -> Callable:
-        with self.lock:
-            count, held = self.count, self.bytes
-        return problem_response(
-            503,
-            f"this worker is at its limit of requests with bodies in hand ({count} "
-            f"requests, {held} bytes of bodies; the limits are AFFIRL_MAX_CONCURRENT="
-            f"{self.max_concurrent} and AFFIRL_MAX_CONCURRENT_BYTES={self.max_bytes}); "
-            f"retry after {RETRY_AFTER} s",
-            title="Server busy",
-            slug="busy",
-            instance=instance,
-            headers={"Retry-After": str(RETRY_AFTER)},
-            retry_after=RETRY_AFTER,
-        )
+
+def busy(admission: Admission, instance: str | None, **headers: str) -> Callable:
+    """The 503 of a request the worker cannot take now."""
+    with admission.lock:
+        count, held = admission.count, admission.bytes
+    return problem_response(
+        503,
+        f"this worker is at its limit of requests with bodies in hand ({count} "
+        f"requests, {held} bytes of bodies; the limits are AFFIRL_MAX_CONCURRENT="
+        f"{admission.max_concurrent} and AFFIRL_MAX_CONCURRENT_BYTES={admission.max_bytes}); "
+        f"retry after {RETRY_AFTER} s",
+        title="Server busy",
+        slug="busy",
+        instance=instance,
+        headers={"Retry-After": str(RETRY_AFTER), **headers},
+        retry_after=RETRY_AFTER,
+    )
+
+
+def ticket(scope: Scope) -> _Ticket | None:
+    """The admission of the request, if it was counted."""
+    return scope.get(_SCOPE_KEY)
 
 
 def keep(scope: Scope) -> Callable[[], None]:
     """Hold the request's admission beyond its response; call the result to let it go."""
-    ticket: _Ticket | None = scope.get(_SCOPE_KEY)
-    return ticket.keep() if ticket is not None else (lambda: None)
+    held = ticket(scope)
+    return held.keep() if held is not None else (lambda: None)

@@ -89,7 +89,10 @@ def create_app(settings: Settings | None = None, *, backend: Backend | None = No
     app.state.backend = backend
     problems.install(app)
     app.add_middleware(
-        bodies.RequestGuard, max_body=settings.max_body, body_timeout=settings.body_timeout
+        bodies.RequestGuard,
+        max_body=settings.max_body,
+        body_timeout=settings.body_timeout,
+        stall_timeout=settings.body_stall_timeout,
     )
     # Added last, so it is outside the guard: it decides before the body is read.
     app.add_middleware(

@@ -17,6 +17,7 @@ from fastapi.routing import APIRoute
 from starlette.responses import Response
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
+from service.api import admission
 from service.api.problems import BODY_ERRORS, problem_response
 
 if TYPE_CHECKING:
@@ -131,7 +132,10 @@ class ProblemRoute(APIRoute):
 
 class RequestGuard:
     """Pure ASGI middleware: 413 for bodies over ``max_body`` bytes, 415 for non-JSON bodies,
-    408 for a body that has not all arrived ``body_timeout`` seconds after its headers.
+    408 for a body that has not all arrived ``body_timeout`` seconds after its headers or
+    that went ``stall_timeout`` seconds without a byte, 503 for one whose bytes do not fit
+    the worker's admission (:class:`service.api.admission.Admission`, which counts them as
+    they arrive).
 
     The whole body is buffered (it is parsed whole anyway) so the limit holds for chunked
     uploads without a ``Content-Length``, and the app only ever sees complete bodies. A body
@@ -140,10 +144,13 @@ class RequestGuard:
     told otherwise) is refused like any other type that is not JSON.
     """
 
-    def __init__(self, app: ASGIApp, max_body: int, body_timeout: float) -> None:
+    def __init__(
+        self, app: ASGIApp, max_body: int, body_timeout: float, stall_timeout: float | None = None
+    ) -> None:
         self.app = app
         self.max_body = max_body
         self.body_timeout = body_timeout
+        self.stall_timeout = stall_timeout or body_timeout
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] != "http":
@@ -164,25 +171,42 @@ class RequestGuard:
                 await self._too_large(size, instance)(scope, receive, send)
                 return
         chunks: list[bytes] = []
-        total, complete = 0, False
-        with anyio.move_on_after(self.body_timeout) as reading:
-            while total <= self.max_body and not complete:
+        total, complete, late = 0, False, None
+        admitted = admission.ticket(scope)
+        deadline = anyio.current_time() + self.body_timeout
+        while total <= self.max_body and not complete:
+            left = deadline - anyio.current_time()
+            with anyio.move_on_after(min(left, self.stall_timeout)) as waiting:
                 message = await receive()
-                if message["type"] == "http.disconnect":
-                    return
-                chunks.append(message.get("body", b""))
-                total += len(chunks[-1])
-                complete = not message.get("more_body", False)
+            if waiting.cancelled_caught:
+                late = (
+                    f"did not arrive within {self.body_timeout:g} s of its headers "
+                    "(AFFIRL_BODY_TIMEOUT)"
+                    if left <= self.stall_timeout
+                    else f"stopped arriving: no byte of it came for {self.stall_timeout:g} s "
+                    "(AFFIRL_BODY_STALL_TIMEOUT)"
+                )
+                break
+            if message["type"] == "http.disconnect":
+                return
+            chunks.append(message.get("body", b""))
+            total += len(chunks[-1])
+            complete = not message.get("more_body", False)
+            if admitted is not None and not admitted.grow(len(chunks[-1])):
+                # the rest is not read: the connection goes, and the bytes with it
+                await admission.busy(admitted.owner, instance, Connection="close")(
+                    scope, receive, send
+                )
+                return
         if total > self.max_body:
             await self._too_large(None, instance)(scope, receive, send)
             return
-        if reading.cancelled_caught:
+        if late is not None:
             # A client this slow holds a connection and this worker's admission; closing the
             # connection also stops the rest of the body arriving.
             await problem_response(
                 408,
-                f"the request body did not arrive within {self.body_timeout:g} s of its "
-                "headers (AFFIRL_BODY_TIMEOUT)",
+                f"the request body {late}",
                 title="Request timeout",
                 slug="body-timeout",
                 instance=instance,

@@ -12,6 +12,7 @@ import json
 import os
 import shutil
 import signal
+import socket
 import subprocess
 import time
 import zlib
@@ -402,3 +403,65 @@ def test_every_worker_forgets_the_streams_closed_or_expired_in_another(
     with second.stream(kept):
         pass
     assert second.followed == {kept}
+
+
+# -- 9. an idle body, and one client opening every stream -------------------------------------
+
+
+def test_a_body_that_never_comes_holds_nothing(tmp_path: Path) -> None:
+    """A connection that declares a body of almost 10 MB and sends nothing neither makes the
+    worker refuse the other requests (it holds no bytes) nor stays longer than
+    AFFIRL_BODY_STALL_TIMEOUT; and one client may open AFFIRL_MAX_STREAMS_PER_CLIENT streams,
+    a client being its API key, or its address without a valid one."""
+    server = with_model(
+        serve(
+            tmp_path / "store",
+            tmp_path / "serve.log",
+            AFFIRL_BODY_STALL_TIMEOUT="2",
+            AFFIRL_MAX_STREAMS_PER_CLIENT="3",
+        )
+    )
+    try:
+        idle = socket.create_connection(("127.0.0.1", server.port))
+        idle.sendall(
+            b"POST /recognize HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+            b"Content-Length: 10485000\r\n\r\n"
+        )
+        began = time.monotonic()
+        time.sleep(0.3)
+        body = {"demonstration": DEMOS["1204142227"]}
+        statuses = [server.http.post("/recognize", json=body).status_code for _ in range(5)]
+        assert statuses == [200] * 5, statuses
+        idle.settimeout(10)
+        received = idle.recv(65536)
+        assert received.startswith(b"HTTP/1.1 408"), received[:300]
+        assert b"no byte of it came for 2 s" in received, received
+        assert time.monotonic() - began < 5
+        idle.close()
+
+        anonymous = [open_stream(server.http) for _ in range(3)]
+        problem(
+            server.http.post("/streams", json={"objects": DEMO["objects"], "model": MODEL}),
+            429,
+            "AFFIRL_MAX_STREAMS_PER_CLIENT=3",
+        )
+        # a key the server does not know is no other client
+        r = server.http.post(
+            "/streams",
+            json={"objects": DEMO["objects"], "model": MODEL},
+            headers={"X-API-Key": "made-up"},
+        )
+        problem(r, 429, "AFFIRL_MAX_STREAMS_PER_CLIENT=3")
+        keyed = [open_stream(server.http, **HEADERS) for _ in range(3)]
+        problem(
+            server.http.post(
+                "/streams", json={"objects": DEMO["objects"], "model": MODEL}, headers=HEADERS
+            ),
+            429,
+            "this client",
+        )
+        assert server.http.delete(f"/streams/{anonymous[0]}").status_code == 204
+        open_stream(server.http)  # room again
+        assert len(set(anonymous + keyed)) == 6
+    finally:
+        server.stop()
