@@ -21,6 +21,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import (
     BaseModel,
+    BeforeValidator,
     ConfigDict,
     Field,
     ModelWrapValidatorHandler,
@@ -46,6 +47,16 @@ SCHEMA: Literal["demonstration/v1"] = "demonstration/v1"
 FAULT_SEPARATOR = "\n"
 
 Identifier = Annotated[str, Field(min_length=1, max_length=64, pattern=r"^[A-Za-z0-9_.\-]+$")]
+
+
+def _not_a_boolean(value: Any) -> Any:
+    # JSON's true would pass pydantic's lax int as 1: a frame number that is not one
+    if isinstance(value, bool):
+        raise ValueError("a frame number is an integer, not a boolean")
+    return value
+
+
+FrameNumber = Annotated[int, Field(ge=0), BeforeValidator(_not_a_boolean)]
 Coordinate = Annotated[float, Field(allow_inf_nan=False)]
 Point = Annotated[list[Coordinate], Field(min_length=2, max_length=3)]
 
@@ -62,8 +73,8 @@ class DemoObject(_Strict):
 
 
 class Segment(_Strict):
-    start: Annotated[int, Field(ge=0)] = Field(description="first frame, inclusive")
-    end: Annotated[int, Field(ge=0)] = Field(description="last frame, inclusive; >= start")
+    start: FrameNumber = Field(description="first frame, inclusive")
+    end: FrameNumber = Field(description="last frame, inclusive; >= start")
     action: str = Field(description=f"the sub-activity, one of: {', '.join(ACTIONS)}")
     affordances: dict[str, str] = Field(
         default_factory=dict,
@@ -99,7 +110,7 @@ class Segment(_Strict):
 
 
 class RelationFrame(_Strict):
-    frame: Annotated[int, Field(ge=0)] = Field(description="frame number; frames increase")
+    frame: FrameNumber = Field(description="frame number; frames increase")
     pairs: dict[str, str] = Field(
         description="'A|B' (two entities: object ids or joint names) -> their QDC relation",
         json_schema_extra={
@@ -121,7 +132,7 @@ class RelationFrame(_Strict):
 
 
 class MetricFrame(_Strict):
-    frame: Annotated[int, Field(ge=0)] = Field(description="frame number; frames increase")
+    frame: FrameNumber = Field(description="frame number; frames increase")
     joints: dict[str, Point] = Field(
         default_factory=dict,
         description="joint name -> its position, [x, y] or [x, y, z] in the demonstration's units",

@@ -14,7 +14,7 @@ from collections.abc import Callable
 
 from starlette.types import ASGIApp, Receive, Scope, Send
 
-from service.api.problems import problem_response
+from service.api.problems import Problem, problem_response
 
 _SCOPE_KEY = "affirl.admission"
 RETRY_AFTER = 1  # seconds: a heavy request takes a second or two at the largest bodies
@@ -93,6 +93,8 @@ class Admission:
         return len(self.tickets)
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] == "websocket":
+            scope[_SCOPE_KEY] = self  # each message is admitted (:func:`message`)
         declared = self._declared(scope) if scope["type"] == "http" else None
         if declared is None:
             await self.app(scope, receive, send)
@@ -120,7 +122,7 @@ class Admission:
             return None  # the request guard answers 400
         return size if 0 < size <= self.max_body else None
 
-    def _admit(self, declared: int) -> _Ticket | None:
+    def _admit(self, declared: int, arrived: int = 0) -> _Ticket | None:
         with self.lock:
             idle = not self.tickets
             if not idle and (
@@ -129,25 +131,68 @@ class Admission:
                 return None
             ticket = _Ticket(self, next(self._numbers))
             self.tickets.add(ticket.number)
+            ticket.weight = arrived
+            self.bytes += arrived
         return ticket
 
 
-def busy(admission: Admission, instance: str | None, **headers: str) -> Callable:
-    """The 503 of a request the worker cannot take now."""
+class Busy(Problem):
+    status, title, slug = 503, "Server busy", "busy"
+
+
+def _busy(admission: Admission) -> Busy:
     with admission.lock:
         count, held = admission.count, admission.bytes
-    return problem_response(
-        503,
+    return Busy(
         f"this worker is at its limit of requests with bodies in hand ({count} "
         f"requests, {held} bytes of bodies; the limits are AFFIRL_MAX_CONCURRENT="
         f"{admission.max_concurrent} and AFFIRL_MAX_CONCURRENT_BYTES={admission.max_bytes}); "
         f"retry after {RETRY_AFTER} s",
-        title="Server busy",
-        slug="busy",
-        instance=instance,
-        headers={"Retry-After": str(RETRY_AFTER), **headers},
+        headers={"Retry-After": str(RETRY_AFTER)},
         retry_after=RETRY_AFTER,
     )
+
+
+def busy(admission: Admission, instance: str | None, **headers: str) -> Callable:
+    """The 503 of a request the worker cannot take now."""
+    problem = _busy(admission)
+    return problem_response(
+        problem.status,
+        problem.detail,
+        title=problem.title,
+        slug=problem.slug,
+        instance=instance,
+        headers={**problem.headers, **headers},
+        **problem.extensions,
+    )
+
+
+# What a labelled segment costs a recognition in memory (about 55 KB, measured), as the
+# bytes of metric frames that cost as much (a metric body costs about 37 times its size:
+# 1,500), rounded up for the memory a worker has before it.
+SEGMENT_WEIGHT = 2500
+
+
+def charge(scope: Scope, segments: int) -> None:
+    """Count what a validated body's ``segments`` will cost, beyond its bytes, against the
+    request's admission; raises :class:`Busy` when it does not fit (unless the request is
+    the oldest in hand)."""
+    held = ticket(scope)
+    if held is not None and segments and not held.grow(segments * SEGMENT_WEIGHT):
+        raise _busy(held.owner)
+
+
+def message(scope: Scope, size: int) -> Callable[[], None]:
+    """Admit a WebSocket message of ``size`` bytes, which has arrived whole, as a request's
+    body would be admitted; the result releases it, once the message is answered. Raises
+    :class:`Busy` when the worker cannot take it now."""
+    owner: Admission | None = scope.get(_SCOPE_KEY)
+    if owner is None:  # an app without admission
+        return lambda: None
+    admitted = owner._admit(size, arrived=size)
+    if admitted is None:
+        raise _busy(owner)
+    return admitted.release
 
 
 def ticket(scope: Scope) -> _Ticket | None:

@@ -8,7 +8,10 @@ in the background (``/ready`` says when they are there).
 
 from __future__ import annotations
 
+import base64
+import hashlib
 import logging
+import re
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 from pathlib import Path
@@ -85,6 +88,7 @@ def create_app(settings: Settings | None = None, *, backend: Backend | None = No
         redoc_url=None,
     )
     app.router.route_class = bodies.ProblemRoute
+    redact_access_log()
     app.state.settings = settings
     app.state.backend = backend
     problems.install(app)
@@ -126,25 +130,46 @@ def _offline_docs(app: FastAPI) -> None:
 
     @app.get("/docs", include_in_schema=False)
     def swagger_ui() -> HTMLResponse:
-        return get_swagger_ui_html(
-            openapi_url=app.openapi_url or "/openapi.json",
-            title=f"{app.title} - API docs",
-            swagger_js_url="/static/swagger-ui/swagger-ui-bundle.js",
-            swagger_css_url="/static/swagger-ui/swagger-ui.css",
-            swagger_favicon_url="/static/swagger-ui/favicon-32x32.png",
-            # Swagger UI would ask validator.swagger.io to check the document
-            swagger_ui_parameters={"validatorUrl": None},
+        return _docs_policy(
+            get_swagger_ui_html(
+                openapi_url=app.openapi_url or "/openapi.json",
+                title=f"{app.title} - API docs",
+                swagger_js_url="/static/swagger-ui/swagger-ui-bundle.js",
+                swagger_css_url="/static/swagger-ui/swagger-ui.css",
+                swagger_favicon_url="/static/swagger-ui/favicon-32x32.png",
+                # Swagger UI would ask validator.swagger.io to check the document
+                swagger_ui_parameters={"validatorUrl": None},
+            )
         )
 
     @app.get("/redoc", include_in_schema=False)
     def redoc() -> HTMLResponse:
-        return get_redoc_html(
-            openapi_url=app.openapi_url or "/openapi.json",
-            title=f"{app.title} - API reference",
-            redoc_js_url="/static/redoc/redoc.standalone.js",
-            redoc_favicon_url="/static/swagger-ui/favicon-32x32.png",
-            with_google_fonts=False,
+        return _docs_policy(
+            get_redoc_html(
+                openapi_url=app.openapi_url or "/openapi.json",
+                title=f"{app.title} - API reference",
+                redoc_js_url="/static/redoc/redoc.standalone.js",
+                redoc_favicon_url="/static/swagger-ui/favicon-32x32.png",
+                with_google_fonts=False,
+            )
         )
+
+
+def _docs_policy(page: HTMLResponse) -> HTMLResponse:
+    """``page`` with a Content-Security-Policy: its own origin only, and of inline scripts
+    only those FastAPI wrote into it (by their hashes); the two UIs style inline, and ReDoc
+    runs a worker from a blob."""
+    inline = re.findall(rb"<script>(.*?)</script>", bytes(page.body), re.S)
+    hashes = " ".join(
+        f"'sha256-{base64.b64encode(hashlib.sha256(script).digest()).decode()}'"
+        for script in inline
+    )
+    page.headers["Content-Security-Policy"] = (
+        f"default-src 'none'; script-src 'self' {hashes}; style-src 'self' 'unsafe-inline'; "
+        "img-src 'self' data:; connect-src 'self'; font-src 'self'; worker-src blob:; "
+        "base-uri 'none'; form-action 'none'; frame-ancestors 'none'"
+    )
+    return page
 
 
 # The page may reach its own origin only, whatever a sample or a dropped file contains; inline
@@ -195,6 +220,27 @@ def _document(app: FastAPI) -> None:
 
     # replacing the method is how FastAPI documents customising the OpenAPI document
     app.openapi = openapi  # type: ignore[method-assign]
+
+
+class _RedactKeys(logging.Filter):
+    """Writes the ``key`` query parameter (the WebSocket's API key, for browsers) of an access
+    log line as ``key=***``: a log is no place for a secret."""
+
+    _KEY = re.compile(r"([?&]key=)[^&\s]*")
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        if isinstance(record.args, tuple):
+            record.args = tuple(
+                self._KEY.sub(r"\1***", arg) if isinstance(arg, str) else arg for arg in record.args
+            )
+        return True
+
+
+def redact_access_log() -> None:
+    """Install :class:`_RedactKeys` on uvicorn's access log (once)."""
+    access = logging.getLogger("uvicorn.access")
+    if not any(isinstance(f, _RedactKeys) for f in access.filters):
+        access.addFilter(_RedactKeys())
 
 
 def create_app_from_env() -> FastAPI:

@@ -19,6 +19,7 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from service.api import admission
 from service.api.problems import BODY_ERRORS, problem_response
+from service.demonstration import Demonstration
 
 if TYPE_CHECKING:
     from fastapi._compat import ModelField
@@ -90,10 +91,19 @@ class _ProblemRequest(Request):
         if errors:
             self.scope[BODY_ERRORS] = errors
             value = _INVALID_BODY
+        else:
+            # labelled segments cost far more memory than their bytes (README, "Reliability")
+            admission.charge(self.scope, _segments(value))
         self._json = value
 
 
 _INVALID_BODY = object()
+
+
+def _segments(value: Any) -> int:
+    """The labelled segments of the demonstrations a request carries."""
+    demos = [getattr(value, "demonstration", None), *(getattr(value, "demonstrations", None) or [])]
+    return sum(len(d.segments or []) for d in demos if isinstance(d, Demonstration))
 
 
 def _text(body: bytes) -> str:

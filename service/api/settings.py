@@ -66,6 +66,11 @@ class Settings(BaseModel):
         description="most metric frames, relation frames or segments in one "
         "demonstration or advice request (AFFIRL_MAX_FRAMES)",
     )
+    max_segments: Annotated[int, Field(ge=1)] = Field(
+        2_000,
+        description="most labelled segments in one demonstration (AFFIRL_MAX_SEGMENTS): "
+        "each costs a recognition about 55 KB, as much as 1.5 KB of metric frames",
+    )
     max_objects: Annotated[int, Field(ge=1)] = Field(
         10, description="most objects in one demonstration or advice request (AFFIRL_MAX_OBJECTS)"
     )

@@ -7,6 +7,7 @@ from __future__ import annotations
 import copy
 import subprocess
 import sys
+import threading
 import time
 from collections.abc import Sequence
 from pathlib import Path
@@ -16,7 +17,7 @@ import httpx
 from mln_rules import RULES_DIR
 from service.bench.serving import REPO, LocalServer
 
-__all__ = ["REPO", "LatencyProbe", "Server", "stable", "wait_job"]
+__all__ = ["REPO", "LatencyProbe", "PeakRSS", "Server", "stable", "wait_job"]
 
 
 class Server(LocalServer):
@@ -106,3 +107,25 @@ class LatencyProbe:
             path, status, ms = line.split()
             self.latencies[path].append(float(ms))
             self.statuses.add(int(status))
+
+
+class PeakRSS:
+    """Samples the server's resident set size every few milliseconds while in the block."""
+
+    def __init__(self, server: Server) -> None:
+        self.server, self.peak, self._stop = server, 0, threading.Event()
+        self._thread = threading.Thread(target=self._sample, daemon=True)
+
+    def _sample(self) -> None:
+        while not self._stop.is_set():
+            self.peak = max(self.peak, self.server.rss_bytes())
+            time.sleep(0.005)
+
+    def __enter__(self) -> PeakRSS:
+        self.baseline = self.server.rss_bytes()
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self._stop.set()
+        self._thread.join()

@@ -14,6 +14,7 @@ import shutil
 import signal
 import socket
 import subprocess
+import threading
 import time
 import zlib
 from collections.abc import Iterator
@@ -22,7 +23,8 @@ from pathlib import Path
 
 import httpx
 import pytest
-from live import Server, wait_job
+from live import LatencyProbe, PeakRSS, Server, wait_job
+from websockets.sync.client import connect
 
 from service.data import SAMPLE_DEMOS
 
@@ -463,5 +465,107 @@ def test_a_body_that_never_comes_holds_nothing(tmp_path: Path) -> None:
         assert server.http.delete(f"/streams/{anonymous[0]}").status_code == 204
         open_stream(server.http)  # room again
         assert len(set(anonymous + keyed)) == 6
+    finally:
+        server.stop()
+
+
+# -- 5. what a request costs, over HTTP and the WebSocket -----------------------------------
+
+WORKER_MEMORY = 600e6  # bytes a worker may take (the benchmark's target)
+JSON = {"content-type": "application/json"}
+
+
+def _segmented(segments: int) -> bytes:
+    """A symbolic demonstration of ``segments`` labelled segments (80 bytes each, 55 KB of
+    a recognition's memory)."""
+    labels = DEMO["segments"]
+    demo = {k: v for k, v in DEMO.items() if k not in ("relations", "segments")}
+    demo["segments"] = [
+        {**labels[i % len(labels)], "start": 10 * i + 1, "end": 10 * i + 10}
+        for i in range(segments)
+    ]
+    return json.dumps({"demonstration": demo}).encode()
+
+
+def _relations_message(size: int) -> str:
+    """A stream chunk of about ``size`` bytes (more frames than a stream takes)."""
+    frames = size // len(json.dumps(DEMO["relations"][0]))
+    relations = [dict(DEMO["relations"][i % 481], frame=i + 1) for i in range(frames)]
+    return json.dumps({"relations": relations})
+
+
+def test_what_requests_cost_is_bounded_over_http_and_the_websocket(tmp_path: Path) -> None:
+    """A demonstration with more labelled segments than AFFIRL_MAX_SEGMENTS is a 413; six
+    clients posting 2,000-segment ones (160 KB bodies, 110 MB each to recognise) and four
+    WebSockets sending 9 MB messages keep the worker under 600 MB, the WebSocket's messages
+    are parsed off the event loop (/health answers meanwhile), and a binary message is read
+    as a text one."""
+    server = with_model(serve(tmp_path / "store", tmp_path / "serve.log"))
+    statuses: list[int] = []
+
+    def client(until: float) -> None:
+        body = _segmented(2000)
+        with httpx.Client(base_url=server.url, timeout=120) as http:
+            while time.monotonic() < until:
+                r = http.post(
+                    "/recognize", content=body, headers={"content-type": "application/json"}
+                )
+                statuses.append(r.status_code)
+                if r.status_code == 503:
+                    time.sleep(float(r.headers["retry-after"]))
+
+    def socket_client(stream: str) -> list[dict]:
+        with connect(f"ws://127.0.0.1:{server.port}/streams/{stream}/ws", max_size=None) as ws:
+            answers = []
+            for _ in range(2):
+                ws.send(message)
+                answers.append(json.loads(ws.recv(timeout=120)))
+            return answers
+
+    try:
+        problem(
+            server.http.post("/recognize", content=_segmented(10_000), headers=JSON),
+            413,
+            "the limit is 2000 (AFFIRL_MAX_SEGMENTS)",
+        )
+        until = time.monotonic() + 5
+        with PeakRSS(server) as rss:
+            threads = [threading.Thread(target=client, args=(until,)) for _ in range(6)]
+            for t in threads:
+                t.start()
+            for t in threads:
+                t.join()
+        http_peak = rss.peak
+
+        message = _relations_message(9 * 1024 * 1024)
+        streams = [open_stream(server.http) for _ in range(4)]
+        with PeakRSS(server) as rss, LatencyProbe(server) as probe, ThreadPoolExecutor(4) as pool:
+            answers = [a for got in pool.map(socket_client, streams) for a in got]
+        ws_peak = rss.peak
+        latencies = sorted(probe.latencies["/health"])
+        p90 = latencies[int(0.9 * len(latencies))]
+        print(
+            f"peak RSS {http_peak / 1e6:.0f} MB (HTTP), {ws_peak / 1e6:.0f} MB (WebSocket); "
+            f"/health p90 {p90:.1f} ms, max {latencies[-1]:.1f} ms; "
+            f"{statuses.count(200)} answered, {statuses.count(503)} told to retry"
+        )
+        assert http_peak < WORKER_MEMORY and ws_peak < WORKER_MEMORY, (http_peak, ws_peak)
+        assert p90 < 150 and latencies[-1] < 1000, latencies[-20:]
+        assert 200 in statuses and 503 in statuses, statuses
+        assert {a["status"] for a in answers} == {413, 503}, answers
+
+        # the small things: a binary message, and a message that is no JSON
+        with connect(f"ws://127.0.0.1:{server.port}/streams/{streams[0]}/ws") as ws:
+            ws.send(json.dumps(chunk(1, 30)).encode())
+            assert json.loads(ws.recv(timeout=60))["frames_seen"] == 30
+            ws.send("not json")
+            bad = json.loads(ws.recv(timeout=60))
+            assert bad["status"] == 422 and bad["type"].endswith("/validation"), bad
+        relations = chunk(31, 31)["relations"]
+        r = server.http.post(
+            f"/streams/{streams[0]}/frames", json={"relations": [{**relations[0], "frame": True}]}
+        )
+        problem(r, 422, "not a boolean")
+        assert "Content-Security-Policy" in server.http.get("/docs").headers
     finally:
         server.stop()

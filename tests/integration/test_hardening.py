@@ -21,7 +21,7 @@ from pathlib import Path
 
 import httpx
 import pytest
-from live import LatencyProbe, Server, stable, wait_job
+from live import LatencyProbe, PeakRSS, Server, stable, wait_job
 
 from service.data import SAMPLE_DEMOS
 
@@ -67,28 +67,6 @@ def served(tmp_path_factory):
 
 
 # -- limits -----------------------------------------------------------------------------------
-
-
-class PeakRSS:
-    """Samples the server's resident set size every few milliseconds while in the block."""
-
-    def __init__(self, server: Server) -> None:
-        self.server, self.peak, self._stop = server, 0, threading.Event()
-        self._thread = threading.Thread(target=self._sample, daemon=True)
-
-    def _sample(self) -> None:
-        while not self._stop.is_set():
-            self.peak = max(self.peak, self.server.rss_bytes())
-            time.sleep(0.005)
-
-    def __enter__(self) -> PeakRSS:
-        self.baseline = self.server.rss_bytes()
-        self._thread.start()
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self._stop.set()
-        self._thread.join()
 
 
 def _relations_only(frames: int) -> bytes:

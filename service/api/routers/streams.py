@@ -13,9 +13,10 @@ from typing import Annotated, Any
 from fastapi import APIRouter, Path, Request, Response, WebSocket, WebSocketDisconnect
 from starlette.concurrency import run_in_threadpool
 
+from service.api import admission
 from service.api.bodies import ProblemRoute, decode_json
 from service.api.deps import API_KEY_HEADER, ReadKey, StreamsDep, client_of, require_read_key
-from service.api.problems import Problem
+from service.api.problems import InvalidInput, PayloadTooLarge, Problem
 from service.api.routers import problems
 from service.api.schemas import StreamChunk, StreamOpenRequest, StreamOut
 from service.api.services.streams import StreamService
@@ -110,25 +111,43 @@ async def stream_socket(websocket: WebSocket, stream_id: str) -> None:
         await websocket.send_json(await _problem(websocket, exc))
         await websocket.close(code=4000 + exc.status)
         return
-    try:
-        while True:
-            text = await websocket.receive_text()
+    max_body = websocket.app.state.settings.max_body
+    while True:
+        message = await websocket.receive()
+        if message["type"] == "websocket.disconnect":
+            return
+        # a binary message is read as the UTF-8 of a text one
+        data: bytes = message.get("bytes") or (message.get("text") or "").encode()
+        try:
+            if len(data) > max_body:
+                raise PayloadTooLarge(
+                    f"the message is {len(data)} bytes; the limit is {max_body} bytes "
+                    "(AFFIRL_MAX_BODY)",
+                    limit=max_body,
+                    size=len(data),
+                )
+            # admitted as a request's body, and parsed and validated off the event loop
+            release = admission.message(websocket.scope, len(data))
             try:
-                chunk = StreamChunk.model_validate(decode_json(text.encode()))
+                chunk = await run_in_threadpool(_chunk, data)
                 answer = await run_in_threadpool(streams.append, stream_id, chunk)
-                await websocket.send_text(answer.model_dump_json())
-            except WebSocketDisconnect:
-                raise
-            except Exception as exc:  # noqa: BLE001 - answered as the HTTP API would
-                await websocket.send_json(await _problem(websocket, exc))
-    except WebSocketDisconnect:
-        return
+            finally:
+                release()
+            await websocket.send_text(answer.model_dump_json())
+        except WebSocketDisconnect:
+            return
+        except Exception as exc:  # noqa: BLE001 - answered as the HTTP API would
+            await websocket.send_json(await _problem(websocket, exc))
+
+
+def _chunk(data: bytes) -> StreamChunk:
+    return StreamChunk.model_validate(decode_json(data))
 
 
 async def _problem(websocket: WebSocket, exc: Exception) -> dict[str, Any]:
     """The problem document the HTTP API answers ``exc`` with (its exception handlers)."""
     if isinstance(exc, json.JSONDecodeError):
-        exc = Problem(f"the message is not JSON: {exc}", status=422, title="Invalid request")
+        exc = InvalidInput(f"the message is not JSON: {exc}")
     handlers = websocket.app.exception_handlers
     for cls in type(exc).__mro__:
         handler = handlers.get(cls)

@@ -31,6 +31,13 @@ class RequestChecks:
         for part in ("frames", "relations", "segments"):
             items = getattr(demo, part) or []
             self.frame_count(len(items), f"{where}.{part}", part)
+        self.count(
+            len(demo.segments or []),
+            self.settings.max_segments,
+            f"{where}.segments",
+            "segments",
+            "AFFIRL_MAX_SEGMENTS",
+        )
 
     def request_objects(self, objects: RequestObjects) -> dict[str, str]:
         """A request's objects (id -> type), within the limit and of types the ontology
