@@ -41,7 +41,8 @@ export interface paths {
          * Open a stream
          * @description Open a stream of frames about ``objects``, recognised with ``model`` and ``method``.
          *     Streams are shared by the service's workers; one expires after AFFIRL_STREAM_IDLE
-         *     seconds without a chunk.
+         *     seconds without a chunk. One client (its API key, else its address) may have
+         *     AFFIRL_MAX_STREAMS_PER_CLIENT open at once.
          */
         post: operations["open_stream_streams_post"];
         delete?: never;
@@ -63,7 +64,9 @@ export interface paths {
          * Append frames to a stream and rank its intents
          * @description Append the next chunk of frames (``relations`` for a qualitative stream, ``frames``
          *     for a metric one, numbered after the stream's last frame) and answer the ranking of
-         *     all frames so far. A refused chunk leaves the stream as it was.
+         *     all frames so far. A refused chunk leaves the stream as it was; a chunk is answered 200
+         *     once it is on disk (507 when the disk is full: send it again). A stream whose journal
+         *     does not verify is a 409 until it is closed.
          */
         post: operations["append_frames_streams__stream_id__frames_post"];
         delete?: never;
@@ -1615,7 +1618,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT) */
             408: {
                 headers: {
                     [name: string]: unknown;
@@ -1624,7 +1627,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description body, frames or objects over the limits */
+            /** @description body, frames, segments or objects over the limits */
             413: {
                 headers: {
                     [name: string]: unknown;
@@ -1702,7 +1705,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT) */
             408: {
                 headers: {
                     [name: string]: unknown;
@@ -1711,7 +1714,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description body, frames or objects over the limits */
+            /** @description body, frames, segments or objects over the limits */
             413: {
                 headers: {
                     [name: string]: unknown;
@@ -1738,7 +1741,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description AFFIRL_MAX_STREAMS streams are open */
+            /** @description AFFIRL_MAX_STREAMS streams are open, or AFFIRL_MAX_STREAMS_PER_CLIENT of this client's */
             429: {
                 headers: {
                     [name: string]: unknown;
@@ -1749,6 +1752,15 @@ export interface operations {
             };
             /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description the model store's disk is full: nothing of the request was kept; send it again */
+            507: {
                 headers: {
                     [name: string]: unknown;
                 };
@@ -1801,7 +1813,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT) */
             408: {
                 headers: {
                     [name: string]: unknown;
@@ -1810,7 +1822,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description conflict with the stored models, with a training job that will store the model, or with a stream's frames (a chunk's frames must follow its last frame) */
+            /** @description conflict with the stored models, with a training job that will store the model, or with a stream's frames (a chunk's frames must follow its last frame), or a stream whose journal does not verify */
             409: {
                 headers: {
                     [name: string]: unknown;
@@ -1828,7 +1840,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description body, frames or objects over the limits */
+            /** @description body, frames, segments or objects over the limits */
             413: {
                 headers: {
                     [name: string]: unknown;
@@ -1857,6 +1869,15 @@ export interface operations {
             };
             /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description the model store's disk is full: nothing of the request was kept; send it again */
+            507: {
                 headers: {
                     [name: string]: unknown;
                 };
@@ -1905,8 +1926,17 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT) */
             408: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description conflict with the stored models, with a training job that will store the model, or with a stream's frames (a chunk's frames must follow its last frame), or a stream whose journal does not verify */
+            409: {
                 headers: {
                     [name: string]: unknown;
                 };
@@ -1923,7 +1953,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description body, frames or objects over the limits */
+            /** @description body, frames, segments or objects over the limits */
             413: {
                 headers: {
                     [name: string]: unknown;
@@ -1998,7 +2028,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT) */
             408: {
                 headers: {
                     [name: string]: unknown;
@@ -2016,7 +2046,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description body, frames or objects over the limits */
+            /** @description body, frames, segments or objects over the limits */
             413: {
                 headers: {
                     [name: string]: unknown;
@@ -2085,7 +2115,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT) */
             408: {
                 headers: {
                     [name: string]: unknown;
@@ -2094,7 +2124,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description body, frames or objects over the limits */
+            /** @description body, frames, segments or objects over the limits */
             413: {
                 headers: {
                     [name: string]: unknown;
@@ -2159,7 +2189,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT) */
             408: {
                 headers: {
                     [name: string]: unknown;
@@ -2168,7 +2198,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description body, frames or objects over the limits */
+            /** @description body, frames, segments or objects over the limits */
             413: {
                 headers: {
                     [name: string]: unknown;
@@ -2237,7 +2267,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT) */
             408: {
                 headers: {
                     [name: string]: unknown;
@@ -2246,7 +2276,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description body, frames or objects over the limits */
+            /** @description body, frames, segments or objects over the limits */
             413: {
                 headers: {
                     [name: string]: unknown;
@@ -2324,7 +2354,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT) */
             408: {
                 headers: {
                     [name: string]: unknown;
@@ -2333,7 +2363,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description body, frames or objects over the limits */
+            /** @description body, frames, segments or objects over the limits */
             413: {
                 headers: {
                     [name: string]: unknown;
@@ -2412,7 +2442,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT) */
             408: {
                 headers: {
                     [name: string]: unknown;
@@ -2421,7 +2451,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description body, frames or objects over the limits */
+            /** @description body, frames, segments or objects over the limits */
             413: {
                 headers: {
                     [name: string]: unknown;
@@ -2490,7 +2520,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT) */
             408: {
                 headers: {
                     [name: string]: unknown;
@@ -2499,7 +2529,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description body, frames or objects over the limits */
+            /** @description body, frames, segments or objects over the limits */
             413: {
                 headers: {
                     [name: string]: unknown;
@@ -2720,7 +2750,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT) */
             408: {
                 headers: {
                     [name: string]: unknown;
@@ -2729,7 +2759,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description conflict with the stored models, with a training job that will store the model, or with a stream's frames (a chunk's frames must follow its last frame) */
+            /** @description conflict with the stored models, with a training job that will store the model, or with a stream's frames (a chunk's frames must follow its last frame), or a stream whose journal does not verify */
             409: {
                 headers: {
                     [name: string]: unknown;
@@ -2738,7 +2768,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description body, frames or objects over the limits */
+            /** @description body, frames, segments or objects over the limits */
             413: {
                 headers: {
                     [name: string]: unknown;
@@ -2881,7 +2911,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description conflict with the stored models, with a training job that will store the model, or with a stream's frames (a chunk's frames must follow its last frame) */
+            /** @description conflict with the stored models, with a training job that will store the model, or with a stream's frames (a chunk's frames must follow its last frame), or a stream whose journal does not verify */
             409: {
                 headers: {
                     [name: string]: unknown;

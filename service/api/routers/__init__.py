@@ -12,16 +12,18 @@ _WHY = {
     403: "writes disabled (AFFIRL_API_KEY unset)",
     404: "unknown model, job, object type or stream (the known ones are listed)",
     408: "the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, "
-    "AFFIRL_BODY_TIMEOUT)",
+    "AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT)",
     409: "conflict with the stored models, with a training job that will store the model, "
-    "or with a stream's frames (a chunk's frames must follow its last frame)",
+    "or with a stream's frames (a chunk's frames must follow its last frame), or a stream "
+    "whose journal does not verify",
     410: "the stream expired: no chunk came for AFFIRL_STREAM_IDLE seconds",
-    413: "body, frames or objects over the limits",
+    413: "body, frames, segments or objects over the limits",
     415: "the body is not JSON (application/json; a body without a type is read as JSON)",
     422: "invalid request (field paths in errors)",
-    429: "AFFIRL_MAX_STREAMS streams are open",
+    429: "AFFIRL_MAX_STREAMS streams are open, or AFFIRL_MAX_STREAMS_PER_CLIENT of this client's",
     503: "Advisor or default model not ready, inference over its time limit, or this worker "
     "at its limit of concurrent requests with bodies (see Retry-After)",
+    507: "the model store's disk is full: nothing of the request was kept; send it again",
 }
 
 

@@ -36,7 +36,7 @@ StreamId = Annotated[str, Path(description="the id POST /streams answered")]
     "",
     response_model=StreamOut,
     status_code=201,
-    responses=problems(404, 429, 503),
+    responses=problems(404, 429, 503, 507),
     summary="Open a stream",
 )
 def open_stream(
@@ -59,20 +59,22 @@ def open_stream(
 @router.post(
     "/{stream_id}/frames",
     response_model=StreamOut,
-    responses=problems(404, 409, 410, 503),
+    responses=problems(404, 409, 410, 503, 507),
     summary="Append frames to a stream and rank its intents",
 )
 def append_frames(stream_id: StreamId, body: StreamChunk, streams: StreamsDep) -> StreamOut:
     """Append the next chunk of frames (``relations`` for a qualitative stream, ``frames``
     for a metric one, numbered after the stream's last frame) and answer the ranking of
-    all frames so far. A refused chunk leaves the stream as it was."""
+    all frames so far. A refused chunk leaves the stream as it was; a chunk is answered 200
+    once it is on disk (507 when the disk is full: send it again). A stream whose journal
+    does not verify is a 409 until it is closed."""
     return streams.append(stream_id, body)
 
 
 @router.get(
     "/{stream_id}",
     response_model=StreamOut,
-    responses=problems(404, 410, 503),
+    responses=problems(404, 409, 410, 503),
     summary="A stream and its current ranking",
 )
 def get_stream(stream_id: StreamId, streams: StreamsDep) -> StreamOut:

@@ -87,6 +87,11 @@ def _parse_response(
 
         return response_503
 
+    if response.status_code == 507:
+        response_507 = ProblemDetails.from_dict(response.json())
+
+        return response_507
+
     if client.raise_on_unexpected_status:
         raise errors.UnexpectedStatus(response.status_code, response.content)
     else:
@@ -114,7 +119,9 @@ def sync_detailed(
 
      Append the next chunk of frames (``relations`` for a qualitative stream, ``frames``
     for a metric one, numbered after the stream's last frame) and answer the ranking of
-    all frames so far. A refused chunk leaves the stream as it was.
+    all frames so far. A refused chunk leaves the stream as it was; a chunk is answered 200
+    once it is on disk (507 when the disk is full: send it again). A stream whose journal
+    does not verify is a 409 until it is closed.
 
     Args:
         stream_id (str): the id POST /streams answered
@@ -152,7 +159,9 @@ def sync(
 
      Append the next chunk of frames (``relations`` for a qualitative stream, ``frames``
     for a metric one, numbered after the stream's last frame) and answer the ranking of
-    all frames so far. A refused chunk leaves the stream as it was.
+    all frames so far. A refused chunk leaves the stream as it was; a chunk is answered 200
+    once it is on disk (507 when the disk is full: send it again). A stream whose journal
+    does not verify is a 409 until it is closed.
 
     Args:
         stream_id (str): the id POST /streams answered
@@ -185,7 +194,9 @@ async def asyncio_detailed(
 
      Append the next chunk of frames (``relations`` for a qualitative stream, ``frames``
     for a metric one, numbered after the stream's last frame) and answer the ranking of
-    all frames so far. A refused chunk leaves the stream as it was.
+    all frames so far. A refused chunk leaves the stream as it was; a chunk is answered 200
+    once it is on disk (507 when the disk is full: send it again). A stream whose journal
+    does not verify is a 409 until it is closed.
 
     Args:
         stream_id (str): the id POST /streams answered
@@ -221,7 +232,9 @@ async def asyncio(
 
      Append the next chunk of frames (``relations`` for a qualitative stream, ``frames``
     for a metric one, numbered after the stream's last frame) and answer the ranking of
-    all frames so far. A refused chunk leaves the stream as it was.
+    all frames so far. A refused chunk leaves the stream as it was; a chunk is answered 200
+    once it is on disk (507 when the disk is full: send it again). A stream whose journal
+    does not verify is a 409 until it is closed.
 
     Args:
         stream_id (str): the id POST /streams answered

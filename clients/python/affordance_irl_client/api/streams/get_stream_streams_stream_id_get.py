@@ -48,6 +48,11 @@ def _parse_response(
 
         return response_408
 
+    if response.status_code == 409:
+        response_409 = ProblemDetails.from_dict(response.json())
+
+        return response_409
+
     if response.status_code == 410:
         response_410 = ProblemDetails.from_dict(response.json())
 

@@ -78,6 +78,11 @@ def _parse_response(
 
         return response_503
 
+    if response.status_code == 507:
+        response_507 = ProblemDetails.from_dict(response.json())
+
+        return response_507
+
     if client.raise_on_unexpected_status:
         raise errors.UnexpectedStatus(response.status_code, response.content)
     else:
@@ -104,7 +109,8 @@ def sync_detailed(
 
      Open a stream of frames about ``objects``, recognised with ``model`` and ``method``.
     Streams are shared by the service's workers; one expires after AFFIRL_STREAM_IDLE
-    seconds without a chunk.
+    seconds without a chunk. One client (its API key, else its address) may have
+    AFFIRL_MAX_STREAMS_PER_CLIENT open at once.
 
     Args:
         body (StreamOpenRequest): What a stream follows: the objects (as in a demonstration/v1)
@@ -139,7 +145,8 @@ def sync(
 
      Open a stream of frames about ``objects``, recognised with ``model`` and ``method``.
     Streams are shared by the service's workers; one expires after AFFIRL_STREAM_IDLE
-    seconds without a chunk.
+    seconds without a chunk. One client (its API key, else its address) may have
+    AFFIRL_MAX_STREAMS_PER_CLIENT open at once.
 
     Args:
         body (StreamOpenRequest): What a stream follows: the objects (as in a demonstration/v1)
@@ -169,7 +176,8 @@ async def asyncio_detailed(
 
      Open a stream of frames about ``objects``, recognised with ``model`` and ``method``.
     Streams are shared by the service's workers; one expires after AFFIRL_STREAM_IDLE
-    seconds without a chunk.
+    seconds without a chunk. One client (its API key, else its address) may have
+    AFFIRL_MAX_STREAMS_PER_CLIENT open at once.
 
     Args:
         body (StreamOpenRequest): What a stream follows: the objects (as in a demonstration/v1)
@@ -202,7 +210,8 @@ async def asyncio(
 
      Open a stream of frames about ``objects``, recognised with ``model`` and ``method``.
     Streams are shared by the service's workers; one expires after AFFIRL_STREAM_IDLE
-    seconds without a chunk.
+    seconds without a chunk. One client (its API key, else its address) may have
+    AFFIRL_MAX_STREAMS_PER_CLIENT open at once.
 
     Args:
         body (StreamOpenRequest): What a stream follows: the objects (as in a demonstration/v1)
