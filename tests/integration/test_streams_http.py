@@ -190,7 +190,8 @@ def test_affirl_replay_prints_the_ranking_as_it_changes(
     assert final[4:7] == ["final", expected["intent"], f"{expected['ranking'][0]['score']:.3f}"]
     assert ("decided" if expected["decided"] else "undecided:") == final[7]
     assert len(lines) >= 2  # the ranking as it changed, then the final one
-    assert set(streams.iterdir()) == before  # the stream is closed at the end
+    # the stream is closed at the end (and older ones may have expired meanwhile)
+    assert set(streams.iterdir()) <= before
     bad = subprocess.run(
         [sys.executable, "-m", "service.cli", "replay", str(path), "--server", server.url]
         + ["--model", "missing"],
