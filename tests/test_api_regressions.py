@@ -8,13 +8,14 @@ app is not started (no Advisor, no default model): the tests take milliseconds.
 
 from __future__ import annotations
 
+import logging
 from pathlib import Path
 
 import httpx
 import pytest
 from fastapi.testclient import TestClient
 
-from service.api.app import create_app
+from service.api.app import create_app, redact_access_log
 from service.api.problems import PROBLEM_JSON
 from service.api.schemas import ProblemDetails
 from service.api.settings import Settings
@@ -125,3 +126,18 @@ def test_405_allow_lists_every_method_of_the_resource(
     assert r.headers["content-type"].startswith(PROBLEM_JSON)
     assert r.headers["allow"] == allow
     ProblemDetails.model_validate(r.json())
+
+
+def test_the_access_log_writes_no_api_key() -> None:
+    """Issue 25: a browser's WebSocket sends its key as ?key=, which uvicorn's access log
+    wrote in clear."""
+    redact_access_log()
+    redact_access_log()  # once is enough: a second call adds no second filter
+    access = logging.getLogger("uvicorn.access")
+    record = logging.LogRecord(
+        "uvicorn.access", logging.INFO, __file__, 1, '%s - "%s %s HTTP/%s" %d', None, None
+    )
+    record.args = ("127.0.0.1:5000", "GET", "/streams/ab/ws?key=s3cret&x=1", "1.1", 101)
+    assert all(f.filter(record) for f in access.filters)
+    assert "s3cret" not in record.getMessage() and "key=***&x=1" in record.getMessage()
+    assert len(access.filters) == 1

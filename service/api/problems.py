@@ -11,6 +11,7 @@ before they reach a route by :mod:`service.api.bodies`.
 
 from __future__ import annotations
 
+import errno
 import http
 import json
 import logging
@@ -82,6 +83,13 @@ class Conflict(Problem):
 
 class PayloadTooLarge(Problem):
     status, title, slug = 413, "Content too large", "too-large"
+
+
+class InsufficientStorage(Problem):
+    status, title, slug = 507, "Insufficient storage", "insufficient-storage"
+
+
+DISK_FULL = (errno.ENOSPC, errno.EDQUOT)
 
 
 class Unauthorized(Problem):
@@ -419,6 +427,19 @@ def install(app: FastAPI) -> None:
             "the input is nested too deeply",
             title="Invalid request",
             slug="validation",
+            instance=request.url.path,
+        )
+
+    @app.exception_handler(OSError)
+    async def _os_error(request: Request, exc: OSError) -> Response:
+        if exc.errno not in DISK_FULL:
+            return await _unexpected(request, exc)
+        return problem_response(
+            507,
+            f"the service's disk is full ({exc.strerror}); nothing of the request was kept: "
+            "free space, then send it again",
+            title=InsufficientStorage.title,
+            slug=InsufficientStorage.slug,
             instance=request.url.path,
         )
 

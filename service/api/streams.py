@@ -41,7 +41,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from service.api.problems import Conflict, NotFound, Problem, Unavailable
+from service.api.problems import (
+    DISK_FULL,
+    Conflict,
+    InsufficientStorage,
+    NotFound,
+    Problem,
+    Unavailable,
+)
 from service.api.store import atomic_write, exclusive_flock
 
 log = logging.getLogger("affirl.streams")
@@ -74,14 +81,10 @@ class StreamCorrupt(Conflict):
         self.reason = reason
 
 
-class InsufficientStorage(Problem):
-    status, title, slug = 507, "Insufficient storage", "insufficient-storage"
-
-
 def write_failed(what: str, exc: OSError) -> Problem:
     """The problem a failed write of ``what`` answers: 507 when the disk is full (or the
     quota reached), 503 for any other I/O error; nothing of it was kept."""
-    if exc.errno in (errno.ENOSPC, errno.EDQUOT):
+    if exc.errno in DISK_FULL:
         return InsufficientStorage(
             f"{what} could not be written: the model store's disk is full ({exc.strerror}); "
             "nothing of it was kept: free space, then send it again"
@@ -218,8 +221,8 @@ class StreamJournal:
                     )
             stream_id = secrets.token_hex(8)
             folder = self.root / stream_id
-            folder.mkdir()
             try:
+                folder.mkdir()
                 atomic_write(folder / META, json.dumps({**meta, "client": client}).encode())
                 os.close(_open(folder / CHUNKS, os.O_WRONLY | os.O_CREAT | os.O_EXCL))
             except OSError as exc:
@@ -324,8 +327,11 @@ class StreamJournal:
         except StreamCorrupt as exc:
             self._forget(stream_id)
             if marked is None:  # every worker refuses it from now on, until it is closed
-                atomic_write(folder / CORRUPT, exc.reason.encode())
                 log.error("stream %s: %s", stream_id, exc.detail)
+                try:
+                    atomic_write(folder / CORRUPT, exc.reason.encode())
+                except OSError:  # then found again by the next request
+                    log.exception("stream %s: could not mark it corrupt", stream_id)
             raise
         return entry
 
