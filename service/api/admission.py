@@ -2,8 +2,9 @@
 
 Each request is bounded (``AFFIRL_MAX_BODY``, frames, objects), but nothing else bounds how
 many arrive together, and a worker's memory follows the size of the bodies it holds (the
-measurements are in the README), so :class:`Admission` bounds the bodies in hand: their
-number, and their bytes as they arrive (a body declared but not sent holds nothing).
+measurements are in docs/reliability.md), so :class:`Admission` bounds the bodies in hand:
+their number, and their sizes once they begin to arrive (a body declared but not sent holds
+nothing).
 """
 
 from __future__ import annotations
@@ -20,23 +21,30 @@ _SCOPE_KEY = "affirl.admission"
 RETRY_AFTER = 1  # seconds: a heavy request takes a second or two at the largest bodies
 
 
-class _Ticket:
-    """One admitted request's share of the budget: the bytes of its body that have arrived,
-    released when its last holder is done."""
+class Ticket:
+    """One admitted request's share of the budget: its declared size once its body has begun
+    to arrive (before that, nothing), or the bytes that have arrived of a body sent without
+    a size; released when its last holder is done."""
 
-    def __init__(self, owner: Admission, number: int) -> None:
-        self.owner, self.number, self.weight, self._holders = owner, number, 0, 1
+    def __init__(self, owner: Admission, number: int, declared: int = 0) -> None:
+        # number: its place in the set of requests in hand
+        self.owner, self.number, self.declared = owner, number, declared
+        self.weight, self.received, self._holders = 0, 0, 1
 
     def grow(self, size: int) -> bool:
-        """Count ``size`` more bytes of the body; False when they do not fit the budget (the
-        request is then refused). The oldest request in hand always grows, so one always
-        completes, whatever the others hold."""
+        """Count ``size`` more bytes of the body (the first of a declared body reserves all
+        of it); False when that does not fit the budget. A body fits whatever its size while
+        no other holds any bytes, so the bound never refuses what the body limit allows."""
         owner = self.owner
         with owner.lock:
-            if owner.bytes + size > owner.max_bytes and self.number != min(owner.tickets):
+            need = max(self.received + size, self.declared) - self.weight
+            others = owner.bytes - self.weight
+            if need > 0 and others and owner.bytes + need > owner.max_bytes:
                 return False
-            self.weight += size
-            owner.bytes += size
+            self.received += size
+            if need > 0:
+                self.weight += need
+                owner.bytes += need
         return True
 
     def keep(self) -> Callable[[], None]:
@@ -70,10 +78,11 @@ class Admission:
       bound never refuses what the body limit allows;
     - otherwise it is answered at once, before its body is read, with 503 and
       ``Retry-After``;
-    - its body counts as it arrives (the request guard calls :meth:`_Ticket.grow`), not as
-      declared: a client that declares a large body and sends nothing holds no bytes. A body
-      whose bytes would pass ``max_bytes`` is refused with the same 503 (the connection then
-      closed), unless its request is the oldest in hand, which always completes;
+    - its body counts from its first byte (the request guard calls :meth:`Ticket.grow`), not
+      from its headers: a client that declares a large body and sends nothing holds nothing
+      (and is cut off after the request guard's stall timeout). A body whose first byte
+      finds its declared size no longer fits, or one sent without a size whose bytes do not
+      fit as they arrive, is refused with the same 503, the connection then closed;
     - requests without a body (``GET``, ``DELETE``: health checks, reads) are never refused;
     - a training upload stays admitted until its job has ended, because the queued job holds
       its demonstrations (:func:`keep`).
@@ -84,7 +93,7 @@ class Admission:
         self.max_concurrent, self.max_bytes, self.max_body = max_concurrent, max_bytes, max_body
         # A threading lock, not asyncio's: a training job releases from its own thread.
         self.lock = threading.Lock()
-        self.tickets: set[int] = set()  # the numbers of the requests in hand, in order
+        self.tickets: set[int] = set()  # the numbers of the requests in hand
         self.bytes = 0
         self._numbers = itertools.count()
 
@@ -122,16 +131,16 @@ class Admission:
             return None  # the request guard answers 400
         return size if 0 < size <= self.max_body else None
 
-    def _admit(self, declared: int, arrived: int = 0) -> _Ticket | None:
+    def _admit(self, declared: int, arrived: int = 0) -> Ticket | None:
         with self.lock:
             idle = not self.tickets
             if not idle and (
                 self.count >= self.max_concurrent or self.bytes + declared > self.max_bytes
             ):
                 return None
-            ticket = _Ticket(self, next(self._numbers))
+            ticket = Ticket(self, next(self._numbers), declared)
             self.tickets.add(ticket.number)
-            ticket.weight = arrived
+            ticket.weight = ticket.received = arrived
             self.bytes += arrived
         return ticket
 
@@ -195,7 +204,7 @@ def message(scope: Scope, size: int) -> Callable[[], None]:
     return admitted.release
 
 
-def ticket(scope: Scope) -> _Ticket | None:
+def ticket(scope: Scope) -> Ticket | None:
     """The admission of the request, if it was counted."""
     return scope.get(_SCOPE_KEY)
 

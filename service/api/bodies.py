@@ -92,7 +92,7 @@ class _ProblemRequest(Request):
             self.scope[BODY_ERRORS] = errors
             value = _INVALID_BODY
         else:
-            # labelled segments cost far more memory than their bytes (README, "Reliability")
+            # labelled segments cost far more memory than their bytes (docs/reliability.md)
             admission.charge(self.scope, _segments(value))
         self._json = value
 
@@ -143,9 +143,9 @@ class ProblemRoute(APIRoute):
 class RequestGuard:
     """Pure ASGI middleware: 413 for bodies over ``max_body`` bytes, 415 for non-JSON bodies,
     408 for a body that has not all arrived ``body_timeout`` seconds after its headers or
-    that went ``stall_timeout`` seconds without a byte, 503 for one whose bytes do not fit
-    the worker's admission (:class:`service.api.admission.Admission`, which counts them as
-    they arrive).
+    that went ``stall_timeout`` seconds without a byte, 503 for one that does not fit the
+    worker's admission (:class:`service.api.admission.Admission`, which counts a body from
+    its first byte).
 
     The whole body is buffered (it is parsed whole anyway) so the limit holds for chunked
     uploads without a ``Content-Length``, and the app only ever sees complete bodies. A body

@@ -146,10 +146,9 @@ class StreamEntry:
         try:
             os.ftruncate(fd, self.offset)
         except OSError:
-            # The chunk may stay on disk whole: this follower must not answer without it.
+            # What stays is read as any journal is: a torn line is cut off by the next
+            # request, a whole one taken (the journal forgets this follower on the error).
             log.exception("stream %s: could not cut a failed chunk off its journal", self.id)
-            self.state = None
-            self.offset = 0
 
 
 def _line(payload: bytes) -> bytes:
