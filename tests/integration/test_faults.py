@@ -435,7 +435,9 @@ def test_a_body_that_never_comes_holds_nothing(tmp_path: Path) -> None:
         statuses = [server.http.post("/recognize", json=body).status_code for _ in range(5)]
         assert statuses == [200] * 5, statuses
         idle.settimeout(10)
-        received = idle.recv(65536)
+        received = b""
+        while part := idle.recv(65536):  # until the server closes the connection
+            received += part
         assert received.startswith(b"HTTP/1.1 408"), received[:300]
         assert b"no byte of it came for 2 s" in received, received
         assert time.monotonic() - began < 5
