@@ -22,6 +22,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import (
     BaseModel,
+    BeforeValidator,
     ConfigDict,
     Field,
     ModelWrapValidatorHandler,
@@ -51,6 +52,16 @@ FAULT_SEPARATOR = "\n"
 # Each use gives its own example: without one, documentation tools show the pattern itself
 # (ReDoc's sample for an id was "^A$").
 Identifier = Annotated[str, Field(min_length=1, max_length=64, pattern=r"^[A-Za-z0-9_.\-]+$")]
+
+
+def _not_a_boolean(value: Any) -> Any:
+    # JSON's true would pass pydantic's lax int as 1: a frame number that is not one
+    if isinstance(value, bool):
+        raise ValueError("a frame number is an integer, not a boolean")
+    return value
+
+
+FrameNumber = Annotated[int, Field(ge=0), BeforeValidator(_not_a_boolean)]
 Coordinate = Annotated[float, Field(allow_inf_nan=False)]
 Point = Annotated[list[Coordinate], Field(min_length=2, max_length=3)]
 
@@ -104,8 +115,8 @@ class DemoObject(_Strict):
 
 
 class Segment(_Strict):
-    start: Annotated[int, Field(ge=0)] = Field(description="first frame, inclusive")
-    end: Annotated[int, Field(ge=0)] = Field(description="last frame, inclusive; >= start")
+    start: FrameNumber = Field(description="first frame, inclusive")
+    end: FrameNumber = Field(description="last frame, inclusive; >= start")
     # str checked by the validators below (which read the aliases and say what is known);
     # the document states the same vocabularies as enums
     action: str = Field(
@@ -147,7 +158,7 @@ class Segment(_Strict):
 
 
 class RelationFrame(_Strict):
-    frame: Annotated[int, Field(ge=0)] = Field(description="frame number; frames increase")
+    frame: FrameNumber = Field(description="frame number; frames increase")
     pairs: dict[str, str] = Field(
         description="'A|B' (two entities: object ids or joint names) -> their QDC relation",
         json_schema_extra={
@@ -169,7 +180,7 @@ class RelationFrame(_Strict):
 
 
 class MetricFrame(_Strict):
-    frame: Annotated[int, Field(ge=0)] = Field(description="frame number; frames increase")
+    frame: FrameNumber = Field(description="frame number; frames increase")
     joints: dict[str, Point] = Field(
         default_factory=dict,
         description="joint name -> its position, [x, y] or [x, y, z] in the demonstration's units",

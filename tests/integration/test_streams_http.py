@@ -196,7 +196,8 @@ def test_affirl_replay_prints_the_ranking_as_it_changes(
         "no calibrated confidence" if confidence is None else f"confidence {confidence:.2f}"
     )
     assert len(lines) >= 2  # the ranking as it changed, then the final one
-    assert set(streams.iterdir()) == before  # the stream is closed at the end
+    # the stream is closed at the end (and older ones may have expired meanwhile)
+    assert set(streams.iterdir()) <= before
     bad = subprocess.run(
         [sys.executable, "-m", "service.cli", "replay", str(path), "--server", server.url]
         + ["--model", "missing"],

@@ -41,7 +41,8 @@ export interface paths {
          * Open a stream
          * @description Open a stream of frames about ``objects``, recognised with ``model`` and ``method``.
          *     Streams are shared by the service's workers; one expires after AFFIRL_STREAM_IDLE
-         *     seconds without a chunk.
+         *     seconds without a chunk. One client (its API key, else its address) may have
+         *     AFFIRL_MAX_STREAMS_PER_CLIENT open at once.
          */
         post: operations["open_stream_streams_post"];
         delete?: never;
@@ -63,7 +64,9 @@ export interface paths {
          * Append frames to a stream and rank its intents
          * @description Append the next chunk of frames (``relations`` for a qualitative stream, ``frames``
          *     for a metric one, numbered after the stream's last frame) and answer the ranking of
-         *     all frames so far. A refused chunk leaves the stream as it was.
+         *     all frames so far. A refused chunk leaves the stream as it was; a chunk is answered 200
+         *     once it is on disk (507 when the disk is full: send it again). A stream whose journal
+         *     does not verify is a 409 until it is closed.
          */
         post: operations["append_frames_streams__stream_id__frames_post"];
         delete?: never;
@@ -1632,7 +1635,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT) */
             408: {
                 headers: {
                     [name: string]: unknown;
@@ -1641,7 +1644,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description body, frames or objects over the limits */
+            /** @description body, frames, segments or objects over the limits */
             413: {
                 headers: {
                     [name: string]: unknown;
@@ -1719,7 +1722,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT) */
             408: {
                 headers: {
                     [name: string]: unknown;
@@ -1728,7 +1731,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description body, frames or objects over the limits */
+            /** @description body, frames, segments or objects over the limits */
             413: {
                 headers: {
                     [name: string]: unknown;
@@ -1755,7 +1758,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description AFFIRL_MAX_STREAMS streams are open */
+            /** @description AFFIRL_MAX_STREAMS streams are open, or AFFIRL_MAX_STREAMS_PER_CLIENT of this client's */
             429: {
                 headers: {
                     [name: string]: unknown;
@@ -1766,6 +1769,15 @@ export interface operations {
             };
             /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description the model store's disk is full: nothing of the request was kept; send it again */
+            507: {
                 headers: {
                     [name: string]: unknown;
                 };
@@ -1818,7 +1830,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT) */
             408: {
                 headers: {
                     [name: string]: unknown;
@@ -1827,7 +1839,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description conflict with the stored models, with a training job that will store the model, or with a stream's frames (a chunk's frames must follow its last frame) */
+            /** @description conflict with the stored models, with a training job that will store the model, or with a stream's frames (a chunk's frames must follow its last frame), or a stream whose journal does not verify */
             409: {
                 headers: {
                     [name: string]: unknown;
@@ -1845,7 +1857,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description body, frames or objects over the limits */
+            /** @description body, frames, segments or objects over the limits */
             413: {
                 headers: {
                     [name: string]: unknown;
@@ -1874,6 +1886,15 @@ export interface operations {
             };
             /** @description Advisor or default model not ready, inference over its time limit, or this worker at its limit of concurrent requests with bodies (see Retry-After) */
             503: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description the model store's disk is full: nothing of the request was kept; send it again */
+            507: {
                 headers: {
                     [name: string]: unknown;
                 };
@@ -1922,8 +1943,17 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT) */
             408: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+            /** @description conflict with the stored models, with a training job that will store the model, or with a stream's frames (a chunk's frames must follow its last frame), or a stream whose journal does not verify */
+            409: {
                 headers: {
                     [name: string]: unknown;
                 };
@@ -1940,7 +1970,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description body, frames or objects over the limits */
+            /** @description body, frames, segments or objects over the limits */
             413: {
                 headers: {
                     [name: string]: unknown;
@@ -2015,7 +2045,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT) */
             408: {
                 headers: {
                     [name: string]: unknown;
@@ -2033,7 +2063,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description body, frames or objects over the limits */
+            /** @description body, frames, segments or objects over the limits */
             413: {
                 headers: {
                     [name: string]: unknown;
@@ -2102,7 +2132,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT) */
             408: {
                 headers: {
                     [name: string]: unknown;
@@ -2111,7 +2141,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description body, frames or objects over the limits */
+            /** @description body, frames, segments or objects over the limits */
             413: {
                 headers: {
                     [name: string]: unknown;
@@ -2176,7 +2206,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT) */
             408: {
                 headers: {
                     [name: string]: unknown;
@@ -2185,7 +2215,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description body, frames or objects over the limits */
+            /** @description body, frames, segments or objects over the limits */
             413: {
                 headers: {
                     [name: string]: unknown;
@@ -2263,7 +2293,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT) */
             408: {
                 headers: {
                     [name: string]: unknown;
@@ -2272,7 +2302,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description body, frames or objects over the limits */
+            /** @description body, frames, segments or objects over the limits */
             413: {
                 headers: {
                     [name: string]: unknown;
@@ -2350,7 +2380,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT) */
             408: {
                 headers: {
                     [name: string]: unknown;
@@ -2359,7 +2389,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description body, frames or objects over the limits */
+            /** @description body, frames, segments or objects over the limits */
             413: {
                 headers: {
                     [name: string]: unknown;
@@ -2438,7 +2468,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT) */
             408: {
                 headers: {
                     [name: string]: unknown;
@@ -2447,7 +2477,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description body, frames or objects over the limits */
+            /** @description body, frames, segments or objects over the limits */
             413: {
                 headers: {
                     [name: string]: unknown;
@@ -2516,7 +2546,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT) */
             408: {
                 headers: {
                     [name: string]: unknown;
@@ -2525,7 +2555,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description body, frames or objects over the limits */
+            /** @description body, frames, segments or objects over the limits */
             413: {
                 headers: {
                     [name: string]: unknown;
@@ -2746,7 +2776,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT) */
+            /** @description the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT) */
             408: {
                 headers: {
                     [name: string]: unknown;
@@ -2755,7 +2785,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description conflict with the stored models, with a training job that will store the model, or with a stream's frames (a chunk's frames must follow its last frame) */
+            /** @description conflict with the stored models, with a training job that will store the model, or with a stream's frames (a chunk's frames must follow its last frame), or a stream whose journal does not verify */
             409: {
                 headers: {
                     [name: string]: unknown;
@@ -2764,7 +2794,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description body, frames or objects over the limits */
+            /** @description body, frames, segments or objects over the limits */
             413: {
                 headers: {
                     [name: string]: unknown;
@@ -2907,7 +2937,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description conflict with the stored models, with a training job that will store the model, or with a stream's frames (a chunk's frames must follow its last frame) */
+            /** @description conflict with the stored models, with a training job that will store the model, or with a stream's frames (a chunk's frames must follow its last frame), or a stream whose journal does not verify */
             409: {
                 headers: {
                     [name: string]: unknown;

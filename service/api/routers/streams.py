@@ -10,12 +10,13 @@ from __future__ import annotations
 import json
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Path, Response, WebSocket, WebSocketDisconnect
+from fastapi import APIRouter, Path, Request, Response, WebSocket, WebSocketDisconnect
 from starlette.concurrency import run_in_threadpool
 
+from service.api import admission
 from service.api.bodies import ProblemRoute, decode_json
-from service.api.deps import API_KEY_HEADER, ReadKey, StreamsDep, require_read_key
-from service.api.problems import Problem
+from service.api.deps import API_KEY_HEADER, ReadKey, StreamsDep, client_of, require_read_key
+from service.api.problems import InvalidInput, PayloadTooLarge, Problem
 from service.api.routers import problems
 from service.api.schemas import StreamChunk, StreamOpenRequest, StreamOut
 from service.api.services.streams import StreamService
@@ -35,14 +36,22 @@ StreamId = Annotated[str, Path(description="the id POST /streams answered")]
     "",
     response_model=StreamOut,
     status_code=201,
-    responses=problems(404, 429, 503),
+    responses=problems(404, 429, 503, 507),
     summary="Open a stream",
 )
-def open_stream(body: StreamOpenRequest, streams: StreamsDep, response: Response) -> StreamOut:
+def open_stream(
+    body: StreamOpenRequest, streams: StreamsDep, response: Response, request: Request
+) -> StreamOut:
     """Open a stream of frames about ``objects``, recognised with ``model`` and ``method``.
     Streams are shared by the service's workers; one expires after AFFIRL_STREAM_IDLE
-    seconds without a chunk."""
-    opened = streams.open(body)
+    seconds without a chunk. One client (its API key, else its address) may have
+    AFFIRL_MAX_STREAMS_PER_CLIENT open at once."""
+    client = client_of(
+        request.app.state.settings,
+        request.headers.get(API_KEY_HEADER),
+        request.client.host if request.client else None,
+    )
+    opened = streams.open(body, client)
     response.headers["Location"] = f"/streams/{opened.id}"
     return opened
 
@@ -50,20 +59,22 @@ def open_stream(body: StreamOpenRequest, streams: StreamsDep, response: Response
 @router.post(
     "/{stream_id}/frames",
     response_model=StreamOut,
-    responses=problems(404, 409, 410, 503),
+    responses=problems(404, 409, 410, 503, 507),
     summary="Append frames to a stream and rank its intents",
 )
 def append_frames(stream_id: StreamId, body: StreamChunk, streams: StreamsDep) -> StreamOut:
     """Append the next chunk of frames (``relations`` for a qualitative stream, ``frames``
     for a metric one, numbered after the stream's last frame) and answer the ranking of
-    all frames so far. A refused chunk leaves the stream as it was."""
+    all frames so far. A refused chunk leaves the stream as it was; a chunk is answered 200
+    once it is on disk (507 when the disk is full: send it again). A stream whose journal
+    does not verify is a 409 until it is closed."""
     return streams.append(stream_id, body)
 
 
 @router.get(
     "/{stream_id}",
     response_model=StreamOut,
-    responses=problems(404, 410, 503),
+    responses=problems(404, 409, 410, 503),
     summary="A stream and its current ranking",
 )
 def get_stream(stream_id: StreamId, streams: StreamsDep) -> StreamOut:
@@ -102,25 +113,43 @@ async def stream_socket(websocket: WebSocket, stream_id: str) -> None:
         await websocket.send_json(await _problem(websocket, exc))
         await websocket.close(code=4000 + exc.status)
         return
-    try:
-        while True:
-            text = await websocket.receive_text()
+    max_body = websocket.app.state.settings.max_body
+    while True:
+        message = await websocket.receive()
+        if message["type"] == "websocket.disconnect":
+            return
+        # a binary message is read as the UTF-8 of a text one
+        data: bytes = message.get("bytes") or (message.get("text") or "").encode()
+        try:
+            if len(data) > max_body:
+                raise PayloadTooLarge(
+                    f"the message is {len(data)} bytes; the limit is {max_body} bytes "
+                    "(AFFIRL_MAX_BODY)",
+                    limit=max_body,
+                    size=len(data),
+                )
+            # admitted as a request's body, and parsed and validated off the event loop
+            release = admission.message(websocket.scope, len(data))
             try:
-                chunk = StreamChunk.model_validate(decode_json(text.encode()))
+                chunk = await run_in_threadpool(_chunk, data)
                 answer = await run_in_threadpool(streams.append, stream_id, chunk)
-                await websocket.send_text(answer.model_dump_json())
-            except WebSocketDisconnect:
-                raise
-            except Exception as exc:  # noqa: BLE001 - answered as the HTTP API would
-                await websocket.send_json(await _problem(websocket, exc))
-    except WebSocketDisconnect:
-        return
+            finally:
+                release()
+            await websocket.send_text(answer.model_dump_json())
+        except WebSocketDisconnect:
+            return
+        except Exception as exc:  # noqa: BLE001 - answered as the HTTP API would
+            await websocket.send_json(await _problem(websocket, exc))
+
+
+def _chunk(data: bytes) -> StreamChunk:
+    return StreamChunk.model_validate(decode_json(data))
 
 
 async def _problem(websocket: WebSocket, exc: Exception) -> dict[str, Any]:
     """The problem document the HTTP API answers ``exc`` with (its exception handlers)."""
     if isinstance(exc, json.JSONDecodeError):
-        exc = Problem(f"the message is not JSON: {exc}", status=422, title="Invalid request")
+        exc = InvalidInput(f"the message is not JSON: {exc}")
     handlers = websocket.app.exception_handlers
     for cls in type(exc).__mro__:
         handler = handlers.get(cls)

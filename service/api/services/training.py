@@ -3,9 +3,7 @@
 from __future__ import annotations
 
 import hashlib
-import tempfile
 from collections.abc import Callable, Sequence
-from pathlib import Path
 from typing import Any
 
 from service.api import mappers
@@ -18,6 +16,7 @@ from service.domain import LEVELS
 from service.episodes import FeatureSpace
 from service.models import Track, eligible, train_model
 from service.recognizer import IntentRecognizer
+from service.runtime import work_folder
 
 
 class TrainingService:
@@ -41,7 +40,25 @@ class TrainingService:
         def work(job: Job) -> dict[str, Any]:
             return self.train(req, levels, lambda message: ctx.jobs.report(job, message))
 
-        return mappers.job_out(ctx.jobs.submit(req.id, work, done))
+        # Checked again with the job recorded under the store's lock, which every worker's
+        # submissions take: of concurrent requests for one new model, exactly one is queued.
+        with ctx.store.exclusive():
+            self._vacant(req)
+            job = ctx.jobs.submit(req.id, work, done)
+        return mappers.job_out(job)
+
+    def _vacant(
+        self,
+        req: s.TrainRequest,
+        remedy: str = 'send "replace": true to replace it, or DELETE /models/{id} first',
+    ) -> None:
+        """409 when the model exists (unless replaced) or a job will store it."""
+        ctx = self.context
+        if ctx.store.get(req.id) is not None and not req.replace:
+            raise Conflict(f"model {req.id!r} already exists; {remedy}")
+        busy = ctx.jobs.active(req.id)
+        if busy is not None:
+            raise Conflict(f"model {req.id!r} is already being trained by job {busy.id}")
 
     def prepare(
         self,
@@ -58,11 +75,7 @@ class TrainingService:
                 "the id 'default' is reserved for the model trained from the bundled "
                 "sample; choose another id"
             )
-        if ctx.store.get(req.id) is not None and not req.replace:
-            raise Conflict(f"model {req.id!r} already exists; {remedy}")
-        busy = ctx.jobs.active(req.id)
-        if busy is not None:
-            raise Conflict(f"model {req.id!r} is already being trained by job {busy.id}")
+        self._vacant(req, remedy)
         for i, demo in enumerate(req.demonstrations):
             ctx.checks.limits(demo, f"demonstrations[{i}]")
         levels = list(req.levels) if req.levels else list(LEVELS)
@@ -160,8 +173,8 @@ class TrainingService:
         types = sorted({o.type for d in learnable for o in d.objects})
         properties = {t: self.context.advisor.object_knowledge(t)["mln_properties"] for t in types}
         progress(f"learning the MLNs from the labelled segments of {len(learnable)} demonstrations")
-        with tempfile.TemporaryDirectory(prefix="affirl-mln-") as work:
-            folder = Path(work) / "learned"
+        with work_folder() as work:  # swept at the next start if this process is killed
+            folder = work / "learned"
             learn_apart(learnable, properties, folder)
             return {
                 name: (folder / f"{name}.learned.mln").read_text(encoding="utf-8")
