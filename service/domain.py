@@ -152,7 +152,8 @@ class SymbolicTrajectory:
     # objects of the demonstration the activity does not handle (RelationTracks.handled),
     # left out of ``objects`` and the states
     untouched: tuple[str, ...] = ()
-    # each object's O-PrO class (the Advisor's background knowledge), when SCAE had an Advisor
+    # each object's use, what O-PrO says its type offers (``Offers(movable,placeable)``: the
+    # Advisor's background knowledge), when SCAE had an Advisor
     classes: dict[str, str] = field(default_factory=dict)
     # False for what is seen of a demonstration still going on (an early recognition's prefix,
     # a stream before its last chunk): its end is where observing stopped, not the

@@ -7,6 +7,8 @@ normalised on input so the rest of the system sees one name per concept.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 JOINTS: tuple[str, ...] = (
     "head",
     "neck",
@@ -75,6 +77,18 @@ REWARD_AFFORDANCES: tuple[str, ...] = (
     "closeable",
     "scrubber",
 )
+
+# What every household object offers (O-PrO's HouseholdObject): it says nothing of what an
+# object is for.
+UNIVERSAL_AFFORDANCES = frozenset({"reachable", "stationary"})
+
+
+def use_of(affordances: Iterable[str]) -> str:
+    """What an object is for, as the reward features name it: the affordances O-PrO says its
+    type offers beyond what every household object does (``Offers(movable,placeable)`` for a
+    book, a plate and a remote alike)."""
+    return f"Offers({','.join(sorted(set(affordances) - UNIVERSAL_AFFORDANCES))})"
+
 
 INTENTS: tuple[str, ...] = (
     "arranging_objects",

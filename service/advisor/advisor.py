@@ -30,7 +30,7 @@ from service.domain import (
     SegmentSummary,
     StateAdvice,
 )
-from service.vocabulary import QDC
+from service.vocabulary import QDC, use_of
 
 
 def offered_only(marginals: Mapping[str, float], offered: frozenset[str]) -> dict[str, float]:
@@ -126,10 +126,11 @@ class Advisor:
     def object_knowledge(self, object_type: str) -> ObjectKnowledge:
         return self.ontology.object(object_type)
 
-    def object_class(self, object_type: str) -> str:
-        """The type's most specific asserted O-PrO class (``Cup``, ``MicrowaveOven``): what
-        the reward features call an object of that type."""
-        return self.ontology.object(object_type).owl_class
+    def object_use(self, object_type: str) -> str:
+        """What the reward features call an object of that type: its use, the affordances
+        O-PrO says it offers (:func:`service.vocabulary.use_of`), so that types of the same
+        use are one to the recognizer."""
+        return use_of(self.ontology.object(object_type).affordances)
 
     def properties(self, object_type: str) -> list[str]:
         """A type's inferred O-PrO classes as MLN constants (memoised: the ontology is fixed)."""

@@ -254,8 +254,8 @@ class InProcessAdvisor:
             properties = advisor.properties(object_type)
         return knowledge_dict(knowledge, properties)
 
-    def object_class(self, object_type: str) -> str:
-        return self._require().object_class(object_type)
+    def object_use(self, object_type: str) -> str:
+        return self._require().object_use(object_type)
 
     def with_networks(self, rules_dir: Path) -> InProcessAdvisor:
         base = self._require()

@@ -60,6 +60,7 @@ from irl.camdp import CAMDP
 from service.api.problems import InvalidInput, NotFound, Problem, Unavailable
 from service.domain import ActionAdvice, QDCBoundaries, SegmentSummary, StateAdvice
 from service.errors import UnknownObjectType
+from service.vocabulary import use_of
 
 
 class RemoteAdvisor:
@@ -314,10 +315,11 @@ class RemoteAdvisor:
             raise UnknownObjectType(object_type, exc.extensions.get("known") or []) from None
         return data.to_dict()
 
-    def object_class(self, object_type: str) -> str:
+    def object_use(self, object_type: str) -> str:
         # the ontology is fixed for the Advisor service's lifetime: ask once per type
         if object_type not in self._classes:
-            self._classes[object_type] = self.object_knowledge(object_type)["owl_class"]
+            knowledge = self.object_knowledge(object_type)
+            self._classes[object_type] = use_of(knowledge["affordances"])
         return self._classes[object_type]
 
     def with_networks(self, rules_dir: Path) -> RemoteAdvisor:

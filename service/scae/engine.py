@@ -41,7 +41,7 @@ class Advice(Protocol):
         previous_action: str | None = None,
     ) -> ActionAdvice: ...
 
-    def object_class(self, object_type: str) -> str: ...
+    def object_use(self, object_type: str) -> str: ...
 
 
 class LevelUnavailable(ValueError):
@@ -186,10 +186,11 @@ class SCAE:
         )
 
     def _classes(self, objects: dict[str, str]) -> dict[str, str]:
-        """Each object's O-PrO class, from the Advisor (none without one)."""
+        """Each object's use, from what O-PrO says its type offers (none without an
+        Advisor)."""
         if self.advisor is None:
             return {}
-        return {o: self.advisor.object_class(t) for o, t in objects.items()}
+        return {o: self.advisor.object_use(t) for o, t in objects.items()}
 
     def _infer_steps(
         self,

@@ -20,6 +20,7 @@ import pytest
 from live import Server, stable, wait_job
 
 from service.data import SAMPLE_DEMOS
+from service.vocabulary import use_of
 
 KEY = "integration-key"
 HEADERS = {"X-API-Key": KEY}
@@ -163,7 +164,10 @@ def test_train_a_qualitative_model_and_recognise_with_it(server, qualitative_mod
     detail = http.get("/models/qual").json()
     assert detail["intents"] == sorted(QUALITATIVE_TEST)
     names = detail["levels"]["qualitative"]["feature_names"]
-    assert {"Cup:grasped", "MicrowaveOven:openable", "key:contact_made"} <= set(names)
+    # objects by their use: what O-PrO says a cup and a microwave offer
+    cup = use_of(["containable", "drinkable", "movable", "placeable", "pourable"])
+    microwave = use_of(["closeable", "containable", "openable", "scrubbable"])
+    assert {f"{cup}:grasped", f"{microwave}:openable", "key:contact_made"} <= set(names)
     correct = 0
     for intent, demo_id in QUALITATIVE_TEST.items():
         answer = recognize(http, demo_id, model="qual", level="qualitative")
