@@ -6,8 +6,8 @@ Two rankings over the same learned reward weights:
   demonstration's state-action pairs under each intent's Boltzmann policy (eq. 6-7);
 - ``ahp``: the paper's section 5.4, ``R_i = sum_j a_ij w_j`` (:func:`irl.hir.ahp.rank`) over
   the demonstration's decisions: ``a_ij`` from pairwise comparisons of how probable each
-  intent's policy makes the action taken at decision ``j``, ``w_j`` from pairwise comparisons
-  of how much the intents differ on it.
+  intent's policy makes the action taken at decision ``j``, ``w_j`` how much the intents
+  differ on it.
 
 Either may weigh in how likely each intent makes the demonstration's scene (which kinds of
 object it handles, :mod:`irl.hir.scene`): added to the log-likelihood, or multiplying the AHP
@@ -126,13 +126,13 @@ def rank_by_ahp(
     backup: Backup = "boltzmann",
     scene: Mapping[str, float] | None = None,
 ) -> Ranking:
-    """The paper's section 5.4, ``R_i = sum_j a_ij w_j`` (:func:`irl.hir.ahp.rank`), with the
-    demonstration's decisions as the criteria: on each demonstrated (state, action) the
-    intents are compared pairwise by the log-probability their Boltzmann policy gives the
-    action taken (``a_ij``), and the decisions are compared pairwise by how far apart the
-    intents are on them (``w_j``: a decision every intent explains alike says nothing of
-    which one it serves). The affordances enter through the rewards that make the policies;
-    times each intent's likelihood of the ``scene`` when given. Drivers: the features of the
+    """The paper's section 5.4, ``R_i = sum_j a_ij w_j``, with the demonstration's decisions
+    as the criteria: on each demonstrated (state, action) the intents are compared pairwise
+    (Saaty, :func:`irl.hir.ahp.local_priorities`) by the log-probability their Boltzmann
+    policy gives the action taken (``a_ij``), and each decision weighs by how far apart the
+    intents are on it (``w_j``: a decision every intent explains alike says nothing of which
+    one it serves). The affordances enter through the rewards that make the policies; times
+    each intent's likelihood of the ``scene`` when given. Drivers: the features of the
     decisions, each weighed by its decision's share of the top score."""
     intents = list(weights)
     s, a = np.asarray(demo, dtype=np.int64).reshape(-1, 2).T
@@ -144,12 +144,17 @@ def rank_by_ahp(
     )
     spread = log_policy.max(axis=0) - log_policy.min(axis=0)
     decisions = [f"step {t}" for t in range(len(s))]
-    result = ahp.rank(log_policy, spread, intents, decisions)
-    scores = result.scores
+    local, matrices = ahp.local_priorities(log_policy)
+    # The decisions' weights are their spreads, normalised: the principal eigenvector of
+    # their own pairwise matrix would cost a T x T eigenproblem per demonstration (thousands
+    # of steps), and ranked the bundled people's videos the same.
+    criteria = spread / spread.sum() if spread.sum() > 0 else np.full(len(s), 1 / len(s))
+    scores = local @ criteria
+    ratios = {d: ahp.consistency_ratio(m) for d, m in zip(decisions, matrices, strict=True)}
     details: dict[str, Any] = {
-        "criteria_weights": dict(zip(decisions, result.criteria_weights.tolist(), strict=True)),
-        "consistency_ratios": result.consistency_ratios,
-        "inconsistent": result.inconsistent,
+        "criteria_weights": dict(zip(decisions, criteria.tolist(), strict=True)),
+        "consistency_ratios": ratios,
+        "inconsistent": [d for d, cr in ratios.items() if cr > ahp.CR_THRESHOLD],
     }
     if scene:
         log_scene = np.array([scene[i] for i in intents])
@@ -157,7 +162,7 @@ def rank_by_ahp(
         scores = scores / scores.sum() if scores.sum() > 0 else scores
         details["scene_log_likelihood"] = {i: scene[i] for i in intents}
     best = int(np.argmax(scores))
-    shares = result.local_priorities[best] * result.criteria_weights
+    shares = local[best] * criteria
     contributions = shares @ mdp.features[s, a]
     return make_ranking(
         "ahp", intents, scores, _top_drivers(mdp.feature_names, contributions), details
