@@ -38,19 +38,24 @@ def client(tmp_path_factory) -> TestClient:
     )
     with TestClient(app) as c:
         wait_ready(c)
-        body = {
-            "id": MODEL,
-            "levels": ["qualitative"],
-            "demonstrations": [DEMOS[i] for i in TRAIN],
-        }
-        r = c.post("/models", json=body, headers={"X-API-Key": KEY})
-        assert r.status_code == 202, r.text
-        job = r.json()
-        while job["state"] in ("queued", "running"):
-            time.sleep(0.2)
-            job = c.get(f"/jobs/{job['id']}").json()
-        assert job["state"] == "succeeded", job
+        train(c, MODEL, TRAIN)
         yield c
+
+
+def train(client: TestClient, model: str, demo_ids: list[str]) -> None:
+    """A qualitative model of ``demo_ids``, trained through POST /models."""
+    body = {
+        "id": model,
+        "levels": ["qualitative"],
+        "demonstrations": [DEMOS[i] for i in demo_ids],
+    }
+    r = client.post("/models", json=body, headers={"X-API-Key": KEY})
+    assert r.status_code == 202, r.text
+    job = r.json()
+    while job["state"] in ("queued", "running"):
+        time.sleep(0.2)
+        job = client.get(f"/jobs/{job['id']}").json()
+    assert job["state"] == "succeeded", job
 
 
 def open_stream(client: TestClient, demo: dict, **options) -> dict:
@@ -312,18 +317,7 @@ CALIBRATED = {
 
 
 def test_a_streams_first_chunk_is_not_decided_and_every_answer_says_how_sure(client) -> None:
-    body = {
-        "id": "sure",
-        "levels": ["qualitative"],
-        "demonstrations": [DEMOS[i] for ids in CALIBRATED.values() for i in ids],
-    }
-    r = client.post("/models", json=body, headers={"X-API-Key": KEY})
-    assert r.status_code == 202, r.text
-    job = r.json()
-    while job["state"] in ("queued", "running"):
-        time.sleep(0.5)
-        job = client.get(f"/jobs/{job['id']}").json()
-    assert job["state"] == "succeeded", job
+    train(client, "sure", [i for ids in CALIBRATED.values() for i in ids])
     demo = DEMOS["0510180342"]  # taking food, not trained on
     stream = open_stream(client, demo, model="sure")
     answers = feed(client, stream, "relations", demo["relations"], 30)

@@ -4,7 +4,7 @@ Two rankings over the same learned reward weights:
 
 - ``likelihood``: the posterior over intents, uniform prior, from the log-likelihood of the
   demonstration's state-action pairs under each intent's Boltzmann policy (eq. 6-7);
-- ``ahp``: the paper's section 5.4, ``R_i = sum_j a_ij w_j`` (:func:`irl.hir.ahp.rank`) over
+- ``ahp``: the paper's section 5.4, ``R_i = sum_j a_ij w_j`` over
   the demonstration's decisions: ``a_ij`` from pairwise comparisons of how probable each
   intent's policy makes the action taken at decision ``j``, ``w_j`` how much the intents
   differ on it.
