@@ -67,7 +67,13 @@ def compare(
     ]
     intents = [d.labelled_intent for d in labelled]
     learners: list[tuple[str, Callable[[], Any], int]] = [
-        ("MLIRL (this system)", lambda: IntentRecognizer(method="likelihood"), repeats),
+        # the learners beside each other: the peer calibrates no confidence, so neither does
+        # ours here
+        (
+            "MLIRL (this system)",
+            lambda: IntentRecognizer(method="likelihood", calibrate=False),
+            repeats,
+        ),
         ("irl-maxent MaxEnt IRL (peer)", MaxEntRecognizer, 1),
     ]
     results = []
