@@ -108,7 +108,7 @@ def test_the_variants_the_text_tells_of(client: TestClient) -> None:
     symbolic["objects"].append({"id": "o3", "type": "cup"})
     with_cup = recognise(client, symbolic)
     assert with_cup["ranking"] == as_listed["ranking"]  # the cup changes nothing
-    assert f"({as_listed['confidence']:.3f} for the symbolic file, decided" in text
+    assert f"({as_listed['confidence']:.2f} for the symbolic file, decided" in text
     assert as_listed["decided"]
     qualitative = recognise(client, example("qualitative"))
     assert f"{qualitative['confidence']:.2f} for the qualitative" in text
