@@ -346,10 +346,11 @@ class IntentRecognizer:
 
     def _confidence(self, ranking: Ranking, complete: bool) -> float | None:
         """The calibrated probability that the ranking's top intent is right."""
-        calibration = getattr(self, "calibration_", None)
-        if calibration is None:
+        if self.calibration_ is None:
             return None
-        temperature = calibration.temperatures[ranking.method]["whole" if complete else "partial"]
+        temperature = self.calibration_.temperatures[ranking.method][
+            "whole" if complete else "partial"
+        ]
         return float(calibrated(_log_scores(ranking), temperature)[0])
 
     def predict(self, trajectories: Sequence[SymbolicTrajectory]) -> list[str]:
@@ -391,8 +392,9 @@ class IntentRecognizer:
                         rows[(method, kind)].append((_log_scores(ranking), ranked.index(intent)))
                         if kind == "whole" and method == "likelihood":
                             # Each intent's reward is learned from its own demonstrations
-                            # alone, so the fit under the other intents is the fit a model
-                            # that never learned this intent would find.
+                            # alone (unless refined jointly), so the fit under the other
+                            # intents is the fit a model that never learned this intent
+                            # would find.
                             per_step = {
                                 name: ll / ranking.details["steps"]
                                 for name, ll in ranking.details["log_likelihood"].items()
@@ -415,7 +417,9 @@ class IntentRecognizer:
         )
 
     def _uncalibrated(self) -> IntentRecognizer:
-        return IntentRecognizer(**(self.get_params() | {"calibrate": False}))
+        return IntentRecognizer(
+            **(self.get_params() | {"calibrate": False}), reward_advisor=self.reward_advisor
+        )
 
     # -- persistence ------------------------------------------------------------------------
     def get_params(self) -> dict:
