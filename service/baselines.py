@@ -40,6 +40,7 @@ class BaselineResult:
     confidence: None = None  # a baseline learns nothing of how sure it is
     undecided: str = "a baseline has no calibrated confidence"
     decided: bool = False
+    none_of_these: bool = False  # a baseline always names one of its intents
 
 
 class NearestNeighbour:

@@ -5,15 +5,18 @@ abstracted MDP and its reward features phi(s, a) come from the affordances the a
 activates. An activation counts for what its object *is* and for what it *is doing*, which
 plain affordance counts lose:
 
-- the object's O-PrO class (``Cup:drinkable``, ``MicrowaveOven:openable``): what a cup is for
-  is not what a medicine box is for. SCAE's trajectories carry each object's class from the
-  Advisor; a feature space fitted on trajectories without classes has roles only;
+- below the symbolic level, the object's use, what O-PrO says its type offers
+  (``Offers(containable,drinkable,movable,placeable,pourable):drinkable`` for a cup): what a
+  cup is for is not what a medicine box is for, and a box is for what a medicine box is for.
+  SCAE's trajectories carry each object's use from the Advisor; a feature space fitted on
+  trajectories without them, or read from labels, has roles only;
 - its *role*: the demonstration's key object (the one CAD-120 labels and lists first) or
   another object. Which object is the key is learned from the training demonstrations' own
   convention, by object type (:class:`KeyObjects`), so a demonstration whose objects are
   listed in another order is read the same way;
 - the *order*: whether another object had already been put in place (placing makes the
-  contact between objects that ends a manipulation) when the affordance activated.
+  contact between objects that ends a manipulation) when the affordance activated; and, from
+  labels, which action followed which (``then:placing>reaching``).
 
 Below the symbolic level SCAE also observes, without the MLN's help, what happens to each
 object from one state to the next (:func:`contact_events`): its contact with another object

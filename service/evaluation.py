@@ -547,7 +547,7 @@ def _left_out_answers(
                 LeftOutAnswer(
                     intent,
                     truth,
-                    bool(getattr(recognition, "none_of_these", False)),
+                    recognition.none_of_these,
                     recognition.ranking.best == (truth,),
                 )
             )
