@@ -7,7 +7,7 @@ import pytest
 from service import early, fold_mlns
 from service.advisor.mln_evidence import object_properties
 from service.early import EARLY_FRACTIONS, EarlyAnswer, decided_fraction, early_summary, prefix
-from service.evaluation import evaluate, folds_of, write_json
+from service.evaluation import LeftOutAnswer, evaluate, folds_of, open_set_summary, write_json
 from service.plots import (
     PANEL_COLUMNS,
     TOP_FEATURES,
@@ -321,3 +321,20 @@ def test_the_calibration_figure_draws_the_reliability_bins_under_a_whole_title(r
     title = ax.title.get_window_extent(renderer)
     page = fig.bbox
     assert page.x0 <= title.x0 and title.x1 <= page.x1 and title.y1 <= page.y1
+
+
+def test_the_open_set_summary_counts_left_out_intents_apart_from_the_others():
+    answers = [
+        LeftOutAnswer("a", "a", True, False),  # a left-out intent's video: none of these
+        LeftOutAnswer("a", "a", False, False),  # ... named as another
+        LeftOutAnswer("a", "b", False, True),  # a known intent's, right
+        LeftOutAnswer("a", "b", True, True),  # right, but refused by the open-set rule
+    ]
+    summary = open_set_summary(answers)
+    assert (summary["novel"], summary["none_of_these"], summary["none_of_these_share"]) == (
+        2,
+        1,
+        0.5,
+    )
+    assert summary["accuracy_without_rule"] == 1.0 and summary["accuracy_with_rule"] == 0.5
+    assert summary["per_intent"] == {"a": {"n": 2, "none_of_these": 1}}
