@@ -66,6 +66,7 @@ __all__ = [
     "demo_counts",
     "log_likelihood",
     "log_likelihood_and_grad",
+    "log_policy",
     "policy",
     "sample_demos",
     "soft_value_iteration",
@@ -562,6 +563,32 @@ def policy(
         vi_tol=vi_tol,
         vi_max_iter=vi_max_iter,
     ).policy
+
+
+def log_policy(
+    mdp: CAMDP,
+    w: np.ndarray,
+    beta: float,
+    *,
+    gamma: float | None = None,
+    backup: Backup = "boltzmann",
+    vi_tol: float = VI_TOL,
+    vi_max_iter: int = VI_MAX_ITER,
+) -> np.ndarray:
+    """``log pi_w(a|s)`` as an ``(S, A)`` array, exact where ``policy`` underflows: the terms
+    :func:`log_likelihood` sums."""
+    sol = soft_value_iteration(
+        mdp,
+        w,
+        beta,
+        gamma=gamma,
+        backup=backup,
+        grad=False,
+        vi_tol=vi_tol,
+        vi_max_iter=vi_max_iter,
+    )
+    z = float(beta) * sol.q
+    return np.asarray(z - _logsumexp_rows(z)[:, None])
 
 
 def sample_demos(

@@ -25,7 +25,7 @@ from irl.discriminative import Problem, fit_jointly
 from irl.hir.calibration import calibrated, fit_temperature, log_scores, novelty_threshold
 from irl.hir.ranking import Ranking, rank_by_ahp, rank_by_likelihood
 from irl.hir.scene import SceneModel
-from irl.mlirl import MLIRL, Backup, log_likelihood
+from irl.mlirl import MLIRL, Backup
 from service.domain import METHODS, SymbolicTrajectory
 from service.episodes import (
     Episodes,
@@ -306,17 +306,11 @@ class IntentRecognizer:
         episodes = build_episodes([trajectory], self.space_, self.gamma, keys=self.key_objects_)
         own = self._fit_weights(episodes)
         scene = self.scene_.log_likelihood(_scene(trajectory)) if self.scene_ else None
-        if method == "likelihood":
-            ranking = rank_by_likelihood(
-                episodes.mdp, episodes.demos[0], self.weights_, self.beta, self.backup, scene
-            )
-            actions = ranking.details["log_likelihood"]
-        else:
-            ranking = rank_by_ahp(
-                episodes.mdp, episodes.demos[0], self.weights_, self.beta, self.backup, scene
-            )
-            actions = self._log_likelihoods(episodes)
-        fit = max(actions.values()) / len(episodes.demos[0])
+        rank_by = rank_by_likelihood if method == "likelihood" else rank_by_ahp
+        ranking = rank_by(
+            episodes.mdp, episodes.demos[0], self.weights_, self.beta, self.backup, scene
+        )
+        fit = max(_fits(ranking).values())
         confidence = self._confidence(ranking, trajectory.complete)
         novelty = self.calibration_.novelty if self.calibration_ else None
         none_of_these = novelty is not None and fit < novelty
@@ -334,15 +328,6 @@ class IntentRecognizer:
             fit,
             none_of_these,
         )
-
-    def _log_likelihoods(self, episodes: Episodes) -> dict[str, float]:
-        """The log-likelihood of the demonstration's actions under each intent's policy."""
-        return {
-            intent: log_likelihood(
-                episodes.mdp, [episodes.demos[0]], w, self.beta, backup=self.backup
-            )
-            for intent, w in self.weights_.items()
-        }
 
     def _confidence(self, ranking: Ranking, complete: bool) -> float | None:
         """The calibrated probability that the ranking's top intent is right."""
@@ -395,10 +380,7 @@ class IntentRecognizer:
                             # alone (unless refined jointly), so the fit under the other
                             # intents is the fit a model that never learned this intent
                             # would find.
-                            per_step = {
-                                name: ll / ranking.details["steps"]
-                                for name, ll in ranking.details["log_likelihood"].items()
-                            }
+                            per_step = _fits(ranking)
                             known.append(max(per_step.values()))
                             novel.append(max(v for n, v in per_step.items() if n != intent))
         held_out = len(rows[("likelihood", "whole")])
@@ -527,6 +509,13 @@ def _parts(trajectory: SymbolicTrajectory) -> list[SymbolicTrajectory]:
 
 def _unzip(pairs: Sequence[tuple[Any, Any]]) -> tuple[list[Any], list[Any]]:
     return [a for a, _ in pairs], [b for _, b in pairs]
+
+
+def _fits(ranking: Ranking) -> dict[str, float]:
+    """How well each intent's policy explains the demonstration's actions: their
+    log-likelihood per step, as both rankings give it in their details."""
+    steps = ranking.details["steps"]
+    return {name: ll / steps for name, ll in ranking.details["log_likelihood"].items()}
 
 
 def _log_scores(ranking: Ranking) -> np.ndarray:

@@ -336,3 +336,14 @@ def test_sparse_and_dense_solves_agree(monkeypatch) -> None:
     sparse = soft_value_iteration(mdp, w, 1.5)
     np.testing.assert_allclose(dense.v, sparse.v, rtol=1e-9, atol=1e-9)
     np.testing.assert_allclose(dense.dq, sparse.dq, rtol=1e-7, atol=1e-7)
+
+
+def test_log_policy_is_the_log_of_the_policy_and_the_terms_of_the_likelihood():
+    from irl.mlirl import log_policy
+
+    mdp = acyclic_mdp(6, 3, 4, seed=3)
+    w = np.array([1.0, -0.5, 0.3, 0.0])
+    logs = log_policy(mdp, w, 2.0)
+    np.testing.assert_allclose(np.exp(logs), policy(mdp, w, 2.0), rtol=1e-12)
+    demo = [(0, 1), (2, 0)]
+    assert sum(logs[s, a] for s, a in demo) == pytest.approx(log_likelihood(mdp, [demo], w, 2.0))

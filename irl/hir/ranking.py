@@ -24,9 +24,10 @@ import numpy as np
 
 from irl.camdp import CAMDP
 from irl.hir import ahp
-from irl.mlirl import Backup, log_likelihood, policy
+from irl.mlirl import Backup, log_likelihood, log_policy
 
 TIE_RTOL = 1e-6
+PROBABILITY_FLOOR = 1e-300
 
 
 @dataclass(frozen=True)
@@ -136,15 +137,12 @@ def rank_by_ahp(
     decisions, each weighed by its decision's share of the top score."""
     intents = list(weights)
     s, a = np.asarray(demo, dtype=np.int64).reshape(-1, 2).T
-    log_policy = np.array(
-        [
-            np.log(np.maximum(policy(mdp, weights[i], beta, backup=backup)[s, a], 1e-300))
-            for i in intents
-        ]
-    )
-    spread = log_policy.max(axis=0) - log_policy.min(axis=0)
+    exact = np.array([log_policy(mdp, weights[i], beta, backup=backup)[s, a] for i in intents])
+    # compared on the scale of probabilities a float holds
+    chosen = np.maximum(exact, np.log(PROBABILITY_FLOOR))
+    spread = chosen.max(axis=0) - chosen.min(axis=0)
     decisions = [f"step {t}" for t in range(len(s))]
-    local, matrices = ahp.local_priorities(log_policy)
+    local, matrices = ahp.local_priorities(chosen)
     # The decisions' weights are their spreads, normalised: the principal eigenvector of
     # their own pairwise matrix would cost a T x T eigenproblem per demonstration (thousands
     # of steps), and ranked the bundled people's videos the same.
@@ -155,6 +153,9 @@ def rank_by_ahp(
         "criteria_weights": dict(zip(decisions, criteria.tolist(), strict=True)),
         "consistency_ratios": ratios,
         "inconsistent": [d for d, cr in ratios.items() if cr > ahp.CR_THRESHOLD],
+        # the actions' log-likelihood under each intent, as the likelihood ranking has it
+        "log_likelihood": dict(zip(intents, exact.sum(axis=1).tolist(), strict=True)),
+        "steps": len(s),
     }
     if scene:
         log_scene = np.array([scene[i] for i in intents])
