@@ -17,7 +17,10 @@ import re
 import shutil
 import subprocess
 import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
+from typing import Any
 
 import httpx
 import pytest
@@ -61,6 +64,23 @@ def browser_path() -> str:
     return path
 
 
+@contextmanager
+def browser_page(browser_path: str, errors: list[str]) -> Iterator[Any]:
+    """A page of a headless Chromium whose console errors and page errors go to ``errors``."""
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=browser_path, args=CHROMIUM_FLAGS)
+        try:
+            page = browser.new_page(viewport={"width": 1200, "height": 900})
+            page.set_default_timeout(120_000)  # the machine may be busy with other tests
+            page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+            page.on("pageerror", lambda e: errors.append(str(e)))
+            yield page
+        finally:
+            browser.close()
+
+
 @pytest.fixture(scope="module")
 def server(tmp_path_factory):
     logs = tmp_path_factory.mktemp("logs")
@@ -80,8 +100,6 @@ def test_the_page_draws_the_recognition_the_api_gives(
     server: Server,
     tmp_path: Path,
 ) -> None:
-    from playwright.sync_api import sync_playwright
-
     body = {"demonstration": json.loads((SAMPLE_DEMOS / f"{SAMPLE}.json").read_text())}
     answer = httpx.post(
         f"{server.url}/recognize", json=body, headers={"X-API-Key": READ_KEY}, timeout=120
@@ -89,99 +107,89 @@ def test_the_page_draws_the_recognition_the_api_gives(
 
     errors: list[str] = []
     elsewhere: list[str] = []
-    with sync_playwright() as pw:
-        browser = pw.chromium.launch(executable_path=browser_path, args=CHROMIUM_FLAGS)
-        try:
-            page = browser.new_page(viewport={"width": 1200, "height": 900})
-            page.set_default_timeout(120_000)  # the machine may be busy with other tests
-            page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
-            page.on("pageerror", lambda e: errors.append(str(e)))
-            page.on(
-                "request",
-                lambda r: (
-                    None
-                    if r.url.startswith((server.url + "/", "data:", "blob:"))
-                    else elsewhere.append(r.url)
-                ),
-            )
-            page.goto(f"{server.url}/")  # redirected to /ui
+    with browser_page(browser_path, errors) as page:
+        page.on(
+            "request",
+            lambda r: (
+                None
+                if r.url.startswith((server.url + "/", "data:", "blob:"))
+                else elsewhere.append(r.url)
+            ),
+        )
+        page.goto(f"{server.url}/")  # redirected to /ui
 
-            # reads are keyed: without the key the page says so, readably
-            problem = page.locator("#problem")
-            problem.wait_for(state="visible")
-            assert "X-API-Key" in problem.inner_text()
-            errors.clear()  # the 401s the browser logged are the point of this step
-            page.fill("#key", READ_KEY)
-            page.press("#key", "Tab")  # leaving the field changes it: the page reads again
-            page.wait_for_selector(f"#sample option[value='{SAMPLE}']", state="attached")
-            # each option says its activity: the closed list shows the option, not its group
-            option = page.inner_text(f"#sample option[value='{SAMPLE}']")
-            assert option.startswith(f"{body['demonstration']['intent']} · {SAMPLE} · ")
+        # reads are keyed: without the key the page says so, readably
+        problem = page.locator("#problem")
+        problem.wait_for(state="visible")
+        assert "X-API-Key" in problem.inner_text()
+        errors.clear()  # the 401s the browser logged are the point of this step
+        page.fill("#key", READ_KEY)
+        page.press("#key", "Tab")  # leaving the field changes it: the page reads again
+        page.wait_for_selector(f"#sample option[value='{SAMPLE}']", state="attached")
+        # each option says its activity: the closed list shows the option, not its group
+        option = page.inner_text(f"#sample option[value='{SAMPLE}']")
+        assert option.startswith(f"{body['demonstration']['intent']} · {SAMPLE} · ")
 
-            page.select_option("#sample", SAMPLE)
-            page.click("#run")
-            page.wait_for_function(
-                "() => document.querySelector('#ranking .rank-row')"
-                " || !document.querySelector('#problem').hidden"
-            )
-            assert problem.is_hidden(), problem.inner_text()
-            page.wait_for_selector("#weights .weight-row")  # drawn once the model is read
+        page.select_option("#sample", SAMPLE)
+        page.click("#run")
+        page.wait_for_function(
+            "() => document.querySelector('#ranking .rank-row')"
+            " || !document.querySelector('#problem').hidden"
+        )
+        assert problem.is_hidden(), problem.inner_text()
+        page.wait_for_selector("#weights .weight-row")  # drawn once the model is read
 
-            shown = page.get_attribute("#verdict .verdict", "data-intent")
-            assert shown == answer["intent"]
-            ranking = page.eval_on_selector_all(
-                "#ranking .rank-row", "rows => rows.map(r => r.dataset.intent)"
-            )
-            assert ranking == [r["intent"] for r in answer["ranking"]]
-            decided = "decided" if answer["decided"] else "undecided"
-            assert page.inner_text("#verdict .badge") == decided
+        shown = page.get_attribute("#verdict .verdict", "data-intent")
+        assert shown == answer["intent"]
+        ranking = page.eval_on_selector_all(
+            "#ranking .rank-row", "rows => rows.map(r => r.dataset.intent)"
+        )
+        assert ranking == [r["intent"] for r in answer["ranking"]]
+        decided = "decided" if answer["decided"] else "undecided"
+        assert page.inner_text("#verdict .badge") == decided
 
-            steps = page.eval_on_selector_all(
-                "#timeline g.step", "bands => bands.map(b => b.dataset.action)"
-            )
-            assert steps == [s["action"] for s in answer["trajectory"]["steps"]]
-            pairs = page.eval_on_selector_all(
-                "#timeline g.relation-row", "rows => rows.map(r => r.dataset.pair)"
-            )
-            assert "right_hand|o1" in pairs and "left_hand|o2" in pairs
-            assert page.locator("#timeline rect.qdc-touch").count() > 0
-            assert page.locator("#drivers .driver-row").count() == len(answer["drivers"])
+        steps = page.eval_on_selector_all(
+            "#timeline g.step", "bands => bands.map(b => b.dataset.action)"
+        )
+        assert steps == [s["action"] for s in answer["trajectory"]["steps"]]
+        pairs = page.eval_on_selector_all(
+            "#timeline g.relation-row", "rows => rows.map(r => r.dataset.pair)"
+        )
+        assert "right_hand|o1" in pairs and "left_hand|o2" in pairs
+        assert page.locator("#timeline rect.qdc-touch").count() > 0
+        assert page.locator("#drivers .driver-row").count() == len(answer["drivers"])
 
-            assert page.input_value("#sample") == SAMPLE  # the reads again kept the choice
+        assert page.input_value("#sample") == SAMPLE  # the reads again kept the choice
 
-            shot = tmp_path / "ui.png"
-            page.screenshot(path=shot, full_page=True)
-            assert shot.stat().st_size > 10_000
-            target = os.environ.get("AFFIRL_UI_SCREENSHOT")
-            if target:
-                page.screenshot(path=target, full_page=True)
+        shot = tmp_path / "ui.png"
+        page.screenshot(path=shot, full_page=True)
+        assert shot.stat().st_size > 10_000
+        target = os.environ.get("AFFIRL_UI_SCREENSHOT")
+        if target:
+            page.screenshot(path=target, full_page=True)
 
-            # the model's reward plot, fetched with the key
-            page.click("#model-list button.link")
-            page.wait_for_function(
-                "() => document.querySelector('#model-plot img')?.naturalWidth > 0"
-            )
-            assert errors == []
+        # the model's reward plot, fetched with the key
+        page.click("#model-list button.link")
+        page.wait_for_function("() => document.querySelector('#model-plot img')?.naturalWidth > 0")
+        assert errors == []
 
-            # a file that is no demonstration: the problem names the field, nothing is thrown
-            page.set_input_files(
-                "#file",
-                files=[
-                    {
-                        "name": "bad.json",
-                        "mimeType": "application/json",
-                        "buffer": b'{"schema": "demonstration/v1", "id": "x"}',
-                    }
-                ],
-            )
-            page.click("#run")
-            problem.wait_for(state="visible")
-            assert "demonstration.objects" in problem.inner_text()
-            # the sample's recognition is not left under the file's problem as if it were its
-            assert page.locator("#result").is_hidden()
-            assert page.locator("#verdict .verdict").is_hidden()
-        finally:
-            browser.close()
+        # a file that is no demonstration: the problem names the field, nothing is thrown
+        page.set_input_files(
+            "#file",
+            files=[
+                {
+                    "name": "bad.json",
+                    "mimeType": "application/json",
+                    "buffer": b'{"schema": "demonstration/v1", "id": "x"}',
+                }
+            ],
+        )
+        page.click("#run")
+        problem.wait_for(state="visible")
+        assert "demonstration.objects" in problem.inner_text()
+        # the sample's recognition is not left under the file's problem as if it were its
+        assert page.locator("#result").is_hidden()
+        assert page.locator("#verdict .verdict").is_hidden()
     assert elsewhere == []
     assert not [e for e in errors if "Failed to load resource" not in e]  # only the 422
 
@@ -189,8 +197,6 @@ def test_the_page_draws_the_recognition_the_api_gives(
 def test_the_page_follows_a_stream(browser_path: str, server: Server) -> None:
     """ "Play as a stream" sends the sample's relations 30 frames at a time and redraws after
     each answer; the last drawing is /recognize's answer on the whole demonstration."""
-    from playwright.sync_api import sync_playwright
-
     demo = json.loads((SAMPLE_DEMOS / f"{SAMPLE}.json").read_text())
     answer = httpx.post(
         f"{server.url}/recognize",
@@ -199,37 +205,29 @@ def test_the_page_follows_a_stream(browser_path: str, server: Server) -> None:
         timeout=120,
     ).json()
     errors: list[str] = []
-    with sync_playwright() as pw:
-        browser = pw.chromium.launch(executable_path=browser_path, args=CHROMIUM_FLAGS)
-        try:
-            page = browser.new_page(viewport={"width": 1200, "height": 900})
-            page.set_default_timeout(120_000)
-            page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
-            page.on("pageerror", lambda e: errors.append(str(e)))
-            page.goto(f"{server.url}/ui")
-            page.wait_for_selector("body[data-ready='true']", state="attached")
-            page.fill("#key", READ_KEY)
-            page.press("#key", "Tab")
-            page.wait_for_selector(f"#sample option[value='{SAMPLE}']", state="attached")
-            page.select_option("#sample", SAMPLE)
-            page.click("#stream")
-            page.wait_for_function(
-                "() => document.querySelector('#status').textContent.startsWith('stream: ')"
-            )
-            # drawn while it runs: a provisional ranking before the last frame
-            assert page.locator("#ranking .rank-row").count() > 0
-            page.wait_for_function(
-                "() => document.querySelector('#status').textContent.startsWith('stream ended')"
-                " || !document.querySelector('#problem').hidden"
-            )
-            assert page.locator("#problem").is_hidden(), page.inner_text("#problem")
-            assert page.get_attribute("#verdict .verdict", "data-intent") == answer["intent"]
-            steps = page.eval_on_selector_all(
-                "#timeline g.step", "bands => bands.map(b => b.dataset.action)"
-            )
-            assert steps == [s["action"] for s in answer["trajectory"]["steps"]]
-        finally:
-            browser.close()
+    with browser_page(browser_path, errors) as page:
+        page.goto(f"{server.url}/ui")
+        page.wait_for_selector("body[data-ready='true']", state="attached")
+        page.fill("#key", READ_KEY)
+        page.press("#key", "Tab")
+        page.wait_for_selector(f"#sample option[value='{SAMPLE}']", state="attached")
+        page.select_option("#sample", SAMPLE)
+        page.click("#stream")
+        page.wait_for_function(
+            "() => document.querySelector('#status').textContent.startsWith('stream: ')"
+        )
+        # drawn while it runs: a provisional ranking before the last frame
+        assert page.locator("#ranking .rank-row").count() > 0
+        page.wait_for_function(
+            "() => document.querySelector('#status').textContent.startsWith('stream ended')"
+            " || !document.querySelector('#problem').hidden"
+        )
+        assert page.locator("#problem").is_hidden(), page.inner_text("#problem")
+        assert page.get_attribute("#verdict .verdict", "data-intent") == answer["intent"]
+        steps = page.eval_on_selector_all(
+            "#timeline g.step", "bands => bands.map(b => b.dataset.action)"
+        )
+        assert steps == [s["action"] for s in answer["trajectory"]["steps"]]
     assert [e for e in errors if "Failed to load resource" not in e] == []
 
 
@@ -253,8 +251,6 @@ def test_the_api_docs_render_every_operation(
 ) -> None:
     """Swagger UI and ReDoc render the service's OpenAPI 3.1 document, every operation of it,
     from the service's own assets: no request leaves its origin, the console stays clean."""
-    from playwright.sync_api import sync_playwright
-
     document = httpx.get(f"{server.url}/openapi.json").json()
     operations = [
         (method, path, operation["operationId"])
@@ -268,29 +264,21 @@ def test_the_api_docs_render_every_operation(
     selector, names = _OPERATIONS[page_path]
     errors: list[str] = []
     elsewhere: list[str] = []
-    with sync_playwright() as pw:
-        browser = pw.chromium.launch(executable_path=browser_path, args=CHROMIUM_FLAGS)
-        try:
-            page = browser.new_page(viewport={"width": 1200, "height": 900})
-            page.set_default_timeout(120_000)
-            page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
-            page.on("pageerror", lambda e: errors.append(str(e)))
-            page.on(
-                "request",
-                lambda r: (
-                    None
-                    if r.url.startswith((server.url + "/", "data:", "blob:"))
-                    else elsewhere.append(r.url)
-                ),
-            )
-            page.goto(f"{server.url}{page_path}")
-            page.wait_for_selector(selector)
-            assert sorted(page.eval_on_selector_all(selector, names)) == expected
-            text = page.inner_text("body")
-            assert "Unable to render" not in text
-            assert '"^' not in text  # no request sample made of a pattern
-        finally:
-            browser.close()
+    with browser_page(browser_path, errors) as page:
+        page.on(
+            "request",
+            lambda r: (
+                None
+                if r.url.startswith((server.url + "/", "data:", "blob:"))
+                else elsewhere.append(r.url)
+            ),
+        )
+        page.goto(f"{server.url}{page_path}")
+        page.wait_for_selector(selector)
+        assert sorted(page.eval_on_selector_all(selector, names)) == expected
+        text = page.inner_text("body")
+        assert "Unable to render" not in text
+        assert '"^' not in text  # no request sample made of a pattern
     assert elsewhere == []
     assert errors == []
 
