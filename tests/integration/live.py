@@ -17,7 +17,7 @@ import httpx
 from mln_rules import RULES_DIR
 from service.bench.serving import REPO, LocalServer
 
-__all__ = ["REPO", "LatencyProbe", "PeakRSS", "Server", "stable", "wait_job"]
+__all__ = ["REPO", "LatencyProbe", "PeakRSS", "Server", "recognize_from", "stable", "wait_job"]
 
 
 class Server(LocalServer):
@@ -45,6 +45,32 @@ class Server(LocalServer):
             return super().wait_ready(timeout)
         except RuntimeError as exc:
             raise AssertionError(str(exc)) from None
+
+
+def recognize_from(
+    url: str, body: bytes | str, clients: int, seconds: float
+) -> list[httpx.Response]:
+    """``clients`` threads posting ``body`` to ``url``'s /recognize for ``seconds``, each
+    waiting as a 503's Retry-After says before it tries again: every answer they got."""
+    until = time.monotonic() + seconds
+    answers: list[httpx.Response] = []
+
+    def client() -> None:
+        with httpx.Client(base_url=url, timeout=120) as http:
+            while time.monotonic() < until:
+                r = http.post(
+                    "/recognize", content=body, headers={"content-type": "application/json"}
+                )
+                answers.append(r)
+                if r.status_code == 503:
+                    time.sleep(float(r.headers["retry-after"]))
+
+    threads = [threading.Thread(target=client) for _ in range(clients)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    return answers
 
 
 def wait_job(http: httpx.Client, job: dict, timeout: float = 180.0) -> dict:

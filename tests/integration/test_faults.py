@@ -14,7 +14,6 @@ import shutil
 import signal
 import socket
 import subprocess
-import threading
 import time
 import zlib
 from collections.abc import Iterator
@@ -23,7 +22,7 @@ from pathlib import Path
 
 import httpx
 import pytest
-from live import LatencyProbe, PeakRSS, Server, wait_job
+from live import LatencyProbe, PeakRSS, Server, recognize_from, wait_job
 from websockets.sync.client import connect
 
 from service.data import SAMPLE_DEMOS
@@ -503,18 +502,6 @@ def test_what_requests_cost_is_bounded_over_http_and_the_websocket(tmp_path: Pat
     are parsed off the event loop (/health answers meanwhile), and a binary message is read
     as a text one."""
     server = with_model(serve(tmp_path / "store", tmp_path / "serve.log"))
-    statuses: list[int] = []
-
-    def client(until: float) -> None:
-        body = _segmented(2000)
-        with httpx.Client(base_url=server.url, timeout=120) as http:
-            while time.monotonic() < until:
-                r = http.post(
-                    "/recognize", content=body, headers={"content-type": "application/json"}
-                )
-                statuses.append(r.status_code)
-                if r.status_code == 503:
-                    time.sleep(float(r.headers["retry-after"]))
 
     def socket_client(stream: str) -> list[dict]:
         with connect(f"ws://127.0.0.1:{server.port}/streams/{stream}/ws", max_size=None) as ws:
@@ -530,13 +517,9 @@ def test_what_requests_cost_is_bounded_over_http_and_the_websocket(tmp_path: Pat
             413,
             "the limit is 2000 (AFFIRL_MAX_SEGMENTS)",
         )
-        until = time.monotonic() + 5
         with PeakRSS(server) as rss:
-            threads = [threading.Thread(target=client, args=(until,)) for _ in range(6)]
-            for t in threads:
-                t.start()
-            for t in threads:
-                t.join()
+            answers = recognize_from(server.url, _segmented(2000), clients=6, seconds=5)
+        statuses = [r.status_code for r in answers]
         http_peak = rss.peak
 
         message = _relations_message(9 * 1024 * 1024)

@@ -14,14 +14,13 @@ import hashlib
 import json
 import socket
 import subprocess
-import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import httpx
 import pytest
-from live import LatencyProbe, PeakRSS, Server, stable, wait_job
+from live import LatencyProbe, PeakRSS, Server, recognize_from, stable, wait_job
 
 from service.data import SAMPLE_DEMOS
 
@@ -504,33 +503,16 @@ def test_concurrent_large_requests_stay_in_bounded_memory(tmp_path: Path) -> Non
         tmp_path / "store", tmp_path / "serve.log", key=KEY, levels="symbolic,qualitative"
     )
     body = _metric_demonstration()
-    statuses: list[int] = []
-    busy: list[httpx.Response] = []
-
-    def client(until: float) -> None:
-        with httpx.Client(base_url=server.url, timeout=120) as http:
-            while time.monotonic() < until:
-                r = http.post(
-                    "/recognize", content=body, headers={"content-type": "application/json"}
-                )
-                statuses.append(r.status_code)
-                if r.status_code == 503:
-                    busy.append(r)
-                    time.sleep(float(r.headers["retry-after"]))
-
     try:
         server.wait_ready()
         assert recognize(server.http, "1204142227").status_code == 200
-        until = time.monotonic() + 6
         with PeakRSS(server) as rss, LatencyProbe(server) as probe:
-            threads = [threading.Thread(target=client, args=(until,)) for _ in range(12)]
-            for t in threads:
-                t.start()
-            for t in threads:
-                t.join()
+            answers = recognize_from(server.url, body, clients=12, seconds=6)
         peak = max(server.peak_rss_bytes().values())  # VmHWM: since the server started
     finally:
         server.stop()
+    statuses = [r.status_code for r in answers]
+    busy = [r for r in answers if r.status_code == 503]
     answered = statuses.count(200)
     assert max(rss.peak, peak) < WORKER_MEMORY, (rss.baseline, rss.peak, peak, answered)
     assert answered >= 2 and busy and set(statuses) == {200, 503}, statuses
