@@ -13,7 +13,7 @@ install:
 	# the generated client (a remote Advisor calls through it; see pyproject.toml) declares
 	# httpx<0.29 but works with the service's httpx
 	$(BIN)/pip install --quiet --no-deps ./clients/python
-	$(BIN)/python -c "import service.api.remote_advisor"
+	$(BIN)/python -c "import service.advisor.remote"
 	@if command -v npm >/dev/null; then npm ci --prefix clients/typescript --no-audit --no-fund; \
 	 else echo "npm not found: the TypeScript client test will be skipped"; fi
 	@bash tools/install_chromium.sh

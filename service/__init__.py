@@ -3,7 +3,7 @@
 The common entry points are importable from here (lazily, so ``import service.x`` does not
 start the ontology or MLN machinery)::
 
-    from service import SCAE, Advisor, Demonstration, IntentRecognizer, SAMPLE_DEMOS
+    from service import SCAE, InProcessAdvisor, Demonstration, IntentRecognizer, SAMPLE_DEMOS
 """
 
 from __future__ import annotations
@@ -12,9 +12,9 @@ from importlib import import_module
 from typing import Any
 
 _EXPORTS = {
-    "Advisor": "service.advisor.advisor",
     "Demonstration": "service.demonstration",
     "IntentModel": "service.models",
+    "InProcessAdvisor": "service.advisor.in_process",
     "IntentRecognizer": "service.recognizer",
     "SAMPLE_DEMOS": "service.data",
     "SCAE": "service.scae.engine",

@@ -93,10 +93,10 @@ def cmd_learn_mln(args: argparse.Namespace) -> int:
     from functools import partial
 
     from mln_rules import RULES_DIR
-    from service.advisor.advisor import unoffered_labels
     from service.advisor.mln_evidence import object_properties
     from service.advisor.mln_training import learn
     from service.advisor.ontology import OntologyKB
+    from service.advisor.reasoner import unoffered_labels
 
     if args.out.resolve() == RULES_DIR.resolve():
         raise ValueError(
@@ -114,7 +114,7 @@ def cmd_learn_mln(args: argparse.Namespace) -> int:
 
 
 def cmd_trajectory(args: argparse.Namespace) -> int:
-    from service.advisor.advisor import Advisor
+    from service.advisor.in_process import InProcessAdvisor
     from service.data.json_files import repair_issues
     from service.demonstration import Demonstration
     from service.scae.engine import SCAE
@@ -124,7 +124,7 @@ def cmd_trajectory(args: argparse.Namespace) -> int:
     for issue in repair_issues(args.file, text, demo):  # e.g. a resolved boundary glitch
         print(f"warning: {issue}", file=sys.stderr)
     level = args.level or SCAE.best_level(demo)
-    advisor = None if level == "symbolic" else Advisor.load(extra_owl=args.owl)
+    advisor = None if level == "symbolic" else InProcessAdvisor.load(extra_owl=args.owl)
     trajectory = SCAE(advisor).trajectory(demo, level)
     if args.json:
         print(json.dumps(trajectory.to_dict(), indent=2, default=str))

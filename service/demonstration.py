@@ -464,6 +464,13 @@ class Demonstration(_Strict):
         when it must not use ground truth)."""
         return self.model_copy(update={"intent": None, "segments": None})
 
+    def observed_at(self, level: str) -> Demonstration:
+        """What recognition at ``level`` may read of the demonstration: never its intent
+        label and, below the symbolic level, none of its labels."""
+        if level == "symbolic":
+            return self.model_copy(update={"intent": None})
+        return self.without_labels()
+
 
 def json_schema() -> dict[str, Any]:
     """The JSON Schema of demonstration/v1, from the model (what the service validates; the

@@ -5,14 +5,22 @@ relations per symbolic state (:class:`SegmentSummary`) with the State advice's b
 (:class:`QDCBoundaries`, :class:`StateAdvice`), asks the Advisor what each state's action and
 affordances are (:class:`ActionAdvice`), and puts out a :class:`SymbolicTrajectory` that the
 learner turns into rewards. These types import nothing of the stages.
+
+:class:`Advisor` is the one interface to the Advisor that every stage uses, wherever the
+Advisor runs: in this process (:class:`service.advisor.in_process.InProcessAdvisor`) or in
+another affirl service (:class:`service.advisor.remote.RemoteAdvisor`).
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field, replace
-from typing import Any, Literal, get_args
+from typing import TYPE_CHECKING, Any, Literal, Protocol, get_args
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from irl.camdp import CAMDP
 
 #: The ranking methods of the recognizer (``irl.hir.ranking``).
 Method = Literal["likelihood", "ahp"]
@@ -176,3 +184,60 @@ class SymbolicTrajectory:
                 {k: v for k, v in asdict(step).items() if v is not None} for step in self.steps
             ],
         }
+
+
+class Advisor(Protocol):
+    """The Advisor (paper section 5.2.1), as SCAE, the learner, the recognizer and the service
+    ask it: the State and Action advice SCAE grounds states and actions with, the Reward and
+    Intent advice of the learner and the ranking, and the ontology's knowledge of objects."""
+
+    description: str
+
+    def start(self) -> None:
+        """Begin loading (may return before the Advisor is ready)."""
+
+    def wait(self, timeout: float | None = None) -> bool:
+        """Block until loading finished, successfully or not; False on time-out."""
+
+    def status(self) -> dict[str, Any]:
+        """``{"ready": bool, "state": ..., ...}``: how the Advisor is, for ``/ready``."""
+
+    def state_advice(self, unit: str) -> StateAdvice:
+        """The QDC vocabulary and boundaries for frames in ``unit``."""
+
+    def state_units(self) -> dict[str, StateAdvice]:
+        """The State advice of every unit it has boundaries for."""
+
+    def action_advice(
+        self,
+        objects: Mapping[str, str],
+        summary: SegmentSummary,
+        previous_action: str | None = None,
+    ) -> ActionAdvice:
+        """The marginals of a state's base action and of each object's affordance."""
+
+    def reward_advice(
+        self, mdp: CAMDP, first_trajectory: Sequence[tuple[int, int]], unsought: float = -0.5
+    ) -> np.ndarray:
+        """One-shot reward weights from an intent's first trajectory (MLIRL's start)."""
+
+    def intent_advice(
+        self, weights: Mapping[str, np.ndarray], criteria: Sequence[str]
+    ) -> dict[str, Any]:
+        """AHP's pairwise judgements of the intents under each criterion."""
+
+    def object_types(self) -> list[str]:
+        """The object types the ontology describes."""
+
+    def object_knowledge(self, object_type: str) -> dict[str, Any]:
+        """What the ontology knows of a type (raises ``UnknownObjectType``)."""
+
+    def object_use(self, object_type: str) -> str:
+        """What the reward features call an object of that type: the affordances it offers."""
+
+    def with_networks(self, networks: Mapping[str, str]) -> Advisor:
+        """This Advisor with other learned MLNs (a model's: ``.learned.mln`` texts by
+        network, action and affordance) instead of its own."""
+
+    def close(self) -> None:
+        """Release what it holds (a connection pool)."""

@@ -1,14 +1,33 @@
 """Errors of the domain code that the HTTP layer answers for, in a module that imports
-nothing heavy: ``service.api.problems`` maps them to responses without loading pracmln or
-owlready2. They are re-exported where they are raised (``service.advisor.mln_engine``,
-``service.advisor.ontology``)."""
+nothing heavy: ``service.api.problems`` renders them without loading pracmln or owlready2.
+
+:class:`Problem` and its kinds carry the status they are answered with, so that the code
+below the HTTP layer (the Advisor's clients, the store) can say how a failure is to be
+answered without knowing HTTP; the others are re-exported where they are raised
+(``service.advisor.mln_engine``, ``service.advisor.ontology``)."""
 
 from __future__ import annotations
 
+import errno
 import math
 from collections.abc import Iterable
+from typing import Any
 
-__all__ = ["InferenceTimeout", "UnknownObjectType"]
+__all__ = [
+    "DISK_FULL",
+    "Conflict",
+    "Forbidden",
+    "InferenceTimeout",
+    "InsufficientStorage",
+    "InvalidInput",
+    "NotFound",
+    "PayloadTooLarge",
+    "Problem",
+    "Unauthorized",
+    "Unavailable",
+    "UnknownObjectType",
+    "unknown",
+]
 
 
 class InferenceTimeout(TimeoutError):
@@ -47,3 +66,85 @@ class UnknownObjectType(KeyError):
     def __str__(self) -> str:
         # KeyError.__str__ would repr() the message and wrap it in quotes.
         return str(self.args[0])
+
+
+# --------------------------------------------------------------------------------------------
+# problem types: what the service's own code raises, with the status that answers it
+
+
+class Problem(Exception):
+    """An error with an HTTP status; ``extensions`` become extra members of the problem."""
+
+    status = 500
+    title = "Internal server error"
+    slug = "internal"
+
+    def __init__(
+        self,
+        detail: str,
+        *,
+        status: int | None = None,
+        title: str | None = None,
+        slug: str | None = None,
+        headers: dict[str, str] | None = None,
+        **extensions: Any,
+    ) -> None:
+        super().__init__(detail)
+        self.detail = detail
+        self.status = status or self.status
+        self.title = title or self.title
+        self.slug = slug or self.slug
+        self.headers = headers or {}
+        self.extensions = extensions
+
+
+class InvalidInput(Problem):
+    status, title, slug = 422, "Invalid request", "validation"
+
+
+class NotFound(Problem):
+    """A model, job or object type that does not exist; ``known`` lists the ones that do."""
+
+    status, title, slug = 404, "Not found", "not-found"
+
+
+class Conflict(Problem):
+    status, title, slug = 409, "Conflict", "conflict"
+
+
+class PayloadTooLarge(Problem):
+    status, title, slug = 413, "Content too large", "too-large"
+
+
+class InsufficientStorage(Problem):
+    status, title, slug = 507, "Insufficient storage", "insufficient-storage"
+
+
+DISK_FULL = (errno.ENOSPC, errno.EDQUOT)
+
+
+class Unauthorized(Problem):
+    status, title, slug = 401, "API key required", "unauthorized"
+
+
+class Forbidden(Problem):
+    status, title, slug = 403, "Forbidden", "forbidden"
+
+
+class Unavailable(Problem):
+    """Temporarily unable to answer (loading, training, a time limit); ``retry_after`` s."""
+
+    status, title, slug = 503, "Service unavailable", "unavailable"
+
+    def __init__(self, detail: str, *, retry_after: int | None = 5, **kw: Any) -> None:
+        headers = {"Retry-After": str(retry_after)} if retry_after is not None else {}
+        super().__init__(detail, headers=headers, retry_after=retry_after, **kw)
+
+
+def unknown(kind: str, name: str, known: Iterable[str], field: str | None = None) -> NotFound:
+    """404 for an unknown ``kind`` (model, job, object type), naming the known ones."""
+    known = sorted(known)
+    listed = ", ".join(known) if known else "none"
+    where = f"{field}: " if field else ""
+    extensions: dict[str, Any] = {"field": field} if field else {}
+    return NotFound(f"{where}unknown {kind} {name!r}; known: {listed}", known=known, **extensions)

@@ -26,8 +26,9 @@ from typing import Any
 from tqdm import tqdm
 
 from irl.hir.calibration import expected_calibration_error, reliability
-from service.advisor.advisor import Advisor, unoffered_labels
+from service.advisor.in_process import InProcessAdvisor
 from service.advisor.ontology import OntologyKB
+from service.advisor.reasoner import unoffered_labels
 from service.baselines import (
     CosineNearestNeighbour,
     NearestNeighbour,
@@ -353,7 +354,7 @@ def evaluate(
             )
     # the committed Advisor, for what does not depend on a fold: the objects' O-PrO classes
     # of labelled trajectories and the State advice of the baseline's metric relations
-    reader = SCAE(Advisor.load(ontology=ontology))
+    reader = SCAE(InProcessAdvisor.load(ontology=ontology))
     trajectories, scaes = _trajectories(
         usable,
         folds,

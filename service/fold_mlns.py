@@ -21,11 +21,12 @@ from pathlib import Path
 from tqdm import tqdm
 
 from mln_rules import RULES_DIR
-from service.advisor.advisor import Advisor
+from service.advisor.in_process import InProcessAdvisor
 from service.advisor.mln_engine import MLNEngine
 from service.advisor.mln_evidence import object_properties
 from service.advisor.mln_training import evidence_version, learn
 from service.advisor.ontology import OntologyKB
+from service.advisor.reasoner import Reasoner
 from service.demonstration import Demonstration
 from service.runtime import die_with_parent, single_threaded_blas
 
@@ -132,14 +133,16 @@ def learn_folds(
             future.result()
 
 
-def learned_advisor(ontology: OntologyKB, training: Sequence[Demonstration]) -> Advisor:
+def learned_advisor(ontology: OntologyKB, training: Sequence[Demonstration]) -> InProcessAdvisor:
     """An Advisor whose MLNs are learned from ``training``'s labelled segments (cached on disk,
     see :func:`fold_folder`, so the same fold is learned once)."""
     folder = fold_folder(training)
     if not _is_learned(folder):
         learn_fold(training, partial(object_properties, ontology), folder)
-    return Advisor(
-        ontology,
-        MLNEngine.from_file(folder / "action.learned.mln"),
-        MLNEngine.from_file(folder / "affordance.learned.mln"),
+    return InProcessAdvisor.load(
+        loader=lambda: Reasoner(
+            ontology,
+            MLNEngine.from_file(folder / "action.learned.mln"),
+            MLNEngine.from_file(folder / "affordance.learned.mln"),
+        )
     )

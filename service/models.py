@@ -1,9 +1,12 @@
 """Intent models: one fitted recognizer per abstraction level, trained from demonstrations.
 
-A demonstration is recognised at the most abstract level it carries, by the recognizer
-trained at that level, so trajectories built from labels are compared with labels and those
-built by SCAE and the MLN with the same (a metric demonstration, whose relations SCAE
-computes, uses the qualitative recognizer when the model has no metric one).
+A demonstration is recognised at the most abstract level it carries that the model has a
+recognizer for, so trajectories built from labels are compared with labels and those built
+by SCAE and the MLN with the same (a metric demonstration, whose relations SCAE computes,
+uses the qualitative recognizer when the model has no metric one).
+:meth:`IntentModel.recognize` is the one recognition path: ``/recognize``, the streams,
+``affirl recognize`` and the page's answers all go through it (a stream, whose trajectory
+grows chunk by chunk, through its second half, :meth:`IntentModel.rank`).
 """
 
 from __future__ import annotations
@@ -11,16 +14,16 @@ from __future__ import annotations
 import datetime as dt
 import functools
 import hashlib
-import json
+import time
 from collections import Counter
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 from service.demonstration import Demonstration
-from service.domain import LEVELS
-from service.recognizer import IntentRecognizer, Recognition
-from service.scae.engine import SCAE, Advice
+from service.domain import LEVELS, Advisor, SymbolicTrajectory
+from service.recognizer import DECIDE_AT, IntentRecognizer, Recognition
+from service.scae.engine import SCAE
 
 LEVEL_PARTS = {"symbolic": "segments", "qualitative": "relations", "metric": "frames"}
 FALLBACK = {
@@ -38,13 +41,19 @@ def eligible(demo: Demonstration, level: str) -> bool:
     return bool(demo.intent) and bool(getattr(demo, LEVEL_PARTS[level]))
 
 
-def networks_digest(networks: Mapping[str, str]) -> str:
-    """A short digest of learned MLN texts (by network name)."""
-    return hashlib.sha256(json.dumps(dict(networks), sort_keys=True).encode()).hexdigest()[:20]
-
-
 class ModelLevelUnavailable(ValueError):
     pass
+
+
+@dataclass(frozen=True)
+class ModelRecognition:
+    """A recognition by a model: the level the demonstration was read at, the recognizer's
+    level, the recognition, and how long SCAE took to abstract the demonstration."""
+
+    level: str
+    model_level: str
+    recognition: Recognition
+    abstraction_seconds: float
 
 
 @dataclass
@@ -57,19 +66,32 @@ class IntentModel:
     # the model's own learned MLNs (.learned.mln texts by network: action, affordance), when
     # it was trained with them; None: the service's
     networks: dict[str, str] | None = None
+    # the Advisor the model reads demonstrations below the symbolic level with (one with the
+    # model's own MLNs when it has some); None: the symbolic level only
+    advisor: Advisor | None = field(default=None, repr=False, compare=False)
 
     @functools.cached_property
-    def networks_digest(self) -> str | None:
-        """What tells the model's own MLNs from others' (None without any): computed once,
-        as recognition asks for it on every request."""
-        return networks_digest(self.networks) if self.networks else None
+    def scae(self) -> SCAE:
+        """SCAE over the Advisor with the model's own MLNs, when it has some (made at the
+        first recognition that needs it: the Advisor may still be loading when the model
+        is)."""
+        if self.networks and self.advisor is not None:
+            return SCAE(self.advisor.with_networks(self.networks))
+        return SCAE(self.advisor)
 
     @property
     def intents(self) -> list[str]:
         return sorted({i for r in self.recognizers.values() for i in r.weights_})
 
     def level_for(self, demo: Demonstration, level: str | None = None) -> tuple[str, str]:
-        """(demonstration level, recognizer level) used for ``demo``."""
+        """(demonstration level, recognizer level) used for ``demo`` at ``level``; by
+        default the most abstract level the demonstration carries that the model can
+        recognise (a model trained on relations only still serves a demonstration with
+        labels too)."""
+        if level is None:
+            for carried in (lv for lv in LEVELS if lv in demo.levels):
+                if any(c in self.recognizers for c in FALLBACK[carried]):
+                    return self.level_for(demo, carried)
         level = level or SCAE.best_level(demo)
         for candidate in FALLBACK[level]:
             if candidate in self.recognizers:
@@ -82,14 +104,32 @@ class IntentModel:
     def recognize(
         self,
         demo: Demonstration,
-        scae: SCAE,
+        *,
+        level: str | None = None,
+        method: str | None = None,
+        decide_at: float = DECIDE_AT,
+    ) -> ModelRecognition:
+        """The model's intents ranked for ``demo`` read at ``level`` (default:
+        :meth:`level_for`), by ``method`` (default: each recognizer's own); its intent label
+        is never read, and below the symbolic level no label is."""
+        demo_level, model_level = self.level_for(demo, level)
+        began = time.perf_counter()
+        trajectory = self.scae.trajectory(demo.observed_at(demo_level), demo_level)
+        abstracted = time.perf_counter() - began
+        recognition = self.rank(trajectory, model_level, method=method, decide_at=decide_at)
+        return ModelRecognition(demo_level, model_level, recognition, abstracted)
+
+    def rank(
+        self,
+        trajectory: SymbolicTrajectory,
+        model_level: str,
         *,
         method: str | None = None,
-        level: str | None = None,
+        decide_at: float = DECIDE_AT,
     ) -> Recognition:
-        demo_level, model_level = self.level_for(demo, level)
-        trajectory = scae.trajectory(demo, demo_level)
-        return self.recognizers[model_level].rank(trajectory, method)
+        """The intents ranked for a trajectory SCAE made, by the recognizer of
+        ``model_level``."""
+        return self.recognizers[model_level].rank(trajectory, method, decide_at)
 
     def to_dict(self) -> dict:
         return {
@@ -103,7 +143,8 @@ class IntentModel:
         }
 
     @classmethod
-    def from_dict(cls, data: dict) -> IntentModel:
+    def from_dict(cls, data: dict, advisor: Advisor | None = None) -> IntentModel:
+        """The stored model ``data``, reading with ``advisor`` (see :attr:`advisor`)."""
         if data.get("format") != FORMAT:
             raise ValueError(f"not an {FORMAT} document (format: {data.get('format')!r})")
         unknown = set(data["levels"]) - set(LEVELS)
@@ -111,22 +152,25 @@ class IntentModel:
             raise ValueError(f"unknown levels {sorted(unknown)} in model {data.get('id')!r}")
         return cls(
             id=data["id"],
-            recognizers={lv: IntentRecognizer.from_dict(r) for lv, r in data["levels"].items()},
+            recognizers={
+                lv: IntentRecognizer.from_dict(r, advisor) for lv, r in data["levels"].items()
+            },
             training=data.get("training", {}),
             description=data.get("description", ""),
             created=data.get("created", ""),
             networks=data.get("networks"),
+            advisor=advisor,
         )
 
 
 def train_model(
     demos: Sequence[Demonstration],
-    advisor: Advice | None,
+    advisor: Advisor | None,
     *,
     model_id: str,
     levels: Sequence[str] = LEVELS,
     description: str = "",
-    recognizer: Callable[[], IntentRecognizer] = IntentRecognizer,
+    recognizer: IntentRecognizer | None = None,
     progress: Callable[[str], None] | None = None,
     track: Track | None = None,
 ) -> IntentModel:
@@ -135,8 +179,11 @@ def train_model(
     Without an Advisor only the symbolic level can be trained. Below the symbolic level the
     training trajectories come from SCAE and the Advisor's MLN, as at recognition time.
     ``track`` wraps each level's demonstrations as SCAE reads them (e.g. in a progress bar).
+    ``recognizer``: the parameters of every level's recognizer (an unfitted one), which asks
+    ``advisor`` for its Reward advice.
     """
     scae = SCAE(advisor)
+    params = (recognizer or IntentRecognizer()).get_params()
     recognizers: dict[str, IntentRecognizer] = {}
     by_level: dict[str, dict[str, Any]] = {}
     summary = {
@@ -165,7 +212,9 @@ def train_model(
         trained = [d.labelled_intent for d in (*usable, *from_labels)]
         # the confidence is calibrated holding out one subject at a time
         subjects = [d.subject or "unknown" for d in (*usable, *from_labels)]
-        recognizers[level] = recognizer().fit(trajectories, trained, subjects)
+        recognizers[level] = IntentRecognizer(**params, advisor=advisor).fit(
+            trajectories, trained, subjects
+        )
         left_out = _left_out(demos, set(trained), level)
         if progress and left_out:
             progress(
@@ -185,7 +234,7 @@ def train_model(
             "nothing to train: the demonstrations need intent labels and segments (symbolic), "
             "relations (qualitative) or frames (metric)"
         )
-    return IntentModel(model_id, recognizers, summary, description)
+    return IntentModel(model_id, recognizers, summary, description, advisor=advisor)
 
 
 def data_fingerprint(demos: Sequence[Demonstration]) -> str:

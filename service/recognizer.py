@@ -2,9 +2,10 @@
 
 An estimator in scikit-learn's style: parameters in ``__init__``, ``fit`` on symbolic
 trajectories (SCAE's output) labelled with intents, ``predict``/``rank`` on new ones. It
-gets the Reward advice (MLIRL's starting point) from the advisor it is given and computes
-the Intent advice (AHP's pairwise judgements) with ``irl``, where everything numerical
-happens.
+gets the Reward advice (MLIRL's starting point) from the Advisor it is given; everything
+numerical happens in ``irl``. (The Intent advice, the Advisor's pairwise judgements of the
+intents under each criterion, explains a model's weights at ``/advice/intent``; the AHP
+ranking judges the intents under the demonstration's own decisions, :mod:`irl.hir.ranking`.)
 """
 
 from __future__ import annotations
@@ -14,19 +15,17 @@ import time
 from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from typing import Any, Protocol
+from typing import Any
 
 import numpy as np
 
 from irl import advice
-from irl.advice import IntentAdvice
-from irl.camdp import CAMDP
 from irl.discriminative import Problem, fit_jointly
 from irl.hir.calibration import calibrated, fit_temperature, log_scores, novelty_threshold
 from irl.hir.ranking import Ranking, rank_by_ahp, rank_by_likelihood
 from irl.hir.scene import SceneModel
 from irl.mlirl import MLIRL, Backup
-from service.domain import METHODS, SymbolicTrajectory
+from service.domain import METHODS, Advisor, SymbolicTrajectory
 from service.episodes import (
     Episodes,
     FeatureSpace,
@@ -35,13 +34,6 @@ from service.episodes import (
     fit_layout,
     reads_labels,
 )
-
-
-class RewardAdvisor(Protocol):
-    def reward_advice(
-        self, mdp: CAMDP, first_trajectory: Sequence[tuple[int, int]]
-    ) -> np.ndarray: ...
-
 
 # The confidence from which an answer is decided, unless the caller says otherwise
 # (AFFIRL_DECIDE_AT in the service).
@@ -142,10 +134,9 @@ class IntentRecognizer:
             group (subject) out when ``fit`` is given two groups or more, else
             :data:`CALIBRATION_FOLDS` folds of demonstrations; and the fit under which a
             demonstration is of none of the intents.
-        reward_advisor: what gives the Reward advice (anything with a ``reward_advice`` of
-            the signature of :func:`irl.advice.reward_advice`, e.g. a remote Advisor's
-            client); default: :func:`irl.advice.reward_advice` itself, which is what the
-            in-process Advisor hands on.
+        advisor: the Advisor that gives the Reward advice MLIRL starts from; None (a
+            recognizer of labelled demonstrations trained without one): the Reward advice
+            the Advisor would give, :func:`irl.advice.reward_advice`, computed here.
     """
 
     def __init__(
@@ -159,7 +150,7 @@ class IntentRecognizer:
         tol: float = 1e-6,
         max_iter: int = 200,
         random_state: int = 0,
-        reward_advisor: RewardAdvisor | None = None,
+        advisor: Advisor | None = None,
         backup: Backup = "boltzmann",
         scene: bool | None = None,
         discriminative: float | None = None,
@@ -173,7 +164,7 @@ class IntentRecognizer:
         self.tol = tol
         self.max_iter = max_iter
         self.random_state = random_state
-        self.reward_advisor = reward_advisor
+        self.advisor = advisor
         self.backup = backup
         self.scene = scene
         self.discriminative = discriminative
@@ -192,7 +183,7 @@ class IntentRecognizer:
 
     def _fit_weights(self, episodes: Episodes) -> np.ndarray:
         demos = [d for d in episodes.demos if d]
-        advise = self.reward_advisor.reward_advice if self.reward_advisor else advice.reward_advice
+        advise = self.advisor.reward_advice if self.advisor else advice.reward_advice
         w0 = advise(episodes.mdp, demos[0])
         return self._learner().fit(episodes.mdp, demos, w0=w0).weights_
 
@@ -260,7 +251,6 @@ class IntentRecognizer:
             )
         if self.discriminative:
             self.weights_ = self._refined([p for p in labelled if p[0].steps])
-        self.intent_advice_: IntentAdvice = advice.intent_advice(self.weights_, self.feature_names_)
 
     def _refined(self, labelled: Sequence[tuple[SymbolicTrajectory, str]]) -> dict[str, np.ndarray]:
         """The MLIRL weights refined jointly, so that each training demonstration's own
@@ -399,9 +389,7 @@ class IntentRecognizer:
         )
 
     def _uncalibrated(self) -> IntentRecognizer:
-        return IntentRecognizer(
-            **(self.get_params() | {"calibrate": False}), reward_advisor=self.reward_advisor
-        )
+        return IntentRecognizer(**(self.get_params() | {"calibrate": False}), advisor=self.advisor)
 
     # -- persistence ------------------------------------------------------------------------
     def get_params(self) -> dict:
@@ -443,7 +431,9 @@ class IntentRecognizer:
         }
 
     @classmethod
-    def from_dict(cls, data: dict) -> IntentRecognizer:
+    def from_dict(cls, data: dict, advisor: Advisor | None = None) -> IntentRecognizer:
+        """A stored recognizer (:meth:`to_dict`) that asks ``advisor`` for its Reward
+        advice."""
         params = dict(data["params"])
         features = params.pop("features")
         # models stored before contact events (object classes) could be features have none
@@ -457,7 +447,7 @@ class IntentRecognizer:
             classes,
             features.get("transitions", False),
         )
-        model = cls(features=space, **params)
+        model = cls(features=space, advisor=advisor, **params)
         model.space_ = space
         model.feature_names_ = tuple(data["feature_names"])
         if model.feature_names_ != space.names:
@@ -468,7 +458,6 @@ class IntentRecognizer:
         model.key_objects_ = KeyObjects(dict(data.get("key_objects", {})))
         # models stored before scenes were weighed in have none
         model.scene_ = SceneModel.from_dict(data["scene"]) if data.get("scene") else None
-        model.intent_advice_ = advice.intent_advice(model.weights_, model.feature_names_)
         # models stored before confidences were calibrated have none, and decide nothing
         calibration = data.get("calibration")
         model.calibration_ = Calibration.from_dict(calibration) if calibration else None

@@ -17,9 +17,9 @@ from collections.abc import Hashable
 
 from service.demonstration import Demonstration, RelationFrame
 from service.domain import Level, SymbolicStep, SymbolicTrajectory
-from service.recognizer import DECIDE_AT, IntentRecognizer, Recognition
+from service.models import IntentModel
+from service.recognizer import DECIDE_AT, Recognition
 from service.scae.engine import SCAE, LevelUnavailable
-from service.scae.qdc import abstract_frames
 from service.scae.summary import RelationTracks
 
 STREAM_LEVELS: tuple[Level, ...] = ("qualitative", "metric")
@@ -83,9 +83,7 @@ class StreamFollower:
     def _relations(self, chunk: Demonstration) -> list[RelationFrame]:
         if self.level == "qualitative":
             return list(chunk.relations or [])
-        assert self.scae.advisor is not None, "metric frames need the State advice"
-        boundaries = self.scae.advisor.state_advice(self.header.units).boundaries
-        return abstract_frames(chunk.frames or [], self.header.object_ids, boundaries)
+        return self.scae.abstract(chunk.frames or [], self.header.object_ids, self.header.units)
 
     @property
     def trajectory(self) -> SymbolicTrajectory | None:
@@ -94,16 +92,17 @@ class StreamFollower:
         return self._trajectory
 
     def rank(
-        self, recognizer: IntentRecognizer, method: str, decide_at: float = DECIDE_AT
+        self, model: IntentModel, model_level: str, method: str, decide_at: float = DECIDE_AT
     ) -> Recognition | None:
-        """The ranking of the frames so far (None before the first)."""
+        """The ranking of the frames so far (None before the first) by ``model``'s
+        recognizer of ``model_level``."""
         trajectory = self._trajectory
         if trajectory is None:
             return None
-        key = (id(recognizer), method, decide_at, _ranking_key(trajectory))
+        key = (id(model), model_level, method, decide_at, _ranking_key(trajectory))
         if self._ranked is not None and self._ranked[0] == key:
             return dataclasses.replace(self._ranked[1], trajectory=trajectory)
-        recognition = recognizer.rank(trajectory, method, decide_at)
+        recognition = model.rank(trajectory, model_level, method=method, decide_at=decide_at)
         self._ranked = (key, recognition)
         return recognition
 

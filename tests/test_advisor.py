@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from service.advisor import mln_evidence
-from service.advisor.advisor import Advisor, offered_only, unoffered_labels
+from service.advisor.reasoner import Reasoner, offered_only, unoffered_labels
 from service.advisor.mln_engine import MLNEngine
 from service.advisor.mln_evidence import object_properties
 from service.advisor.mln_training import learn
@@ -33,7 +33,7 @@ def advisor(split, ontology, tmp_path_factory):
     """MLNs learned by pracmln from half of the real sample's labelled videos."""
     out = tmp_path_factory.mktemp("mln")
     learn(split[0], partial(object_properties, ontology), out_dir=out)
-    return Advisor(
+    return Reasoner(
         ontology,
         MLNEngine.from_file(out / "action.learned.mln"),
         MLNEngine.from_file(out / "affordance.learned.mln"),
@@ -220,7 +220,7 @@ def test_reward_advice_points_at_what_the_first_demonstration_did(sample):
     demo = next(d for d in sample if d.intent == "picking_objects")
     space = FeatureSpace()
     episodes = build_episodes([SCAE().trajectory(demo)], space)
-    w0 = Advisor.reward_advice(episodes.mdp, episodes.demos[0])
+    w0 = Reasoner.reward_advice(episodes.mdp, episodes.demos[0])
     named = dict(zip(space.names, w0, strict=True))
     assert named["key:movable"] > 0 and named["key:reachable"] > 0
     assert named["key:pourto"] < 0  # never sought
@@ -229,7 +229,7 @@ def test_reward_advice_points_at_what_the_first_demonstration_did(sample):
 
 def test_intent_advice_gives_reciprocal_saaty_matrices():
     weights = {"a": np.array([1.0, 0.0]), "b": np.array([0.0, 1.0]), "c": np.array([0.5, 0.5])}
-    advice = Advisor.intent_advice(weights, ["f1", "f2"])
+    advice = Reasoner.intent_advice(weights, ["f1", "f2"])
     for matrix in advice.pairwise.values():
         np.testing.assert_allclose(matrix * matrix.T, 1.0)
         assert matrix.max() <= 9.0

@@ -23,11 +23,11 @@ from fastapi.testclient import TestClient
 from mln_rules import RULES_DIR
 from service.advisor.mln_engine import InferenceTimeout
 from service.api import schemas
-from service.api.advisor_client import FairLock, InProcessAdvisor
+from service.advisor.in_process import FairLock, InProcessAdvisor
 from service.api.app import create_app
 from service.api.backend import Backend
 from service.api.problems import PROBLEM_JSON, format_loc, json_pointer
-from service.api.remote_advisor import RemoteAdvisor
+from service.advisor.remote import RemoteAdvisor
 from service.api.settings import Settings
 from service.api.store import ModelStore
 from service.cli import build_parser
@@ -657,8 +657,8 @@ def test_fair_lock_bounds_the_wait() -> None:
 def test_default_model_not_ready_is_503(client: TestClient, tmp_path: Path) -> None:
     """Until the default model is stored, /recognize with it answers 503 + Retry-After and
     /ready says why, while /health answers."""
-    loaded = client.app.state.backend.advisor._advisor  # reuse the module's Advisor
-    backend = Backend(settings(tmp_path), InProcessAdvisor(settings(tmp_path), lambda: loaded))
+    loaded = client.app.state.backend.advisor._reasoner  # reuse the module's Advisor
+    backend = Backend(settings(tmp_path), InProcessAdvisor(loader=lambda: loaded))
     gate = threading.Event()
 
     def slow_default(levels) -> None:

@@ -203,7 +203,7 @@ def test_folds_learned_in_parallel_are_those_learned_one_by_one(
     monkeypatch.setattr(fold_mlns, "learn_fold", no_learning)
     fold_mlns.learn_folds(ontology, folds, jobs=2, progress=False)
     learned = fold_mlns.learned_advisor(ontology, folds[1])
-    assert learned.action_engine.text == (folders[1] / "action.learned.mln").read_text()
+    assert learned.reasoner.action_engine.text == (folders[1] / "action.learned.mln").read_text()
 
 
 def test_a_training_set_of_its_own_is_the_cross_subject_fold(sample, ontology, result):

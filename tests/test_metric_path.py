@@ -2,7 +2,7 @@
 
 import pytest
 
-from service.advisor.advisor import Advisor
+from service.advisor.in_process import InProcessAdvisor
 from service.data.loaders import load_cad120
 from service.data.synth import generate
 from service.scae.engine import SCAE
@@ -18,7 +18,7 @@ def synthetic(tmp_path_factory):
 
 
 def test_metric_frames_become_an_inferred_symbolic_trajectory(synthetic, ontology):
-    scae = SCAE(Advisor.load(ontology=ontology))
+    scae = SCAE(InProcessAdvisor.load(ontology=ontology))
     demo = next(d for d in synthetic if d.intent == "microwaving_food")
     assert demo.units == "px" and demo.frames and not demo.relations
     relations = scae.relations(demo, "metric")

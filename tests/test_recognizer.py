@@ -3,7 +3,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from service.advisor.advisor import Advisor
+from service.advisor.in_process import InProcessAdvisor
 from service.baselines import CosineNearestNeighbour, label_bag
 from service.domain import ObjectSummary, SegmentSummary
 from service.episodes import CONTACT_EVENTS, FeatureSpace
@@ -24,7 +24,7 @@ def test_recognises_a_person_it_never_saw_at_the_symbolic_level(sample, ontology
     is out of reach on these labels: Subject 1's unstacking and Subject 3's stacking of bowls
     have the same label sequences, each the other's training example), AHP stays at the 41
     measured when the symbolic features became roles and transitions."""
-    scae = SCAE(Advisor.load(ontology=ontology))
+    scae = SCAE(InProcessAdvisor.load(ontology=ontology))
     labelled = [(scae.trajectory(d), d, d.subject) for d in sample if d.segments]
     correct = baseline = 0
     for test in ("Subject1", "Subject3"):
@@ -53,7 +53,7 @@ def test_the_symbolic_answer_does_not_change_with_an_object_of_the_same_use(samp
         "box": "medcinebox",
         "medcinebox": "box",
     }
-    scae = SCAE(Advisor.load())
+    scae = SCAE(InProcessAdvisor.load())
     labelled = [(d, d.intent) for d in sample if d.segments]
     model = IntentRecognizer(calibrate=False).fit(
         [scae.trajectory(d) for d, _ in labelled], [i for _, i in labelled]

@@ -14,7 +14,7 @@ from answers import comparable
 from fastapi.testclient import TestClient
 from test_api import KEY, problem, settings, wait_ready
 
-from service.advisor.advisor import Advisor
+from service.advisor.in_process import InProcessAdvisor
 from service.api.app import create_app
 from service.data import SAMPLE_DEMOS
 from service.data.loaders import load_cad120
@@ -232,7 +232,7 @@ def test_the_websocket_answers_every_chunk(client) -> None:
 
 def test_closed_states_keep_their_action_advice(ontology) -> None:
     """Each chunk asks the Advisor about the open end only: no query is asked twice."""
-    advisor = Advisor.load(ontology=ontology)
+    advisor = InProcessAdvisor.load(ontology=ontology)
     asked: list[tuple] = []
 
     class Counting:

@@ -12,8 +12,8 @@ from collections.abc import Iterable, Sequence
 from typing import Any
 
 from mln_rules import RULES_DIR
+from service.advisor.in_process import InProcessAdvisor
 from service.api import schemas as s
-from service.api.advisor_client import AdvisorClient, InProcessAdvisor
 from service.api.services.advice import AdviceService
 from service.api.services.context import (
     ADVISOR_WAIT,
@@ -28,22 +28,28 @@ from service.api.services.streams import StreamService
 from service.api.services.training import TrainingService
 from service.api.settings import Settings
 from service.api.store import ModelStore
+from service.domain import Advisor
 from service.episodes import FeatureSpace
-from service.models import eligible, train_model
+from service.models import eligible
 from service.runtime import freeze_loaded_objects, single_threaded_blas, sweep_work_folders
 from service.scae.engine import SCAE
+from service.training import TrainingOptions, train
 
 log = logging.getLogger("affirl.backend")
 
 __all__ = ["DEFAULT_MODEL", "Backend"]
 
 
-def advisor_for(settings: Settings) -> AdvisorClient:
+def advisor_from(settings: Settings) -> Advisor:
     """The Advisor the settings name: another service's (``advisor_url``), or in-process."""
     if not settings.advisor_url:
-        return InProcessAdvisor(settings)
-    # Imported here: only a remote Advisor needs the generated client (see remote_advisor).
-    from service.api.remote_advisor import RemoteAdvisor
+        return InProcessAdvisor(
+            rules_dir=settings.rules_dir,
+            time_limit_s=settings.inference_timeout,
+            cache_size=settings.mln_cache,
+        )
+    # Imported here: only a remote Advisor needs the generated client (see its module).
+    from service.advisor.remote import RemoteAdvisor
 
     key = settings.advisor_key.get_secret_value() if settings.advisor_key else None
     return RemoteAdvisor(settings.advisor_url, timeout=settings.advisor_timeout, api_key=key)
@@ -56,9 +62,9 @@ class Backend:
     exists; nothing happens at construction, so building the app (e.g. for ``affirl
     openapi``) is free."""
 
-    def __init__(self, settings: Settings, advisor: AdvisorClient | None = None) -> None:
+    def __init__(self, settings: Settings, advisor: Advisor | None = None) -> None:
         self.settings = settings
-        self.advisor: AdvisorClient = advisor if advisor is not None else advisor_for(settings)
+        self.advisor: Advisor = advisor if advisor is not None else advisor_from(settings)
         self.context = ServiceContext(settings, self.advisor)
         self.models = ModelService(self.context)
         self.training = TrainingService(self.context)
@@ -146,15 +152,16 @@ class Backend:
                 f"training the default model ({', '.join(wanted)}) "
                 f"from {len(demos)} sample demonstrations"
             )
-            model = train_model(
+            model = train(
                 demos,
-                # an AdvisorClient stands in for the Advisor it gives access to
                 self.advisor if advised else None,
-                model_id=DEFAULT_MODEL,
-                levels=wanted,
-                description="trained from the bundled CAD-120 sample (Subjects 1 and 3)",
-                recognizer=self.training.recognizer_factory("ahp"),
-                progress=self.default.progress.append,
+                TrainingOptions(
+                    model_id=DEFAULT_MODEL,
+                    levels=wanted,
+                    description="trained from the bundled CAD-120 sample (Subjects 1 and 3)",
+                    method="ahp",
+                ),
+                self.default.progress.append,
             )
             model.training["fingerprint"] = self._fingerprint(model.recognizers)
             self.store.save(model)

@@ -1,17 +1,16 @@
 """The service's error boundary: every failure leaves as RFC 9457 ``application/problem+json``.
 
-The :class:`Problem` types the service raises, their rendering, the field paths of
-validation errors, and :func:`install`, which registers one handler per exception family:
-our problem types, HTTP errors, request and pydantic validation errors (with the field path
-of every fault), unknown object types (404 naming the known ones), MLN time-outs (503 +
-``Retry-After``), ``ValueError`` from the domain code (422) and, as a last resort that tests
-check is never reached, anything else (500, logged with an incident id). Bodies are checked
-before they reach a route by :mod:`service.api.bodies`.
+The rendering of the :class:`Problem` types the service raises (:mod:`service.errors`), the
+field paths of validation errors, and :func:`install`, which registers one handler per
+exception family: our problem types, HTTP errors, request and pydantic validation errors
+(with the field path of every fault), unknown object types (404 naming the known ones), MLN
+time-outs (503 + ``Retry-After``), ``ValueError`` from the domain code (422) and, as a last
+resort that tests check is never reached, anything else (500, logged with an incident id).
+Bodies are checked before they reach a route by :mod:`service.api.bodies`.
 """
 
 from __future__ import annotations
 
-import errno
 import http
 import json
 import logging
@@ -27,96 +26,43 @@ from pydantic import ValidationError
 from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.responses import JSONResponse, Response
 
-from service.errors import InferenceTimeout, UnknownObjectType
+from service.errors import (
+    DISK_FULL,
+    Conflict,
+    Forbidden,
+    InferenceTimeout,
+    InsufficientStorage,
+    InvalidInput,
+    NotFound,
+    PayloadTooLarge,
+    Problem,
+    Unauthorized,
+    Unavailable,
+    UnknownObjectType,
+    unknown,
+)
 from service.faults import Loc, faults, format_loc, moved
+
+__all__ = [  # the problem types, raised below the HTTP layer too, are rendered here
+    "Conflict",
+    "Forbidden",
+    "InsufficientStorage",
+    "InvalidInput",
+    "NotFound",
+    "PayloadTooLarge",
+    "Problem",
+    "Unauthorized",
+    "Unavailable",
+    "install",
+    "problem_response",
+    "unknown",
+]
 
 log = logging.getLogger("affirl.api")
 
 PROBLEM_JSON = "application/problem+json"
 PROBLEM_BASE = "https://affordance-irl.org/problems/"
 MAX_ERRORS = 50  # per response: a body with 10 000 bad frames should not become a 10 MB answer
-
-
-# --------------------------------------------------------------------------------------------
-# problem types raised by the service's own code
-
-
-class Problem(Exception):
-    """An error with an HTTP status; ``extensions`` become extra members of the problem."""
-
-    status = 500
-    title = "Internal server error"
-    slug = "internal"
-
-    def __init__(
-        self,
-        detail: str,
-        *,
-        status: int | None = None,
-        title: str | None = None,
-        slug: str | None = None,
-        headers: dict[str, str] | None = None,
-        **extensions: Any,
-    ) -> None:
-        super().__init__(detail)
-        self.detail = detail
-        self.status = status or self.status
-        self.title = title or self.title
-        self.slug = slug or self.slug
-        self.headers = headers or {}
-        self.extensions = extensions
-
-
-class InvalidInput(Problem):
-    status, title, slug = 422, "Invalid request", "validation"
-
-
-class NotFound(Problem):
-    """A model, job or object type that does not exist; ``known`` lists the ones that do."""
-
-    status, title, slug = 404, "Not found", "not-found"
-
-
-class Conflict(Problem):
-    status, title, slug = 409, "Conflict", "conflict"
-
-
-class PayloadTooLarge(Problem):
-    status, title, slug = 413, "Content too large", "too-large"
-
-
-class InsufficientStorage(Problem):
-    status, title, slug = 507, "Insufficient storage", "insufficient-storage"
-
-
-DISK_FULL = (errno.ENOSPC, errno.EDQUOT)
-
-
-class Unauthorized(Problem):
-    status, title, slug = 401, "API key required", "unauthorized"
-
-
-class Forbidden(Problem):
-    status, title, slug = 403, "Forbidden", "forbidden"
-
-
-class Unavailable(Problem):
-    """Temporarily unable to answer (loading, training, a time limit); ``retry_after`` s."""
-
-    status, title, slug = 503, "Service unavailable", "unavailable"
-
-    def __init__(self, detail: str, *, retry_after: int | None = 5, **kw: Any) -> None:
-        headers = {"Retry-After": str(retry_after)} if retry_after is not None else {}
-        super().__init__(detail, headers=headers, retry_after=retry_after, **kw)
-
-
-def unknown(kind: str, name: str, known: Iterable[str], field: str | None = None) -> NotFound:
-    """404 for an unknown ``kind`` (model, job, object type), naming the known ones."""
-    known = sorted(known)
-    listed = ", ".join(known) if known else "none"
-    where = f"{field}: " if field else ""
-    extensions: dict[str, Any] = {"field": field} if field else {}
-    return NotFound(f"{where}unknown {kind} {name!r}; known: {listed}", known=known, **extensions)
 
 
 # --------------------------------------------------------------------------------------------

@@ -198,12 +198,12 @@ def _recognize(demos, work: Path, options: Options, say) -> tuple[dict, list[Tar
 
 
 def _mln(demos, options: Options, say) -> tuple[dict, list[Target]]:
-    from service.advisor.advisor import Advisor
+    from service.advisor.reasoner import Reasoner
 
     from . import mln
 
     say("MLN queries (adapter cold and cached, naive pracmln) ...")
-    advisor = Advisor.load()
+    advisor = Reasoner.load()
     segs = mln.segments(demos, options.segments)
     advice = mln.action_advice_costs(advisor, segs)
     cold, cached, naive = mln.action_query_costs(advisor, segs, options.naive_queries)

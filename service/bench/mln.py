@@ -11,8 +11,8 @@ from dataclasses import dataclass
 from functools import partial
 
 from service.advisor import mln_evidence, mln_training
-from service.advisor.advisor import Advisor
 from service.advisor.ontology import OntologyKB
+from service.advisor.reasoner import Reasoner
 from service.demonstration import Demonstration
 from service.domain import SegmentSummary
 from service.scae.engine import SCAE
@@ -33,7 +33,7 @@ def segments(demos: Sequence[Demonstration], limit: int) -> list[tuple[dict, Seg
 
 
 def action_advice_costs(
-    advisor: Advisor, segs: Sequence[tuple[dict, SegmentSummary]]
+    advisor: Reasoner, segs: Sequence[tuple[dict, SegmentSummary]]
 ) -> list[Timing]:
     """The whole Action advice (an action query, then the affordance queries of every
     object), cold (empty caches) and cached (the same evidence again)."""
@@ -50,7 +50,7 @@ def action_advice_costs(
 
 
 def action_query_costs(
-    advisor: Advisor, segs: Sequence[tuple[dict, SegmentSummary]], naive_limit: int
+    advisor: Reasoner, segs: Sequence[tuple[dict, SegmentSummary]], naive_limit: int
 ) -> list[Timing]:
     """One action query per segment: the adapter cold and cached, and naive pracmln on the
     first ``naive_limit`` segments (it takes seconds a query)."""

@@ -10,16 +10,15 @@ advice otherwise. SCAE never talks to pracmln or the ontology directly.
 
 from __future__ import annotations
 
-from collections.abc import Hashable, Mapping, MutableMapping
-from typing import Protocol, cast
+from collections.abc import Hashable, MutableMapping, Sequence
+from typing import cast
 
-from service.demonstration import Demonstration, RelationFrame
+from service.demonstration import Demonstration, MetricFrame, RelationFrame
 from service.domain import (
     LEVELS,
-    ActionAdvice,
+    Advisor,
     Level,
     SegmentSummary,
-    StateAdvice,
     SymbolicStep,
     SymbolicTrajectory,
 )
@@ -27,21 +26,6 @@ from service.scae.qdc import abstract_frames
 from service.scae.summary import RelationTracks, segment_spans, span_summaries
 
 DEFAULT_MIN_DURATION = 10  # frames (a third of a second at CAD-120's 30 Hz)
-
-
-class Advice(Protocol):
-    """What SCAE asks of the Advisor, in this process or another."""
-
-    def state_advice(self, unit: str) -> StateAdvice: ...
-
-    def action_advice(
-        self,
-        objects: Mapping[str, str],
-        summary: SegmentSummary,
-        previous_action: str | None = None,
-    ) -> ActionAdvice: ...
-
-    def object_use(self, object_type: str) -> str: ...
 
 
 class LevelUnavailable(ValueError):
@@ -53,7 +37,7 @@ class SCAE:
     (labels) is available."""
 
     def __init__(
-        self, advisor: Advice | None = None, *, min_duration: int = DEFAULT_MIN_DURATION
+        self, advisor: Advisor | None = None, *, min_duration: int = DEFAULT_MIN_DURATION
     ) -> None:
         if min_duration < 1:
             raise ValueError("min_duration must be at least 1 frame")
@@ -77,11 +61,18 @@ class SCAE:
         if level == "metric":
             if not demo.frames:
                 raise LevelUnavailable(f"demonstration {demo.id!r} has no metric frames")
-            if self.advisor is None:
-                raise LevelUnavailable("abstracting metric frames needs the Advisor's State advice")
-            boundaries = self.advisor.state_advice(demo.units).boundaries
-            return abstract_frames(demo.frames, demo.object_ids, boundaries)
+            return self.abstract(demo.frames, demo.object_ids, demo.units)
         raise ValueError(f"unknown level {level!r}; use symbolic, qualitative or metric")
+
+    def abstract(
+        self, frames: Sequence[MetricFrame], object_ids: Sequence[str], units: str
+    ) -> list[RelationFrame]:
+        """Metric frames (in ``units``) as per-frame QDC relations, with the boundaries of
+        the Advisor's State advice; a frame's relations depend on that frame only."""
+        if self.advisor is None:
+            raise LevelUnavailable("abstracting metric frames needs the Advisor's State advice")
+        boundaries = self.advisor.state_advice(units).boundaries
+        return abstract_frames(frames, object_ids, boundaries)
 
     def segment(self, demo: Demonstration, relations: list[RelationFrame]) -> list[tuple[int, int]]:
         """The symbolic states (frame spans) of a relation stream."""

@@ -18,7 +18,6 @@ from service.demonstration import Demonstration, MetricFrame, RelationFrame
 from service.domain import LEVELS, ObjectSummary, SegmentSummary, SymbolicTrajectory
 from service.episodes import FeatureSpace, build_episodes, fit_layout
 from service.scae.engine import SCAE
-from service.scae.qdc import abstract_frames
 from service.scae.summary import RelationTracks, span_summaries
 from service.vocabulary import ACTIONS, QDC, normalise_action
 
@@ -101,8 +100,7 @@ class AdviceService:
             frames = self._window(
                 objects, "frames", req.frames or [], before, "previous_frame", req.units
             )
-            boundaries = self.context.advisor.state_advice(req.units).boundaries
-            relations = abstract_frames(frames, ids, boundaries)
+            relations = self.context.scae.abstract(frames, ids, req.units)
         tracks = RelationTracks.from_relations(relations, ids)
         (summary,) = span_summaries(tracks, [(segment[0], segment[-1])])
         assert summary is not None, "the span holds the segment's own frames"
@@ -150,8 +148,8 @@ class AdviceService:
             self.context.checks.request_objects(req.objects),
             {"frames": list(req.frames), "units": req.units},
         )
+        relations = self.context.scae.abstract(demo.frames or [], demo.object_ids, req.units)
         boundaries = self.context.advisor.state_advice(req.units).boundaries
-        relations = abstract_frames(demo.frames or [], demo.object_ids, boundaries)
         spans = SCAE(min_duration=req.min_duration).segment(demo, relations)
         return s.StateResponse(
             units=req.units,
@@ -179,8 +177,7 @@ class AdviceService:
             level = req.level or SCAE.best_level(demo)
             if level != "symbolic":
                 ctx.checks.object_types(demo, where)
-                demo = demo.without_labels()
-            trajectories.append(ctx.scae.trajectory(demo, level))
+            trajectories.append(ctx.scae.trajectory(demo.observed_at(level), level))
         space, keys = fit_layout(trajectories, FeatureSpace())
         episodes = build_episodes(trajectories, space, keys=keys)
         walks = [d for d in episodes.demos if d]

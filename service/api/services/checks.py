@@ -4,18 +4,18 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 
-from service.api.advisor_client import AdvisorClient
 from service.api.problems import PayloadTooLarge, Unavailable, format_loc, unknown
 from service.api.schemas import RequestObjects
 from service.api.settings import Settings
 from service.demonstration import Demonstration
+from service.domain import Advisor
 
 
 class RequestChecks:
     """Checks of what a request asks for against the settings' limits and the Advisor's
     ontology, each raising the problem that answers it."""
 
-    def __init__(self, settings: Settings, advisor: AdvisorClient) -> None:
+    def __init__(self, settings: Settings, advisor: Advisor) -> None:
         self.settings = settings
         self.advisor = advisor
 

@@ -4,19 +4,17 @@ manager and the open streams."""
 
 from __future__ import annotations
 
-import threading
-from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from service.api.advisor_client import AdvisorClient
 from service.api.jobs import JobManager
 from service.api.problems import Unavailable
 from service.api.services.checks import RequestChecks
 from service.api.settings import Settings
-from service.api.store import ModelStore, atomic_write
+from service.api.store import ModelStore
 from service.api.streams import StreamJournal
-from service.models import IntentModel, networks_digest
+from service.domain import Advisor
+from service.models import IntentModel
 from service.scae.engine import SCAE
 
 DEFAULT_MODEL = "default"
@@ -35,7 +33,7 @@ class ServiceContext:
     store and starts the job manager (until then :attr:`store` and :attr:`jobs` answer
     503)."""
 
-    def __init__(self, settings: Settings, advisor: AdvisorClient) -> None:
+    def __init__(self, settings: Settings, advisor: Advisor) -> None:
         self.settings = settings
         self.advisor = advisor
         self.scae = SCAE(advisor)
@@ -44,8 +42,6 @@ class ServiceContext:
         self._store: ModelStore | None = None
         self._jobs: JobManager | None = None
         self._streams: StreamJournal | None = None
-        self._networks: dict[str, tuple[AdvisorClient, SCAE]] = {}
-        self._networks_lock = threading.Lock()
 
     def open(self) -> None:
         settings = self.settings
@@ -84,39 +80,5 @@ class ServiceContext:
             raise Unavailable("the service is starting", retry_after=1)
         return self._streams
 
-    def advisor_for(self, model: IntentModel) -> AdvisorClient:
-        """The Advisor that reads below the symbolic level for ``model``: the service's, or
-        one with the model's own MLNs."""
-        return self._with_networks(model)[0]
-
-    def scae_for(self, model: IntentModel) -> SCAE:
-        """SCAE over :meth:`advisor_for` ``model``."""
-        return self._with_networks(model)[1]
-
-    def networks_advisor(
-        self, networks: Mapping[str, str], digest: str | None = None
-    ) -> tuple[AdvisorClient, SCAE]:
-        """The Advisor (and SCAE over it) with these learned MLN texts, built once per
-        distinct networks (``digest``: their :func:`networks_digest`, when known): they are
-        written under ``<models>/networks/<digest>``."""
-        digest = digest or networks_digest(networks)
-        with self._networks_lock:
-            if digest not in self._networks:
-                folder = self.settings.models / "networks" / digest
-                folder.mkdir(parents=True, exist_ok=True)
-                for name in ("action", "affordance"):
-                    atomic_write(folder / f"{name}.learned.mln", networks[name].encode())
-                advisor = self.advisor.with_networks(folder)
-                self._networks[digest] = (advisor, SCAE(advisor))
-            return self._networks[digest]
-
-    def _with_networks(self, model: IntentModel) -> tuple[AdvisorClient, SCAE]:
-        if not model.networks:
-            return self.advisor, self.scae
-        return self.networks_advisor(model.networks, model.networks_digest)
-
     def _load_model(self, data: dict[str, Any]) -> IntentModel:
-        model = IntentModel.from_dict(data)
-        for recognizer in model.recognizers.values():
-            recognizer.reward_advisor = self.advisor
-        return model
+        return IntentModel.from_dict(data, self.advisor)

@@ -73,8 +73,8 @@ class StreamService:
         meta = entry.meta
         if entry.state is None:
             header = _header(meta["objects"], meta["units"], meta["name"] or entry.id)
-            scae = self.context.scae_for(self.models.get(meta["model"], "model"))
-            entry.state = StreamFollower(header, meta["level"], scae)
+            model = self.models.get(meta["model"], "model")
+            entry.state = StreamFollower(header, meta["level"], model.scae)
         follower: StreamFollower = entry.state
         for line in entry.unseen():
             follower.extend(*self._recorded(entry, follower, line))
@@ -171,7 +171,7 @@ class StreamService:
             _, model_level = model.level_for(follower.header, follower.level)
             abstracted = time.perf_counter()
             ranked = follower.rank(
-                model.recognizers[model_level], meta["method"], self.context.settings.decide_at
+                model, model_level, meta["method"], self.context.settings.decide_at
             )
             done = time.perf_counter()
             assert ranked is not None
@@ -185,7 +185,6 @@ class StreamService:
                 model,
                 follower.level,
                 model_level,
-                follower.trajectory,
                 ranked,
                 timing,
                 open_end=not follower.ended,

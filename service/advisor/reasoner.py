@@ -1,4 +1,4 @@
-"""The Advisor: the four advices of the paper (section 5.2.1) behind one object.
+"""The Advisor's reasoning: the four advices of the paper (section 5.2.1) behind one object.
 
 - State advice As: the QDC vocabulary and region boundaries SCAE abstracts with.
 - Action advice Aa: MLN marginals of a segment's base action and of each object's affordance.
@@ -6,7 +6,9 @@
 - Intent advice Ai: the AHP pairwise judgements of intents under each affordance criterion.
 
 It is the only part of the system that reaches the ontology (owlready2/HermiT) and the MLN
-engine (pracmln); SCAE and the learner ask it.
+engine (pracmln). SCAE and the learner do not ask it directly: they ask the Advisor
+(:class:`service.domain.Advisor`), which the in-process Advisor
+(:class:`service.advisor.in_process.InProcessAdvisor`) answers with a :class:`Reasoner`.
 """
 
 from __future__ import annotations
@@ -69,7 +71,10 @@ def unoffered_labels(demos: Sequence[Demonstration], ontology: OntologyKB) -> li
     return problems
 
 
-class Advisor:
+class Reasoner:
+    """O-PrO reasoned by HermiT and the two learned MLNs, asked synchronously (not
+    thread-safe: :class:`service.advisor.in_process.InProcessAdvisor` serialises the calls)."""
+
     def __init__(
         self,
         ontology: OntologyKB,
@@ -97,7 +102,7 @@ class Advisor:
         time_limit_s: float = 10.0,
         cache_size: int = 4096,
         ontology: OntologyKB | None = None,
-    ) -> Advisor:
+    ) -> Reasoner:
         """The ontology reasoned once with HermiT (or ``ontology``, already reasoned) and the
         learned MLNs from ``rules_dir``; each MLN keeps the answers of its last
         ``cache_size`` distinct queries."""

@@ -13,7 +13,6 @@ import json
 import threading
 import time
 from collections.abc import Mapping, Sequence
-from pathlib import Path
 from typing import Any
 
 import httpx
@@ -57,9 +56,8 @@ except ModuleNotFoundError as exc:
     ) from exc
 
 from irl.camdp import CAMDP
-from service.api.problems import InvalidInput, NotFound, Problem, Unavailable
 from service.domain import ActionAdvice, QDCBoundaries, SegmentSummary, StateAdvice
-from service.errors import UnknownObjectType
+from service.errors import InvalidInput, NotFound, Problem, Unavailable, UnknownObjectType
 from service.vocabulary import use_of
 
 
@@ -322,7 +320,7 @@ class RemoteAdvisor:
             self._classes[object_type] = use_of(knowledge["affordances"])
         return self._classes[object_type]
 
-    def with_networks(self, rules_dir: Path) -> RemoteAdvisor:
+    def with_networks(self, networks: Mapping[str, str]) -> RemoteAdvisor:
         raise Unavailable(
             "this model carries its own MLNs (affirl train --learn-mln), which only an Advisor "
             "in this process can use; this service's Advisor is another service's "

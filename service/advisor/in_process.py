@@ -1,72 +1,40 @@
-"""The Advisor as the service layer reaches it: the :class:`AdvisorClient` protocol and its
-in-process implementation.
-
-SCAE asks the Advisor for State and Action advice, the learner (MLIRL) for Reward advice,
-the AHP ranking for Intent advice. The services reach it through :class:`AdvisorClient`,
-implemented by :class:`InProcessAdvisor` (here) and by
-:class:`service.api.remote_advisor.RemoteAdvisor` (another affirl service over HTTP); both
-give bit-identical answers.
+"""The Advisor in this process: :class:`InProcessAdvisor`, loaded in the background (HermiT
+reasons O-PrO, pracmln parses the MLNs) and answering through a :class:`Reasoner` whose calls
+it serialises. With :class:`service.advisor.remote.RemoteAdvisor` (another affirl service over
+HTTP) it is one of the two implementations of :class:`service.domain.Advisor`; both give
+bit-identical answers.
 """
 
 from __future__ import annotations
 
 import collections
 import contextlib
+import hashlib
+import json
 import logging
 import threading
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any
 
 import numpy as np
 
 from irl.camdp import CAMDP
-from service.advisor.advisor import Advisor
-from service.api.problems import Unavailable
-from service.api.settings import Settings
+from service.advisor.ontology import OntologyKB
+from service.advisor.reasoner import Reasoner
 from service.domain import ActionAdvice, SegmentSummary, StateAdvice
-from service.errors import InferenceTimeout
-from service.runtime import freeze_loaded_objects
-from service.scae.engine import Advice
+from service.errors import InferenceTimeout, Unavailable
+from service.runtime import freeze_loaded_objects, work_folder
 
 log = logging.getLogger("affirl.backend")
 
+NETWORKS = ("action", "affordance")  # the learned MLNs an Advisor infers with
 
-class AdvisorClient(Advice, Protocol):
-    """What the services need from the Advisor, wherever it runs: what SCAE asks of it
-    (:class:`service.scae.engine.Advice`) and more."""
 
-    description: str
-
-    def start(self) -> None:
-        """Begin loading (may return before the Advisor is ready)."""
-
-    def wait(self, timeout: float | None = None) -> bool:
-        """Block until loading finished (successfully or not); False on time-out."""
-
-    def status(self) -> dict[str, Any]:
-        """``{"ready": bool, ...}`` with details for /ready."""
-
-    def state_units(self) -> dict[str, StateAdvice]: ...
-
-    def reward_advice(
-        self, mdp: CAMDP, first_trajectory: Sequence[tuple[int, int]], unsought: float = -0.5
-    ) -> np.ndarray: ...
-
-    def intent_advice(
-        self, weights: Mapping[str, np.ndarray], criteria: Sequence[str]
-    ) -> dict[str, Any]: ...
-
-    def object_types(self) -> list[str]: ...
-
-    def object_knowledge(self, object_type: str) -> dict[str, Any]: ...
-
-    def with_networks(self, rules_dir: Path) -> AdvisorClient:
-        """This Advisor with the learned MLNs of ``rules_dir`` instead of its own (a model's),
-        the same ontology and the same serialisation of the calls."""
-
-    def close(self) -> None: ...
+def networks_digest(networks: Mapping[str, str]) -> str:
+    """A short digest of learned MLN texts (by network name)."""
+    return hashlib.sha256(json.dumps(dict(networks), sort_keys=True).encode()).hexdigest()[:20]
 
 
 class FairLock:
@@ -125,7 +93,8 @@ def knowledge_dict(knowledge: Any, properties: Sequence[str]) -> dict[str, Any]:
 
 
 class InProcessAdvisor:
-    """The Advisor in this process, loaded in the background (HermiT reasons O-PrO first).
+    """The Advisor in this process, loaded in the background by :meth:`start`, or at once by
+    :meth:`load`.
 
     Neither owlready2 nor pracmln is known to be thread-safe, so every call that reaches them
     is serialised by a :class:`FairLock` whose wait is bounded by the inference time limit (a
@@ -135,26 +104,58 @@ class InProcessAdvisor:
 
     def __init__(
         self,
-        settings: Settings,
-        loader: Callable[[], Advisor] | None = None,
+        *,
+        rules_dir: str | Path | None = None,
+        time_limit_s: float = 10.0,
+        cache_size: int = 4096,
+        extra_owl: Sequence[str | Path] = (),
+        ontology: OntologyKB | None = None,
+        loader: Callable[[], Reasoner] | None = None,
         lock: FairLock | None = None,
     ) -> None:
-        """``lock`` serialises the calls: another Advisor's, when this one shares its
+        """The learned MLNs of ``rules_dir`` (default: the package's), each query within
+        ``time_limit_s`` and each MLN keeping its last ``cache_size`` answers; O-PrO with
+        ``extra_owl``, or ``ontology`` already reasoned. ``loader``: what loads instead (a
+        test's). ``lock`` serialises the calls: another Advisor's, when this one shares its
         pracmln and owlready2 (:meth:`with_networks`)."""
-        self._settings = settings
+        self._rules_dir = Path(rules_dir) if rules_dir else None
+        self._time_limit_s = time_limit_s
+        self._cache_size = cache_size
         self._loader = loader or (
-            lambda: Advisor.load(
-                rules_dir=settings.rules_dir,
-                time_limit_s=settings.inference_timeout,
-                cache_size=settings.mln_cache,
+            lambda: Reasoner.load(
+                extra_owl=extra_owl,
+                rules_dir=rules_dir,
+                time_limit_s=time_limit_s,
+                cache_size=cache_size,
+                ontology=ontology,
             )
         )
-        self._advisor: Advisor | None = None
+        self._reasoner: Reasoner | None = None
         self._error: str | None = None
         self._done = threading.Event()
         self._started = False
         self._lock = lock or FairLock()
         self._seconds: float | None = None
+        self._twins: dict[str, InProcessAdvisor] = {}  # with_networks's, by networks_digest
+        self._work: Path | None = None
+        self._cleanup = contextlib.ExitStack()
+
+    @classmethod
+    def load(cls, **options: Any) -> InProcessAdvisor:
+        """An Advisor loaded here and now (the options of :class:`InProcessAdvisor`); what
+        fails to load raises."""
+        advisor = cls(**options)
+        advisor._started = True
+        began = time.perf_counter()
+        advisor._reasoner = advisor._loader()
+        advisor._seconds = time.perf_counter() - began
+        advisor._done.set()
+        return advisor
+
+    @property
+    def reasoner(self) -> Reasoner:
+        """The loaded reasoning (503 while loading or after a failed load)."""
+        return self._require()
 
     def start(self) -> None:
         if self._started:
@@ -165,7 +166,7 @@ class InProcessAdvisor:
     def _load(self) -> None:
         began = time.perf_counter()
         try:
-            self._advisor = self._loader()
+            self._reasoner = self._loader()
             log.info("Advisor loaded in %.1f s", time.perf_counter() - began)
             freeze_loaded_objects()
         except Exception as exc:  # noqa: BLE001 - reported by /ready and every advice call
@@ -177,9 +178,9 @@ class InProcessAdvisor:
     def wait(self, timeout: float | None = None) -> bool:
         return self._done.wait(timeout)
 
-    def _require(self) -> Advisor:
-        if self._advisor is not None:
-            return self._advisor
+    def _require(self) -> Reasoner:
+        if self._reasoner is not None:
+            return self._reasoner
         if self._error is not None:
             raise Unavailable(
                 f"the Advisor failed to load: {self._error}",
@@ -194,16 +195,16 @@ class InProcessAdvisor:
         )
 
     def status(self) -> dict[str, Any]:
-        advisor = self._advisor
+        reasoner = self._reasoner
         out: dict[str, Any] = {
             "kind": self.description,
-            "ready": advisor is not None,
-            "state": "ready" if advisor else "failed" if self._error else "loading",
+            "ready": reasoner is not None,
+            "state": "ready" if reasoner else "failed" if self._error else "loading",
         }
         if self._error:
             out["error"] = self._error
-        if advisor is not None:
-            kb = advisor.ontology
+        if reasoner is not None:
+            kb = reasoner.ontology
             out["ontology"] = {
                 "reasoned": kb.reasoned,
                 "reasoning_seconds": round(kb.reasoning_seconds, 3),
@@ -211,7 +212,7 @@ class InProcessAdvisor:
             }
             out["mln"] = {
                 "loaded": True,
-                "rules": str(self._settings.rules_dir or "mln_rules (package)"),
+                "rules": str(self._rules_dir or "mln_rules (package)"),
             }
             out["load_seconds"] = round(self._seconds or 0.0, 3)
         return out
@@ -220,8 +221,8 @@ class InProcessAdvisor:
         return self._require().state_advice(unit)
 
     def state_units(self) -> dict[str, StateAdvice]:
-        advisor = self._require()
-        return {u: advisor.state_advice(u) for u in advisor.boundaries}
+        reasoner = self._require()
+        return {u: reasoner.state_advice(u) for u in reasoner.boundaries}
 
     def action_advice(
         self,
@@ -229,52 +230,61 @@ class InProcessAdvisor:
         summary: SegmentSummary,
         previous_action: str | None = None,
     ) -> ActionAdvice:
-        advisor = self._require()
-        with self._lock.hold(self._settings.inference_timeout):
-            return advisor.action_advice(objects, summary, previous_action)
+        reasoner = self._require()
+        with self._lock.hold(self._time_limit_s):
+            return reasoner.action_advice(objects, summary, previous_action)
 
     def reward_advice(
         self, mdp: CAMDP, first_trajectory: Sequence[tuple[int, int]], unsought: float = -0.5
     ) -> np.ndarray:
         # A pure function of the CA-MDP's features (numpy only): no lock, no loaded Advisor.
-        return Advisor.reward_advice(mdp, first_trajectory, unsought)
+        return Reasoner.reward_advice(mdp, first_trajectory, unsought)
 
     def intent_advice(
         self, weights: Mapping[str, np.ndarray], criteria: Sequence[str]
     ) -> dict[str, Any]:
-        return Advisor.intent_advice(weights, criteria).as_dict()
+        return Reasoner.intent_advice(weights, criteria).as_dict()
 
     def object_types(self) -> list[str]:
         return self._require().ontology.known_types
 
     def object_knowledge(self, object_type: str) -> dict[str, Any]:
-        advisor = self._require()
-        knowledge = advisor.object_knowledge(object_type)  # UnknownObjectType -> 404
-        with self._lock.hold(self._settings.inference_timeout):
-            properties = advisor.properties(object_type)
+        reasoner = self._require()
+        knowledge = reasoner.object_knowledge(object_type)  # UnknownObjectType -> 404
+        with self._lock.hold(self._time_limit_s):
+            properties = reasoner.properties(object_type)
         return knowledge_dict(knowledge, properties)
 
     def object_use(self, object_type: str) -> str:
         return self._require().object_use(object_type)
 
-    def with_networks(self, rules_dir: Path) -> InProcessAdvisor:
+    def with_networks(self, networks: Mapping[str, str]) -> InProcessAdvisor:
+        """This Advisor with other learned MLNs (a model's), one per distinct networks: their
+        texts are written to a folder of this Advisor's (swept at the next start if the
+        process is killed) and parsed once."""
         base = self._require()
-        settings = self._settings
-        twin = InProcessAdvisor(
-            settings,
-            lambda: Advisor.load(
-                rules_dir=rules_dir,
-                time_limit_s=settings.inference_timeout,
-                cache_size=settings.mln_cache,
-                ontology=base.ontology,  # reasoned once, for every model
-            ),
-            lock=self._lock,  # pracmln and owlready2 are one resource, whatever the MLN
-        )
-        twin._started = True
+        digest = networks_digest(networks)
         with self._lock.hold(None):  # pracmln parses the networks
-            twin._load()
-        twin._require()  # a network that does not parse is said now
+            twin = self._twins.get(digest)
+            if twin is None:
+                if self._work is None:
+                    self._work = self._cleanup.enter_context(work_folder())
+                folder = self._work / digest
+                folder.mkdir()
+                for name in NETWORKS:
+                    (folder / f"{name}.learned.mln").write_text(networks[name], encoding="utf-8")
+                twin = InProcessAdvisor(
+                    rules_dir=folder,
+                    time_limit_s=self._time_limit_s,
+                    cache_size=self._cache_size,
+                    ontology=base.ontology,  # reasoned once, for every model
+                    lock=self._lock,  # pracmln and owlready2 are one resource, whatever the MLN
+                )
+                twin._started = True
+                twin._load()
+                twin._require()  # a network that does not parse is said now
+                self._twins[digest] = twin
         return twin
 
     def close(self) -> None:
-        pass
+        self._cleanup.close()
