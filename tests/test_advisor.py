@@ -6,12 +6,14 @@ from functools import partial
 import numpy as np
 import pytest
 
+from irl.advice import intent_advice
 from service.advisor import mln_evidence
-from service.advisor.reasoner import Reasoner, offered_only, unoffered_labels
+from service.advisor.in_process import InProcessAdvisor
 from service.advisor.mln_engine import MLNEngine
 from service.advisor.mln_evidence import object_properties
 from service.advisor.mln_training import learn
 from service.advisor.ontology import UnknownObjectType
+from service.advisor.reasoner import Reasoner, offered_only, unoffered_labels
 from service.episodes import FeatureSpace, build_episodes
 from service.scae.engine import SCAE
 from service.scae.summary import RelationTracks, summarise
@@ -220,7 +222,7 @@ def test_reward_advice_points_at_what_the_first_demonstration_did(sample):
     demo = next(d for d in sample if d.intent == "picking_objects")
     space = FeatureSpace()
     episodes = build_episodes([SCAE().trajectory(demo)], space)
-    w0 = Reasoner.reward_advice(episodes.mdp, episodes.demos[0])
+    w0 = InProcessAdvisor().reward_advice(episodes.mdp, episodes.demos[0])  # nothing loaded
     named = dict(zip(space.names, w0, strict=True))
     assert named["key:movable"] > 0 and named["key:reachable"] > 0
     assert named["key:pourto"] < 0  # never sought
@@ -229,7 +231,7 @@ def test_reward_advice_points_at_what_the_first_demonstration_did(sample):
 
 def test_intent_advice_gives_reciprocal_saaty_matrices():
     weights = {"a": np.array([1.0, 0.0]), "b": np.array([0.0, 1.0]), "c": np.array([0.5, 0.5])}
-    advice = Reasoner.intent_advice(weights, ["f1", "f2"])
+    advice = intent_advice(weights, ["f1", "f2"])
     for matrix in advice.pairwise.values():
         np.testing.assert_allclose(matrix * matrix.T, 1.0)
         assert matrix.max() <= 9.0

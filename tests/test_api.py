@@ -21,13 +21,13 @@ import pytest
 from fastapi.testclient import TestClient
 
 from mln_rules import RULES_DIR
-from service.advisor.mln_engine import InferenceTimeout
-from service.api import schemas
 from service.advisor.in_process import FairLock, InProcessAdvisor
+from service.advisor.mln_engine import InferenceTimeout
+from service.advisor.remote import RemoteAdvisor
+from service.api import schemas
 from service.api.app import create_app
 from service.api.backend import Backend
 from service.api.problems import PROBLEM_JSON, format_loc, json_pointer
-from service.advisor.remote import RemoteAdvisor
 from service.api.settings import Settings
 from service.api.store import ModelStore
 from service.cli import build_parser

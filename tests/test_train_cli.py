@@ -173,7 +173,9 @@ def test_train_learns_the_mlns_into_the_model_and_the_service_recognises_with_th
         (rules / f"{name}.learned.mln").write_text(text)
 
     test = Demonstration.model_validate_json((SAMPLE_DEMOS / "0510180342.json").read_text())
-    own = SCAE(InProcessAdvisor.load(rules_dir=rules)).trajectory(test.without_labels(), "qualitative")
+    own = SCAE(InProcessAdvisor.load(rules_dir=rules)).trajectory(
+        test.without_labels(), "qualitative"
+    )
     settings = Settings(models=tmp_path / "store", default_levels=())
     with TestClient(create_app(settings)) as client:
         body = {"demonstration": test.model_dump(mode="json", by_alias=True, exclude_none=True)}
@@ -184,5 +186,7 @@ def test_train_learns_the_mlns_into_the_model_and_the_service_recognises_with_th
     assert [s["action"] for s in steps] == own.actions
     assert [s["action_marginals"] for s in steps] == [s.action_marginals for s in own.steps]
     # and not those of the service's own networks, which read the same states otherwise
-    shipped_steps = SCAE(InProcessAdvisor.load()).trajectory(test.without_labels(), "qualitative").steps
+    shipped_steps = (
+        SCAE(InProcessAdvisor.load()).trajectory(test.without_labels(), "qualitative").steps
+    )
     assert [s["action_marginals"] for s in steps] != [s.action_marginals for s in shipped_steps]

@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from irl import advice
 from irl.camdp import CAMDP
 from service.advisor.ontology import OntologyKB
 from service.advisor.reasoner import Reasoner
@@ -238,12 +239,12 @@ class InProcessAdvisor:
         self, mdp: CAMDP, first_trajectory: Sequence[tuple[int, int]], unsought: float = -0.5
     ) -> np.ndarray:
         # A pure function of the CA-MDP's features (numpy only): no lock, no loaded Advisor.
-        return Reasoner.reward_advice(mdp, first_trajectory, unsought)
+        return advice.reward_advice(mdp, first_trajectory, unsought)
 
     def intent_advice(
         self, weights: Mapping[str, np.ndarray], criteria: Sequence[str]
     ) -> dict[str, Any]:
-        return Reasoner.intent_advice(weights, criteria).as_dict()
+        return advice.intent_advice(weights, criteria).as_dict()
 
     def object_types(self) -> list[str]:
         return self._require().ontology.known_types

@@ -1,9 +1,11 @@
-"""The Advisor's reasoning: the four advices of the paper (section 5.2.1) behind one object.
+"""The Advisor's reasoning: what the State and Action advice of the paper (section 5.2.1)
+need of O-PrO and the MLNs, behind one object.
 
 - State advice As: the QDC vocabulary and region boundaries SCAE abstracts with.
 - Action advice Aa: MLN marginals of a segment's base action and of each object's affordance.
-- Reward advice Ar: one-shot initial reward weights from an intent's first trajectory.
-- Intent advice Ai: the AHP pairwise judgements of intents under each affordance criterion.
+
+(The Reward advice Ar and the Intent advice Ai are numerical, :mod:`irl.advice`: the
+Advisor gives them without reasoning.)
 
 It is the only part of the system that reaches the ontology (owlready2/HermiT) and the MLN
 engine (pracmln). SCAE and the learner do not ask it directly: they ask the Advisor
@@ -19,7 +21,6 @@ from collections import OrderedDict
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
-from irl import advice
 from mln_rules import RULES_DIR
 from service.advisor import mln_evidence as ev
 from service.advisor.mln_engine import MLNEngine
@@ -206,7 +207,3 @@ class Reasoner:
             self._advice.clear()
         self.action_engine.cache_clear()
         self.affordance_engine.cache_clear()
-
-    # -- Ar, Ai: numerical, in irl ---------------------------------------------------------
-    reward_advice = staticmethod(advice.reward_advice)
-    intent_advice = staticmethod(advice.intent_advice)
