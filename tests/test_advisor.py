@@ -21,9 +21,9 @@ pytestmark = pytest.mark.java  # HermiT reasons the ontology
 
 @pytest.fixture(scope="module")
 def split(sample):
-    # Every other labelled video of both people. Learned from Subject 1 and tested on
-    # Subject 3, the states' actions beat the majority class too (37.3% against 13.6%), the
-    # object-1 affordances do not (58.3%, the majority class's): docs/evaluation.md
+    # Every other labelled video of both people (-s prints the accuracies). Learned from
+    # Subject 1 and tested on Subject 3, the states' actions beat the majority class too, the
+    # object-1 affordances do not: docs/history/evaluation-variants.md has the figures
     labelled = [d for d in sample if d.relations and d.segments]
     return labelled[0::2], labelled[1::2]
 

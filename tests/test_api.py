@@ -870,7 +870,7 @@ def test_action_advice_from_relations_frames_and_summary(client: TestClient) -> 
 def test_objects_as_a_demonstration_lists_them_or_as_a_map_give_the_same_answers(
     client: TestClient,
 ) -> None:
-    """Issue 18: a demonstration's objects, sent as they are, are the map's objects."""
+    """A demonstration's objects, sent as they are (a list), are the map's objects."""
     demo = DEMOS[SYMBOLIC]
     as_map = {o["id"]: o["type"] for o in demo["objects"]}
     relations = [f for f in demo["relations"] if 40 <= f["frame"] <= 90]
@@ -975,7 +975,7 @@ def step_request(demo: dict, trajectory, k: int) -> dict:
 def test_action_advice_with_its_context_is_the_recognizers_step_for_every_step(
     client: TestClient,
 ) -> None:
-    """Issue 19, item 3: a step of SCAE's trajectory, sent with the frame before it and the
+    """A step of SCAE's trajectory, sent with the frame before it and the
     previous step's action, gets the step's action and marginals; without the frame before,
     the answer says it read the segment as a first state."""
     demo = DEMOS[SYMBOLIC]
@@ -998,7 +998,7 @@ def test_action_advice_with_its_context_is_the_recognizers_step_for_every_step(
             "previous_action": previous.action if previous else None,
         }
     # Without the frame before, a step's entry is read from its own first frame, and the
-    # answer says so: on this video, some steps then get another action (issue 19's case).
+    # answer says so: on this video, some steps then get another action, hence the frame before.
     alone = [
         client.post(
             "/advice/action", json={**step_request(demo, trajectory, k), "previous_relations": None}

@@ -129,8 +129,8 @@ def test_405_allow_lists_every_method_of_the_resource(
 
 
 def test_the_access_log_writes_no_api_key() -> None:
-    """Issue 25: a browser's WebSocket sends its key as ?key=, which uvicorn's access log
-    wrote in clear."""
+    """A browser's WebSocket sends its key as ?key=, which uvicorn's access log would
+    write in clear."""
     redact_access_log()
     redact_access_log()  # once is enough: a second call adds no second filter
     access = logging.getLogger("uvicorn.access")

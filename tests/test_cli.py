@@ -286,8 +286,8 @@ def test_recognize_tells_a_near_miss_at_the_path_in_the_file(tmp_path, capsys):
 
 @pytest.mark.java
 def test_recognize_says_where_it_stores_the_default_model(tmp_path, capsys, monkeypatch):
-    """Issue 19, item 7: the first in-process recognition says which store the default model
-    is trained into, and gives no time it did not measure; later ones train nothing."""
+    """The first in-process recognition, which a user waits for, says which store the default
+    model is trained into, and gives no time it did not measure; later ones train nothing."""
     monkeypatch.setenv("AFFIRL_DEFAULT_LEVELS", "symbolic")
     store = tmp_path / "store"
     demo = str(SAMPLE_DEMOS / "1204144410.json")

@@ -1,4 +1,4 @@
-"""The evaluation's and the model store's figures stand alone (issue 19, item 8): asserted on
+"""The evaluation's and the model store's figures stand alone, read without the docs: asserted on
 the matplotlib Figure objects, not on pixels."""
 
 import matplotlib.colors as mcolors

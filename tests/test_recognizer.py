@@ -20,10 +20,10 @@ def labelled(sample):
 @pytest.mark.parametrize("method", ["likelihood", "ahp"])
 def test_recognises_a_person_it_never_saw_at_the_symbolic_level(sample, ontology, method):
     """Learned from one subject's labels, tested on the other's, both ways round, beside the
-    plain baseline on the same split: the likelihood at least matches it (51 of 56 here; 97%
-    is out of reach on these labels: Subject 1's unstacking and Subject 3's stacking of bowls
-    have the same label sequences, each the other's training example), AHP stays at the 41
-    measured when the symbolic features became roles and transitions."""
+    plain baseline on the same split: the likelihood at least matches it (not every video can
+    be right on these labels: Subject 1's unstacking and Subject 3's stacking of bowls have the
+    same label sequences, each the other's training example), AHP stays at 41 or more, its floor
+    since the symbolic features became roles and transitions (figures: docs/evaluation.md)."""
     scae = SCAE(Advisor.load(ontology=ontology))
     labelled = [(scae.trajectory(d), d, d.subject) for d in sample if d.segments]
     correct = baseline = 0

@@ -1,5 +1,5 @@
 """``affirl train``: a model trained from a folder into the model store the service serves,
-through the training path ``POST /models`` uses (issue 18)."""
+through the training path ``POST /models`` uses, so both make the same model."""
 
 import json
 import shutil

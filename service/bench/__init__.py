@@ -1,5 +1,5 @@
 """Benchmarks (``affirl bench``): medians and spreads measured side by side in one run, in one
-process tree on this machine, and the issue's targets beside them.
+process tree on the machine it runs on, and the targets beside them.
 
 Parts (each can be run alone with ``--only``): ``recognize`` (``/recognize`` in-process and
 over HTTP, warm and cold), ``mln`` (MLN queries through the adapter, cold and cached, beside

@@ -1,6 +1,6 @@
 """SYNTHETIC demonstrations in the CAD-120 file layout.
 
-Real CAD-120 skeletons and object tracks are not on this machine, yet the metric path of the
+Real CAD-120 skeletons and object tracks are not in the repository, yet the metric path of the
 system (positions -> QDC relations -> segmentation -> MLN) must run end to end. This module
 writes plausible, fully labelled videos in the dataset's own layout so that path is exercised by
 exactly the code that will read the real data (:func:`service.data.loaders.load_cad120`).

@@ -1,4 +1,4 @@
-"""Streams and limits under faults (issue 25), against real ``affirl serve`` processes on
+"""Streams and limits under faults, against real ``affirl serve`` processes on
 loopback: a failed journal write loses no frame, a torn or tampered journal is never read past,
 a stream does not expire under its chunk, no stream folder reaches outside the store, two
 jobs never create one model, a learner dies with its server, followers of closed streams are

@@ -1,6 +1,6 @@
-"""Hardening against the live service (issue 5): limits in bounded memory, load while a model
+"""Hardening against the live service: limits in bounded memory, load while a model
 trains, SIGKILL while a model is being stored, corrupted model files; and what the store and
-the server promise under faults (issue 20): no undone delete, killed jobs reported when the
+the server promise under faults: no undone delete, killed jobs reported when the
 server was PID 1, nothing touched outside the store, bounded memory under concurrency, slow
 clients cut off, form bodies refused.
 
@@ -318,7 +318,7 @@ def test_a_corrupted_model_file_is_refused_alone(tmp_path: Path) -> None:
         server.stop()
 
 
-# -- what the store and the server promise under faults (issue 20) -------------------------
+# -- what the store and the server promise under faults ------------------------------------
 
 
 def _problem(r: httpx.Response, status: int, text: str) -> dict:

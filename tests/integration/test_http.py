@@ -382,7 +382,7 @@ BAD = [
 
 
 def test_advice_takes_a_demonstrations_objects_as_they_are(server) -> None:
-    """Issue 18: a demonstration's objects list, sent verbatim, is read as the map form."""
+    """A demonstration's objects list, sent verbatim as clients copy it, is read as the map."""
     http = server["server"].http
     demo = DEMOS["1204142055"]
     relations = demo["relations"][100:140]
@@ -400,7 +400,7 @@ def test_advice_takes_a_demonstrations_objects_as_they_are(server) -> None:
 
 
 def test_advice_on_a_step_with_its_context_is_the_recognizers(server, qualitative_model) -> None:
-    """Issue 19, item 3, over HTTP: a step of /recognize's trajectory, sent to /advice/action
+    """Over HTTP, a step of /recognize's trajectory, sent to /advice/action (to ask why)
     with the frame before it and the previous step's action, gets the step's answer."""
     http = server["server"].http
     demo = DEMOS[QUALITATIVE_TEST["taking_food"]]
