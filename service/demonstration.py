@@ -61,8 +61,20 @@ def _not_a_boolean(value: Any) -> Any:
     return value
 
 
-FrameNumber = Annotated[int, Field(ge=0), BeforeValidator(_not_a_boolean)]
-Coordinate = Annotated[float, Field(allow_inf_nan=False)]
+def _a_number(value: Any) -> Any:
+    # likewise for any number: pydantic's lax float and int read JSON's true as 1, JSON Schema's
+    # number and integer do not
+    if isinstance(value, bool):
+        raise ValueError("a number, not a boolean")
+    return value
+
+
+NOT_A_BOOLEAN = BeforeValidator(_a_number)
+# The last frame number: a video's frames fit numpy's int64 arithmetic with room to spare
+# (2**31 - 1 is over two years of a 30 fps camera).
+MAX_FRAME = 2**31 - 1
+FrameNumber = Annotated[int, Field(ge=0, le=MAX_FRAME), BeforeValidator(_not_a_boolean)]
+Coordinate = Annotated[float, Field(allow_inf_nan=False), NOT_A_BOOLEAN]
 Point = Annotated[list[Coordinate], Field(min_length=2, max_length=3)]
 
 
@@ -81,6 +93,11 @@ def keys_matching(schema: dict[str, Any]) -> None:
         schema["additionalProperties"] = values
 
 
+# A field not given, in JSON Schema: absent (then no keyword applies), null or an empty list.
+ABSENT: dict[str, Any] = {"anyOf": [{"type": "null"}, {"type": "array", "maxItems": 0}]}
+PRESENT: dict[str, Any] = {"not": ABSENT}
+
+
 def given(
     names: Sequence[str], *, exactly_one: bool = False, requires: Mapping[str, str] | None = None
 ) -> dict[str, Any]:
@@ -90,8 +107,7 @@ def given(
     is refused (none given; two given), which generators leave out of the types they make,
     rather than as ``anyOf``/``oneOf`` alternatives, which they turn into one type each.
     ``requires`` maps a field to one it may only come with."""
-    absent = {"anyOf": [{"type": "null"}, {"type": "array", "maxItems": 0}]}
-    present = {"not": absent}
+    absent, present = ABSENT, PRESENT
     refused: list[dict[str, Any]] = [{"properties": dict.fromkeys(names, absent)}]
     if exactly_one:
         refused += [
@@ -105,9 +121,59 @@ def given(
     return {"not": {"anyOf": refused}}
 
 
+# What JSON Schema can say of an object id: not a joint name (pair keys name both).
+NOT_A_JOINT: dict[str, Any] = {"not": {"enum": list(JOINTS)}}
+
+# The rules across a demonstration's fields that JSON Schema cannot state (they compare values
+# of different fields), as the OpenAPI document and the JSON Schema carry them beside the
+# descriptions (x-affirl-rules): a client learns them from the document, and the schemathesis
+# run of the test suite generates data that keeps them (tests/integration/schemathesis_hooks.py).
+DEMONSTRATION_RULES: tuple[str, ...] = (
+    "known ids: every object id a relation's pair key, a metric frame's objects or a "
+    "segment's affordances names is the id of one of objects (a pair key's entities may "
+    "also be joints), and a pair key's two entities differ",
+    "unique ids: no two objects have the same id (uniqueItems only refuses the same object "
+    "twice, not one id with two types)",
+    "increasing frames: the frame numbers of relations, and of frames, increase",
+    "ordered segments: segments are in time order and do not overlap (one may start on the "
+    "frame the previous one ends on: that frame stays with the previous one), each within "
+    "the frames relations and frames record",
+)
+
+
+# The part of a demonstration each level reads.
+LEVEL_PARTS: dict[str, str] = {
+    "symbolic": "segments",
+    "qualitative": "relations",
+    "metric": "frames",
+}
+
+
+def carries_level(level: str, demonstration: str, *, every: bool = False) -> dict[str, Any]:
+    """JSON Schema for "a demonstration read at the level ``level`` names carries that level's
+    part": the ``not`` of a body that names a level (in its field ``level``) and whose
+    ``demonstration`` (one of its list ``demonstration`` with ``every``) lacks the part, in
+    :func:`given`'s style."""
+    refused = []
+    for name, part in LEVEL_PARTS.items():
+        lacking: dict[str, Any] = {"properties": {part: ABSENT}}
+        refused.append(
+            {
+                "required": [level, demonstration],
+                "properties": {
+                    level: {"const": name},
+                    demonstration: {"type": "array", "contains": lacking} if every else lacking,
+                },
+            }
+        )
+    return {"not": {"anyOf": refused}}
+
+
 class DemoObject(_Strict):
     id: Identifier = Field(
-        description="the object's id in pair keys and frames; not a joint name", examples=["o1"]
+        description="the object's id in pair keys and frames; not a joint name",
+        examples=["o1"],
+        json_schema_extra=NOT_A_JOINT,
     )
     type: Annotated[str, Field(min_length=1, max_length=64)] = Field(
         description="an object type the ontology knows (GET /ontology/objects), e.g. bowl, cup"
@@ -328,7 +394,10 @@ class Demonstration(_Strict):
         extra="forbid",
         frozen=True,
         populate_by_name=True,
-        json_schema_extra=given(("segments", "relations", "frames")),
+        json_schema_extra={
+            **given(("segments", "relations", "frames")),
+            "x-affirl-rules": list(DEMONSTRATION_RULES),
+        },
     )
 
     # What validation changed (see resolve_boundary); private, so not part of the format, but

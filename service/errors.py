@@ -1,14 +1,14 @@
 """Errors of the domain code that the HTTP layer answers for, in a module that imports
 nothing heavy: ``service.api.problems`` maps them to responses without loading pracmln or
 owlready2. They are re-exported where they are raised (``service.advisor.mln_engine``,
-``service.advisor.ontology``)."""
+``service.advisor.ontology``, ``service.models``)."""
 
 from __future__ import annotations
 
 import math
 from collections.abc import Iterable
 
-__all__ = ["InferenceTimeout", "UnknownObjectType"]
+__all__ = ["InferenceTimeout", "ModelLevelUnavailable", "UnknownObjectType"]
 
 
 class InferenceTimeout(TimeoutError):
@@ -47,3 +47,20 @@ class UnknownObjectType(KeyError):
     def __str__(self) -> str:
         # KeyError.__str__ would repr() the message and wrap it in quotes.
         return str(self.args[0])
+
+
+class ModelLevelUnavailable(ValueError):
+    """An intent model has no recognizer for the level asked for (or, when none was asked
+    for, the level the demonstration carries); ``known`` lists the levels it has. The HTTP
+    API answers it 404 naming them, as it does any other name of a model's that does not
+    exist (``/advice/intent?level=``, ``/models/{id}/reward.png?level=``): the request is
+    valid, the model it names lacks the part."""
+
+    def __init__(self, model_id: str, level: str, known: Iterable[str]) -> None:
+        self.model_id = model_id
+        self.level = level
+        self.known = sorted(known)
+        super().__init__(
+            f"model {model_id!r} has no recognizer for the {level} level (it has "
+            f"{', '.join(self.known) or 'none'})"
+        )

@@ -17,12 +17,12 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from service.demonstration import Demonstration
+from service.demonstration import LEVEL_PARTS, Demonstration
 from service.domain import LEVELS
+from service.errors import ModelLevelUnavailable
 from service.recognizer import IntentRecognizer, Recognition
 from service.scae.engine import SCAE, Advice
 
-LEVEL_PARTS = {"symbolic": "segments", "qualitative": "relations", "metric": "frames"}
 FALLBACK = {
     "metric": ("metric", "qualitative"),
     "qualitative": ("qualitative",),
@@ -41,10 +41,6 @@ def eligible(demo: Demonstration, level: str) -> bool:
 def networks_digest(networks: Mapping[str, str]) -> str:
     """A short digest of learned MLN texts (by network name)."""
     return hashlib.sha256(json.dumps(dict(networks), sort_keys=True).encode()).hexdigest()[:20]
-
-
-class ModelLevelUnavailable(ValueError):
-    pass
 
 
 @dataclass
@@ -74,10 +70,7 @@ class IntentModel:
         for candidate in FALLBACK[level]:
             if candidate in self.recognizers:
                 return level, candidate
-        raise ModelLevelUnavailable(
-            f"model {self.id!r} has no recognizer for the {level} level (it has "
-            f"{', '.join(sorted(self.recognizers)) or 'none'})"
-        )
+        raise ModelLevelUnavailable(self.id, level, self.recognizers)
 
     def recognize(
         self,

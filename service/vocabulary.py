@@ -103,10 +103,14 @@ INTENTS: tuple[str, ...] = (
     "unstacking_objects",
 )
 
-CAD120_OBJECT_TYPES: tuple[str, ...] = (
+# The object types the bundled O-PrO describes (ontology/opro.owl, the CAD-120 objects), sorted
+# as OntologyKB.known_types lists them. The OpenAPI document states them as the enum of an
+# object's type without loading the ontology (create_app does no I/O); tests/test_ontology.py
+# checks that they are the ones HermiT's reasoned ontology knows, so the two cannot drift.
+OBJECT_TYPES: tuple[str, ...] = (
+    "book",
     "bowl",
     "box",
-    "book",
     "cloth",
     "cup",
     "medcinebox",

@@ -285,7 +285,7 @@ BAD_INPUTS = [
         "post",
         "/recognize",
         {"json": {"demonstration": DEMOS[SYMBOLIC], "level": "qualitative"}},
-        422,
+        404,
         "no recognizer for the qualitative level",
     ),
     (
@@ -293,7 +293,7 @@ BAD_INPUTS = [
         "post",
         "/recognize",
         {"json": DEMOS[RELATIONS_ONLY]},
-        422,
+        404,
         "no recognizer for the qualitative level",
     ),
     (

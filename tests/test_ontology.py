@@ -10,6 +10,7 @@ from rdflib.namespace import OWL, RDF
 
 from ontology import OPRO_NAMESPACE, OPRO_PATH
 from service.advisor.ontology import ObjectKnowledge, OntologyKB, UnknownObjectType
+from service.vocabulary import OBJECT_TYPES
 
 pytestmark = pytest.mark.java  # HermiT reasons the ontology
 
@@ -82,6 +83,8 @@ def test_bundled_file_is_valid_rdfxml(raw_graph: rdflib.Graph) -> None:
 
 def test_every_cad120_type_is_known(kb: OntologyKB) -> None:
     assert kb.known_types == sorted(CAD120_TYPES)
+    # the OpenAPI document's enum of object types, shipped without the ontology, is HermiT's
+    assert list(OBJECT_TYPES) == kb.known_types
     for name, owl_class in CAD120_TYPES.items():
         knowledge = kb.object(name)
         assert isinstance(knowledge, ObjectKnowledge)

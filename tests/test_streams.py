@@ -174,8 +174,11 @@ def test_opening_a_stream_checks_what_it_follows(client) -> None:
     assert "duplicate" in problem(client.post("/streams", json={"objects": twice}), 422)["detail"]
     body = problem(client.post("/streams", json={"objects": objects, "level": "symbolic"}), 422)
     assert body["errors"][0]["field"] == "body.level"
-    body = problem(client.post("/streams", json={"objects": objects, "model": "default"}), 422)
+    # the default model here has the symbolic level only: the level is not found, as any
+    # name the model lacks
+    body = problem(client.post("/streams", json={"objects": objects, "model": "default"}), 404)
     assert "no recognizer for the qualitative level" in body["detail"]
+    assert body["known"] == ["symbolic"]
 
 
 def test_unknown_closed_expired_and_too_many_streams(client, tmp_path) -> None:

@@ -39,6 +39,7 @@ from service.api.routers import (
 )
 from service.api.routers.health import VERSION
 from service.api.settings import Settings
+from service.vocabulary import OBJECT_TYPES
 
 DESCRIPTION = """\
 Recognise the intent behind a human-object demonstration (demonstration/v1) and ask the
@@ -193,12 +194,13 @@ def _recognition_page(app: FastAPI) -> None:
 
 
 def _document(app: FastAPI, settings: Settings) -> None:
-    """Three corrections to the document FastAPI writes. Errors are documented as
+    """Four corrections to the document FastAPI writes. Errors are documented as
     ``application/problem+json`` only: FastAPI also lists ``application/json`` for a response
     declared with a model, which would be untrue. The read key is optional (``{}`` among
     the requirements, OpenAPI's "no key will do"): FastAPI declares every security dependency
-    required, but reads need a key only on a server that sets AFFIRL_READ_KEY. And the
-    server's limits are stated (:func:`_limits`)."""
+    required, but reads need a key only on a server that sets AFFIRL_READ_KEY. The
+    server's limits are stated (:func:`_limits`). And an object's type is one of the
+    ontology's (:func:`_object_types`)."""
     generate = app.openapi
 
     def openapi() -> dict[str, Any]:
@@ -206,6 +208,7 @@ def _document(app: FastAPI, settings: Settings) -> None:
         if schema is None:
             schema = generate()  # the document FastAPI keeps as app.openapi_schema
             _limits(schema, settings)
+            _object_types(schema)
             for operations in schema.get("paths", {}).values():
                 for operation in operations.values():
                     for response in operation.get("responses", {}).values():
@@ -238,6 +241,16 @@ def _limits(document: dict[str, Any], settings: Settings) -> None:
                     form["maxItems"] = limit
                 elif limit is not None and form.get("type") == "object":
                     form["maxProperties"] = limit
+
+
+def _object_types(document: dict[str, Any]) -> None:
+    """The enum of a demonstration's object's type: the types of the ontology the service
+    reasons (:data:`service.vocabulary.OBJECT_TYPES`; another is a 404 naming them). Here
+    rather than on the model: the demonstration/v1 format leaves the type open, as a file
+    may be read with more OWL files (``affirl trajectory --owl``)."""
+    demo_object = document.get("components", {}).get("schemas", {}).get("DemoObject")
+    if demo_object is not None:
+        demo_object["properties"]["type"]["enum"] = list(OBJECT_TYPES)
 
 
 def _request_schemas(document: dict[str, Any]) -> set[str]:

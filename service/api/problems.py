@@ -3,10 +3,10 @@
 The :class:`Problem` types the service raises, their rendering, the field paths of
 validation errors, and :func:`install`, which registers one handler per exception family:
 our problem types, HTTP errors, request and pydantic validation errors (with the field path
-of every fault), unknown object types (404 naming the known ones), MLN time-outs (503 +
-``Retry-After``), ``ValueError`` from the domain code (422) and, as a last resort that tests
-check is never reached, anything else (500, logged with an incident id). Bodies are checked
-before they reach a route by :mod:`service.api.bodies`.
+of every fault), unknown object types and levels a model lacks (404 naming the known ones),
+MLN time-outs (503 + ``Retry-After``), ``ValueError`` from the domain code (422) and, as a
+last resort that tests check is never reached, anything else (500, logged with an incident
+id). Bodies are checked before they reach a route by :mod:`service.api.bodies`.
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ from pydantic import ValidationError
 from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.responses import JSONResponse, Response
 
-from service.errors import InferenceTimeout, UnknownObjectType
+from service.errors import InferenceTimeout, ModelLevelUnavailable, UnknownObjectType
 from service.faults import Loc, faults, format_loc, moved
 
 log = logging.getLogger("affirl.api")
@@ -331,6 +331,17 @@ def install(app: FastAPI) -> None:
 
     @app.exception_handler(UnknownObjectType)
     async def _unknown_object(request: Request, exc: UnknownObjectType) -> Response:
+        return problem_response(
+            404,
+            str(exc),
+            title="Not found",
+            slug="not-found",
+            instance=request.url.path,
+            known=exc.known,
+        )
+
+    @app.exception_handler(ModelLevelUnavailable)
+    async def _model_level(request: Request, exc: ModelLevelUnavailable) -> Response:
         return problem_response(
             404,
             str(exc),

@@ -10,7 +10,8 @@ from service.api.schemas import ProblemDetails
 _WHY = {
     401: "API key missing or wrong",
     403: "writes disabled (AFFIRL_API_KEY unset)",
-    404: "unknown model, job, object type or stream (the known ones are listed)",
+    404: "unknown model, job, object type or stream, or a level the model has no recognizer "
+    "for (the known ones are listed)",
     408: "the request's headers or body did not arrive in time (AFFIRL_HEADER_TIMEOUT, "
     "AFFIRL_BODY_TIMEOUT, AFFIRL_BODY_STALL_TIMEOUT)",
     409: "conflict with the stored models, with a training job that will store the model, "

@@ -8,10 +8,13 @@ from pydantic import ConfigDict, Field, model_validator
 
 from service.api.schemas.base import FiniteFloat, Objects, QDCLabel, Request, Response, Units
 from service.demonstration import (
+    NOT_A_BOOLEAN,
     Demonstration,
+    FrameNumber,
     Identifier,
     MetricFrame,
     RelationFrame,
+    carries_level,
     given,
     keys_matching,
 )
@@ -36,8 +39,12 @@ class ObjectSummaryIn(Request):
 
 
 class SegmentSummaryIn(Request):
-    start: Annotated[int, Field(ge=0)]
-    end: Annotated[int, Field(ge=0)]
+    model_config = ConfigDict(
+        json_schema_extra={"x-affirl-rules": ["ordered: end is not before start"]}
+    )
+
+    start: FrameNumber
+    end: FrameNumber
     objects: dict[Identifier, ObjectSummaryIn] = Field(
         min_length=1, json_schema_extra=keys_matching
     )
@@ -57,11 +64,20 @@ class ActionAdviceRequest(Request):
     before."""
 
     model_config = ConfigDict(
-        json_schema_extra=given(
-            ("relations", "frames", "summary"),
-            exactly_one=True,
-            requires={"previous_relations": "relations", "previous_frame": "frames"},
-        )
+        json_schema_extra={
+            **given(
+                ("relations", "frames", "summary"),
+                exactly_one=True,
+                requires={"previous_relations": "relations", "previous_frame": "frames"},
+            ),
+            "x-affirl-rules": [
+                "as a demonstration's: relations, frames and the frame before name only the "
+                "objects' ids (and joints), and their frame numbers increase",
+                "the frame before: previous_relations' (previous_frame's) frame number is "
+                "before the segment's first frame",
+                "a summary's objects: summary.objects summarises exactly the objects",
+            ],
+        }
     )
 
     objects: Objects
@@ -141,10 +157,19 @@ class StateAdviceResponse(Response):
 
 
 class StateRequest(Request):
+    model_config = ConfigDict(
+        json_schema_extra={
+            "x-affirl-rules": [
+                "as a demonstration's: the frames name only the objects' ids, and their frame "
+                "numbers increase"
+            ]
+        }
+    )
+
     objects: Objects
     frames: list[MetricFrame] = Field(min_length=1)
     units: Units = "m"
-    min_duration: Annotated[int, Field(ge=1, le=10_000)] = Field(
+    min_duration: Annotated[int, Field(ge=1, le=10_000), NOT_A_BOOLEAN] = Field(
         10, description="shortest symbolic state, in frames"
     )
 
@@ -162,7 +187,9 @@ class StateResponse(Response):
 
 
 class EpisodeStep(Request):
-    action: Annotated[int, Field(ge=0)] = Field(description="index of the action taken")
+    action: Annotated[int, Field(ge=0), NOT_A_BOOLEAN] = Field(
+        description="index of the action taken"
+    )
     features: list[list[FiniteFloat]] = Field(
         min_length=1, description="phi(s, a) of every action in the step's state"
     )
@@ -171,7 +198,17 @@ class EpisodeStep(Request):
 class Episode(Request):
     """A trajectory of a CA-MDP: the features along it (what the learner sends)."""
 
-    feature_names: list[str] = Field(min_length=1)
+    model_config = ConfigDict(
+        json_schema_extra={
+            "x-affirl-rules": [
+                "one shape: every step has as many actions (rows of features) as the first, "
+                "each row one value per feature name, and a step's action is the index of "
+                "one of its rows"
+            ]
+        }
+    )
+
+    feature_names: list[str] = Field(min_length=1, json_schema_extra={"uniqueItems": True})
     steps: list[EpisodeStep] = Field(min_length=1)
 
 
@@ -179,11 +216,28 @@ class RewardAdviceRequest(Request):
     """Demonstrations of one intent, or (the learner's form) one episode of a CA-MDP."""
 
     model_config = ConfigDict(
-        json_schema_extra=given(("demonstrations", "episode"), exactly_one=True)
+        json_schema_extra={
+            # one not of what either rule refuses (not A and not B)
+            "not": {
+                "anyOf": [
+                    *given(("demonstrations", "episode"), exactly_one=True)["not"]["anyOf"],
+                    *carries_level("level", "demonstrations", every=True)["not"]["anyOf"],
+                ]
+            },
+            "x-affirl-rules": [
+                "one intent: the demonstrations are labelled with one intent at most",
+                "a trajectory: at least one demonstration, read at its level, handles an "
+                "object (gives a trajectory with steps)",
+            ],
+        }
     )
 
     demonstrations: list[Demonstration] | None = Field(None, min_length=1)
-    level: Level | None = Field(None, description="default: each demonstration's best level")
+    level: Level | None = Field(
+        None,
+        description="a level every demonstration carries (default: each demonstration's "
+        "most abstract)",
+    )
     episode: Episode | None = None
     unsought: FiniteFloat = Field(-0.5, description="weight of features never activated")
 
@@ -201,9 +255,20 @@ class RewardAdviceResponse(Response):
 
 
 class IntentAdviceRequest(Request):
-    criteria: list[str] = Field(min_length=1, description="feature names")
+    model_config = ConfigDict(
+        json_schema_extra={
+            "x-affirl-rules": [
+                "one weight per criterion: every weights list is as long as criteria"
+            ]
+        }
+    )
+
+    criteria: list[str] = Field(
+        min_length=1, description="feature names", json_schema_extra={"uniqueItems": True}
+    )
     weights: dict[str, list[FiniteFloat]] = Field(
-        min_length=1, description="intent -> reward weights in criteria order"
+        min_length=1,
+        description="intent -> reward weights in criteria order, one per criterion",
     )
 
     @model_validator(mode="after")

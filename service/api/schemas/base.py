@@ -14,12 +14,20 @@ from pydantic import (
 )
 from pydantic_core import InitErrorDetails, PydanticCustomError, core_schema
 
-from service.demonstration import DemoObject, Identifier, keys_matching, object_id_faults
+from service.demonstration import (
+    NOT_A_BOOLEAN,
+    NOT_A_JOINT,
+    DemoObject,
+    Identifier,
+    keys_matching,
+    object_id_faults,
+)
 from service.domain import MODEL_ID_PATTERN
+from service.vocabulary import OBJECT_TYPES
 
 QDCLabel = Literal["touch", "near", "medium", "far"]
 Units = Literal["m", "mm", "px"]
-FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+FiniteFloat = Annotated[float, Field(allow_inf_nan=False), NOT_A_BOOLEAN]
 ModelId = Annotated[
     str,
     Field(
@@ -29,7 +37,25 @@ ModelId = Annotated[
         examples=["default"],
     ),
 ]
-ObjectType = Annotated[str, Field(min_length=1, max_length=64, examples=["bowl"])]
+# The service knows the bundled O-PrO's types (others are a 404 naming them); the document says
+# so without loading the ontology (service.vocabulary.OBJECT_TYPES, checked against HermiT's).
+ObjectType = Annotated[
+    str,
+    Field(
+        min_length=1,
+        max_length=64,
+        examples=["bowl"],
+        json_schema_extra={"enum": list(OBJECT_TYPES)},
+    ),
+]
+
+
+def _object_ids(schema: dict[str, Any]) -> None:
+    """The map form's keys are object ids: an id's pattern, and not a joint name."""
+    keys_matching(schema)
+    schema["propertyNames"] = {**schema.get("propertyNames", {}), **NOT_A_JOINT}
+
+
 _ObjectList = Annotated[
     list[DemoObject],
     Field(
@@ -45,7 +71,7 @@ _ObjectMap = Annotated[
         min_length=1,
         description="the short form: object id -> O-PrO object type",
         examples=[{"o1": "bowl"}],
-        json_schema_extra=keys_matching,
+        json_schema_extra=_object_ids,
     ),
 ]
 _OBJECT_FORMS: dict[type, TypeAdapter[Any]] = {

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import Field
+from pydantic import ConfigDict, Field
 
 from service.api.schemas.base import ModelId, Request, Response
 from service.demonstration import Demonstration
@@ -12,8 +12,29 @@ from service.domain import Level, Method
 
 
 class TrainRequest(Request):
+    model_config = ConfigDict(
+        json_schema_extra={
+            "x-affirl-rules": [
+                "something to train: a demonstration with an intent label carries a level "
+                "asked for (levels; all when none are named)",
+                "learnable: learn_mln needs demonstrations with labelled segments and "
+                "per-frame relations, unless only the symbolic level is trained",
+            ]
+        }
+    )
+
     id: ModelId
-    demonstrations: list[Demonstration] = Field(min_length=1)
+    demonstrations: list[Demonstration] = Field(
+        min_length=1,
+        description="the training demonstrations; at least one has an intent label",
+        # what JSON Schema can say of something to train: one demonstration is labelled
+        json_schema_extra={
+            "contains": {
+                "required": ["intent"],
+                "properties": {"intent": {"type": "string", "minLength": 1}},
+            }
+        },
+    )
     levels: list[Level] | None = Field(
         None, description="levels to train (default: every level the demonstrations carry)"
     )

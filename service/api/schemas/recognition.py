@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from typing import Any, Literal
 
-from pydantic import Field, model_validator
+from pydantic import ConfigDict, Field, model_validator
 
 from service.api.schemas.base import ModelId, Request, Response
-from service.demonstration import Demonstration
+from service.demonstration import Demonstration, carries_level
 from service.domain import Level, Method
 
 
@@ -15,13 +15,26 @@ class RecognizeRequest(Request):
     """A demonstration to recognise, with options. A bare ``demonstration/v1`` document is
     accepted as the whole body too (options then come from the query string)."""
 
+    # a level named here is one the demonstration carries (the query's level, which JSON
+    # Schema cannot relate to the body, likewise: x-affirl-rules)
+    model_config = ConfigDict(
+        json_schema_extra={
+            **carries_level("level", "demonstration"),
+            "x-affirl-rules": [
+                "carried level: the level asked for, in the body or the query, is one the "
+                "demonstration carries (symbolic: segments, qualitative: relations, metric: "
+                "frames)"
+            ],
+        }
+    )
+
     demonstration: Demonstration
     model: ModelId | None = Field(None, description="intent model id (default: default)")
     method: Method | None = Field(None, description="ranking method (default: the model's)")
     level: Level | None = Field(
         None,
-        description="abstraction level to recognise at (default: the most abstract the "
-        "demonstration carries). Labels are read only at the symbolic level.",
+        description="abstraction level to recognise at, one the demonstration carries "
+        "(default: the most abstract it carries). Labels are read only at the symbolic level.",
     )
 
     @classmethod

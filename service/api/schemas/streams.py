@@ -4,11 +4,18 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import Field
+from pydantic import ConfigDict, Field
 
 from service.api.schemas.base import ModelId, Request, RequestObjects, Response, Units
 from service.api.schemas.recognition import RecognizeResponse
-from service.demonstration import DemoObject, Identifier, MetricFrame, RelationFrame
+from service.demonstration import (
+    ABSENT,
+    PRESENT,
+    DemoObject,
+    Identifier,
+    MetricFrame,
+    RelationFrame,
+)
 from service.domain import Method
 
 StreamLevel = Literal["qualitative", "metric"]
@@ -41,6 +48,39 @@ class StreamOpenRequest(Request):
 class StreamChunk(Request):
     """The next frames of a stream: per-frame relations (level qualitative) or metric frames
     (level metric), as in demonstration/v1, numbered after the stream's last frame."""
+
+    # frames of one kind, or none in a chunk that ends the stream; which kind, and whether
+    # the stream has frames to end, its state decides (x-affirl-rules)
+    model_config = ConfigDict(
+        json_schema_extra={
+            "not": {
+                "anyOf": [
+                    {
+                        "required": ["relations", "frames"],
+                        "properties": {"relations": PRESENT, "frames": PRESENT},
+                    },
+                    {
+                        "properties": {
+                            "relations": ABSENT,
+                            "frames": ABSENT,
+                            "end": {"const": False},
+                        }
+                    },
+                ]
+            },
+            "x-affirl-rules": [
+                "the stream's kind: a chunk carries the kind of frames its stream's level "
+                "takes (qualitative: relations, metric: frames) and not the other one, even "
+                "empty",
+                "frames before the end: a chunk without frames (end: true) comes after a chunk "
+                "with frames",
+                "the stream's objects: the object ids a chunk's pair keys and frames name are "
+                "the stream's",
+                "increasing frames: a chunk's frame numbers increase and follow the stream's "
+                "last frame (a 409 otherwise)",
+            ],
+        }
+    )
 
     relations: list[RelationFrame] | None = None
     frames: list[MetricFrame] | None = None
