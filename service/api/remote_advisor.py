@@ -35,6 +35,7 @@ try:
     from affordance_irl_client.models import (
         ActionAdviceRequest,
         DemoObject,
+        DemoObjectType,
         Episode,
         EpisodeStep,
         IntentAdviceRequest,
@@ -250,7 +251,7 @@ class RemoteAdvisor:
         previous_action: str | None = None,
     ) -> ActionAdvice:
         body = ActionAdviceRequest(
-            objects=[DemoObject(id=o, type_=t) for o, t in objects.items()],
+            objects=[DemoObject(id=o, type_=DemoObjectType(t)) for o, t in objects.items()],
             summary=SegmentSummaryIn(
                 start=summary.start,
                 end=summary.end,

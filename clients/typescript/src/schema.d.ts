@@ -429,7 +429,7 @@ export interface components {
              * @description the objects, in a demonstration's form (a list of {id, type}) or as a map id -> type; an id is not a joint name, a type is one the ontology knows (GET /ontology/objects)
              */
             objects: components["schemas"]["DemoObject"][] | {
-                [key: string]: string;
+                [key: string]: "book" | "bowl" | "box" | "cloth" | "cup" | "medcinebox" | "microwave" | "milk" | "plate" | "remote";
             };
             /** Relations */
             relations?: components["schemas"]["RelationFrame"][] | null;
@@ -534,8 +534,9 @@ export interface components {
             /**
              * Type
              * @description an object type the ontology knows (GET /ontology/objects), e.g. bowl, cup
+             * @enum {string}
              */
-            type: string;
+            type: "book" | "bowl" | "box" | "cloth" | "cup" | "medcinebox" | "microwave" | "milk" | "plate" | "remote";
         };
         /**
          * Demonstration
@@ -705,7 +706,7 @@ export interface components {
             criteria: string[];
             /**
              * Weights
-             * @description intent -> reward weights in criteria order
+             * @description intent -> reward weights in criteria order, one per criterion
              */
             weights: {
                 [key: string]: number[];
@@ -1031,7 +1032,7 @@ export interface components {
             method?: ("likelihood" | "ahp") | null;
             /**
              * Level
-             * @description abstraction level to recognise at (default: the most abstract the demonstration carries). Labels are read only at the symbolic level.
+             * @description abstraction level to recognise at, one the demonstration carries (default: the most abstract it carries). Labels are read only at the symbolic level.
              */
             level?: ("symbolic" | "qualitative" | "metric") | null;
         };
@@ -1154,7 +1155,7 @@ export interface components {
             demonstrations?: components["schemas"]["Demonstration"][] | null;
             /**
              * Level
-             * @description default: each demonstration's best level
+             * @description a level every demonstration carries (default: each demonstration's most abstract)
              */
             level?: ("symbolic" | "qualitative" | "metric") | null;
             episode?: components["schemas"]["Episode"] | null;
@@ -1287,7 +1288,7 @@ export interface components {
              * @description the objects, in a demonstration's form (a list of {id, type}) or as a map id -> type; an id is not a joint name, a type is one the ontology knows (GET /ontology/objects)
              */
             objects: components["schemas"]["DemoObject"][] | {
-                [key: string]: string;
+                [key: string]: "book" | "bowl" | "box" | "cloth" | "cup" | "medcinebox" | "microwave" | "milk" | "plate" | "remote";
             };
             /** Frames */
             frames: components["schemas"]["MetricFrame"][];
@@ -1406,7 +1407,7 @@ export interface components {
              *     ]
              */
             objects: components["schemas"]["DemoObject"][] | {
-                [key: string]: string;
+                [key: string]: "book" | "bowl" | "box" | "cloth" | "cup" | "medcinebox" | "microwave" | "milk" | "plate" | "remote";
             };
             /**
              * Level
@@ -1517,7 +1518,10 @@ export interface components {
              * @example default
              */
             id: string;
-            /** Demonstrations */
+            /**
+             * Demonstrations
+             * @description the training demonstrations; at least one has an intent label
+             */
             demonstrations: components["schemas"]["Demonstration"][];
             /**
              * Levels
@@ -1626,7 +1630,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job, object type or stream (the known ones are listed) */
+            /** @description unknown model, job, object type or stream, or a level the model has no recognizer for (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;
@@ -1713,7 +1717,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job, object type or stream (the known ones are listed) */
+            /** @description unknown model, job, object type or stream, or a level the model has no recognizer for (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;
@@ -1821,7 +1825,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job, object type or stream (the known ones are listed) */
+            /** @description unknown model, job, object type or stream, or a level the model has no recognizer for (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;
@@ -1934,7 +1938,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job, object type or stream (the known ones are listed) */
+            /** @description unknown model, job, object type or stream, or a level the model has no recognizer for (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;
@@ -2036,7 +2040,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job, object type or stream (the known ones are listed) */
+            /** @description unknown model, job, object type or stream, or a level the model has no recognizer for (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;
@@ -2123,7 +2127,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job, object type or stream (the known ones are listed) */
+            /** @description unknown model, job, object type or stream, or a level the model has no recognizer for (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;
@@ -2284,7 +2288,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job, object type or stream (the known ones are listed) */
+            /** @description unknown model, job, object type or stream, or a level the model has no recognizer for (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;
@@ -2371,7 +2375,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job, object type or stream (the known ones are listed) */
+            /** @description unknown model, job, object type or stream, or a level the model has no recognizer for (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;
@@ -2459,7 +2463,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job, object type or stream (the known ones are listed) */
+            /** @description unknown model, job, object type or stream, or a level the model has no recognizer for (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;
@@ -2660,7 +2664,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job, object type or stream (the known ones are listed) */
+            /** @description unknown model, job, object type or stream, or a level the model has no recognizer for (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;
@@ -2767,7 +2771,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job, object type or stream (the known ones are listed) */
+            /** @description unknown model, job, object type or stream, or a level the model has no recognizer for (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;
@@ -2862,7 +2866,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job, object type or stream (the known ones are listed) */
+            /** @description unknown model, job, object type or stream, or a level the model has no recognizer for (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;
@@ -2928,7 +2932,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job, object type or stream (the known ones are listed) */
+            /** @description unknown model, job, object type or stream, or a level the model has no recognizer for (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;
@@ -2999,7 +3003,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job, object type or stream (the known ones are listed) */
+            /** @description unknown model, job, object type or stream, or a level the model has no recognizer for (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;
@@ -3057,7 +3061,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job, object type or stream (the known ones are listed) */
+            /** @description unknown model, job, object type or stream, or a level the model has no recognizer for (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;
@@ -3216,7 +3220,7 @@ export interface operations {
                     "application/problem+json": components["schemas"]["ProblemDetails"];
                 };
             };
-            /** @description unknown model, job, object type or stream (the known ones are listed) */
+            /** @description unknown model, job, object type or stream, or a level the model has no recognizer for (the known ones are listed) */
             404: {
                 headers: {
                     [name: string]: unknown;

@@ -2,6 +2,7 @@
 
 from .action_advice_request import ActionAdviceRequest
 from .action_advice_request_objects_type_1 import ActionAdviceRequestObjectsType1
+from .action_advice_request_objects_type_1_additional_property import ActionAdviceRequestObjectsType1AdditionalProperty
 from .action_advice_request_previous_action import ActionAdviceRequestPreviousAction
 from .action_advice_request_units import ActionAdviceRequestUnits
 from .action_advice_response import ActionAdviceResponse
@@ -17,6 +18,7 @@ from .action_advice_response_summary_additional_property import ActionAdviceResp
 from .advice_context import AdviceContext
 from .boundaries import Boundaries
 from .demo_object import DemoObject
+from .demo_object_type import DemoObjectType
 from .demonstration import Demonstration
 from .demonstration_schema_schemas_demonstration_v1_json_get_response_demonstration_schema_schemas_demonstration_v1_json_get import (
     DemonstrationSchemaSchemasDemonstrationV1JsonGetResponseDemonstrationSchemaSchemasDemonstrationV1JsonGet,
@@ -98,6 +100,7 @@ from .state_advice_response import StateAdviceResponse
 from .state_advice_response_units import StateAdviceResponseUnits
 from .state_request import StateRequest
 from .state_request_objects_type_1 import StateRequestObjectsType1
+from .state_request_objects_type_1_additional_property import StateRequestObjectsType1AdditionalProperty
 from .state_request_units import StateRequestUnits
 from .state_response import StateResponse
 from .step_out import StepOut
@@ -114,6 +117,7 @@ from .stream_open_request import StreamOpenRequest
 from .stream_open_request_level import StreamOpenRequestLevel
 from .stream_open_request_method_type_0 import StreamOpenRequestMethodType0
 from .stream_open_request_objects_type_1 import StreamOpenRequestObjectsType1
+from .stream_open_request_objects_type_1_additional_property import StreamOpenRequestObjectsType1AdditionalProperty
 from .stream_open_request_units import StreamOpenRequestUnits
 from .stream_out import StreamOut
 from .stream_out_level import StreamOutLevel
@@ -130,6 +134,7 @@ from .trajectory_out_objects import TrajectoryOutObjects
 __all__ = (
     "ActionAdviceRequest",
     "ActionAdviceRequestObjectsType1",
+    "ActionAdviceRequestObjectsType1AdditionalProperty",
     "ActionAdviceRequestPreviousAction",
     "ActionAdviceRequestUnits",
     "ActionAdviceResponse",
@@ -146,6 +151,7 @@ __all__ = (
     "DemonstrationSchemaSchemasDemonstrationV1JsonGetResponseDemonstrationSchemaSchemasDemonstrationV1JsonGet",
     "DemonstrationUnits",
     "DemoObject",
+    "DemoObjectType",
     "Driver",
     "Episode",
     "EpisodeStep",
@@ -222,6 +228,7 @@ __all__ = (
     "StateAdviceResponseUnits",
     "StateRequest",
     "StateRequestObjectsType1",
+    "StateRequestObjectsType1AdditionalProperty",
     "StateRequestUnits",
     "StateResponse",
     "StepOut",
@@ -238,6 +245,7 @@ __all__ = (
     "StreamOpenRequestLevel",
     "StreamOpenRequestMethodType0",
     "StreamOpenRequestObjectsType1",
+    "StreamOpenRequestObjectsType1AdditionalProperty",
     "StreamOpenRequestUnits",
     "StreamOut",
     "StreamOutLevel",

@@ -6,6 +6,10 @@ from typing import Any, TypeVar
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
+from ..models.action_advice_request_objects_type_1_additional_property import (
+    ActionAdviceRequestObjectsType1AdditionalProperty,
+)
+
 T = TypeVar("T", bound="ActionAdviceRequestObjectsType1")
 
 
@@ -13,12 +17,15 @@ T = TypeVar("T", bound="ActionAdviceRequestObjectsType1")
 class ActionAdviceRequestObjectsType1:
     """the short form: object id -> O-PrO object type"""
 
-    additional_properties: dict[str, str] = _attrs_field(init=False, factory=dict)
+    additional_properties: dict[str, ActionAdviceRequestObjectsType1AdditionalProperty] = _attrs_field(
+        init=False, factory=dict
+    )
 
     def to_dict(self) -> dict[str, Any]:
 
         field_dict: dict[str, Any] = {}
-        field_dict.update(self.additional_properties)
+        for prop_name, prop in self.additional_properties.items():
+            field_dict[prop_name] = prop.value
 
         return field_dict
 
@@ -27,17 +34,23 @@ class ActionAdviceRequestObjectsType1:
         d = dict(src_dict)
         action_advice_request_objects_type_1 = cls()
 
-        action_advice_request_objects_type_1.additional_properties = d
+        additional_properties = {}
+        for prop_name, prop_dict in d.items():
+            additional_property = ActionAdviceRequestObjectsType1AdditionalProperty(prop_dict)
+
+            additional_properties[prop_name] = additional_property
+
+        action_advice_request_objects_type_1.additional_properties = additional_properties
         return action_advice_request_objects_type_1
 
     @property
     def additional_keys(self) -> list[str]:
         return list(self.additional_properties.keys())
 
-    def __getitem__(self, key: str) -> str:
+    def __getitem__(self, key: str) -> ActionAdviceRequestObjectsType1AdditionalProperty:
         return self.additional_properties[key]
 
-    def __setitem__(self, key: str, value: str) -> None:
+    def __setitem__(self, key: str, value: ActionAdviceRequestObjectsType1AdditionalProperty) -> None:
         self.additional_properties[key] = value
 
     def __delitem__(self, key: str) -> None:

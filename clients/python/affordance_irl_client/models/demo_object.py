@@ -5,6 +5,8 @@ from typing import Any, TypeVar
 
 from attrs import define as _attrs_define
 
+from ..models.demo_object_type import DemoObjectType
+
 T = TypeVar("T", bound="DemoObject")
 
 
@@ -13,16 +15,16 @@ class DemoObject:
     """
     Attributes:
         id (str): the object's id in pair keys and frames; not a joint name
-        type_ (str): an object type the ontology knows (GET /ontology/objects), e.g. bowl, cup
+        type_ (DemoObjectType): an object type the ontology knows (GET /ontology/objects), e.g. bowl, cup
     """
 
     id: str
-    type_: str
+    type_: DemoObjectType
 
     def to_dict(self) -> dict[str, Any]:
         id = self.id
 
-        type_ = self.type_
+        type_ = self.type_.value
 
         field_dict: dict[str, Any] = {}
 
@@ -40,7 +42,7 @@ class DemoObject:
         d = dict(src_dict)
         id = d.pop("id")
 
-        type_ = d.pop("type")
+        type_ = DemoObjectType(d.pop("type"))
 
         demo_object = cls(
             id=id,

@@ -17,7 +17,7 @@ class IntentAdviceRequest:
     """
     Attributes:
         criteria (list[str]): feature names
-        weights (IntentAdviceRequestWeights): intent -> reward weights in criteria order
+        weights (IntentAdviceRequestWeights): intent -> reward weights in criteria order, one per criterion
     """
 
     criteria: list[str]

@@ -11,7 +11,7 @@ T = TypeVar("T", bound="IntentAdviceRequestWeights")
 
 @_attrs_define
 class IntentAdviceRequestWeights:
-    """intent -> reward weights in criteria order"""
+    """intent -> reward weights in criteria order, one per criterion"""
 
     additional_properties: dict[str, list[float]] = _attrs_field(init=False, factory=dict)
 

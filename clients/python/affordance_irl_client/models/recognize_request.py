@@ -30,8 +30,8 @@ class RecognizeRequest:
                 segment that overlaps the previous one by more is refused.
             model (None | str | Unset): intent model id (default: default)
             method (None | RecognizeRequestMethodType0 | Unset): ranking method (default: the model's)
-            level (None | RecognizeRequestLevelType0 | Unset): abstraction level to recognise at (default: the most abstract
-                the demonstration carries). Labels are read only at the symbolic level.
+            level (None | RecognizeRequestLevelType0 | Unset): abstraction level to recognise at, one the demonstration
+                carries (default: the most abstract it carries). Labels are read only at the symbolic level.
     """
 
     demonstration: Demonstration

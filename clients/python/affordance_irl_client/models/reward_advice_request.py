@@ -22,7 +22,8 @@ class RewardAdviceRequest:
 
     Attributes:
         demonstrations (list[Demonstration] | None | Unset):
-        level (None | RewardAdviceRequestLevelType0 | Unset): default: each demonstration's best level
+        level (None | RewardAdviceRequestLevelType0 | Unset): a level every demonstration carries (default: each
+            demonstration's most abstract)
         episode (Episode | None | Unset):
         unsought (float | Unset): weight of features never activated Default: -0.5.
     """

@@ -6,6 +6,8 @@ from typing import Any, TypeVar
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
+from ..models.state_request_objects_type_1_additional_property import StateRequestObjectsType1AdditionalProperty
+
 T = TypeVar("T", bound="StateRequestObjectsType1")
 
 
@@ -13,12 +15,15 @@ T = TypeVar("T", bound="StateRequestObjectsType1")
 class StateRequestObjectsType1:
     """the short form: object id -> O-PrO object type"""
 
-    additional_properties: dict[str, str] = _attrs_field(init=False, factory=dict)
+    additional_properties: dict[str, StateRequestObjectsType1AdditionalProperty] = _attrs_field(
+        init=False, factory=dict
+    )
 
     def to_dict(self) -> dict[str, Any]:
 
         field_dict: dict[str, Any] = {}
-        field_dict.update(self.additional_properties)
+        for prop_name, prop in self.additional_properties.items():
+            field_dict[prop_name] = prop.value
 
         return field_dict
 
@@ -27,17 +32,23 @@ class StateRequestObjectsType1:
         d = dict(src_dict)
         state_request_objects_type_1 = cls()
 
-        state_request_objects_type_1.additional_properties = d
+        additional_properties = {}
+        for prop_name, prop_dict in d.items():
+            additional_property = StateRequestObjectsType1AdditionalProperty(prop_dict)
+
+            additional_properties[prop_name] = additional_property
+
+        state_request_objects_type_1.additional_properties = additional_properties
         return state_request_objects_type_1
 
     @property
     def additional_keys(self) -> list[str]:
         return list(self.additional_properties.keys())
 
-    def __getitem__(self, key: str) -> str:
+    def __getitem__(self, key: str) -> StateRequestObjectsType1AdditionalProperty:
         return self.additional_properties[key]
 
-    def __setitem__(self, key: str, value: str) -> None:
+    def __setitem__(self, key: str, value: StateRequestObjectsType1AdditionalProperty) -> None:
         self.additional_properties[key] = value
 
     def __delitem__(self, key: str) -> None:

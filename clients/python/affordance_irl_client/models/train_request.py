@@ -21,7 +21,7 @@ class TrainRequest:
     """
     Attributes:
         id (str):
-        demonstrations (list[Demonstration]):
+        demonstrations (list[Demonstration]): the training demonstrations; at least one has an intent label
         levels (list[TrainRequestLevelsType0Item] | None | Unset): levels to train (default: every level the
             demonstrations carry)
         description (str | Unset):  Default: ''.
