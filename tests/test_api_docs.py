@@ -9,6 +9,7 @@ from jsonschema import Draft202012Validator
 
 from service.api.app import create_app
 from service.api.settings import Settings
+from service.vocabulary import OBJECT_TYPES
 
 
 @pytest.fixture
@@ -170,3 +171,45 @@ def test_every_status_an_operation_answers_is_documented(client: TestClient) -> 
     for path in ("/advice/state", "/advice/action", "/recognize", "/streams"):
         responses = client.get("/openapi.json").json()["paths"][path]["post"]["responses"]
         assert "404" in responses, path
+
+
+def test_the_document_states_the_vocabularies_and_the_rules_it_can(client: TestClient) -> None:
+    """Object types as the ontology's enum (tests/test_ontology.py checks it is HermiT's), ids
+    that are not joints, frame numbers numpy can hold, a level a request names carried by
+    its demonstration, a stream chunk of one kind; the rest said as x-affirl-rules."""
+    document = client.get("/openapi.json").json()
+    schemas = document["components"]["schemas"]
+    assert schemas["DemoObject"]["properties"]["type"]["enum"] == list(OBJECT_TYPES)
+    relations = [{"frame": 1, "pairs": {}}]
+    demo = {"id": "d", "objects": [{"id": "o1", "type": "cup"}], "relations": relations}
+    demonstration = _component(document, "Demonstration")
+    assert demonstration.is_valid(demo)
+    assert not demonstration.is_valid({**demo, "objects": [{"id": "o1", "type": "Toaster"}]})
+    assert not demonstration.is_valid({**demo, "objects": [{"id": "head", "type": "cup"}]})
+    assert not demonstration.is_valid({**demo, "relations": [{"frame": 2**31, "pairs": {}}]})
+    advice = _component(document, "ActionAdviceRequest")
+    assert not advice.is_valid({"objects": {"o1": "Toaster"}, "relations": relations})
+    assert not advice.is_valid({"objects": {"left_hand": "cup"}, "relations": relations})
+    recognize = _component(document, "RecognizeRequest")
+    assert recognize.is_valid({"demonstration": demo, "level": "qualitative"})
+    assert not recognize.is_valid({"demonstration": demo, "level": "symbolic"})
+    reward = _component(document, "RewardAdviceRequest")
+    assert not reward.is_valid({"demonstrations": [demo], "level": "metric"})
+    chunk = _component(document, "StreamChunk")
+    assert chunk.is_valid({"relations": relations}) and chunk.is_valid({"end": True})
+    assert not chunk.is_valid({})
+    assert not chunk.is_valid({"relations": relations, "frames": [{"frame": 1}]})
+    intent = _component(document, "IntentAdviceRequest")
+    assert not intent.is_valid({"criteria": ["a", "a"], "weights": {"x": [1.0, 2.0]}})
+    train = _component(document, "TrainRequest")
+    assert not train.is_valid({"id": "m", "demonstrations": [demo]})
+    assert train.is_valid({"id": "m", "demonstrations": [{**demo, "intent": "having_meal"}]})
+    for name in ("Demonstration", "StreamChunk", "IntentAdviceRequest", "TrainRequest"):
+        assert schemas[name]["x-affirl-rules"], name
+
+
+def test_a_boolean_is_not_a_number(client: TestClient) -> None:
+    # JSON Schema's number is not JSON's true; pydantic's lax float would read it as 1.0
+    body = {"criteria": ["a"], "weights": {"x": [True]}}
+    r = client.post("/advice/intent", json=body)
+    assert r.status_code == 422 and "boolean" in r.text
