@@ -6,9 +6,10 @@ import time
 
 from service.api import mappers
 from service.api import schemas as s
+from service.api.problems import InvalidInput
 from service.api.services.context import ServiceContext
 from service.api.services.models import ModelService
-from service.demonstration import Demonstration
+from service.demonstration import LEVEL_PARTS, Demonstration
 from service.domain import LEVELS
 from service.models import IntentModel, ModelLevelUnavailable
 from service.scae.engine import SCAE
@@ -26,6 +27,13 @@ class RecognitionService:
         ctx.checks.limits(demo, "demonstration")
         model = self.models.get(req.model, "model")
         requested = req.level or self._default_level(model, demo)
+        part = LEVEL_PARTS[requested]
+        if not getattr(demo, part):
+            # what the request itself gets wrong before what the model lacks (a 404)
+            raise InvalidInput(
+                f"level: demonstration {demo.id!r} carries no {part}, which the {requested} "
+                f"level reads; it carries {', '.join(demo.levels)}"
+            )
         ctx.checks.object_types(demo, "demonstration")  # the features are by O-PrO class
         level, model_level = model.level_for(demo, requested)
         # The intent label is never seen; below the symbolic level no label is, either.
