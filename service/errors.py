@@ -4,7 +4,7 @@ nothing heavy: ``service.api.problems`` renders them without loading pracmln or 
 :class:`Problem` and its kinds carry the status they are answered with, so that the code
 below the HTTP layer (the Advisor's clients, the store) can say how a failure is to be
 answered without knowing HTTP; the others are re-exported where they are raised
-(``service.advisor.mln_engine``, ``service.advisor.ontology``)."""
+(``service.advisor.mln_engine``, ``service.advisor.ontology``, ``service.models``)."""
 
 from __future__ import annotations
 
@@ -20,6 +20,7 @@ __all__ = [
     "InferenceTimeout",
     "InsufficientStorage",
     "InvalidInput",
+    "ModelLevelUnavailable",
     "NotFound",
     "PayloadTooLarge",
     "Problem",
@@ -66,6 +67,23 @@ class UnknownObjectType(KeyError):
     def __str__(self) -> str:
         # KeyError.__str__ would repr() the message and wrap it in quotes.
         return str(self.args[0])
+
+
+class ModelLevelUnavailable(ValueError):
+    """An intent model has no recognizer for the level asked for (or, when none was asked
+    for, the level the demonstration carries); ``known`` lists the levels it has. The HTTP
+    API answers it 404 naming them, as it does any other name of a model's that does not
+    exist (``/advice/intent?level=``, ``/models/{id}/reward.png?level=``): the request is
+    valid, the model it names lacks the part."""
+
+    def __init__(self, model_id: str, level: str, known: Iterable[str]) -> None:
+        self.model_id = model_id
+        self.level = level
+        self.known = sorted(known)
+        super().__init__(
+            f"model {model_id!r} has no recognizer for the {level} level (it has "
+            f"{', '.join(self.known) or 'none'})"
+        )
 
 
 # --------------------------------------------------------------------------------------------

@@ -20,12 +20,12 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from service.demonstration import Demonstration
+from service.demonstration import LEVEL_PARTS, Demonstration
 from service.domain import LEVELS, Advisor, SymbolicTrajectory
+from service.errors import ModelLevelUnavailable
 from service.recognizer import DECIDE_AT, IntentRecognizer, Recognition
 from service.scae.engine import SCAE
 
-LEVEL_PARTS = {"symbolic": "segments", "qualitative": "relations", "metric": "frames"}
 FALLBACK = {
     "metric": ("metric", "qualitative"),
     "qualitative": ("qualitative",),
@@ -39,10 +39,6 @@ Track = Callable[[Sequence[Demonstration], str], Iterable[Demonstration]]
 def eligible(demo: Demonstration, level: str) -> bool:
     """A labelled demonstration that carries what ``level`` needs."""
     return bool(demo.intent) and bool(getattr(demo, LEVEL_PARTS[level]))
-
-
-class ModelLevelUnavailable(ValueError):
-    pass
 
 
 @dataclass(frozen=True)
@@ -96,10 +92,7 @@ class IntentModel:
         for candidate in FALLBACK[level]:
             if candidate in self.recognizers:
                 return level, candidate
-        raise ModelLevelUnavailable(
-            f"model {self.id!r} has no recognizer for the {level} level (it has "
-            f"{', '.join(sorted(self.recognizers)) or 'none'})"
-        )
+        raise ModelLevelUnavailable(self.id, level, self.recognizers)
 
     def recognize(
         self,

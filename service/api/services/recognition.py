@@ -6,8 +6,10 @@ import time
 
 from service.api import mappers
 from service.api import schemas as s
+from service.api.problems import InvalidInput
 from service.api.services.context import ServiceContext
 from service.api.services.models import ModelService
+from service.demonstration import LEVEL_PARTS
 
 
 class RecognitionService:
@@ -21,6 +23,13 @@ class RecognitionService:
         demo = req.demonstration
         ctx.checks.limits(demo, "demonstration")
         model = self.models.get(req.model, "model")
+        part = LEVEL_PARTS[req.level] if req.level else None
+        if part and not getattr(demo, part):
+            # what the request itself gets wrong before what the model lacks (a 404)
+            raise InvalidInput(
+                f"level: demonstration {demo.id!r} carries no {part}, which the {req.level} "
+                f"level reads; it carries {', '.join(demo.levels)}"
+            )
         ctx.checks.object_types(demo, "demonstration")  # the features are by O-PrO class
         answer = model.recognize(
             demo, level=req.level, method=req.method, decide_at=ctx.settings.decide_at
