@@ -29,12 +29,12 @@ from service.api.backend import Backend
 from service.api.problems import PROBLEM_JSON, format_loc, json_pointer
 from service.api.remote_advisor import RemoteAdvisor
 from service.api.settings import Settings
-from service.api.store import ModelStore
 from service.cli import build_parser
 from service.data import SAMPLE_DEMOS
 from service.demonstration import Demonstration
 from service.models import IntentModel, data_fingerprint, train_model
 from service.scae.summary import RelationTracks, summarise
+from service.store import ModelStore
 from service.vocabulary import JOINTS
 
 pytestmark = pytest.mark.java  # HermiT reasons the ontology

@@ -7,12 +7,12 @@ from pathlib import Path
 
 import pytest
 
-from service.api.store import ModelStore
 from service.cli import main
 from service.data import SAMPLE_DEMOS, SAMPLE_ROOT
 from service.data.loaders import detect_and_load, load_demonstrations
 from service.evaluation import evaluate
 from service.models import data_fingerprint
+from service.store import ModelStore
 
 # taking_food and cleaning_objects, by Subject1 and Subject3, with segments and relations
 TWO_SUBJECTS = ["0510180218", "0510181236", "0510144057", "0510144324"]

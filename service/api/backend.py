@@ -27,11 +27,11 @@ from service.api.services.samples import SampleService
 from service.api.services.streams import StreamService
 from service.api.services.training import TrainingService
 from service.api.settings import Settings
-from service.api.store import ModelStore
 from service.episodes import FeatureSpace
 from service.models import eligible, train_model
 from service.runtime import freeze_loaded_objects, single_threaded_blas, sweep_work_folders
 from service.scae.engine import SCAE
+from service.store import Models
 
 log = logging.getLogger("affirl.backend")
 
@@ -77,7 +77,7 @@ class Backend:
         return self.context.default
 
     @property
-    def store(self) -> ModelStore:
+    def store(self) -> Models:
         return self.context.store
 
     # -- lifecycle --------------------------------------------------------------------------

@@ -9,8 +9,6 @@ from typing import Any, TypeVar, get_args
 import numpy as np
 
 from service.api import schemas as s
-from service.api.jobs import Job
-from service.api.store import Entry, Listed
 from service.demonstration import Demonstration
 from service.domain import (
     ActionAdvice,
@@ -22,6 +20,7 @@ from service.domain import (
 from service.episodes import FeatureSpace
 from service.models import IntentModel
 from service.recognizer import IntentRecognizer, Recognition
+from service.store import Entry, Job, Listed
 
 _Name = TypeVar("_Name", bound=str)
 

@@ -4,8 +4,9 @@ The :class:`Problem` types the service raises, their rendering, the field paths 
 validation errors, and :func:`install`, which registers one handler per exception family:
 our problem types, HTTP errors, request and pydantic validation errors (with the field path
 of every fault), unknown object types (404 naming the known ones), MLN time-outs (503 +
-``Retry-After``), ``ValueError`` from the domain code (422) and, as a last resort that tests
-check is never reached, anything else (500, logged with an incident id). Bodies are checked
+``Retry-After``), the store's errors (:func:`store_problem`), ``ValueError`` from the domain
+code (422) and, as a last resort that tests check is never reached, anything else (500,
+logged with an incident id). Bodies are checked
 before they reach a route by :mod:`service.api.bodies`.
 """
 
@@ -27,7 +28,17 @@ from pydantic import ValidationError
 from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.responses import JSONResponse, Response
 
-from service.errors import InferenceTimeout, UnknownObjectType
+from service.errors import (
+    InferenceTimeout,
+    StoreError,
+    StreamCorrupt,
+    StreamExpired,
+    StreamRefused,
+    TooManyStreams,
+    UnknownObjectType,
+    UnknownStream,
+    WriteFailed,
+)
 from service.faults import Loc, faults, format_loc, moved
 
 log = logging.getLogger("affirl.api")
@@ -117,6 +128,84 @@ def unknown(kind: str, name: str, known: Iterable[str], field: str | None = None
     where = f"{field}: " if field else ""
     extensions: dict[str, Any] = {"field": field} if field else {}
     return NotFound(f"{where}unknown {kind} {name!r}; known: {listed}", known=known, **extensions)
+
+
+# --------------------------------------------------------------------------------------------
+# the store's errors (service.store raises the domain's, never a Problem)
+
+
+def store_problem(exc: StoreError) -> Problem:
+    """The problem a store error answers."""
+    if isinstance(exc, WriteFailed):
+        strerror = exc.error.strerror
+        if exc.error.errno in DISK_FULL:
+            return InsufficientStorage(
+                f"{exc.what} could not be written: the model store's disk is full ({strerror}); "
+                "nothing of it was kept: free space, then send it again"
+            )
+        return Unavailable(
+            f"{exc.what} could not be written ({strerror}); nothing of it was kept: send it again",
+            retry_after=1,
+        )
+    if isinstance(exc, TooManyStreams):
+        if exc.per_client:
+            detail = (
+                f"this client (its API key, or its address when it sends none) has "
+                f"{exc.open} streams open, the most one client may have "
+                f"(AFFIRL_MAX_STREAMS_PER_CLIENT={exc.limit}): close one with "
+                f"DELETE /streams/{{id}}, or wait for idle ones to expire"
+            )
+        else:
+            detail = (
+                f"{exc.open} streams are open, the most this service takes "
+                f"(AFFIRL_MAX_STREAMS={exc.limit}): close one with DELETE "
+                f"/streams/{{id}}, or wait for idle ones to expire ({exc.idle:g} s "
+                "without a chunk, AFFIRL_STREAM_IDLE)"
+            )
+        return Problem(
+            detail, status=429, title="Too many streams", slug="too-many-streams", limit=exc.limit
+        )
+    if isinstance(exc, UnknownStream):
+        return NotFound(
+            f"unknown stream {exc.stream_id!r}: it was never opened, was closed, or expired "
+            f"({exc.idle:g} s without a chunk, AFFIRL_STREAM_IDLE) and was removed; open "
+            "one with POST /streams"
+        )
+    if isinstance(exc, StreamRefused):
+        return NotFound(
+            f"stream {exc.stream_id!r} is refused: {exc.reason}, not a file of the model store "
+            "(nothing outside the store is read or written)",
+        )
+    if isinstance(exc, StreamExpired):
+        return Problem(
+            f"stream {exc.stream_id!r} expired: no chunk came for {exc.idle:g} s "
+            "(AFFIRL_STREAM_IDLE); open a new one with POST /streams",
+            status=410,
+            title="Stream expired",
+            slug="stream-expired",
+        )
+    if isinstance(exc, StreamCorrupt):
+        return Conflict(
+            f"stream {exc.stream_id!r} cannot be trusted: its journal {exc.journal} "
+            f"{exc.reason}; frames may be missing, so it is not recognised: close it (DELETE) "
+            "and open a new one",
+            title="Stream journal corrupt",
+            slug="stream-corrupt",
+            stream=exc.stream_id,
+        )
+    return Problem(str(exc))
+
+
+def as_problem(exc: Problem | StoreError) -> Problem:
+    """``exc`` as the problem it answers."""
+    return exc if isinstance(exc, Problem) else store_problem(exc)
+
+
+def is_refusal(exc: BaseException) -> bool:
+    """Whether ``exc`` refused a request as a client error (a problem below 500), which
+    leaves what the request would have changed as it was (a stream's follower: see
+    :class:`service.store.StreamJournal`)."""
+    return isinstance(exc, Problem) and exc.status < 500
 
 
 # --------------------------------------------------------------------------------------------
@@ -303,6 +392,10 @@ def install(app: FastAPI) -> None:
             headers=exc.headers,
             **exc.extensions,
         )
+
+    @app.exception_handler(StoreError)
+    async def _store(request: Request, exc: StoreError) -> Response:
+        return await _problem(request, store_problem(exc))
 
     @app.exception_handler(StarletteHTTPException)
     async def _http(request: Request, exc: StarletteHTTPException) -> Response:

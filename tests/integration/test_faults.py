@@ -385,7 +385,7 @@ def test_every_worker_forgets_the_streams_closed_or_expired_in_another(
 ) -> None:
     """Two workers' journals over one store: a stream both follow, closed by one, and one
     that expired and was swept by it, are forgotten by the other at its next request."""
-    from service.api import streams as journal_module
+    from service.store import streams as journal_module
 
     monkeypatch.setattr(journal_module, "PRUNE_EVERY", 0.0, raising=False)
     root = tmp_path / "streams"

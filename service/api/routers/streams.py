@@ -16,10 +16,11 @@ from starlette.concurrency import run_in_threadpool
 from service.api import admission
 from service.api.bodies import ProblemRoute, decode_json
 from service.api.deps import API_KEY_HEADER, ReadKey, StreamsDep, client_of, require_read_key
-from service.api.problems import InvalidInput, PayloadTooLarge, Problem
+from service.api.problems import InvalidInput, PayloadTooLarge, Problem, as_problem
 from service.api.routers import problems
 from service.api.schemas import StreamChunk, StreamOpenRequest, StreamOut
 from service.api.services.streams import StreamService
+from service.errors import StoreError
 
 router = APIRouter(
     prefix="/streams",
@@ -109,9 +110,10 @@ async def stream_socket(websocket: WebSocket, stream_id: str) -> None:
         key = websocket.headers.get(API_KEY_HEADER) or websocket.query_params.get("key")
         await require_read_key(websocket.app.state.settings, key)
         await run_in_threadpool(streams.get, stream_id)
-    except Problem as exc:
-        await websocket.send_json(await _problem(websocket, exc))
-        await websocket.close(code=4000 + exc.status)
+    except (Problem, StoreError) as exc:
+        problem = as_problem(exc)
+        await websocket.send_json(await _problem(websocket, problem))
+        await websocket.close(code=4000 + problem.status)
         return
     max_body = websocket.app.state.settings.max_body
     while True:

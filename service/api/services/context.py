@@ -10,14 +10,14 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from service.api.advisor_client import AdvisorClient
-from service.api.jobs import JobManager
-from service.api.problems import Unavailable
+from service.api.problems import Unavailable, is_refusal
 from service.api.services.checks import RequestChecks
+from service.api.services.jobs import JobManager
 from service.api.settings import Settings
-from service.api.store import ModelStore, atomic_write
-from service.api.streams import StreamJournal
 from service.models import IntentModel, networks_digest
 from service.scae.engine import SCAE
+from service.store import FileStore, Models, Store, StreamLimits, Streams
+from service.store.disk import atomic_write
 
 DEFAULT_MODEL = "default"
 ADVISOR_WAIT = 300.0  # seconds training waits for the Advisor to load before giving up
@@ -41,33 +41,36 @@ class ServiceContext:
         self.scae = SCAE(advisor)
         self.checks = RequestChecks(settings, advisor)
         self.default = DefaultState("disabled" if not settings.default_levels else "pending")
-        self._store: ModelStore | None = None
+        self._opened: Store | None = None
+        self._store: Models | None = None
         self._jobs: JobManager | None = None
-        self._streams: StreamJournal | None = None
+        self._streams: Streams | None = None
         self._networks: dict[str, tuple[AdvisorClient, SCAE]] = {}
         self._networks_lock = threading.Lock()
 
     def open(self) -> None:
         settings = self.settings
-        self._store = ModelStore(settings.models, self._load_model)
-        self._jobs = JobManager(settings.models / "jobs")
-        self._streams = StreamJournal(
-            settings.models / "streams",
-            max_streams=settings.max_streams,
-            idle=settings.stream_idle,
-            per_client=settings.max_streams_per_client,
+        limits = StreamLimits(
+            settings.max_streams, settings.stream_idle, settings.max_streams_per_client
         )
+        store = FileStore(
+            settings.models, limits=limits, loader=self._load_model, refusal=is_refusal
+        )
+        self._opened, self._store, self._streams = store, store.models, store.streams
+        self._jobs = JobManager(store.jobs)
 
     def close(self) -> None:
         if self._jobs is not None:
             self._jobs.close()
+        if self._opened is not None:
+            self._opened.close()
 
     @property
     def opened(self) -> bool:
         return self._store is not None
 
     @property
-    def store(self) -> ModelStore:
+    def store(self) -> Models:
         if self._store is None:
             raise Unavailable("the service is starting", retry_after=1)
         return self._store
@@ -79,7 +82,7 @@ class ServiceContext:
         return self._jobs
 
     @property
-    def streams(self) -> StreamJournal:
+    def streams(self) -> Streams:
         if self._streams is None:
             raise Unavailable("the service is starting", retry_after=1)
         return self._streams

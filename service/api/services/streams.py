@@ -12,8 +12,8 @@ from service.api import schemas as s
 from service.api.problems import Conflict, InvalidInput, Problem, invalid_from
 from service.api.services.context import ServiceContext
 from service.api.services.models import ModelService
-from service.api.streams import StreamEntry
 from service.demonstration import Demonstration, DemoObject
+from service.store import StreamEntry
 from service.streaming import StreamFollower
 
 

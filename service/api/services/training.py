@@ -8,15 +8,16 @@ from typing import Any
 
 from service.api import mappers
 from service.api import schemas as s
-from service.api.jobs import Job, JobManager
 from service.api.problems import Conflict, InvalidInput, NotFound
 from service.api.services.context import ADVISOR_WAIT, DEFAULT_MODEL, ServiceContext
+from service.api.services.jobs import JobManager
 from service.demonstration import Demonstration
 from service.domain import LEVELS
 from service.episodes import FeatureSpace
 from service.models import Track, eligible, train_model
 from service.recognizer import IntentRecognizer
 from service.runtime import work_folder
+from service.store import Job
 
 
 class TrainingService:

@@ -5,22 +5,19 @@ from __future__ import annotations
 
 import contextlib
 import datetime as dt
-import fcntl
 import hashlib
 import json
 import logging
 import os
 import re
-import tempfile
 import threading
-import time
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 from service.domain import MODEL_ID_PATTERN
 from service.models import IntentModel
+from service.store.disk import TMP_PREFIX, atomic_write, exclusive_flock
+from service.store.interface import Entry, Listed
 
 log = logging.getLogger("affirl.store")
 
@@ -28,99 +25,6 @@ MANIFEST = "manifest.json"
 FORMAT = "model-store/v1"
 MODEL_ID = re.compile(MODEL_ID_PATTERN)
 _MODEL_FILE = re.compile(r"^(?P<id>.+)\.(?P<digest>[0-9a-f]{16})\.json$")
-_TMP_PREFIX = ".tmp-"
-FAILPOINT_ENV = "AFFIRL_FAILPOINT"
-
-
-def hold_at(failpoint: str) -> None:
-    """Sleep when ``$AFFIRL_FAILPOINT`` is ``<failpoint>:<seconds>`` (a crash-test hook).
-
-    Crash-safety tests hold a write half done this way (names: ``store.model-file``,
-    ``store.manifest``) and kill the service there with SIGKILL; the training jobs have one
-    more, ``job.start``, which holds every job when it starts running.
-    """
-    name, _, seconds = os.environ.get(FAILPOINT_ENV, "").partition(":")
-    if name == failpoint:
-        log.warning("failpoint %s: holding the write for %s s", failpoint, seconds)
-        time.sleep(float(seconds or 0))
-
-
-def atomic_write(path: Path, data: bytes, failpoint: str | None = None) -> None:
-    """Write ``data`` to ``path`` so that readers see the old file or the whole new one.
-
-    ``failpoint`` names the point half-way through the write where a crash test may hold it.
-    """
-    fd, tmp = tempfile.mkstemp(prefix=_TMP_PREFIX, suffix=".part", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            if failpoint is not None:
-                handle.write(data[: len(data) // 2])
-                handle.flush()
-                hold_at(failpoint)
-                data = data[len(data) // 2 :]
-            handle.write(data)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
-    fsync_dir(path.parent)
-
-
-def fsync_dir(folder: Path) -> None:
-    fd = os.open(folder, os.O_RDONLY)
-    try:
-        os.fsync(fd)
-    finally:
-        os.close(fd)
-
-
-@contextlib.contextmanager
-def exclusive_flock(path: Path) -> Iterator[None]:
-    """An exclusive ``flock`` on ``path`` (created if need be, never a symbolic link),
-    shared with other processes and, each call opening the file anew, with other threads of
-    this one."""
-    # never through a symbolic link: a lock file is the store's own (ELOOP otherwise)
-    fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW | os.O_CLOEXEC, 0o644)
-    try:
-        fcntl.flock(fd, fcntl.LOCK_EX)
-        try:
-            yield
-        finally:
-            fcntl.flock(fd, fcntl.LOCK_UN)
-    finally:
-        os.close(fd)
-
-
-@dataclass(frozen=True)
-class Entry:
-    """One manifest entry."""
-
-    id: str
-    file: str
-    sha256: str
-    bytes: int
-    stored: str
-
-    def as_dict(self) -> dict[str, Any]:
-        return {
-            "file": self.file,
-            "sha256": self.sha256,
-            "bytes": self.bytes,
-            "stored": self.stored,
-        }
-
-
-@dataclass(frozen=True)
-class Listed:
-    """A model as :meth:`ModelStore.listing` reports it."""
-
-    id: str
-    entry: Entry
-    model: IntentModel | None
-    error: str | None
 
 
 class ModelStore:
@@ -403,7 +307,7 @@ class ModelStore:
         listed = {e.file for e in self._entries.values()}
         for path in self.root.iterdir():
             name = path.name
-            leftover = name.startswith(_TMP_PREFIX) or (
+            leftover = name.startswith(TMP_PREFIX) or (
                 _MODEL_FILE.match(name) is not None and name not in listed
             )
             if leftover and path.is_file():

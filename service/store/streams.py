@@ -1,4 +1,5 @@
-"""Open streams on disk, shared by the worker processes (:class:`StreamJournal`).
+"""The streams' journal: open streams on disk, shared by the worker processes
+(:class:`StreamJournal`).
 
 A stream is a folder under ``<models>/streams``: ``meta.json`` (what it follows, written once)
 and ``chunks.jsonl``, the journal (one validated chunk per line, appended). Any worker can
@@ -11,13 +12,14 @@ idle time.
 What the journal promises (docs/reliability.md, "Streams"):
 
 - a chunk is answered 200 only once its line is on disk (``fdatasync``); a failed write is cut
-  back to where the journal ended, the chunk is refused (507 when the disk is full, 503
-  otherwise) and the stream stays as it was, so the client sends the chunk again;
+  back to where the journal ended, the chunk is refused (:class:`~service.errors.WriteFailed`:
+  507 when the disk is full, 503 otherwise) and the stream stays as it was, so the client
+  sends the chunk again;
 - each line carries its payload's length and CRC-32 (``<length> <crc32> <json>\\n``) and is
   verified as it is read: a last line without its newline is a write a crash cut short (never
   answered 200), so it is cut off and logged; any other line that does not verify, or a
-  journal shorter than a worker has read, makes the stream a 409 problem of its own, never a
-  silent gap;
+  journal shorter than a worker has read, makes the stream corrupt
+  (:class:`~service.errors.StreamCorrupt`, a 409 problem of its own), never a silent gap;
 - nothing outside the store is read or written: a stream folder that is a symbolic link is
   refused, and the stream's files are opened without following links.
 """
@@ -35,21 +37,21 @@ import stat
 import threading
 import time
 import zlib
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import ExitStack, contextmanager, suppress
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from service.api.problems import (
-    DISK_FULL,
-    Conflict,
-    InsufficientStorage,
-    NotFound,
-    Problem,
-    Unavailable,
+from service.errors import (
+    StreamCorrupt,
+    StreamExpired,
+    StreamRefused,
+    TooManyStreams,
+    UnknownStream,
+    WriteFailed,
 )
-from service.api.store import atomic_write, exclusive_flock
+from service.store.disk import atomic_write, exclusive_flock
 
 log = logging.getLogger("affirl.streams")
 
@@ -61,43 +63,10 @@ PRUNE_EVERY = 1.0  # seconds between looks for followers of streams closed by ot
 _NOFOLLOW = os.O_NOFOLLOW | os.O_CLOEXEC
 
 
-class TooManyStreams(Problem):
-    status, title, slug = 429, "Too many streams", "too-many-streams"
-
-
-class StreamExpired(Problem):
-    status, title, slug = 410, "Stream expired", "stream-expired"
-
-
-class StreamCorrupt(Conflict):
-    title, slug = "Stream journal corrupt", "stream-corrupt"
-
-    def __init__(self, stream_id: str, reason: str) -> None:
-        super().__init__(
-            f"stream {stream_id!r} cannot be trusted: its journal {CHUNKS} {reason}; frames "
-            "may be missing, so it is not recognised: close it (DELETE) and open a new one",
-            stream=stream_id,
-        )
-        self.reason = reason
-
-
-def write_failed(what: str, exc: OSError) -> Problem:
-    """The problem a failed write of ``what`` answers: 507 when the disk is full (or the
-    quota reached), 503 for any other I/O error; nothing of it was kept."""
-    if exc.errno in DISK_FULL:
-        return InsufficientStorage(
-            f"{what} could not be written: the model store's disk is full ({exc.strerror}); "
-            "nothing of it was kept: free space, then send it again"
-        )
-    return Unavailable(
-        f"{what} could not be written ({exc.strerror}); nothing of it was kept: send it again",
-        retry_after=1,
-    )
-
-
 @dataclass
-class StreamEntry:
-    """One worker's view of a stream, valid while its lock is held."""
+class JournalEntry:
+    """One worker's view of a stream, valid while its lock is held (a
+    :class:`service.store.StreamEntry`)."""
 
     id: str
     folder: Path
@@ -129,7 +98,7 @@ class StreamEntry:
                 os.fdatasync(fd)
             except OSError as exc:
                 self._cut(fd)
-                raise write_failed(f"the chunk of stream {self.id}", exc) from None
+                raise WriteFailed(f"the chunk of stream {self.id}", exc) from None
             try:
                 yield
             except BaseException:
@@ -140,7 +109,7 @@ class StreamEntry:
             os.close(fd)
 
     def corrupt(self, reason: str) -> StreamCorrupt:
-        return StreamCorrupt(self.id, reason)
+        return StreamCorrupt(self.id, reason, CHUNKS)
 
     def _cut(self, fd: int) -> None:
         try:
@@ -180,44 +149,45 @@ def _read(path: Path) -> bytes:
 
 class StreamJournal:
     """The open streams of a service; ``max_streams`` at once (``per_client`` of them for
-    one client), each expiring after ``idle`` seconds without a chunk."""
+    one client), each expiring after ``idle`` seconds without a chunk (a
+    :class:`service.store.Streams`).
+
+    ``refusal`` tells which exceptions raised in a stream's block (:meth:`stream`) refused
+    the request before it changed this worker's follower of the stream: after one of those
+    the follower is kept; after any other it is forgotten and rebuilt from the journal next
+    time, since it may have taken part of what it was given."""
 
     def __init__(
-        self, root: Path, *, max_streams: int, idle: float, per_client: int | None = None
+        self,
+        root: Path,
+        *,
+        max_streams: int,
+        idle: float,
+        per_client: int | None = None,
+        refusal: Callable[[BaseException], bool] = lambda exc: False,
     ) -> None:
         self.root = root
         self.max_streams = max_streams
         self.per_client = per_client or max_streams
         self.idle = idle
+        self.refusal = refusal
         self.root.mkdir(parents=True, exist_ok=True)
-        self._entries: dict[str, StreamEntry] = {}
+        self._entries: dict[str, JournalEntry] = {}
         self._lock = threading.Lock()
         self._pruned = time.monotonic()
 
     def open(self, meta: dict[str, Any], client: str = "") -> str:
-        """A new stream following ``meta`` for ``client``; 429 when ``max_streams`` are
-        open, or ``per_client`` of that client's."""
+        """A new stream following ``meta`` for ``client``; :class:`TooManyStreams` when
+        ``max_streams`` are open, or ``per_client`` of that client's."""
         with exclusive_flock(self.root / LOCK):
             open_now = [f for f in self._folders() if not self._expire(f)]
             self._prune({f.name for f in open_now})
             if len(open_now) >= self.max_streams:
-                raise TooManyStreams(
-                    f"{len(open_now)} streams are open, the most this service takes "
-                    f"(AFFIRL_MAX_STREAMS={self.max_streams}): close one with DELETE "
-                    f"/streams/{{id}}, or wait for idle ones to expire ({self.idle:g} s "
-                    "without a chunk, AFFIRL_STREAM_IDLE)",
-                    limit=self.max_streams,
-                )
+                raise TooManyStreams(len(open_now), self.max_streams, self.idle)
             if self.per_client < self.max_streams:
                 mine = sum(1 for f in open_now if self._client(f) == client)
                 if mine >= self.per_client:
-                    raise TooManyStreams(
-                        f"this client (its API key, or its address when it sends none) has "
-                        f"{mine} streams open, the most one client may have "
-                        f"(AFFIRL_MAX_STREAMS_PER_CLIENT={self.per_client}): close one with "
-                        f"DELETE /streams/{{id}}, or wait for idle ones to expire",
-                        limit=self.per_client,
-                    )
+                    raise TooManyStreams(mine, self.per_client, self.idle, per_client=True)
             stream_id = secrets.token_hex(8)
             folder = self.root / stream_id
             try:
@@ -226,14 +196,14 @@ class StreamJournal:
                 os.close(_open(folder / CHUNKS, os.O_WRONLY | os.O_CREAT | os.O_EXCL))
             except OSError as exc:
                 shutil.rmtree(folder, ignore_errors=True)
-                raise write_failed("the new stream", exc) from None
+                raise WriteFailed("the new stream", exc) from None
         return stream_id
 
     @contextmanager
-    def stream(self, stream_id: str, *, read: bool = True) -> Iterator[StreamEntry]:
+    def stream(self, stream_id: str, *, read: bool = True) -> Iterator[JournalEntry]:
         """The stream, locked against every other request to it (in any worker), with the
-        chunks this worker has not seen yet (unless not ``read``); 404 unknown, 410 expired,
-        409 corrupt."""
+        chunks this worker has not seen yet (unless not ``read``); :class:`UnknownStream`
+        (or :class:`StreamRefused`), :class:`StreamExpired`, :class:`StreamCorrupt`."""
         self._prune_now_and_then()
         folder = self._folder(stream_id)
         with ExitStack() as lock:
@@ -242,18 +212,15 @@ class StreamJournal:
                 entry = self._ready(stream_id, folder, read)
             try:
                 yield entry
-            except Problem as exc:
-                if exc.status >= 500 or isinstance(exc, StreamCorrupt):
+            except BaseException as exc:
+                if not self.refusal(exc):
+                    # the follower may have taken part of what it was given: rebuilt next time
                     self._forget(stream_id)
-                raise
-            except BaseException:
-                # the follower may have taken part of what it was given: rebuilt next time
-                self._forget(stream_id)
                 raise
 
     def close(self, stream_id: str) -> None:
-        """Remove the stream; 404 when there is none. A stream folder that is a symbolic
-        link is removed as a link, without touching what it names."""
+        """Remove the stream; :class:`UnknownStream` when there is none. A stream folder
+        that is a symbolic link is removed as a link, without touching what it names."""
         if _is_id(stream_id) and (self.root / stream_id).is_symlink():
             os.unlink(self.root / stream_id)
             log.error("stream %s: removed its folder, a symbolic link, left its target", stream_id)
@@ -272,7 +239,8 @@ class StreamJournal:
 
     # -- internals --------------------------------------------------------------------------
     def _folder(self, stream_id: str) -> Path:
-        """The stream's folder, a real folder of the store (404 otherwise)."""
+        """The stream's folder, a real folder of the store (:class:`UnknownStream` or
+        :class:`StreamRefused` otherwise)."""
         folder = self.root / stream_id
         try:
             mode = os.lstat(folder).st_mode if _is_id(stream_id) else None
@@ -287,8 +255,8 @@ class StreamJournal:
 
     @contextmanager
     def _files_of(self, stream_id: str) -> Iterator[None]:
-        """Errors of the stream's files as problems: gone (closed or expired by another
-        worker) 404, a symbolic link refused."""
+        """Errors of the stream's files as the store's: gone (closed or expired by another
+        worker) unknown, a symbolic link refused."""
         try:
             yield
         except FileNotFoundError:
@@ -302,17 +270,14 @@ class StreamJournal:
                 stream_id, f"its {Path(exc.filename or '?').name} is a symbolic link"
             ) from None
 
-    def _ready(self, stream_id: str, folder: Path, read: bool) -> StreamEntry:
+    def _ready(self, stream_id: str, folder: Path, read: bool) -> JournalEntry:
         """The stream's entry up to date, under its lock."""
         if not (folder / META).exists():  # closed meanwhile
             self._forget(stream_id)
             raise self._unknown(stream_id)
         entry = self._entry(stream_id, folder)
         if self._expire(folder, locked=True):
-            raise StreamExpired(
-                f"stream {stream_id!r} expired: no chunk came for {self.idle:g} s "
-                "(AFFIRL_STREAM_IDLE); open a new one with POST /streams"
-            )
+            raise StreamExpired(stream_id, self.idle)
         if not read:
             return entry
         try:
@@ -326,7 +291,7 @@ class StreamJournal:
         except StreamCorrupt as exc:
             self._forget(stream_id)
             if marked is None:  # every worker refuses it from now on, until it is closed
-                log.error("stream %s: %s", stream_id, exc.detail)
+                log.error("stream %s: %s", stream_id, exc)
                 try:
                     atomic_write(folder / CORRUPT, exc.reason.encode())
                 except OSError:  # then found again by the next request
@@ -334,7 +299,7 @@ class StreamJournal:
             raise
         return entry
 
-    def _read_unseen(self, entry: StreamEntry) -> None:
+    def _read_unseen(self, entry: JournalEntry) -> None:
         """Read and verify the lines appended since ``entry`` last looked."""
         fd = _open(entry.folder / CHUNKS, os.O_RDWR)
         try:
@@ -368,12 +333,12 @@ class StreamJournal:
         entry.offset += len(complete) + (1 if complete else 0)
         entry._unseen = payloads
 
-    def _entry(self, stream_id: str, folder: Path) -> StreamEntry:
+    def _entry(self, stream_id: str, folder: Path) -> JournalEntry:
         with self._lock:
             entry = self._entries.get(stream_id)
             if entry is None:
                 meta = json.loads(_read(folder / META))
-                entry = self._entries[stream_id] = StreamEntry(stream_id, folder, meta)
+                entry = self._entries[stream_id] = JournalEntry(stream_id, folder, meta)
             return entry
 
     def _forget(self, stream_id: str) -> None:
@@ -435,19 +400,12 @@ class StreamJournal:
         self._forget(folder.name)
         return True
 
-    def _unknown(self, stream_id: str) -> NotFound:
-        return NotFound(
-            f"unknown stream {stream_id!r}: it was never opened, was closed, or expired "
-            f"({self.idle:g} s without a chunk, AFFIRL_STREAM_IDLE) and was removed; open "
-            "one with POST /streams"
-        )
+    def _unknown(self, stream_id: str) -> UnknownStream:
+        return UnknownStream(stream_id, self.idle)
 
-    def _refused(self, stream_id: str, reason: str) -> NotFound:
+    def _refused(self, stream_id: str, reason: str) -> StreamRefused:
         log.error("stream %s refused: %s; nothing outside the store is read", stream_id, reason)
-        return NotFound(
-            f"stream {stream_id!r} is refused: {reason}, not a file of the model store "
-            "(nothing outside the store is read or written)",
-        )
+        return StreamRefused(stream_id, reason)
 
 
 def _is_id(name: str) -> bool:

@@ -1,0 +1,128 @@
+"""Running the training jobs: :class:`JobManager` runs them one at a time in a worker thread,
+recording each (the store's :class:`service.store.JobRecords`) as it is queued, runs, reports
+progress and ends, its failure as the problem document the API answers for it."""
+
+from __future__ import annotations
+
+import logging
+import queue
+import threading
+import uuid
+from collections.abc import Callable
+from typing import Any
+
+from service.api.problems import Problem
+from service.errors import InferenceTimeout, UnknownObjectType
+from service.store import ACTIVE, JOBS_KEPT, Job, JobRecords
+from service.store.disk import hold_at
+from service.store.interface import now
+
+log = logging.getLogger("affirl.backend")
+
+
+class JobManager:
+    """Training jobs run one at a time in a worker thread; their records are also kept by
+    the store (``records``) so any worker process can answer ``GET /jobs/{id}``, and each
+    names the instance running it so that a job whose server died is reported
+    interrupted."""
+
+    KEEP = JOBS_KEPT  # job records kept
+
+    def __init__(self, records: JobRecords) -> None:
+        self.records = records
+        self._jobs: dict[str, Job] = {}
+        self._lock = threading.Lock()
+        # One daemon thread, not a ThreadPoolExecutor: the interpreter joins an executor's
+        # threads at exit, so a stopping server would wait for a training to finish. Killing
+        # a training is safe, since nothing is stored until it has succeeded.
+        self._queue: queue.Queue[tuple[Job, Callable, Callable[[], None]] | None] = queue.Queue()
+        self._worker = threading.Thread(target=self._serve, name="affirl-train", daemon=True)
+        self._worker.start()
+
+    def submit(
+        self,
+        model_id: str,
+        work: Callable[[Job], dict[str, Any]],
+        done: Callable[[], None] = lambda: None,
+    ) -> Job:
+        """Queue ``work``; ``done`` is called when the job has ended, however it ended."""
+        job = Job(uuid.uuid4().hex, model_id, instance=self.records.instance)
+        with self._lock:
+            self._jobs[job.id] = job
+        self.records.save(job)
+        self._queue.put((job, work, done))
+        return job
+
+    def _serve(self) -> None:
+        while (item := self._queue.get()) is not None:
+            job, work, done = item
+            try:
+                self._run(job, work)
+            finally:
+                done()
+
+    def active(self, model_id: str) -> Job | None:
+        """The queued or running job that will store ``model_id``: one of this process's, or
+        one of another live instance sharing the store (read from its record)."""
+        with self._lock:
+            mine = next(
+                (j for j in self._jobs.values() if j.model == model_id and j.state in ACTIVE), None
+            )
+        if mine is not None:
+            return mine
+        return self.records.active(model_id)
+
+    def get(self, job_id: str) -> Job | None:
+        with self._lock:
+            job = self._jobs.get(job_id)
+        if job is not None:
+            return job
+        return self.records.load(job_id)
+
+    def ids(self) -> list[str]:
+        with self._lock:
+            return list(self._jobs)
+
+    def _run(self, job: Job, work: Callable[[Job], dict[str, Any]]) -> None:
+        job.state, job.started = "running", now()
+        self.records.save(job)
+        hold_at("job.start")  # tests hold a running job here (AFFIRL_FAILPOINT)
+        try:
+            job.result = work(job)
+            job.state = "succeeded"
+        except Problem as exc:
+            job.state = "failed"
+            job.error = {
+                "type": f"https://affordance-irl.org/problems/{exc.slug}",
+                "title": exc.title,
+                "status": exc.status,
+                "detail": exc.detail,
+                **{k: v for k, v in exc.extensions.items() if v is not None},
+            }
+        except (ValueError, UnknownObjectType, InferenceTimeout) as exc:
+            job.state = "failed"
+            status = 503 if isinstance(exc, InferenceTimeout) else 422
+            job.error = {
+                "type": "about:blank",
+                "title": "Training failed",
+                "status": status,
+                "detail": str(exc),
+            }
+        except Exception as exc:  # noqa: BLE001 - a job must end in a state, never vanish
+            log.exception("training job %s failed", job.id)
+            job.state = "failed"
+            job.error = {
+                "type": "about:blank",
+                "title": "Training failed",
+                "status": 500,
+                "detail": f"{type(exc).__name__}: {exc}",
+            }
+        job.finished = now()
+        self.records.save(job)
+
+    def report(self, job: Job, message: str) -> None:
+        job.progress.append(message)
+        self.records.save(job)
+
+    def close(self) -> None:
+        self._queue.put(None)
