@@ -17,7 +17,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from service.api.replay import add_replay_parser, certainty
+from service.cli.replay import add_replay_parser, certainty
 from service.domain import LEVELS, METHODS, MODEL_ID_PATTERN
 
 LOG_LEVELS = ("critical", "error", "warning", "info", "debug")

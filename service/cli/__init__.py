@@ -9,8 +9,8 @@ import warnings
 from collections.abc import Sequence
 from pathlib import Path
 
-from service.api.cli_commands import load_data
 from service.bench import PARTS
+from service.cli.training import load_data
 from service.domain import LEVELS, METHODS
 
 DESCRIPTION = """\
@@ -454,7 +454,7 @@ def build_parser() -> argparse.ArgumentParser:
     be.add_argument("--chunk", type=int, default=30, help="frames per stream chunk (30)")
     be.set_defaults(func=cmd_bench)
 
-    from service.api.cli_commands import register
+    from service.cli.training import register
 
     register(sub)  # serve, recognize, train, openapi
     return parser
