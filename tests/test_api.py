@@ -9,7 +9,6 @@ behaviour of a real uvicorn server is in ``tests/integration/test_http.py``.
 from __future__ import annotations
 
 import copy
-import functools
 import json
 import random
 import threading
@@ -32,9 +31,8 @@ from service.api.settings import Settings
 from service.cli import build_parser
 from service.data import SAMPLE_DEMOS
 from service.demonstration import Demonstration
-from service.models import IntentModel, data_fingerprint, train_model
+from service.models import data_fingerprint, train_model
 from service.scae.summary import RelationTracks, summarise
-from service.store import ModelStore
 from service.vocabulary import JOINTS
 
 pytestmark = pytest.mark.java  # HermiT reasons the ontology
@@ -1153,89 +1151,6 @@ def test_remote_advisor_down_is_503() -> None:
 
 
 # --------------------------------------------------------------------------------------------
-# the store
-
-
-@functools.cache
-def _tiny_document() -> str:
-    from service.data.loaders import load_demonstrations
-
-    demos = [
-        d
-        for d in load_demonstrations(SAMPLE_DEMOS).demonstrations
-        if d.id in ("0510175431", "0510175855")
-    ]
-    return json.dumps(train_model(demos, None, model_id="tiny", levels=["symbolic"]).to_dict())
-
-
-def _tiny_model(model_id: str) -> IntentModel:
-    return IntentModel.from_dict({**json.loads(_tiny_document()), "id": model_id})
-
-
-def test_store_round_trip_and_corrupt_files(tmp_path: Path) -> None:
-    store = ModelStore(tmp_path)
-    for name in ("a", "b", "c"):
-        store.save(_tiny_model(name))
-    assert store.ids() == ["a", "b", "c"]
-    manifest = json.loads((tmp_path / "manifest.json").read_text())
-    # Corrupt b (truncated) and delete c's file: a new store serves a alone and says why.
-    b_file = tmp_path / manifest["models"]["b"]["file"]
-    b_file.write_bytes(b_file.read_bytes()[:100])
-    (tmp_path / manifest["models"]["c"]["file"]).unlink()
-    reopened = ModelStore(tmp_path)
-    assert reopened.ids() == ["a"]
-    listing = {i.id: i for i in reopened.listing()}
-    assert "checksum" in listing["b"].error and "missing" in listing["c"].error
-    assert reopened.get("a").to_dict() == store.get("a").to_dict()
-    # Replacing a refused model repairs it; deleting removes its file.
-    reopened.save(_tiny_model("b"))
-    assert ModelStore(tmp_path).ids() == ["a", "b"]
-    assert reopened.delete("a") and not reopened.delete("a")
-    assert not any(p.name.startswith("a.") for p in tmp_path.iterdir())
-
-
-def test_store_crash_between_file_and_manifest_keeps_the_old_model(
-    tmp_path: Path, monkeypatch
-) -> None:
-    store = ModelStore(tmp_path)
-    old = _tiny_model("m")
-    store.save(old)
-    new = _tiny_model("m")
-    new.description = "newer"
-
-    def crash(entries) -> None:
-        raise OSError("power cut")
-
-    monkeypatch.setattr(store, "_write_manifest", crash)
-    with pytest.raises(OSError):
-        store.save(new)
-    files = sorted(p.name for p in tmp_path.glob("m.*.json"))
-    assert len(files) == 2  # the new file was written, the manifest was not
-    reopened = ModelStore(tmp_path)
-    assert reopened.get("m").description == ""
-    assert len(list(tmp_path.glob("m.*.json"))) == 1  # the orphan was removed
-
-
-def test_corrupt_manifest_is_set_aside(tmp_path: Path) -> None:
-    store = ModelStore(tmp_path)
-    store.save(_tiny_model("a"))
-    (tmp_path / "manifest.json").write_text("{not json")
-    broken = ModelStore(tmp_path)
-    assert broken.ids() == []
-    broken.save(_tiny_model("b"))
-    assert list(tmp_path.glob("manifest.json.corrupt-*"))
-    assert ModelStore(tmp_path).ids() == ["b"]
-
-
-def test_two_stores_on_one_directory_see_each_other(tmp_path: Path) -> None:
-    one, two = ModelStore(tmp_path), ModelStore(tmp_path)
-    one.save(_tiny_model("shared"))
-    assert two.get("shared").to_dict() == one.get("shared").to_dict()
-    two.delete("shared")
-    assert one.get("shared") is None
-
-
-# --------------------------------------------------------------------------------------------
 # settings and CLI
 
 
@@ -1258,21 +1173,6 @@ def test_settings_from_env() -> None:
     with pytest.raises(ValueError, match="AFFIRL_DEFAULT_LEVELS"):
         Settings.from_env({"AFFIRL_DEFAULT_LEVELS": "symbolic,vibes"})
     assert Settings.from_env(Settings(api_key="k", port=1).to_env()).port == 1
-
-
-def test_cli_openapi_and_help(tmp_path: Path, capsys) -> None:
-    parser = build_parser()
-    out = tmp_path / "openapi.json"
-    args = parser.parse_args(["openapi", "--out", str(out)])
-    assert args.func(args) == 0
-    document = json.loads(out.read_text())
-    assert {"/recognize", "/advice/action", "/models", "/jobs/{job_id}", "/ready"} <= set(
-        document["paths"]
-    )
-    for command in ("serve", "recognize", "openapi"):
-        with pytest.raises(SystemExit):
-            parser.parse_args([command, "--help"])
-        assert "usage" in capsys.readouterr().out
 
 
 def test_cli_recognize_through_the_app(

@@ -2,10 +2,11 @@ import json
 import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
-from service.cli import main
+from service.cli import build_parser, main
 from service.data import SAMPLE_DEMOS
 
 
@@ -312,3 +313,18 @@ def test_replay_of_segments_only_says_what_a_stream_needs(tmp_path, capsys):
     assert f"affirl recognize {path}" in err
     assert main(["replay", str(path), "--level", "metric", "--server", "http://127.0.0.1:9"]) == 1
     assert "no frames to stream at the metric level (--level metric)" in capsys.readouterr().err
+
+
+def test_cli_openapi_and_help(tmp_path: Path, capsys) -> None:
+    parser = build_parser()
+    out = tmp_path / "openapi.json"
+    args = parser.parse_args(["openapi", "--out", str(out)])
+    assert args.func(args) == 0
+    document = json.loads(out.read_text())
+    assert {"/recognize", "/advice/action", "/models", "/jobs/{job_id}", "/ready"} <= set(
+        document["paths"]
+    )
+    for command in ("serve", "recognize", "openapi"):
+        with pytest.raises(SystemExit):
+            parser.parse_args([command, "--help"])
+        assert "usage" in capsys.readouterr().out

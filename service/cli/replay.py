@@ -15,11 +15,11 @@ import httpx
 
 from service.domain import METHODS
 
-__all__ = ["add_replay_parser"]
+__all__ = ["add_replay", "certainty"]
 
 
-def add_replay_parser(subparsers: Any) -> None:
-    rp = subparsers.add_parser(
+def add_replay(sub: Any) -> None:
+    rp = sub.add_parser(
         "replay",
         help="play a demonstration file to a service as a stream",
         description="Open a stream on a running service (POST /streams), send the file's "
