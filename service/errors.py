@@ -2,9 +2,11 @@
 nothing heavy: ``service.api.problems`` renders them without loading pracmln or owlready2.
 
 :class:`Problem` and its kinds carry the status they are answered with, so that the code
-below the HTTP layer (the Advisor's clients, the store) can say how a failure is to be
-answered without knowing HTTP; the others are re-exported where they are raised
-(``service.advisor.mln_engine``, ``service.advisor.ontology``, ``service.models``)."""
+below the HTTP layer (the Advisor's clients) can say how a failure is to be answered without
+knowing HTTP. The store's (:class:`StoreError` and its kinds) are raised by ``service.store``:
+they carry what happened, and the HTTP layer words what a client does about it. The others
+are re-exported where they are raised (``service.advisor.mln_engine``,
+``service.advisor.ontology``, ``service.models``)."""
 
 from __future__ import annotations
 
@@ -24,9 +26,16 @@ __all__ = [
     "NotFound",
     "PayloadTooLarge",
     "Problem",
+    "StoreError",
+    "StreamCorrupt",
+    "StreamExpired",
+    "StreamRefused",
+    "TooManyStreams",
     "Unauthorized",
     "Unavailable",
     "UnknownObjectType",
+    "UnknownStream",
+    "WriteFailed",
     "unknown",
 ]
 
@@ -166,3 +175,73 @@ def unknown(kind: str, name: str, known: Iterable[str], field: str | None = None
     where = f"{field}: " if field else ""
     extensions: dict[str, Any] = {"field": field} if field else {}
     return NotFound(f"{where}unknown {kind} {name!r}; known: {listed}", known=known, **extensions)
+
+
+# --------------------------------------------------------------------------------------------
+# the store's (service.store)
+
+
+class StoreError(Exception):
+    """An error of the service's store (its models, jobs' records or streams' journal)."""
+
+
+class WriteFailed(StoreError):
+    """``what`` could not be written (``error``, the disk's answer); nothing of it was kept."""
+
+    def __init__(self, what: str, error: OSError) -> None:
+        self.what = what
+        self.error = error
+        super().__init__(f"{what} could not be written ({error.strerror}); nothing of it was kept")
+
+
+class TooManyStreams(StoreError):
+    """``open`` streams are open, ``limit`` the most the store takes (of one client's, when
+    ``per_client``); streams expire after ``idle`` seconds without a chunk."""
+
+    def __init__(self, open: int, limit: int, idle: float, *, per_client: bool = False) -> None:
+        self.open = open
+        self.limit = limit
+        self.idle = idle
+        self.per_client = per_client
+        whose = "one client" if per_client else "the store"
+        super().__init__(f"{open} streams are open, the most {whose} takes ({limit})")
+
+
+class UnknownStream(StoreError):
+    """No stream ``stream_id``: never opened, closed, or expired (after ``idle`` seconds
+    without a chunk) and removed."""
+
+    def __init__(self, stream_id: str, idle: float) -> None:
+        self.stream_id = stream_id
+        self.idle = idle
+        super().__init__(f"unknown stream {stream_id!r}")
+
+
+class StreamRefused(StoreError):
+    """Stream ``stream_id``'s files are not the store's (``reason``: e.g. a symbolic link):
+    nothing outside the store is read or written."""
+
+    def __init__(self, stream_id: str, reason: str) -> None:
+        self.stream_id = stream_id
+        self.reason = reason
+        super().__init__(f"stream {stream_id!r} is refused: {reason}")
+
+
+class StreamExpired(StoreError):
+    """Stream ``stream_id`` took no chunk for ``idle`` seconds, so it was removed."""
+
+    def __init__(self, stream_id: str, idle: float) -> None:
+        self.stream_id = stream_id
+        self.idle = idle
+        super().__init__(f"stream {stream_id!r} expired: no chunk came for {idle:g} s")
+
+
+class StreamCorrupt(StoreError):
+    """Stream ``stream_id``'s journal (the file ``journal``) cannot be trusted: ``reason``;
+    frames may be missing, so it is not recognised."""
+
+    def __init__(self, stream_id: str, reason: str, journal: str = "chunks.jsonl") -> None:
+        self.stream_id = stream_id
+        self.reason = reason
+        self.journal = journal
+        super().__init__(f"stream {stream_id!r} cannot be trusted: its journal {journal} {reason}")

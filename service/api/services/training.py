@@ -8,11 +8,12 @@ from typing import Any
 
 from service.api import mappers
 from service.api import schemas as s
-from service.api.jobs import Job, JobManager
 from service.api.problems import Conflict, InvalidInput, NotFound
 from service.api.services.context import ADVISOR_WAIT, DEFAULT_MODEL, ServiceContext
+from service.api.services.jobs import JobManager
 from service.domain import LEVELS
 from service.models import Track, eligible
+from service.store import Job
 from service.training import TrainingOptions, train, trainable_levels
 
 
