@@ -115,10 +115,12 @@ def cmd_train(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from service.api import schemas
-    from service.api.backend import Backend
+    from service.api.backend import advisor_from
     from service.api.problems import Problem
-    from service.api.services.context import ADVISOR_WAIT
+    from service.api.services.context import ADVISOR_WAIT, ServiceContext
+    from service.api.services.training import TrainingService
     from service.api.settings import Settings
+    from service.runtime import single_threaded_blas
 
     if not re.match(MODEL_ID_PATTERN, args.name):
         print(
@@ -148,7 +150,11 @@ def cmd_train(args: argparse.Namespace) -> int:
     settings = Settings.from_env(
         models=args.models, rules_dir=args.rules_dir, default_levels="none"
     )
-    backend = Backend(settings)
+    # the checks and the training of POST /models, with no server: no default model, no
+    # HTTP, the store and the Advisor of the settings
+    advisor = advisor_from(settings)
+    context = ServiceContext(settings, advisor)
+    training = TrainingService(context)
 
     def say(message: str) -> None:
         tqdm.write(message, file=sys.stderr)
@@ -157,14 +163,16 @@ def cmd_train(args: argparse.Namespace) -> int:
         return tqdm(demos, desc=what, unit="demo", disable=args.quiet, file=sys.stderr)
 
     try:
-        backend.start(background=False)
-        backend.advisor.wait(ADVISOR_WAIT)  # the checks read the objects' O-PrO classes
-        levels = backend.training.prepare(request, remedy="--replace replaces it")
+        single_threaded_blas()
+        context.open()
+        advisor.start()
+        advisor.wait(ADVISOR_WAIT)  # the checks read the objects' O-PrO classes
+        levels = training.prepare(request, remedy="--replace replaces it")
         say(
             f"training model {args.name!r} ({', '.join(levels)}) from "
             f"{len(request.demonstrations)} demonstrations in {args.data}"
         )
-        result = backend.training.train(
+        result = training.train(
             request,
             levels,
             say,
@@ -177,7 +185,8 @@ def cmd_train(args: argparse.Namespace) -> int:
             print(f"  {err['field']}: {err['reason']}", file=sys.stderr)
         return 1
     finally:
-        backend.close()
+        context.close()
+        advisor.close()
     print(
         f"stored model {result['model']} ({', '.join(result['levels'])}; intents "
         f"{', '.join(result['intents'])}) in {settings.models}"
