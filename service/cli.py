@@ -94,8 +94,8 @@ def cmd_learn_mln(args: argparse.Namespace) -> int:
 
     from mln_rules import RULES_DIR
     from service.advisor.advisor import unoffered_labels
-    from service.advisor.mln_evidence import object_properties
-    from service.advisor.mln_training import learn
+    from service.advisor.mln.evidence import object_properties
+    from service.advisor.mln.from_demonstrations import learn
     from service.advisor.ontology import OntologyKB
 
     if args.out.resolve() == RULES_DIR.resolve():

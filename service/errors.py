@@ -1,6 +1,6 @@
 """Errors of the domain code that the HTTP layer answers for, in a module that imports
 nothing heavy: ``service.api.problems`` maps them to responses without loading pracmln or
-owlready2. They are re-exported where they are raised (``service.advisor.mln_engine``,
+owlready2. They are re-exported where they are raised (``service.advisor.mln.inference``,
 ``service.advisor.ontology``)."""
 
 from __future__ import annotations

@@ -10,9 +10,7 @@ from __future__ import annotations
 import contextlib
 import hashlib
 import os
-import shutil
-import tempfile
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from functools import partial
 from multiprocessing import get_context
@@ -22,12 +20,11 @@ from tqdm import tqdm
 
 from mln_rules import RULES_DIR
 from service.advisor.advisor import Advisor
-from service.advisor.mln_engine import MLNEngine
-from service.advisor.mln_evidence import object_properties
-from service.advisor.mln_training import evidence_version, learn
+from service.advisor.mln.evidence import object_properties
+from service.advisor.mln.from_demonstrations import evidence_version, learn_in_worker, learn_into
+from service.advisor.mln.inference import MLNEngine
 from service.advisor.ontology import OntologyKB
 from service.demonstration import Demonstration
-from service.runtime import die_with_parent, single_threaded_blas
 
 
 def _mln_cache_dir() -> Path:
@@ -51,52 +48,17 @@ def fold_folder(training: Sequence[Demonstration]) -> Path:
 
 
 def _is_learned(folder: Path) -> bool:
-    # a cache entry appears whole (see learn_fold); the affordance network is written last
+    # a cache entry appears whole (see learn_into); the affordance network is written last
     return (folder / "affordance.learned.mln").exists()
-
-
-def learn_fold(
-    training: Sequence[Demonstration], properties: Callable[[str], list[str]], folder: Path
-) -> None:
-    """Learn both MLNs into a fresh folder and rename it to ``folder``, so a cache entry is
-    always complete (another process may finish the same fold first)."""
-    folder.parent.mkdir(parents=True, exist_ok=True)
-    work = Path(tempfile.mkdtemp(prefix="mln-", dir=folder.parent))
-    learn(training, properties, out_dir=work)
-    if folder.exists():
-        shutil.rmtree(work)
-    else:
-        work.rename(folder)
 
 
 def _learn_fold_quietly(
     training: Sequence[Demonstration], properties: dict[str, list[str]], folder: Path
 ) -> None:
-    """:func:`learn_fold` in a worker process: a fold without labelled segments to learn
-    from is left for the caller, which reports it."""
+    """:func:`learn_in_worker`, leaving a fold without labelled segments to learn from to
+    the caller, which reports it."""
     with contextlib.suppress(ValueError):
-        _learn_fold_apart(training, properties, folder)
-
-
-def _learn_fold_apart(
-    training: Sequence[Demonstration], properties: dict[str, list[str]], folder: Path
-) -> None:
-    single_threaded_blas()
-    learn_fold(training, properties.__getitem__, folder)
-
-
-def learn_apart(
-    training: Sequence[Demonstration], properties: dict[str, list[str]], folder: Path
-) -> None:
-    """:func:`learn_fold` in a process of its own (spawned: it starts clean), so pracmln's
-    learning, neither thread-safe nor short, stays off the caller's threads (a service
-    answering requests). ``properties``: each object type's MLN property constants. Raises
-    the ValueError of a training set without labelled segments with relations. The process
-    ends with the caller's, however that ends (:func:`die_with_parent`)."""
-    with ProcessPoolExecutor(
-        1, mp_context=get_context("spawn"), initializer=die_with_parent, initargs=(os.getpid(),)
-    ) as pool:
-        pool.submit(_learn_fold_apart, training, properties, folder).result()
+        learn_in_worker(training, properties, folder)
 
 
 def learn_folds(
@@ -137,7 +99,7 @@ def learned_advisor(ontology: OntologyKB, training: Sequence[Demonstration]) -> 
     see :func:`fold_folder`, so the same fold is learned once)."""
     folder = fold_folder(training)
     if not _is_learned(folder):
-        learn_fold(training, partial(object_properties, ontology), folder)
+        learn_into(training, partial(object_properties, ontology), folder)
     return Advisor(
         ontology,
         MLNEngine.from_file(folder / "action.learned.mln"),

@@ -6,11 +6,11 @@ from functools import partial
 import numpy as np
 import pytest
 
-from service.advisor import mln_evidence
 from service.advisor.advisor import Advisor, offered_only, unoffered_labels
-from service.advisor.mln_engine import MLNEngine
-from service.advisor.mln_evidence import object_properties
-from service.advisor.mln_training import learn
+from service.advisor.mln import evidence
+from service.advisor.mln.evidence import object_properties
+from service.advisor.mln.from_demonstrations import learn
+from service.advisor.mln.inference import MLNEngine
 from service.advisor.ontology import UnknownObjectType
 from service.episodes import FeatureSpace, build_episodes
 from service.scae.engine import SCAE
@@ -122,10 +122,10 @@ def test_the_learned_networks_answer_as_pracmln_enumerates(advisor, split):
     props = {o: advisor.properties(t) for o, t in objects.items()}
     queries, previous = [], None
     for summary in summaries:
-        queries.append(("action", *mln_evidence.action_evidence(summary.objects, props, previous)))
+        queries.append(("action", *evidence.action_evidence(summary.objects, props, previous)))
         for obj, obj_summary in summary.objects.items():
             queries += [
-                ("affordance", *mln_evidence.affordance_evidence(obj_summary, props[obj], a))
+                ("affordance", *evidence.affordance_evidence(obj_summary, props[obj], a))
                 for a in ("reaching", "opening", "null")
             ]
         previous = "moving"

@@ -21,7 +21,7 @@ import pytest
 from fastapi.testclient import TestClient
 
 from mln_rules import RULES_DIR
-from service.advisor.mln_engine import InferenceTimeout
+from service.advisor.mln.inference import InferenceTimeout
 from service.api import schemas
 from service.api.advisor_client import FairLock, InProcessAdvisor
 from service.api.app import create_app

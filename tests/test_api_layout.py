@@ -26,9 +26,10 @@ def test_the_error_layer_loads_neither_pracmln_nor_owlready2() -> None:
 
 def test_the_exceptions_are_the_same_classes_where_they_are_raised() -> None:
     from service import errors
-    from service.advisor import mln_engine, ontology
+    from service.advisor import ontology
+    from service.advisor.mln import inference
 
-    assert mln_engine.InferenceTimeout is errors.InferenceTimeout
+    assert inference.InferenceTimeout is errors.InferenceTimeout
     assert ontology.UnknownObjectType is errors.UnknownObjectType
 
 

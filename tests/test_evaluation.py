@@ -5,7 +5,8 @@ from functools import partial
 import pytest
 
 from service import early, fold_mlns
-from service.advisor.mln_evidence import object_properties
+from service.advisor.mln.evidence import object_properties
+from service.advisor.mln.from_demonstrations import learn_into
 from service.early import EARLY_FRACTIONS, EarlyAnswer, decided_fraction, early_summary, prefix
 from service.evaluation import LeftOutAnswer, evaluate, folds_of, open_set_summary, write_json
 from service.plots import (
@@ -192,7 +193,7 @@ def test_folds_learned_in_parallel_are_those_learned_one_by_one(
     )
     # the same fold learned here, in this process, gives the same networks
     alone = tmp_path / "alone"
-    fold_mlns.learn_fold(folds[0], partial(object_properties, ontology), alone)
+    learn_into(folds[0], partial(object_properties, ontology), alone)
     for name in ("action.learned.mln", "affordance.learned.mln"):
         assert (alone / name).read_text() == (folders[0] / name).read_text()
 
@@ -200,7 +201,7 @@ def test_folds_learned_in_parallel_are_those_learned_one_by_one(
     def no_learning(*args, **kwargs):
         raise AssertionError("learned a cached fold again")
 
-    monkeypatch.setattr(fold_mlns, "learn_fold", no_learning)
+    monkeypatch.setattr(fold_mlns, "learn_into", no_learning)
     fold_mlns.learn_folds(ontology, folds, jobs=2, progress=False)
     learned = fold_mlns.learned_advisor(ontology, folds[1])
     assert learned.action_engine.text == (folders[1] / "action.learned.mln").read_text()

@@ -4,7 +4,7 @@
 # must have imported it already: a temporary .pth file does that (after setuptools, whose
 # distutils shim would otherwise replace the module). Its declared requirements pull in
 # unrelated packages, so it is installed with --no-deps; what it needs at run time is in
-# pyproject.toml. The import-time fixes live in service/advisor/pracmln_quirks.py.
+# pyproject.toml. The import-time fixes live in service/advisor/mln/pracmln_adapter.py.
 set -euo pipefail
 venv=${1:-.venv}
 py="$venv/bin/python"

@@ -19,8 +19,8 @@ from pathlib import Path
 
 from irl import advice
 from mln_rules import RULES_DIR
-from service.advisor import mln_evidence as ev
-from service.advisor.mln_engine import MLNEngine
+from service.advisor.mln import evidence as ev
+from service.advisor.mln.inference import MLNEngine
 from service.advisor.ontology import ObjectKnowledge, OntologyKB
 from service.demonstration import Demonstration
 from service.domain import (

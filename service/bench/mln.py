@@ -10,8 +10,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import partial
 
-from service.advisor import mln_evidence, mln_training
 from service.advisor.advisor import Advisor
+from service.advisor.mln import evidence as mln_evidence
+from service.advisor.mln import from_demonstrations
 from service.advisor.ontology import OntologyKB
 from service.demonstration import Demonstration
 from service.domain import SegmentSummary
@@ -79,7 +80,7 @@ def action_query_costs(
 def _learn_into(
     texts: dict[bool, str], name: str, dbs: list[list[str]], domains: dict, naive: bool
 ) -> None:
-    texts[naive] = mln_training.learn_network(name, dbs, domains, naive=naive)
+    texts[naive] = from_demonstrations.learn_network(name, dbs, domains, naive=naive)
 
 
 @dataclass(frozen=True)
@@ -99,7 +100,9 @@ def learning_costs(
     """Learning each network from the training databases of the first ``n_demos`` labelled
     demonstrations with relations, ``rounds`` times each way."""
     labelled = [d for d in demos if d.segments and d.relations][:n_demos]
-    data = mln_training.training_set(labelled, partial(mln_evidence.object_properties, ontology))
+    data = from_demonstrations.training_set(
+        labelled, partial(mln_evidence.object_properties, ontology)
+    )
     costs = []
     for name, dbs in (("action", data.action), ("affordance", data.affordance)):
         texts: dict[bool, str] = {}

@@ -167,7 +167,7 @@ class TrainingService:
         """Both MLNs learned from ``demos``' labelled segments with relations (the texts of
         ``action.learned.mln`` and ``affordance.learned.mln``; :meth:`prepare` checked there
         are some)."""
-        from service.fold_mlns import learn_apart  # the learning harness; serving needs none
+        from service.advisor.mln.from_demonstrations import learn_apart  # serving needs none
 
         learnable = _learnable(demos)
         types = sorted({o.type for d in learnable for o in d.objects})

@@ -132,7 +132,7 @@ class _TkStubModule(types.ModuleType):
 
 
 def _install_tkinter_stub() -> None:
-    root = _TkStubModule("tkinter", "Inert stub installed by pracmln_quirks (no Tk here).")
+    root = _TkStubModule("tkinter", "Inert stub installed by pracmln_adapter (no Tk here).")
     root.__path__ = []  # a package, so ``import tkinter.filedialog`` resolves via sys.modules
     root.__all__ = []  # ``from tkinter import *`` imports nothing
     sys.modules["tkinter"] = root

@@ -1,4 +1,4 @@
-"""Learn the MLN weights from labelled segments (``affirl learn-mln``).
+"""The Advisor's two networks learned from labelled demonstrations (``affirl learn-mln``).
 
 The networks are asked, at recognition time, about SCAE's symbolic states (runs of unchanged
 relations), which rarely contain a relation change and do not line up with the labelled
@@ -10,22 +10,29 @@ the labelled segments themselves. Every state or segment is summarised with the 
 it (how it was entered: approach, contact made...) and gives one training database of the
 action network (all objects' relations, the previous action, the action) and one of the
 affordance network per object whose affordance is labelled (CAD-120 labels object 1 only).
+The weights are fitted by :func:`~service.advisor.mln.weight_learning.learn_weights`.
 """
 
 from __future__ import annotations
 
 import hashlib
 import inspect
+import os
+import shutil
 import sys
+import tempfile
 from collections.abc import Callable, Mapping, Sequence
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
+from multiprocessing import get_context
 from pathlib import Path
 
 from mln_rules import RULES_DIR
-from service.advisor import mln_evidence as ev
-from service.advisor.mln_learning import learn_weights
+from service.advisor.mln import evidence as ev
+from service.advisor.mln.weight_learning import learn_weights
 from service.demonstration import Demonstration, RelationFrame
 from service.domain import DEFAULT_BOUNDARIES, QDCBoundaries
+from service.runtime import die_with_parent, single_threaded_blas
 from service.scae import engine as scae_engine
 from service.scae import summary as scae_summary
 from service.scae.engine import DEFAULT_MIN_DURATION, SCAE
@@ -199,3 +206,40 @@ def learn(
         )
         written[name] = path
     return written
+
+
+def learn_into(
+    training: Sequence[Demonstration], properties: Callable[[str], list[str]], folder: Path
+) -> None:
+    """Learn both MLNs into a fresh folder and rename it to ``folder``, so a cache entry is
+    always complete (another process may finish the same fold first)."""
+    folder.parent.mkdir(parents=True, exist_ok=True)
+    work = Path(tempfile.mkdtemp(prefix="mln-", dir=folder.parent))
+    learn(training, properties, out_dir=work)
+    if folder.exists():
+        shutil.rmtree(work)
+    else:
+        work.rename(folder)
+
+
+def learn_in_worker(
+    training: Sequence[Demonstration], properties: dict[str, list[str]], folder: Path
+) -> None:
+    """:func:`learn_into` in a worker process: one BLAS thread (the workers share the CPUs),
+    ``properties`` as a dict (a worker's arguments are pickled)."""
+    single_threaded_blas()
+    learn_into(training, properties.__getitem__, folder)
+
+
+def learn_apart(
+    training: Sequence[Demonstration], properties: dict[str, list[str]], folder: Path
+) -> None:
+    """:func:`learn_into` in a process of its own (spawned: it starts clean), so pracmln's
+    learning, neither thread-safe nor short, stays off the caller's threads (a service
+    answering requests). ``properties``: each object type's MLN property constants. Raises
+    the ValueError of a training set without labelled segments with relations. The process
+    ends with the caller's, however that ends (:func:`die_with_parent`)."""
+    with ProcessPoolExecutor(
+        1, mp_context=get_context("spawn"), initializer=die_with_parent, initargs=(os.getpid(),)
+    ) as pool:
+        pool.submit(learn_in_worker, training, properties, folder).result()

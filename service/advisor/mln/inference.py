@@ -2,9 +2,9 @@
 
 This is the adapter the rest of the project queries; it never exposes pracmln objects, only
 strings, floats and the small result types below. pracmln itself is reached only through
-:mod:`service.advisor.pracmln_quirks`, which holds every workaround for pracmln 1.2.4; the MLN's
-declarations and the canonical form of a request are :mod:`service.advisor.mln_model`'s, and
-weight learning is :mod:`service.advisor.mln_learning`'s.
+:mod:`service.advisor.mln.pracmln_adapter`, which holds every workaround for pracmln 1.2.4; the
+MLN's declarations and the canonical form of a request are :mod:`service.advisor.mln.model`'s,
+and weight learning is :mod:`service.advisor.mln.weight_learning`'s.
 
 Semantics, in the terms of a query:
 
@@ -22,8 +22,9 @@ Semantics, in the terms of a query:
 Exact inference, by enumerating the worlds, is used when the ground network has at most
 ``max_enumeration_worlds`` possible worlds, bounded MC-SAT otherwise. The enumeration runs
 over the network pracmln grounds once per domain set (``CompiledNetwork``, vectorised), or is
-pracmln's ``EnumerationAsk`` for networks that are not conjunctions of literals. Results are
-cached by a canonical form of the request, and every query runs under a wall-clock limit.
+pracmln's ``EnumerationAsk`` for networks that are not conjunctions of literals. The MLN is
+materialised once per domain set (:class:`MaterializedCache`). Results are cached by a
+canonical form of the request, and every query runs under a wall-clock limit.
 """
 
 from __future__ import annotations
@@ -34,11 +35,13 @@ import time
 from collections import OrderedDict
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
+from functools import cached_property
 from pathlib import Path
 from typing import Any, Literal, NamedTuple
 
-from service.advisor import pracmln_quirks as pq
-from service.advisor.mln_model import MaterializedCache, MLNInputError, MLNModel, Request
+from service.advisor.mln import pracmln_adapter as pq
+from service.advisor.mln.compiled_network import CompiledNetwork
+from service.advisor.mln.model import ExtraDomains, MLNInputError, MLNModel, Request
 from service.errors import InferenceTimeout
 
 __all__ = [
@@ -50,6 +53,9 @@ __all__ = [
 ]
 
 Method = Literal["enumeration", "mc-sat"]
+
+# Distinct domain sets kept materialised per engine (a scene's objects rarely change).
+_MATERIALIZED_CACHE_SIZE = 16
 
 
 @dataclass(frozen=True)
@@ -127,6 +133,55 @@ class _ResultCache:
             self._hits = self._misses = 0
 
 
+# --------------------------------------------------------------------------------------------
+# materialised networks
+# --------------------------------------------------------------------------------------------
+
+
+class Materialized:
+    """The MLN materialised over the domains of an empty database, its weights' snapshot,
+    and, ground on first use, its network compiled for exact queries (caller holds
+    PRACMLN_LOCK)."""
+
+    def __init__(self, mln: Any, domains: Any) -> None:
+        self.mln = mln.materialize(domains)
+        self.weights = list(self.mln.weights)
+        self._domains = domains
+
+    @cached_property
+    def network(self) -> CompiledNetwork | None:
+        return CompiledNetwork.ground(self.mln, self._domains)
+
+
+class MaterializedCache:
+    """The model's MLN materialised per domain set, the most recently used ones kept.
+
+    Materialising (copying the MLN and expanding formula templates) depends only on the
+    domains, since every evidence constant is already in the MLN's domains or in the extra
+    domains. pracmln changes weights in place while it runs (MC-SAT negates negative ones and
+    restores them only on success), so the weights are reset from a snapshot before every use.
+    Guarded by PRACMLN_LOCK, like everything that touches pracmln objects.
+    """
+
+    def __init__(self, model: MLNModel, size: int = _MATERIALIZED_CACHE_SIZE) -> None:
+        self._model = model
+        self._size = size
+        self._entries: OrderedDict[ExtraDomains, Materialized] = OrderedDict()
+
+    def get(self, extra_domains: ExtraDomains) -> Materialized:
+        """The MLN materialised for these domains (caller holds PRACMLN_LOCK)."""
+        entry = self._entries.get(extra_domains)
+        if entry is None:
+            entry = Materialized(self._model.mln, self._model.database(extra_domains))
+            self._entries[extra_domains] = entry
+            while len(self._entries) > self._size:
+                self._entries.popitem(last=False)
+        else:
+            self._entries.move_to_end(extra_domains)
+        entry.mln.weights = list(entry.weights)
+        return entry
+
+
 class MLNEngine:
     """Inference over one MLN: exact when small enough, bounded MC-SAT otherwise, cached.
 
@@ -153,7 +208,7 @@ class MLNEngine:
         `mcsat_max_steps` bounds MC-SAT (its marginals' error shrinks roughly with the square
         root of the steps). `time_limit_s=None` disables the limit. `searchpath` resolves
         ``#include``. `compiled` answers exact queries from the network grounded once per
-        domain set (:class:`~service.advisor.compiled_network.CompiledNetwork`, the same
+        domain set (:class:`~service.advisor.mln.compiled_network.CompiledNetwork`, the same
         marginals); False runs pracmln's ``EnumerationAsk`` for each.
         """
         if isinstance(text, os.PathLike):

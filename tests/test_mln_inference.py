@@ -1,20 +1,16 @@
-"""Tests of the pracmln adapter on toy MLNs written here (no project files)."""
+"""Tests of MLN inference (service.advisor.mln.inference) on toy MLNs written here (no project
+files)."""
 
 from __future__ import annotations
 
 import math
-import re
-import subprocess
-import sys
 import threading
 import time
 
 import pytest
 
-from service.advisor import compiled_network, pracmln_quirks
-from service.advisor.mln_engine import InferenceResult, InferenceTimeout, MLNEngine
-from service.advisor.mln_learning import learn_weights
-from service.advisor.mln_model import MLNInputError
+from service.advisor.mln.inference import InferenceResult, InferenceTimeout, MLNEngine
+from service.advisor.mln.model import MLNInputError
 
 # Two ground atoms, p(C) and q(C). r(C) is never queried: closed world makes it false unless
 # the evidence says otherwise, so the third formula only matters when r(C) is given.
@@ -123,74 +119,6 @@ def test_plan_counts_worlds_of_the_query_network() -> None:
     assert engine.plan([], ["does"], {"obj": [f"X{i}" for i in range(5)]}) == ("enumeration", 3)
     small = MLNEngine(TOY, max_enumeration_worlds=8)
     assert small.plan(TOY_EVIDENCE, TOY_QUERIES) == ("mc-sat", 12)
-
-
-# Conjunctions only, so the engine answers exactly from the network ground once
-# (CompiledNetwork); a mutex evidence predicate (its blocks stay open) and one no formula uses.
-CONJUNCTIONS = """
-action = {Reaching, Moving, Placing}
-obj = {O1, O2}
-side = {Left, Right}
-touch(obj)
-light(obj)
-unused(obj)
-does(action!)
-grasped(obj)
-hand(obj, side!)
-1.5 touch(x) ^ light(x) ^ does(Moving)
-0.8 touch(x) ^ grasped(x)
--0.7 grasped(x) ^ does(Placing)
-0.4 does(Reaching)
-0.9 hand(x, Left) ^ !light(x) ^ does(Reaching)
--1.1 !touch(x) ^ grasped(x)
-"""
-
-
-@pytest.mark.parametrize(
-    ("evidence", "queries", "domains"),
-    [
-        ([], ["does", "grasped"], None),
-        (["touch(O1)", "light(O1)"], ["does", "grasped"], None),
-        (["touch(O1)", "!does(Placing)", "grasped(O2)"], ["does", "grasped"], None),
-        (["does(Moving)", "!grasped(O1)"], ["does", "grasped"], None),
-        (["hand(O1,Left)", "unused(O2)", "touch(O2)"], ["does"], None),
-        (["touch(O1)"], ["does(Moving)", "grasped(O2)"], None),
-        (["touch(O3)", "hand(O3,Right)"], ["grasped", "does"], {"obj": ["O3"]}),
-    ],
-)
-def test_compiled_enumeration_gives_pracmln_s_marginals(
-    monkeypatch, evidence, queries, domains
-) -> None:
-    expected = MLNEngine(CONJUNCTIONS, compiled=False).infer(evidence, queries, domains)
-
-    def not_called(*args, **kwargs):
-        raise AssertionError("the compiled network should have answered")
-
-    monkeypatch.setattr(pracmln_quirks, "EnumerationAsk", not_called)
-    got = MLNEngine(CONJUNCTIONS).infer(evidence, queries, domains)
-    assert got.method == expected.method == "enumeration"
-    assert got.n_worlds == expected.n_worlds
-    assert got.marginals.keys() == expected.marginals.keys()
-    assert got.marginals == pytest.approx(expected.marginals, abs=1e-12)
-
-
-def test_networks_the_compilation_does_not_cover_are_answered_by_pracmln(monkeypatch) -> None:
-    # TWO_ATOMS has an implication: pracmln's EnumerationAsk answers (hand-checked above)
-    compiled, plain = MLNEngine(TWO_ATOMS), MLNEngine(TWO_ATOMS, compiled=False)
-    assert (
-        compiled.infer(["r(C)"], ["p", "q"]).marginals
-        == plain.infer(["r(C)"], ["p", "q"]).marginals
-    )
-    # so does pracmln when the worlds x ground formulas are too many to evaluate at once
-    expected = MLNEngine(CONJUNCTIONS, compiled=False).infer([], ["does", "grasped"])
-    monkeypatch.setattr(compiled_network, "COMPILED_MAX_CELLS", 1)
-    calls = []
-    real = pracmln_quirks.EnumerationAsk
-    monkeypatch.setattr(
-        pracmln_quirks, "EnumerationAsk", lambda *a, **k: calls.append(1) or real(*a, **k)
-    )
-    got = MLNEngine(CONJUNCTIONS).infer([], ["does", "grasped"])
-    assert calls and got.marginals == expected.marginals
 
 
 # --------------------------------------------------------------------------------------------
@@ -395,167 +323,3 @@ def test_from_file(tmp_path) -> None:
     assert marginals["p(C)"] == pytest.approx(two_atom_marginals()[0], abs=1e-9)
     with pytest.raises(MLNInputError, match="cannot read"):
         MLNEngine.from_file(tmp_path / "missing.mln")
-
-
-# --------------------------------------------------------------------------------------------
-# learning
-# --------------------------------------------------------------------------------------------
-
-TEMPLATE = """
-action = {Reaching, Moving, Placing}
-touch(obj)
-light(obj)
-does(action!)
-? touch(x) ^ light(x) => does(Moving)
-0 touch(x) => does(Placing)
-"""
-
-
-def synthetic_databases() -> list[list[str]]:
-    """Light touched objects get moved in 10 of 12 examples; nothing is ever placed."""
-    dbs = []
-    for i in range(12):
-        action = "Moving" if i % 6 else "Reaching"
-        dbs.append(["touch(O1)", "light(O1)", "touch(O2)", f"does({action})"])
-    return dbs
-
-
-def learned_weights(text: str) -> dict[str, float]:
-    weights = {}
-    for line in text.splitlines():
-        m = re.match(r"^\s*(-?\d+(?:\.\d+)?(?:e[-+]?\d+)?)\s+(.+)$", line)
-        if m:
-            weights[m.group(2).strip()] = float(m.group(1))
-    return weights
-
-
-def test_learned_weights_move_in_the_right_direction_and_load_back() -> None:
-    domains = {"obj": ["O1", "O2"]}
-    text = learn_weights(TEMPLATE, synthetic_databases(), domains, method="BPLL")
-    assert text.startswith("//")
-    assert "BPLL" in text.splitlines()[0] and "databases=12" in text.splitlines()[0]
-    weights = learned_weights(text)
-    holds = next(w for f, w in weights.items() if "does(Moving)" in f)
-    violated = next(w for f, w in weights.items() if "does(Placing)" in f)
-    assert holds > 0 > violated
-    assert text == learn_weights(TEMPLATE, synthetic_databases(), domains, method="BPLL")
-
-    engine = MLNEngine(text)
-    marginals = engine.infer(["touch(O1)", "light(O1)"], ["does"], {"obj": ["O1"]}).marginals
-    assert marginals["does(Moving)"] > marginals["does(Placing)"]
-
-
-REPEATING_TEMPLATE = """
-action = {Reaching, Moving, Placing}
-touch(obj)
-light(obj)
-does(action!)
-0 touch(x) ^ light(x) ^ does(+a)
-0 touch(x) ^ does(+a)
-0 does(+a)
-"""
-
-
-def repeating_databases() -> list[list[str]]:
-    """Five kinds of example, repeated unevenly (as qualitative abstraction repeats them)."""
-    kinds = [
-        ["touch(O1)", "light(O1)", "does(Moving)"],
-        ["touch(O1)", "does(Placing)"],
-        ["touch(O2)", "light(O2)", "does(Moving)"],
-        ["light(O1)", "does(Reaching)"],
-        ["touch(O1)", "light(O1)", "does(Reaching)"],
-    ]
-    return [kinds[k] for k in (0, 0, 0, 1, 2, 0, 3, 3, 4, 1, 0, 2)]
-
-
-@pytest.mark.parametrize(
-    ("method", "opts"),
-    [
-        ("BPLL", {}),
-        ("DBPLL_CG", {"qpreds": ["does"]}),
-        ("LL", {}),
-    ],
-)
-def test_counted_learning_learns_what_pracmln_learns_from_every_database(
-    method: str, opts: dict
-) -> None:
-    domains = {"obj": ["O1", "O2"]}
-    dbs = repeating_databases()
-    counted = learn_weights(
-        REPEATING_TEMPLATE, dbs, domains, method=method, prior_stdev=2.0, **opts
-    )
-    naive = learn_weights(
-        REPEATING_TEMPLATE, dbs, domains, method=method, prior_stdev=2.0, naive=True, **opts
-    )
-    assert "databases=12 (5 distinct)" in counted.splitlines()[0]
-    assert counted.splitlines()[1:] == naive.splitlines()[1:]
-    weights = learned_weights(counted)
-    assert len(weights) == 3 * 3 and len(set(weights.values())) > 3
-
-
-def test_discriminative_statistics_come_from_the_network_ground_once(monkeypatch) -> None:
-    domains = {"obj": ["O1", "O2"]}
-    naive = learn_weights(
-        REPEATING_TEMPLATE,
-        repeating_databases(),
-        domains,
-        method="DBPLL_CG",
-        qpreds=["does"],
-        prior_stdev=2.0,
-        naive=True,
-    )
-
-    def not_called(self):
-        raise AssertionError("pracmln's per-database grounding should not run")
-
-    monkeypatch.setattr(pracmln_quirks.MultipleDatabaseLearner, "_prepare", not_called)
-    counted = learn_weights(
-        REPEATING_TEMPLATE,
-        repeating_databases(),
-        domains,
-        method="DBPLL_CG",
-        qpreds=["does"],
-        prior_stdev=2.0,
-    )
-    assert counted.splitlines()[1:] == naive.splitlines()[1:]
-
-
-def test_learning_methods_and_input_checks() -> None:
-    domains = {"obj": ["O1", "O2"]}
-    dbs = synthetic_databases()
-    d = learned_weights(learn_weights(TEMPLATE, dbs, domains, method="DBPLL_CG", qpreds=["does"]))
-    assert next(w for f, w in d.items() if "does(Moving)" in f) > 0
-    with pytest.raises(MLNInputError, match="qpreds"):
-        learn_weights(TEMPLATE, dbs, domains, method="DBPLL_CG")
-    with pytest.raises(MLNInputError, match="not supported"):
-        learn_weights(TEMPLATE, dbs, domains, method="CLL")
-    with pytest.raises(MLNInputError, match="database 1.*touch\\(O7\\)"):
-        learn_weights(TEMPLATE, [dbs[0], ["touch(O7)"]], domains)
-    with pytest.raises(MLNInputError, match="true literals only"):
-        learn_weights(TEMPLATE, [["!touch(O1)"]], domains)
-
-
-# --------------------------------------------------------------------------------------------
-# pracmln compatibility layer
-# --------------------------------------------------------------------------------------------
-
-
-def test_pracmln_imports_without_tkinter() -> None:
-    code = (
-        "import sys; sys.modules['tkinter'] = None\n"  # makes `import tkinter` fail
-        "from service.advisor.mln_engine import MLNEngine\n"
-        "e = MLNEngine('t = {C}\\np(t)\\n1.0 p(x)\\n')\n"
-        "print(round(e.infer([], ['p']).marginals['p(C)'], 4))\n"
-    )
-    out = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=True
-    )
-    assert out.stdout.strip() == f"{math.exp(1) / (1 + math.exp(1)):.4f}"
-
-
-def test_pracmln_is_silent(capfd: pytest.CaptureFixture[str]) -> None:
-    MLNEngine(TOY, max_enumeration_worlds=4, mcsat_max_steps=20).infer(TOY_EVIDENCE, ["does"])
-    learn_weights(TEMPLATE, synthetic_databases(), {"obj": ["O1", "O2"]})
-    captured = capfd.readouterr()
-    assert captured.out == ""
-    assert captured.err == ""

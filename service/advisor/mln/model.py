@@ -5,8 +5,6 @@
 formula uses). It checks evidence, queries and extra domain values against them, brings a
 request into the canonical form the engine's cache is keyed by (:class:`Request`), counts the
 possible worlds of a request without grounding, and builds pracmln databases.
-:class:`MaterializedCache` keeps the MLN materialised per domain set, with its compiled
-network.
 """
 
 from __future__ import annotations
@@ -16,19 +14,13 @@ import io
 import math
 import os
 import re
-from collections import OrderedDict
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from functools import cached_property
 from typing import Any
 
-from service.advisor import pracmln_quirks as pq
-from service.advisor.compiled_network import CompiledNetwork
+from service.advisor.mln import pracmln_adapter as pq
 
-__all__ = ["Materialized", "MaterializedCache", "MLNInputError", "MLNModel", "Predicate", "Request"]
-
-# Distinct domain sets kept materialised per engine (a scene's objects rarely change).
-_MATERIALIZED_CACHE_SIZE = 16
+__all__ = ["ExtraDomains", "MLNInputError", "MLNModel", "Predicate", "Request"]
 
 _LITERAL_RE = re.compile(r"^\s*(!?)\s*([A-Za-z0-9_'\-]+)\s*\((.*)\)\s*$")
 _PREDNAME_RE = re.compile(r"^[A-Za-z0-9_'\-]+$")
@@ -379,52 +371,3 @@ class MLNModel:
                 worlds *= open_size - sum(1 for _, t in entries if not t)
             worlds *= open_size ** (n_blocks - seen)
         return worlds
-
-
-# --------------------------------------------------------------------------------------------
-# materialised networks
-# --------------------------------------------------------------------------------------------
-
-
-class Materialized:
-    """The MLN materialised over the domains of an empty database, its weights' snapshot,
-    and, ground on first use, its network compiled for exact queries (caller holds
-    PRACMLN_LOCK)."""
-
-    def __init__(self, mln: Any, domains: Any) -> None:
-        self.mln = mln.materialize(domains)
-        self.weights = list(self.mln.weights)
-        self._domains = domains
-
-    @cached_property
-    def network(self) -> CompiledNetwork | None:
-        return CompiledNetwork.ground(self.mln, self._domains)
-
-
-class MaterializedCache:
-    """The model's MLN materialised per domain set, the most recently used ones kept.
-
-    Materialising (copying the MLN and expanding formula templates) depends only on the
-    domains, since every evidence constant is already in the MLN's domains or in the extra
-    domains. pracmln changes weights in place while it runs (MC-SAT negates negative ones and
-    restores them only on success), so the weights are reset from a snapshot before every use.
-    Guarded by PRACMLN_LOCK, like everything that touches pracmln objects.
-    """
-
-    def __init__(self, model: MLNModel, size: int = _MATERIALIZED_CACHE_SIZE) -> None:
-        self._model = model
-        self._size = size
-        self._entries: OrderedDict[ExtraDomains, Materialized] = OrderedDict()
-
-    def get(self, extra_domains: ExtraDomains) -> Materialized:
-        """The MLN materialised for these domains (caller holds PRACMLN_LOCK)."""
-        entry = self._entries.get(extra_domains)
-        if entry is None:
-            entry = Materialized(self._model.mln, self._model.database(extra_domains))
-            self._entries[extra_domains] = entry
-            while len(self._entries) > self._size:
-                self._entries.popitem(last=False)
-        else:
-            self._entries.move_to_end(extra_domains)
-        entry.mln.weights = list(entry.weights)
-        return entry

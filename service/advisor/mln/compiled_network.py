@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 from scipy import sparse
 
-from service.advisor.pracmln_quirks import (
+from service.advisor.mln.pracmln_adapter import (
     HARD,
     BinaryVariable,
     FunctionalPredicate,
