@@ -28,7 +28,9 @@ def _is_synthetic(path: Path) -> bool:
 
 
 def cmd_evaluate(args: argparse.Namespace) -> int:
-    from service.evaluation import evaluate, write_json
+    from service.evaluation import evaluate
+    from service.evaluation.options import EvaluationOptions
+    from service.evaluation.summary import write_json
 
     methods = list(METHODS) if args.method == "both" else [args.method]
     if (args.no_contact_events or args.discriminative) and args.method == "nn":
@@ -55,8 +57,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
                 discriminative=args.discriminative,
             )
         try:
-            result = evaluate(
-                report.demonstrations,
+            options = EvaluationOptions(
                 protocol=args.protocol,
                 level=args.level,
                 method=method,
@@ -66,11 +67,11 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
                 synthetic=synthetic,
                 cross_fit=args.cross_fit,
                 jobs=args.jobs,
-                train=train,
                 early=args.early,
                 open_set=args.open_set,
                 swap_objects=args.swap_objects,
             )
+            result = evaluate(report.demonstrations, options, train=train)
         except ValueError as exc:
             raise SystemExit(f"error: {exc}") from None
         print(result.table())

@@ -15,7 +15,7 @@ import numpy as np  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
-from service.evaluation import EvaluationResult  # noqa: E402
+from service.evaluation.summary import EvaluationResult  # noqa: E402
 
 # Okabe and Ito's colour-blind-safe palette (black left for the marks); a second round of
 # intents takes the same colours hatched, so no two intents look alike

@@ -90,8 +90,8 @@ def test_evaluate_without_contact_events_reaches_the_recognizer(monkeypatch):
 
     seen = {}
 
-    def fake_evaluate(demos, **kwargs):
-        seen.update(kwargs)
+    def fake_evaluate(demos, options, **kwargs):
+        seen["recognizer"] = options.recognizer
         raise SystemExit(0)
 
     monkeypatch.setattr(evaluation, "evaluate", fake_evaluate)

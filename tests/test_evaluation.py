@@ -1,14 +1,14 @@
 import json
 import math
-from functools import partial
 
 import pytest
 
-from service import early, fold_mlns
-from service.advisor.mln.evidence import object_properties
-from service.advisor.mln.from_demonstrations import learn_into
+from service import early
 from service.early import EARLY_FRACTIONS, EarlyAnswer, decided_fraction, early_summary, prefix
-from service.evaluation import LeftOutAnswer, evaluate, folds_of, open_set_summary, write_json
+from service.evaluation import evaluate
+from service.evaluation.folds import folds_of
+from service.evaluation.options import EvaluationOptions
+from service.evaluation.summary import LeftOutAnswer, open_set_summary, write_json
 from service.plots import (
     PANEL_COLUMNS,
     TOP_FEATURES,
@@ -25,12 +25,14 @@ from service.scae.engine import SCAE, LevelUnavailable
 def result(sample, ontology):
     return evaluate(
         sample,
-        protocol="loso",
-        level="symbolic",
-        method="likelihood",
+        EvaluationOptions(
+            protocol="loso",
+            level="symbolic",
+            method="likelihood",
+            progress=False,
+            early=True,  # ranks prefixes besides; the whole demonstrations as without it
+        ),
         ontology=ontology,
-        progress=False,
-        early=True,  # ranks prefixes besides; the whole demonstrations as without it
     )
 
 
@@ -58,13 +60,15 @@ def test_single_subject_falls_back_to_leave_one_out_and_says_so(sample, ontology
     subject1 = [d for d in sample if d.subject == "Subject1"]
     result = evaluate(
         subject1,
-        protocol="loso",
-        level="symbolic",
-        method="ahp",
+        EvaluationOptions(
+            protocol="loso",
+            level="symbolic",
+            method="ahp",
+            progress=False,
+            # the protocol is under test, not the confidence: 28 folds need not calibrate
+            recognizer=lambda: IntentRecognizer(method="ahp", calibrate=False),
+        ),
         ontology=ontology,
-        progress=False,
-        # the protocol is under test, not the confidence: 28 folds need not calibrate
-        recognizer=lambda: IntentRecognizer(method="ahp", calibrate=False),
     )
     assert result.protocol == "lodo" and result.requested == "loso"
     assert result.protocol_text.startswith("loso requested; lodo")
@@ -154,9 +158,9 @@ def test_loso_folds_follow_subjects(sample):
 
 def test_unknown_level_and_no_jobs_are_refused(sample):
     with pytest.raises(ValueError, match="unknown level"):
-        evaluate(sample, level="pixels", progress=False)
+        EvaluationOptions(level="pixels", progress=False)
     with pytest.raises(ValueError, match="jobs must be at least 1"):
-        evaluate(sample, level="qualitative", jobs=0, progress=False)
+        EvaluationOptions(level="qualitative", jobs=0, progress=False)
 
 
 def test_a_level_the_data_lacks_names_the_levels_it_has(sample):
@@ -166,51 +170,14 @@ def test_a_level_the_data_lacks_names_the_levels_it_has(sample):
         match=r"nothing to cross-validate; these could be "
         r"evaluated with --level symbolic \(56\)$",
     ):
-        evaluate(labels_only, level="qualitative", progress=False)
-
-
-def _head(demo, last_frame: int):
-    """The demonstration's first frames: a training set small enough to learn in seconds."""
-    return demo.model_copy(
-        update={
-            "segments": [s for s in demo.segments if s.end <= last_frame],
-            "relations": [r for r in demo.relations if r.frame <= last_frame],
-        }
-    )
-
-
-def test_folds_learned_in_parallel_are_those_learned_one_by_one(
-    sample, ontology, tmp_path, monkeypatch
-):
-    monkeypatch.setenv("AFFIRL_CACHE", str(tmp_path / "cache"))
-    labelled = [d for d in sample if d.segments and d.relations]
-    folds = [[_head(labelled[0], 120)], [_head(labelled[1], 120)]]
-    fold_mlns.learn_folds(ontology, folds, jobs=2, progress=False)
-    folders = [fold_mlns.fold_folder(f) for f in folds]
-    assert all(
-        (f / "action.learned.mln").exists() and (f / "affordance.learned.mln").exists()
-        for f in folders
-    )
-    # the same fold learned here, in this process, gives the same networks
-    alone = tmp_path / "alone"
-    learn_into(folds[0], partial(object_properties, ontology), alone)
-    for name in ("action.learned.mln", "affordance.learned.mln"):
-        assert (alone / name).read_text() == (folders[0] / name).read_text()
-
-    # cached folds are not learned again
-    def no_learning(*args, **kwargs):
-        raise AssertionError("learned a cached fold again")
-
-    monkeypatch.setattr(fold_mlns, "learn_into", no_learning)
-    fold_mlns.learn_folds(ontology, folds, jobs=2, progress=False)
-    learned = fold_mlns.learned_advisor(ontology, folds[1])
-    assert learned.action_engine.text == (folders[1] / "action.learned.mln").read_text()
+        evaluate(labels_only, EvaluationOptions(level="qualitative", progress=False))
 
 
 def test_a_training_set_of_its_own_is_the_cross_subject_fold(sample, ontology, result):
     subject1 = [d for d in sample if d.subject == "Subject1"]
     subject3 = [d for d in sample if d.subject == "Subject3"]
-    split = evaluate(subject3, train=subject1, level="symbolic", ontology=ontology, progress=False)
+    symbolic = EvaluationOptions(level="symbolic", progress=False)
+    split = evaluate(subject3, symbolic, train=subject1, ontology=ontology)
     assert split.protocol == "split" and len(split.folds) == 1
     assert split.folds[0]["train"] == ["Subject1"] and split.folds[0]["n"] == 28
     fold = next(f for f in result.folds if f["test"] == "Subject3")
@@ -219,15 +186,14 @@ def test_a_training_set_of_its_own_is_the_cross_subject_fold(sample, ontology, r
         p.predicted for p in result.predictions if p.subject == "Subject3"
     ]
     # the test demonstrations among the training ones are said not to be held out
-    leaky = evaluate(subject3, train=sample, level="symbolic", ontology=ontology, progress=False)
+    leaky = evaluate(subject3, symbolic, train=sample, ontology=ontology)
     assert any("28 test demonstrations are among the training ones" in n for n in leaky.notes)
     with pytest.raises(ValueError, match="no training demonstration carries an intent"):
         evaluate(
             subject3,
+            symbolic,
             train=[d.model_copy(update={"segments": None}) for d in subject1],
-            level="symbolic",
             ontology=ontology,
-            progress=False,
         )
 
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from service.api.services.models import _trained_from
-from service.evaluation import EvaluationResult, Prediction
+from service.evaluation.summary import EvaluationResult, Prediction
 from service.models import train_model
 from service.plots import (
     PALETTE,

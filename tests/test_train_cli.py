@@ -12,6 +12,7 @@ from service.cli import main
 from service.data import SAMPLE_DEMOS, SAMPLE_ROOT
 from service.data.loaders import detect_and_load, load_demonstrations
 from service.evaluation import evaluate
+from service.evaluation.options import EvaluationOptions
 from service.models import data_fingerprint
 
 # taking_food and cleaning_objects, by Subject1 and Subject3, with segments and relations
@@ -54,7 +55,8 @@ def test_train_stores_a_model_with_its_data_fingerprint_and_cross_validation(tmp
     assert model.training["data_sha256"] == data_fingerprint(demos)
     # the accuracy stored is the harness's own, under the protocol it used
     stored = model.training["evaluation"]["symbolic"]
-    expected = evaluate(demos, protocol="loso", level="symbolic", method="ahp", progress=False)
+    options = EvaluationOptions(protocol="loso", level="symbolic", method="ahp", progress=False)
+    expected = evaluate(demos, options)
     assert stored["protocol"] == stored["requested"] == "loso"
     assert stored["accuracy"] == expected.accuracy and stored["n"] == 4
     assert [f["test"] for f in stored["folds"]] == ["Subject1", "Subject3"]

@@ -3,6 +3,8 @@
 Each fold's networks are learned once and cached on disk, keyed by the training set's
 content, the rule templates and the source of the evidence code, so a repeated evaluation
 reuses them; several folds are learned at once, each in a process of its own.
+:class:`HeldOutReaders` gives SCAE with the MLN learned without some groups of the evaluated
+demonstrations.
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ from service.advisor.mln.from_demonstrations import evidence_version, learn_in_w
 from service.advisor.mln.inference import MLNEngine
 from service.advisor.ontology import OntologyKB
 from service.demonstration import Demonstration
+from service.scae.engine import SCAE
 
 
 def _mln_cache_dir() -> Path:
@@ -105,3 +108,31 @@ def learned_advisor(ontology: OntologyKB, training: Sequence[Demonstration]) -> 
         MLNEngine.from_file(folder / "action.learned.mln"),
         MLNEngine.from_file(folder / "affordance.learned.mln"),
     )
+
+
+class HeldOutReaders:
+    """SCAE with the MLN learned on every group of ``demos`` but some (``held_out``), each
+    built once."""
+
+    def __init__(
+        self, ontology: OntologyKB, demos: Sequence[Demonstration], groups: list[list[int]]
+    ) -> None:
+        self.ontology = ontology
+        self.demos = demos
+        self.groups = groups
+        self.group_of = {i: g for g, members in enumerate(groups) for i in members}
+        self._readers: dict[frozenset[int], SCAE | None] = {}
+
+    def training_without(self, held_out: frozenset[int]) -> list[Demonstration]:
+        return [d for i, d in enumerate(self.demos) if self.group_of[i] not in held_out]
+
+    def without(self, held_out: frozenset[int]) -> SCAE | None:
+        """SCAE with the MLN learned on every group but ``held_out`` (None when that leaves
+        no labelled segment to learn from)."""
+        if held_out not in self._readers:
+            try:
+                advisor = learned_advisor(self.ontology, self.training_without(held_out))
+                self._readers[held_out] = SCAE(advisor)
+            except ValueError:
+                self._readers[held_out] = None
+        return self._readers[held_out]

@@ -208,15 +208,14 @@ def cross_validation(
     leave one demonstration out when the data has a single subject (and then says so)."""
     # imported here: the harness loads the ontology, which serving a model never needs
     from service.evaluation import evaluate
+    from service.evaluation.options import EvaluationOptions
 
     try:
         result = evaluate(
             demos,
-            protocol="loso",
-            level=level,
-            method=method,
-            recognizer=recognizer,
-            progress=bars,
+            EvaluationOptions(
+                protocol="loso", level=level, method=method, recognizer=recognizer, progress=bars
+            ),
         )
     except ValueError as exc:  # e.g. a single demonstration at this level
         progress(f"not cross-validated at the {level} level: {exc}")
