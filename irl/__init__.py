@@ -1,21 +1,20 @@
 """The pure learning core of affordance-irl (numpy + scipy only).
 
 * :mod:`irl.camdp` -- the deterministic CA-MDP\\R built from symbolic trajectories;
-* :mod:`irl.mlirl` -- extended MLIRL (soft value iteration, likelihood, gradient, estimator);
+* :mod:`irl.solver` -- the soft Bellman solution, its policy and gradient;
+* :mod:`irl.likelihood` -- the demonstrations' log-likelihood and its gradient, sampling;
+* :mod:`irl.mlirl` -- extended MLIRL, the estimator;
 * :mod:`irl.hir` -- AHP-based human intent recognition over learned reward weights.
 """
 
 from irl.camdp import CAMDP, Step, TransitionConflictWarning
 from irl.hir import AHPResult, consistency_ratio, priorities, rank, saaty_pairwise
-from irl.mlirl import (
-    MLIRL,
+from irl.likelihood import demo_counts, log_likelihood, log_likelihood_and_grad, sample_demos
+from irl.mlirl import MLIRL
+from irl.solver import (
     SoftSolution,
     ValueIterationWarning,
-    demo_counts,
-    log_likelihood,
-    log_likelihood_and_grad,
     policy,
-    sample_demos,
     soft_value_iteration,
 )
 

@@ -28,7 +28,8 @@ import numpy as np
 from scipy.optimize import minimize
 
 from irl.camdp import CAMDP
-from irl.mlirl import Backup, ValueIterationWarning, log_likelihood_and_grad
+from irl.likelihood import log_likelihood_and_grad
+from irl.solver import Backup, ValueIterationWarning
 
 __all__ = ["Problem", "fit_jointly"]
 

@@ -468,7 +468,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     warnings.filterwarnings("ignore", category=DeprecationWarning)
     # MLIRL reports a Boltzmann backup that stopped short of its tolerance; the fit goes on
     # from the last iterate, and a terminal full of them helps nobody.
-    from irl.mlirl import ValueIterationWarning
+    from irl.solver import ValueIterationWarning
 
     warnings.filterwarnings("ignore", category=ValueIterationWarning)
     args = build_parser().parse_args(argv)

@@ -25,7 +25,8 @@ from irl.discriminative import Problem, fit_jointly
 from irl.hir.calibration import calibrated, fit_temperature, log_scores, novelty_threshold
 from irl.hir.ranking import Ranking, rank_by_ahp, rank_by_likelihood
 from irl.hir.scene import SceneModel
-from irl.mlirl import MLIRL, Backup
+from irl.mlirl import MLIRL
+from irl.solver import Backup
 from service.domain import METHODS, SymbolicTrajectory
 from service.episodes import (
     Episodes,

@@ -5,10 +5,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from test_mlirl import acyclic_mdp
+from test_solver import acyclic_mdp
 
 from irl.discriminative import Problem, fit_jointly
-from irl.mlirl import log_likelihood, sample_demos
+from irl.likelihood import log_likelihood, sample_demos
 
 
 def conditional_log_likelihood(problems, weights, beta):

@@ -1,4 +1,5 @@
-"""Tests of extended MLIRL (irl.mlirl): gradient, solver, recovery, determinism, scoring."""
+"""Tests of extended MLIRL (irl.mlirl), the estimator: recovery, determinism, advice,
+scoring, transfer by feature name."""
 
 from __future__ import annotations
 
@@ -6,190 +7,12 @@ import warnings
 
 import numpy as np
 import pytest
+from test_solver import random_mdp
 
 from irl.camdp import CAMDP
-from irl.mlirl import (
-    MLIRL,
-    Backup,
-    demo_counts,
-    log_likelihood,
-    log_likelihood_and_grad,
-    policy,
-    sample_demos,
-    soft_value_iteration,
-)
-
-
-def random_mdp(
-    n_s: int,
-    n_a: int,
-    n_k: int,
-    seed: int,
-    *,
-    p_exit: float = 0.1,
-    p_on: float = 0.4,
-    gamma: float = 0.9,
-) -> CAMDP:
-    """Random deterministic MDP: successors uniform (so full of cycles), some exits."""
-    rng = np.random.default_rng(seed)
-    nxt = rng.integers(0, n_s, (n_s, n_a))
-    nxt[rng.random((n_s, n_a)) < p_exit] = -1
-    phi = (rng.random((n_s, n_a, n_k)) < p_on).astype(float)
-    return CAMDP(
-        states=tuple(f"s{i}" for i in range(n_s)),
-        actions=tuple(f"a{j}" for j in range(n_a)),
-        next_state=nxt,
-        features=phi,
-        feature_names=tuple(f"f{k}" for k in range(n_k)),
-        gamma=gamma,
-    )
-
-
-def acyclic_mdp(n_s: int, n_a: int, n_k: int, seed: int) -> CAMDP:
-    """Random MDP whose successors always have a higher index (a DAG), as demonstrations
-    that never revisit a state give."""
-    rng = np.random.default_rng(seed)
-    nxt = np.array([[rng.integers(s + 1, n_s + 1) for _ in range(n_a)] for s in range(n_s)])
-    nxt[nxt == n_s] = -1
-    phi = (rng.random((n_s, n_a, n_k)) < 0.4).astype(float)
-    return CAMDP(
-        tuple(f"s{i}" for i in range(n_s)),
-        tuple(f"a{j}" for j in range(n_a)),
-        nxt,
-        phi,
-        tuple(f"f{k}" for k in range(n_k)),
-        0.9,
-    )
-
-
-def bellman_residual(mdp: CAMDP, w: np.ndarray, beta: float, backup: Backup) -> float:
-    sol = soft_value_iteration(mdp, w, beta, backup=backup, grad=False)
-    v_ext = np.append(sol.v, 0.0)
-    q = mdp.features @ w + mdp.gamma * v_ext[np.where(mdp.next_state < 0, -1, mdp.next_state)]
-    if backup == "boltzmann":
-        v = (sol.policy * q).sum(axis=1)
-    else:
-        v = np.log(np.exp(beta * q).sum(axis=1)) / beta
-    return float(max(np.abs(q - sol.q).max(), np.abs(v - sol.v).max()))
-
-
-# --------------------------------------------------------------------------- solver
-@pytest.mark.parametrize("backup", ["boltzmann", "logsumexp"])
-def test_solution_satisfies_soft_bellman_equation(backup: Backup) -> None:
-    mdp = random_mdp(15, 4, 5, seed=1)
-    w = np.random.default_rng(2).normal(size=5)
-    assert bellman_residual(mdp, w, 1.5, backup) < 1e-8
-    sol = soft_value_iteration(mdp, w, 1.5, backup=backup)
-    assert sol.converged
-    np.testing.assert_allclose(sol.policy.sum(axis=1), 1.0)
-
-
-def test_oscillating_boltzmann_sweeps_still_solved() -> None:
-    # On this MDP plain Boltzmann-mean sweeps 2-cycle (the operator is not a non-expansion);
-    # damping + Newton must still find the fixed point.
-    mdp = random_mdp(100, 10, 18, seed=7, p_on=0.3)
-    w = np.random.default_rng(0).normal(size=18)
-    v = np.zeros(101)
-    nxt = np.where(mdp.next_state < 0, 100, mdp.next_state)
-    r = mdp.features @ w
-    for _ in range(300):
-        q = r + mdp.gamma * v[nxt]
-        p = np.exp(q - q.max(axis=1, keepdims=True))
-        p /= p.sum(axis=1, keepdims=True)
-        step = (p * q).sum(axis=1) - v[:100]
-        v[:100] += step
-    assert np.abs(step).max() > 1e-2  # plain iteration does not converge here
-    sol = soft_value_iteration(mdp, w, 1.0)
-    assert sol.converged and sol.n_newton > 0
-    assert bellman_residual(mdp, w, 1.0, "boltzmann") < 1e-8
-
-
-def test_gamma_zero_q_is_reward_and_exit_value_is_zero() -> None:
-    mdp = random_mdp(6, 3, 2, seed=3, gamma=0.0)
-    w = np.array([1.0, -2.0])
-    sol = soft_value_iteration(mdp, w, 2.0)
-    np.testing.assert_allclose(sol.q, mdp.features @ w)
-    # all exits: Q = r exactly, whatever gamma
-    all_exit = CAMDP(
-        mdp.states, mdp.actions, np.full((6, 3), -1), mdp.features, mdp.feature_names, 0.9
-    )
-    np.testing.assert_allclose(soft_value_iteration(all_exit, w, 2.0).q, mdp.features @ w)
-
-
-# ------------------------------------------------------------------------- gradient
-@pytest.mark.parametrize("backup", ["boltzmann", "logsumexp"])
-@pytest.mark.parametrize("seed", [0, 1])
-def test_gradient_matches_central_differences(backup: Backup, seed: int) -> None:
-    mdp = random_mdp(10, 3, 4, seed=seed, p_exit=0.15)
-    rng = np.random.default_rng(10 + seed)
-    w = rng.normal(size=4)
-    demos = sample_demos(mdp, rng.normal(size=4), 1.3, 8, 6, random_state=seed)
-    assert any(mdp.next_state[s, a] >= 0 for t in demos for s, a in t)
-    ll, grad = log_likelihood_and_grad(mdp, demos, w, 1.3, backup=backup)
-    assert ll == pytest.approx(log_likelihood(mdp, demos, w, 1.3, backup=backup))
-    h = 1e-5
-    fd = np.array(
-        [
-            (
-                log_likelihood(mdp, demos, w + h * e, 1.3, backup=backup)
-                - log_likelihood(mdp, demos, w - h * e, 1.3, backup=backup)
-            )
-            / (2 * h)
-            for e in np.eye(4)
-        ]
-    )
-    assert np.max(np.abs(grad - fd)) <= 1e-5 * np.max(np.abs(fd))
-
-
-def test_acyclic_levels_order_every_successor_first() -> None:
-    mdp = acyclic_mdp(12, 3, 4, seed=0)
-    seen: set[int] = set()
-    for group in mdp.levels:
-        assert all(t in seen for s in group for t in mdp.next_state[s] if t >= 0)
-        seen.update(group.tolist())
-    assert seen == set(range(12))
-    assert random_mdp(10, 3, 4, seed=0).levels is None  # uniform successors: cycles
-
-
-@pytest.mark.parametrize("backup", ["boltzmann", "logsumexp"])
-def test_backward_pass_on_a_dag_equals_value_iteration(backup: Backup) -> None:
-    mdp = acyclic_mdp(15, 4, 5, seed=3)
-    w = np.random.default_rng(3).normal(size=5)
-    exact = soft_value_iteration(mdp, w, 2.0, backup=backup)
-    iterated_mdp = acyclic_mdp(15, 4, 5, seed=3)
-    iterated_mdp.__dict__["levels"] = None  # as if it had a cycle: the iterative solver
-    iterated = soft_value_iteration(iterated_mdp, w, 2.0, backup=backup)
-    assert exact.converged and exact.n_newton == 0 and exact.n_iter == len(mdp.levels)
-    np.testing.assert_allclose(exact.v, iterated.v, rtol=1e-9, atol=1e-9)
-    np.testing.assert_allclose(exact.dq, iterated.dq, rtol=1e-7, atol=1e-7)
-    demos = sample_demos(mdp, w, 2.0, 6, 8, random_state=1)
-    ll, grad = log_likelihood_and_grad(mdp, demos, w, 2.0, backup=backup)
-    h = 1e-5
-    fd = np.array(
-        [
-            (
-                log_likelihood(mdp, demos, w + h * e, 2.0, backup=backup)
-                - log_likelihood(mdp, demos, w - h * e, 2.0, backup=backup)
-            )
-            / (2 * h)
-            for e in np.eye(5)
-        ]
-    )
-    assert np.max(np.abs(grad - fd)) <= 1e-5 * np.max(np.abs(fd))
-
-
-def test_demo_formats_are_equivalent() -> None:
-    mdp = random_mdp(8, 3, 3, seed=4)
-    trajs = [[(0, 1), (2, 0)], [(3, 2)]]
-    flat = [(0, 1), (2, 0), (3, 2)]
-    arr = np.array(flat)
-    w = np.array([0.5, -0.2, 1.0])
-    lls = [log_likelihood(mdp, d, w, 1.0) for d in (trajs, flat, arr)]
-    assert lls[0] == pytest.approx(lls[1]) == pytest.approx(lls[2])
-    assert demo_counts(mdp, trajs).sum() == 3
-    with pytest.raises(IndexError, match="out of range"):
-        log_likelihood(mdp, [(8, 0)], w, 1.0)
-
+from irl.likelihood import log_likelihood, sample_demos
+from irl.mlirl import MLIRL
+from irl.solver import policy
 
 # ------------------------------------------------------------------------- learning
 TRUE_W = np.array([1.5, -1.0, 0.5, 2.0, -0.5])
@@ -304,46 +127,8 @@ def test_gamma_override_and_errors(world: tuple[CAMDP, list]) -> None:
         MLIRL(beta=0.0).fit(mdp, demos)
 
 
-def test_sample_demos_deterministic_and_ends_at_exit() -> None:
-    mdp = random_mdp(10, 3, 3, seed=6, p_exit=0.3)
-    w = np.array([1.0, 0.0, -1.0])
-    a = sample_demos(mdp, w, 1.0, 20, 15, random_state=4)
-    b = sample_demos(mdp, w, 1.0, 20, 15, random_state=4)
-    assert a == b
-    for traj in a:
-        assert 1 <= len(traj) <= 15
-        for (s, act), (s2, _) in zip(traj, traj[1:], strict=False):
-            assert mdp.next_state[s, act] == s2
-        if len(traj) < 15:
-            assert mdp.next_state[traj[-1][0], traj[-1][1]] == -1
-
-
 def test_no_warnings_in_ordinary_fit(world: tuple[CAMDP, list]) -> None:
     mdp, demos = world
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         MLIRL(backup="logsumexp").fit(mdp, demos)
-
-
-def test_sparse_and_dense_solves_agree(monkeypatch) -> None:
-    """Large CA-MDPs are solved with sparse LU, small ones dense: the same numbers."""
-    import irl.mlirl as mlirl
-
-    mdp = random_mdp(30, 3, 4, seed=5)
-    w = np.random.default_rng(5).normal(size=4)
-    dense = soft_value_iteration(mdp, w, 1.5)
-    monkeypatch.setattr(mlirl, "DENSE_MAX_STATES", 0)
-    sparse = soft_value_iteration(mdp, w, 1.5)
-    np.testing.assert_allclose(dense.v, sparse.v, rtol=1e-9, atol=1e-9)
-    np.testing.assert_allclose(dense.dq, sparse.dq, rtol=1e-7, atol=1e-7)
-
-
-def test_log_policy_is_the_log_of_the_policy_and_the_terms_of_the_likelihood():
-    from irl.mlirl import log_policy
-
-    mdp = acyclic_mdp(6, 3, 4, seed=3)
-    w = np.array([1.0, -0.5, 0.3, 0.0])
-    logs = log_policy(mdp, w, 2.0)
-    np.testing.assert_allclose(np.exp(logs), policy(mdp, w, 2.0), rtol=1e-12)
-    demo = [(0, 1), (2, 0)]
-    assert sum(logs[s, a] for s, a in demo) == pytest.approx(log_likelihood(mdp, [demo], w, 2.0))

@@ -24,7 +24,8 @@ import numpy as np
 
 from irl.camdp import CAMDP
 from irl.hir import ahp
-from irl.mlirl import Backup, log_likelihood, log_policy
+from irl.likelihood import log_likelihood
+from irl.solver import Backup, log_policy
 
 TIE_RTOL = 1e-6
 PROBABILITY_FLOOR = 1e-300
