@@ -75,7 +75,7 @@ class EvaluationResult:
     weights_from: str = ""
     # how sure the answers were and how often rightly (:func:`confidence_summary`)
     calibration: dict | None = None
-    # with ``open_set``: each intent left out of training in turn (:func:`open_set`)
+    # with ``open_set``: each intent left out of training in turn (:func:`open_set_summary`)
     open_set: dict | None = None
     # with ``swap_objects``: the test demonstrations with objects of the same use swapped in
     swapped: dict | None = None
