@@ -5,7 +5,7 @@ nothing heavy: ``service.api.problems`` renders them without loading pracmln or 
 below the HTTP layer (the Advisor's clients) can say how a failure is to be answered without
 knowing HTTP. The store's (:class:`StoreError` and its kinds) are raised by ``service.store``:
 they carry what happened, and the HTTP layer words what a client does about it. The others
-are re-exported where they are raised (``service.advisor.mln_engine``,
+are re-exported where they are raised (``service.advisor.mln.inference``,
 ``service.advisor.ontology``, ``service.models``)."""
 
 from __future__ import annotations

@@ -116,7 +116,7 @@ def _learn_networks(
 ) -> dict[str, str]:
     """Both MLNs learned from ``demos``' labelled segments with relations into ``folder``;
     their texts (``action.learned.mln`` and ``affordance.learned.mln``) by network."""
-    from service.fold_mlns import learn_apart  # the learning harness; serving needs none
+    from service.advisor.mln.from_demonstrations import learn_apart  # serving needs none
 
     chosen = learnable(demos)
     types = sorted({o.type for d in chosen for o in d.objects})
@@ -140,16 +140,19 @@ def cross_validation(
     leave one demonstration out when the data has a single subject (and then says so)."""
     # imported here: the harness loads the ontology, which serving a model never needs
     from service.evaluation import evaluate
+    from service.evaluation.options import EvaluationOptions
 
     params = recognizer.get_params()
     try:
         result = evaluate(
             demos,
-            protocol="loso",
-            level=level,
-            method=recognizer.method,
-            recognizer=lambda: IntentRecognizer(**params),
-            progress=bars,
+            EvaluationOptions(
+                protocol="loso",
+                level=level,
+                method=recognizer.method,
+                recognizer=lambda: IntentRecognizer(**params),
+                progress=bars,
+            ),
         )
     except ValueError as exc:  # e.g. a single demonstration at this level
         progress(f"not cross-validated at the {level} level: {exc}")

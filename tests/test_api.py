@@ -21,7 +21,7 @@ from fastapi.testclient import TestClient
 
 from mln_rules import RULES_DIR
 from service.advisor.in_process import FairLock, InProcessAdvisor
-from service.advisor.mln_engine import InferenceTimeout
+from service.advisor.mln.inference import InferenceTimeout
 from service.advisor.remote import RemoteAdvisor
 from service.api import schemas
 from service.api.app import create_app

@@ -241,8 +241,8 @@ def cmd_learn_mln(args: argparse.Namespace) -> int:
     from functools import partial
 
     from mln_rules import RULES_DIR
-    from service.advisor.mln_evidence import object_properties
-    from service.advisor.mln_training import learn
+    from service.advisor.mln.evidence import object_properties
+    from service.advisor.mln.from_demonstrations import learn
     from service.advisor.ontology import OntologyKB
     from service.advisor.reasoner import unoffered_labels
 

@@ -3,6 +3,8 @@
 Each fold's networks are learned once and cached on disk, keyed by the training set's
 content, the rule templates and the source of the evidence code, so a repeated evaluation
 reuses them; several folds are learned at once, each in a process of its own.
+:class:`HeldOutReaders` gives SCAE with the MLN learned without some groups of the evaluated
+demonstrations.
 """
 
 from __future__ import annotations
@@ -10,9 +12,7 @@ from __future__ import annotations
 import contextlib
 import hashlib
 import os
-import shutil
-import tempfile
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from functools import partial
 from multiprocessing import get_context
@@ -22,13 +22,13 @@ from tqdm import tqdm
 
 from mln_rules import RULES_DIR
 from service.advisor.in_process import InProcessAdvisor
-from service.advisor.mln_engine import MLNEngine
-from service.advisor.mln_evidence import object_properties
-from service.advisor.mln_training import evidence_version, learn
+from service.advisor.mln.evidence import object_properties
+from service.advisor.mln.from_demonstrations import evidence_version, learn_in_worker, learn_into
+from service.advisor.mln.inference import MLNEngine
 from service.advisor.ontology import OntologyKB
 from service.advisor.reasoner import Reasoner
 from service.demonstration import Demonstration
-from service.runtime import die_with_parent, single_threaded_blas
+from service.scae.engine import SCAE
 
 
 def _mln_cache_dir() -> Path:
@@ -52,52 +52,17 @@ def fold_folder(training: Sequence[Demonstration]) -> Path:
 
 
 def _is_learned(folder: Path) -> bool:
-    # a cache entry appears whole (see learn_fold); the affordance network is written last
+    # a cache entry appears whole (see learn_into); the affordance network is written last
     return (folder / "affordance.learned.mln").exists()
-
-
-def learn_fold(
-    training: Sequence[Demonstration], properties: Callable[[str], list[str]], folder: Path
-) -> None:
-    """Learn both MLNs into a fresh folder and rename it to ``folder``, so a cache entry is
-    always complete (another process may finish the same fold first)."""
-    folder.parent.mkdir(parents=True, exist_ok=True)
-    work = Path(tempfile.mkdtemp(prefix="mln-", dir=folder.parent))
-    learn(training, properties, out_dir=work)
-    if folder.exists():
-        shutil.rmtree(work)
-    else:
-        work.rename(folder)
 
 
 def _learn_fold_quietly(
     training: Sequence[Demonstration], properties: dict[str, list[str]], folder: Path
 ) -> None:
-    """:func:`learn_fold` in a worker process: a fold without labelled segments to learn
-    from is left for the caller, which reports it."""
+    """:func:`learn_in_worker`, leaving a fold without labelled segments to learn from to
+    the caller, which reports it."""
     with contextlib.suppress(ValueError):
-        _learn_fold_apart(training, properties, folder)
-
-
-def _learn_fold_apart(
-    training: Sequence[Demonstration], properties: dict[str, list[str]], folder: Path
-) -> None:
-    single_threaded_blas()
-    learn_fold(training, properties.__getitem__, folder)
-
-
-def learn_apart(
-    training: Sequence[Demonstration], properties: dict[str, list[str]], folder: Path
-) -> None:
-    """:func:`learn_fold` in a process of its own (spawned: it starts clean), so pracmln's
-    learning, neither thread-safe nor short, stays off the caller's threads (a service
-    answering requests). ``properties``: each object type's MLN property constants. Raises
-    the ValueError of a training set without labelled segments with relations. The process
-    ends with the caller's, however that ends (:func:`die_with_parent`)."""
-    with ProcessPoolExecutor(
-        1, mp_context=get_context("spawn"), initializer=die_with_parent, initargs=(os.getpid(),)
-    ) as pool:
-        pool.submit(_learn_fold_apart, training, properties, folder).result()
+        learn_in_worker(training, properties, folder)
 
 
 def learn_folds(
@@ -138,7 +103,7 @@ def learned_advisor(ontology: OntologyKB, training: Sequence[Demonstration]) -> 
     see :func:`fold_folder`, so the same fold is learned once)."""
     folder = fold_folder(training)
     if not _is_learned(folder):
-        learn_fold(training, partial(object_properties, ontology), folder)
+        learn_into(training, partial(object_properties, ontology), folder)
     return InProcessAdvisor.load(
         loader=lambda: Reasoner(
             ontology,
@@ -146,3 +111,31 @@ def learned_advisor(ontology: OntologyKB, training: Sequence[Demonstration]) -> 
             MLNEngine.from_file(folder / "affordance.learned.mln"),
         )
     )
+
+
+class HeldOutReaders:
+    """SCAE with the MLN learned on every group of ``demos`` but some (``held_out``), each
+    built once."""
+
+    def __init__(
+        self, ontology: OntologyKB, demos: Sequence[Demonstration], groups: list[list[int]]
+    ) -> None:
+        self.ontology = ontology
+        self.demos = demos
+        self.groups = groups
+        self.group_of = {i: g for g, members in enumerate(groups) for i in members}
+        self._readers: dict[frozenset[int], SCAE | None] = {}
+
+    def training_without(self, held_out: frozenset[int]) -> list[Demonstration]:
+        return [d for i, d in enumerate(self.demos) if self.group_of[i] not in held_out]
+
+    def without(self, held_out: frozenset[int]) -> SCAE | None:
+        """SCAE with the MLN learned on every group but ``held_out`` (None when that leaves
+        no labelled segment to learn from)."""
+        if held_out not in self._readers:
+            try:
+                advisor = learned_advisor(self.ontology, self.training_without(held_out))
+                self._readers[held_out] = SCAE(advisor)
+            except ValueError:
+                self._readers[held_out] = None
+        return self._readers[held_out]
