@@ -70,7 +70,7 @@ def intent_advice(weights: Mapping[str, np.ndarray], criteria: Sequence[str]) ->
     """Saaty pairwise comparisons of the intents under each criterion (reward feature), from
     the intents' learned reward weights."""
     intents = tuple(weights)
-    local, matrices = ahp.local_priorities(np.array([weights[i] for i in intents]))
+    local, matrices, by_criterion = ahp.local_priorities(np.array([weights[i] for i in intents]))
     pairwise = dict(zip(criteria, matrices, strict=True))
-    ratios = {c: float(ahp.consistency_ratio(m)) for c, m in pairwise.items()}
+    ratios = dict(zip(criteria, by_criterion, strict=True))
     return IntentAdvice(intents, tuple(criteria), pairwise, local, ratios)

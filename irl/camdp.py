@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Callable, Hashable, Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import Any, TypeVar
 
@@ -133,6 +133,15 @@ class CAMDP:
     @property
     def n_features(self) -> int:
         return len(self.feature_names)
+
+    def restricted(self, features: np.ndarray) -> CAMDP:
+        """The same CA-MDP with only the reward features ``features`` (indices, in order)."""
+        keep = np.asarray(features, dtype=np.int64)
+        return replace(
+            self,
+            features=self.features[:, :, keep],
+            feature_names=tuple(self.feature_names[i] for i in keep),
+        )
 
     @cached_property
     def levels(self) -> tuple[np.ndarray, ...] | None:

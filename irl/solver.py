@@ -55,6 +55,7 @@ __all__ = [
     "ValueIterationWarning",
     "check_beta",
     "check_weights",
+    "log_policies",
     "log_policy",
     "log_policy_of",
     "policy",
@@ -442,3 +443,38 @@ def log_policy(
         vi_max_iter=vi_max_iter,
     )
     return log_policy_of(sol.q, float(beta))
+
+
+def log_policies(
+    mdp: CAMDP,
+    weights: Sequence[np.ndarray],
+    beta: float,
+    *,
+    backup: Backup = "boltzmann",
+) -> np.ndarray:
+    """``log pi_w(a|s)`` of every reward of ``weights`` at once, ``(N, S, A)``: as
+    :func:`log_policy` gives each, in one backward pass for all on an acyclic CA-MDP (one
+    solve per reward otherwise). Each reward's arithmetic is the same as alone, row by row,
+    so the values are :func:`log_policy`'s."""
+    levels = mdp.levels
+    if levels is None or not weights:
+        return np.array([log_policy(mdp, w, beta, backup=backup) for w in weights])
+    beta = check_beta(beta)
+    if backup not in ("boltzmann", "logsumexp"):
+        raise ValueError(f"backup must be 'boltzmann' or 'logsumexp', got {backup!r}")
+    r = np.stack([mdp.features @ check_weights(mdp, w) for w in weights])  # (N, S, A)
+    n, n_s = len(weights), mdp.n_states
+    nxt = np.where(mdp.next_state < 0, n_s, mdp.next_state)
+    v_ext = np.zeros((n, n_s + 1))
+    for group in levels:
+        q = r[:, group] + mdp.gamma * v_ext[:, nxt[group]]
+        z = beta * q
+        m = z.max(axis=2, keepdims=True)
+        if backup == "boltzmann":
+            e = np.exp(z - m)
+            v_ext[:, group] = np.einsum("nsa,nsa->ns", e / e.sum(axis=2, keepdims=True), q)
+        else:
+            v_ext[:, group] = (m[..., 0] + np.log(np.exp(z - m).sum(axis=2))) / beta
+    z = beta * (r + mdp.gamma * v_ext[:, nxt])
+    m = z.max(axis=2, keepdims=True)
+    return np.asarray(z - (m + np.log(np.exp(z - m).sum(axis=2, keepdims=True))))

@@ -101,15 +101,19 @@ class IntentModel:
         level: str | None = None,
         method: str | None = None,
         decide_at: float = DECIDE_AT,
+        explain: bool = False,
     ) -> ModelRecognition:
         """The model's intents ranked for ``demo`` read at ``level`` (default:
         :meth:`level_for`), by ``method`` (default: each recognizer's own); its intent label
-        is never read, and below the symbolic level no label is."""
+        is never read, and below the symbolic level no label is. ``explain``: also the
+        demonstration's own reward weights (:meth:`IntentRecognizer.rank`)."""
         demo_level, model_level = self.level_for(demo, level)
         began = time.perf_counter()
         trajectory = self.scae.trajectory(demo.observed_at(demo_level), demo_level)
         abstracted = time.perf_counter() - began
-        recognition = self.rank(trajectory, model_level, method=method, decide_at=decide_at)
+        recognition = self.rank(
+            trajectory, model_level, method=method, decide_at=decide_at, explain=explain
+        )
         return ModelRecognition(demo_level, model_level, recognition, abstracted)
 
     def rank(
@@ -119,10 +123,11 @@ class IntentModel:
         *,
         method: str | None = None,
         decide_at: float = DECIDE_AT,
+        explain: bool = False,
     ) -> Recognition:
         """The intents ranked for a trajectory SCAE made, by the recognizer of
         ``model_level``."""
-        return self.recognizers[model_level].rank(trajectory, method, decide_at)
+        return self.recognizers[model_level].rank(trajectory, method, decide_at, explain=explain)
 
     def to_dict(self) -> dict:
         return {

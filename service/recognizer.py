@@ -86,7 +86,8 @@ class Calibration:
 class Recognition:
     ranking: Ranking
     trajectory: SymbolicTrajectory
-    reward_weights: dict[str, float]  # the demonstration's own MLIRL weights
+    # the demonstration's own MLIRL weights, when the ranking was asked to explain itself
+    reward_weights: dict[str, float] | None
     seconds: float
     key_object: str | None  # the object the "key:" features are about
     undecided: str | None = None  # why the ranking does not decide, if it does not
@@ -182,11 +183,22 @@ class IntentRecognizer:
             backup=self.backup,
         )
 
-    def _fit_weights(self, episodes: Episodes) -> np.ndarray:
+    def _fit_weights(self, episodes: Episodes, *, met_only: bool = False) -> np.ndarray:
+        """MLIRL's weights for the episodes, from the Reward advice. ``met_only``: solved over
+        the features the episodes' CA-MDP has, the same optimum at a fraction of the cost (the
+        ridge holds a feature the likelihood does not see at its advised value)."""
         demos = [d for d in episodes.demos if d]
         advise = self.advisor.reward_advice if self.advisor else advice.reward_advice
-        w0 = advise(episodes.mdp, demos[0])
-        return self._learner().fit(episodes.mdp, demos, w0=w0).weights_
+        mdp = episodes.mdp
+        w0 = advise(mdp, demos[0])
+        if not met_only:
+            return self._learner().fit(mdp, demos, w0=w0).weights_
+        met = np.flatnonzero(mdp.features.any(axis=(0, 1)))
+        weights = w0.copy()
+        if met.size:
+            fitted = self._learner().fit(mdp.restricted(met), demos, w0=w0[met])
+            weights[met] = fitted.weights_
+        return weights
 
     def fit(
         self,
@@ -283,10 +295,13 @@ class IntentRecognizer:
         trajectory: SymbolicTrajectory,
         method: str | None = None,
         decide_at: float = DECIDE_AT,
+        *,
+        explain: bool = False,
     ) -> Recognition:
         """The intents ranked for ``trajectory``, with the calibrated confidence of the top
         one; decided when nothing stands in the way and the confidence is at least
-        ``decide_at``."""
+        ``decide_at``. ``explain``: also the demonstration's own MLIRL reward weights (a
+        reward fitted to it alone, beside the intents'), which cost more than the ranking."""
         method = method or self.method
         if method not in METHODS:
             raise ValueError(f"unknown method {method!r}; use one of {METHODS}")
@@ -295,7 +310,6 @@ class IntentRecognizer:
         began = time.perf_counter()
         # The reward is over features, so the MDP this demonstration needs is built on the fly.
         episodes = build_episodes([trajectory], self.space_, self.gamma, keys=self.key_objects_)
-        own = self._fit_weights(episodes)
         scene = self.scene_.log_likelihood(_scene(trajectory)) if self.scene_ else None
         rank_by = rank_by_likelihood if method == "likelihood" else rank_by_ahp
         ranking = rank_by(
@@ -305,7 +319,10 @@ class IntentRecognizer:
         confidence = self._confidence(ranking, trajectory.complete)
         novelty = self.calibration_.novelty if self.calibration_ else None
         none_of_these = novelty is not None and fit < novelty
-        weights = dict(zip(self.feature_names_, own.round(6).tolist(), strict=True))
+        weights = None
+        if explain:
+            own = self._fit_weights(episodes, met_only=True)
+            weights = dict(zip(self.feature_names_, own.round(6).tolist(), strict=True))
         return Recognition(
             ranking,
             trajectory,

@@ -9,6 +9,7 @@ from irl.hir import (
     CRITERIA_KEY,
     RANDOM_INDEX,
     consistency_ratio,
+    local_priorities,
     priorities,
     random_index,
     rank,
@@ -144,3 +145,16 @@ def test_ahp_over_decisions_weighs_the_ones_that_tell_the_intents_apart() -> Non
     assert criteria["step 0"] > criteria["step 1"]
     assert sum(ranking.scores.values()) == pytest.approx(1.0)
     assert ranking.drivers[0][0] == "f0"  # the feature of the decision that decided
+
+
+def test_local_priorities_solved_together_are_each_matrix_alone() -> None:
+    """The criteria's eigenproblems in one call: each priority vector and consistency ratio
+    is the one its matrix gives by itself."""
+    rng = np.random.default_rng(7)
+    weights = rng.normal(size=(9, 30))
+    local, matrices, ratios = local_priorities(weights)
+    assert local.shape == (9, 30) and len(matrices) == len(ratios) == 30
+    for j, matrix in enumerate(matrices):
+        vector, _ = priorities(matrix)
+        np.testing.assert_array_equal(local[:, j], vector)
+        assert ratios[j] == consistency_ratio(matrix)

@@ -79,10 +79,14 @@ def test_the_symbolic_answer_does_not_change_with_an_object_of_the_same_use(samp
 def test_result_explains_itself(labelled):
     trajectories, intents = labelled
     model = IntentRecognizer().fit(trajectories, intents)
-    result = model.rank(trajectories[0])
+    result = model.rank(trajectories[0], explain=True)
     assert result.ranking.ranked[0][0] == result.intent
     assert abs(sum(result.ranking.scores.values()) - 1) < 1e-9  # a posterior
     assert set(result.reward_weights) == set(model.feature_names_)
+    # the explanation costs a fit of its own and changes nothing of the answer
+    plain = model.rank(trajectories[0])
+    assert plain.reward_weights is None and plain.ranking == result.ranking
+    assert plain.confidence == result.confidence and plain.undecided == result.undecided
     assert result.ranking.drivers and all(
         f in model.feature_names_ for f, _ in result.ranking.drivers
     )

@@ -8,7 +8,7 @@ import pytest
 
 from irl.camdp import CAMDP
 from irl.likelihood import log_likelihood, log_likelihood_and_grad, sample_demos
-from irl.solver import Backup, soft_value_iteration
+from irl.solver import Backup, log_policies, log_policy, soft_value_iteration
 
 
 def random_mdp(
@@ -155,3 +155,25 @@ def test_sparse_and_dense_solves_agree(monkeypatch) -> None:
     sparse = soft_value_iteration(mdp, w, 1.5)
     np.testing.assert_allclose(dense.v, sparse.v, rtol=1e-9, atol=1e-9)
     np.testing.assert_allclose(dense.dq, sparse.dq, rtol=1e-7, atol=1e-7)
+
+
+@pytest.mark.parametrize("backup", ["boltzmann", "logsumexp"])
+@pytest.mark.parametrize("make", [acyclic_mdp, random_mdp])
+def test_the_policies_of_many_rewards_at_once_are_each_alone(make, backup: Backup) -> None:
+    """One backward pass for every intent's reward gives each the very values (bit for bit)
+    its own solve gives; a cyclic CA-MDP solves each reward in turn."""
+    mdp = make(12, 4, 6, seed=3)
+    rng = np.random.default_rng(5)
+    weights = [rng.normal(size=6) for _ in range(9)]
+    together = log_policies(mdp, weights, 2.0, backup=backup)
+    alone = np.array([log_policy(mdp, w, 2.0, backup=backup) for w in weights])
+    assert together.shape == (9, 12, 4)
+    np.testing.assert_array_equal(together, alone)
+
+
+def test_a_restricted_mdp_keeps_the_chosen_features_in_order() -> None:
+    mdp = random_mdp(5, 3, 6, seed=1)
+    kept = mdp.restricted(np.array([4, 1]))
+    assert kept.feature_names == ("f4", "f1")
+    np.testing.assert_array_equal(kept.features, mdp.features[:, :, [4, 1]])
+    np.testing.assert_array_equal(kept.next_state, mdp.next_state)

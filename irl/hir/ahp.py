@@ -178,14 +178,23 @@ class AHPResult:
 
 def local_priorities(
     alternative_weights: np.ndarray, scale: int = 9
-) -> tuple[np.ndarray, list[np.ndarray]]:
+) -> tuple[np.ndarray, list[np.ndarray], list[float]]:
     """``a_ij`` (n_alt, n_crit): each criterion's priority vector over the alternatives, from
-    the pairwise matrix of their weights on it (also returned, one per criterion)."""
+    the pairwise matrix of their weights on it; also the matrices and their consistency
+    ratios, one per criterion. The eigenproblems are solved together (one call, each matrix
+    by itself: each vector is :func:`priorities`')."""
     aw = np.asarray(alternative_weights, dtype=np.float64)
     matrices = [saaty_pairwise(aw[:, j], scale) for j in range(aw.shape[1])]
-    # n_crit small eigenproblems: nothing to vectorise
-    local = np.array([priorities(m)[0] for m in matrices]).T.reshape(aw.shape)
-    return local, matrices
+    if not matrices:
+        return np.zeros(aw.shape), [], []
+    eigvals, eigvecs = np.linalg.eig(np.array(matrices))
+    k = np.argmax(eigvals.real, axis=1)
+    columns = np.arange(len(matrices))
+    vectors = np.abs(eigvecs[columns, :, k].real)
+    local = (vectors / vectors.sum(axis=1, keepdims=True)).T.reshape(aw.shape)
+    n = aw.shape[0]
+    ratios = [ratio_of(float(lam), n) for lam in eigvals[columns, k].real]
+    return local, matrices, ratios
 
 
 def rank(
@@ -233,8 +242,8 @@ def rank(
         raise ValueError("alternative names must be unique")
 
     if local is None or ratios is None:
-        local, matrices = local_priorities(aw, scale)
-        ratios = {name: consistency_ratio(m) for name, m in zip(criteria, matrices, strict=True)}
+        local, _, by_criterion = local_priorities(aw, scale)
+        ratios = dict(zip(criteria, by_criterion, strict=True))
     elif local.shape != aw.shape:
         raise ValueError(f"local priorities have shape {local.shape}, expected {aw.shape}")
     crs = {name: float(ratios[name]) for name in criteria}

@@ -24,8 +24,8 @@ import numpy as np
 
 from irl.camdp import CAMDP
 from irl.hir import ahp
-from irl.likelihood import log_likelihood
-from irl.solver import Backup, log_policy
+from irl.likelihood import demo_counts
+from irl.solver import Backup, log_policies
 
 TIE_RTOL = 1e-6
 PROBABILITY_FLOOR = 1e-300
@@ -99,9 +99,9 @@ def rank_by_likelihood(
     scene under each intent, beside its actions'); drivers are the features whose reward
     under the winning intent most separates it from the runner-up along the demonstration."""
     intents = list(weights)
-    actions = np.array(
-        [log_likelihood(mdp, [demo], weights[i], beta, backup=backup) for i in intents]
-    )
+    counts = demo_counts(mdp, [demo])
+    logpis = log_policies(mdp, [weights[i] for i in intents], beta, backup=backup)
+    actions = np.array([float(np.sum(counts * log_pi)) for log_pi in logpis])
     ll = actions + (np.array([scene[i] for i in intents]) if scene else 0.0)
     posterior = np.exp(ll - ll.max())
     posterior /= posterior.sum()
@@ -138,18 +138,18 @@ def rank_by_ahp(
     decisions, each weighed by its decision's share of the top score."""
     intents = list(weights)
     s, a = np.asarray(demo, dtype=np.int64).reshape(-1, 2).T
-    exact = np.array([log_policy(mdp, weights[i], beta, backup=backup)[s, a] for i in intents])
+    exact = log_policies(mdp, [weights[i] for i in intents], beta, backup=backup)[:, s, a]
     # compared on the scale of probabilities a float holds
     chosen = np.maximum(exact, np.log(PROBABILITY_FLOOR))
     spread = chosen.max(axis=0) - chosen.min(axis=0)
     decisions = [f"step {t}" for t in range(len(s))]
-    local, matrices = ahp.local_priorities(chosen)
+    local, _, by_decision = ahp.local_priorities(chosen)
     # The decisions' weights are their spreads, normalised: the principal eigenvector of
     # their own pairwise matrix would cost a T x T eigenproblem per demonstration (thousands
     # of steps), and ranked the bundled people's videos the same.
     criteria = spread / spread.sum() if spread.sum() > 0 else np.full(len(s), 1 / len(s))
     scores = local @ criteria
-    ratios = {d: ahp.consistency_ratio(m) for d, m in zip(decisions, matrices, strict=True)}
+    ratios = dict(zip(decisions, by_decision, strict=True))
     details: dict[str, Any] = {
         "criteria_weights": dict(zip(decisions, criteria.tolist(), strict=True)),
         "consistency_ratios": ratios,

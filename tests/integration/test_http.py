@@ -116,10 +116,13 @@ def test_recognize_every_intent_at_the_symbolic_level(server) -> None:
     http = server["server"].http
     correct = 0
     for intent, demo_id in SYMBOLIC.items():
-        answer = recognize(http, demo_id, method="likelihood")
+        answer = recognize(http, demo_id, method="likelihood", explain=True)
         assert answer["level"] == "symbolic" and answer["labelled_intent"] == intent
         assert {s["source"] for s in answer["trajectory"]["steps"]} == {"label"}
         assert len(answer["ranking"]) == 9 and answer["reward_weights"]
+        # unasked, the same answer without the demonstration's own fit
+        plain = recognize(http, demo_id, method="likelihood")
+        assert plain["reward_weights"] is None and plain["ranking"] == answer["ranking"]
         correct += answer["intent"] == intent
     # The default model was trained on these demonstrations: all but one come back right.
     assert correct >= len(SYMBOLIC) - 1

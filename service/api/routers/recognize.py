@@ -31,6 +31,9 @@ def recognize(
     model: Annotated[ModelId | None, Query(description="used when the body has none")] = None,
     method: Annotated[Method | None, Query(description="used when the body has none")] = None,
     level: Annotated[Level | None, Query(description="used when the body has none")] = None,
+    explain: Annotated[
+        bool, Query(description="also the demonstration's own reward weights (see the body's)")
+    ] = False,
 ) -> RecognizeResponse:
     """Rank the intents of a model for a demonstration/v1 (any level).
 
@@ -38,7 +41,9 @@ def recognize(
     bare demonstration/v1 document (``curl --json @demo.json``), options then in the query
     string. The demonstration's own ``intent`` label is echoed, never used.
     """
-    options = {"model": model, "method": method, "level": level}
+    options: dict[str, str | bool | None] = {"model": model, "method": method, "level": level}
     missing = {k: v for k, v in options.items() if v is not None and getattr(body, k) is None}
+    if explain:
+        missing["explain"] = True
     # Sync handler on purpose: the work is CPU-bound and runs in FastAPI's thread pool.
     return recognition.recognize(body.model_copy(update=missing) if missing else body)

@@ -36,6 +36,11 @@ class RecognizeRequest(Request):
         description="abstraction level to recognise at, one the demonstration carries "
         "(default: the most abstract it carries). Labels are read only at the symbolic level.",
     )
+    explain: bool = Field(
+        False,
+        description="also fit the demonstration's own MLIRL reward weights (reward_weights), "
+        "to set beside the intents': most of a recognition's cost, so off unless asked for",
+    )
 
     @classmethod
     def sent_at(cls, data: Any) -> tuple[str, ...]:
@@ -142,8 +147,9 @@ class RecognizeResponse(Response):
         "the one whose type the model's training demonstrations list first "
         "(ties: the first listed), so the order of the objects does not matter"
     )
-    reward_weights: dict[str, float] = Field(
-        description="the demonstration's own MLIRL reward weights, by feature"
+    reward_weights: dict[str, float] | None = Field(
+        description="the demonstration's own MLIRL reward weights, by feature, when the "
+        "request asked to explain (explain: true); null otherwise"
     )
     trajectory: TrajectoryOut
     details: dict[str, Any] = Field(

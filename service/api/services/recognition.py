@@ -32,7 +32,11 @@ class RecognitionService:
             )
         ctx.checks.object_types(demo, "demonstration")  # the features are by O-PrO class
         answer = model.recognize(
-            demo, level=req.level, method=req.method, decide_at=ctx.settings.decide_at
+            demo,
+            level=req.level,
+            method=req.method,
+            decide_at=ctx.settings.decide_at,
+            explain=req.explain,
         )
         timing = s.Timing(
             total_ms=mappers.ms(time.perf_counter() - began),

@@ -296,6 +296,10 @@ async function modelDetail(id) {
 
 async function renderWeights(r) {
   const box = $("weights");
+  if (!r.reward_weights) { // a stream's answers rank without fitting the demonstration's own
+    box.replaceChildren(el("p", { class: "note" }, "The demonstration's own reward weights are fitted for a whole recognition (explain), not for a stream's answers."));
+    return;
+  }
   let winner = {};
   try {
     const detail = await modelDetail(r.model);
@@ -405,7 +409,8 @@ async function recognise(event) {
   $("status").textContent = "recognising...";
   try {
     const demonstration = await chosenDemonstration();
-    const body = { demonstration, model: $("model").value || null };
+    // explain: the demonstration's own reward weights, drawn beside the winner's
+    const body = { demonstration, model: $("model").value || null, explain: true };
     if ($("method").value) body.method = $("method").value;
     if ($("level").value) body.level = $("level").value;
     const recognition = await api("/recognize", { body });
