@@ -1035,6 +1035,12 @@ export interface components {
              * @description abstraction level to recognise at, one the demonstration carries (default: the most abstract it carries). Labels are read only at the symbolic level.
              */
             level?: ("symbolic" | "qualitative" | "metric") | null;
+            /**
+             * Explain
+             * @description also fit the demonstration's own MLIRL reward weights (reward_weights), to set beside the intents': most of a recognition's cost, so off unless asked for
+             * @default false
+             */
+            explain?: boolean;
         };
         /** RecognizeResponse */
         RecognizeResponse: {
@@ -1105,11 +1111,11 @@ export interface components {
             key_object: string | null;
             /**
              * Reward Weights
-             * @description the demonstration's own MLIRL reward weights, by feature
+             * @description the demonstration's own MLIRL reward weights, by feature, when the request asked to explain (explain: true); null otherwise
              */
             reward_weights: {
                 [key: string]: number;
-            };
+            } | null;
             trajectory: components["schemas"]["TrajectoryOut"];
             /**
              * Details
@@ -1601,6 +1607,8 @@ export interface operations {
                 method?: ("likelihood" | "ahp") | null;
                 /** @description used when the body has none */
                 level?: ("symbolic" | "qualitative" | "metric") | null;
+                /** @description also the demonstration's own reward weights (see the body's) */
+                explain?: boolean;
             };
             header?: never;
             path?: never;

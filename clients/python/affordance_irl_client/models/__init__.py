@@ -77,7 +77,7 @@ from .recognize_response_details import RecognizeResponseDetails
 from .recognize_response_level import RecognizeResponseLevel
 from .recognize_response_method import RecognizeResponseMethod
 from .recognize_response_model_level import RecognizeResponseModelLevel
-from .recognize_response_reward_weights import RecognizeResponseRewardWeights
+from .recognize_response_reward_weights_type_0 import RecognizeResponseRewardWeightsType0
 from .relation_frame import RelationFrame
 from .relation_frame_pairs import RelationFramePairs
 from .relation_frame_pairs_additional_property import RelationFramePairsAdditionalProperty
@@ -205,7 +205,7 @@ __all__ = (
     "RecognizeResponseLevel",
     "RecognizeResponseMethod",
     "RecognizeResponseModelLevel",
-    "RecognizeResponseRewardWeights",
+    "RecognizeResponseRewardWeightsType0",
     "RelationFrame",
     "RelationFramePairs",
     "RelationFramePairsAdditionalProperty",

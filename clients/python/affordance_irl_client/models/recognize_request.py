@@ -32,12 +32,15 @@ class RecognizeRequest:
             method (None | RecognizeRequestMethodType0 | Unset): ranking method (default: the model's)
             level (None | RecognizeRequestLevelType0 | Unset): abstraction level to recognise at, one the demonstration
                 carries (default: the most abstract it carries). Labels are read only at the symbolic level.
+            explain (bool | Unset): also fit the demonstration's own MLIRL reward weights (reward_weights), to set beside
+                the intents': most of a recognition's cost, so off unless asked for Default: False.
     """
 
     demonstration: Demonstration
     model: None | str | Unset = UNSET
     method: None | RecognizeRequestMethodType0 | Unset = UNSET
     level: None | RecognizeRequestLevelType0 | Unset = UNSET
+    explain: bool | Unset = False
 
     def to_dict(self) -> dict[str, Any]:
         demonstration = self.demonstration.to_dict()
@@ -64,6 +67,8 @@ class RecognizeRequest:
         else:
             level = self.level
 
+        explain = self.explain
+
         field_dict: dict[str, Any] = {}
 
         field_dict.update(
@@ -77,6 +82,8 @@ class RecognizeRequest:
             field_dict["method"] = method
         if level is not UNSET:
             field_dict["level"] = level
+        if explain is not UNSET:
+            field_dict["explain"] = explain
 
         return field_dict
 
@@ -130,11 +137,14 @@ class RecognizeRequest:
 
         level = _parse_level(d.pop("level", UNSET))
 
+        explain = d.pop("explain", UNSET)
+
         recognize_request = cls(
             demonstration=demonstration,
             model=model,
             method=method,
             level=level,
+            explain=explain,
         )
 
         return recognize_request

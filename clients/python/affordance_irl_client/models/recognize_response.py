@@ -15,7 +15,7 @@ if TYPE_CHECKING:
     from ..models.driver import Driver
     from ..models.ranked_intent import RankedIntent
     from ..models.recognize_response_details import RecognizeResponseDetails
-    from ..models.recognize_response_reward_weights import RecognizeResponseRewardWeights
+    from ..models.recognize_response_reward_weights_type_0 import RecognizeResponseRewardWeightsType0
     from ..models.timing import Timing
     from ..models.trajectory_out import TrajectoryOut
 
@@ -47,7 +47,8 @@ class RecognizeResponse:
         key_object (None | str): the object the key:* features are about: of the demonstration's objects, the one whose
             type the model's training demonstrations list first (ties: the first listed), so the order of the objects does
             not matter
-        reward_weights (RecognizeResponseRewardWeights): the demonstration's own MLIRL reward weights, by feature
+        reward_weights (None | RecognizeResponseRewardWeightsType0): the demonstration's own MLIRL reward weights, by
+            feature, when the request asked to explain (explain: true); null otherwise
         trajectory (TrajectoryOut):
         details (RecognizeResponseDetails): likelihood: log-likelihoods; ahp: criteria weights, consistency ratios
         warnings (list[str]): what was changed in the demonstration to resolve a known glitch of real data instead of
@@ -75,7 +76,7 @@ class RecognizeResponse:
     ties: list[list[str]]
     drivers: list[Driver]
     key_object: None | str
-    reward_weights: RecognizeResponseRewardWeights
+    reward_weights: None | RecognizeResponseRewardWeightsType0
     trajectory: TrajectoryOut
     details: RecognizeResponseDetails
     warnings: list[str]
@@ -85,6 +86,8 @@ class RecognizeResponse:
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.recognize_response_reward_weights_type_0 import RecognizeResponseRewardWeightsType0  # noqa: PLC0415
+
         demonstration_id = self.demonstration_id
 
         model = self.model
@@ -125,7 +128,11 @@ class RecognizeResponse:
         key_object: None | str
         key_object = self.key_object
 
-        reward_weights = self.reward_weights.to_dict()
+        reward_weights: dict[str, Any] | None
+        if isinstance(self.reward_weights, RecognizeResponseRewardWeightsType0):
+            reward_weights = self.reward_weights.to_dict()
+        else:
+            reward_weights = self.reward_weights
 
         trajectory = self.trajectory.to_dict()
 
@@ -184,7 +191,7 @@ class RecognizeResponse:
         from ..models.driver import Driver  # noqa: PLC0415
         from ..models.ranked_intent import RankedIntent  # noqa: PLC0415
         from ..models.recognize_response_details import RecognizeResponseDetails  # noqa: PLC0415
-        from ..models.recognize_response_reward_weights import RecognizeResponseRewardWeights  # noqa: PLC0415
+        from ..models.recognize_response_reward_weights_type_0 import RecognizeResponseRewardWeightsType0  # noqa: PLC0415
         from ..models.timing import Timing  # noqa: PLC0415
         from ..models.trajectory_out import TrajectoryOut  # noqa: PLC0415
 
@@ -242,7 +249,20 @@ class RecognizeResponse:
 
         key_object = _parse_key_object(d.pop("key_object"))
 
-        reward_weights = RecognizeResponseRewardWeights.from_dict(d.pop("reward_weights"))
+        def _parse_reward_weights(data: object) -> None | RecognizeResponseRewardWeightsType0:
+            if data is None:
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                reward_weights_type_0 = RecognizeResponseRewardWeightsType0.from_dict(data)
+
+                return reward_weights_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(None | RecognizeResponseRewardWeightsType0, data)
+
+        reward_weights = _parse_reward_weights(d.pop("reward_weights"))
 
         trajectory = TrajectoryOut.from_dict(d.pop("trajectory"))
 

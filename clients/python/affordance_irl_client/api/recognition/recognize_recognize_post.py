@@ -19,6 +19,7 @@ def _get_kwargs(
     model: None | str | Unset = UNSET,
     method: None | RecognizeRecognizePostMethodType0 | Unset = UNSET,
     level: None | RecognizeRecognizePostLevelType0 | Unset = UNSET,
+    explain: bool | Unset = False,
 ) -> dict[str, Any]:
     headers: dict[str, Any] = {}
 
@@ -48,6 +49,8 @@ def _get_kwargs(
     else:
         json_level = level
     params["level"] = json_level
+
+    params["explain"] = explain
 
     params = {k: v for k, v in params.items() if v is not UNSET and v is not None}
 
@@ -132,6 +135,7 @@ def sync_detailed(
     model: None | str | Unset = UNSET,
     method: None | RecognizeRecognizePostMethodType0 | Unset = UNSET,
     level: None | RecognizeRecognizePostLevelType0 | Unset = UNSET,
+    explain: bool | Unset = False,
 ) -> Response[ProblemDetails | RecognizeResponse]:
     """Recognise the intent of a demonstration
 
@@ -145,6 +149,8 @@ def sync_detailed(
         model (None | str | Unset): used when the body has none
         method (None | RecognizeRecognizePostMethodType0 | Unset): used when the body has none
         level (None | RecognizeRecognizePostLevelType0 | Unset): used when the body has none
+        explain (bool | Unset): also the demonstration's own reward weights (see the body's)
+            Default: False.
         body (RecognizeRequest): A demonstration to recognise, with options. A bare
             ``demonstration/v1`` document is
             accepted as the whole body too (options then come from the query string).
@@ -162,6 +168,7 @@ def sync_detailed(
         model=model,
         method=method,
         level=level,
+        explain=explain,
     )
 
     response = client.get_httpx_client().request(
@@ -178,6 +185,7 @@ def sync(
     model: None | str | Unset = UNSET,
     method: None | RecognizeRecognizePostMethodType0 | Unset = UNSET,
     level: None | RecognizeRecognizePostLevelType0 | Unset = UNSET,
+    explain: bool | Unset = False,
 ) -> ProblemDetails | RecognizeResponse | None:
     """Recognise the intent of a demonstration
 
@@ -191,6 +199,8 @@ def sync(
         model (None | str | Unset): used when the body has none
         method (None | RecognizeRecognizePostMethodType0 | Unset): used when the body has none
         level (None | RecognizeRecognizePostLevelType0 | Unset): used when the body has none
+        explain (bool | Unset): also the demonstration's own reward weights (see the body's)
+            Default: False.
         body (RecognizeRequest): A demonstration to recognise, with options. A bare
             ``demonstration/v1`` document is
             accepted as the whole body too (options then come from the query string).
@@ -209,6 +219,7 @@ def sync(
         model=model,
         method=method,
         level=level,
+        explain=explain,
     ).parsed
 
 
@@ -219,6 +230,7 @@ async def asyncio_detailed(
     model: None | str | Unset = UNSET,
     method: None | RecognizeRecognizePostMethodType0 | Unset = UNSET,
     level: None | RecognizeRecognizePostLevelType0 | Unset = UNSET,
+    explain: bool | Unset = False,
 ) -> Response[ProblemDetails | RecognizeResponse]:
     """Recognise the intent of a demonstration
 
@@ -232,6 +244,8 @@ async def asyncio_detailed(
         model (None | str | Unset): used when the body has none
         method (None | RecognizeRecognizePostMethodType0 | Unset): used when the body has none
         level (None | RecognizeRecognizePostLevelType0 | Unset): used when the body has none
+        explain (bool | Unset): also the demonstration's own reward weights (see the body's)
+            Default: False.
         body (RecognizeRequest): A demonstration to recognise, with options. A bare
             ``demonstration/v1`` document is
             accepted as the whole body too (options then come from the query string).
@@ -249,6 +263,7 @@ async def asyncio_detailed(
         model=model,
         method=method,
         level=level,
+        explain=explain,
     )
 
     response = await client.get_async_httpx_client().request(**kwargs)
@@ -263,6 +278,7 @@ async def asyncio(
     model: None | str | Unset = UNSET,
     method: None | RecognizeRecognizePostMethodType0 | Unset = UNSET,
     level: None | RecognizeRecognizePostLevelType0 | Unset = UNSET,
+    explain: bool | Unset = False,
 ) -> ProblemDetails | RecognizeResponse | None:
     """Recognise the intent of a demonstration
 
@@ -276,6 +292,8 @@ async def asyncio(
         model (None | str | Unset): used when the body has none
         method (None | RecognizeRecognizePostMethodType0 | Unset): used when the body has none
         level (None | RecognizeRecognizePostLevelType0 | Unset): used when the body has none
+        explain (bool | Unset): also the demonstration's own reward weights (see the body's)
+            Default: False.
         body (RecognizeRequest): A demonstration to recognise, with options. A bare
             ``demonstration/v1`` document is
             accepted as the whole body too (options then come from the query string).
@@ -295,5 +313,6 @@ async def asyncio(
             model=model,
             method=method,
             level=level,
+            explain=explain,
         )
     ).parsed

@@ -6,13 +6,11 @@ from typing import Any, TypeVar
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
-T = TypeVar("T", bound="RecognizeResponseRewardWeights")
+T = TypeVar("T", bound="RecognizeResponseRewardWeightsType0")
 
 
 @_attrs_define
-class RecognizeResponseRewardWeights:
-    """the demonstration's own MLIRL reward weights, by feature"""
-
+class RecognizeResponseRewardWeightsType0:
     additional_properties: dict[str, float] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -25,10 +23,10 @@ class RecognizeResponseRewardWeights:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         d = dict(src_dict)
-        recognize_response_reward_weights = cls()
+        recognize_response_reward_weights_type_0 = cls()
 
-        recognize_response_reward_weights.additional_properties = d
-        return recognize_response_reward_weights
+        recognize_response_reward_weights_type_0.additional_properties = d
+        return recognize_response_reward_weights_type_0
 
     @property
     def additional_keys(self) -> list[str]:
