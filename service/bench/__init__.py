@@ -4,9 +4,10 @@ process tree on the machine it runs on, and the targets beside them.
 Parts (each can be run alone with ``--only``): ``recognize`` (``/recognize`` in-process and
 over HTTP, warm and cold), ``mln`` (MLN queries through the adapter, cold and cached, beside
 naive pracmln), ``mln-learning`` (MLN weight learning through the adapter beside pracmln's
-own), ``training`` (MLIRL beside irl-maxent), ``throughput`` (several workers,
-concurrent clients, peak RSS), ``streaming`` (a stream fed chunk by chunk in-process and over
-HTTP; many streams at once at the camera's rate on several workers, peak RSS).
+own), ``training`` (MLIRL beside irl-maxent, each learning from one person and tested on
+the other), ``throughput`` (several workers under wrk, beside the HTTP floor, peak RSS),
+``streaming`` (a stream fed chunk by chunk in-process and over HTTP; many streams at once at
+the camera's rate on several workers, peak RSS).
 """
 
 from __future__ import annotations
@@ -42,9 +43,9 @@ class Options:
     learning_demos: int = 4
     learning_rounds: int = 3
     seconds: float = 20.0
-    clients: int = 32
+    clients: int = 16
     workers: int = 2
-    streams: int = 100
+    streams: int = 500
     fps: float = 30.0
     chunk: int = 30
     parts: Sequence[str] = PARTS
@@ -281,35 +282,74 @@ def _training(demos, say) -> tuple[list[dict], list[Target]]:
             }
             for r in results
         ],
-        [Target("training all sample intents (MLIRL)", ours.training.median_s, 10, "s")],
+        [Target("training every intent on one person (MLIRL)", ours.training.median_s, 10, "s")],
     )
 
 
 def _throughput(demos, work: Path, options: Options, say) -> tuple[dict, list[Target]]:
+    from . import load
     from . import recognition as rec
 
+    if not load.available():
+        say("throughput: wrk is not installed (apt-get install wrk; make install does): skipped")
+        return {"skipped": "wrk is not installed"}, []
+    bodies = load.bodies(demos)
     say(
-        f"throughput: {options.workers} workers, {options.clients} clients, "
-        f"{options.seconds:g} s ..."
+        f"throughput (wrk): {options.workers} workers, {options.clients} connections and one, "
+        f"{options.seconds:g} s each; bodies: "
+        + ", ".join(f"{level} {len(body) / 1e3:.1f} KB" for level, body in bodies.items())
+        + " ..."
     )
-    payloads = [b for level in rec.LEVEL_PART for b in rec.bodies(demos, level)]
     server = rec.start_server(work / "store", work / "throughput.log", workers=options.workers)
     try:
-        result = rec.throughput(server, options.workers, payloads, options.clients, options.seconds)
+        rec.warm_up(server, list(bodies.values()), options.workers)
+        runs = {
+            (name, conns): load.run(server, name, path, body, conns, options.seconds)
+            for name, path, body in [
+                ("GET /health (the floor)", "/health", None),
+                *((f"POST /recognize {lv}", "/recognize", bodies[lv]) for lv in bodies),
+            ]
+            for conns in (options.clients, 1)
+        }
+        rss = {f"worker {k + 1}": v / 1e6 for k, v in enumerate(server.peak_rss_bytes().values())}
     finally:
         server.stop()
-    for row in result.rows():
-        say("  " + row)
-    targets = [
-        Target("throughput", result.requests_per_s, 100, "req/s", at_most=False),
-        Target("errors under load", result.errors, 0, ""),
-    ]
-    targets += [
-        Target(f"peak RSS, {name}", mb, 600, "MB") for name, mb in result.peak_rss_mb.items()
-    ]
-    out = asdict(result)
-    out["latency"] = result.latency.as_dict()
-    return out, targets
+    floor = runs["GET /health (the floor)", options.clients]
+    for run in runs.values():
+        say("  " + run.row(floor))
+    say("  peak RSS: " + ", ".join(f"{k} {v:.0f} MB" for k, v in rss.items()))
+    targets = []
+    for level, least, p50 in (("symbolic", 1000, 3), ("qualitative", 300, 8)):
+        loaded = runs[f"POST /recognize {level}", options.clients]
+        alone = runs[f"POST /recognize {level}", 1]
+        targets += [
+            Target(
+                f"/recognize {level}, {options.clients} connections",
+                loaded.requests_per_s,
+                least,
+                "req/s",
+                at_most=False,
+            ),
+            Target(
+                f"/recognize {level}, {options.clients} connections p99",
+                1e3 * loaded.p99_s,
+                50,
+                "ms",
+            ),
+            Target(f"/recognize {level}, one connection p50", 1e3 * alone.p50_s, p50, "ms"),
+        ]
+    targets.append(Target("errors under load", sum(r.errors for r in runs.values()), 0, ""))
+    targets += [Target(f"peak RSS, {name}", mb, 600, "MB") for name, mb in rss.items()]
+    return {
+        "generator": "wrk",
+        "runs": [r.as_dict() for r in runs.values()],
+        "over_the_floor": {
+            f"{name}, {conns} connection(s)": r.requests_per_s
+            / runs["GET /health (the floor)", conns].requests_per_s
+            for (name, conns), r in runs.items()
+        },
+        "peak_rss_mb": rss,
+    }, targets
 
 
 def _streaming(demos, work: Path, options: Options, say) -> tuple[dict, list[Target]]:
@@ -336,7 +376,11 @@ def _streaming(demos, work: Path, options: Options, say) -> tuple[dict, list[Tar
         f"{options.streams} concurrent streams at {options.fps:g} frames/s on "
         f"{options.workers} workers, {options.seconds:g} s ..."
     )
-    env = {"AFFIRL_MAX_STREAMS": str(2 * options.streams)}
+    # every robot is one client here (one address, no key): the per-client bound is lifted
+    env = {
+        "AFFIRL_MAX_STREAMS": str(2 * options.streams),
+        "AFFIRL_MAX_STREAMS_PER_CLIENT": str(2 * options.streams),
+    }
     server = rec.start_server(
         work / "store", work / "streams-load.log", workers=options.workers, env=env
     )
@@ -367,6 +411,7 @@ def _streaming(demos, work: Path, options: Options, say) -> tuple[dict, list[Tar
             "ms",
         ),
         Target(f"{options.streams} streams: errors", load.errors, 0, ""),
+        Target(f"{options.streams} streams: chunk p99", _ms(load.latency, "p99_s"), 100, "ms"),
     ]
     targets += [
         Target(f"peak RSS under streams, {name}", mb, 600, "MB")

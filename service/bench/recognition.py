@@ -1,16 +1,13 @@
 """``/recognize`` latency: in-process (the backend's own call, no HTTP) and over HTTP against
-a real ``affirl serve`` on loopback, warm and cold (MLN cache off), and throughput with
-several workers and concurrent clients."""
+a real ``affirl serve`` on loopback, warm and cold (MLN cache off); the servers the other
+parts load, and their warm-up."""
 
 from __future__ import annotations
 
 import json
-import threading
 import time
-from collections import Counter
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import httpx
@@ -73,94 +70,6 @@ def over_http(
             raise RuntimeError(f"/recognize answered {r.status_code}: {r.text[:300]}")
 
     return _timed(f"HTTP {level} ({state})", post, payloads, rounds, warm_up)
-
-
-@dataclass
-class Throughput:
-    workers: int
-    clients: int
-    seconds: float
-    requests: int
-    errors: int
-    requests_per_s: float
-    latency: Timing
-    peak_rss_mb: dict[str, float]
-    statuses: dict[str, int] = field(default_factory=dict)
-
-    def rows(self) -> list[str]:
-        rss = ", ".join(f"{k} {v:.0f} MB" for k, v in self.peak_rss_mb.items())
-        return [
-            f"throughput, {self.workers} workers x {self.clients} clients, "
-            f"{self.seconds:.0f} s: {self.requests_per_s:.1f} requests/s, "
-            f"{self.requests} requests, {self.errors} errors",
-            self.latency.row(),
-            f"peak RSS: {rss}",
-        ]
-
-
-def throughput(
-    server: LocalServer,
-    workers: int,
-    payloads: Sequence[bytes],
-    clients: int,
-    seconds: float,
-    max_requests: int = 100_000,
-) -> Throughput:
-    """``clients`` threads posting the payloads round-robin for ``seconds`` (or until
-    ``max_requests``), after a warm-up that fills every worker's caches."""
-    stop = threading.Event()
-    lock = threading.Lock()
-    latencies: list[float] = []
-    statuses: Counter[str] = Counter()
-
-    def client(offset: int, deadline: float, record: bool) -> None:
-        with httpx.Client(base_url=server.url, timeout=60) as http:
-            i = offset
-            while not stop.is_set() and time.monotonic() < deadline:
-                body = payloads[i % len(payloads)]
-                i += 1
-                began = time.perf_counter()
-                try:
-                    status = str(
-                        http.post(
-                            "/recognize", content=body, headers={"content-type": "application/json"}
-                        ).status_code
-                    )
-                except httpx.HTTPError as exc:
-                    status = type(exc).__name__
-                spent = time.perf_counter() - began
-                if record:
-                    with lock:
-                        latencies.append(spent)
-                        statuses[status] += 1
-                        if len(latencies) >= max_requests:
-                            stop.set()
-
-    def run(n: int, duration: float, record: bool) -> float:
-        deadline = time.monotonic() + duration
-        threads = [threading.Thread(target=client, args=(k, deadline, record)) for k in range(n)]
-        began = time.perf_counter()
-        for t in threads:
-            t.start()
-        for t in threads:
-            t.join()
-        return time.perf_counter() - began
-
-    warm_up(server, payloads, workers)
-    elapsed = run(clients, seconds, record=True)
-    rss = {f"worker {k + 1}": v / 1e6 for k, v in enumerate(server.peak_rss_bytes().values())}
-    errors = sum(n for code, n in statuses.items() if code != "200")
-    return Throughput(
-        workers,
-        clients,
-        elapsed,
-        len(latencies),
-        errors,
-        len(latencies) / elapsed,
-        Timing.of("latency under load", latencies),
-        rss,
-        dict(statuses),
-    )
 
 
 def warm_up(

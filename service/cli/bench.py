@@ -20,7 +20,8 @@ def add_bench(sub: Any) -> None:
         "naive pracmln; MLN weight learning through the adapter beside "
         "pracmln's own MLN.learn; training every sample intent with MLIRL beside "
         "irl-maxent; "
-        "throughput of several workers under concurrent clients with peak RSS; "
+        "throughput of several workers (measured by wrk, beside GET /health on the same "
+        "server: the floor) at 16 connections and at one, with peak RSS; "
         "streams fed chunk by chunk in-process and over HTTP, and many at once at the "
         "camera's rate on several workers. "
         "Prints a table with the targets and writes the figures as JSON.",
@@ -65,11 +66,18 @@ def add_bench(sub: Any) -> None:
         default=3,
         help="times each network is learned each way (default 3)",
     )
-    be.add_argument("--seconds", type=float, default=20.0, help="throughput duration (20)")
-    be.add_argument("--clients", type=int, default=32, help="concurrent clients (32)")
+    be.add_argument(
+        "--seconds",
+        type=float,
+        default=20.0,
+        help="duration of each throughput run and of the concurrent streams (20)",
+    )
+    be.add_argument(
+        "--clients", type=int, default=16, help="concurrent connections of wrk's runs (16)"
+    )
     be.add_argument("--workers", type=int, default=2, help="uvicorn workers (2)")
     be.add_argument(
-        "--streams", type=int, default=100, help="concurrent streams (streaming part; 100)"
+        "--streams", type=int, default=500, help="concurrent streams (streaming part; 500)"
     )
     be.add_argument("--fps", type=float, default=30.0, help="frames/s of each stream (30)")
     be.add_argument("--chunk", type=int, default=30, help="frames per stream chunk (30)")
