@@ -27,6 +27,7 @@ from service.api.services.samples import SampleService
 from service.api.services.streams import StreamService
 from service.api.services.training import TrainingService
 from service.api.settings import Settings
+from service.demonstration import Demonstration
 from service.domain import Advisor
 from service.episodes import FeatureSpace
 from service.models import eligible
@@ -73,6 +74,7 @@ class Backend:
         self.streams = StreamService(self.context, self.models)
         self.samples = SampleService()
         self._ready_thread: threading.Thread | None = None
+        self._warm = threading.Event()  # set once the default model is ready and warmed up
 
     @property
     def scae(self) -> SCAE:
@@ -110,19 +112,35 @@ class Backend:
     def _prepare(self) -> None:
         levels = self.settings.default_levels
         if not levels:
+            self._warm.set()
             return
-        try:
-            self._ensure_default(levels)
-        except Exception as exc:  # noqa: BLE001 - reported by /ready and /recognize
-            log.exception("the default model could not be prepared")
-            self.default.state, self.default.detail = "failed", f"{type(exc).__name__}: {exc}"
-        freeze_loaded_objects()
-
-    def _ensure_default(self, levels: Sequence[str]) -> None:
         from service.data import SAMPLE_DEMOS
         from service.data.loaders import load_demonstrations
 
         demos = load_demonstrations(SAMPLE_DEMOS).demonstrations
+        try:
+            self._ensure_default(demos, levels)
+            self._warm_up(demos)
+        except Exception as exc:  # noqa: BLE001 - reported by /ready and /recognize
+            log.exception("the default model could not be prepared")
+            self.default.state, self.default.detail = "failed", f"{type(exc).__name__}: {exc}"
+        finally:
+            self._warm.set()
+        freeze_loaded_objects()
+
+    def _warm_up(self, demos: Sequence[Demonstration]) -> None:
+        """One recognition of a bundled sample at each level of the default model, before
+        this worker says it is ready: what a first request would pay once (the first MLN
+        queries, numpy's first calls) is paid here."""
+        model = self.store.get(DEFAULT_MODEL)
+        if model is None:
+            return
+        for level in model.recognizers:
+            sample = next((d for d in demos if level in d.levels), None)
+            if sample is not None:
+                model.recognize(sample, level=level)
+
+    def _ensure_default(self, demos: Sequence[Demonstration], levels: Sequence[str]) -> None:
         wanted = [lv for lv in levels if any(eligible(d, lv) for d in demos)]
         # Every worker process runs this; the flock makes one train while the others wait
         # and then find the model in the store.
@@ -197,6 +215,8 @@ class Backend:
                 default["levels"] = sorted(present.recognizers)
                 if self.default.state in ("pending", "training"):
                     default["state"] = "ready"  # another worker stored it
-        default_ok = default["state"] in ("ready", "disabled")
+        if self.default.state != "disabled" and not self._warm.is_set():
+            default["warming_up"] = True  # a first recognition of each level, before ready
+        default_ok = default["state"] in ("ready", "disabled") and self._warm.is_set()
         ready = bool(advisor.get("ready")) and default_ok
         return s.Ready(ready=ready, checks={"advisor": advisor, "default_model": default})
