@@ -1,10 +1,13 @@
-"""Shared fixtures: the bundled CAD-120 sample and (slow to build) real engines, once."""
+"""Shared fixtures: the bundled CAD-120 sample and (slow to build) real engines and the app
+over them, once."""
 
 from __future__ import annotations
 
 import json
+from collections.abc import Iterator
 
 import pytest
+from fastapi.testclient import TestClient
 
 from service.data import SAMPLE_DEMOS
 from service.demonstration import Demonstration
@@ -26,6 +29,23 @@ def ontology():
     from service.advisor.ontology import OntologyKB
 
     return OntologyKB.load()
+
+
+@pytest.fixture(scope="session")
+def client(tmp_path_factory: pytest.TempPathFactory) -> Iterator[TestClient]:
+    """The app over the real backend (HermiT, pracmln) with a temporary model store and a
+    symbolic-only default model (trained in about a second), ready, for every test file that
+    asks for it (tests/api_support.py has its settings and helpers). Its store is shared: a
+    test that trains a model gives it an id of its own."""
+    # imported here: a run of tests that need no app does not load the API or the sample
+    from api_support import settings, wait_ready
+
+    from service.api.app import create_app
+
+    app = create_app(settings(tmp_path_factory.mktemp("store")))
+    with TestClient(app) as c:
+        wait_ready(c)
+        yield c
 
 
 # The fast tier (`make test-fast`) leaves out what needs a Java runtime (HermiT reasoning, so

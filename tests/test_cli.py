@@ -4,8 +4,12 @@ import subprocess
 import sys
 from pathlib import Path
 
+import httpx
 import pytest
+from api_support import DEMOS, SYMBOLIC, stable
+from fastapi.testclient import TestClient
 
+from mln_rules import RULES_DIR
 from service.cli import build_parser, main
 from service.data import SAMPLE_DEMOS
 
@@ -328,3 +332,49 @@ def test_cli_openapi_and_help(tmp_path: Path, capsys) -> None:
         with pytest.raises(SystemExit):
             parser.parse_args([command, "--help"])
         assert "usage" in capsys.readouterr().out
+
+
+def test_cli_recognize_through_the_app(
+    client: TestClient, tmp_path: Path, monkeypatch, capsys
+) -> None:
+    """``affirl recognize FILE --server URL`` prints the ranking; httpx is pointed at the
+    in-process app."""
+    path = tmp_path / "demo.json"
+    path.write_text(json.dumps(DEMOS[SYMBOLIC]))
+    monkeypatch.setattr(
+        httpx,
+        "post",
+        lambda url, **kw: client.post(
+            "/recognize", **{k: v for k, v in kw.items() if k in ("json", "params", "headers")}
+        ),
+    )
+    args = build_parser().parse_args(
+        ["recognize", str(path), "--server", "http://x", "--method", "likelihood"]
+    )
+    assert args.func(args) == 0
+    printed = capsys.readouterr().out.splitlines()
+    assert "taking_food" in printed[0]
+    assert "  key object (key:* features): o1 (microwave)" in printed
+    args = build_parser().parse_args(
+        ["recognize", str(path), "--server", "http://x", "--model", "nope"]
+    )
+    assert args.func(args) == 1
+    assert "unknown model" in capsys.readouterr().err
+
+
+def test_cli_recognize_in_process(client: TestClient, tmp_path: Path, monkeypatch, capsys) -> None:
+    """Without --server the command runs the backend here, on the given model store."""
+    path = tmp_path / "demo.json"
+    path.write_text(json.dumps(DEMOS[SYMBOLIC]))
+    monkeypatch.setenv("AFFIRL_DEFAULT_LEVELS", "symbolic")
+    monkeypatch.setenv("AFFIRL_RULES_DIR", str(RULES_DIR))
+    store = client.app.state.settings.models
+    args = build_parser().parse_args(
+        ["recognize", str(path), "--models", str(store), "--method", "likelihood", "--json"]
+    )
+    assert args.func(args) == 0
+    answer = json.loads(capsys.readouterr().out)
+    served = client.post(
+        "/recognize", json={"demonstration": DEMOS[SYMBOLIC], "method": "likelihood"}
+    ).json()
+    assert stable(answer) == stable(served)

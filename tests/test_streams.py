@@ -11,8 +11,8 @@ from dataclasses import replace
 
 import pytest
 from answers import comparable
+from api_support import KEY, problem, settings, wait_ready
 from fastapi.testclient import TestClient
-from test_api import KEY, problem, settings, wait_ready
 
 from service.advisor.in_process import InProcessAdvisor
 from service.api.app import create_app

@@ -152,8 +152,8 @@ def test_the_fingerprint_is_of_the_data_not_its_order():
 def test_train_learns_the_mlns_into_the_model_and_the_service_recognises_with_them(tmp_path):
     """--learn-mln: the MLN weights are learned from DATA's labelled segments, stored in the
     model, and the service infers a new demonstration's steps with them, not with its own."""
+    from api_support import wait_ready
     from fastapi.testclient import TestClient
-    from test_api import wait_ready
 
     from service.advisor.in_process import InProcessAdvisor
     from service.api.app import create_app
