@@ -10,6 +10,7 @@ from api_support import DEMOS, SYMBOLIC, problem
 from fastapi.testclient import TestClient
 
 from service.demonstration import Demonstration
+from service.episodes import FeatureSpace, build_episodes, fit_layout
 from service.vocabulary import JOINTS
 
 pytestmark = pytest.mark.java  # HermiT reasons the ontology
@@ -264,3 +265,18 @@ def test_reward_advice_demonstrations_and_episode_agree(client: TestClient) -> N
     weights = r.json()["weights"]
     assert max(abs(w) for w in weights.values()) == pytest.approx(1.0)
     assert min(weights.values()) == -0.5  # what the trajectory never activates
+    # The learner's form of the same trajectory: the episode of the demonstration's symbolic
+    # trajectory, each step the features of every action in its state and the action taken.
+    demo = Demonstration.model_validate(DEMOS[SYMBOLIC])
+    trajectory = client.app.state.backend.scae.trajectory(demo, "symbolic")
+    space, keys = fit_layout([trajectory], FeatureSpace())
+    episodes = build_episodes([trajectory], space, keys=keys)
+    (walk,) = episodes.demos
+    episode = {
+        "feature_names": list(episodes.mdp.feature_names),
+        "steps": [{"action": a, "features": episodes.mdp.features[s].tolist()} for s, a in walk],
+    }
+    by_episode = client.post("/advice/reward", json={"episode": episode})
+    assert by_episode.status_code == 200, by_episode.text
+    assert by_episode.json()["weights"] == weights
+    assert by_episode.json()["steps"] == r.json()["steps"] == len(walk)
