@@ -41,13 +41,19 @@ def test_recognize_wrapped_bare_and_query_options(client: TestClient) -> None:
     assert body["method"] == "likelihood" and body["level"] == body["model_level"] == "symbolic"
     assert [r["rank"] for r in body["ranking"]] == sorted(r["rank"] for r in body["ranking"])
     assert {s["source"] for s in body["trajectory"]["steps"]} == {"label"}
-    assert body["reward_weights"] and body["drivers"] and body["timing"]["total_ms"] > 0
+    assert body["reward_weights"] is None  # not asked to explain
+    assert body["drivers"] and body["timing"]["total_ms"] > 0
     assert body["labelled_intent"] == "taking_food"
     # A bare demonstration with the options in the query string gives the same answer, and
     # a body without a content type is read as JSON.
     bare = client.post("/recognize?method=likelihood", content=json.dumps(demo))
     assert "content-type" not in bare.request.headers
     assert stable(bare.json()) == stable(body)
+    # explain, in the body or the query: the same answer and the demonstration's own weights
+    explained = client.post("/recognize?method=likelihood&explain=true", content=json.dumps(demo))
+    weights = explained.json()["reward_weights"]
+    assert weights and all(isinstance(w, float) for w in weights.values())
+    assert stable({**explained.json(), "reward_weights": None}) == stable(body)
 
 
 def test_the_intent_label_is_never_used(client: TestClient) -> None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import contextlib
 import fcntl
+import functools
 import hashlib
 import logging
 import threading
@@ -54,6 +55,15 @@ def advisor_from(settings: Settings) -> Advisor:
 
     key = settings.advisor_key.get_secret_value() if settings.advisor_key else None
     return RemoteAdvisor(settings.advisor_url, timeout=settings.advisor_timeout, api_key=key)
+
+
+@functools.cache
+def _bundled_sample() -> tuple[Demonstration, ...]:
+    """The bundled CAD-120 sample the default model is trained on and warmed up with."""
+    from service.data import SAMPLE_DEMOS
+    from service.data.loaders import load_demonstrations
+
+    return tuple(load_demonstrations(SAMPLE_DEMOS).demonstrations)
 
 
 class Backend:
@@ -114,13 +124,9 @@ class Backend:
         if not levels:
             self._warm.set()
             return
-        from service.data import SAMPLE_DEMOS
-        from service.data.loaders import load_demonstrations
-
-        demos = load_demonstrations(SAMPLE_DEMOS).demonstrations
         try:
-            self._ensure_default(demos, levels)
-            self._warm_up(demos)
+            self._ensure_default(levels)
+            self._warm_up()
         except Exception as exc:  # noqa: BLE001 - reported by /ready and /recognize
             log.exception("the default model could not be prepared")
             self.default.state, self.default.detail = "failed", f"{type(exc).__name__}: {exc}"
@@ -128,7 +134,7 @@ class Backend:
             self._warm.set()
         freeze_loaded_objects()
 
-    def _warm_up(self, demos: Sequence[Demonstration]) -> None:
+    def _warm_up(self) -> None:
         """One recognition of a bundled sample at each level of the default model, before
         this worker says it is ready: what a first request would pay once (the first MLN
         queries, numpy's first calls) is paid here."""
@@ -136,11 +142,12 @@ class Backend:
         if model is None:
             return
         for level in model.recognizers:
-            sample = next((d for d in demos if level in d.levels), None)
+            sample = next((d for d in _bundled_sample() if level in d.levels), None)
             if sample is not None:
                 model.recognize(sample, level=level)
 
-    def _ensure_default(self, demos: Sequence[Demonstration], levels: Sequence[str]) -> None:
+    def _ensure_default(self, levels: Sequence[str]) -> None:
+        demos = _bundled_sample()
         wanted = [lv for lv in levels if any(eligible(d, lv) for d in demos)]
         # Every worker process runs this; the flock makes one train while the others wait
         # and then find the model in the store.
