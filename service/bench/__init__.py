@@ -163,16 +163,28 @@ def _recognize(demos, work: Path, options: Options, say) -> tuple[dict, list[Tar
         finally:
             backend.close()
     say("/recognize over HTTP (affirl serve on loopback) ...")
+    first_after_ready: Timing | None = None
     for state, cache, warm_up, rounds, levels in runs:
         env = {} if cache is None else {"AFFIRL_MLN_CACHE": str(cache)}
         server = rec.start_server(work / "store", work / "serve.log", env=env)
         try:
+            sent = dict(payloads)
+            if state == FIRST_SIGHT:
+                # the first request a fresh server gets once /ready says ready: a
+                # demonstration it has not seen, which the first-sight pass then leaves out
+                *rest, first = payloads["qualitative"]
+                first_after_ready = rec.over_http(
+                    server, "qualitative", [first], 1, "the first after /ready", False
+                )
+                sent["qualitative"] = rest
             timings += [
-                rec.over_http(server, level, payloads[level], rounds, state, warm_up)
+                rec.over_http(server, level, sent[level], rounds, state, warm_up)
                 for level in levels
             ]
         finally:
             server.stop()
+    assert first_after_ready is not None
+    timings.append(first_after_ready)
     for t in timings:
         say("  " + t.row())
     by_name = {t.name: t for t in timings}
@@ -183,14 +195,15 @@ def _recognize(demos, work: Path, options: Options, say) -> tuple[dict, list[Tar
             Target(f"HTTP {level} warm p50", _ms(warm_http), 20, "ms"),
             Target(f"HTTP {level} warm p99", _ms(warm_http, "p99_s"), 100, "ms"),
         ]
-    targets.append(
+    targets += [
         Target(
             "HTTP qualitative cold p50 (first sight)",
             _ms(by_name[f"HTTP qualitative ({FIRST_SIGHT})"]),
-            1000,
+            60,
             "ms",
-        )
-    )
+        ),
+        Target("HTTP qualitative, the first after /ready", _ms(first_after_ready), 100, "ms"),
+    ]
     overhead = {
         level: ratio(by_name[f"HTTP {level} ({WARM})"], by_name[f"in-process {level} ({WARM})"])
         for level in rec.LEVEL_PART
