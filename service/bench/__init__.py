@@ -327,9 +327,8 @@ def _throughput(demos, work: Path, options: Options, say) -> tuple[dict, list[Ta
         rss = {f"worker {k + 1}": v / 1e6 for k, v in enumerate(server.peak_rss_bytes().values())}
     finally:
         server.stop()
-    floor = runs["GET /health (the floor)", options.clients]
     for run in runs.values():
-        say("  " + run.row(floor))
+        say("  " + run.row(runs["GET /health (the floor)", run.connections]))
     say("  peak RSS: " + ", ".join(f"{k} {v:.0f} MB" for k, v in rss.items()))
     targets = []
     for level, least, p50 in (("symbolic", 1000, 3), ("qualitative", 300, 8)):

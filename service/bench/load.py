@@ -47,7 +47,8 @@ class Load:
 
     def row(self, floor: Load | None = None) -> str:
         beside = (
-            f"  ({self.requests_per_s / floor.requests_per_s:.1%} of the floor's throughput)"
+            f"  ({self.requests_per_s / floor.requests_per_s:.1%} of the floor's at as many "
+            "connections)"
             if floor is not None and floor is not self
             else ""
         )
