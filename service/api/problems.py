@@ -366,8 +366,9 @@ def install(app: FastAPI) -> None:
             field_errors(exc.errors(include_url=False), ("body",)), request.url.path
         )
 
-    @app.exception_handler(UnknownObjectType)
-    async def _unknown_object(request: Request, exc: UnknownObjectType) -> Response:
+    async def _unknown_name(request: Request, exc: Exception) -> Response:
+        """A name the request gives that does not exist: 404 naming the known ones."""
+        assert isinstance(exc, UnknownObjectType | ModelLevelUnavailable)
         return problem_response(
             404,
             str(exc),
@@ -377,16 +378,8 @@ def install(app: FastAPI) -> None:
             known=exc.known,
         )
 
-    @app.exception_handler(ModelLevelUnavailable)
-    async def _model_level(request: Request, exc: ModelLevelUnavailable) -> Response:
-        return problem_response(
-            404,
-            str(exc),
-            title="Not found",
-            slug="not-found",
-            instance=request.url.path,
-            known=exc.known,
-        )
+    app.add_exception_handler(UnknownObjectType, _unknown_name)
+    app.add_exception_handler(ModelLevelUnavailable, _unknown_name)
 
     @app.exception_handler(InferenceTimeout)
     async def _timeout(request: Request, exc: InferenceTimeout) -> Response:
