@@ -17,6 +17,7 @@ install:
 	@if command -v npm >/dev/null; then npm ci --prefix clients/typescript --no-audit --no-fund; \
 	 else echo "npm not found: the TypeScript client test will be skipped"; fi
 	@bash tools/install_chromium.sh
+	@bash tools/install_postgresql.sh
 	@command -v java >/dev/null || { echo; echo "No Java runtime on PATH: HermiT (the OWL reasoner) needs one."; echo "Install it with:  sudo apt-get install default-jre-headless"; echo; exit 1; }
 	@echo "affordance-irl installed in $(VENV) (java: $$(java -version 2>&1 | head -n 1))"
 

@@ -27,6 +27,7 @@ __all__ = [
     "PayloadTooLarge",
     "Problem",
     "StoreError",
+    "StoreUnavailable",
     "StreamCorrupt",
     "StreamExpired",
     "StreamRefused",
@@ -183,6 +184,16 @@ def unknown(kind: str, name: str, known: Iterable[str], field: str | None = None
 
 class StoreError(Exception):
     """An error of the service's store (its models, jobs' records or streams' journal)."""
+
+
+class StoreUnavailable(StoreError):
+    """The store's database could not be reached (or answer) for ``what``: ``reason``, the
+    driver's words; nothing was changed by the request that met it."""
+
+    def __init__(self, what: str, reason: str) -> None:
+        self.what = what
+        self.reason = reason
+        super().__init__(f"the store is unreachable for {what}: {reason}")
 
 
 class WriteFailed(StoreError):

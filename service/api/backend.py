@@ -4,7 +4,6 @@ them, makes sure the default model exists, and answers ``/ready``."""
 from __future__ import annotations
 
 import contextlib
-import fcntl
 import hashlib
 import logging
 import threading
@@ -92,7 +91,7 @@ class Backend:
         single_threaded_blas()
         for folder in sweep_work_folders():
             log.warning("removed %s, left by a learning run whose server was killed", folder)
-        self.context.open()
+        self.context.open(self.training.run)
         self.advisor.start()
         if background:
             self._ready_thread = threading.Thread(
@@ -124,10 +123,9 @@ class Backend:
 
         demos = load_demonstrations(SAMPLE_DEMOS).demonstrations
         wanted = [lv for lv in levels if any(eligible(d, lv) for d in demos)]
-        # Every worker process runs this; the flock makes one train while the others wait
-        # and then find the model in the store.
-        with open(self.settings.models / ".default.lock", "a+b") as lock:
-            fcntl.flock(lock.fileno(), fcntl.LOCK_EX)
+        # Every worker process (of every replica) runs this; the store's lock makes one
+        # train while the others wait and then find the model in the store.
+        with self.context.opened_store.lock("default"):
             # the Advisor gives the O-PrO classes at every level, and the Action advice below
             # the symbolic one; without it the symbolic level learns by key and other objects
             self.advisor.wait(ADVISOR_WAIT)
@@ -190,7 +188,8 @@ class Backend:
             default["detail"] = self.default.detail
         if self.default.progress and self.default.state == "training":
             default["progress"] = self.default.progress[-1]  # what it is doing, while it is
-        if self.context.opened and self.default.state != "disabled":
+        store = self.context.opened_store.reachable() if self.context.opened else {}
+        if store.get("reachable") and self.default.state != "disabled":
             present = self.store.get(DEFAULT_MODEL)
             default["present"] = present is not None
             if present is not None:
@@ -198,5 +197,7 @@ class Backend:
                 if self.default.state in ("pending", "training"):
                     default["state"] = "ready"  # another worker stored it
         default_ok = default["state"] in ("ready", "disabled")
-        ready = bool(advisor.get("ready")) and default_ok
-        return s.Ready(ready=ready, checks={"advisor": advisor, "default_model": default})
+        ready = bool(advisor.get("ready")) and default_ok and bool(store.get("reachable"))
+        return s.Ready(
+            ready=ready, checks={"advisor": advisor, "default_model": default, "store": store}
+        )

@@ -257,4 +257,6 @@ def job_out(job: Job) -> s.JobOut:
         finished=job.finished,
         error=job.error,
         result=job.result,
+        replica=job.replica or None,
+        attempts=job.attempts,
     )

@@ -39,6 +39,7 @@ from service.errors import (
     PayloadTooLarge,
     Problem,
     StoreError,
+    StoreUnavailable,
     StreamCorrupt,
     StreamExpired,
     StreamRefused,
@@ -89,6 +90,12 @@ def store_problem(exc: StoreError) -> Problem:
             )
         return Unavailable(
             f"{exc.what} could not be written ({strerror}); nothing of it was kept: send it again",
+            retry_after=1,
+        )
+    if isinstance(exc, StoreUnavailable):
+        return Unavailable(
+            f"the service's store (its database) is unreachable for {exc.what} ({exc.reason}); "
+            "nothing was changed: send the request again shortly",
             retry_after=1,
         )
     if isinstance(exc, TooManyStreams):

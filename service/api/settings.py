@@ -9,6 +9,7 @@ reason instead of surfacing later.
 from __future__ import annotations
 
 import os
+import socket
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Annotated, Any
@@ -39,6 +40,21 @@ class Settings(BaseModel):
     )
     models: Path = Field(
         default_factory=default_models_dir, description="model store directory (AFFIRL_MODELS)"
+    )
+    store: str | None = Field(
+        None,
+        description="a PostgreSQL URL (postgresql://user@host:port/db) for the store that "
+        "replicas on several machines share (AFFIRL_STORE); unset: the folder AFFIRL_MODELS",
+    )
+    replica: str | None = Field(
+        None,
+        description="this replica's name in its jobs' records and logs (AFFIRL_REPLICA); "
+        "unset: <host>:<port>",
+    )
+    job_lease: Annotated[float, Field(gt=0)] = Field(
+        15.0,
+        description="seconds a replica holds a training job of the PostgreSQL store without "
+        "renewing it; then another replica takes it over (AFFIRL_JOB_LEASE)",
     )
     api_key: SecretStr | None = Field(
         None, description="key for writes, sent as X-API-Key (AFFIRL_API_KEY); unset: no writes"
@@ -177,6 +193,18 @@ class Settings(BaseModel):
             raise ValueError(f"advisor URL {value!r} must start with http:// or https://")
         return value.rstrip("/")
 
+    @field_validator("store")
+    @classmethod
+    def _store_url(cls, value: str | None) -> str | None:
+        if value in (None, ""):
+            return None
+        if not value.startswith(("postgresql://", "postgres://")):
+            raise ValueError(
+                f"store {value!r} is not a PostgreSQL URL (postgresql://user@host:port/db); "
+                "leave it unset for the folder AFFIRL_MODELS"
+            )
+        return value
+
     @field_validator("models", "rules_dir")
     @classmethod
     def _expand(cls, value: Path | None) -> Path | None:
@@ -224,6 +252,11 @@ class Settings(BaseModel):
         largest demonstration the limits allow is already near the memory it may take, so a
         bound above one largest body's worth would let its peak pass that."""
         return self.max_concurrent_bytes or self.max_body
+
+    @property
+    def replica_name(self) -> str:
+        """AFFIRL_REPLICA, by default ``<host>:<port>``."""
+        return self.replica or f"{socket.gethostname()}:{self.port}"
 
     @property
     def writes_enabled(self) -> bool:

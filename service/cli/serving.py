@@ -40,6 +40,12 @@ def add_serve(sub: Any) -> None:
         help="model store directory (AFFIRL_MODELS; default ~/.local/share/affordance-irl/models)",
     )
     sv.add_argument(
+        "--store",
+        metavar="URL",
+        help="a PostgreSQL URL for a store that replicas share (AFFIRL_STORE; "
+        "default: the folder --models)",
+    )
+    sv.add_argument(
         "--advisor-url",
         metavar="URL",
         help="use the Advisor of another affirl service (AFFIRL_ADVISOR_URL; default: in-process)",
@@ -72,6 +78,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
         port=args.port,
         workers=args.workers,
         models=args.models,
+        store=args.store,
         advisor_url=args.advisor_url,
         default_levels=args.default_levels,
         rules_dir=args.rules_dir,
@@ -79,9 +86,10 @@ def cmd_serve(args: argparse.Namespace) -> int:
     logging.basicConfig(
         level=args.log_level.upper(), format="%(asctime)s %(levelname)s %(name)s: %(message)s"
     )
+    where = f"store {_where(settings.store)}" if settings.store else f"models in {settings.models}"
     print(
         f"affirl: serving on http://{settings.host}:{settings.port} (docs at /docs), "
-        f"models in {settings.models}, Advisor {settings.advisor_url or 'in-process'}",
+        f"{where}, Advisor {settings.advisor_url or 'in-process'}",
         file=sys.stderr,
         flush=True,
     )
@@ -107,6 +115,15 @@ def cmd_serve(args: argparse.Namespace) -> int:
             "service.api.app:create_app_from_env", factory=True, workers=settings.workers, **server
         )
     return 0
+
+
+def _where(url: str) -> str:
+    """A store URL without its password."""
+    from urllib.parse import urlsplit
+
+    parts = urlsplit(url)
+    host = parts.hostname or ""
+    return f"{parts.scheme}://{host}{f':{parts.port}' if parts.port else ''}{parts.path}"
 
 
 def add_openapi(sub: Any) -> None:

@@ -1,6 +1,8 @@
 """What the service persists: its intent models, its training jobs' records and its
 streams' journal, behind one interface (:class:`Store`, in :mod:`service.store.interface`);
-:class:`FileStore` keeps them in a folder (the default, and so far the only backend).
+:class:`FileStore` keeps them in a folder (the default), :class:`PostgresStore` (in
+:mod:`service.store.postgres`, which imports psycopg) in a PostgreSQL database shared by
+replicas.
 
 Below the HTTP layer: nothing here imports ``service.api`` or a web framework, and errors
 are the domain's (:class:`service.errors.StoreError`), which ``service.api.problems`` maps to
@@ -10,10 +12,12 @@ from service.store.filestore import FileStore
 from service.store.interface import (
     ACTIVE,
     JOBS_KEPT,
+    Claimed,
     Entry,
     Job,
     JobRecords,
     JobState,
+    LeasedJobs,
     Listed,
     Models,
     Store,
@@ -28,6 +32,7 @@ from service.store.streams import StreamJournal
 __all__ = [
     "ACTIVE",
     "JOBS_KEPT",
+    "Claimed",
     "Entry",
     "FileStore",
     "Instances",
@@ -35,6 +40,7 @@ __all__ = [
     "JobFolder",
     "JobRecords",
     "JobState",
+    "LeasedJobs",
     "Listed",
     "ModelStore",
     "Models",

@@ -5,10 +5,13 @@ processes that open the same folder."""
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
+from typing import Any
 
 from service.models import IntentModel
+from service.store.disk import exclusive_flock
 from service.store.interface import StreamLimits
 from service.store.jobs import JobFolder
 from service.store.models import ModelStore
@@ -53,6 +56,22 @@ class FileStore:
     @property
     def streams(self) -> StreamJournal:
         return self._streams
+
+    kind = "file"
+
+    def reachable(self) -> dict[str, Any]:
+        """The folder is there (a local disk's failures show as the writes' own errors)."""
+        reachable = self.root.is_dir()
+        status: dict[str, Any] = {"kind": self.kind, "reachable": reachable}
+        if not reachable:
+            status["detail"] = f"the folder {self.root} is gone"
+        return status
+
+    @contextmanager
+    def lock(self, name: str) -> Iterator[None]:
+        """An exclusive ``flock`` on ``<root>/.<name>.lock``."""
+        with exclusive_flock(self.root / f".{name}.lock"):
+            yield
 
     def close(self) -> None:
         """Nothing to release: this instance's lock in ``jobs/instances/``, which tells the

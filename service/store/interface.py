@@ -3,11 +3,13 @@
 (:class:`Streams`), and the records they speak in (:class:`Entry`, :class:`Listed`,
 :class:`Job`).
 
-The HTTP layer asks for a :class:`Store` and uses nothing else of this package;
-:class:`service.store.filestore.FileStore` (a folder on a local disk, shared by the worker
-processes) is the one implementation, and another backend is one more module implementing
-these protocols. Errors are the domain's (:class:`service.errors.StoreError` and its kinds),
-never HTTP problems: the HTTP layer maps them to responses.
+The HTTP layer asks for a :class:`Store` and uses nothing else of this package. Two
+implementations: :class:`service.store.filestore.FileStore` (a folder on a local disk, shared
+by the worker processes of one machine; the default) and
+:class:`service.store.postgres.PostgresStore` (a PostgreSQL database shared by replicas on any
+number of machines), whose job records are also :class:`LeasedJobs`. Errors are the domain's
+(:class:`service.errors.StoreError` and its kinds), never HTTP problems: the HTTP layer maps
+them to responses.
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ import datetime as dt
 from collections.abc import Callable
 from contextlib import AbstractContextManager
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Literal, Protocol
+from typing import TYPE_CHECKING, Any, Literal, Protocol, runtime_checkable
 
 if TYPE_CHECKING:
     from service.errors import StreamCorrupt
@@ -24,11 +26,13 @@ if TYPE_CHECKING:
 
 __all__ = [
     "ACTIVE",
+    "Claimed",
     "Entry",
     "Job",
     "JOBS_KEPT",
     "JobRecords",
     "JobState",
+    "LeasedJobs",
     "Listed",
     "Models",
     "Store",
@@ -96,6 +100,16 @@ class Job:
     result: dict[str, Any] | None = None
     instance: str = ""  # the server instance that runs it (see JobRecords.instance)
     kind: str = "train"
+    replica: str = ""  # the replica that runs (or ran) it, by name (JobRecords.replica)
+    attempts: int = 0  # times a replica started it (more than 1: taken over from one that died)
+
+
+@dataclass(frozen=True)
+class Claimed:
+    """A job a replica claimed (:meth:`LeasedJobs.claim`) and the request that makes it."""
+
+    job: Job
+    spec: dict[str, Any]
 
 
 @dataclass(frozen=True)
@@ -151,6 +165,7 @@ class JobRecords(Protocol):
     left queued or running by an instance that is no longer alive reads as failed."""
 
     instance: str  # this server instance's id, which its jobs' records carry
+    replica: str  # this replica's name, which its jobs' records carry
 
     def save(self, job: Job) -> None:
         """Record ``job`` as it is now (a failed write is logged, not raised: the record
@@ -163,6 +178,27 @@ class JobRecords(Protocol):
 
     def active(self, model_id: str) -> Job | None:
         """A queued or running job of another live instance that will store ``model_id``."""
+        ...
+
+
+@runtime_checkable
+class LeasedJobs(JobRecords, Protocol):
+    """Job records any replica may run: a job is queued with the request that makes it
+    (``spec``, JSON), claimed by one replica at a time for :attr:`lease` seconds, which it
+    renews while it works; a job whose lease lapsed is claimed again by another."""
+
+    lease: float
+
+    def submit(self, job: Job, spec: dict[str, Any]) -> None:
+        """Queue ``job``, which ``spec`` makes."""
+        ...
+
+    def claim(self) -> Claimed | None:
+        """The oldest job no replica holds, now this one's (None when there is none)."""
+        ...
+
+    def renew(self, job: Job) -> bool:
+        """Extend this replica's lease of ``job``; False when it is no longer this one's."""
         ...
 
 
@@ -221,6 +257,16 @@ class Store(Protocol):
 
     @property
     def streams(self) -> Streams: ...
+
+    def reachable(self) -> dict[str, Any]:
+        """Whether the store can be read and written now: ``kind``, ``reachable`` and, when
+        it is not, ``detail`` (for ``/ready``)."""
+        ...
+
+    def lock(self, name: str) -> AbstractContextManager[None]:
+        """A lock named ``name`` that every process sharing the store takes in turn (one
+        trains the default model while the others wait)."""
+        ...
 
     def close(self) -> None:
         """Release what the store holds open."""

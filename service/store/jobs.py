@@ -114,6 +114,7 @@ class JobFolder:
         self.folder.mkdir(parents=True, exist_ok=True)
         self.instances = Instances(folder)
         self.instance = self.instances.id
+        self.replica = socket.gethostname()
         self._prune()
 
     def active(self, model_id: str) -> Job | None:

@@ -109,3 +109,11 @@ class JobOut(Response):
     finished: str | None = None
     error: dict[str, Any] | None = Field(None, description="a problem document when failed")
     result: dict[str, Any] | None = None
+    replica: str | None = Field(
+        None, description="the replica that runs it, or ran it last (AFFIRL_REPLICA)"
+    )
+    attempts: int = Field(
+        0,
+        description="times a replica started it: more than 1 when another replica took it "
+        "over from one that stopped",
+    )

@@ -9,7 +9,7 @@ from typing import Any
 
 from service.api.problems import Unavailable, is_refusal
 from service.api.services.checks import RequestChecks
-from service.api.services.jobs import JobManager
+from service.api.services.jobs import JobManager, Runner
 from service.api.settings import Settings
 from service.domain import Advisor
 from service.models import IntentModel
@@ -43,16 +43,31 @@ class ServiceContext:
         self._jobs: JobManager | None = None
         self._streams: Streams | None = None
 
-    def open(self) -> None:
+    def open(self, runner: Runner | None = None) -> None:
+        """Open the store the settings name and start the job manager; ``runner`` runs the
+        jobs this replica claims from a store whose jobs any replica may run."""
         settings = self.settings
         limits = StreamLimits(
             settings.max_streams, settings.stream_idle, settings.max_streams_per_client
         )
-        store = FileStore(
-            settings.models, limits=limits, loader=self._load_model, refusal=is_refusal
-        )
+        store: Store
+        if settings.store:
+            from service.store.postgres import PostgresStore  # psycopg only when asked for
+
+            store = PostgresStore(
+                settings.store,
+                limits=limits,
+                replica=settings.replica_name,
+                lease=settings.job_lease,
+                loader=self._load_model,
+                refusal=is_refusal,
+            )
+        else:
+            store = FileStore(
+                settings.models, limits=limits, loader=self._load_model, refusal=is_refusal
+            )
         self._opened, self._store, self._streams = store, store.models, store.streams
-        self._jobs = JobManager(store.jobs)
+        self._jobs = JobManager(store.jobs, runner)
 
     def close(self) -> None:
         if self._jobs is not None:
@@ -63,6 +78,13 @@ class ServiceContext:
     @property
     def opened(self) -> bool:
         return self._store is not None
+
+    @property
+    def opened_store(self) -> Store:
+        """The store itself (its reachability, its named locks)."""
+        if self._opened is None:
+            raise Unavailable("the service is starting", retry_after=1)
+        return self._opened
 
     @property
     def store(self) -> Models:

@@ -1,6 +1,11 @@
 """Running the training jobs: :class:`JobManager` runs them one at a time in a worker thread,
 recording each (the store's :class:`service.store.JobRecords`) as it is queued, runs, reports
-progress and ends, its failure as the problem document the API answers for it."""
+progress and ends, its failure as the problem document the API answers for it.
+
+With records that any replica may run (:class:`service.store.LeasedJobs`, the PostgreSQL
+store's), a job is queued in the store with the request that makes it, and the thread claims
+jobs there (its own replica's or any other's) instead of taking them from its own queue,
+renewing the lease while it works; a replica that dies leaves its job to another."""
 
 from __future__ import annotations
 
@@ -12,12 +17,15 @@ from collections.abc import Callable
 from typing import Any
 
 from service.api.problems import Problem
-from service.errors import InferenceTimeout, UnknownObjectType
-from service.store import ACTIVE, JOBS_KEPT, Job, JobRecords
+from service.errors import InferenceTimeout, StoreError, UnknownObjectType
+from service.store import ACTIVE, JOBS_KEPT, Job, JobRecords, LeasedJobs
 from service.store.disk import hold_at
 from service.store.interface import now
 
 log = logging.getLogger("affirl.backend")
+
+POLL = 0.5  # seconds between looks for a job to claim (leased records)
+Runner = Callable[[Job, dict[str, Any]], dict[str, Any]]  # runs a claimed job from its spec
 
 
 class JobManager:
@@ -28,15 +36,23 @@ class JobManager:
 
     KEEP = JOBS_KEPT  # job records kept
 
-    def __init__(self, records: JobRecords) -> None:
+    def __init__(self, records: JobRecords, runner: Runner | None = None) -> None:
+        """``runner`` runs the jobs claimed from leased records (without one, this process
+        claims none: ``affirl train``)."""
         self.records = records
+        self.runner = runner
         self._jobs: dict[str, Job] = {}
         self._lock = threading.Lock()
+        self._closed = threading.Event()
         # One daemon thread, not a ThreadPoolExecutor: the interpreter joins an executor's
         # threads at exit, so a stopping server would wait for a training to finish. Killing
         # a training is safe, since nothing is stored until it has succeeded.
         self._queue: queue.Queue[tuple[Job, Callable, Callable[[], None]] | None] = queue.Queue()
-        self._worker = threading.Thread(target=self._serve, name="affirl-train", daemon=True)
+        leased = isinstance(records, LeasedJobs)
+        if leased and runner is None:
+            return
+        target = self._claim if leased else self._serve
+        self._worker = threading.Thread(target=target, name="affirl-train", daemon=True)
         self._worker.start()
 
     def submit(
@@ -44,14 +60,69 @@ class JobManager:
         model_id: str,
         work: Callable[[Job], dict[str, Any]],
         done: Callable[[], None] = lambda: None,
+        spec: dict[str, Any] | None = None,
     ) -> Job:
-        """Queue ``work``; ``done`` is called when the job has ended, however it ended."""
-        job = Job(uuid.uuid4().hex, model_id, instance=self.records.instance)
+        """Queue ``work``; ``done`` is called when the job has ended, however it ended. With
+        leased records the job is queued in the store as ``spec`` (what the runner of any
+        replica runs) and ``done`` is called at once: nothing of it stays in this process."""
+        job = Job(
+            uuid.uuid4().hex, model_id, instance=self.records.instance, replica=self.records.replica
+        )
+        if isinstance(self.records, LeasedJobs):
+            if spec is None:
+                raise ValueError("leased job records need the job's spec")
+            self.records.submit(job, spec)
+            done()
+            return job
         with self._lock:
             self._jobs[job.id] = job
         self.records.save(job)
         self._queue.put((job, work, done))
         return job
+
+    def _claim(self) -> None:
+        """Claim jobs from the store (any replica's) and run them, renewing the lease."""
+        records = self.records
+        assert isinstance(records, LeasedJobs) and self.runner is not None
+        runner = self.runner
+        while not self._closed.is_set():
+            try:
+                claimed = records.claim()
+            except StoreError as exc:
+                log.warning("cannot claim a training job: %s", exc)
+                claimed = None
+            if claimed is None:
+                self._closed.wait(POLL)
+                continue
+            job, spec = claimed.job, claimed.spec
+            log.info("job %s: claimed (attempt %d)", job.id, job.attempts)
+            with self._lock:
+                self._jobs[job.id] = job
+            renewing = threading.Event()
+            renewal = threading.Thread(
+                target=self._renew, args=(records, job, renewing), daemon=True
+            )
+            renewal.start()
+            try:
+                self._run(job, lambda job, spec=spec: runner(job, spec))
+            finally:
+                renewing.set()
+                with self._lock:
+                    self._jobs.pop(job.id, None)  # its record in the store answers for it
+
+    def _renew(self, records: LeasedJobs, job: Job, stop: threading.Event) -> None:
+        while not stop.wait(records.lease / 3):
+            try:
+                if not records.renew(job):
+                    log.warning("job %s: its lease went to another replica", job.id)
+                    return
+            except StoreError as exc:
+                log.warning("job %s: cannot renew its lease: %s", job.id, exc)
+
+    def holds(self, job: Job) -> bool:
+        """Whether this replica still holds ``job`` (always, for records of one machine): a
+        job's model is stored only while it does, so a job taken over is stored once."""
+        return not isinstance(self.records, LeasedJobs) or self.records.renew(job)
 
     def _serve(self) -> None:
         while (item := self._queue.get()) is not None:
@@ -84,6 +155,8 @@ class JobManager:
             return list(self._jobs)
 
     def _run(self, job: Job, work: Callable[[Job], dict[str, Any]]) -> None:
+        if not isinstance(self.records, LeasedJobs):
+            job.attempts += 1  # a claim counts the attempts of leased records
         job.state, job.started = "running", now()
         self.records.save(job)
         hold_at("job.start")  # tests hold a running job here (AFFIRL_FAILPOINT)
@@ -125,4 +198,5 @@ class JobManager:
         self.records.save(job)
 
     def close(self) -> None:
+        self._closed.set()
         self._queue.put(None)

@@ -40,14 +40,23 @@ class TrainingService:
         levels = self.prepare(req)
 
         def work(job: Job) -> dict[str, Any]:
-            return self.train(req, levels, lambda message: ctx.jobs.report(job, message))
+            return self.train(req, levels, lambda message: ctx.jobs.report(job, message), job=job)
 
+        # what any replica runs the job from, when the store's jobs are leased (run())
+        spec = {"request": req.model_dump(mode="json"), "levels": levels}
         # Checked again with the job recorded under the store's lock, which every worker's
         # submissions take: of concurrent requests for one new model, exactly one is queued.
         with ctx.store.exclusive():
             self._vacant(req)
-            job = ctx.jobs.submit(req.id, work, done)
+            job = ctx.jobs.submit(req.id, work, done, spec)
         return mappers.job_out(job)
+
+    def run(self, job: Job, spec: dict[str, Any]) -> dict[str, Any]:
+        """Run a job claimed from the store (queued by any replica's :meth:`submit`)."""
+        req = s.TrainRequest.model_validate(spec["request"])
+        return self.train(
+            req, spec["levels"], lambda message: self.context.jobs.report(job, message), job=job
+        )
 
     def _vacant(
         self,
@@ -99,14 +108,21 @@ class TrainingService:
         *,
         track: Track | None = None,
         evaluate: bool = False,
+        job: Job | None = None,
     ) -> dict[str, Any]:
         """Train the model ``req`` asks for at ``levels`` (as :meth:`prepare` returned them)
         with :func:`service.training.train`, store it, and return what a job reports as its
-        result. ``evaluate`` also stores each level's cross-validated accuracy."""
+        result. ``evaluate`` also stores each level's cross-validated accuracy. The model of
+        a ``job`` is stored only while this replica still holds the job."""
         ctx = self.context
         ctx.advisor.wait(ADVISOR_WAIT)
         options = replace(options_of(req, levels), evaluate=evaluate)
         model = train(req.demonstrations, ctx.advisor, options, progress, track)
+        if job is not None and not ctx.jobs.holds(job):
+            raise Conflict(
+                f"job {job.id} was taken over by another replica while this one trained; "
+                "that one stores the model"
+            )
         entry = ctx.store.save(model)
         progress(f"stored as {entry.file}")
         result = {
