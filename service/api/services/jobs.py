@@ -9,6 +9,7 @@ renewing the lease while it works; a replica that dies leaves its job to another
 
 from __future__ import annotations
 
+import functools
 import logging
 import queue
 import threading
@@ -104,7 +105,7 @@ class JobManager:
             )
             renewal.start()
             try:
-                self._run(job, lambda job, spec=spec: runner(job, spec))
+                self._run(job, functools.partial(_resume, runner, spec))
             finally:
                 renewing.set()
                 with self._lock:
@@ -200,3 +201,7 @@ class JobManager:
     def close(self) -> None:
         self._closed.set()
         self._queue.put(None)
+
+
+def _resume(runner: Runner, spec: dict[str, Any], job: Job) -> dict[str, Any]:
+    return runner(job, spec)
