@@ -200,6 +200,8 @@ def test_the_database_stopped_under_load_gives_503_problems_and_the_service_reco
     try:
         for server in servers:
             server.wait_ready()
+        if recognize(servers[0], MODEL).status_code == 404:  # this test alone
+            assert wait_job(servers[0].http, train(servers[0], MODEL))["state"] == "succeeded"
         assert recognize(servers[0], MODEL).status_code == 200
         statuses: list[tuple[int, float, str]] = []
         stop = threading.Event()
