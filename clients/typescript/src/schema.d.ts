@@ -756,6 +756,17 @@ export interface components {
             result?: {
                 [key: string]: unknown;
             } | null;
+            /**
+             * Replica
+             * @description the replica that runs it, or ran it last (AFFIRL_REPLICA)
+             */
+            replica?: string | null;
+            /**
+             * Attempts
+             * @description times a replica started it: more than 1 when another replica took it over from one that stopped
+             * @default 0
+             */
+            attempts?: number;
         };
         /** LevelDetail */
         LevelDetail: {

@@ -31,6 +31,9 @@ class JobOut:
         finished (None | str | Unset):
         error (JobOutErrorType0 | None | Unset): a problem document when failed
         result (JobOutResultType0 | None | Unset):
+        replica (None | str | Unset): the replica that runs it, or ran it last (AFFIRL_REPLICA)
+        attempts (int | Unset): times a replica started it: more than 1 when another replica took it over from one that
+            stopped Default: 0.
     """
 
     id: str
@@ -43,6 +46,8 @@ class JobOut:
     finished: None | str | Unset = UNSET
     error: JobOutErrorType0 | None | Unset = UNSET
     result: JobOutResultType0 | None | Unset = UNSET
+    replica: None | str | Unset = UNSET
+    attempts: int | Unset = 0
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -89,6 +94,14 @@ class JobOut:
         else:
             result = self.result
 
+        replica: None | str | Unset
+        if isinstance(self.replica, Unset):
+            replica = UNSET
+        else:
+            replica = self.replica
+
+        attempts = self.attempts
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -109,6 +122,10 @@ class JobOut:
             field_dict["error"] = error
         if result is not UNSET:
             field_dict["result"] = result
+        if replica is not UNSET:
+            field_dict["replica"] = replica
+        if attempts is not UNSET:
+            field_dict["attempts"] = attempts
 
         return field_dict
 
@@ -184,6 +201,17 @@ class JobOut:
 
         result = _parse_result(d.pop("result", UNSET))
 
+        def _parse_replica(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        replica = _parse_replica(d.pop("replica", UNSET))
+
+        attempts = d.pop("attempts", UNSET)
+
         job_out = cls(
             id=id,
             kind=kind,
@@ -195,6 +223,8 @@ class JobOut:
             finished=finished,
             error=error,
             result=result,
+            replica=replica,
+            attempts=attempts,
         )
 
         job_out.additional_properties = d
