@@ -22,7 +22,7 @@ from fastapi.openapi.docs import get_redoc_html, get_swagger_ui_html
 from fastapi.responses import FileResponse, HTMLResponse, RedirectResponse
 from fastapi.staticfiles import StaticFiles
 
-from service.api import bodies, problems
+from service.api import bodies, observability, problems
 from service.api.admission import Admission
 from service.api.backend import Backend
 from service.api.deps import READ_SCHEME
@@ -105,8 +105,11 @@ def create_app(settings: Settings | None = None, *, backend: Backend | None = No
         max_bytes=settings.concurrent_bytes,
         max_body=settings.max_body,
     )
+    # Outermost: every answer, the admission's 503s included, is counted and has its id.
+    app.add_middleware(observability.Observe)
     for module in (recognize, streams, advice, ontology, models, jobs, health, formats, samples):
         app.include_router(module.router)
+    app.include_router(observability.router)
     app.include_router(streams.sockets)
     _document(app, settings)
     _offline_docs(app)

@@ -27,6 +27,7 @@ from pydantic import ValidationError
 from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.responses import JSONResponse, Response
 
+from service.api.observability import count_store_error
 from service.errors import (
     DISK_FULL,
     Conflict,
@@ -346,6 +347,7 @@ def install(app: FastAPI) -> None:
 
     @app.exception_handler(StoreError)
     async def _store(request: Request, exc: StoreError) -> Response:
+        count_store_error(exc)
         return await _problem(request, store_problem(exc))
 
     @app.exception_handler(StarletteHTTPException)

@@ -7,10 +7,14 @@ default.
 from __future__ import annotations
 
 import argparse
+import atexit
 import json
 import logging
+import logging.config
 import os
+import shutil
 import sys
+import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -65,6 +69,12 @@ def add_serve(sub: Any) -> None:
     sv.add_argument(
         "--log-level", choices=LOG_LEVELS, default="info", help="uvicorn's (default: info)"
     )
+    sv.add_argument(
+        "--log-format",
+        choices=("json", "text"),
+        default="json",
+        help="json: one JSON object a line, with the request id (default); text: for a terminal",
+    )
     sv.set_defaults(func=cmd_serve)
 
 
@@ -83,9 +93,9 @@ def cmd_serve(args: argparse.Namespace) -> int:
         default_levels=args.default_levels,
         rules_dir=args.rules_dir,
     )
-    logging.basicConfig(
-        level=args.log_level.upper(), format="%(asctime)s %(levelname)s %(name)s: %(message)s"
-    )
+    _metrics_folder()  # before prometheus_client is imported, here and in the workers
+    log_config = _log_config(args.log_level, args.log_format)
+    logging.config.dictConfig(log_config)
     where = f"store {_where(settings.store)}" if settings.store else f"models in {settings.models}"
     print(
         f"affirl: serving on http://{settings.host}:{settings.port} (docs at /docs), "
@@ -101,6 +111,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
         "host": settings.host,
         "port": settings.port,
         "log_level": args.log_level,
+        "log_config": log_config,
         "http": protocol(settings.header_timeout),
     }
     if settings.workers == 1:
@@ -115,6 +126,42 @@ def cmd_serve(args: argparse.Namespace) -> int:
             "service.api.app:create_app_from_env", factory=True, workers=settings.workers, **server
         )
     return 0
+
+
+def _metrics_folder() -> None:
+    """``PROMETHEUS_MULTIPROC_DIR`` for prometheus-client's multiprocess mode, so /metrics
+    adds up every worker: a new temporary folder, or the one given, emptied (files of an
+    earlier run would be counted again). prometheus-client reads it when it is imported, so
+    this runs before anything imports it."""
+    folder = os.environ.get("PROMETHEUS_MULTIPROC_DIR")
+    if not folder:
+        made = tempfile.mkdtemp(prefix="affirl-metrics-")
+        os.environ["PROMETHEUS_MULTIPROC_DIR"] = made
+        atexit.register(shutil.rmtree, made, True)  # the workers end before the server
+        return
+    Path(folder).mkdir(parents=True, exist_ok=True)
+    for stale in Path(folder).glob("*.db"):
+        stale.unlink()
+
+
+def _log_config(level: str, form: str) -> dict[str, Any]:
+    """The logging of the service and of uvicorn: every line through one handler on
+    stderr, as JSON (:class:`service.api.observability.JsonLogs`) or as text."""
+    formatter = (
+        {"()": "service.api.observability.JsonLogs"}
+        if form == "json"
+        else {"format": "%(asctime)s %(levelname)s %(name)s: %(message)s"}
+    )
+    handler = {"class": "logging.StreamHandler", "formatter": "line", "stream": "ext://sys.stderr"}
+    quiet = {"handlers": [], "propagate": True}
+    return {
+        "version": 1,
+        "disable_existing_loggers": False,
+        "formatters": {"line": formatter},
+        "handlers": {"line": handler},
+        "root": {"handlers": ["line"], "level": level.upper()},
+        "loggers": {name: quiet for name in ("uvicorn", "uvicorn.error", "uvicorn.access")},
+    }
 
 
 def _where(url: str) -> str:

@@ -180,6 +180,10 @@ class JobRecords(Protocol):
         """A queued or running job of another live instance that will store ``model_id``."""
         ...
 
+    def states(self) -> dict[str, int]:
+        """How many of the recorded jobs are in each state (for ``/metrics``)."""
+        ...
+
 
 @runtime_checkable
 class LeasedJobs(JobRecords, Protocol):
@@ -243,6 +247,10 @@ class Streams(Protocol):
     @property
     def followed(self) -> frozenset[str]:
         """The streams this worker keeps a follower of."""
+        ...
+
+    def count(self) -> int:
+        """How many streams are open (for ``/metrics``)."""
         ...
 
 

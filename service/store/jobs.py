@@ -131,6 +131,14 @@ class JobFolder:
                 return job
         return None
 
+    def states(self) -> dict[str, int]:
+        counts: dict[str, int] = {}
+        for path in self.folder.glob("*.json"):
+            job = self._record(path.stem)
+            if job is not None:
+                counts[job.state] = counts.get(job.state, 0) + 1
+        return counts
+
     def load(self, job_id: str) -> Job | None:
         if not (len(job_id) == 32 and all(c in "0123456789abcdef" for c in job_id)):
             return None

@@ -427,6 +427,11 @@ class PgJobs:
         jobs = [self._job(*row) for row in rows]
         return next((j for j in jobs if j.state in ACTIVE), None)
 
+    def states(self) -> dict[str, int]:
+        with self._db.connection("counting the jobs") as conn:
+            rows = conn.execute("SELECT state, count(*) FROM affirl_jobs GROUP BY state")
+            return {state: int(n) for state, n in rows}
+
     @staticmethod
     def _job(
         record: dict[str, Any],
@@ -636,6 +641,16 @@ class PgStreams:
     def followed(self) -> frozenset[str]:
         with self._lock:
             return frozenset(self._entries)
+
+    def count(self) -> int:
+        """The streams that took a chunk (or were opened) within the idle time."""
+        with self._db.connection("counting the streams") as conn:
+            row = conn.execute(
+                "SELECT count(*) FROM affirl_streams "
+                "WHERE last_chunk >= now() - make_interval(secs => %s)",
+                (self.limits.idle,),
+            ).fetchone()
+        return int(row[0]) if row else 0
 
 
 class PostgresStore:

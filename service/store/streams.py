@@ -237,6 +237,10 @@ class StreamJournal:
         with self._lock:
             return frozenset(self._entries)
 
+    def count(self) -> int:
+        """The stream folders with their meta.json (open, or expired and not yet removed)."""
+        return sum(1 for f in self._folders() if (f / META).exists())
+
     # -- internals --------------------------------------------------------------------------
     def _folder(self, stream_id: str) -> Path:
         """The stream's folder, a real folder of the store (:class:`UnknownStream` or

@@ -18,6 +18,7 @@ import psycopg
 import pytest
 from answers import comparable
 from live import Server, wait_job
+from prometheus_client.parser import text_string_to_metric_families
 
 from service.bench.postgres import LocalPostgres, binaries
 from service.data import SAMPLE_DEMOS
@@ -248,3 +249,41 @@ def test_the_database_stopped_under_load_gives_503_problems_and_the_service_reco
     assert all(ct.startswith("application/problem+json") for _, _, ct in refused)
     assert max(ms for _, ms, _ in refused) < 15, refused  # no hang
     assert recovered < 30 and down < up
+
+
+def test_metrics_are_scraped_with_the_official_parser(pg, tmp_path: Path) -> None:
+    with replica(pg, tmp_path, "m", AFFIRL_WORKERS="2") as server:
+        server.wait_ready()
+        if recognize(server, MODEL).status_code == 404:  # this test alone
+            assert wait_job(server.http, train(server, MODEL))["state"] == "succeeded"
+        for _ in range(4):  # over both workers
+            assert recognize(server, MODEL).status_code == 200
+        stream = server.http.post(
+            "/streams", json={"objects": DEMOS[TEST]["objects"], "model": MODEL}
+        )
+        assert stream.status_code == 201
+        r = server.http.get("/metrics", headers={"X-Request-ID": "scrape-1"})
+        assert r.status_code == 200 and r.headers["x-request-id"] == "scrape-1"
+        assert r.headers["content-type"].startswith("text/plain")
+        samples = {
+            (s.name, tuple(sorted(s.labels.items()))): s.value
+            for family in text_string_to_metric_families(r.text)
+            for s in family.samples
+        }
+    route = (("method", "POST"), ("route", "/recognize"), ("status", "200"))
+    assert samples[("affirl_http_requests_total", route)] >= 4
+    buckets = [
+        v
+        for (name, labels), v in samples.items()
+        if name == "affirl_http_request_duration_seconds_count"
+        and dict(labels) == {"method": "POST", "route": "/recognize"}
+    ]
+    assert buckets and buckets[0] >= 4
+    intents = {
+        dict(labels)["intent"]: v
+        for (name, labels), v in samples.items()
+        if name == "affirl_recognitions_total" and dict(labels)["level"] == "qualitative"
+    }
+    assert sum(intents.values()) >= 4
+    assert samples[("affirl_streams_open", ())] >= 1
+    assert samples[("affirl_jobs", (("state", "succeeded"),))] >= 1

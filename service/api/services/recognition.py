@@ -6,6 +6,7 @@ import time
 
 from service.api import mappers
 from service.api import schemas as s
+from service.api.observability import count_recognition
 from service.api.problems import InvalidInput
 from service.api.services.context import ServiceContext
 from service.api.services.models import ModelService
@@ -34,6 +35,7 @@ class RecognitionService:
         answer = model.recognize(
             demo, level=req.level, method=req.method, decide_at=ctx.settings.decide_at
         )
+        count_recognition(answer.recognition.intent, answer.level)
         timing = s.Timing(
             total_ms=mappers.ms(time.perf_counter() - began),
             abstraction_ms=mappers.ms(answer.abstraction_seconds),
