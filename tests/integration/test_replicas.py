@@ -164,6 +164,120 @@ def test_chunks_alternating_between_replicas_end_with_the_answer_of_recognize(
     problem(a.http.get(f"/streams/{stream}"), 404)
 
 
+STREAMED = [
+    "0510143426",
+    "0510143446",
+    "0510143618",
+    "0510144215",
+    "0510175411",
+    "0510180532",
+    "0510144139",
+    "0510144350",
+]
+
+
+def test_eight_streams_over_three_replicas_one_killed_and_restarted(
+    pg, replicas, tmp_path: Path
+) -> None:
+    """Each chunk to the next replica in turn; the third is killed with SIGKILL while the
+    clients stream and restarted. A chunk the killed replica left unanswered is sent to the
+    next one: answered 200 it was not taken before, 409 it was (then the stream shows it)."""
+    a, b = replicas
+    c = replica(pg, tmp_path, "c")
+    c.wait_ready()
+    serving: list[Server] = [a, b, c]
+    lock = threading.Lock()
+    failures: list[str] = []
+    finals: dict[str, tuple[str, dict]] = {}
+
+    away: list[str] = []
+
+    def post(server: Server, path: str, body: dict) -> httpx.Response | None:
+        """The answer, or None when the replica is away (killed, restarting)."""
+        try:
+            with httpx.Client(base_url=server.url, timeout=60) as http:
+                r = http.post(path, json=body)
+        except httpx.HTTPError:
+            away.append(server.url)
+            return None
+        if r.status_code >= 500 and server in (a, b):
+            failures.append(f"{server.url}{path}: {r.status_code} {r.text}")
+        return None if r.status_code >= 500 else r
+
+    def client(k: int, demo_id: str) -> None:
+        demo = DEMOS[demo_id]
+        relations = demo["relations"]
+        turn = k
+        r = None
+        while r is None:
+            with lock:
+                server = serving[turn % 3]
+            turn += 1
+            r = post(server, "/streams", {"objects": demo["objects"], "model": MODEL})
+        assert r.status_code == 201, r.text
+        stream = r.json()["id"]
+        chunks = [
+            {"relations": relations[i : i + 40], "end": i + 40 >= len(relations)}
+            for i in range(0, len(relations), 40)
+        ]
+        for chunk in chunks:
+            while True:
+                with lock:
+                    server = serving[turn % 3]
+                turn += 1
+                r = post(server, f"/streams/{stream}/frames", chunk)
+                if r is None:
+                    continue  # not answered: send it to the next replica
+                if r.status_code == 409:  # taken before its replica died unanswered
+                    now = a.http.get(f"/streams/{stream}").json()
+                    if now["last_frame"] != chunk["relations"][-1]["frame"]:
+                        failures.append(f"stream {stream}: 409 for a chunk not taken: {r.text}")
+                    break
+                if r.status_code != 200:
+                    failures.append(f"stream {stream}: {r.status_code} {r.text}")
+                break
+        final = a.http.get(f"/streams/{stream}").json()
+        with lock:
+            finals[demo_id] = (stream, final)
+
+    clients = [
+        threading.Thread(target=client, args=(k, demo_id)) for k, demo_id in enumerate(STREAMED)
+    ]
+    for t in clients:
+        t.start()
+    time.sleep(1.5)
+    assert all(t.is_alive() for t in clients)  # killed while every client streams
+    c.kill()
+    time.sleep(1)
+    restarted = replica(pg, tmp_path, "c")
+    try:
+        restarted.wait_ready()
+        with lock:
+            serving[2] = restarted
+        for t in clients:
+            t.join()
+    finally:
+        restarted.stop()
+    assert failures == []
+    assert away, "no chunk met the killed replica"
+    assert sorted(finals) == sorted(STREAMED)
+    with psycopg.connect(pg.url) as conn:
+        for demo_id, (stream, final) in finals.items():
+            demo = DEMOS[demo_id]
+            rows = conn.execute(
+                "SELECT sequence FROM affirl_stream_chunks WHERE stream = %s ORDER BY sequence",
+                (stream,),
+            ).fetchall()
+            assert [r[0] for r in rows] == list(range(1, -(-len(demo["relations"]) // 40) + 1))
+            assert final["frames_seen"] == len(demo["relations"]) and final["ended"]
+            whole = a.http.post(
+                "/recognize",
+                json={"demonstration": demo, "model": MODEL, "level": "qualitative"},
+            )
+            assert whole.status_code == 200, whole.text
+            assert comparable(final["recognition"]) == comparable(whole.json()), demo_id
+
+
 def test_a_replica_killed_mid_training_leaves_the_job_to_another(
     pg, tmp_path: Path, replicas
 ) -> None:
