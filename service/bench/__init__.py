@@ -6,7 +6,9 @@ over HTTP, warm and cold), ``mln`` (MLN queries through the adapter, cold and ca
 naive pracmln), ``mln-learning`` (MLN weight learning through the adapter beside pracmln's
 own), ``training`` (MLIRL beside irl-maxent), ``throughput`` (several workers,
 concurrent clients, peak RSS), ``streaming`` (a stream fed chunk by chunk in-process and over
-HTTP; many streams at once at the camera's rate on several workers, peak RSS).
+HTTP; many streams at once at the camera's rate on several workers, peak RSS), ``replicas``
+(1, 2 and 3 replicas over one PostgreSQL, and the PostgreSQL store's extra latency over the
+file store's).
 """
 
 from __future__ import annotations
@@ -27,7 +29,7 @@ from .timing import Timing, ratio
 if TYPE_CHECKING:
     from service.api.settings import Settings
 
-PARTS = ("recognize", "mln", "mln-learning", "training", "throughput", "streaming")
+PARTS = ("recognize", "mln", "mln-learning", "training", "throughput", "streaming", "replicas")
 WARM = "warm"
 FIRST_SIGHT = "cold: fresh process, each demonstration once"
 CACHE_OFF = "cold: MLN cache off"
@@ -90,7 +92,7 @@ def run(
     targets: list[Target] = []
     with tempfile.TemporaryDirectory(prefix="affirl-bench-") as tmp:
         work = Path(tmp)
-        if {"recognize", "throughput", "streaming"} & set(options.parts):
+        if {"recognize", "throughput", "streaming", "replicas"} & set(options.parts):
             _prepare_store(work, say)
         if "recognize" in options.parts:
             report["recognize"], found = _recognize(demos, work, options, say)
@@ -109,6 +111,9 @@ def run(
             targets += found
         if "streaming" in options.parts:
             report["streaming"], found = _streaming(demos, work, options, say)
+            targets += found
+        if "replicas" in options.parts:
+            report["replicas"], found = _replicas(demos, work, options, say)
             targets += found
     say("\ntargets")
     for target in targets:
@@ -374,3 +379,41 @@ def _streaming(demos, work: Path, options: Options, say) -> tuple[dict, list[Tar
     ]
     concurrent = asdict(load) | {"latency": load.latency.as_dict()}
     return {"timings": [t.as_dict() for t in timings], "concurrent": concurrent}, targets
+
+
+def _replicas(demos, work: Path, options: Options, say) -> tuple[dict, list[Target]]:
+    from . import replicas
+
+    figures = replicas.run(
+        demos,
+        work / "store",
+        work,
+        clients=options.clients,
+        seconds=options.seconds,
+        chunk=options.chunk,
+        rounds=options.rounds,
+        say=say,
+    )
+    say(f"  ({figures['note']})")
+    targets = [
+        Target(
+            "PostgreSQL store's extra /recognize latency, p50",
+            figures["recognize_extra_ms_p50"],
+            2,
+            "ms",
+        ),
+        Target(
+            f"PostgreSQL store's extra stream chunk ({options.chunk} frames) latency, p50",
+            figures["chunk_extra_ms_p50"],
+            2,
+            "ms",
+        ),
+    ]
+    for spread in figures["spreads"]:
+        what = f"{spread['what']}, {spread['replicas']} replica(s)"
+        targets.append(Target(f"{what}: errors", spread["errors"], 0, ""))
+        targets += [
+            Target(f"peak RSS, {what}, {name}", mb, 600, "MB")
+            for name, mb in spread["peak_rss_mb"].items()
+        ]
+    return figures, targets

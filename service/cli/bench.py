@@ -22,7 +22,7 @@ def add_bench(sub: Any) -> None:
         "irl-maxent; "
         "throughput of several workers under concurrent clients with peak RSS; "
         "streams fed chunk by chunk in-process and over HTTP, and many at once at the "
-        "camera's rate on several workers. "
+        "camera's rate on several workers; 1, 2 and 3 replicas over one PostgreSQL. "
         "Prints a table with the targets and writes the figures as JSON.",
     )
     be.add_argument("--json", type=Path, metavar="OUT.json", help="write the figures here")
