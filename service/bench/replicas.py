@@ -13,7 +13,7 @@ import threading
 import time
 from collections import Counter
 from collections.abc import Callable, Sequence
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import httpx
@@ -21,10 +21,9 @@ import httpx
 from service.demonstration import Demonstration
 
 from .postgres import LocalPostgres
-from .recognition import bodies, over_http, start_server, warm_up
+from .recognition import bodies, start_server, warm_up
 from .serving import LocalServer
 from .streaming import _opening, chunked
-from .streaming import over_http as stream_over_http
 from .timing import Timing
 
 REPLICAS = (1, 2, 3)
@@ -229,22 +228,21 @@ def run(
                     server.stop()
             for spread in spreads[-2:]:
                 say("  " + spread.row())
-        say("the PostgreSQL store beside the file store, one replica, one connection ...")
+        say(
+            "the PostgreSQL store beside the file store: one replica each, up at once, the "
+            "same requests to one then the other, in turn ..."
+        )
         (pg_server,) = _replicas(pg, work, 1)
+        file_server = start_server(store, work / "file-store.log")
         try:
             pg_server.wait_ready()
-            warm_up(pg_server, payloads, 1)
-            on_pg = over_http(pg_server, "qualitative", payloads, rounds, "PostgreSQL store", True)
-            pg_chunks = _chunks(pg_server, followed, chunk, "PostgreSQL store")
+            for server in (file_server, pg_server):
+                warm_up(server, payloads, 1)
+            measured = _side_by_side(file_server, pg_server, payloads, followed, chunk, rounds)
         finally:
             pg_server.stop()
-    file_server = start_server(store, work / "file-store.log")
-    try:
-        warm_up(file_server, payloads, 1)
-        on_file = over_http(file_server, "qualitative", payloads, rounds, "file store", True)
-        file_chunks = _chunks(file_server, followed, chunk, "file store")
-    finally:
-        file_server.stop()
+            file_server.stop()
+    (on_file, file_chunks), (on_pg, pg_chunks) = measured["file"], measured["PostgreSQL"]
     timings = [on_file, on_pg, file_chunks, pg_chunks]
     for t in timings:
         say("  " + t.row())
@@ -257,7 +255,54 @@ def run(
     }
 
 
-def _chunks(server: LocalServer, demos: Sequence[Demonstration], chunk: int, store: str) -> Timing:
-    """Stream chunks over one keep-alive connection (as the streaming part), named by store."""
-    timing = stream_over_http(server, demos, chunk)
-    return replace(timing, name=f"{timing.name}, {store}")
+def _side_by_side(
+    file_server: LocalServer,
+    pg_server: LocalServer,
+    payloads: Sequence[bytes],
+    demos: Sequence[Demonstration],
+    chunk: int,
+    rounds: int,
+) -> dict[str, tuple[Timing, Timing]]:
+    """``/recognize`` of each payload and each chunk of each demonstration's stream, sent to
+    the file store's replica and then to the PostgreSQL store's (one keep-alive connection
+    each), so that what else loads the machine weighs on both alike: by store (``file``,
+    ``PostgreSQL``), the timings of /recognize and of the chunks."""
+    servers = {"file": file_server, "PostgreSQL": pg_server}
+    recognize: dict[str, list[float]] = {name: [] for name in servers}
+    chunks: dict[str, list[float]] = {name: [] for name in servers}
+    https = {name: httpx.Client(base_url=s.url, timeout=60) for name, s in servers.items()}
+
+    def timed(samples: list[float], http: httpx.Client, path: str, body: bytes) -> httpx.Response:
+        began = time.perf_counter()
+        r = http.post(path, content=body, headers=JSON)
+        samples.append(time.perf_counter() - began)
+        if r.status_code != 200:
+            raise RuntimeError(f"{path} answered {r.status_code}: {r.text[:300]}")
+        return r
+
+    try:
+        for _ in range(rounds):
+            for body in payloads:
+                for name, http in https.items():
+                    timed(recognize[name], http, "/recognize", body)
+        for demo in demos:
+            opened = {
+                name: http.post("/streams", json=_opening(demo)).json()["id"]
+                for name, http in https.items()
+            }
+            for frames, end in chunked(demo, chunk):
+                body = json.dumps({"relations": frames, "end": end}).encode()
+                for name, http in https.items():
+                    timed(chunks[name], http, f"/streams/{opened[name]}/frames", body)
+            for name, http in https.items():
+                http.delete(f"/streams/{opened[name]}")
+    finally:
+        for http in https.values():
+            http.close()
+    return {
+        name: (
+            Timing.of(f"HTTP qualitative /recognize, {name} store", recognize[name]),
+            Timing.of(f"stream chunk of {chunk} frames over HTTP, {name} store", chunks[name]),
+        )
+        for name in servers
+    }

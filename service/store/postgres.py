@@ -67,6 +67,7 @@ log = logging.getLogger("affirl.store")
 POOL_SIZE = 10  # connections a process keeps at most (a stream's request holds one)
 WAIT = 5.0  # seconds a request waits for a connection before it is answered 503
 CONNECT_TIMEOUT = 3  # seconds to open a connection
+READY_WAIT = 2.0  # seconds /ready waits for a connection before it says the store is away
 MAX_ATTEMPTS = 3  # claims of one job (its replica died each time) before it is failed
 # advisory lock keys (pg_advisory_*): the schema's migrations, model writes, stream opening
 _MIGRATING, _MODELS, _OPENING = 0x61666972_6C000001, 0x61666972_6C000002, 0x61666972_6C000003
@@ -698,7 +699,7 @@ class PostgresStore:
         """Whether the database answers now (and how fast)."""
         began = time.perf_counter()
         try:
-            with self._db.connection("the readiness check") as conn:
+            with _reaching("the readiness check"), self._db.pool.connection(READY_WAIT) as conn:
                 conn.execute("SELECT 1")
         except StoreUnavailable as exc:
             return {"kind": self.kind, "reachable": False, "detail": exc.reason}
