@@ -92,6 +92,9 @@ class JobManager:
             except StoreError as exc:
                 log.warning("cannot claim a training job: %s", exc)
                 claimed = None
+            except Exception:  # noqa: BLE001 - the thread must go on claiming, whatever failed
+                log.exception("claiming a training job failed")
+                claimed = None
             if claimed is None:
                 self._closed.wait(POLL)
                 continue
