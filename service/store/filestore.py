@@ -26,6 +26,8 @@ class FileStore:
     exceptions a stream's block raises leave its follower as it was (see
     :class:`StreamJournal`)."""
 
+    kind = "file"
+
     def __init__(
         self,
         root: Path,
@@ -56,8 +58,6 @@ class FileStore:
     @property
     def streams(self) -> StreamJournal:
         return self._streams
-
-    kind = "file"
 
     def reachable(self) -> dict[str, Any]:
         """The folder is there (a local disk's failures show as the writes' own errors)."""
