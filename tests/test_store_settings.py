@@ -38,8 +38,9 @@ def test_an_unreachable_database_is_a_store_error_worded_as_a_503() -> None:
             limits=StreamLimits(1, 1.0),
             replica="r",
         )
-    assert time.monotonic() - began < 15
+    assert time.monotonic() - began < 5
     assert refused.value.what == "opening the store"
+    assert "refused" in refused.value.reason  # libpq's words
     problem = store_problem(refused.value)
     assert problem.status == 503 and problem.headers == {"Retry-After": "1"}
     assert "unreachable" in problem.detail and "send the request again" in problem.detail

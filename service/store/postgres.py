@@ -674,9 +674,10 @@ class PostgresStore:
     ) -> None:
         self._db = _Database(url)
         with _reaching("opening the store"):
-            self._db.pool.open(wait=True, timeout=WAIT + CONNECT_TIMEOUT)
-            with self._db.pool.connection() as conn:
+            # one connection first: a database that is not there fails at once, in libpq's words
+            with psycopg.connect(url, autocommit=True, connect_timeout=CONNECT_TIMEOUT) as conn:
                 applied = migrate(conn)
+            self._db.pool.open(wait=True, timeout=WAIT + CONNECT_TIMEOUT)
         if applied:
             log.info("store: applied schema migrations %s", applied)
         self._models = PgModels(self._db, loader)
