@@ -7,7 +7,6 @@ default.
 from __future__ import annotations
 
 import argparse
-import atexit
 import json
 import logging
 import logging.config
@@ -130,18 +129,37 @@ def cmd_serve(args: argparse.Namespace) -> int:
 
 def _metrics_folder() -> None:
     """``PROMETHEUS_MULTIPROC_DIR`` for prometheus-client's multiprocess mode, so /metrics
-    adds up every worker: a new temporary folder, or the one given, emptied (files of an
-    earlier run would be counted again). prometheus-client reads it when it is imported, so
-    this runs before anything imports it."""
-    folder = os.environ.get("PROMETHEUS_MULTIPROC_DIR")
-    if not folder:
-        made = tempfile.mkdtemp(prefix="affirl-metrics-")
-        os.environ["PROMETHEUS_MULTIPROC_DIR"] = made
-        atexit.register(shutil.rmtree, made, True)  # the workers end before the server
+    adds up every worker: the one given, emptied (files of an earlier run would be counted
+    again), or ``<tmp>/affirl-metrics-<uid>/<pid>``, made anew, the folders of servers no
+    longer running removed (uvicorn ends on SIGTERM by raising it again, so no exit hook of
+    this process runs). prometheus-client reads the variable when it is imported, so this
+    runs before anything imports it."""
+    given = os.environ.get("PROMETHEUS_MULTIPROC_DIR")
+    if given:
+        Path(given).mkdir(parents=True, exist_ok=True)
+        for stale in Path(given).glob("*.db"):
+            stale.unlink()
         return
-    Path(folder).mkdir(parents=True, exist_ok=True)
-    for stale in Path(folder).glob("*.db"):
-        stale.unlink()
+    parent = Path(tempfile.gettempdir()) / f"affirl-metrics-{os.getuid()}"
+    parent.mkdir(mode=0o700, exist_ok=True)
+    for folder in parent.iterdir():
+        if folder.name.isdigit() and (
+            folder.name == str(os.getpid()) or not _alive(int(folder.name))
+        ):
+            shutil.rmtree(folder, ignore_errors=True)
+    mine = parent / str(os.getpid())
+    mine.mkdir()
+    os.environ["PROMETHEUS_MULTIPROC_DIR"] = str(mine)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's
+        return True
+    return True
 
 
 def _log_config(level: str, form: str) -> dict[str, Any]:
