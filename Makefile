@@ -18,6 +18,7 @@ install:
 	 else echo "npm not found: the TypeScript client test will be skipped"; fi
 	@bash tools/install_debian_package.sh chromium "browser test (or AFFIRL_CHROMIUM)" chromium chromium-browser
 	@bash tools/install_debian_package.sh wrk "throughput benchmark" wrk
+	@bash tools/install_debian_package.sh postgresql "PostgreSQL tests (or AFFIRL_PG_BIN)" initdb '/usr/lib/postgresql/*/bin/initdb'
 	@command -v java >/dev/null || { echo; echo "No Java runtime on PATH: HermiT (the OWL reasoner) needs one."; echo "Install it with:  sudo apt-get install default-jre-headless"; echo; exit 1; }
 	@echo "affordance-irl installed in $(VENV) (java: $$(java -version 2>&1 | head -n 1))"
 

@@ -4,7 +4,6 @@ them, makes sure the default model exists, and answers ``/ready``."""
 from __future__ import annotations
 
 import contextlib
-import fcntl
 import functools
 import hashlib
 import logging
@@ -104,7 +103,7 @@ class Backend:
         single_threaded_blas()
         for folder in sweep_work_folders():
             log.warning("removed %s, left by a learning run whose server was killed", folder)
-        self.context.open()
+        self.context.open(self.training.run)
         self.advisor.start()
         if background:
             self._ready_thread = threading.Thread(
@@ -149,10 +148,9 @@ class Backend:
     def _ensure_default(self, levels: Sequence[str]) -> None:
         demos = _bundled_sample()
         wanted = [lv for lv in levels if any(eligible(d, lv) for d in demos)]
-        # Every worker process runs this; the flock makes one train while the others wait
-        # and then find the model in the store.
-        with open(self.settings.models / ".default.lock", "a+b") as lock:
-            fcntl.flock(lock.fileno(), fcntl.LOCK_EX)
+        # Every worker process (of every replica) runs this; the store's lock makes one
+        # train while the others wait and then find the model in the store.
+        with self.context.opened_store.lock("default"):
             # the Advisor gives the O-PrO classes at every level, and the Action advice below
             # the symbolic one; without it the symbolic level learns by key and other objects
             self.advisor.wait(ADVISOR_WAIT)
@@ -215,7 +213,8 @@ class Backend:
             default["detail"] = self.default.detail
         if self.default.progress and self.default.state == "training":
             default["progress"] = self.default.progress[-1]  # what it is doing, while it is
-        if self.context.opened and self.default.state != "disabled":
+        store = self.context.opened_store.reachable() if self.context.opened else {}
+        if store.get("reachable") and self.default.state != "disabled":
             present = self.store.get(DEFAULT_MODEL)
             default["present"] = present is not None
             if present is not None:
@@ -225,5 +224,7 @@ class Backend:
         if self.default.state != "disabled" and not self._warm.is_set():
             default["warming_up"] = True  # a first recognition of each level, before ready
         default_ok = default["state"] in ("ready", "disabled") and self._warm.is_set()
-        ready = bool(advisor.get("ready")) and default_ok
-        return s.Ready(ready=ready, checks={"advisor": advisor, "default_model": default})
+        ready = bool(advisor.get("ready")) and default_ok and bool(store.get("reachable"))
+        return s.Ready(
+            ready=ready, checks={"advisor": advisor, "default_model": default, "store": store}
+        )

@@ -27,6 +27,7 @@ from pydantic import ValidationError
 from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.responses import JSONResponse, Response
 
+from service.api.observability import count_store_error
 from service.errors import (
     DISK_FULL,
     Conflict,
@@ -39,6 +40,7 @@ from service.errors import (
     PayloadTooLarge,
     Problem,
     StoreError,
+    StoreUnavailable,
     StreamCorrupt,
     StreamExpired,
     StreamRefused,
@@ -89,6 +91,12 @@ def store_problem(exc: StoreError) -> Problem:
             )
         return Unavailable(
             f"{exc.what} could not be written ({strerror}); nothing of it was kept: send it again",
+            retry_after=1,
+        )
+    if isinstance(exc, StoreUnavailable):
+        return Unavailable(
+            f"the service's store (its database) is unreachable for {exc.what} ({exc.reason}); "
+            "nothing was changed: send the request again shortly",
             retry_after=1,
         )
     if isinstance(exc, TooManyStreams):
@@ -339,6 +347,7 @@ def install(app: FastAPI) -> None:
 
     @app.exception_handler(StoreError)
     async def _store(request: Request, exc: StoreError) -> Response:
+        count_store_error(exc)
         return await _problem(request, store_problem(exc))
 
     @app.exception_handler(StarletteHTTPException)

@@ -23,7 +23,7 @@ def add_bench(sub: Any) -> None:
         "throughput of several workers (measured by wrk, beside GET /health on the same "
         "server: the floor) at 16 connections and at one, with peak RSS; "
         "streams fed chunk by chunk in-process and over HTTP, and many at once at the "
-        "camera's rate on several workers. "
+        "camera's rate on several workers; 1, 2 and 3 replicas over one PostgreSQL. "
         "Prints a table with the targets and writes the figures as JSON.",
     )
     be.add_argument("--json", type=Path, metavar="OUT.json", help="write the figures here")

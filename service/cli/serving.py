@@ -9,8 +9,11 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import logging.config
 import os
+import shutil
 import sys
+import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -40,6 +43,12 @@ def add_serve(sub: Any) -> None:
         help="model store directory (AFFIRL_MODELS; default ~/.local/share/affordance-irl/models)",
     )
     sv.add_argument(
+        "--store",
+        metavar="URL",
+        help="a PostgreSQL URL for a store that replicas share (AFFIRL_STORE; "
+        "default: the folder --models)",
+    )
+    sv.add_argument(
         "--advisor-url",
         metavar="URL",
         help="use the Advisor of another affirl service (AFFIRL_ADVISOR_URL; default: in-process)",
@@ -59,6 +68,12 @@ def add_serve(sub: Any) -> None:
     sv.add_argument(
         "--log-level", choices=LOG_LEVELS, default="info", help="uvicorn's (default: info)"
     )
+    sv.add_argument(
+        "--log-format",
+        choices=("json", "text"),
+        default="json",
+        help="json: one JSON object a line, with the request id (default); text: for a terminal",
+    )
     sv.set_defaults(func=cmd_serve)
 
 
@@ -72,16 +87,18 @@ def cmd_serve(args: argparse.Namespace) -> int:
         port=args.port,
         workers=args.workers,
         models=args.models,
+        store=args.store,
         advisor_url=args.advisor_url,
         default_levels=args.default_levels,
         rules_dir=args.rules_dir,
     )
-    logging.basicConfig(
-        level=args.log_level.upper(), format="%(asctime)s %(levelname)s %(name)s: %(message)s"
-    )
+    _metrics_folder()  # before prometheus_client is imported, here and in the workers
+    log_config = _log_config(args.log_level, args.log_format)
+    logging.config.dictConfig(log_config)
+    where = f"store {_where(settings.store)}" if settings.store else f"models in {settings.models}"
     print(
         f"affirl: serving on http://{settings.host}:{settings.port} (docs at /docs), "
-        f"models in {settings.models}, Advisor {settings.advisor_url or 'in-process'}",
+        f"{where}, Advisor {settings.advisor_url or 'in-process'}",
         file=sys.stderr,
         flush=True,
     )
@@ -93,6 +110,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
         "host": settings.host,
         "port": settings.port,
         "log_level": args.log_level,
+        "log_config": log_config,
         "http": protocol(settings.header_timeout),
     }
     if settings.workers == 1:
@@ -107,6 +125,70 @@ def cmd_serve(args: argparse.Namespace) -> int:
             "service.api.app:create_app_from_env", factory=True, workers=settings.workers, **server
         )
     return 0
+
+
+def _metrics_folder() -> None:
+    """``PROMETHEUS_MULTIPROC_DIR`` for prometheus-client's multiprocess mode, so /metrics
+    adds up every worker: the one given, emptied (files of an earlier run would be counted
+    again), or ``<tmp>/affirl-metrics-<uid>/<pid>``, made anew, the folders of servers no
+    longer running removed (uvicorn ends on SIGTERM by raising it again, so no exit hook of
+    this process runs). prometheus-client reads the variable when it is imported, so this
+    runs before anything imports it."""
+    given = os.environ.get("PROMETHEUS_MULTIPROC_DIR")
+    if given:
+        Path(given).mkdir(parents=True, exist_ok=True)
+        for stale in Path(given).glob("*.db"):
+            stale.unlink()
+        return
+    parent = Path(tempfile.gettempdir()) / f"affirl-metrics-{os.getuid()}"
+    parent.mkdir(mode=0o700, exist_ok=True)
+    for folder in parent.iterdir():
+        if folder.name.isdigit() and (
+            folder.name == str(os.getpid()) or not _alive(int(folder.name))
+        ):
+            shutil.rmtree(folder, ignore_errors=True)
+    mine = parent / str(os.getpid())
+    mine.mkdir()
+    os.environ["PROMETHEUS_MULTIPROC_DIR"] = str(mine)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's
+        return True
+    return True
+
+
+def _log_config(level: str, form: str) -> dict[str, Any]:
+    """The logging of the service and of uvicorn: every line through one handler on
+    stderr, as JSON (:class:`service.api.observability.JsonLogs`) or as text."""
+    formatter = (
+        {"()": "service.api.observability.JsonLogs"}
+        if form == "json"
+        else {"format": "%(asctime)s %(levelname)s %(name)s: %(message)s"}
+    )
+    handler = {"class": "logging.StreamHandler", "formatter": "line", "stream": "ext://sys.stderr"}
+    quiet = {"handlers": [], "propagate": True}
+    return {
+        "version": 1,
+        "disable_existing_loggers": False,
+        "formatters": {"line": formatter},
+        "handlers": {"line": handler},
+        "root": {"handlers": ["line"], "level": level.upper()},
+        "loggers": {name: quiet for name in ("uvicorn", "uvicorn.error", "uvicorn.access")},
+    }
+
+
+def _where(url: str) -> str:
+    """A store URL without its password."""
+    from urllib.parse import urlsplit
+
+    parts = urlsplit(url)
+    host = parts.hostname or ""
+    return f"{parts.scheme}://{host}{f':{parts.port}' if parts.port else ''}{parts.path}"
 
 
 def add_openapi(sub: Any) -> None:
