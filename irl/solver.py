@@ -107,14 +107,15 @@ class SoftSolution:
 
 
 def _softmax_rows(x: np.ndarray) -> np.ndarray:
-    # subtract the row max: exp never overflows and the result is unchanged
-    z = np.exp(x - x.max(axis=1, keepdims=True))
-    return np.asarray(z / z.sum(axis=1, keepdims=True))
+    # over the last axis (the actions); subtract the row max: exp never overflows and the
+    # result is unchanged
+    z = np.exp(x - x.max(axis=-1, keepdims=True))
+    return np.asarray(z / z.sum(axis=-1, keepdims=True))
 
 
 def _logsumexp_rows(x: np.ndarray) -> np.ndarray:
-    m = x.max(axis=1)
-    return np.asarray(m + np.log(np.exp(x - m[:, None]).sum(axis=1)))
+    m = x.max(axis=-1)
+    return np.asarray(m + np.log(np.exp(x - m[..., None]).sum(axis=-1)))
 
 
 def check_weights(mdp: CAMDP, w: np.ndarray) -> np.ndarray:
@@ -137,9 +138,13 @@ class _Backup:
     """The soft Bellman backup ``B(V)(s) = (x)_a [r(s, a) + gamma V(next(s, a))]``.
 
     ``V`` is padded with a last entry fixed at 0 for the absorbing "left the MDP" state.
+    ``r`` is ``(S, A)``, or ``(N, S, A)`` for N rewards backed up together (each row's
+    arithmetic is the same as alone; ``V`` is then ``(N, S + 1)``).
     """
 
     def __init__(self, mdp: CAMDP, r: np.ndarray, beta: float, gamma: float, kind: Backup) -> None:
+        if kind not in ("boltzmann", "logsumexp"):
+            raise ValueError(f"backup must be 'boltzmann' or 'logsumexp', got {kind!r}")
         self.n_s = mdp.n_states
         self.r, self.beta, self.gamma, self.kind = r, beta, gamma, kind
         # -1 (left the MDP) points at the padding row n_s, which stays 0: V(-1) = 0
@@ -151,10 +156,10 @@ class _Backup:
 
     def __call__(self, v_ext: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Return ``(Q, pi, B(V))`` for the padded ``V``."""
-        q = self.r + self.gamma * v_ext[self.nxt]
+        q = self.r + self.gamma * v_ext[..., self.nxt]
         pi = _softmax_rows(self.beta * q)
         if self.kind == "boltzmann":
-            v = np.einsum("sa,sa->s", pi, q)
+            v = np.einsum("...a,...a->...", pi, q)
         else:
             v = _logsumexp_rows(self.beta * q) / self.beta
         return q, pi, v
@@ -162,13 +167,13 @@ class _Backup:
     def backward_pass(self, levels: Sequence[np.ndarray]) -> np.ndarray:
         """The exact fixed point of an acyclic CA-MDP: each group's values from the groups
         after it (its successors), once, in order. Returns the padded ``V``."""
-        v_ext = np.zeros(self.n_s + 1)
+        v_ext = np.zeros((*self.r.shape[:-2], self.n_s + 1))
         for group in levels:
-            q = self.r[group] + self.gamma * v_ext[self.nxt[group]]
+            q = self.r[..., group, :] + self.gamma * v_ext[..., self.nxt[group]]
             if self.kind == "boltzmann":
-                v_ext[group] = np.einsum("sa,sa->s", _softmax_rows(self.beta * q), q)
+                v_ext[..., group] = np.einsum("...a,...a->...", _softmax_rows(self.beta * q), q)
             else:
-                v_ext[group] = _logsumexp_rows(self.beta * q) / self.beta
+                v_ext[..., group] = _logsumexp_rows(self.beta * q) / self.beta
         return v_ext
 
     def dv_dq(self, q: np.ndarray, pi: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -332,8 +337,6 @@ def soft_value_iteration(
     """
     w = check_weights(mdp, w)
     beta = check_beta(beta)
-    if backup not in ("boltzmann", "logsumexp"):
-        raise ValueError(f"backup must be 'boltzmann' or 'logsumexp', got {backup!r}")
     gamma = mdp.gamma if gamma is None else float(gamma)
     if not 0.0 <= gamma < 1.0:
         raise ValueError(f"gamma must be in [0, 1), got {gamma}")
@@ -394,7 +397,7 @@ def soft_value_iteration(
 def log_policy_of(q: np.ndarray, beta: float) -> np.ndarray:
     """``log pi(a|s)`` (eq. 6) of the soft Q-values ``q``, exact where the policy underflows."""
     z = beta * q
-    return np.asarray(z - _logsumexp_rows(z)[:, None])
+    return np.asarray(z - _logsumexp_rows(z)[..., None])
 
 
 def policy(
@@ -460,21 +463,7 @@ def log_policies(
     if levels is None or not weights:
         return np.array([log_policy(mdp, w, beta, backup=backup) for w in weights])
     beta = check_beta(beta)
-    if backup not in ("boltzmann", "logsumexp"):
-        raise ValueError(f"backup must be 'boltzmann' or 'logsumexp', got {backup!r}")
     r = np.stack([mdp.features @ check_weights(mdp, w) for w in weights])  # (N, S, A)
-    n, n_s = len(weights), mdp.n_states
-    nxt = np.where(mdp.next_state < 0, n_s, mdp.next_state)
-    v_ext = np.zeros((n, n_s + 1))
-    for group in levels:
-        q = r[:, group] + mdp.gamma * v_ext[:, nxt[group]]
-        z = beta * q
-        m = z.max(axis=2, keepdims=True)
-        if backup == "boltzmann":
-            e = np.exp(z - m)
-            v_ext[:, group] = np.einsum("nsa,nsa->ns", e / e.sum(axis=2, keepdims=True), q)
-        else:
-            v_ext[:, group] = (m[..., 0] + np.log(np.exp(z - m).sum(axis=2))) / beta
-    z = beta * (r + mdp.gamma * v_ext[:, nxt])
-    m = z.max(axis=2, keepdims=True)
-    return np.asarray(z - (m + np.log(np.exp(z - m).sum(axis=2, keepdims=True))))
+    op = _Backup(mdp, r, beta, mdp.gamma, backup)
+    q, _, _ = op(op.backward_pass(levels))
+    return log_policy_of(q, beta)

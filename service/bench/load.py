@@ -9,6 +9,7 @@ pays), so a figure is read beside the floor as a ratio.
 from __future__ import annotations
 
 import json
+import os
 import re
 import shutil
 import subprocess
@@ -103,7 +104,7 @@ def run(
             (Path(tmp) / "body.json").write_bytes(body)
             (Path(tmp) / "post.lua").write_text(POST_SCRIPT)
             args += ["-s", str(Path(tmp) / "post.lua")]
-            env = {"AFFIRL_BENCH_BODY": str(Path(tmp) / "body.json"), "PATH": "/usr/bin:/bin"}
+            env = {**os.environ, "AFFIRL_BENCH_BODY": str(Path(tmp) / "body.json")}
         out = subprocess.run(
             [*args, "--latency", server.url + path],
             capture_output=True,
