@@ -18,10 +18,10 @@ from pathlib import Path
 import httpx
 from fastapi.testclient import TestClient
 
-from mln_rules import RULES_DIR
 from service.api.problems import PROBLEM_JSON
 from service.api.settings import Settings
 from service.data import SAMPLE_DEMOS
+from service.worlds import load_world
 
 KEY = "test-write-key"
 DEMOS = {p.stem: json.loads(p.read_text()) for p in sorted(SAMPLE_DEMOS.glob("*.json"))}
@@ -45,7 +45,7 @@ def settings(tmp: Path, **kw) -> Settings:
         "models": tmp,
         "default_levels": ("symbolic",),
         "api_key": KEY,
-        "rules_dir": RULES_DIR,
+        "rules_dir": load_world().rules_dir,
         "max_body": 2 * 1024 * 1024,
         "max_frames": 1000,
         "max_objects": 4,

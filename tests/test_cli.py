@@ -9,9 +9,9 @@ import pytest
 from api_support import DEMOS, SYMBOLIC, stable
 from fastapi.testclient import TestClient
 
-from mln_rules import RULES_DIR
 from service.cli import build_parser, main
 from service.data import SAMPLE_DEMOS
+from service.worlds import load_world
 
 
 def test_help_explains_every_command(capsys):
@@ -183,15 +183,16 @@ def test_evaluate_reports_an_empty_folder(tmp_path, capsys):
 def test_learn_mln_never_writes_into_the_package(tmp_path, capsys):
     """The package's mln_rules/ holds the weights the service uses: learn-mln writes only
     where --out says, and --out may not be that folder."""
-    from mln_rules import RULES_DIR
-
-    shipped = {p: p.read_bytes() for p in RULES_DIR.glob("*.learned.mln")}
+    shipped = {p: p.read_bytes() for p in load_world().rules_dir.glob("*.learned.mln")}
     with pytest.raises(SystemExit) as exit_:
         main(["learn-mln", str(SAMPLE_DEMOS)])
     assert exit_.value.code == 2 and "--out" in capsys.readouterr().err
-    assert main(["learn-mln", str(SAMPLE_DEMOS), "--out", str(RULES_DIR / ".")]) == 2
-    assert "is the package's mln_rules/" in capsys.readouterr().err
-    assert shipped and {p: p.read_bytes() for p in RULES_DIR.glob("*.learned.mln")} == shipped
+    assert main(["learn-mln", str(SAMPLE_DEMOS), "--out", str(load_world().rules_dir / ".")]) == 2
+    assert "is a bundled world's rules/" in capsys.readouterr().err
+    assert (
+        shipped
+        and {p: p.read_bytes() for p in load_world().rules_dir.glob("*.learned.mln")} == shipped
+    )
 
 
 @pytest.mark.java  # HermiT reasons the ontology
@@ -367,7 +368,7 @@ def test_cli_recognize_in_process(client: TestClient, tmp_path: Path, monkeypatc
     path = tmp_path / "demo.json"
     path.write_text(json.dumps(DEMOS[SYMBOLIC]))
     monkeypatch.setenv("AFFIRL_DEFAULT_LEVELS", "symbolic")
-    monkeypatch.setenv("AFFIRL_RULES_DIR", str(RULES_DIR))
+    monkeypatch.setenv("AFFIRL_RULES_DIR", str(load_world().rules_dir))
     store = client.app.state.settings.models
     args = build_parser().parse_args(
         ["recognize", str(path), "--models", str(store), "--method", "likelihood", "--json"]

@@ -44,7 +44,7 @@ MUG_OWL = """<?xml version="1.0"?>
   </owl:Class>
   <owl:NamedIndividual rdf:about="http://example.org/mug#mug_instance">
     <rdf:type rdf:resource="http://example.org/mug#Mug"/>
-    <opro:cad120Type>mug</opro:cad120Type>
+    <opro:objectType>mug</opro:objectType>
     <opro:hasVolume rdf:resource="http://affordance-irl.org/opro#volume_low"/>
     <opro:hasWeight rdf:resource="http://affordance-irl.org/opro#weight_light"/>
     <opro:hasShape rdf:resource="http://affordance-irl.org/opro#shape_cylinder"/>
@@ -207,7 +207,7 @@ def test_unknown_affordance_in_an_extra_file_is_refused(tmp_path: Path) -> None:
         ),
         encoding="utf-8",
     )
-    with pytest.raises(ValueError, match=r"Mug> has opro:affords 'stirrable'.*known: reachable"):
+    with pytest.raises(ValueError, match=r"Mug> has opro:affords: unknown affordance 'stirrable' in world 'cad120'.*known: reachable"):
         OntologyKB.load([extra], reason=False)
 
 
@@ -242,7 +242,7 @@ def test_duplicate_type_raises_value_error(tmp_path: Path) -> None:
     dup = tmp_path / "dup.ttl"
     dup.write_text(
         "@prefix opro: <http://affordance-irl.org/opro#> .\n"
-        '<http://example.org/x> a opro:Bowl ; opro:cad120Type "bowl" .\n',
+        '<http://example.org/x> a opro:Bowl ; opro:objectType "bowl" .\n',
         encoding="utf-8",
     )
     with pytest.raises(ValueError, match="'bowl' is described twice"):
@@ -258,7 +258,7 @@ def test_missing_java_is_explained(monkeypatch: pytest.MonkeyPatch) -> None:
 
 def test_sparql_returns_inferred_containers(kb: OntologyKB) -> None:
     rows = kb.sparql(
-        "SELECT ?x ?t WHERE { ?x rdf:type opro:Container ; opro:cad120Type ?t } ORDER BY ?t"
+        "SELECT ?x ?t WHERE { ?x rdf:type opro:Container ; opro:objectType ?t } ORDER BY ?t"
     )
     assert [r["t"] for r in rows] == sorted(CONTAINERS)
     assert all(r["x"].startswith(OPRO_NAMESPACE) for r in rows)

@@ -14,6 +14,7 @@ from service.evaluation import evaluate
 from service.evaluation.options import EvaluationOptions
 from service.models import data_fingerprint
 from service.store import ModelStore
+from service.worlds import load_world
 
 # taking_food and cleaning_objects, by Subject1 and Subject3, with segments and relations
 TWO_SUBJECTS = ["0510180218", "0510181236", "0510144057", "0510144324"]
@@ -167,7 +168,7 @@ def test_train_learns_the_mlns_into_the_model_and_the_service_recognises_with_th
     model = ModelStore(tmp_path / "store").get("mine")
     assert model is not None and model.networks is not None
     assert model.training["mln"]["learned_from"] == len(TWO_SUBJECTS)
-    shipped = (Path(__file__).parent.parent / "mln_rules" / "action.learned.mln").read_text()
+    shipped = (load_world().rules_dir / "action.learned.mln").read_text()
     assert model.networks["action"] != shipped  # learned from these four, not the bundled 62
     rules = tmp_path / "rules"
     rules.mkdir()

@@ -15,9 +15,9 @@ from pathlib import Path
 import pytest
 from fastapi.testclient import TestClient
 
-from mln_rules import RULES_DIR
 from service.api.app import create_app
 from service.api.settings import Settings
+from service.worlds import load_world
 
 REPO = Path(__file__).resolve().parent.parent
 DOC = REPO / "docs" / "demonstration-v1.md"
@@ -43,7 +43,7 @@ def client(tmp_path_factory: pytest.TempPathFactory) -> TestClient:
     settings = Settings(
         models=Path(tmp_path_factory.mktemp("store")),
         default_levels=("symbolic", "qualitative"),
-        rules_dir=RULES_DIR,
+        rules_dir=load_world().rules_dir,
     )
     with TestClient(create_app(settings)) as c:
         deadline = time.monotonic() + 300  # the default model is trained on first start

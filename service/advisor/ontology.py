@@ -2,19 +2,20 @@
 
 The paper's SCAE asks the Object Property Ontology (O-PrO, Bhattacharyya et al. 2017), reasoned
 by HermiT, for the properties of every object in a scene. This module does the same with the
-bundled :data:`ontology.OPRO_PATH` (plus optional extra OWL files that add object types):
+core :data:`ontology.OPRO_PATH`, a world's O-PrO modules (its object types, see
+:mod:`service.worlds`) and optional extra OWL files that add object types:
 
 * :meth:`OntologyKB.load` loads the files into a private owlready2 ``World``, runs HermiT once,
   and copies everything needed into plain Python values, so that later look-ups never start
   Java or touch the owlready2 quadstore;
-* :meth:`OntologyKB.object` gives an :class:`ObjectKnowledge` per CAD-120 object type, whose
+* :meth:`OntologyKB.object` gives an :class:`ObjectKnowledge` per object type, whose
   :meth:`~ObjectKnowledge.facts` are the symbolic evidence handed to the MLN;
 * :meth:`OntologyKB.sparql` queries the inferred graph with rdflib.
 
 This is the only module of the project that imports owlready2 or rdflib for the ontology.
 
 Ontology conventions relied on (documented in ``opro.owl`` itself): a representative object
-individual carries ``opro:cad120Type "<name>"``; value individuals are named
+individual carries ``opro:objectType "<name>"``; value individuals are named
 ``<dimension>_<value>`` (``volume_low``); a part is typed with a subclass of ``opro:ObjectPart``
 and linked by ``hasDetachablePart``, ``hasNonDetachablePart`` or ``hasImmovablePart``.
 """
@@ -37,7 +38,7 @@ from rdflib.namespace import OWL, RDF, RDFS, XSD
 
 from ontology import OPRO_NAMESPACE, OPRO_PATH
 from service.errors import UnknownObjectType
-from service.vocabulary import AFFORDANCES, normalise_affordance
+from service.worlds import World, load_world
 
 __all__ = ["ObjectKnowledge", "OntologyKB", "UnknownObjectType", "PART_ATTACHMENTS"]
 
@@ -80,10 +81,10 @@ _OWLREADY_LOCK = threading.Lock()
 
 @dataclass(frozen=True)
 class ObjectKnowledge:
-    """What O-PrO says about one CAD-120 object type, after reasoning.
+    """What O-PrO says about one object type, after reasoning.
 
     Attributes:
-        type: CAD-120 object name (``"bowl"``, ``"medcinebox"`` ...).
+        type: the object type's name (``"bowl"``, ``"medcinebox"`` ...).
         owl_class: local name of the most specific asserted class (``"Bowl"``).
         volume, weight, shape, concavity, base_concavity: symbolic values, lowercase
             (``"low"``, ``"light"``, ``"cylinder"``, ``"high"``, ``"none"``).
@@ -144,8 +145,10 @@ class OntologyKB:
         reasoned: bool,
         reasoning_seconds: float,
         sources: Sequence[Path],
+        world: World,
     ) -> None:
         """Wrap already extracted knowledge; use :meth:`load` rather than calling this."""
+        self.world = world
         self._objects = dict(objects)
         self._graph = graph
         self._reasoned = reasoned
@@ -153,12 +156,19 @@ class OntologyKB:
         self._sources = tuple(sources)
 
     @classmethod
-    def load(cls, extra_owl: Sequence[str | Path] = (), *, reason: bool = True) -> OntologyKB:
-        """Load O-PrO plus ``extra_owl`` files, run HermiT once and extract the knowledge.
+    def load(
+        cls,
+        extra_owl: Sequence[str | Path] = (),
+        *,
+        world: World | str | Path | None = None,
+        reason: bool = True,
+    ) -> OntologyKB:
+        """Load the core O-PrO, the ``world``'s modules (default: CAD-120's) and ``extra_owl``
+        files, run HermiT once and extract the knowledge.
 
         Args:
             extra_owl: further ontology files that add object types with
-                ``opro:cad120Type``: RDF/XML or OWL/XML (recognised by their XML content),
+                ``opro:objectType``: RDF/XML or OWL/XML (recognised by their XML content),
                 Turtle or N-Triples, and N3 / JSON-LD by the ``.n3`` / ``.jsonld`` extension.
                 They may ``owl:imports`` ``http://affordance-irl.org/opro``, which resolves to
                 the bundled file.
@@ -171,6 +181,7 @@ class OntologyKB:
                 lacks one of the value properties.
             RuntimeError: ``reason=True`` and no Java runtime is on PATH, or HermiT failed.
         """
+        of = load_world(world) if world is not None else load_world()
         extra = [Path(p) for p in extra_owl]
         for path in extra:
             if not path.is_file():
@@ -183,6 +194,8 @@ class OntologyKB:
             world = owlready2.World()
             try:
                 _load_file(world, OPRO_PATH, bundled=True)
+                for path in of.ontology:
+                    _load_file(world, path, bundled=True)
                 for path in extra:
                     _load_file(world, path, bundled=False)
 
@@ -196,7 +209,7 @@ class OntologyKB:
                 if reason:
                     seconds = _run_hermit(world, extra)
 
-                objects = _extract_objects(world, typed, told, direct, reasoned=reason)
+                objects = _extract_objects(world, of, typed, told, direct, reasoned=reason)
                 try:
                     graph = _to_rdflib(world, [ind for _, ind in typed])
                 except Exception as exc:  # e.g. an IRI that rdflib rejects
@@ -212,12 +225,13 @@ class OntologyKB:
             graph,
             reasoned=reason,
             reasoning_seconds=seconds,
-            sources=[OPRO_PATH, *extra],
+            sources=[OPRO_PATH, *of.ontology, *extra],
+            world=of,
         )
 
     @property
     def known_types(self) -> list[str]:
-        """CAD-120 object types described by the loaded files, sorted."""
+        """The object types described by the loaded files, sorted."""
         return sorted(self._objects)
 
     @property
@@ -232,11 +246,11 @@ class OntologyKB:
 
     @property
     def sources(self) -> tuple[Path, ...]:
-        """The ontology files loaded, bundled O-PrO first."""
+        """The ontology files loaded: the core O-PrO, the world's modules, the extra files."""
         return self._sources
 
     def object(self, object_type: str) -> ObjectKnowledge:
-        """Knowledge about one CAD-120 object type (e.g. ``"bowl"``).
+        """Knowledge about one object type (e.g. ``"bowl"``).
 
         Raises:
             UnknownObjectType: no loaded file describes ``object_type``.
@@ -384,19 +398,19 @@ def _part_name(part: owlready2.Thing, object_part: owlready2.ThingClass | None) 
 
 
 def _typed_individuals(world: owlready2.World) -> list[tuple[str, owlready2.Thing]]:
-    """(CAD-120 type, individual) for every ``opro:cad120Type`` annotation, duplicates refused.
+    """(object type, individual) for every ``opro:objectType`` annotation, duplicates refused.
 
     Read from the annotation's triples rather than ``world.individuals()``, which leaves out
     individuals that are typed but not declared ``owl:NamedIndividual``.
     """
-    annotation = world[OPRO_NAMESPACE + "cad120Type"]
+    annotation = world[OPRO_NAMESPACE + "objectType"]
     typed: list[tuple[str, owlready2.Thing]] = []
     owners: dict[str, str] = {}
     for subject, value in sorted(annotation.get_relations(), key=lambda r: (str(r[1]), str(r[0]))):
         object_type = str(value)
         if not isinstance(subject, owlready2.Thing):
             raise ValueError(
-                f"opro:cad120Type {object_type!r} annotates {subject!r}, which is not an "
+                f"opro:objectType {object_type!r} annotates {subject!r}, which is not an "
                 "individual; annotate the type's representative individual instead"
             )
         if object_type in owners:
@@ -411,6 +425,7 @@ def _typed_individuals(world: owlready2.World) -> list[tuple[str, owlready2.Thin
 
 def _extract_objects(
     world: owlready2.World,
+    of: World,
     typed: Sequence[tuple[str, owlready2.Thing]],
     told: dict[str, frozenset[str]],
     direct: dict[str, list[owlready2.ThingClass]],
@@ -451,16 +466,17 @@ def _extract_objects(
             asserted_classes=asserted,
             inferred_classes=everything - asserted,
             classes=everything | asserted,
-            affordances=_affordances(ind, affords),
+            affordances=_affordances(ind, affords, of),
             **values,
         )
     return objects
 
 
 def _affordances(
-    ind: owlready2.Thing, affords: owlready2.AnnotationPropertyClass | None
+    ind: owlready2.Thing, affords: owlready2.AnnotationPropertyClass | None, of: World
 ) -> frozenset[str]:
-    """The ``opro:affords`` values of every class of ``ind``, checked against the vocabulary."""
+    """The ``opro:affords`` values of every class of ``ind``, checked against the world's
+    affordances."""
     if affords is None:
         return frozenset()
     found: set[str] = set()
@@ -468,12 +484,9 @@ def _affordances(
         if not isinstance(cls, owlready2.ThingClass):
             continue
         for value in affords[cls]:
-            name = normalise_affordance(str(value))
-            if name not in AFFORDANCES:
-                raise ValueError(
-                    f"class <{cls.iri}> has opro:affords {str(value)!r}, which is not an "
-                    f"affordance; known: {', '.join(AFFORDANCES)}"
-                )
+            name = of.normalise_affordance(str(value))
+            if fault := of.affordance_fault(name):
+                raise ValueError(f"class <{cls.iri}> has opro:affords: {fault}")
             found.add(name)
     return frozenset(found)
 

@@ -21,7 +21,6 @@ from collections import OrderedDict
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
-from mln_rules import RULES_DIR
 from service.advisor.mln import evidence as ev
 from service.advisor.mln.inference import MLNEngine
 from service.advisor.ontology import ObjectKnowledge, OntologyKB
@@ -33,7 +32,8 @@ from service.domain import (
     SegmentSummary,
     StateAdvice,
 )
-from service.vocabulary import QDC, use_of
+from service.vocabulary import QDC
+from service.worlds import World
 
 
 def offered_only(marginals: Mapping[str, float], offered: frozenset[str]) -> dict[str, float]:
@@ -99,15 +99,17 @@ class Reasoner:
         cls,
         *,
         extra_owl: Sequence[str | Path] = (),
+        world: World | str | Path | None = None,
         rules_dir: str | Path | None = None,
         time_limit_s: float = 10.0,
         cache_size: int = 4096,
         ontology: OntologyKB | None = None,
     ) -> Reasoner:
-        """The ontology reasoned once with HermiT (or ``ontology``, already reasoned) and the
-        learned MLNs from ``rules_dir``; each MLN keeps the answers of its last
-        ``cache_size`` distinct queries."""
-        rules = Path(rules_dir) if rules_dir else RULES_DIR
+        """The ``world``'s ontology (default: CAD-120's) reasoned once with HermiT (or
+        ``ontology``, already reasoned) and the learned MLNs from ``rules_dir`` (default: the
+        world's); each MLN keeps the answers of its last ``cache_size`` distinct queries."""
+        kb = ontology or OntologyKB.load(extra_owl, world=world)
+        rules = Path(rules_dir) if rules_dir else kb.world.rules_dir
         engines = []
         for name in ("action", "affordance"):
             path = rules / f"{name}.learned.mln"
@@ -119,7 +121,7 @@ class Reasoner:
                 MLNEngine.from_file(path, time_limit_s=time_limit_s, cache_size=cache_size)
             )
         action, affordance = engines
-        return cls(ontology or OntologyKB.load(extra_owl), action, affordance)
+        return cls(kb, action, affordance)
 
     # -- As ---------------------------------------------------------------------------------
     def state_advice(self, unit: str = "m") -> StateAdvice:
@@ -134,9 +136,9 @@ class Reasoner:
 
     def object_use(self, object_type: str) -> str:
         """What the reward features call an object of that type: its use, the affordances
-        O-PrO says it offers (:func:`service.vocabulary.use_of`), so that types of the same
-        use are one to the recognizer."""
-        return use_of(self.ontology.object(object_type).affordances)
+        O-PrO says it offers (:meth:`service.worlds.World.use_of`), so that types of the
+        same use are one to the recognizer."""
+        return self.ontology.world.use_of(self.ontology.object(object_type).affordances)
 
     def properties(self, object_type: str) -> list[str]:
         """A type's inferred O-PrO classes as MLN constants (memoised: the ontology is fixed)."""

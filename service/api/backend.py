@@ -11,7 +11,6 @@ import threading
 from collections.abc import Iterable, Sequence
 from typing import Any
 
-from mln_rules import RULES_DIR
 from service.advisor.in_process import InProcessAdvisor
 from service.api import schemas as s
 from service.api.services.advice import AdviceService
@@ -35,6 +34,7 @@ from service.runtime import freeze_loaded_objects, single_threaded_blas, sweep_w
 from service.scae.engine import SCAE
 from service.store import Models
 from service.training import TrainingOptions, train
+from service.worlds import load_world
 
 log = logging.getLogger("affirl.backend")
 
@@ -199,7 +199,7 @@ class Backend:
         digest = hashlib.sha256(b"default-model/v3")
         digest.update(repr(FeatureSpace()).encode())
         if any(lv != "symbolic" for lv in levels) and isinstance(self.advisor, InProcessAdvisor):
-            rules = self.settings.rules_dir or RULES_DIR
+            rules = self.settings.rules_dir or load_world().rules_dir
             for name in ("action", "affordance"):
                 with contextlib.suppress(OSError):
                     digest.update((rules / f"{name}.learned.mln").read_bytes())

@@ -11,6 +11,7 @@ from typing import Any
 
 from service.cli.data import add_data_argument, load_data
 from service.domain import LEVELS, METHODS, MODEL_ID_PATTERN
+from service.worlds import bundled_worlds, load_world
 
 
 def add_train(sub: Any) -> None:
@@ -240,15 +241,15 @@ def add_learn_mln(sub: Any) -> None:
 def cmd_learn_mln(args: argparse.Namespace) -> int:
     from functools import partial
 
-    from mln_rules import RULES_DIR
     from service.advisor.mln.evidence import object_properties
     from service.advisor.mln.from_demonstrations import learn
     from service.advisor.ontology import OntologyKB
     from service.advisor.reasoner import unoffered_labels
 
-    if args.out.resolve() == RULES_DIR.resolve():
+    shipped = {load_world(w).rules_dir.resolve() for w in bundled_worlds()}
+    if args.out.resolve() in shipped:
         raise ValueError(
-            f"--out {args.out} is the package's mln_rules/, whose weights the service uses: "
+            f"--out {args.out} is a bundled world's rules/, whose weights the service uses: "
             "write to another folder (AFFIRL_RULES_DIR or affirl serve --rules-dir use it)"
         )
     report = load_data(args.data, args.strict)

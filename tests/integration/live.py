@@ -14,8 +14,8 @@ from pathlib import Path
 
 import httpx
 
-from mln_rules import RULES_DIR
 from service.bench.serving import REPO, LocalServer
+from service.worlds import load_world
 
 __all__ = ["REPO", "LatencyProbe", "PeakRSS", "Server", "recognize_from", "stable", "wait_job"]
 
@@ -36,7 +36,11 @@ class Server(LocalServer):
             log,
             *args,
             levels=levels,
-            env={"AFFIRL_API_KEY": key, "AFFIRL_RULES_DIR": str(RULES_DIR), **(env or {})},
+            env={
+                "AFFIRL_API_KEY": key,
+                "AFFIRL_RULES_DIR": str(load_world().rules_dir),
+                **(env or {}),
+            },
             wrap=wrap,
         )
 

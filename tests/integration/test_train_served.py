@@ -13,10 +13,10 @@ from pathlib import Path
 
 from live import REPO, Server, wait_job
 
-from mln_rules import RULES_DIR
 from service.data import SAMPLE_DEMOS
 from service.data.loaders import load_demonstrations
 from service.models import data_fingerprint
+from service.worlds import load_world
 
 KEY = "integration-key"
 # taking_food and cleaning_objects by Subject1 and Subject3, with segments and relations
@@ -45,7 +45,7 @@ def test_a_model_trained_by_the_cli_is_served(tmp_path: Path) -> None:
             "symbolic,qualitative",
         ],
         cwd=REPO,
-        env={**os.environ, "AFFIRL_RULES_DIR": str(RULES_DIR)},
+        env={**os.environ, "AFFIRL_RULES_DIR": str(load_world().rules_dir)},
         capture_output=True,
         text=True,
         timeout=300,
