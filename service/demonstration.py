@@ -33,16 +33,7 @@ from pydantic import (
     model_validator,
 )
 
-from service.vocabulary import (
-    ACTION_NAMES,
-    ACTIONS,
-    AFFORDANCE_NAMES,
-    AFFORDANCES,
-    JOINTS,
-    QDC,
-    normalise_action,
-    normalise_affordance,
-)
+from service.vocabulary import JOINTS, QDC
 
 SCHEMA: Literal["demonstration/v1"] = "demonstration/v1"
 # What joins the faults the model-level check finds, each starting with its field's path: a
@@ -180,41 +171,23 @@ class DemoObject(_Strict):
     )
 
 
+# An action or affordance name: the format leaves the vocabulary to the world a demonstration
+# is read in (service.worlds.World.admit checks it and names the world's); the OpenAPI
+# document states the served worlds' names as enums.
+Name = Annotated[str, Field(min_length=1, max_length=64, pattern=r"^[A-Za-z][A-Za-z0-9_]*$")]
+
+
 class Segment(_Strict):
     start: FrameNumber = Field(description="first frame, inclusive")
     end: FrameNumber = Field(description="last frame, inclusive; >= start")
-    # str checked by the validators below (which read the aliases and say what is known);
-    # the document states the same vocabularies as enums
-    action: str = Field(
-        description=f"the sub-activity, one of: {', '.join(ACTIONS)}",
-        json_schema_extra={"enum": list(ACTION_NAMES)},
+    action: Name = Field(
+        description="the base action done in the segment, one of the world's (GET /worlds)",
+        examples=["reaching"],
     )
-    affordances: dict[str, str] = Field(
+    affordances: dict[str, Name] = Field(
         default_factory=dict,
-        description=f"object id -> its affordance in the segment, one of: {', '.join(AFFORDANCES)}",
-        json_schema_extra={"additionalProperties": {"enum": list(AFFORDANCE_NAMES)}},
+        description="object id -> its affordance in the segment, one of the world's",
     )
-
-    @field_validator("action")
-    @classmethod
-    def _known_action(cls, value: str) -> str:
-        value = normalise_action(value)
-        if value not in ACTIONS:
-            raise ValueError(f"unknown action {value!r}; expected one of {', '.join(ACTIONS)}")
-        return value
-
-    @field_validator("affordances")
-    @classmethod
-    def _known_affordances(cls, value: dict[str, str]) -> dict[str, str]:
-        normalised = {}
-        for obj, label in value.items():
-            label = normalise_affordance(label)
-            if label not in AFFORDANCES:
-                raise ValueError(
-                    f"affordance of {obj!r} is {label!r}; expected one of {', '.join(AFFORDANCES)}"
-                )
-            normalised[obj] = label
-        return normalised
 
     @model_validator(mode="after")
     def _ordered(self) -> Segment:

@@ -43,29 +43,13 @@ import numpy as np
 
 from irl.camdp import CAMDP, TransitionConflictWarning
 from service.domain import SegmentSummary, SymbolicStep, SymbolicTrajectory
-from service.vocabulary import ACTIONS, REWARD_AFFORDANCES
+from service.worlds import World, load_world
 
-# The affordance a base action activates on the object it acts on.
-CANONICAL_AFFORDANCE: dict[str, str | None] = {
-    "reaching": "reachable",
-    "moving": "movable",
-    "pouring": "pourto",
-    "drinking": "drinkable",
-    "opening": "openable",
-    "placing": "placeable",
-    "closing": "closeable",
-    "scrubbing": "scrubber",
-    "eating": None,
-    "null": None,
-}
-COMPLEMENT: dict[str, str] = {
-    "pourable": "pourto",
-    "pourto": "pourable",
-    "scrubbable": "scrubber",
-    "scrubber": "scrubbable",
-}
+# The world's tables say which affordance a base action activates on the object it acts on
+# (World.actions), which affordances imply each other (World.complements), what an object
+# nothing is done to has (World.idle_affordance) and what the demonstrator's stopping is
+# (World.idle_action, the end's action).
 ANONYMOUS = "?"
-END_ACTION = "null"
 # what a transition feature calls the start and the end of a demonstration
 TRANSITION, START, END = "then", "start", "end"
 KEY, OTHER = "key", "other"
@@ -99,9 +83,13 @@ class Activation:
 @dataclass(frozen=True)
 class FeatureSpace:
     """Reward features: affordances and contact events, optionally split by object role and
-    order."""
+    order, in a world (default: CAD-120's)."""
 
-    affordances: tuple[str, ...] = REWARD_AFFORDANCES
+    # the world's names the features are of (not in the repr: a model's digest of its
+    # feature space names the world apart)
+    world: World = field(default_factory=load_world, repr=False)
+    # the affordances counted (empty: the world's reward affordances)
+    affordances: tuple[str, ...] = ()
     ordered: bool = True
     events: tuple[str, ...] = CONTACT_EVENTS
     # What the features call the objects an affordance activates on: their O-PrO class
@@ -114,6 +102,10 @@ class FeatureSpace:
     # Features of consecutive steps (``then:placing>reaching``): the order of what is done,
     # which counts of affordances lose (stacking against unstacking). None: as the level.
     transitions: bool | None = None
+
+    def __post_init__(self) -> None:
+        if not self.affordances:
+            object.__setattr__(self, "affordances", self.world.reward_affordances)
 
     @cached_property
     def roles(self) -> tuple[str, ...]:
@@ -159,8 +151,8 @@ class FeatureSpace:
             return ()
         return tuple(
             transition_name(before, action)
-            for before in (START, *ACTIONS)
-            for action in (*ACTIONS, END)
+            for before in (START, *self.world.actions)
+            for action in (*self.world.actions, END)
         )
 
     def with_transition(self, phi: np.ndarray, before: str | None, action: str) -> np.ndarray:
@@ -273,16 +265,16 @@ class EpisodeState:
     focus_after: bool
 
 
-def step_activations(step: SymbolicStep) -> list[tuple[str, str]]:
+def step_activations(step: SymbolicStep, world: World) -> list[tuple[str, str]]:
     """(object, affordance) pairs a step activates, implied ones included."""
-    pairs = [(o, a) for o, a in step.affordances.items() if a != "stationary"]
+    pairs = [(o, a) for o, a in step.affordances.items() if a != world.idle_affordance]
     present = {a for _, a in pairs}
     for _, aff in list(pairs):
-        implied = COMPLEMENT.get(aff)
+        implied = world.complements.get(aff)
         if implied and implied not in present:
             pairs.append((ANONYMOUS, implied))
             present.add(implied)
-    canonical = CANONICAL_AFFORDANCE[step.action]
+    canonical = world.canonical_affordance(step.action)
     if canonical and canonical not in present:
         pairs.append((ANONYMOUS, canonical))
     return pairs
@@ -300,16 +292,16 @@ def _activations(
     ]
 
 
-def _soft(step: SymbolicStep, roles: Roles, placed: set[str]) -> list[Activation]:
+def _soft(step: SymbolicStep, roles: Roles, placed: set[str], world: World) -> list[Activation]:
     """Inferred affordances as expected activations: each object contributes every
     affordance with the MLN's probability, so an uncertain inference is not rounded to its
-    most probable label (mostly ``stationary``) and lost."""
-    implied = [(o, a, 1.0) for o, a in step_activations(step) if o == ANONYMOUS]
+    most probable label (mostly the idle ``stationary``) and lost."""
+    implied = [(o, a, 1.0) for o, a in step_activations(step, world) if o == ANONYMOUS]
     soft = [
         (obj, aff, p)
         for obj, marginals in (step.affordance_marginals or {}).items()
         for aff, p in marginals.items()
-        if aff != "stationary" and p > 0
+        if aff != world.idle_affordance and p > 0
     ]
     return _activations(soft + implied, roles, placed)
 
@@ -376,6 +368,8 @@ def _steps(
     before: SegmentSummary | None = None
     out = []
 
+    world = space.world
+
     def roles(objects: Iterable[str]) -> tuple[str, ...]:
         return space.roles_of(objects, key_object, trajectory.classes)
 
@@ -393,7 +387,7 @@ def _steps(
         state = EpisodeState(
             situation[0], previous, situation[2], repeat, roles({focus}), focus_after
         )
-        pairs = step_activations(step)
+        pairs = step_activations(step, world)
         acts = _activations([(o, a, 1.0) for o, a in pairs], roles, placed)
         contacts = (
             contact_events(step.summary, roles, contact_made, previous=before)
@@ -401,12 +395,12 @@ def _steps(
             else []
         )
         phi = space.vector(
-            (_soft(step, roles, placed) if step.affordance_marginals else acts) + contacts
+            (_soft(step, roles, placed, world) if step.affordance_marginals else acts) + contacts
         )
         out.append((state, step.action, space.with_transition(phi, previous, step.action)))
         progress |= {n for n in map(space.name, acts + contacts) if n}
         contact_made |= any(c.affordance == CONTACT_MADE for c in contacts)
-        placed |= {o for o, a in pairs if a == "placeable"}
+        placed |= {o for o, a in pairs if a == world.placed_affordance}
         if pairs:
             # the key object when it is acted on: the focus then does not depend on the
             # order the step lists its objects' affordances in
@@ -421,7 +415,9 @@ def _steps(
         end = EpisodeState(None, previous, tuple(sorted(progress)), 0, roles({focus}), focus_after)
         last = trajectory.steps[-1].summary
         at_end = contact_events(last, roles, contact_made, at_end=True) if space.events else []
-        out.append((end, END_ACTION, space.with_transition(space.vector(at_end), previous, END)))
+        out.append(
+            (end, world.idle_action, space.with_transition(space.vector(at_end), previous, END))
+        )
     return out
 
 
@@ -479,14 +475,14 @@ def build_episodes(
     trajectories: Sequence[SymbolicTrajectory],
     space: FeatureSpace,
     gamma: float = 0.9,
-    actions: Sequence[str] = ACTIONS,
     keys: KeyObjects | None = None,
 ) -> Episodes:
     """CA-MDP\\R over the trajectories' states: observed transitions, the observed
     activations as features of the demonstrated actions, and for every other action the
-    affordance it would activate on the object in focus. ``keys`` tells each trajectory's key
-    object (default: its first)."""
+    affordance it would activate on the object in focus; the actions are the world's.
+    ``keys`` tells each trajectory's key object (default: its first)."""
     keys = keys or KeyObjects()
+    world = space.world
     observed: dict[tuple[EpisodeState, str], np.ndarray] = {}
     steps_of: list[list[tuple]] = []
     for trajectory in trajectories:
@@ -499,7 +495,7 @@ def build_episodes(
     def feature_fn(state: EpisodeState, action: str) -> np.ndarray:
         if (state, action) in observed:
             return observed[(state, action)]
-        canonical = CANONICAL_AFFORDANCE[action]
+        canonical = world.canonical_affordance(action)
         activations = (
             [Activation(r, canonical, state.focus_after) for r in state.focus] if canonical else []
         )
@@ -511,6 +507,6 @@ def build_episodes(
         # the count stays in mdp.n_conflicts.
         warnings.simplefilter("ignore", TransitionConflictWarning)
         mdp = CAMDP.from_trajectories(
-            [t for t in steps_of if t], tuple(actions), feature_fn, space.names, gamma=gamma
+            [t for t in steps_of if t], tuple(world.actions), feature_fn, space.names, gamma=gamma
         )
     return Episodes(mdp, [mdp.encode(t) for t in steps_of], space)

@@ -96,6 +96,20 @@ class ModelLevelUnavailable(ValueError):
         )
 
 
+class OutsideWorld(ValueError):
+    """A demonstration names what its world does not have (an action, an affordance, an
+    object type). ``faults`` are pydantic-style error dicts (``loc`` within the
+    demonstration, ``msg`` naming the world's names and the nearest one, ``input``), so the
+    HTTP API answers them as any other field's fault: 422, each by its path."""
+
+    def __init__(self, world: str, faults: list[dict[str, Any]]) -> None:
+        self.world = world
+        self.faults = faults
+        shown = "; ".join(f"{'.'.join(map(str, f['loc']))}: {f['msg']}" for f in faults[:3])
+        more = f" (and {len(faults) - 3} more)" if len(faults) > 3 else ""
+        super().__init__(f"not of world {world!r}: {shown}{more}")
+
+
 # --------------------------------------------------------------------------------------------
 # problem types: what the service's own code raises, with the status that answers it
 

@@ -25,6 +25,7 @@ from service.domain import LEVELS, Advisor, SymbolicTrajectory
 from service.errors import ModelLevelUnavailable
 from service.recognizer import DECIDE_AT, IntentRecognizer, Recognition
 from service.scae.engine import SCAE
+from service.worlds import World, load_world
 
 FALLBACK = {
     "metric": ("metric", "qualitative"),
@@ -76,6 +77,12 @@ class IntentModel:
         return SCAE(self.advisor)
 
     @property
+    def world(self) -> World:
+        """The world the model was learned in (its recognizers'), whose names a
+        demonstration it reads must use."""
+        return load_world(next(iter(self.recognizers.values())).world)
+
+    @property
     def intents(self) -> list[str]:
         return sorted({i for r in self.recognizers.values() for i in r.weights_})
 
@@ -106,7 +113,10 @@ class IntentModel:
         """The model's intents ranked for ``demo`` read at ``level`` (default:
         :meth:`level_for`), by ``method`` (default: each recognizer's own); its intent label
         is never read, and below the symbolic level no label is. ``explain``: also the
-        demonstration's own reward weights (:meth:`IntentRecognizer.rank`)."""
+        demonstration's own reward weights (:meth:`IntentRecognizer.rank`). A demonstration
+        that names what the model's world lacks raises
+        :class:`~service.errors.OutsideWorld`."""
+        demo = self.world.admit(demo)
         demo_level, model_level = self.level_for(demo, level)
         began = time.perf_counter()
         trajectory = self.scae.trajectory(demo.observed_at(demo_level), demo_level)
@@ -171,6 +181,7 @@ def train_model(
     recognizer: IntentRecognizer | None = None,
     progress: Callable[[str], None] | None = None,
     track: Track | None = None,
+    world: World | None = None,
 ) -> IntentModel:
     """Fit a recognizer at every requested level the demonstrations support.
 
@@ -178,13 +189,19 @@ def train_model(
     training trajectories come from SCAE and the Advisor's MLN, as at recognition time.
     ``track`` wraps each level's demonstrations as SCAE reads them (e.g. in a progress bar).
     ``recognizer``: the parameters of every level's recognizer (an unfitted one), which asks
-    ``advisor`` for its Reward advice.
+    ``advisor`` for its Reward advice. ``world``: the world the demonstrations are of (default:
+    the recognizer's, else CAD-120); one that names what it lacks raises
+    :class:`~service.errors.OutsideWorld`.
     """
     scae = SCAE(advisor)
     params = (recognizer or IntentRecognizer()).get_params()
+    world = world or load_world(params["world"])
+    params["world"] = world.name
+    demos = [world.admit(d) for d in demos]
     recognizers: dict[str, IntentRecognizer] = {}
     by_level: dict[str, dict[str, Any]] = {}
     summary = {
+        "world": {"name": world.name, "digest": world.digest},
         "demonstrations": len(demos),
         "data_sha256": data_fingerprint(demos),
         "levels": by_level,

@@ -35,6 +35,7 @@ from service.episodes import (
     fit_layout,
     reads_labels,
 )
+from service.worlds import DEFAULT_WORLD, load_world
 
 # The confidence from which an answer is decided, unless the caller says otherwise
 # (AFFIRL_DECIDE_AT in the service).
@@ -157,6 +158,7 @@ class IntentRecognizer:
         scene: bool | None = None,
         discriminative: float | None = None,
         calibrate: bool = True,
+        world: str = DEFAULT_WORLD,
     ) -> None:
         self.method = method
         self.beta = beta
@@ -171,6 +173,7 @@ class IntentRecognizer:
         self.scene = scene
         self.discriminative = discriminative
         self.calibrate = calibrate
+        self.world = world  # the name of the world whose names the features are of
 
     def _learner(self) -> MLIRL:
         return MLIRL(
@@ -239,7 +242,9 @@ class IntentRecognizer:
         if not by_intent:
             raise ValueError("no trajectory with steps to learn from")
         fitted_on = [t for ts in by_intent.values() for t in ts]
-        self.space_, self.key_objects_ = fit_layout(fitted_on, self.features or FeatureSpace())
+        self.space_, self.key_objects_ = fit_layout(
+            fitted_on, self.features or FeatureSpace(world=load_world(self.world))
+        )
         self.weights_: dict[str, np.ndarray] = {}
         self.training_summary_: dict[str, dict] = {}
         for intent in sorted(by_intent):
@@ -423,6 +428,7 @@ class IntentRecognizer:
             "scene": self.scene,
             "discriminative": self.discriminative,
             "calibrate": self.calibrate,
+            "world": self.world,
             "features": self.features,
         }
 
@@ -456,14 +462,17 @@ class IntentRecognizer:
         features = params.pop("features")
         # models stored before contact events (object classes) could be features have none
         classes = tuple(features.get("classes", ()))
+        # models stored before worlds were data are CAD-120's
+        params.setdefault("world", DEFAULT_WORLD)
         space = FeatureSpace(
-            tuple(features["affordances"]),
-            features["ordered"],
-            tuple(features.get("events", ())),
-            bool(classes),
-            features.get("by_role", True),
-            classes,
-            features.get("transitions", False),
+            world=load_world(params["world"]),
+            affordances=tuple(features["affordances"]),
+            ordered=features["ordered"],
+            events=tuple(features.get("events", ())),
+            by_class=bool(classes),
+            by_role=features.get("by_role", True),
+            classes=classes,
+            transitions=features.get("transitions", False),
         )
         model = cls(features=space, advisor=advisor, **params)
         model.space_ = space

@@ -12,14 +12,17 @@ from fastapi.testclient import TestClient
 from service.data import SAMPLE_DEMOS
 from service.demonstration import Demonstration
 from service.runtime import single_threaded_blas
+from service.worlds import load_world
 
 single_threaded_blas()  # as every entry point of the product does
 
 
 @pytest.fixture(scope="session")
 def sample() -> list[Demonstration]:
+    """The bundled CAD-120 sample, read in its world (aliases such as ``cleaning`` replaced)."""
+    world = load_world("cad120")
     return [
-        Demonstration.model_validate(json.loads(p.read_text()))
+        world.admit(Demonstration.model_validate(json.loads(p.read_text())))
         for p in sorted(SAMPLE_DEMOS.glob("*.json"))
     ]
 

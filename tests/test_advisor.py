@@ -17,6 +17,7 @@ from service.advisor.reasoner import Reasoner, offered_only, unoffered_labels
 from service.episodes import FeatureSpace, build_episodes
 from service.scae.engine import SCAE
 from service.scae.summary import RelationTracks, summarise
+from service.worlds import load_world
 
 pytestmark = pytest.mark.java  # HermiT reasons the ontology
 
@@ -124,10 +125,15 @@ def test_the_learned_networks_answer_as_pracmln_enumerates(advisor, split):
     props = {o: advisor.properties(t) for o, t in objects.items()}
     queries, previous = [], None
     for summary in summaries:
-        queries.append(("action", *evidence.action_evidence(summary.objects, props, previous)))
+        queries.append(
+            ("action", *evidence.action_evidence(summary.objects, props, previous, load_world()))
+        )
         for obj, obj_summary in summary.objects.items():
             queries += [
-                ("affordance", *evidence.affordance_evidence(obj_summary, props[obj], a))
+                (
+                    "affordance",
+                    *evidence.affordance_evidence(obj_summary, props[obj], a, load_world()),
+                )
                 for a in ("reaching", "opening", "null")
             ]
         previous = "moving"

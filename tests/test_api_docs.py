@@ -9,7 +9,7 @@ from jsonschema import Draft202012Validator
 
 from service.api.app import create_app
 from service.api.settings import Settings
-from service.vocabulary import OBJECT_TYPES
+from service.worlds import load_world
 
 
 @pytest.fixture
@@ -179,7 +179,7 @@ def test_the_document_states_the_vocabularies_and_the_rules_it_can(client: TestC
     its demonstration, a stream chunk of one kind; the rest said as x-affirl-rules."""
     document = client.get("/openapi.json").json()
     schemas = document["components"]["schemas"]
-    assert schemas["DemoObject"]["properties"]["type"]["enum"] == list(OBJECT_TYPES)
+    assert schemas["DemoObject"]["properties"]["type"]["enum"] == list(load_world().object_types)
     relations = [{"frame": 1, "pairs": {}}]
     demo = {"id": "d", "objects": [{"id": "o1", "type": "cup"}], "relations": relations}
     demonstration = _component(document, "Demonstration")

@@ -5,6 +5,8 @@ import pytest
 from pydantic import ValidationError
 
 from service.demonstration import Demonstration
+from service.errors import OutsideWorld
+from service.worlds import load_world
 
 BASE = {"schema": "demonstration/v1", "id": "d1", "objects": [{"id": "o1", "type": "bowl"}]}
 
@@ -27,11 +29,30 @@ def test_sample_validates_whole(sample):
 
 
 def test_cleaning_alias_is_normalised_not_dropped():
+    """The format keeps the names as given; the world reads its aliases as what they stand
+    for."""
     d = make(
         segments=[{"start": 1, "end": 5, "action": "cleaning", "affordances": {"o1": "cleanable"}}]
     )
-    assert d.segments[0].action == "scrubbing"
-    assert d.segments[0].affordances == {"o1": "scrubbable"}
+    assert d.segments[0].action == "cleaning"
+    admitted = load_world("cad120").admit(d)
+    assert admitted.segments[0].action == "scrubbing"
+    assert admitted.segments[0].affordances == {"o1": "scrubbable"}
+
+
+def test_a_world_names_what_it_lacks_by_field_with_the_nearest_name():
+    d = make(
+        segments=[
+            {"start": 0, "end": 1, "action": "reaching"},
+            {"start": 2, "end": 3, "action": "juggling", "affordances": {"o1": "movabel"}},
+        ]
+    )
+    with pytest.raises(OutsideWorld) as raised:
+        load_world("cad120").admit(d)
+    faults = {f["loc"]: f["msg"] for f in raised.value.faults}
+    assert set(faults) == {("segments", 1, "action"), ("segments", 1, "affordances", "o1")}
+    assert "unknown action 'juggling' in world 'cad120'" in faults[("segments", 1, "action")]
+    assert "did you mean 'movable'?" in faults[("segments", 1, "affordances", "o1")]
 
 
 @pytest.mark.parametrize(
@@ -67,7 +88,7 @@ def test_cleaning_alias_is_normalised_not_dropped():
             },
             "outside the recorded",
         ),
-        ({"segments": [{"start": 0, "end": 1, "action": "juggling"}]}, "unknown action"),
+        ({"segments": [{"start": 0, "end": 1, "action": "jug gling"}]}, "action"),
         ({"frames": [{"frame": 1, "joints": {"head": [0.0, math.nan, 1.0]}}]}, "finite"),
         ({"frames": [{"frame": 1, "joints": {"head": [0.0, math.inf, 1.0]}}]}, "finite"),
         ({"frames": [{"frame": 1, "objects": {"o2": [0.0, 0.0, 1.0]}}]}, "unknown object id"),

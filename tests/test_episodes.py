@@ -6,7 +6,6 @@ from service.domain import ObjectSummary, SegmentSummary, SymbolicStep, Symbolic
 from service.episodes import (
     ANONYMOUS,
     CONTACT_EVENTS,
-    END_ACTION,
     FeatureSpace,
     KeyObjects,
     build_episodes,
@@ -14,7 +13,10 @@ from service.episodes import (
     step_activations,
 )
 from service.scae.engine import SCAE
-from service.vocabulary import REWARD_AFFORDANCES
+from service.worlds import load_world
+
+WORLD = load_world()
+REWARD_AFFORDANCES = WORLD.reward_affordances
 
 
 def step(action, **affordances):
@@ -22,11 +24,12 @@ def step(action, **affordances):
 
 
 def test_activations_include_implied_affordances():
-    assert step_activations(step("moving", o1="stationary")) == [(ANONYMOUS, "movable")]
-    assert step_activations(step("moving", o1="movable")) == [("o1", "movable")]
+    assert step_activations(step("moving", o1="stationary"), WORLD) == [(ANONYMOUS, "movable")]
+    assert step_activations(step("moving", o1="movable"), WORLD) == [("o1", "movable")]
     # a scrubbed object implies a scrubber acting on it (the paper's assumption 1)
-    assert (ANONYMOUS, "scrubber") in step_activations(step("scrubbing", o1="scrubbable"))
-    assert step_activations(step("null", o1="stationary")) == []
+    scrubbing = step_activations(step("scrubbing", o1="scrubbable"), WORLD)
+    assert (ANONYMOUS, "scrubber") in scrubbing
+    assert step_activations(step("null", o1="stationary"), WORLD) == []
 
 
 def test_paper_feature_space_is_the_nine_affordances():
@@ -59,7 +62,7 @@ def test_episodes_end_with_the_demonstrator_stopping(sample):
     demo_pairs = episodes.demos[0]
     assert len(demo_pairs) == len(demo.segments) + 1
     last_state, last_action = demo_pairs[-1]
-    assert episodes.mdp.actions[last_action] == END_ACTION
+    assert episodes.mdp.actions[last_action] == load_world().idle_action
     assert episodes.mdp.next_state[last_state, last_action] == -1
 
 

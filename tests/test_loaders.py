@@ -14,7 +14,8 @@ from service.data import SAMPLE_ANNOTATIONS, SAMPLE_DEMOS, SAMPLE_ROOT
 from service.data.cad120_files import SKELETON_VALUES
 from service.data.loaders import detect_and_load, load_cad120, load_demonstrations
 from service.data.reports import LoadError, LoadIssue
-from service.vocabulary import INTENTS, JOINTS
+from service.vocabulary import JOINTS
+from service.worlds import load_world
 
 VALID = {
     "schema": "demonstration/v1",
@@ -44,7 +45,7 @@ def test_sample_json_demos() -> None:
     assert report.source == "demonstration/v1"
     assert report.issues == []
     assert len(report.demonstrations) == 62  # Subjects 1 and 3, 31 videos each
-    assert {d.intent for d in report.demonstrations} == set(INTENTS)
+    assert {d.intent for d in report.demonstrations} == set(load_world().intents)
     assert {d.subject for d in report.demonstrations} == {"Subject1", "Subject3"}
     ids = [d.id for d in report.demonstrations]
     assert ids == sorted(ids)  # files are read in path order

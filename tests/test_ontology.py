@@ -10,7 +10,7 @@ from rdflib.namespace import OWL, RDF
 
 from ontology import OPRO_NAMESPACE, OPRO_PATH
 from service.advisor.ontology import ObjectKnowledge, OntologyKB, UnknownObjectType
-from service.vocabulary import OBJECT_TYPES
+from service.worlds import bundled_worlds, load_world
 
 pytestmark = pytest.mark.java  # HermiT reasons the ontology
 
@@ -83,8 +83,8 @@ def test_bundled_file_is_valid_rdfxml(raw_graph: rdflib.Graph) -> None:
 
 def test_every_cad120_type_is_known(kb: OntologyKB) -> None:
     assert kb.known_types == sorted(CAD120_TYPES)
-    # the OpenAPI document's enum of object types, shipped without the ontology, is HermiT's
-    assert list(OBJECT_TYPES) == kb.known_types
+    # the world's object types (the OpenAPI document's enum, without reasoning) are HermiT's
+    assert list(load_world().object_types) == kb.known_types
     for name, owl_class in CAD120_TYPES.items():
         knowledge = kb.object(name)
         assert isinstance(knowledge, ObjectKnowledge)
@@ -207,7 +207,11 @@ def test_unknown_affordance_in_an_extra_file_is_refused(tmp_path: Path) -> None:
         ),
         encoding="utf-8",
     )
-    with pytest.raises(ValueError, match=r"Mug> has opro:affords: unknown affordance 'stirrable' in world 'cad120'.*known: reachable"):
+    with pytest.raises(
+        ValueError,
+        match=r"Mug> has opro:affords: unknown affordance 'stirrable' in world 'cad120'.*known: "
+        r"reachable",
+    ):
         OntologyKB.load([extra], reason=False)
 
 
@@ -288,3 +292,14 @@ def test_facts_are_deterministic(kb: OntologyKB) -> None:
         key=["volume", "weight", "shape", "concavity", "base_concavity", "part", "class"].index,
     )
     hash(cup)  # frozen and hashable despite the parts dict
+
+
+@pytest.mark.parametrize("name", bundled_worlds())
+def test_every_bundled_world_lists_the_types_its_ontology_describes(name: str) -> None:
+    """A world's object_types (stated without reasoning) are those HermiT's reasoned
+    ontology of the world knows, and every affordance its classes afford is the world's."""
+    world = load_world(name)
+    kb = OntologyKB.load(world=world)
+    assert list(world.object_types) == kb.known_types
+    for object_type in kb.known_types:
+        assert kb.object(object_type).affordances <= set(world.affordances)

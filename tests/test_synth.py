@@ -12,7 +12,8 @@ from service.data.reports import LoadReport
 from service.data.synth import generate
 from service.data.synth_scripts import SCRIPTS
 from service.demonstration import Demonstration
-from service.vocabulary import INTENTS, JOINTS
+from service.vocabulary import JOINTS
+from service.worlds import load_world
 
 SEED = 7
 
@@ -51,7 +52,7 @@ def test_loads_all_videos_with_pixel_frames(synth) -> None:
     demos = report.demonstrations
     assert len(demos) == 20
     assert sorted((d.subject, d.intent) for d in demos) == sorted(
-        (s, i) for s in ("Synth1", "Synth2") for i in INTENTS
+        (s, i) for s in ("Synth1", "Synth2") for i in load_world().intents
     )
     for demo in demos:
         assert demo.units == "px" and demo.frames

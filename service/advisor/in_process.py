@@ -27,6 +27,7 @@ from service.advisor.reasoner import Reasoner
 from service.domain import ActionAdvice, SegmentSummary, StateAdvice
 from service.errors import InferenceTimeout, Unavailable
 from service.runtime import freeze_loaded_objects, work_folder
+from service.worlds import World, load_world
 
 log = logging.getLogger("affirl.backend")
 
@@ -106,6 +107,7 @@ class InProcessAdvisor:
     def __init__(
         self,
         *,
+        world: World | None = None,
         rules_dir: str | Path | None = None,
         time_limit_s: float = 10.0,
         cache_size: int = 4096,
@@ -114,17 +116,20 @@ class InProcessAdvisor:
         loader: Callable[[], Reasoner] | None = None,
         lock: FairLock | None = None,
     ) -> None:
-        """The learned MLNs of ``rules_dir`` (default: the package's), each query within
+        """The ``world``'s ontology (default: CAD-120's) and the learned MLNs of ``rules_dir``
+        (default: the world's), each query within
         ``time_limit_s`` and each MLN keeping its last ``cache_size`` answers; O-PrO with
         ``extra_owl``, or ``ontology`` already reasoned. ``loader``: what loads instead (a
         test's). ``lock`` serialises the calls: another Advisor's, when this one shares its
         pracmln and owlready2 (:meth:`with_networks`)."""
+        self.world = world or (ontology.world if ontology is not None else load_world())
         self._rules_dir = Path(rules_dir) if rules_dir else None
         self._time_limit_s = time_limit_s
         self._cache_size = cache_size
         self._loader = loader or (
             lambda: Reasoner.load(
                 extra_owl=extra_owl,
+                world=self.world,
                 rules_dir=rules_dir,
                 time_limit_s=time_limit_s,
                 cache_size=cache_size,
@@ -213,7 +218,7 @@ class InProcessAdvisor:
             }
             out["mln"] = {
                 "loaded": True,
-                "rules": str(self._rules_dir or "mln_rules (package)"),
+                "rules": str(self._rules_dir or self.world.rules_dir),
             }
             out["load_seconds"] = round(self._seconds or 0.0, 3)
         return out
@@ -275,6 +280,7 @@ class InProcessAdvisor:
                 for name in NETWORKS:
                     (folder / f"{name}.learned.mln").write_text(networks[name], encoding="utf-8")
                 twin = InProcessAdvisor(
+                    world=self.world,
                     rules_dir=folder,
                     time_limit_s=self._time_limit_s,
                     cache_size=self._cache_size,

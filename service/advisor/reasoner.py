@@ -179,11 +179,12 @@ class Reasoner:
         previous_action: str | None,
         began: float,
     ) -> ActionAdvice:
+        world = self.ontology.world
         props = {o: self.properties(t) for o, t in objects.items()}
         offered = {o: self.ontology.object(t).affordances for o, t in objects.items()}
-        literals, domains = ev.action_evidence(summary.objects, props, previous_action)
+        literals, domains = ev.action_evidence(summary.objects, props, previous_action, world)
         result = self.action_engine.infer(literals, ["action"], domains)
-        actions = ev.action_marginals(result.marginals)
+        actions = ev.action_marginals(result.marginals, world)
         # Affordances are conditioned on each action that is not negligible and mixed by
         # its probability, so an uncertain action makes uncertain affordances.
         likely = {a: p for a, p in actions.items() if p >= self.action_mass_floor}
@@ -194,10 +195,12 @@ class Reasoner:
         for obj, obj_summary in summary.objects.items():
             mixed: dict[str, float] = {}
             for action, p in likely.items():
-                literals, domains = ev.affordance_evidence(obj_summary, props[obj], action)
+                literals, domains = ev.affordance_evidence(obj_summary, props[obj], action, world)
                 res = self.affordance_engine.infer(literals, ["affordance"], domains)
                 cached = cached and res.cached
-                marginals = offered_only(ev.affordance_marginals(res.marginals), offered[obj])
+                marginals = offered_only(
+                    ev.affordance_marginals(res.marginals, world), offered[obj]
+                )
                 for aff, q in marginals.items():
                     mixed[aff] = mixed.get(aff, 0.0) + p / total * q
             affordances[obj] = mixed

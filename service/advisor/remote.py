@@ -59,7 +59,7 @@ except ModuleNotFoundError as exc:
 from irl.camdp import CAMDP
 from service.domain import ActionAdvice, QDCBoundaries, SegmentSummary, StateAdvice
 from service.errors import InvalidInput, NotFound, Problem, Unavailable, UnknownObjectType
-from service.vocabulary import use_of
+from service.worlds import World, load_world
 
 
 class RemoteAdvisor:
@@ -79,8 +79,11 @@ class RemoteAdvisor:
         timeout: float = 60.0,
         api_key: str | None = None,
         transport: httpx.BaseTransport | None = None,
+        world: World | None = None,
     ) -> None:
         self.url = url.rstrip("/")
+        # the world whose names the other service's Advisor reasons with (its ontology's uses)
+        self.world = world or load_world()
         self.description = f"remote {self.url}"
         headers = {"X-API-Key": api_key} if api_key else {}
         # The last response on each thread, for an answer the generated client cannot parse
@@ -318,7 +321,7 @@ class RemoteAdvisor:
         # the ontology is fixed for the Advisor service's lifetime: ask once per type
         if object_type not in self._classes:
             knowledge = self.object_knowledge(object_type)
-            self._classes[object_type] = use_of(knowledge["affordances"])
+            self._classes[object_type] = self.world.use_of(knowledge["affordances"])
         return self._classes[object_type]
 
     def with_networks(self, networks: Mapping[str, str]) -> RemoteAdvisor:

@@ -12,7 +12,7 @@ import base64
 import hashlib
 import logging
 import re
-from collections.abc import AsyncIterator
+from collections.abc import AsyncIterator, Callable, Iterable, Sequence
 from contextlib import asynccontextmanager
 from pathlib import Path
 from typing import Any
@@ -39,7 +39,7 @@ from service.api.routers import (
 )
 from service.api.routers.health import VERSION
 from service.api.settings import Settings
-from service.vocabulary import OBJECT_TYPES
+from service.worlds import World, load_world
 
 DESCRIPTION = """\
 Recognise the intent behind a human-object demonstration (demonstration/v1) and ask the
@@ -202,8 +202,8 @@ def _document(app: FastAPI, settings: Settings) -> None:
     declared with a model, which would be untrue. The read key is optional (``{}`` among
     the requirements, OpenAPI's "no key will do"): FastAPI declares every security dependency
     required, but reads need a key only on a server that sets AFFIRL_READ_KEY. The
-    server's limits are stated (:func:`_limits`). And an object's type is one of the
-    ontology's (:func:`_object_types`)."""
+    server's limits are stated (:func:`_limits`). And the names a demonstration gives are
+    the served worlds' (:func:`_world_names`)."""
     generate = app.openapi
 
     def openapi() -> dict[str, Any]:
@@ -211,7 +211,7 @@ def _document(app: FastAPI, settings: Settings) -> None:
         if schema is None:
             schema = generate()  # the document FastAPI keeps as app.openapi_schema
             _limits(schema, settings)
-            _object_types(schema)
+            _world_names(schema, [load_world(w) for w in settings.worlds])
             for operations in schema.get("paths", {}).values():
                 for operation in operations.values():
                     for response in operation.get("responses", {}).values():
@@ -246,14 +246,33 @@ def _limits(document: dict[str, Any], settings: Settings) -> None:
                     form["maxProperties"] = limit
 
 
-def _object_types(document: dict[str, Any]) -> None:
-    """The enum of a demonstration's object's type: the types of the ontology the service
-    reasons (:data:`service.vocabulary.OBJECT_TYPES`; another is a 404 naming them). Here
-    rather than on the model: the demonstration/v1 format leaves the type open, as a file
-    may be read with more OWL files (``affirl trajectory --owl``)."""
-    demo_object = document.get("components", {}).get("schemas", {}).get("DemoObject")
-    if demo_object is not None:
-        demo_object["properties"]["type"]["enum"] = list(OBJECT_TYPES)
+def _world_names(document: dict[str, Any], worlds: Sequence[World]) -> None:
+    """The enums of what a demonstration names, the served worlds' names: an object's type,
+    a segment's action and affordances (one of the model's world, which the service checks:
+    another is a 422 naming that world's); and the Advisor's own world's, for what the
+    Advisor is asked (the previous action of /advice/action, the object types of
+    /ontology). Here rather than on the models: the demonstration/v1 format leaves the names
+    to the world it is read in."""
+    schemas = document.get("components", {}).get("schemas", {})
+
+    def union(names: Callable[[World], Iterable[str]]) -> list[str]:
+        return list(dict.fromkeys(n for w in worlds for n in names(w)))
+
+    own = worlds[0]
+    enums = {
+        ("DemoObject", "type"): union(lambda w: w.object_types),
+        ("Segment", "action"): union(lambda w: w.action_names),
+        ("ActionAdviceRequest", "previous_action"): [*own.action_names, None],
+    }
+    for (name, field), enum in enums.items():
+        if name in schemas:
+            schemas[name]["properties"][field]["enum"] = enum
+    if "Segment" in schemas:
+        affordances = schemas["Segment"]["properties"]["affordances"]
+        affordances["additionalProperties"] = {
+            **affordances.get("additionalProperties", {}),
+            "enum": union(lambda w: w.affordance_names),
+        }
 
 
 def _request_schemas(document: dict[str, Any]) -> set[str]:

@@ -17,6 +17,7 @@ from typing import Annotated, Any
 from pydantic import BaseModel, ConfigDict, Field, SecretStr, ValidationError, field_validator
 
 from service.domain import LEVELS
+from service.worlds import DEFAULT_WORLD, WorldError, load_world
 
 ENV_PREFIX = "AFFIRL_"
 MB = 1024 * 1024
@@ -152,6 +153,11 @@ class Settings(BaseModel):
         description="levels of the default model trained from the bundled sample "
         "(AFFIRL_DEFAULT_LEVELS, comma separated; empty: no default model)",
     )
+    worlds: tuple[str, ...] = Field(
+        (DEFAULT_WORLD,),
+        description="the worlds served (AFFIRL_WORLDS, comma separated): bundled worlds by "
+        "name, or folders with a world.toml; the first is the default model's",
+    )
     rules_dir: Path | None = Field(
         None,
         description="folder with action.learned.mln and affordance.learned.mln "
@@ -183,6 +189,18 @@ class Settings(BaseModel):
             # Training order matters for progress messages only; keep the canonical one.
             return tuple(lv for lv in LEVELS if lv in value)
         return value
+
+    @field_validator("worlds", mode="before")
+    @classmethod
+    def _split_worlds(cls, value: Any) -> Any:
+        if isinstance(value, str):
+            value = [v.strip() for v in value.split(",") if v.strip()]
+        if not value:
+            raise ValueError("serve at least one world (e.g. cad120)")
+        try:
+            return tuple(load_world(v).name for v in value)
+        except WorldError as exc:
+            raise ValueError(str(exc)) from None
 
     @field_validator("advisor_url")
     @classmethod

@@ -17,6 +17,7 @@ from service.advisor.reasoner import Reasoner
 from service.demonstration import Demonstration
 from service.domain import SegmentSummary
 from service.scae.engine import SCAE
+from service.worlds import load_world
 
 from .timing import Timing, durations
 
@@ -59,7 +60,7 @@ def action_query_costs(
     evidence = []
     for objects, summary in segs:
         props = {o: advisor.properties(t) for o, t in objects.items()}
-        evidence.append(mln_evidence.action_evidence(summary.objects, props, None))
+        evidence.append(mln_evidence.action_evidence(summary.objects, props, None, load_world()))
 
     def adapter(item: tuple) -> None:
         engine.infer(item[0], ["action"], item[1])

@@ -15,8 +15,10 @@ from pydantic import ValidationError
 
 from service.data.reports import Issues
 from service.demonstration import SCHEMA, Demonstration, Segment, resolve_boundary
+from service.errors import OutsideWorld
 from service.faults import faults
 from service.vocabulary import JOINTS
+from service.worlds import World
 
 __all__ = [
     "KINECT_CX",
@@ -131,12 +133,13 @@ def _numbered_lines(path: Path) -> Iterator[tuple[int, str]]:
 
 
 def load_activity(
-    folder: Path, subject: str, issues: Issues
+    folder: Path, subject: str, issues: Issues, world: World
 ) -> Iterator[tuple[Demonstration, int]]:
-    """The demonstrations of one activity folder, each with its activityLabel.txt line."""
+    """The demonstrations of one activity folder read in ``world``, each with its
+    activityLabel.txt line."""
     label_file = folder / "activityLabel.txt"
     videos = _read_activity_labels(label_file, issues)
-    _read_labeling(folder / "labeling.txt", videos, issues)
+    _read_labeling(folder / "labeling.txt", videos, issues, world)
     for video in videos.values():
         frames = _read_frames(folder, video, issues)
         segments = _checked_segments(folder / "labeling.txt", video, frames, issues)
@@ -159,10 +162,12 @@ def load_activity(
             "frames": frames or None,
         }
         try:
-            yield Demonstration.model_validate(data), video.line
+            yield world.admit(Demonstration.model_validate(data)), video.line
         except ValidationError as exc:
             for fault in faults(exc.errors(include_url=False)):
                 issues.add(label_file, video.line, f"video {video.id}: {fault}")
+        except OutsideWorld as exc:
+            issues.add(label_file, video.line, f"video {video.id}: {exc}; skipped")
 
 
 def _read_activity_labels(path: Path, issues: Issues) -> dict[str, _Video]:
@@ -198,7 +203,7 @@ def _read_activity_labels(path: Path, issues: Issues) -> dict[str, _Video]:
     return videos
 
 
-def _read_labeling(path: Path, videos: dict[str, _Video], issues: Issues) -> None:
+def _read_labeling(path: Path, videos: dict[str, _Video], issues: Issues, world: World) -> None:
     if not path.is_file():
         return  # a video without labels can still load from its frames
     for number, line in _numbered_lines(path):
@@ -227,6 +232,10 @@ def _read_labeling(path: Path, videos: dict[str, _Video], issues: Issues) -> Non
                 number,
                 f"{len(labels)} affordance labels for {len(video.object_types)} objects; skipped",
             )
+            continue
+        named = [world.action_fault(parts[3]), *map(world.affordance_fault, labels)]
+        if any(named):
+            issues.add(path, number, f"{'; '.join(f for f in named if f)}; skipped")
             continue
         try:
             segment = Segment(

@@ -14,17 +14,22 @@ from pydantic import ValidationError
 
 from service.data.reports import Issues, LoadIssue
 from service.demonstration import Demonstration
-from service.faults import faults, suggest
+from service.errors import OutsideWorld
+from service.faults import faults, format_loc, suggest
+from service.worlds import World
 
 __all__ = ["line_at", "read_demonstration_file", "repair_issues"]
 
 _MAX_SCHEMA_ISSUES = 10  # per file: a file with 10 000 bad frames should not flood the report
 
 
-def read_demonstration_file(path: Path, issues: Issues) -> tuple[Demonstration, str] | None:
-    """The demonstration in the JSON file ``path`` and the file's text, or None when the file
-    is not UTF-8, not JSON or not valid ``demonstration/v1`` (each fault reported to
-    ``issues``); what validation repaired is reported as a warning."""
+def read_demonstration_file(
+    path: Path, issues: Issues, world: World
+) -> tuple[Demonstration, str] | None:
+    """The demonstration in the JSON file ``path`` read in ``world`` and the file's text, or
+    None when the file is not UTF-8, not JSON, not valid ``demonstration/v1`` or names what the
+    world lacks (each fault reported to ``issues`` at its line); what validation repaired is
+    reported as a warning."""
     raw = path.read_bytes()
     try:
         text = raw.decode("utf-8-sig")
@@ -45,6 +50,14 @@ def read_demonstration_file(path: Path, issues: Issues) -> tuple[Demonstration, 
         if len(faults) > _MAX_SCHEMA_ISSUES:
             issues.add(
                 path, None, f"schema violation: ... and {len(faults) - _MAX_SCHEMA_ISSUES} more"
+            )
+        return None
+    try:
+        demo = world.admit(demo)
+    except OutsideWorld as exc:
+        for fault in exc.faults[:_MAX_SCHEMA_ISSUES]:
+            issues.add(
+                path, line_at(text, fault["loc"]), f"{format_loc(fault['loc'])}: {fault['msg']}"
             )
         return None
     for issue in repair_issues(path, text, demo):

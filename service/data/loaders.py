@@ -34,6 +34,7 @@ from service.data.json_files import line_at, read_demonstration_file
 from service.data.reports import Issues, LoadReport
 from service.demonstration import SCHEMA, Demonstration
 from service.faults import faults
+from service.worlds import World, load_world
 
 __all__ = [
     "CAD120_SOURCE",
@@ -46,14 +47,18 @@ __all__ = [
 CAD120_SOURCE = "cad120"
 
 
-def load_demonstrations(root: Path, *, strict: bool = False) -> LoadReport:
+def load_demonstrations(
+    root: Path, *, strict: bool = False, world: World | None = None
+) -> LoadReport:
     """Load every ``*.json`` under ``root`` (recursively, sorted by path) as ``demonstration/v1``.
 
     A file that is not valid JSON (reported at the JSON error's line), violates the schema
     (pydantic's message, at the line of the offending field) or repeats a demonstration id
     already loaded from an earlier file is reported and skipped; in strict mode it raises.
-    ``root`` may also be a single JSON file.
+    ``root`` may also be a single JSON file. The demonstrations are read in ``world``
+    (default: CAD-120): one that names what the world lacks is reported and skipped.
     """
+    world = world or load_world()
     root = Path(root)
     if not root.exists():
         raise FileNotFoundError(f"no such file or directory: {root}")
@@ -62,7 +67,7 @@ def load_demonstrations(root: Path, *, strict: bool = False) -> LoadReport:
     demos: list[Demonstration] = []
     first_seen: dict[str, Path] = {}
     for path in paths:
-        parsed = read_demonstration_file(path, issues)
+        parsed = read_demonstration_file(path, issues, world)
         if parsed is None:
             continue
         demo, text = parsed
@@ -76,10 +81,13 @@ def load_demonstrations(root: Path, *, strict: bool = False) -> LoadReport:
             continue
         first_seen[demo.id] = path
         demos.append(demo)
-    return LoadReport(demos, issues.items, SCHEMA, {i: (p, None) for i, p in first_seen.items()})
+    origins = {i: (p, None) for i, p in first_seen.items()}
+    return LoadReport(demos, issues.items, SCHEMA, origins, world=world.name)
 
 
-def load_cad120(root: Path, *, strict: bool = False, subject: str | None = None) -> LoadReport:
+def load_cad120(
+    root: Path, *, strict: bool = False, subject: str | None = None, world: World | None = None
+) -> LoadReport:
     """Load CAD-120 annotations from a ``SubjectN_annotations`` folder or a folder of them.
 
     Per activity folder: ``activityLabel.txt`` gives each video's activity and objects
@@ -91,8 +99,9 @@ def load_cad120(root: Path, *, strict: bool = False, subject: str | None = None)
 
     Each malformed line is reported with its file and 1-based line number and skipped; a video
     left with neither segments nor frames is reported and skipped. In strict mode the first
-    fault raises :class:`LoadError`.
+    fault raises :class:`LoadError`. The demonstrations are read in ``world`` (default: CAD-120).
     """
+    world = world or load_world()
     root = Path(root)
     if not root.is_dir():
         raise FileNotFoundError(f"no such directory: {root}")
@@ -113,7 +122,7 @@ def load_cad120(root: Path, *, strict: bool = False, subject: str | None = None)
     for sdir in folders:
         name = subject_name(sdir)
         for label_file in sorted(sdir.glob("*/activityLabel.txt")):
-            for demo, line in load_activity(label_file.parent, name, issues):
+            for demo, line in load_activity(label_file.parent, name, issues, world):
                 if demo.id in first_seen:
                     issues.add(
                         label_file,
@@ -125,20 +134,21 @@ def load_cad120(root: Path, *, strict: bool = False, subject: str | None = None)
                     continue
                 first_seen[demo.id] = (label_file, line)
                 demos.append(demo)
-    return LoadReport(demos, issues.items, CAD120_SOURCE, dict(first_seen))
+    return LoadReport(demos, issues.items, CAD120_SOURCE, dict(first_seen), world=world.name)
 
 
-def detect_and_load(root: Path, *, strict: bool = False) -> LoadReport:
+def detect_and_load(root: Path, *, strict: bool = False, world: World | None = None) -> LoadReport:
     """Load ``root`` with the right loader: CAD-120 if it (or a child folder) is a
     ``*_annotations`` folder holding ``<activity>/activityLabel.txt`` files, else
     ``demonstration/v1`` JSON. A root with both (annotation folders beside demonstration/v1
     files, as ``service/data/cad120/`` and the sample it comes from are laid out) loads both
-    and joins each video's parts (:func:`join_reports`)."""
+    and joins each video's parts (:func:`join_reports`). Every demonstration is read in
+    ``world`` (default: CAD-120)."""
     root = Path(root)
     if not is_cad120_root(root):
-        return load_demonstrations(root, strict=strict)
-    annotations = load_cad120(root, strict=strict)
-    files = load_demonstrations(root, strict=strict)
+        return load_demonstrations(root, strict=strict, world=world)
+    annotations = load_cad120(root, strict=strict, world=world)
+    files = load_demonstrations(root, strict=strict, world=world)
     if not files.demonstrations and not files.issues:  # no demonstration/v1 file there
         return annotations
     return join_reports(annotations, files, strict=strict)
@@ -170,7 +180,9 @@ def join_reports(annotations: LoadReport, files: LoadReport, *, strict: bool = F
             )
         demos.append(demo)
     demos += labelled.values()
-    return LoadReport(demos, issues.items, f"{CAD120_SOURCE}+{SCHEMA}", origins)
+    return LoadReport(
+        demos, issues.items, f"{CAD120_SOURCE}+{SCHEMA}", origins, world=annotations.world
+    )
 
 
 def _joined(

@@ -33,6 +33,7 @@ class LoadReport:
     issues: list[LoadIssue]
     source: str  # "demonstration/v1" | "cad120" | "cad120+demonstration/v1"
     origins: dict[str, tuple[Path, int | None]] = field(default_factory=dict)  # id -> where
+    world: str | None = None  # the world the demonstrations were read in
 
 
 class LoadError(Exception):

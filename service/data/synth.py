@@ -27,7 +27,8 @@ import numpy as np
 from service.data.cad120_files import KINECT_FX, KINECT_FY, project
 from service.data.synth_scene import OBJECT_SIZES, Scene, Subject, draw_subject
 from service.data.synth_scripts import DURATIONS, SCRIPTS
-from service.vocabulary import INTENTS, JOINTS
+from service.vocabulary import JOINTS
+from service.worlds import load_world
 
 __all__ = ["TRANSFORM_PLACEHOLDER", "generate"]
 
@@ -127,7 +128,7 @@ def generate(
     note.write_text(_synthetic_note(seed, subjects, videos_per_intent, lefties))
     for s_index, name in enumerate(subjects, start=1):
         subject = draw_subject(name, name in left_handed, np.random.default_rng([seed, s_index]))
-        for i_index, intent in enumerate(INTENTS, start=1):
+        for i_index, intent in enumerate(load_world("cad120").intents, start=1):
             folder = out_dir / f"{name}_annotations" / intent
             folder.mkdir(parents=True, exist_ok=True)
             labels, segments = [], []

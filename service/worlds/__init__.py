@@ -24,6 +24,8 @@ from pathlib import Path
 from typing import Any
 
 from mln_rules import RULES_DIR
+from service.demonstration import Demonstration
+from service.errors import OutsideWorld
 
 WORLDS_DIR = Path(__file__).resolve().parent
 DEFAULT_WORLD = "cad120"
@@ -63,9 +65,11 @@ class LabelRule:
     objects: Mapping[str, str] = field(default_factory=dict)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class World:
-    """One world's vocabularies and knowledge, read from its folder (:func:`load_world`)."""
+    """One world's vocabularies and knowledge, read from its folder (:func:`load_world`).
+    Two worlds are the same when they are read from the same folder (``eq=False`` and the
+    methods below: its tables are dicts, and a world is a key of caches)."""
 
     name: str
     folder: Path
@@ -90,6 +94,15 @@ class World:
     # dataset labels -> what they say (``put_egg2plate``), and the labels of no action (SIL)
     labels: Mapping[str, LabelRule] = field(default_factory=dict)
     idle_labels: frozenset[str] = frozenset()
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, World) and (self.name, self.folder) == (other.name, other.folder)
+
+    def __hash__(self) -> int:
+        return hash((self.name, self.folder))
+
+    def __repr__(self) -> str:
+        return f"World({self.name!r})"
 
     # ---- names
 
@@ -123,6 +136,38 @@ class World:
         if name in self.object_types:
             return None
         return unknown_name("object type", name, self.object_types, self.name)
+
+    def admit(self, demo: Demonstration) -> Demonstration:
+        """``demo`` read in this world: its aliases replaced by the names they stand for, or
+        :class:`~service.errors.OutsideWorld` naming every action, affordance and object type
+        the world does not have (each by its field, with the world's names and the nearest)."""
+        faults: list[dict[str, Any]] = []
+
+        def fault(loc: tuple[str | int, ...], reason: str | None, value: str) -> None:
+            if reason:
+                faults.append({"loc": loc, "msg": reason, "type": "world", "input": value})
+
+        for i, obj in enumerate(demo.objects):
+            fault(("objects", i, "type"), self.object_type_fault(obj.type), obj.type)
+        changed = False
+        segments = []
+        for i, seg in enumerate(demo.segments or ()):
+            fault(("segments", i, "action"), self.action_fault(seg.action), seg.action)
+            for obj, label in seg.affordances.items():
+                fault(("segments", i, "affordances", obj), self.affordance_fault(label), label)
+            action = self.normalise_action(seg.action)
+            affordances = {o: self.normalise_affordance(f) for o, f in seg.affordances.items()}
+            if action != seg.action or affordances != seg.affordances:
+                changed = True
+                seg = seg.model_copy(update={"action": action, "affordances": affordances})
+            segments.append(seg)
+        if faults:
+            raise OutsideWorld(self.name, faults)
+        if not changed:
+            return demo
+        admitted = demo.model_copy(update={"segments": segments})
+        admitted._repairs = demo._repairs
+        return admitted
 
     def use_of(self, affordances: Iterable[str]) -> str:
         """What an object is for, as the reward features name it: the affordances O-PrO says
@@ -289,24 +334,37 @@ def bundled_worlds() -> list[str]:
     return sorted(p.parent.name for p in WORLDS_DIR.glob(f"*/{WORLD_FILE}"))
 
 
-@functools.lru_cache(maxsize=32)
-def _load(folder: Path) -> World:
-    return read_world(folder)
+# the worlds read in this process, by name: a model records its world's name, which finds a
+# world read from a user's folder (affirl serve --world DIR) as it finds a bundled one
+_READ: dict[str, World] = {}
 
 
 def load_world(name_or_folder: str | Path | World = DEFAULT_WORLD) -> World:
-    """A bundled world by name (``cad120``, ``breakfast``) or the world of a folder."""
+    """A bundled world by name (``cad120``, ``breakfast``), a world read from a folder
+    before by its name, or the world of a folder."""
     if isinstance(name_or_folder, World):
         return name_or_folder
     text = str(name_or_folder)
-    if text in bundled_worlds():
-        return _load(WORLDS_DIR / text)
-    folder = Path(text)
+    if text in _READ:
+        return _READ[text]
+    folder = WORLDS_DIR / text if text in bundled_worlds() else Path(text)
     if folder.is_dir():
-        return _load(folder.resolve())
-    hint = nearest(text, bundled_worlds())
+        world = read_world(folder)
+        known = _READ.get(world.name)
+        if known is not None and known.folder != world.folder:
+            raise WorldError(
+                f"two worlds named {world.name!r}: {known.folder} and {world.folder}; "
+                "rename one (its world.toml's name)"
+            )
+        return _READ.setdefault(world.name, world)
+    hint = nearest(text, [*bundled_worlds(), *_READ])
     did_you_mean = f"; did you mean {hint!r}?" if hint else ""
     raise WorldError(
-        f"unknown world {text!r}{did_you_mean} (bundled: {', '.join(bundled_worlds())}; "
-        f"or a folder with a {WORLD_FILE})"
+        f"unknown world {text!r}{did_you_mean} (known: "
+        f"{', '.join(sorted({*bundled_worlds(), *_READ}))}; or a folder with a {WORLD_FILE})"
     )
+
+
+def read_worlds() -> list[World]:
+    """The worlds read in this process so far, by name."""
+    return [_READ[n] for n in sorted(_READ)]

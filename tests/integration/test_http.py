@@ -20,7 +20,7 @@ import pytest
 from live import Server, stable, wait_job
 
 from service.data import SAMPLE_DEMOS
-from service.vocabulary import use_of
+from service.worlds import load_world
 
 KEY = "integration-key"
 HEADERS = {"X-API-Key": KEY}
@@ -168,8 +168,8 @@ def test_train_a_qualitative_model_and_recognise_with_it(server, qualitative_mod
     assert detail["intents"] == sorted(QUALITATIVE_TEST)
     names = detail["levels"]["qualitative"]["feature_names"]
     # objects by their use: what O-PrO says a cup and a microwave offer
-    cup = use_of(["containable", "drinkable", "movable", "placeable", "pourable"])
-    microwave = use_of(["closeable", "containable", "openable", "scrubbable"])
+    cup = load_world().use_of(["containable", "drinkable", "movable", "placeable", "pourable"])
+    microwave = load_world().use_of(["closeable", "containable", "openable", "scrubbable"])
     assert {f"{cup}:grasped", f"{microwave}:openable", "key:contact_made"} <= set(names)
     correct = 0
     for intent, demo_id in QUALITATIVE_TEST.items():

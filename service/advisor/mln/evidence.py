@@ -16,7 +16,8 @@ from collections.abc import Iterable, Mapping, Sequence
 
 from service.advisor.ontology import OntologyKB
 from service.domain import ObjectSummary
-from service.vocabulary import ACTIONS, AFFORDANCES, QDC
+from service.vocabulary import QDC
+from service.worlds import World
 
 START = "Start"  # the "previous action" of a trajectory's first segment
 FOCUS_OBJECT = "Obj"
@@ -29,12 +30,6 @@ def constant(name: str) -> str:
     if not text or not text[0].isalpha():
         text = "C" + text
     return text
-
-
-ACTION_CONSTANTS: dict[str, str] = {a: constant(a) for a in ACTIONS}
-AFFORDANCE_CONSTANTS: dict[str, str] = {f: constant(f) for f in AFFORDANCES}
-CONSTANT_ACTIONS = {c: a for a, c in ACTION_CONSTANTS.items()}
-CONSTANT_AFFORDANCES = {c: f for f, c in AFFORDANCE_CONSTANTS.items()}
 
 
 def property_constants(inferred_classes: Iterable[str]) -> list[str]:
@@ -73,13 +68,14 @@ def object_literals(obj: str, summary: ObjectSummary, properties: Sequence[str])
     return literals
 
 
-def base_domains(network: str) -> dict[str, list[str]]:
-    """The fixed domains of the ``action`` or the ``affordance`` network."""
-    domains = {"qdc": [constant(q) for q in QDC], "act": list(ACTION_CONSTANTS.values())}
+def base_domains(network: str, world: World) -> dict[str, list[str]]:
+    """The fixed domains of the ``action`` or the ``affordance`` network in ``world``."""
+    actions = [constant(a) for a in world.actions]
+    domains = {"qdc": [constant(q) for q in QDC], "act": actions}
     if network == "action":
-        domains["pact"] = [START, *ACTION_CONSTANTS.values()]
+        domains["pact"] = [START, *actions]
     else:
-        domains["aff"] = list(AFFORDANCE_CONSTANTS.values())
+        domains["aff"] = [constant(f) for f in world.affordances]
     return domains
 
 
@@ -87,45 +83,48 @@ def action_evidence(
     objects: Mapping[str, ObjectSummary],
     properties: Mapping[str, Sequence[str]],
     previous_action: str | None,
+    world: World,
 ) -> tuple[list[str], dict[str, list[str]]]:
     """Evidence and domains of the segment-level action query (all objects at once)."""
     names = {obj: f"Obj{i + 1}" for i, obj in enumerate(objects)}
-    literals = [f"previous({ACTION_CONSTANTS[previous_action] if previous_action else START})"]
+    literals = [f"previous({constant(previous_action) if previous_action else START})"]
     for obj, summary in objects.items():
         literals += object_literals(names[obj], summary, properties[obj])
-    domains = base_domains("action")
+    domains = base_domains("action", world)
     domains["obj"] = list(names.values())
     domains["property"] = sorted({p for props in properties.values() for p in props})
     return literals, domains
 
 
 def affordance_evidence(
-    summary: ObjectSummary, properties: Sequence[str], action: str
+    summary: ObjectSummary, properties: Sequence[str], action: str, world: World
 ) -> tuple[list[str], dict[str, list[str]]]:
     """Evidence and domains of one object's affordance query, given the segment's action."""
     literals = object_literals(FOCUS_OBJECT, summary, properties)
-    literals.append(f"action({ACTION_CONSTANTS[action]})")
-    domains = base_domains("affordance")
+    literals.append(f"action({constant(action)})")
+    domains = base_domains("affordance", world)
     domains["obj"] = [FOCUS_OBJECT]
     domains["property"] = sorted(properties)
     return literals, domains
 
 
-def action_marginals(marginals: Mapping[str, float]) -> dict[str, float]:
-    """``{"action(Reaching)": p}`` -> ``{"reaching": p}`` over all base actions."""
-    out = dict.fromkeys(ACTIONS, 0.0)
+def action_marginals(marginals: Mapping[str, float], world: World) -> dict[str, float]:
+    """``{"action(Reaching)": p}`` -> ``{"reaching": p}`` over all the world's base actions."""
+    names = {constant(a): a for a in world.actions}
+    out = dict.fromkeys(world.actions, 0.0)
     for atom, p in marginals.items():
         match = re.fullmatch(r"action\((\w+)\)", atom.replace(" ", ""))
-        if match and match.group(1) in CONSTANT_ACTIONS:
-            out[CONSTANT_ACTIONS[match.group(1)]] = float(p)
+        if match and match.group(1) in names:
+            out[names[match.group(1)]] = float(p)
     return out
 
 
-def affordance_marginals(marginals: Mapping[str, float]) -> dict[str, float]:
-    """``{"affordance(Obj,Movable)": p}`` -> ``{"movable": p}`` over all affordances."""
-    out = dict.fromkeys(AFFORDANCES, 0.0)
+def affordance_marginals(marginals: Mapping[str, float], world: World) -> dict[str, float]:
+    """``{"affordance(Obj,Movable)": p}`` -> ``{"movable": p}`` over the world's affordances."""
+    names = {constant(f): f for f in world.affordances}
+    out = dict.fromkeys(world.affordances, 0.0)
     for atom, p in marginals.items():
         match = re.fullmatch(r"affordance\(\w+,(\w+)\)", atom.replace(" ", ""))
-        if match and match.group(1) in CONSTANT_AFFORDANCES:
-            out[CONSTANT_AFFORDANCES[match.group(1)]] = float(p)
+        if match and match.group(1) in names:
+            out[names[match.group(1)]] = float(p)
     return out

@@ -37,6 +37,7 @@ from service.scae import engine as scae_engine
 from service.scae import summary as scae_summary
 from service.scae.engine import DEFAULT_MIN_DURATION, SCAE
 from service.scae.qdc import abstract_frames
+from service.worlds import World, load_world
 
 TRAINING_STATES = "both"  # "scae", "labelled" (the ground-truth segments) or "both"
 STATE_NAMES = {
@@ -96,8 +97,11 @@ def training_set(
     boundaries: Mapping[str, QDCBoundaries] = DEFAULT_BOUNDARIES,
     min_duration: int = DEFAULT_MIN_DURATION,
     states: str = TRAINING_STATES,
+    world: World | None = None,
 ) -> TrainingSet:
-    """Training databases from the labelled demonstrations that have relations or frames."""
+    """Training databases from the labelled demonstrations that have relations or frames,
+    over the names of ``world`` (default: CAD-120's)."""
+    world = world or load_world()
     action_dbs: list[list[str]] = []
     affordance_dbs: list[list[str]] = []
     domain_props: set[str] = set()
@@ -125,27 +129,25 @@ def training_set(
             for seg, summary in zip(labels, window_summaries, strict=True):
                 if seg is None or summary is None:
                     continue
-                literals, _ = ev.action_evidence(summary.objects, props, previous)
-                action_dbs.append(
-                    _positive(literals) + [f"action({ev.ACTION_CONSTANTS[seg.action]})"]
-                )
+                literals, _ = ev.action_evidence(summary.objects, props, previous, world)
+                action_dbs.append(_positive(literals) + [f"action({ev.constant(seg.action)})"])
                 for obj, label in seg.affordances.items():
                     if obj not in summary.objects:
                         continue  # an object the activity does not handle
                     literals, _ = ev.affordance_evidence(
-                        summary.objects[obj], props[obj], seg.action
+                        summary.objects[obj], props[obj], seg.action, world
                     )
                     affordance_dbs.append(
                         _positive(literals)
-                        + [f"affordance({ev.FOCUS_OBJECT},{ev.AFFORDANCE_CONSTANTS[label]})"]
+                        + [f"affordance({ev.FOCUS_OBJECT},{ev.constant(label)})"]
                     )
                 previous = seg.action
     properties_domain = {"property": sorted(domain_props)}
     domains = {
-        "action": ev.base_domains("action")
+        "action": ev.base_domains("action", world)
         | properties_domain
         | {"obj": [f"Obj{i + 1}" for i in range(max_objects)]},
-        "affordance": ev.base_domains("affordance")
+        "affordance": ev.base_domains("affordance", world)
         | properties_domain
         | {"obj": [ev.FOCUS_OBJECT]},
     }
@@ -186,9 +188,11 @@ def learn(
     templates_dir: str | Path = RULES_DIR,
     prior_stdev: float = 2.0,
     max_iter: int = 150,
+    world: World | None = None,
 ) -> dict[str, Path]:
-    """Learn both networks and write ``action.learned.mln`` and ``affordance.learned.mln``."""
-    data = training_set(demos, properties)
+    """Learn both networks and write ``action.learned.mln`` and ``affordance.learned.mln``
+    (over the names of ``world``, default CAD-120's)."""
+    data = training_set(demos, properties, world=world)
     if not data.action:
         raise ValueError(
             "no labelled segments with per-frame relations to learn from: the MLN needs "

@@ -19,7 +19,6 @@ from service.demonstration import (
     keys_matching,
 )
 from service.domain import Level
-from service.vocabulary import ACTION_NAMES
 
 
 class ObjectSummaryIn(Request):
@@ -100,7 +99,6 @@ class ActionAdviceRequest(Request):
         None,
         description="base action of the state before, as the recogniser gives it the MLN "
         "(none: the segment is read as the first state of its activity)",
-        json_schema_extra={"enum": [*ACTION_NAMES, None]},
     )
 
     @model_validator(mode="after")

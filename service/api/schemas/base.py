@@ -23,7 +23,6 @@ from service.demonstration import (
     object_id_faults,
 )
 from service.domain import MODEL_ID_PATTERN
-from service.vocabulary import OBJECT_TYPES
 
 QDCLabel = Literal["touch", "near", "medium", "far"]
 Units = Literal["m", "mm", "px"]
@@ -37,17 +36,9 @@ ModelId = Annotated[
         examples=["default"],
     ),
 ]
-# The service knows the bundled O-PrO's types (others are a 404 naming them); the document says
-# so without loading the ontology (service.vocabulary.OBJECT_TYPES, checked against HermiT's).
-ObjectType = Annotated[
-    str,
-    Field(
-        min_length=1,
-        max_length=64,
-        examples=["bowl"],
-        json_schema_extra={"enum": list(OBJECT_TYPES)},
-    ),
-]
+# One of the served worlds' object types (the document states them: app._world_names; a
+# world's are checked against HermiT's by the tests).
+ObjectType = Annotated[str, Field(min_length=1, max_length=64, examples=["bowl"])]
 
 
 def _object_ids(schema: dict[str, Any]) -> None:

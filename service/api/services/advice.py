@@ -19,7 +19,7 @@ from service.domain import LEVELS, ObjectSummary, SegmentSummary, SymbolicTrajec
 from service.episodes import FeatureSpace, build_episodes, fit_layout
 from service.scae.engine import SCAE
 from service.scae.summary import RelationTracks, span_summaries
-from service.vocabulary import ACTIONS, QDC, normalise_action
+from service.vocabulary import QDC
 
 # A segment's frames are relations or metric frames, and the frame before it is the same kind.
 FrameT = TypeVar("FrameT", RelationFrame, MetricFrame)
@@ -110,13 +110,11 @@ class AdviceService:
     def action_advice(self, req: s.ActionAdviceRequest) -> s.ActionAdviceResponse:
         ctx = self.context
         previous = req.previous_action
+        world = self.context.world
         if previous is not None:
-            previous = normalise_action(previous)
-            if previous not in ACTIONS:
-                raise InvalidInput(
-                    f"previous_action: unknown action {previous!r}; expected "
-                    f"one of {', '.join(ACTIONS)}"
-                )
+            if fault := world.action_fault(previous):
+                raise InvalidInput(f"previous_action: {fault}")
+            previous = world.normalise_action(previous)
         objects = self.context.checks.request_objects(req.objects)
         if req.summary is not None:
             if set(req.summary.objects) != set(objects):
@@ -178,7 +176,7 @@ class AdviceService:
             if level != "symbolic":
                 ctx.checks.object_types(demo, where)
             trajectories.append(ctx.scae.trajectory(demo.observed_at(level), level))
-        space, keys = fit_layout(trajectories, FeatureSpace())
+        space, keys = fit_layout(trajectories, FeatureSpace(world=ctx.world))
         episodes = build_episodes(trajectories, space, keys=keys)
         walks = [d for d in episodes.demos if d]
         if not walks:

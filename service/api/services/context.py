@@ -15,6 +15,7 @@ from service.domain import Advisor
 from service.models import IntentModel
 from service.scae.engine import SCAE
 from service.store import FileStore, Models, Store, StreamLimits, Streams
+from service.worlds import World, load_world
 
 DEFAULT_MODEL = "default"
 ADVISOR_WAIT = 300.0  # seconds training waits for the Advisor to load before giving up
@@ -35,6 +36,8 @@ class ServiceContext:
     def __init__(self, settings: Settings, advisor: Advisor) -> None:
         self.settings = settings
         self.advisor = advisor
+        # the world of the service's own Advisor (the default model's)
+        self.world: World = getattr(advisor, "world", None) or load_world()
         self.scae = SCAE(advisor)
         self.checks = RequestChecks(settings, advisor)
         self.default = DefaultState("disabled" if not settings.default_levels else "pending")
