@@ -16,6 +16,7 @@ from service.episodes import FeatureSpace
 from service.models import IntentModel, Track, eligible, train_model
 from service.recognizer import IntentRecognizer
 from service.runtime import work_folder
+from service.worlds import World, load_world
 
 
 @dataclass(frozen=True)
@@ -32,6 +33,7 @@ class TrainingOptions:
     contact_events: bool = True
     learn_mln: bool = False
     evaluate: bool = False
+    world: World = field(default_factory=load_world)  # the world the demonstrations are of
 
 
 def trainable_levels(demos: Sequence[Demonstration], options: TrainingOptions) -> list[str]:
@@ -66,8 +68,13 @@ def train(
     demonstrations' labelled segments first, infer the training trajectories below the
     symbolic level and are kept in the model, which is then recognised with them."""
     levels = trainable_levels(demos, options)
-    features = FeatureSpace() if options.contact_events else FeatureSpace(events=())
-    recognizer = IntentRecognizer(method=options.method, features=features)
+    world = options.world
+    features = (
+        FeatureSpace(world=world)
+        if options.contact_events
+        else FeatureSpace(world=world, events=())
+    )
+    recognizer = IntentRecognizer(method=options.method, features=features, world=world.name)
 
     def fit(reader: Advisor | None) -> IntentModel:
         return train_model(
@@ -79,6 +86,7 @@ def train(
             recognizer=recognizer,
             progress=progress,
             track=track,
+            world=world,
         )
 
     if options.learn_mln and advisor is not None and set(levels) - {"symbolic"}:

@@ -191,15 +191,15 @@ class OntologyKB:
 
         with _OWLREADY_LOCK:
             # A fresh World per load: the default world would accumulate every load's axioms.
-            world = owlready2.World()
+            quads = owlready2.World()
             try:
-                _load_file(world, OPRO_PATH, bundled=True)
+                _load_file(quads, OPRO_PATH, bundled=True)
                 for path in of.ontology:
-                    _load_file(world, path, bundled=True)
+                    _load_file(quads, path, bundled=True)
                 for path in extra:
-                    _load_file(world, path, bundled=False)
+                    _load_file(quads, path, bundled=False)
 
-                typed = _typed_individuals(world)
+                typed = _typed_individuals(quads)
                 # Captured before reasoning, because HermiT's results are merged into the
                 # same World and would be indistinguishable from told axioms afterwards.
                 told = {ind.iri: _named_classes(ind) for _, ind in typed}
@@ -207,18 +207,18 @@ class OntologyKB:
 
                 seconds = 0.0
                 if reason:
-                    seconds = _run_hermit(world, extra)
+                    seconds = _run_hermit(quads, extra)
 
-                objects = _extract_objects(world, of, typed, told, direct, reasoned=reason)
+                objects = _extract_objects(quads, of, typed, told, direct, reasoned=reason)
                 try:
-                    graph = _to_rdflib(world, [ind for _, ind in typed])
+                    graph = _to_rdflib(quads, [ind for _, ind in typed])
                 except Exception as exc:  # e.g. an IRI that rdflib rejects
                     files = ", ".join(str(p) for p in extra) or "none"
                     raise ValueError(
                         f"cannot build the SPARQL graph (extra files: {files}): {exc}"
                     ) from exc
             finally:
-                world.close()
+                quads.close()
 
         return cls(
             objects,

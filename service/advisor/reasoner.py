@@ -32,6 +32,7 @@ from service.domain import (
     SegmentSummary,
     StateAdvice,
 )
+from service.scae.engine import LevelUnavailable
 from service.vocabulary import QDC
 from service.worlds import World
 
@@ -79,8 +80,8 @@ class Reasoner:
     def __init__(
         self,
         ontology: OntologyKB,
-        action_engine: MLNEngine,
-        affordance_engine: MLNEngine,
+        action_engine: MLNEngine | None,
+        affordance_engine: MLNEngine | None,
         boundaries: Mapping[str, QDCBoundaries] | None = None,
     ) -> None:
         self.ontology = ontology
@@ -110,17 +111,19 @@ class Reasoner:
         world's); each MLN keeps the answers of its last ``cache_size`` distinct queries."""
         kb = ontology or OntologyKB.load(extra_owl, world=world)
         rules = Path(rules_dir) if rules_dir else kb.world.rules_dir
-        engines = []
-        for name in ("action", "affordance"):
-            path = rules / f"{name}.learned.mln"
-            if not path.exists():
-                raise FileNotFoundError(
-                    f"{path} is missing: learn it with `affirl learn-mln DATA --out {rules}`"
-                )
-            engines.append(
-                MLNEngine.from_file(path, time_limit_s=time_limit_s, cache_size=cache_size)
+        paths = [rules / f"{name}.learned.mln" for name in ("action", "affordance")]
+        missing = [p for p in paths if not p.exists()]
+        if rules_dir and missing:
+            raise FileNotFoundError(
+                f"{missing[0]} is missing: learn it with `affirl learn-mln DATA --out {rules}`"
             )
-        action, affordance = engines
+        if missing:
+            # a world whose demonstrations are labelled segments only (Breakfast) has no
+            # relations to learn the networks from: its Advisor reasons the ontology alone
+            return cls(kb, None, None)
+        action, affordance = (
+            MLNEngine.from_file(p, time_limit_s=time_limit_s, cache_size=cache_size) for p in paths
+        )
         return cls(kb, action, affordance)
 
     # -- As ---------------------------------------------------------------------------------
@@ -165,7 +168,7 @@ class Reasoner:
         if hit is not None:
             return hit.copy(seconds=time.perf_counter() - began, cached=True)
         advice = self._infer_action_advice(objects, summary, previous_action, began)
-        if self.action_engine.cache_size:
+        if self.action_engine is not None and self.action_engine.cache_size:
             with self._advice_lock:
                 self._advice[key] = advice
                 while len(self._advice) > self.action_engine.cache_size:
@@ -180,6 +183,12 @@ class Reasoner:
         began: float,
     ) -> ActionAdvice:
         world = self.ontology.world
+        if self.action_engine is None or self.affordance_engine is None:
+            raise LevelUnavailable(
+                f"the {world.name} world has no learned MLNs ({world.rules_dir}/"
+                "action.learned.mln): its demonstrations are read at the symbolic level only "
+                "(learn them from labelled segments with relations: affirl learn-mln)"
+            )
         props = {o: self.properties(t) for o, t in objects.items()}
         offered = {o: self.ontology.object(t).affordances for o, t in objects.items()}
         literals, domains = ev.action_evidence(summary.objects, props, previous_action, world)
@@ -210,5 +219,6 @@ class Reasoner:
         """Forget cached Action advices and MLN answers."""
         with self._advice_lock:
             self._advice.clear()
-        self.action_engine.cache_clear()
-        self.affordance_engine.cache_clear()
+        for engine in (self.action_engine, self.affordance_engine):
+            if engine is not None:
+                engine.cache_clear()

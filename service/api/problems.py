@@ -37,6 +37,7 @@ from service.errors import (
     InvalidInput,
     ModelLevelUnavailable,
     NotFound,
+    OutsideWorld,
     PayloadTooLarge,
     Problem,
     StoreError,
@@ -286,6 +287,17 @@ def invalid_from(
     return InvalidInput(f"{len(errors)} problem(s) in the request: {shown}", errors=errors)
 
 
+def outside_world(exc: OutsideWorld, prefix: Sequence[str | int] = ()) -> InvalidInput:
+    """A demonstration that names what its model's world lacks, as a 422 with one error per
+    name by its field (``prefix``: where the request has the demonstration), each naming the
+    world's names and the nearest one."""
+    errors = field_errors(exc.faults, prefix)
+    shown = "; ".join(f"{e['field']}: {e['reason']}" for e in errors[:3])
+    return InvalidInput(
+        f"{len(errors)} problem(s) in the request: {shown}", errors=errors, world=exc.world
+    )
+
+
 # --------------------------------------------------------------------------------------------
 # exception handlers
 
@@ -386,6 +398,11 @@ def install(app: FastAPI) -> None:
             instance=request.url.path,
             known=exc.known,
         )
+
+    @app.exception_handler(OutsideWorld)
+    async def _outside_world(request: Request, exc: OutsideWorld) -> Response:
+        # where a service did not say where the demonstration is in the request
+        return await _problem(request, outside_world(exc))
 
     app.add_exception_handler(UnknownObjectType, _unknown_name)
     app.add_exception_handler(ModelLevelUnavailable, _unknown_name)

@@ -17,7 +17,6 @@ from service.advisor.reasoner import Reasoner
 from service.demonstration import Demonstration
 from service.domain import SegmentSummary
 from service.scae.engine import SCAE
-from service.worlds import load_world
 
 from .timing import Timing, durations
 
@@ -57,10 +56,12 @@ def action_query_costs(
     """One action query per segment: the adapter cold and cached, and naive pracmln on the
     first ``naive_limit`` segments (it takes seconds a query)."""
     engine = advisor.action_engine
+    assert engine is not None, "CAD-120's world has learned MLNs"
+    world = advisor.ontology.world
     evidence = []
     for objects, summary in segs:
         props = {o: advisor.properties(t) for o, t in objects.items()}
-        evidence.append(mln_evidence.action_evidence(summary.objects, props, None, load_world()))
+        evidence.append(mln_evidence.action_evidence(summary.objects, props, None, world))
 
     def adapter(item: tuple) -> None:
         engine.infer(item[0], ["action"], item[1])

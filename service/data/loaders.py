@@ -81,7 +81,7 @@ def load_demonstrations(
             continue
         first_seen[demo.id] = path
         demos.append(demo)
-    origins = {i: (p, None) for i, p in first_seen.items()}
+    origins: dict[str, tuple[Path, int | None]] = {i: (p, None) for i, p in first_seen.items()}
     return LoadReport(demos, issues.items, SCHEMA, origins, world=world.name)
 
 

@@ -153,8 +153,8 @@ class World:
         segments = []
         for i, seg in enumerate(demo.segments or ()):
             fault(("segments", i, "action"), self.action_fault(seg.action), seg.action)
-            for obj, label in seg.affordances.items():
-                fault(("segments", i, "affordances", obj), self.affordance_fault(label), label)
+            for held, label in seg.affordances.items():
+                fault(("segments", i, "affordances", held), self.affordance_fault(label), label)
             action = self.normalise_action(seg.action)
             affordances = {o: self.normalise_affordance(f) for o, f in seg.affordances.items()}
             if action != seg.action or affordances != seg.affordances:
@@ -230,6 +230,13 @@ def _names(data: Mapping[str, Any], key: str, where: Path, *, required: bool = T
     return value
 
 
+def _name(table: Mapping[str, Any], key: str, where: str) -> str:
+    value = table.get(key)
+    if not isinstance(value, str):
+        raise WorldError(f"{where}: {key} must be a name (a string)")
+    return value
+
+
 def _known(values: Iterable[str], known: Iterable[str], what: str, where: str) -> None:
     known = list(known)
     for value in values:
@@ -258,7 +265,7 @@ def read_world(folder: Path) -> World:
     affordances = _names(affordance_table, "names", path)
     reward = _names(affordance_table, "reward", path)
     universal = _names(affordance_table, "universal", path, required=False)
-    idle_affordance = affordance_table.get("idle")
+    idle_affordance = _name(affordance_table, "idle", f"{path} [affordances]")
     placed = affordance_table.get("placed")
     complements = _table(affordance_table, "complements", path)
     _known(reward + universal, affordances, "affordance", f"{path} [affordances]")
@@ -275,7 +282,7 @@ def read_world(folder: Path) -> World:
     _known([f for f in actions.values() if f], affordances, "affordance", f"{path} [actions]")
 
     labels_table = _table(data, "labels", path)
-    idle_action = labels_table.get("idle_action")
+    idle_action = _name(labels_table, "idle_action", f"{path} [labels]")
     _known([idle_action], actions, "action", f"{path} [labels] idle_action")
     label_rules: dict[str, LabelRule] = {}
     for label, rule in _table(labels_table, "map", path).items():

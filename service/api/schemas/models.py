@@ -47,6 +47,14 @@ class TrainRequest(Request):
         "release, an object raised to the head",
     )
     replace: bool = Field(False, description="replace a stored model with the same id")
+    world: str | None = Field(
+        None,
+        min_length=1,
+        max_length=32,
+        description="the world the demonstrations are of, one the service serves (GET "
+        "/worlds); default: its first",
+        examples=["cad120"],
+    )
     learn_mln: bool = Field(
         False,
         description="below the symbolic level, first learn the MLN weights from the "

@@ -1,14 +1,23 @@
-"""The request checks the services share: size limits (413) and object types (404)."""
+"""The request checks the services share: size limits (413), a demonstration's names against
+its model's world (422) and object types (404)."""
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 
-from service.api.problems import PayloadTooLarge, Unavailable, format_loc, unknown
+from service.api.problems import (
+    PayloadTooLarge,
+    Unavailable,
+    format_loc,
+    outside_world,
+    unknown,
+)
 from service.api.schemas import RequestObjects
 from service.api.settings import Settings
 from service.demonstration import Demonstration
 from service.domain import Advisor
+from service.errors import OutsideWorld
+from service.worlds import World
 
 
 class RequestChecks:
@@ -65,6 +74,16 @@ class RequestChecks:
                 size=n,
                 field=field,
             )
+
+    def in_world(
+        self, demo: Demonstration, world: World, where: Sequence[str | int]
+    ) -> Demonstration:
+        """``demo`` read in the model's ``world`` (its aliases replaced); 422 naming, by
+        field under ``where``, each action, affordance and object type the world lacks."""
+        try:
+            return world.admit(demo)
+        except OutsideWorld as exc:
+            raise outside_world(exc, where) from None
 
     def object_types(self, demo: Demonstration, where: str) -> None:
         self.types(

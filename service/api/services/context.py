@@ -7,7 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from service.api.problems import Unavailable, is_refusal
+from service.api.problems import InvalidInput, Unavailable, is_refusal
 from service.api.services.checks import RequestChecks
 from service.api.services.jobs import JobManager, Runner
 from service.api.settings import Settings
@@ -15,7 +15,7 @@ from service.domain import Advisor
 from service.models import IntentModel
 from service.scae.engine import SCAE
 from service.store import FileStore, Models, Store, StreamLimits, Streams
-from service.worlds import World, load_world
+from service.worlds import World, load_world, unknown_name
 
 DEFAULT_MODEL = "default"
 ADVISOR_WAIT = 300.0  # seconds training waits for the Advisor to load before giving up
@@ -36,8 +36,9 @@ class ServiceContext:
     def __init__(self, settings: Settings, advisor: Advisor) -> None:
         self.settings = settings
         self.advisor = advisor
-        # the world of the service's own Advisor (the default model's)
-        self.world: World = getattr(advisor, "world", None) or load_world()
+        # the served worlds, the first the default model's and the Advisor's
+        self.worlds: dict[str, World] = {n: load_world(n) for n in settings.worlds}
+        self.world: World = self.worlds[settings.worlds[0]]
         self.scae = SCAE(advisor)
         self.checks = RequestChecks(settings, advisor)
         self.default = DefaultState("disabled" if not settings.default_levels else "pending")
@@ -45,6 +46,17 @@ class ServiceContext:
         self._store: Models | None = None
         self._jobs: JobManager | None = None
         self._streams: Streams | None = None
+
+    def served_world(self, name: str | None, field: str = "world") -> World:
+        """The served world ``name`` (None: the default one); 422 naming the served ones."""
+        if name is None:
+            return self.world
+        if name not in self.worlds:
+            raise InvalidInput(
+                f"{field}: {unknown_name('world', name, self.worlds, 'this service')}",
+                errors=[{"field": field, "reason": "not a served world", "input": name}],
+            )
+        return self.worlds[name]
 
     def open(self, runner: Runner | None = None) -> None:
         """Open the store the settings name and start the job manager; ``runner`` runs the

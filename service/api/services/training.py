@@ -15,11 +15,16 @@ from service.domain import LEVELS
 from service.models import Track, eligible
 from service.store import Job
 from service.training import TrainingOptions, train, trainable_levels
+from service.worlds import World
 
 
-def options_of(req: s.TrainRequest, levels: list[str] | None = None) -> TrainingOptions:
-    """What a training request asks to train (at ``levels``, default: the request's)."""
+def options_of(
+    req: s.TrainRequest, world: World, levels: list[str] | None = None
+) -> TrainingOptions:
+    """What a training request asks to train in ``world`` (at ``levels``, default: the
+    request's)."""
     return TrainingOptions(
+        world=world,
         model_id=req.id,
         levels=levels or list(req.levels or LEVELS),
         description=req.description,
@@ -89,10 +94,22 @@ class TrainingService:
         self._vacant(req, remedy)
         for i, demo in enumerate(req.demonstrations):
             ctx.checks.limits(demo, f"demonstrations[{i}]")
+        world = ctx.served_world(req.world)
+        for i, demo in enumerate(req.demonstrations):
+            ctx.checks.in_world(demo, world, ("demonstrations", i))
         try:
-            usable = trainable_levels(req.demonstrations, options_of(req))
+            usable = trainable_levels(req.demonstrations, options_of(req, world))
         except ValueError as exc:
             raise InvalidInput(str(exc)) from None
+        if world != ctx.world:
+            below = [lv for lv in usable if lv != "symbolic"]
+            if below and req.levels:
+                raise InvalidInput(
+                    f"levels: the {world.name} world is served at the symbolic level only "
+                    f"(this service's Advisor reasons the {ctx.world.name} world); "
+                    'ask for "levels": ["symbolic"]'
+                )
+            return [lv for lv in usable if lv == "symbolic"] or usable
         # the Advisor gives the objects' O-PrO classes at every level
         ctx.checks.advisor_up()
         for i, demo in enumerate(req.demonstrations):
@@ -116,8 +133,10 @@ class TrainingService:
         a ``job`` is stored only while this replica still holds the job."""
         ctx = self.context
         ctx.advisor.wait(ADVISOR_WAIT)
-        options = replace(options_of(req, levels), evaluate=evaluate)
-        model = train(req.demonstrations, ctx.advisor, options, progress, track)
+        world = ctx.served_world(req.world)
+        options = replace(options_of(req, world, levels), evaluate=evaluate)
+        advisor = ctx.advisor if world == ctx.world else None
+        model = train(req.demonstrations, advisor, options, progress, track)
         if job is not None and not ctx.jobs.holds(job):
             raise Conflict(
                 f"job {job.id} was taken over by another replica while this one trained; "
