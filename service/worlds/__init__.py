@@ -94,6 +94,8 @@ class World:
     # dataset labels -> what they say (``put_egg2plate``), and the labels of no action (SIL)
     labels: Mapping[str, LabelRule] = field(default_factory=dict)
     idle_labels: frozenset[str] = frozenset()
+    # a dataset's names of the intents -> the world's (Breakfast's ``salat`` -> ``salad``)
+    intent_labels: Mapping[str, str] = field(default_factory=dict)
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, World) and (self.name, self.folder) == (other.name, other.folder)
@@ -289,6 +291,10 @@ def read_world(folder: Path) -> World:
         _known(objects.values(), affordances, "affordance", where)
         label_rules[label] = LabelRule(rule["action"], dict(objects))
 
+    intents = _names(data, "intents", path)
+    intent_labels = _table(labels_table, "intents", path)
+    _known(intent_labels.values(), intents, "intent", f"{path} [labels.intents]")
+
     object_types = _names(data, "object_types", path)
     for label, rule in label_rules.items():
         _known(rule.objects, object_types, "object type", f"{path} [labels.map] {label}")
@@ -302,7 +308,7 @@ def read_world(folder: Path) -> World:
         name=name,
         folder=folder,
         title=str(data.get("title", name)),
-        intents=tuple(_names(data, "intents", path)),
+        intents=tuple(intents),
         object_types=tuple(sorted(object_types)),
         actions=actions,
         action_aliases=dict(_table(data, "action_aliases", path)),
@@ -320,6 +326,7 @@ def read_world(folder: Path) -> World:
         templates_dir=templates_dir,
         labels=label_rules,
         idle_labels=frozenset(_names(labels_table, "idle", path, required=False)),
+        intent_labels=dict(intent_labels),
     )
 
 
