@@ -1,11 +1,13 @@
 """Load demonstrations into the one internal model, ``list[Demonstration]``.
 
-Two sources are read:
+Three sources are read:
 
-- ``demonstration/v1`` JSON files (the project's interchange format), and
+- ``demonstration/v1`` JSON files (the project's interchange format),
 - the CAD-120 annotation layout (``SubjectN_annotations/<activity>/...``), including, when the
   user has the full dataset, the skeleton and object-track files, which become metric frames in
-  image pixels.
+  image pixels, and
+- the Breakfast label files (frame labels or coarse segmentations, :mod:`service.data.
+  breakfast_files`).
 
 Loading is forgiving by default: every fault is reported as a :class:`LoadIssue` (path, 1-based
 line, reason) and only the faulty part is skipped, so one bad line does not cost a whole dataset.
@@ -29,6 +31,7 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
+from service.data.breakfast_files import is_breakfast_root, load_breakfast
 from service.data.cad120_files import is_cad120_root, load_activity, subject_dirs, subject_name
 from service.data.json_files import line_at, read_demonstration_file
 from service.data.reports import Issues, LoadReport
@@ -142,9 +145,12 @@ def detect_and_load(root: Path, *, strict: bool = False, world: World | None = N
     ``*_annotations`` folder holding ``<activity>/activityLabel.txt`` files, else
     ``demonstration/v1`` JSON. A root with both (annotation folders beside demonstration/v1
     files, as ``service/data/cad120/`` and the sample it comes from are laid out) loads both
-    and joins each video's parts (:func:`join_reports`). Every demonstration is read in
-    ``world`` (default: CAD-120)."""
+    and joins each video's parts (:func:`join_reports`). A folder of Breakfast label files
+    (either of its layouts, :mod:`service.data.breakfast_files`) is read as Breakfast's.
+    Every demonstration is read in ``world`` (default: CAD-120; Breakfast's for its files)."""
     root = Path(root)
+    if is_breakfast_root(root):
+        return load_breakfast(root, strict=strict, world=world)
     if not is_cad120_root(root):
         return load_demonstrations(root, strict=strict, world=world)
     annotations = load_cad120(root, strict=strict, world=world)
