@@ -11,7 +11,9 @@ import pytest
 
 from service.data import BREAKFAST_SAMPLE
 from service.data.breakfast_files import identify, is_breakfast_root, read_breakfast
+from service.data.loaders import detect_and_load
 from service.data.reports import Issues, LoadError
+from service.demonstration import Demonstration
 from service.worlds import World, load_world
 
 
@@ -160,3 +162,11 @@ def test_a_line_of_neither_layout_is_refused(tmp_path: Path) -> None:
     issues = Issues(strict=False)
     assert list(read_breakfast(tmp_path, issues=issues)) == []
     assert [(i.path, i.line) for i in issues.items] == [(path, 2)]
+
+
+def test_the_sample_loads_as_demonstrations_of_its_world(sample: list[dict]) -> None:
+    report = detect_and_load(BREAKFAST_SAMPLE)
+    assert (report.source, report.world) == ("breakfast", "breakfast")
+    assert [d.model_dump(by_alias=True, exclude_none=True) for d in report.demonstrations] == [
+        Demonstration.model_validate(d).model_dump(by_alias=True, exclude_none=True) for d in sample
+    ]

@@ -210,7 +210,9 @@ def read_breakfast(
         )
 
 
-def load_breakfast(root: Path, *, strict: bool = False, world: World | str = _WORLD) -> LoadReport:
+def load_breakfast(
+    root: Path, *, strict: bool = False, world: World | str | None = None
+) -> LoadReport:
     """Load the Breakfast label files under ``root`` (either layout, any mix of cameras).
 
     A file that is not understood (a line of neither layout, an unknown label: named with its
