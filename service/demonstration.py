@@ -174,17 +174,22 @@ class DemoObject(_Strict):
 # An action or affordance name: the format leaves the vocabulary to the world a demonstration
 # is read in (service.worlds.World.admit checks it and names the world's); the OpenAPI
 # document states the served worlds' names as enums.
-Name = Annotated[str, Field(min_length=1, max_length=64, pattern=r"^[A-Za-z][A-Za-z0-9_]*$")]
+_NAME = r"^[A-Za-z][A-Za-z0-9_]*$"
+ActionName = Annotated[
+    str, Field(min_length=1, max_length=64, pattern=_NAME, examples=["reaching"])
+]
+AffordanceName = Annotated[
+    str, Field(min_length=1, max_length=64, pattern=_NAME, examples=["movable"])
+]
 
 
 class Segment(_Strict):
     start: FrameNumber = Field(description="first frame, inclusive")
     end: FrameNumber = Field(description="last frame, inclusive; >= start")
-    action: Name = Field(
-        description="the base action done in the segment, one of the world's (GET /worlds)",
-        examples=["reaching"],
+    action: ActionName = Field(
+        description="the base action done in the segment, one of the world's (GET /worlds)"
     )
-    affordances: dict[str, Name] = Field(
+    affordances: dict[str, AffordanceName] = Field(
         default_factory=dict,
         description="object id -> its affordance in the segment, one of the world's",
     )

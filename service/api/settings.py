@@ -154,7 +154,7 @@ class Settings(BaseModel):
         "(AFFIRL_DEFAULT_LEVELS, comma separated; empty: no default model)",
     )
     worlds: tuple[str, ...] = Field(
-        (DEFAULT_WORLD,),
+        (DEFAULT_WORLD, "breakfast"),
         description="the worlds served (AFFIRL_WORLDS, comma separated): bundled worlds by "
         "name, or folders with a world.toml; the first is the default model's",
     )

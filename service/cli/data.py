@@ -11,17 +11,34 @@ from pathlib import Path
 from typing import Any
 
 from service.domain import LEVELS
+from service.worlds import World, WorldError, bundled_worlds, load_world
+
+
+def add_world_argument(p: argparse.ArgumentParser, what: str) -> None:
+    """--world NAME|DIR, as every command that reads demonstrations or serves models takes it."""
+    p.add_argument(
+        "--world",
+        metavar="NAME|DIR",
+        help=f"{what}: a bundled world by name ({', '.join(bundled_worlds())}) or a folder "
+        "with a world.toml (docs/worlds.md)",
+    )
 
 
 def add_data_argument(p: argparse.ArgumentParser) -> None:
-    """DATA and --strict, as the commands that read demonstrations take them."""
+    """DATA, --world and --strict, as the commands that read demonstrations take them."""
     p.add_argument(
         "data",
         type=Path,
         metavar="DATA",
         help="a folder of demonstration/v1 JSON files (searched recursively), "
         "a CAD-120 annotation root (SubjectN_annotations folders), or a "
-        "folder with both (each video's parts joined by its id)",
+        "folder with both (each video's parts joined by its id), or Breakfast label files "
+        "(groundTruth frame labels or segmentation_coarse 'start-end label' lines)",
+    )
+    add_world_argument(
+        p,
+        "the world the demonstrations are of (default: the one their layout says, Breakfast "
+        "label files breakfast's, else cad120)",
     )
     p.add_argument(
         "--strict",
@@ -30,11 +47,16 @@ def add_data_argument(p: argparse.ArgumentParser) -> None:
     )
 
 
-def load_data(path: Path, strict: bool) -> Any:
-    """The demonstrations under ``path`` (a LoadReport), its problems printed as warnings."""
+def load_data(path: Path, strict: bool, world: str | Path | World | None = None) -> Any:
+    """The demonstrations under ``path`` (a LoadReport) read in ``world`` (default: the one
+    their layout says), its problems printed as warnings."""
     from service.data.loaders import detect_and_load
 
-    report = detect_and_load(path, strict=strict)
+    try:
+        of = load_world(world) if world is not None else None
+    except WorldError as exc:
+        raise SystemExit(f"error: --world: {exc}") from None
+    report = detect_and_load(path, strict=strict, world=of)
     for issue in report.issues:
         print(f"warning: {issue}", file=sys.stderr)
     if not report.demonstrations:

@@ -9,6 +9,7 @@ from typing import Any
 
 from service.cli.data import add_data_argument, load_data
 from service.domain import LEVELS, METHODS
+from service.worlds import load_world
 
 
 def add_evaluate(sub: Any) -> None:
@@ -137,8 +138,9 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
             "error: --no-contact-events and --discriminative change the reward; the nn "
             "baseline has none (use --method likelihood or ahp)"
         )
-    report = load_data(args.data, args.strict)
-    train = load_data(args.train, args.strict).demonstrations if args.train else None
+    report = load_data(args.data, args.strict, args.world)
+    world = load_world(report.world)
+    train = load_data(args.train, args.strict, world).demonstrations if args.train else None
     synthetic = _is_synthetic(args.data) or bool(args.train and _is_synthetic(args.train))
     results = []
     for method in methods:
@@ -152,8 +154,9 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
             recognizer = partial(
                 IntentRecognizer,
                 method=method,
-                features=FeatureSpace(events=()) if args.no_contact_events else None,
+                features=FeatureSpace(world=world, events=()) if args.no_contact_events else None,
                 discriminative=args.discriminative,
+                world=world.name,
             )
         try:
             options = EvaluationOptions(
@@ -169,6 +172,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
                 early=args.early,
                 open_set=args.open_set,
                 swap_objects=args.swap_objects,
+                world=world,
             )
             result = evaluate(report.demonstrations, options, train=train)
         except ValueError as exc:

@@ -46,7 +46,7 @@ def evaluate(
     """
     options = options or EvaluationOptions()
     plan = plan_folds(demos, options, train)
-    ontology = ontology or OntologyKB.load()
+    ontology = ontology or OntologyKB.load(world=options.world)
     notes = plan.notes + unoffered_notes(plan, options.level, ontology)
     inputs = prepare_folds(plan, options, ontology)
     desc = f"{plan.protocol}/{options.level}/{options.method}"

@@ -301,6 +301,8 @@ def shown_model(inputs: FoldInputs, options: EvaluationOptions) -> IntentRecogni
     shown = options.make_recognizer()
     learned = inputs.plan.learned_for_weights
     demos = inputs.plan.demos
-    return (shown if isinstance(shown, IntentRecognizer) else IntentRecognizer()).fit(
+    if not isinstance(shown, IntentRecognizer):
+        shown = IntentRecognizer(world=options.world.name)
+    return shown.fit(
         [inputs.trajectories[0][i] for i in learned], [demos[i].labelled_intent for i in learned]
     )

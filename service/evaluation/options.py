@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from service.baselines import NearestNeighbour
 from service.domain import LEVELS
 from service.recognizer import IntentRecognizer
+from service.worlds import World, load_world
 
 Recognizer = IntentRecognizer | NearestNeighbour
 
@@ -48,7 +49,7 @@ class EvaluationOptions:
     learned the objects, not the intent (``EvaluationResult.swapped``).
 
     ``synthetic``: the data is synthetic (the report says so). ``progress``: show progress
-    bars.
+    bars. ``world``: the world the demonstrations are of (default: CAD-120).
     """
 
     protocol: str = "loso"
@@ -63,6 +64,7 @@ class EvaluationOptions:
     swap_objects: bool = False
     synthetic: bool = False
     progress: bool = True
+    world: World = field(default_factory=load_world)
 
     def __post_init__(self) -> None:
         if self.level not in LEVELS:
@@ -78,4 +80,4 @@ class EvaluationOptions:
             return self.recognizer()
         if self.method == "nn":
             return NearestNeighbour()  # a baseline, not the paper's method
-        return IntentRecognizer(method=self.method)
+        return IntentRecognizer(method=self.method, world=self.world.name)
