@@ -199,6 +199,13 @@ def test_the_document_states_the_vocabularies_and_the_rules_it_can(client: TestC
     assert chunk.is_valid({"relations": relations}) and chunk.is_valid({"end": True})
     assert not chunk.is_valid({})
     assert not chunk.is_valid({"relations": relations, "frames": [{"frame": 1}]})
+    segments = [{"start": 0, "end": 1, "action": "reaching"}]
+    assert chunk.is_valid({"segments": segments})
+    assert not chunk.is_valid({"segments": segments, "relations": relations})
+    assert not chunk.is_valid({"segments": [], "frames": [{"frame": 1}]})
+    assert _component(document, "StreamOpenRequest").is_valid(
+        {"objects": {"o1": "cup"}, "level": "symbolic"}
+    )
     intent = _component(document, "IntentAdviceRequest")
     assert not intent.is_valid({"criteria": ["a", "a"], "weights": {"x": [1.0, 2.0]}})
     train = _component(document, "TrainRequest")

@@ -1,6 +1,6 @@
 """Streams in process (FastAPI TestClient over the real backend): a stream fed chunk by
-chunk ends with /recognize's answer; refused chunks leave it as it was; limits, expiry and
-the WebSocket."""
+chunk (frames, or labelled segments at the symbolic level) ends with /recognize's answer;
+refused chunks leave it as it was; limits, expiry and the WebSocket."""
 
 from __future__ import annotations
 
@@ -20,6 +20,7 @@ from service.data import SAMPLE_DEMOS
 from service.data.loaders import load_cad120
 from service.data.synth import generate
 from service.demonstration import Demonstration
+from service.recognizer import DECIDE_AT
 from service.scae.engine import SCAE
 from service.streaming import StreamFollower
 
@@ -29,12 +30,19 @@ DEMOS = {p.stem: json.loads(p.read_text()) for p in sorted(SAMPLE_DEMOS.glob("*.
 TRAIN = ["0510180218", "0510181236", "1204142055", "0510182019"]  # one per intent
 TESTS = ["0510180342", "0510181415"]  # taking_food (microwave, bowl), cleaning (+ cloth)
 MODEL = "qual"
+SYMBOLIC = "default"  # the symbolic model of the bundled sample the service trains
+MAX_SEGMENTS = 40  # AFFIRL_MAX_SEGMENTS here: under AFFIRL_MAX_STREAM_FRAMES, so it binds
 
 
 @pytest.fixture(scope="module")
 def client(tmp_path_factory) -> TestClient:
     app = create_app(
-        settings(tmp_path_factory.mktemp("store"), max_frames=2000, max_stream_frames=700)
+        settings(
+            tmp_path_factory.mktemp("store"),
+            max_frames=2000,
+            max_stream_frames=700,
+            max_segments=MAX_SEGMENTS,
+        )
     )
     with TestClient(app) as c:
         wait_ready(c)
@@ -172,8 +180,14 @@ def test_opening_a_stream_checks_what_it_follows(client) -> None:
     assert "Toaster" in body["detail"] and body["known"]
     twice = [{"id": "o1", "type": "bowl"}, {"id": "o1", "type": "cup"}]
     assert "duplicate" in problem(client.post("/streams", json={"objects": twice}), 422)["detail"]
-    body = problem(client.post("/streams", json={"objects": objects, "level": "symbolic"}), 422)
+    body = problem(client.post("/streams", json={"objects": objects, "level": "labels"}), 422)
     assert body["errors"][0]["field"] == "body.level"
+    # a model without the symbolic level has no recognizer for a symbolic stream
+    body = problem(
+        client.post("/streams", json={"objects": objects, "model": MODEL, "level": "symbolic"}),
+        404,
+    )
+    assert "no recognizer for the symbolic level" in body["detail"]
     # the default model here has the symbolic level only: the level is not found, as any
     # name the model lacks
     body = problem(client.post("/streams", json={"objects": objects, "model": "default"}), 404)
@@ -333,3 +347,198 @@ def test_a_streams_first_chunk_is_not_decided_and_every_answer_says_how_sure(cli
         "/recognize", json={"demonstration": demo, "model": "sure", "level": "qualitative"}
     ).json()
     assert comparable(ranked[-1]) == comparable(whole)
+
+
+# -- the symbolic level: chunks of labelled segments ------------------------------------------
+
+
+def recognize_symbolic(client: TestClient, demo: dict) -> dict:
+    r = client.post(
+        "/recognize", json={"demonstration": demo, "model": SYMBOLIC, "level": "symbolic"}
+    )
+    assert r.status_code == 200, r.text
+    return r.json()
+
+
+@pytest.mark.parametrize("demo_id", TESTS)
+@pytest.mark.parametrize("chunk", [1, 3])
+def test_a_symbolic_stream_ends_with_the_answer_of_recognize(client, demo_id, chunk) -> None:
+    """Segments as an action segmenter sends them: each answer is the ranking of the
+    segments so far as a demonstration still going on (the partial calibration), the last
+    (end: true) /recognize's of the whole demonstration."""
+    demo = DEMOS[demo_id]
+    segments = demo["segments"]
+    stream = open_stream(client, demo, model=SYMBOLIC, level="symbolic")
+    assert stream["level"] == "symbolic" and stream["max_frames"] == MAX_SEGMENTS
+    answers = feed(client, stream, "segments", segments, chunk)
+    last = answers[-1]
+    assert last["ended"] and last["frames_seen"] == len(segments)
+    assert last["last_frame"] == segments[-1]["end"]
+    assert comparable(last["recognition"]) == comparable(recognize_symbolic(client, demo))
+    # along the way: the ranking IntentModel.rank gives the segments so far, not ended
+    model = client.app.state.backend.models.get(SYMBOLIC, "model")
+    for answer in answers[:-1]:
+        seen = answer["frames_seen"]
+        assert not answer["ended"] and seen == len(answer["recognition"]["trajectory"]["steps"])
+        prefix = Demonstration.model_validate({**demo, "segments": segments[:seen]})
+        trajectory = replace(model.scae.trajectory(prefix, "symbolic"), complete=False)
+        ranked = model.rank(trajectory, "symbolic", decide_at=DECIDE_AT)
+        recognition = answer["recognition"]
+        assert recognition["intent"] == ranked.intent
+        assert recognition["confidence"] == ranked.confidence
+        assert recognition["decided"] == ranked.decided
+        assert [(r["intent"], r["score"]) for r in recognition["ranking"]] == list(
+            map(tuple, ranked.ranking.ranked)
+        )
+        # a segment comes whole: no state of a symbolic stream is provisional
+        assert not any(s["provisional"] for s in recognition["trajectory"]["steps"])
+
+
+def test_the_ranking_of_a_symbolic_stream_is_redone_only_when_it_changes(client) -> None:
+    """A GET, or a chunk refused, ranks nothing again; an end with no segments does (the
+    end is then weighed as the demonstrator's stopping)."""
+    demo = DEMOS[TESTS[0]]
+    stream = open_stream(client, demo, model=SYMBOLIC, level="symbolic")
+    url = f"/streams/{stream['id']}/frames"
+    assert client.post(url, json={"segments": demo["segments"][:4]}).status_code == 200
+    model = client.app.state.backend.models.get(SYMBOLIC, "model")
+    recognizer = model.recognizers["symbolic"]
+    ranked: list[bool] = []
+
+    class Counting:
+        def __getattr__(self, name):
+            return getattr(recognizer, name)
+
+        def rank(self, trajectory, *args, **kwargs):
+            ranked.append(trajectory.complete)
+            return recognizer.rank(trajectory, *args, **kwargs)
+
+    model.recognizers["symbolic"] = Counting()
+    try:
+        client.get(f"/streams/{stream['id']}")
+        problem(client.post(url, json={"segments": demo["segments"][:1]}), 409)
+        assert ranked == []
+        assert client.post(url, json={"segments": demo["segments"][4:5]}).status_code == 200
+        assert ranked == [False]
+        assert client.post(url, json={"end": True}).json()["ended"]
+        assert ranked == [False, True]
+    finally:
+        model.recognizers["symbolic"] = recognizer
+
+
+def test_refused_segment_chunks_leave_the_stream_as_it_was(client) -> None:
+    demo = DEMOS[TESTS[1]]
+    segments = demo["segments"]
+    stream = open_stream(client, demo, model=SYMBOLIC, level="symbolic")
+    url = f"/streams/{stream['id']}/frames"
+    first = feed(client, stream, "segments", segments[:4], 4, end=False)[-1]
+    last_end = segments[3]["end"]
+
+    def unchanged() -> None:
+        now = client.get(f"/streams/{stream['id']}").json()
+        assert (now["frames_seen"], now["last_frame"]) == (4, last_end)
+        assert comparable(now["recognition"]) == comparable(first["recognition"])
+
+    # the stream's past: sent twice, or overlapping its last segment
+    repeated = problem(client.post(url, json={"segments": segments[2:4]}), 409)
+    assert repeated["field"] == "body.segments[0].start" and repeated["last_frame"] == last_end
+    assert f"not after the end ({last_end}) of the stream's last segment" in repeated["detail"]
+    overlap = dict(segments[4], start=last_end - 1)
+    assert problem(client.post(url, json={"segments": [overlap]}), 409)["field"] == (
+        "body.segments[0].start"
+    )
+    unchanged()
+    # faults within the chunk, named where the chunk has them
+    refused = {
+        "out of order": ([segments[5], segments[4]], "body.segments[1]", "overlaps"),
+        "unknown object": (
+            [dict(segments[4], affordances={"o9": "reachable"})],
+            "body.segments[0].affordances",
+            "unknown object id",
+        ),
+        "unknown action": ([dict(segments[4], action="juggling")], "body.segments[0].action", ""),
+        "end before start": (
+            [dict(segments[4], end=segments[4]["start"] - 1)],
+            "body.segments[0]",
+            "before start",
+        ),
+    }
+    for name, (chunk, field, reason) in refused.items():
+        body = problem(client.post(url, json={"segments": chunk}), 422)
+        error = body["errors"][0]
+        assert error["field"].startswith(field) and reason in error["reason"], (name, body)
+        unchanged()
+    wrong_part = problem(client.post(url, json={"relations": DEMOS[TESTS[1]]["relations"]}), 422)
+    assert "a symbolic stream takes segments, not relations" in wrong_part["detail"]
+    assert wrong_part["errors"][0]["field"] == "body.relations"
+    assert "no segments" in problem(client.post(url, json={"segments": []}), 422)["detail"]
+    # more than a demonstration may have (AFFIRL_MAX_SEGMENTS), counting the stream's
+    start = last_end + 1
+    many = [
+        {"start": start + 2 * i, "end": start + 2 * i + 1, "action": "reaching"}
+        for i in range(MAX_SEGMENTS - 3)
+    ]
+    too_many = problem(client.post(url, json={"segments": many}), 413)
+    assert "AFFIRL_MAX_SEGMENTS" in too_many["detail"] and too_many["limit"] == MAX_SEGMENTS
+    assert "with the 4 the stream has" in too_many["detail"]
+    unchanged()
+    # and the stream goes on from where it was
+    rest = feed(client, stream, "segments", segments[4:], 100)[-1]
+    assert rest["frames_seen"] == len(segments)
+    assert comparable(rest["recognition"]) == comparable(recognize_symbolic(client, demo))
+
+
+def test_a_qualitative_stream_refuses_segments(client) -> None:
+    demo = DEMOS[TESTS[0]]
+    stream = open_stream(client, demo)
+    body = problem(
+        client.post(f"/streams/{stream['id']}/frames", json={"segments": demo["segments"]}), 422
+    )
+    assert "a qualitative stream takes relations, not segments" in body["detail"]
+    assert body["errors"][0]["field"] == "body.segments"
+
+
+def test_a_segment_on_the_last_ones_end_frame_is_repaired_as_recognize_repairs_it(
+    client,
+) -> None:
+    """CAD-120's boundary glitch (a segment starting on the frame the one before ends on),
+    across chunks and within one: taken, started a frame later and reported, numbered as in
+    the whole demonstration, as /recognize reports it."""
+    demo = DEMOS[TESTS[0]]
+    glitched = [dict(s) for s in demo["segments"]]
+    for i in (3, 6):
+        glitched[i]["start"] = glitched[i - 1]["end"]
+    demo = {**demo, "segments": glitched}
+    whole = recognize_symbolic(client, demo)
+    assert [w.split(":")[0] for w in whole["warnings"]] == [
+        "segments[3].start",
+        "segments[6].start",
+    ]
+    stream = open_stream(client, demo, model=SYMBOLIC, level="symbolic")
+    answers = feed(client, stream, "segments", glitched, 3)  # segments[3] starts chunk 2
+    assert [len(a["recognition"]["warnings"]) for a in answers] == [0, 1, 2]
+    assert answers[1]["recognition"]["warnings"] == whole["warnings"][:1]
+    assert comparable(answers[-1]["recognition"]) == comparable(whole)
+    steps = answers[-1]["recognition"]["trajectory"]["steps"]
+    assert steps[3]["start"] == glitched[2]["end"] + 1
+
+
+def test_a_symbolic_stream_is_read_back_from_its_journal(client, tmp_path) -> None:
+    """Another service on the same store (a restarted worker) has no follower of the stream:
+    it reads the journal, repairs and all, answers as the first did and goes on."""
+    demo = DEMOS[TESTS[1]]
+    glitched = [dict(s) for s in demo["segments"]]
+    glitched[5]["start"] = glitched[4]["end"]
+    stream = open_stream(client, demo, model=SYMBOLIC, level="symbolic")
+    before = feed(client, stream, "segments", glitched[:6], 3, end=False)[-1]
+    journal = client.app.state.settings.models / "streams" / stream["id"] / "chunks.jsonl"
+    assert b'"segments"' in journal.read_bytes()
+    with TestClient(create_app(settings(client.app.state.settings.models))) as other:
+        wait_ready(other)
+        again = other.get(f"/streams/{stream['id']}").json()
+        assert comparable(again.pop("recognition")) == comparable(before.pop("recognition"))
+        assert again == {**before, "max_frames": again["max_frames"]}
+        last = feed(other, again, "segments", glitched[6:], 100)[-1]
+    whole = recognize_symbolic(client, {**demo, "segments": glitched})
+    assert comparable(last["recognition"]) == comparable(whole)
+    assert len(whole["warnings"]) == 1

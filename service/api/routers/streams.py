@@ -1,8 +1,8 @@
 """``/streams``: recognition that follows a demonstration as its frames arrive.
 
-Open a stream with the objects, then send the frames in chunks (``POST /streams/{id}/frames``
-or, over one connection, the WebSocket ``/streams/{id}/ws``); every chunk is answered with
-the ranking of the frames so far.
+Open a stream with the objects, then send the frames (or, at the symbolic level, the labelled
+segments) in chunks (``POST /streams/{id}/frames`` or, over one connection, the WebSocket
+``/streams/{id}/ws``); every chunk is answered with the ranking of what the stream has so far.
 """
 
 from __future__ import annotations
@@ -43,7 +43,8 @@ StreamId = Annotated[str, Path(description="the id POST /streams answered")]
 def open_stream(
     body: StreamOpenRequest, streams: StreamsDep, response: Response, request: Request
 ) -> StreamOut:
-    """Open a stream of frames about ``objects``, recognised with ``model`` and ``method``.
+    """Open a stream of frames (or segments) about ``objects``, recognised with ``model``
+    and ``method`` at ``level``.
     Streams are shared by the service's workers; one expires after AFFIRL_STREAM_IDLE
     seconds without a chunk. One client (its API key, else its address) may have
     AFFIRL_MAX_STREAMS_PER_CLIENT open at once."""
@@ -64,11 +65,11 @@ def open_stream(
     summary="Append frames to a stream and rank its intents",
 )
 def append_frames(stream_id: StreamId, body: StreamChunk, streams: StreamsDep) -> StreamOut:
-    """Append the next chunk of frames (``relations`` for a qualitative stream, ``frames``
-    for a metric one, numbered after the stream's last frame) and answer the ranking of
-    all frames so far. A refused chunk leaves the stream as it was; a chunk is answered 200
-    once it is on disk (507 when the disk is full: send it again). A stream whose journal
-    does not verify is a 409 until it is closed."""
+    """Append the next chunk (``segments`` for a symbolic stream, ``relations`` for a
+    qualitative one, ``frames`` for a metric one, after the stream's last frame) and answer
+    the ranking of all the stream has so far. A refused chunk leaves the stream as it was;
+    a chunk is answered 200 once it is on disk (507 when the disk is full: send it again).
+    A stream whose journal does not verify is a 409 until it is closed."""
     return streams.append(stream_id, body)
 
 

@@ -84,7 +84,8 @@ class StepOut(Response):
     provisional: bool = Field(
         False,
         description="streams: the last state, still open (later frames may extend it, cut "
-        "it or change its action); always false for a whole demonstration",
+        "it or change its action); always false for a whole demonstration, and at the "
+        "symbolic level, whose segments come whole",
     )
 
 

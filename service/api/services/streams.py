@@ -1,4 +1,4 @@
-"""Streams: recognition that follows a demonstration as its frames arrive."""
+"""Streams: recognition that follows a demonstration as its frames (or segments) arrive."""
 
 from __future__ import annotations
 
@@ -12,9 +12,14 @@ from service.api import schemas as s
 from service.api.problems import Conflict, InvalidInput, Problem, invalid_from
 from service.api.services.context import ServiceContext
 from service.api.services.models import ModelService
-from service.demonstration import Demonstration, DemoObject
+from service.demonstration import LEVEL_PARTS, Demonstration, DemoObject, Repair
 from service.store import StreamEntry
-from service.streaming import StreamFollower
+from service.streaming import Item, StreamFollower, first_frame
+
+# A chunk's frames (segments) as the follower takes them: a demonstration of the stream's
+# objects with them (None for a chunk that only ends the stream), and the boundary glitches
+# resolved in its segments.
+Taken = tuple[Demonstration | None, list[Repair]]
 
 
 class StreamService:
@@ -45,10 +50,11 @@ class StreamService:
         began = time.perf_counter()
         with self.context.streams.stream(stream_id) as entry:
             follower = self._follower(entry)
-            frames = self._checked(follower, chunk)
-            # on disk first: a chunk the journal could not keep is refused, not half taken
+            frames, repairs = self._checked(follower, chunk)
+            # on disk first: a chunk the journal could not keep is refused, not half taken;
+            # as sent (its glitches resolved again when it is read back)
             with entry.appending(chunk.model_dump_json(exclude_none=True).encode()):
-                follower.extend(frames, chunk.end)
+                follower.extend(frames, chunk.end, repairs)
             return self._out(entry, follower, began)
 
     def get(self, stream_id: str) -> s.StreamOut:
@@ -82,29 +88,41 @@ class StreamService:
 
     def _recorded(
         self, entry: StreamEntry, follower: StreamFollower, line: bytes
-    ) -> tuple[Demonstration | None, bool]:
+    ) -> tuple[Demonstration | None, bool, list[Repair]]:
         """A journal line's chunk as the follower takes it; 409 for one that is not a chunk
         of this stream after the ones before (its checksum verified, it was written so)."""
         try:
             chunk = s.StreamChunk.model_validate_json(line)
-            frames = self._frames(follower, chunk)
+            items, repairs = self._items(follower, chunk)
+            frames = self._frames(follower, items)
         except (ValueError, Problem) as exc:
             raise entry.corrupt(f"holds a chunk this stream cannot take ({exc})") from None
-        relations = getattr(chunk, follower.part) or []
-        if follower.ended or (
-            relations
-            and follower.last_frame is not None
-            and relations[0].frame <= follower.last_frame
-        ):
+        if follower.ended or not self._follows(follower, items):
             raise entry.corrupt(
                 "holds a chunk that does not follow the one before it (frames must increase, "
                 "and nothing follows an end)"
             )
-        return frames, chunk.end
+        return frames, chunk.end, repairs
 
-    def _frames(self, follower: StreamFollower, chunk: s.StreamChunk) -> Demonstration | None:
-        """The chunk's frames as a demonstration (None for an end without frames)."""
-        if not getattr(chunk, follower.part):
+    @staticmethod
+    def _items(follower: StreamFollower, chunk: s.StreamChunk) -> tuple[list[Item], list[Repair]]:
+        """The chunk's frames of the stream's kind; segments with their boundary glitches
+        resolved after the stream's (StreamFollower.resolved), and the repairs."""
+        items: list[Item] = list(getattr(chunk, follower.part) or [])
+        if follower.level != "symbolic":
+            return items, []
+        segments, repairs = follower.resolved(chunk.segments or [])
+        return list(segments), repairs
+
+    @staticmethod
+    def _follows(follower: StreamFollower, items: list[Item]) -> bool:
+        """Whether a chunk's ``items`` begin after the stream's last frame."""
+        last = follower.last_frame
+        return not items or last is None or first_frame(items) > last
+
+    def _frames(self, follower: StreamFollower, items: list[Item]) -> Demonstration | None:
+        """A chunk's frames (segments) as a demonstration (None for an end without any)."""
+        if not items:
             return None
         header = follower.header
         return self._demonstration(
@@ -112,55 +130,78 @@ class StreamService:
                 "id": header.id,
                 "objects": [o.model_dump() for o in header.objects],
                 "units": header.units,
-                follower.part: getattr(chunk, follower.part),
+                follower.part: items,
             }
         )
 
-    def _checked(self, follower: StreamFollower, chunk: s.StreamChunk) -> Demonstration | None:
-        """The chunk's frames as a demonstration (None for an end without frames), or the
-        problem that refuses the chunk (the stream then stays as it was)."""
-        part = follower.part
+    def _checked(self, follower: StreamFollower, chunk: s.StreamChunk) -> Taken:
+        """The chunk as the follower takes it, or the problem that refuses the chunk (the
+        stream then stays as it was)."""
+        part, unit = follower.part, follower.unit
         if follower.ended:
             raise Conflict(
-                "the stream has ended (a chunk said end: true) and takes no more frames; "
+                f"the stream has ended (a chunk said end: true) and takes no more {unit}; "
                 "open a new one with POST /streams",
                 last_frame=follower.last_frame,
             )
-        other = "frames" if part == "relations" else "relations"
-        frames = getattr(chunk, part)
-        if getattr(chunk, other) is not None:
+        for other in (p for p in LEVEL_PARTS.values() if p != part):
+            if getattr(chunk, other) is not None:
+                raise InvalidInput(
+                    f"body.{other}: a {follower.level} stream takes {part}, not {other} "
+                    f"(the level is chosen when the stream is opened)",
+                    errors=[_error(other, f"a {follower.level} stream takes {part}")],
+                )
+        sent = getattr(chunk, part)
+        if not sent and chunk.end and follower.frames_seen:
+            return None, []
+        if not sent:
             raise InvalidInput(
-                f"body.{other}: a {follower.level} stream takes {part}, not {other} "
-                f"(the level is chosen when the stream is opened)",
-                errors=[_error(other, f"a {follower.level} stream takes {part}")],
-            )
-        if not frames and chunk.end and follower.frames_seen:
-            return None
-        if not frames:
-            raise InvalidInput(
-                f"body.{part}: the chunk has no frames; send the next frames as "
+                f"body.{part}: the chunk has no {unit}; send the next {unit} as "
                 f'{{"{part}": [...]}} (a chunk that only ends the stream, '
-                '{"end": true}, comes after its frames)',
-                errors=[_error(part, "the chunk has no frames")],
+                f'{{"end": true}}, comes after its {unit})',
+                errors=[_error(part, f"the chunk has no {unit}")],
             )
-        limit = self.context.settings.max_stream_frames
-        self.context.checks.count(
-            follower.frames_seen + len(frames),
-            limit,
-            f"body.{part}",
-            f"frames with the {follower.frames_seen} the stream has",
-            "AFFIRL_MAX_STREAM_FRAMES",
-        )
-        first = frames[0].frame
-        if follower.last_frame is not None and first <= follower.last_frame:
+        for limit, variable in self._limits(follower):
+            self.context.checks.count(
+                follower.frames_seen + len(sent),
+                limit,
+                f"body.{part}",
+                f"{unit} with the {follower.frames_seen} the stream has",
+                variable,
+            )
+        items, repairs = self._items(follower, chunk)
+        if not self._follows(follower, items):
+            # a chunk of a stream's past, not a malformed one: the client may have sent it
+            # twice, whose first was taken (so 409, as for frames, not 422)
+            first, last = first_frame(items), follower.last_frame
+            if part == "segments":
+                where = f"body.{part}[0].start"
+                why = (
+                    f"the segment starts at {first}, not after the end ({last}) of the "
+                    "stream's last segment; segments follow each other across chunks"
+                )
+            else:
+                where = f"body.{part}[0].frame"
+                why = (
+                    f"frame {first} does not follow the stream's last frame {last}; frames "
+                    "must increase across chunks"
+                )
             raise Conflict(
-                f"body.{part}[0].frame: frame {first} does not follow the stream's last frame "
-                f"{follower.last_frame}; frames must increase across chunks (a chunk sent "
-                "twice, or out of order?)",
-                last_frame=follower.last_frame,
-                field=f"body.{part}[0].frame",
+                f"{where}: {why} (a chunk sent twice, or out of order?)",
+                last_frame=last,
+                field=where,
             )
-        return self._frames(follower, chunk)
+        return self._frames(follower, items), repairs
+
+    def _limits(self, follower: StreamFollower) -> list[tuple[int, str]]:
+        """What bounds the stream's frames: AFFIRL_MAX_STREAM_FRAMES, a segment counting as a
+        frame, and at the symbolic level also AFFIRL_MAX_SEGMENTS, which bounds the whole
+        demonstration /recognize would take."""
+        settings = self.context.settings
+        limits = [(settings.max_stream_frames, "AFFIRL_MAX_STREAM_FRAMES")]
+        if follower.level == "symbolic":
+            limits.append((settings.max_segments, "AFFIRL_MAX_SEGMENTS"))
+        return limits
 
     def _out(self, entry: StreamEntry, follower: StreamFollower, began: float) -> s.StreamOut:
         meta = entry.meta
@@ -187,8 +228,11 @@ class StreamService:
                 model_level,
                 ranked,
                 timing,
-                open_end=not follower.ended,
+                open_end=follower.open_end,
             )
+            if follower.repairs:  # the header has none: its segments came after it
+                warnings = [str(r) for r in follower.repairs]
+                recognition = recognition.model_copy(update={"warnings": warnings})
         return s.StreamOut(
             id=entry.id,
             model=meta["model"],
@@ -199,7 +243,7 @@ class StreamService:
             frames_seen=follower.frames_seen,
             ended=follower.ended,
             last_frame=follower.last_frame,
-            max_frames=settings.max_stream_frames,
+            max_frames=min(limit for limit, _ in self._limits(follower)),
             idle_timeout=settings.stream_idle,
             recognition=recognition,
         )
