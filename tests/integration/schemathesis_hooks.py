@@ -168,13 +168,17 @@ def known_ids(context: HookContext, case: Case) -> Case:
     Drops the keys that name another."""
     for holder, ids in _holders(case.body):
         _keep_known(_relation_frames(holder), _metric_frames(holder), ids)
-        for segment in holder.get("segments") or []:
-            affordances = segment.get("affordances") if isinstance(segment, dict) else None
-            if isinstance(affordances, dict):
-                for key in list(affordances):
-                    if key not in ids:
-                        del affordances[key]
+        _keep_known_affordances(holder.get("segments") or [], ids)
     return case
+
+
+def _keep_known_affordances(segments: list[Any], ids: list[str]) -> None:
+    for segment in segments:
+        affordances = segment.get("affordances") if isinstance(segment, dict) else None
+        if isinstance(affordances, dict):
+            for key in list(affordances):
+                if key not in ids:
+                    del affordances[key]
 
 
 @rule()
@@ -205,18 +209,24 @@ def ordered_segments(context: HookContext, case: Case) -> Case:
             if isinstance(f, dict) and _number(f.get("frame"))
         ]
         low, high = (min(numbers), max(numbers)) if numbers else (0, None)
-        kept, last = [], low - 1
-        for segment in segments:
-            start = max(int(segment["start"]), last + 1)
-            end = max(int(segment["end"]), start)
-            if high is not None:
-                if start > high:
-                    break
-                end = min(end, high)
-            kept.append({**segment, "start": start, "end": end})
-            last = end
-        holder["segments"] = kept
+        holder["segments"] = _in_order(segments, low, high)
     return case
+
+
+def _in_order(segments: list[Any], low: int, high: int | None) -> list[Any]:
+    """``segments`` from frame ``low`` on, each after the one before and ending no earlier
+    than it starts, up to frame ``high`` (the document's maximum when None): the ones with
+    no room left are dropped."""
+    high = MAX_FRAME if high is None else high
+    kept, last = [], low - 1
+    for segment in segments:
+        start = max(int(segment["start"]), last + 1)
+        if start > high:
+            break
+        end = min(max(int(segment["end"]), start), high)
+        kept.append({**segment, "start": start, "end": end})
+        last = end
+    return kept
 
 
 # -- /advice/action -------------------------------------------------------------------------
@@ -388,30 +398,41 @@ def _stream(context: HookContext, case: Case) -> dict[str, Any] | None:
     return STREAMS.get((case.path_parameters or {}).get("stream_id", ""))
 
 
+def _of_kind(part: str, frame: int) -> dict[str, Any]:
+    """The least a chunk's ``part`` holds about ``frame``: a relation frame without pairs, a
+    metric frame without positions, a segment of that one frame."""
+    if part == "segments":
+        return {"start": frame, "end": frame, "action": "null"}
+    return {"frame": frame, **({"pairs": {}} if part == "relations" else {})}
+
+
 @rule("POST /streams/{stream_id}/frames")
 def the_streams_kind(context: HookContext, case: Case) -> Case:
-    """StreamChunk "the stream's kind": a chunk carries the kind of frames its stream's
-    level takes and not the other. Gives the chunk's frames the stream's kind, keeping
-    their numbers (a relation frame without pairs, a metric frame without positions)."""
+    """StreamChunk "the stream's kind": a chunk carries what its stream's level takes and
+    neither of the others. Gives the chunk's frames (segments) the stream's kind, keeping
+    their numbers (a segment's, its start)."""
     stream = _stream(context, case)
     if stream is None:
         return case
-    part, other = (
-        ("relations", "frames") if stream["level"] == "qualitative" else ("frames", "relations")
-    )
-    moved = case.body.pop(other, None)
-    if moved and not case.body.get(part):
-        case.body[part] = [
-            {"frame": f["frame"], **({"pairs": {}} if part == "relations" else {})} for f in moved
-        ]
+    part = LEVEL_PARTS[stream["level"]]
+    moved = [
+        item
+        for other in LEVEL_PARTS.values()
+        if other != part
+        for item in case.body.pop(other, None) or []
+    ]
+    numbers = [item.get("frame", item.get("start")) for item in moved if isinstance(item, dict)]
+    if numbers and not case.body.get(part):
+        case.body[part] = [_of_kind(part, n) for n in numbers if _number(n)]
     return case
 
 
 @rule("POST /streams/{stream_id}/frames")
 def the_streams_objects(context: HookContext, case: Case) -> Case:
-    """StreamChunk "the stream's objects" (and "increasing frames" within the chunk): its
-    pair keys and frames name the stream's objects; its frame numbers increase. Drops the
-    keys that name others, renumbers."""
+    """StreamChunk "the stream's objects" (and "increasing frames", "ordered segments"
+    within the chunk): its pair keys, frames and segments' affordances name the stream's
+    objects; its frame numbers increase, its segments are in order. Drops the keys that name
+    others, renumbers."""
     stream = _stream(context, case)
     if stream is None:
         return case
@@ -424,17 +445,20 @@ def the_streams_objects(context: HookContext, case: Case) -> Case:
     for part in ("relations", "frames"):
         if isinstance(case.body.get(part), list):
             _increasing(case.body[part])
+    if isinstance(case.body.get("segments"), list):
+        _keep_known_affordances(case.body["segments"], ids)
+        case.body["segments"] = _in_order(case.body["segments"], 0, None)
     return case
 
 
 @rule("POST /streams/{stream_id}/frames")
 def frames_before_the_end(context: HookContext, case: Case) -> Case:
-    """StreamChunk "frames before the end": a chunk without frames comes after a chunk with
-    frames. Gives such a chunk to a stream without frames one frame (numbered 0)."""
+    """StreamChunk "frames before the end": a chunk without frames (segments) comes after a
+    chunk with some. Gives such a chunk to a stream without any one frame (numbered 0)."""
     stream = _stream(context, case)
     if stream is None or stream["frames_seen"]:
         return case
-    part = "relations" if stream["level"] == "qualitative" else "frames"
+    part = LEVEL_PARTS[stream["level"]]
     if not case.body.get(part):
-        case.body[part] = [{"frame": 0, **({"pairs": {}} if part == "relations" else {})}]
+        case.body[part] = [_of_kind(part, 0)]
     return case

@@ -1,9 +1,10 @@
 """Replicas over one real PostgreSQL (issue 29): real ``affirl serve --store postgresql://...``
 processes on their own loopback ports, the requests spread over them in turn. A model trained
 through one is served by the other and a delete on one is seen by both; a stream's chunks
-alternating between replicas end with /recognize's answer and a repeated chunk changes
-nothing; a replica killed in the middle of a training job leaves it to another; the database
-stopped under load gives 503 problems and the replicas recover when it is back."""
+(frames, or labelled segments) alternating between replicas end with /recognize's answer and
+a repeated chunk changes nothing; a replica killed in the middle of a training job leaves it
+to another; the database stopped under load gives 503 problems and the replicas recover when
+it is back."""
 
 from __future__ import annotations
 
@@ -162,6 +163,39 @@ def test_chunks_alternating_between_replicas_end_with_the_answer_of_recognize(
     assert comparable(answer["recognition"]) == comparable(recognize(a, MODEL).json())
     assert b.http.delete(f"/streams/{stream}").status_code == 204
     problem(a.http.get(f"/streams/{stream}"), 404)
+
+
+def test_segment_chunks_alternating_between_replicas_end_with_the_answer_of_recognize(
+    replicas,
+) -> None:
+    """A symbolic stream's chunks of labelled segments are rows of the database as any
+    chunk: each replica reads the other's, a repeated chunk is a 409 that changes nothing."""
+    demo = DEMOS[TEST]
+    a, b = replicas
+    assert wait_job(a.http, train(a, "labels", levels=("symbolic",)))["state"] == "succeeded"
+    opening = {"objects": demo["objects"], "model": "labels", "level": "symbolic"}
+    r = b.http.post("/streams", json=opening)
+    assert r.status_code == 201, r.text
+    stream = r.json()["id"]
+    segments = demo["segments"]
+    chunks = [
+        {"segments": segments[i : i + 2], "end": i + 2 >= len(segments)}
+        for i in range(0, len(segments), 2)
+    ]
+    for i, chunk in enumerate(chunks):
+        server, other = replicas[i % 2], replicas[(i + 1) % 2]
+        r = server.http.post(f"/streams/{stream}/frames", json=chunk)
+        assert r.status_code == 200, r.text
+        before = seen(other, stream)
+        problem(other.http.post(f"/streams/{stream}/frames", json=chunk), 409)
+        assert seen(other, stream) == before == seen(server, stream)
+    answer = seen(a, stream)
+    assert answer["frames_seen"] == len(segments) and answer["ended"]
+    whole = a.http.post(
+        "/recognize", json={"demonstration": demo, "model": "labels", "level": "symbolic"}
+    )
+    assert answer["recognition"] == comparable(whole.json())
+    assert a.http.delete(f"/streams/{stream}").status_code == 204
 
 
 STREAMED = [

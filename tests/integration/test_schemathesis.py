@@ -18,8 +18,9 @@ and the run generates data that keeps them through schemathesis' hooks
 - intent weights with one value per criterion;
 - /recognize: the query's level is one the demonstration carries (the body's is JSON Schema);
 - training: a labelled demonstration carries a level asked for; learn_mln with what it needs;
-- a stream chunk of its stream's kind, naming the stream's objects, and an end only after
-  frames (the stream's state decides).
+- a stream chunk of its stream's kind (segments, relations or frames), naming the stream's
+  objects, its segments in order, and an end only after frames or segments (the stream's
+  state decides).
 
 The stateful phase follows the links the service's ``Location`` headers give (a training
 job's, a stream's): schemathesis' inference from field names also links ``POST /models`` to

@@ -1,7 +1,8 @@
 """Streams over real HTTP (a real `affirl serve` on loopback, real HermiT and pracmln): real
-bundled demonstrations streamed in chunks end with /recognize's answer, over POST, over the
-WebSocket, through `affirl replay` and across two workers; every refused input is a problem
-document that leaves the stream as it was."""
+bundled demonstrations streamed in chunks (of frames, or of labelled segments at the symbolic
+level) end with /recognize's answer, over POST, over the WebSocket, through `affirl replay`,
+across two workers and read back from the journal by another server; every refused input is
+a problem document that leaves the stream as it was."""
 
 from __future__ import annotations
 
@@ -231,3 +232,123 @@ def test_two_workers_serve_one_stream(server, store: Path, tmp_path: Path) -> No
         assert comparable(r.json()["recognition"]) == comparable(whole(multi.http, demo))
     finally:
         multi.stop()
+
+
+# -- the symbolic level: an action segmenter's labelled segments ------------------------------
+
+
+def whole_symbolic(http: httpx.Client, demo: dict) -> dict:
+    """/recognize of the whole demonstration at the symbolic level, by the default model (the
+    server's, trained on the bundled sample at the symbolic level)."""
+    r = http.post("/recognize", json={"demonstration": demo, "level": "symbolic"})
+    assert r.status_code == 200, r.text
+    return r.json()
+
+
+def open_symbolic(http: httpx.Client, demo: dict) -> str:
+    r = http.post("/streams", json={"objects": demo["objects"], "level": "symbolic"})
+    assert r.status_code == 201, r.text
+    assert r.json()["level"] == "symbolic" and r.json()["model"] == "default"
+    return r.json()["id"]
+
+
+def segment_chunks(segments: list[dict], size: int) -> list[dict]:
+    return [
+        {"segments": segments[i : i + size], "end": i + size >= len(segments)}
+        for i in range(0, len(segments), size)
+    ]
+
+
+@pytest.mark.parametrize("demo_id", TESTS)
+def test_a_real_symbolic_stream_ends_with_the_answer_of_recognize(server, demo_id) -> None:
+    demo = DEMOS[demo_id]
+    stream = open_symbolic(server.http, demo)
+    answers = []
+    for chunk in segment_chunks(demo["segments"], 2):
+        r = server.http.post(f"/streams/{stream}/frames", json=chunk)
+        assert r.status_code == 200, r.text
+        answers.append(r.json())
+    assert [a["frames_seen"] for a in answers] == [
+        min(i + 2, len(demo["segments"])) for i in range(0, len(demo["segments"]), 2)
+    ]
+    assert [a["last_frame"] for a in answers] == [
+        demo["segments"][a["frames_seen"] - 1]["end"] for a in answers
+    ]
+    assert answers[-1]["ended"] and not any(a["ended"] for a in answers[:-1])
+    assert comparable(answers[-1]["recognition"]) == comparable(whole_symbolic(server.http, demo))
+    assert server.http.delete(f"/streams/{stream}").status_code == 204
+
+
+def test_a_symbolic_stream_refuses_what_it_does_not_take(server) -> None:
+    http = server.http
+    demo = DEMOS[TESTS[1]]
+    segments = demo["segments"]
+    stream = open_symbolic(http, demo)
+    url = f"/streams/{stream}/frames"
+    assert http.post(url, json={"segments": segments[:4]}).status_code == 200
+    before = http.get(f"/streams/{stream}").json()
+    refused = {
+        "relations": (http.post(url, json={"relations": demo["relations"][:5]}), 422),
+        "repeated": (http.post(url, json={"segments": segments[2:4]}), 409),
+        "unordered": (http.post(url, json={"segments": [segments[6], segments[5]]}), 422),
+    }
+    fields = {name: problem(r, status) for name, (r, status) in refused.items()}
+    assert "a symbolic stream takes segments" in fields["relations"]["detail"]
+    assert fields["repeated"]["field"] == "body.segments[0].start"
+    assert fields["unordered"]["errors"][0]["field"].startswith("body.segments[1]")
+    after = http.get(f"/streams/{stream}").json()
+    assert comparable(after.pop("recognition")) == comparable(before.pop("recognition"))
+    assert after == before
+    # and a qualitative stream refuses segments, saying what it takes
+    qualitative = open_stream(http, demo)
+    body = problem(http.post(f"/streams/{qualitative}/frames", json={"segments": segments}), 422)
+    assert "a qualitative stream takes relations, not segments" in body["detail"]
+
+
+def test_the_websocket_pushes_a_ranking_per_segment_chunk(server) -> None:
+    demo = DEMOS[TESTS[0]]
+    stream = open_symbolic(server.http, demo)
+    answers = []
+    with connect(f"ws://127.0.0.1:{server.port}/streams/{stream}/ws") as ws:
+        ws.send(json.dumps({"relations": demo["relations"][:5]}))
+        refused = json.loads(ws.recv(timeout=60))
+        assert refused["status"] == 422 and "takes segments" in refused["detail"]
+        for chunk in segment_chunks(demo["segments"], 1):
+            ws.send(json.dumps(chunk))
+            answers.append(json.loads(ws.recv(timeout=60)))
+        ws.send(json.dumps({"segments": demo["segments"][-1:]}))
+        assert json.loads(ws.recv(timeout=60))["status"] == 409  # ended
+    assert [a["frames_seen"] for a in answers] == list(range(1, len(demo["segments"]) + 1))
+    assert comparable(answers[-1]["recognition"]) == comparable(whole_symbolic(server.http, demo))
+
+
+def test_a_symbolic_stream_is_read_back_from_its_journal_by_another_server(
+    server, store: Path, tmp_path: Path
+) -> None:
+    """Another server on the store (as after a restart) has no follower of the stream: it
+    reads the journal's segments, and the first server reads what the other appended."""
+    demo = DEMOS[TESTS[1]]
+    chunks = segment_chunks(demo["segments"], 3)
+    other = server_at(store, tmp_path / "other.log")
+    try:
+        # ready before the stream opens: the stream would expire while it starts
+        other.wait_ready()
+        stream = open_symbolic(server.http, demo)
+        for chunk in chunks[:2]:
+            assert server.http.post(f"/streams/{stream}/frames", json=chunk).status_code == 200
+        before = seen_without_timing(server.http, stream)
+        assert seen_without_timing(other.http, stream) == before
+        for chunk in chunks[2:]:
+            r = other.http.post(f"/streams/{stream}/frames", json=chunk)
+            assert r.status_code == 200, r.text
+    finally:
+        other.stop()
+    last = seen_without_timing(server.http, stream)
+    assert last["ended"] and last["frames_seen"] == len(demo["segments"])
+    assert last["recognition"] == comparable(whole_symbolic(server.http, demo))
+
+
+def seen_without_timing(http: httpx.Client, stream: str) -> dict:
+    r = http.get(f"/streams/{stream}")
+    assert r.status_code == 200, r.text
+    return {**r.json(), "recognition": comparable(r.json()["recognition"])}
