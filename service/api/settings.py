@@ -115,7 +115,8 @@ class Settings(BaseModel):
     )
     max_stream_frames: Annotated[int, Field(ge=1)] = Field(
         20_000,
-        description="most frames one stream takes (AFFIRL_MAX_STREAM_FRAMES)",
+        description="most frames one stream takes, a symbolic stream's segments counting as "
+        "frames (AFFIRL_MAX_STREAM_FRAMES)",
     )
     stream_idle: Annotated[float, Field(gt=0)] = Field(
         300.0,
