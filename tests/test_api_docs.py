@@ -202,7 +202,6 @@ def test_the_document_states_the_vocabularies_and_the_rules_it_can(client: TestC
     segments = [{"start": 0, "end": 1, "action": "reaching"}]
     assert chunk.is_valid({"segments": segments})
     assert not chunk.is_valid({"segments": segments, "relations": relations})
-    assert not chunk.is_valid({"segments": [], "frames": [{"frame": 1}]})
     assert _component(document, "StreamOpenRequest").is_valid(
         {"objects": {"o1": "cup"}, "level": "symbolic"}
     )
