@@ -28,10 +28,9 @@ from service.demonstration import (
 from service.domain import Level, SymbolicStep, SymbolicTrajectory
 from service.models import IntentModel
 from service.recognizer import DECIDE_AT, Recognition
-from service.scae.engine import SCAE, LevelUnavailable
+from service.scae.engine import SCAE
 from service.scae.summary import RelationTracks
 
-STREAM_LEVELS: tuple[Level, ...] = ("symbolic", "qualitative", "metric")
 # What a chunk carries: the frames of a level below the symbolic one, or labelled segments.
 Item = Segment | RelationFrame | MetricFrame
 
@@ -48,10 +47,6 @@ class StreamFollower:
     ``header`` is the demonstration without its chunks: its id, objects and units."""
 
     def __init__(self, header: Demonstration, level: Level, scae: SCAE) -> None:
-        if level not in STREAM_LEVELS:
-            raise LevelUnavailable(
-                f"level {level!r} is not one of the streams' {', '.join(STREAM_LEVELS)}"
-            )
         self.header = header
         self.level = level
         self.scae = scae

@@ -528,9 +528,10 @@ def test_a_symbolic_stream_is_read_back_from_its_journal(client, tmp_path) -> No
     it reads the journal, repairs and all, answers as the first did and goes on."""
     demo = DEMOS[TESTS[1]]
     glitched = [dict(s) for s in demo["segments"]]
-    glitched[5]["start"] = glitched[4]["end"]
+    glitched[3]["start"] = glitched[2]["end"]  # across the chunks the journal has
     stream = open_stream(client, demo, model=SYMBOLIC, level="symbolic")
     before = feed(client, stream, "segments", glitched[:6], 3, end=False)[-1]
+    assert len(before["recognition"]["warnings"]) == 1
     journal = client.app.state.settings.models / "streams" / stream["id"] / "chunks.jsonl"
     assert b'"segments"' in journal.read_bytes()
     with TestClient(create_app(settings(client.app.state.settings.models))) as other:

@@ -100,7 +100,7 @@ class StreamService:
         if follower.ended or not self._follows(follower, items):
             raise entry.corrupt(
                 "holds a chunk that does not follow the one before it (frames must increase, "
-                "and nothing follows an end)"
+                "segments follow each other, and nothing follows an end)"
             )
         return frames, chunk.end, repairs
 
@@ -108,11 +108,10 @@ class StreamService:
     def _items(follower: StreamFollower, chunk: s.StreamChunk) -> tuple[list[Item], list[Repair]]:
         """The chunk's frames of the stream's kind; segments with their boundary glitches
         resolved after the stream's (StreamFollower.resolved), and the repairs."""
-        items: list[Item] = list(getattr(chunk, follower.part) or [])
-        if follower.level != "symbolic":
-            return items, []
-        segments, repairs = follower.resolved(chunk.segments or [])
-        return list(segments), repairs
+        if follower.level == "symbolic":
+            segments, repairs = follower.resolved(chunk.segments or [])
+            return list(segments), repairs
+        return list(getattr(chunk, follower.part) or []), []
 
     @staticmethod
     def _follows(follower: StreamFollower, items: list[Item]) -> bool:
