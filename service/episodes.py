@@ -439,9 +439,12 @@ def space_for(trajectories: Sequence[SymbolicTrajectory], space: FeatureSpace) -
     intent must be read whichever object of the same use they chose. Below the labels, where
     the MLN infers every object's affordances, the classes carry what the inferences miss."""
     from_labels = reads_labels(trajectories)
+    # a world whose labels name every object a step acts on (Breakfast's put_egg2plate) says
+    # what was done with each, so its labels count by the objects' use too
+    by_use = not from_labels or space.world.names_every_object
     space = replace(
         space,
-        by_class=(not from_labels) if space.by_class is None else space.by_class,
+        by_class=by_use if space.by_class is None else space.by_class,
         transitions=from_labels if space.transitions is None else space.transitions,
     )
     if space.events and not any(step.summary for t in trajectories for step in t.steps):

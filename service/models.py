@@ -25,7 +25,7 @@ from service.domain import LEVELS, Advisor, SymbolicTrajectory
 from service.errors import ModelLevelUnavailable
 from service.recognizer import DECIDE_AT, IntentRecognizer, Recognition
 from service.scae.engine import SCAE
-from service.worlds import World, load_world
+from service.worlds import DEFAULT_WORLD, World, load_world
 
 FALLBACK = {
     "metric": ("metric", "qualitative"),
@@ -149,6 +149,13 @@ class IntentModel:
             "levels": {lv: r.to_dict() for lv, r in self.recognizers.items()},
             **({"networks": self.networks} if self.networks else {}),
         }
+
+    @staticmethod
+    def world_in(data: dict) -> str:
+        """The name of the world a stored model (:meth:`to_dict`) was learned in (models
+        stored before worlds were data are CAD-120's)."""
+        levels = list(data.get("levels", {}).values())
+        return str(levels[0]["params"].get("world", DEFAULT_WORLD)) if levels else DEFAULT_WORLD
 
     @classmethod
     def from_dict(cls, data: dict, advisor: Advisor | None = None) -> IntentModel:

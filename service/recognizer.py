@@ -498,17 +498,28 @@ def _scene(trajectory: SymbolicTrajectory) -> set[str]:
 
 # Without subjects to hold out, the training demonstrations are held out in this many folds.
 CALIBRATION_FOLDS = 3
+# With more subjects than this, calibration holds out folds of subjects, not each in turn.
+SUBJECT_FOLDS = 5
 
 
 def _held_out_folds(ids: list[str], groups: list[str] | None) -> tuple[list[set[int]], str]:
     """Which trajectories each calibration fold holds out, and the scheme in words: each
-    group (subject) in turn when there are two or more, else every CALIBRATION_FOLDS-th
-    trajectory in the order of their ids (so the folds do not depend on the order given)."""
+    group (subject) in turn when there are two to SUBJECT_FOLDS of them, SUBJECT_FOLDS folds
+    of whole groups when there are more (every SUBJECT_FOLDS-th subject by name: a subject
+    never on both sides, and the cost of calibrating bounded however many people there
+    are), else every CALIBRATION_FOLDS-th trajectory in the order of their ids (so the
+    folds do not depend on the order given)."""
     if groups and len(set(groups)) > 1:
         names = sorted(set(groups))
+        if len(names) <= SUBJECT_FOLDS:
+            return (
+                [{i for i, g in enumerate(groups) if g == name} for name in names],
+                f"leave one subject out ({len(names)} subjects)",
+            )
+        fold_of = {name: k % SUBJECT_FOLDS for k, name in enumerate(names)}
         return (
-            [{i for i, g in enumerate(groups) if g == name} for name in names],
-            f"leave one subject out ({len(names)} subjects)",
+            [{i for i, g in enumerate(groups) if fold_of[g] == k} for k in range(SUBJECT_FOLDS)],
+            f"{SUBJECT_FOLDS} folds of subjects ({len(names)} subjects)",
         )
     order = sorted(range(len(ids)), key=lambda i: ids[i])
     folds = [set(order[k::CALIBRATION_FOLDS]) for k in range(CALIBRATION_FOLDS)]

@@ -67,8 +67,9 @@ def train(
     they are read (a progress bar). With ``learn_mln`` the MLNs are learned from the
     demonstrations' labelled segments first, infer the training trajectories below the
     symbolic level and are kept in the model, which is then recognised with them."""
-    levels = trainable_levels(demos, options)
     world = options.world
+    demos = [world.admit(d) for d in demos]  # the world's names, its aliases read
+    levels = trainable_levels(demos, options)
     features = (
         FeatureSpace(world=world)
         if options.contact_events

@@ -174,12 +174,15 @@ def test_every_status_an_operation_answers_is_documented(client: TestClient) -> 
 
 
 def test_the_document_states_the_vocabularies_and_the_rules_it_can(client: TestClient) -> None:
-    """Object types as the ontology's enum (tests/test_ontology.py checks it is HermiT's), ids
+    """Object types as the served worlds' enum (tests/test_ontology.py checks each world's
+    are HermiT's), ids
     that are not joints, frame numbers numpy can hold, a level a request names carried by
     its demonstration, a stream chunk of one kind; the rest said as x-affirl-rules."""
     document = client.get("/openapi.json").json()
     schemas = document["components"]["schemas"]
-    assert schemas["DemoObject"]["properties"]["type"]["enum"] == list(load_world().object_types)
+    assert schemas["DemoObject"]["properties"]["type"]["enum"] == list(
+        dict.fromkeys(t for w in ("cad120", "breakfast") for t in load_world(w).object_types)
+    )
     relations = [{"frame": 1, "pairs": {}}]
     demo = {"id": "d", "objects": [{"id": "o1", "type": "cup"}], "relations": relations}
     demonstration = _component(document, "Demonstration")

@@ -251,7 +251,13 @@ def test_validation_errors_carry_field_paths(client: TestClient) -> None:
     body = problem(client.post("/recognize", json=demo), 422)
     fields = {e["field"]: e for e in body["errors"]}
     # a bare document's faults are at its own paths
-    assert fields["body.segments[0].action"]["pointer"] == "/segments/0/action"
+    assert fields["body.objects[2].id"]["pointer"] == "/objects/2/id"
+    # a name the model's world lacks is told at the path the user sent too
+    demo = copy.deepcopy(DEMOS[SYMBOLIC])
+    demo["segments"][0]["action"] = "juggling"
+    (error,) = problem(client.post("/recognize", json=demo), 422)["errors"]
+    assert error["field"] == "body.segments[0].action"
+    assert error["pointer"] == "/segments/0/action" and "unknown action" in error["reason"]
     demo = copy.deepcopy(DEMOS[SYMBOLIC])
     demo["objects"].append({"id": "o1", "type": "cup"})
     wrapped = client.post("/recognize", json={"demonstration": demo})
@@ -268,16 +274,22 @@ def test_chunked_body_over_the_limit(client: TestClient) -> None:
     assert "AFFIRL_MAX_BODY" in body["detail"]
 
 
-def test_unknown_object_type_below_the_symbolic_level(client: TestClient) -> None:
+def test_an_object_type_the_models_world_lacks_is_a_422_naming_the_nearest(
+    client: TestClient,
+) -> None:
+    """A fault in the body: 422 at the field the user sent, with the world's types and the
+    nearest one, at every level (the bare form and the wrapped one alike)."""
     demo = copy.deepcopy(DEMOS[RELATIONS_ONLY])
-    demo["objects"][0]["type"] = "spoon"
-    body = problem(client.post("/recognize", json=demo), 404)
-    assert body["field"] == "demonstration.objects[0].type" and "cup" in body["known"]
-    # At the symbolic level too: the reward features are by the objects' O-PrO classes
+    demo["objects"][0]["type"] = "cupp"
+    (error,) = problem(client.post("/recognize", json=demo), 422)["errors"]
+    assert error["field"] == "body.objects[0].type" and error["input"] == "cupp"
+    assert "did you mean 'cup'?" in error["reason"] and "medcinebox" in error["reason"]
     labelled = copy.deepcopy(DEMOS[LABELS_ONLY])
-    labelled["objects"][0]["type"] = "spoon"
-    body = problem(client.post("/recognize", json=labelled), 404)
-    assert body["field"] == "demonstration.objects[0].type" and "cup" in body["known"]
+    labelled["objects"][0]["type"] = "Microwave"
+    wrapped = client.post("/recognize", json={"demonstration": labelled})
+    (error,) = problem(wrapped, 422)["errors"]
+    assert error["field"] == "body.demonstration.objects[0].type"
+    assert "did you mean 'microwave'?" in error["reason"]
 
 
 def test_an_unknown_entity_is_one_problem_that_lists_the_joints(client: TestClient) -> None:

@@ -93,9 +93,19 @@ def test_training_refusals_happen_before_a_job(client: TestClient) -> None:
     spoon = copy.deepcopy(DEMOS[RELATIONS_ONLY])
     spoon["objects"][0]["type"] = "spoon"
     body = problem(
-        client.post("/models", json={"id": "x", "demonstrations": [spoon]}, headers=key), 404
+        client.post("/models", json={"id": "x", "demonstrations": [spoon]}, headers=key), 422
     )
-    assert body["field"] == "demonstrations[0].objects[0].type"
+    assert body["errors"][0]["field"] == "body.demonstrations[0].objects[0].type"
+    # a world the service does not serve, with the nearest that it does
+    body = problem(
+        client.post(
+            "/models",
+            json={"id": "x", "demonstrations": [DEMOS[SYMBOLIC]], "world": "breakfst"},
+            headers=key,
+        ),
+        422,
+    )
+    assert "did you mean 'breakfast'?" in body["detail"]
     problem(
         client.post("/models", json={"id": "../x", "demonstrations": [unlabelled]}, headers=key),
         422,

@@ -380,7 +380,9 @@ def test_a_symbolic_stream_ends_with_the_answer_of_recognize(client, demo_id, ch
     for answer in answers[:-1]:
         seen = answer["frames_seen"]
         assert not answer["ended"] and seen == len(answer["recognition"]["trajectory"]["steps"])
-        prefix = Demonstration.model_validate({**demo, "segments": segments[:seen]})
+        prefix = model.world.admit(
+            Demonstration.model_validate({**demo, "segments": segments[:seen]})
+        )
         trajectory = replace(model.scae.trajectory(prefix, "symbolic"), complete=False)
         ranked = model.rank(trajectory, "symbolic", decide_at=DECIDE_AT)
         recognition = answer["recognition"]

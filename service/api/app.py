@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import base64
 import hashlib
+import json
 import logging
 import re
 from collections.abc import AsyncIterator, Callable, Iterable, Sequence
@@ -36,6 +37,7 @@ from service.api.routers import (
     recognize,
     samples,
     streams,
+    worlds,
 )
 from service.api.routers.health import VERSION
 from service.api.settings import Settings
@@ -107,7 +109,8 @@ def create_app(settings: Settings | None = None, *, backend: Backend | None = No
     )
     # Outermost: every answer, the admission's 503s included, is counted and has its id.
     app.add_middleware(observability.Observe)
-    for module in (recognize, streams, advice, ontology, models, jobs, health, formats, samples):
+    routers = (recognize, streams, advice, ontology, models, jobs, health, formats, samples, worlds)
+    for module in routers:
         app.include_router(module.router)
     app.include_router(observability.router)
     app.include_router(streams.sockets)
@@ -273,6 +276,22 @@ def _world_names(document: dict[str, Any], worlds: Sequence[World]) -> None:
             **affordances.get("additionalProperties", {}),
             "enum": union(lambda w: w.affordance_names),
         }
+    # a request's objects in either form: of any served world's types for a stream (its
+    # model's world), of the Advisor's own for what the Advisor is asked
+    for name, types in (
+        ("StreamOpenRequest", union(lambda w: w.object_types)),
+        ("StateRequest", list(own.object_types)),
+        ("ActionAdviceRequest", list(own.object_types)),
+    ):
+        if name not in schemas:
+            continue
+        for form in schemas[name]["properties"]["objects"]["anyOf"]:
+            if form.get("type") == "object":
+                form["additionalProperties"] = {**form["additionalProperties"], "enum": types}
+            elif types != enums[("DemoObject", "type")] and "DemoObject" in schemas:
+                item = json.loads(json.dumps(schemas["DemoObject"]))
+                item["properties"]["type"]["enum"] = types
+                form["items"] = item
 
 
 def _request_schemas(document: dict[str, Any]) -> set[str]:

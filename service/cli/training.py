@@ -9,7 +9,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from service.cli.data import add_data_argument, load_data
+from service.cli.data import add_data_argument, add_world_argument, load_data
 from service.domain import LEVELS, METHODS, MODEL_ID_PATTERN
 from service.worlds import bundled_worlds, load_world
 
@@ -97,6 +97,11 @@ def add_train(sub: Any) -> None:
         action="store_true",
         help="stop at the first malformed file instead of reporting and skipping",
     )
+    add_world_argument(
+        tn,
+        "the world the demonstrations are of, which the model records (default: the one their "
+        "layout says, Breakfast label files breakfast's, else cad120)",
+    )
     tn.add_argument("--quiet", action="store_true", help="no progress bars")
     tn.set_defaults(func=cmd_train)
 
@@ -130,10 +135,11 @@ def cmd_train(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
         return 2
-    report = load_data(args.data, args.strict)
+    report = load_data(args.data, args.strict, args.world)
     try:
         request = schemas.TrainRequest(
             id=args.name,
+            world=report.world,
             demonstrations=list(report.demonstrations),
             levels=args.levels,
             description=args.description,
@@ -151,6 +157,8 @@ def cmd_train(args: argparse.Namespace) -> int:
     settings = Settings.from_env(
         models=args.models, rules_dir=args.rules_dir, default_levels="none"
     )
+    if report.world not in settings.worlds:  # the data's world, served for this training
+        settings = settings.model_copy(update={"worlds": (*settings.worlds, report.world)})
     # the checks and the training of POST /models, with no server: no default model, no
     # HTTP, the store and the Advisor of the settings
     advisor = advisor_from(settings)
@@ -252,11 +260,14 @@ def cmd_learn_mln(args: argparse.Namespace) -> int:
             f"--out {args.out} is a bundled world's rules/, whose weights the service uses: "
             "write to another folder (AFFIRL_RULES_DIR or affirl serve --rules-dir use it)"
         )
-    report = load_data(args.data, args.strict)
-    ontology = OntologyKB.load(args.owl)
+    report = load_data(args.data, args.strict, args.world)
+    world = load_world(report.world)
+    ontology = OntologyKB.load(args.owl, world=world)
     for problem in unoffered_labels(report.demonstrations, ontology):
         print(f"warning: {problem}", file=sys.stderr)
-    written = learn(report.demonstrations, partial(object_properties, ontology), args.out)
+    written = learn(
+        report.demonstrations, partial(object_properties, ontology), args.out, world=world
+    )
     for name, path in written.items():
         print(f"wrote {name} network: {path}")
     return 0

@@ -64,6 +64,7 @@ from service.api.schemas.recognition import (
 )
 from service.api.schemas.samples import SampleList, SampleSummary
 from service.api.schemas.streams import StreamChunk, StreamLevel, StreamOpenRequest, StreamOut
+from service.api.schemas.worlds import WorldList, WorldOut
 
 # the levels and methods requests name are the domain's own
 from service.domain import Level, Method
@@ -124,4 +125,6 @@ __all__ = [
     "TrainRequest",
     "TrajectoryOut",
     "Units",
+    "WorldList",
+    "WorldOut",
 ]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any, Literal
 
-from pydantic import ConfigDict, Field, model_validator
+from pydantic import ConfigDict, Field, ModelWrapValidatorHandler, PrivateAttr, model_validator
 
 from service.api.schemas.base import ModelId, Request, Response
 from service.demonstration import Demonstration, carries_level
@@ -52,10 +52,24 @@ class RecognizeRequest(Request):
         )
         return ("demonstration",) if bare else ()
 
-    @model_validator(mode="before")
+    # whether the body was the bare demonstration, so that what is found wrong with it later
+    # (a name its model's world lacks) is told at the path the user sent
+    _sent_bare: bool = PrivateAttr(False)
+
+    @model_validator(mode="wrap")
     @classmethod
-    def _bare(cls, data: Any) -> Any:
-        return {"demonstration": data} if cls.sent_at(data) else data
+    def _bare(cls, data: Any, handler: ModelWrapValidatorHandler[RecognizeRequest]) -> Any:
+        if isinstance(data, RecognizeRequest):  # validated already (FastAPI passes it on)
+            return handler(data)
+        bare = bool(cls.sent_at(data))
+        request = handler({"demonstration": data} if bare else data)
+        request._sent_bare = bare
+        return request
+
+    @property
+    def demonstration_at(self) -> tuple[str, ...]:
+        """Where the request has its demonstration, as its faults are told."""
+        return ("body",) if self._sent_bare else ("body", "demonstration")
 
 
 class RankedIntent(Response):

@@ -6,6 +6,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 
 from service.api.problems import (
+    InvalidInput,
     PayloadTooLarge,
     Unavailable,
     format_loc,
@@ -24,9 +25,10 @@ class RequestChecks:
     """Checks of what a request asks for against the settings' limits and the Advisor's
     ontology, each raising the problem that answers it."""
 
-    def __init__(self, settings: Settings, advisor: Advisor) -> None:
+    def __init__(self, settings: Settings, advisor: Advisor, advisor_world: World) -> None:
         self.settings = settings
         self.advisor = advisor
+        self.advisor_world = advisor_world  # the world whose ontology the Advisor reasons
 
     def limits(self, demo: Demonstration, where: str) -> None:
         """413 for a demonstration over the frame or object limits."""
@@ -48,11 +50,23 @@ class RequestChecks:
             "AFFIRL_MAX_SEGMENTS",
         )
 
-    def request_objects(self, objects: RequestObjects) -> dict[str, str]:
+    def request_objects(
+        self, objects: RequestObjects, world: World | None = None
+    ) -> dict[str, str]:
         """A request's objects (id -> type), within the limit and of types the ontology
-        knows, each unknown one named where the request has it."""
+        knows (of ``world``, a model's: 422 naming its types and the nearest; else of the
+        Advisor: 404), each unknown one named where the request has it."""
         self.object_count(objects)
-        self.types(objects, [format_loc(("objects", *loc)) for loc in objects.locs])
+        fields = [format_loc(("objects", *loc)) for loc in objects.locs]
+        if world is not None and world != self.advisor_world:
+            for kind, where in zip(objects.values(), fields, strict=True):
+                if fault := world.object_type_fault(kind):
+                    raise InvalidInput(
+                        f"{where}: {fault}",
+                        errors=[{"field": where, "reason": fault, "input": kind}],
+                    )
+        else:
+            self.types(objects, fields)
         return dict(objects)
 
     def object_count(self, objects: Mapping[str, str]) -> None:

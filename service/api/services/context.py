@@ -40,7 +40,7 @@ class ServiceContext:
         self.worlds: dict[str, World] = {n: load_world(n) for n in settings.worlds}
         self.world: World = self.worlds[settings.worlds[0]]
         self.scae = SCAE(advisor)
-        self.checks = RequestChecks(settings, advisor)
+        self.checks = RequestChecks(settings, advisor, self.world)
         self.default = DefaultState("disabled" if not settings.default_levels else "pending")
         self._opened: Store | None = None
         self._store: Models | None = None
@@ -120,4 +120,7 @@ class ServiceContext:
         return self._streams
 
     def _load_model(self, data: dict[str, Any]) -> IntentModel:
-        return IntentModel.from_dict(data, self.advisor)
+        # a model of another world than the Advisor's reads labels only: with no Advisor,
+        # SCAE asks no ontology of that world's types
+        same = IntentModel.world_in(data) == self.world.name
+        return IntentModel.from_dict(data, self.advisor if same else None)

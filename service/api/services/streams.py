@@ -30,9 +30,12 @@ class StreamService:
     def open(self, req: s.StreamOpenRequest, client: str = "") -> s.StreamOut:
         """Open a stream for ``client`` (who it is from, for the per-client bound)."""
         ctx = self.context
-        objects = [{"id": o, "type": t} for o, t in ctx.checks.request_objects(req.objects).items()]
-        header = _header(objects, req.units, "stream")
         model = self.models.get(req.model, "model")
+        objects = [
+            {"id": o, "type": t}
+            for o, t in ctx.checks.request_objects(req.objects, model.world).items()
+        ]
+        header = _header(objects, req.units, "stream")
         _, model_level = model.level_for(header, req.level)
         meta = {
             "name": req.id,
@@ -51,6 +54,9 @@ class StreamService:
         with self.context.streams.stream(stream_id) as entry:
             follower = self._follower(entry)
             frames, repairs = self._checked(follower, chunk)
+            if frames is not None:  # its names the model's world's, aliases read (422)
+                world = self.models.get(entry.meta["model"], "model").world
+                frames = self.context.checks.in_world(frames, world, ("body",))
             # on disk first: a chunk the journal could not keep is refused, not half taken;
             # as sent (its glitches resolved again when it is read back)
             with entry.appending(chunk.model_dump_json(exclude_none=True).encode()):
@@ -95,6 +101,8 @@ class StreamService:
             chunk = s.StreamChunk.model_validate_json(line)
             items, repairs = self._items(follower, chunk)
             frames = self._frames(follower, items)
+            if frames is not None:
+                frames = self.models.get(entry.meta["model"], "model").world.admit(frames)
         except (ValueError, Problem) as exc:
             raise entry.corrupt(f"holds a chunk this stream cannot take ({exc})") from None
         if follower.ended or not self._follows(follower, items):

@@ -96,7 +96,7 @@ class TrainingService:
             ctx.checks.limits(demo, f"demonstrations[{i}]")
         world = ctx.served_world(req.world)
         for i, demo in enumerate(req.demonstrations):
-            ctx.checks.in_world(demo, world, ("demonstrations", i))
+            ctx.checks.in_world(demo, world, ("body", "demonstrations", i))
         try:
             usable = trainable_levels(req.demonstrations, options_of(req, world))
         except ValueError as exc:
