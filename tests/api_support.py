@@ -44,6 +44,7 @@ def settings(tmp: Path, **kw) -> Settings:
     base = {
         "models": tmp,
         "default_levels": ("symbolic",),
+        "sample_models": False,
         "api_key": KEY,
         "rules_dir": load_world().rules_dir,
         "max_body": 2 * 1024 * 1024,

@@ -34,7 +34,7 @@ from service.runtime import freeze_loaded_objects, single_threaded_blas, sweep_w
 from service.scae.engine import SCAE
 from service.store import Models
 from service.training import TrainingOptions, train
-from service.worlds import load_world
+from service.worlds import World, load_world
 
 log = logging.getLogger("affirl.backend")
 
@@ -42,9 +42,11 @@ __all__ = ["DEFAULT_MODEL", "Backend"]
 
 
 def advisor_from(settings: Settings) -> Advisor:
-    """The Advisor the settings name: another service's (``advisor_url``), or in-process."""
+    """The Advisor of the first served world the settings name: another service's
+    (``advisor_url``), or in-process."""
     if not settings.advisor_url:
         return InProcessAdvisor(
+            world=load_world(settings.worlds[0]),
             rules_dir=settings.rules_dir,
             time_limit_s=settings.inference_timeout,
             cache_size=settings.mln_cache,
@@ -57,12 +59,13 @@ def advisor_from(settings: Settings) -> Advisor:
 
 
 @functools.cache
-def _bundled_sample() -> tuple[Demonstration, ...]:
-    """The bundled CAD-120 sample the default model is trained on and warmed up with."""
-    from service.data import SAMPLE_DEMOS
-    from service.data.loaders import load_demonstrations
+def _bundled_sample(world: World) -> tuple[Demonstration, ...]:
+    """A world's bundled sample, which its default model is trained on and warmed up with."""
+    from service.data.loaders import detect_and_load
 
-    return tuple(load_demonstrations(SAMPLE_DEMOS).demonstrations)
+    if world.sample is None:
+        return ()
+    return tuple(detect_and_load(world.sample, world=world).demonstrations)
 
 
 class Backend:
@@ -104,7 +107,8 @@ class Backend:
         for folder in sweep_work_folders():
             log.warning("removed %s, left by a learning run whose server was killed", folder)
         self.context.open(self.training.run)
-        self.advisor.start()
+        for advisor in self.context.advisors.values():
+            advisor.start()
         if background:
             self._ready_thread = threading.Thread(
                 target=self._prepare, daemon=True, name="affirl-default-model"
@@ -115,7 +119,8 @@ class Backend:
 
     def close(self) -> None:
         self.context.close()
-        self.advisor.close()
+        for advisor in self.context.advisors.values():
+            advisor.close()
 
     # -- the default model ------------------------------------------------------------------
     def _prepare(self) -> None:
@@ -131,7 +136,43 @@ class Backend:
             self.default.state, self.default.detail = "failed", f"{type(exc).__name__}: {exc}"
         finally:
             self._warm.set()
+        if self.settings.sample_models:
+            for world in list(self.context.worlds.values())[1:]:
+                self._ensure_sample_model(world)
         freeze_loaded_objects()
+
+    def _ensure_sample_model(self, world: World) -> None:
+        """The model of another served world learned from its bundled sample, by the world's
+        name (``breakfast``), at the levels the world can read; after the default model, so
+        the service is ready first. A failure is logged: the world is still served."""
+        demos = _bundled_sample(world)
+        if not demos:
+            return
+        levels = ["symbolic", *(["qualitative"] if world.has_learned_rules else [])]
+        advisor = self.context.advisors[world.name]
+        try:
+            with self.context.opened_store.lock(world.name):
+                stored = self.store.get(world.name)
+                fingerprint = self._fingerprint(levels, world)
+                if stored is not None and stored.training.get("fingerprint") == fingerprint:
+                    return
+                advisor.wait(ADVISOR_WAIT)
+                model = train(
+                    demos,
+                    advisor if advisor.status().get("ready") else None,
+                    TrainingOptions(
+                        model_id=world.name,
+                        levels=[lv for lv in levels if any(eligible(d, lv) for d in demos)],
+                        description=f"trained from {world.sample_description or 'its sample'}",
+                        method="ahp",
+                        world=world,
+                    ),
+                    lambda message: log.info("%s model: %s", world.name, message),
+                )
+                model.training["fingerprint"] = fingerprint
+                self.store.save(model)
+        except Exception:  # noqa: BLE001 - the world's other models are still served
+            log.exception("the %s world's sample model could not be prepared", world.name)
 
     def _warm_up(self) -> None:
         """One recognition of a bundled sample at each level of the default model, before
@@ -141,12 +182,15 @@ class Backend:
         if model is None:
             return
         for level in model.recognizers:
-            sample = next((d for d in _bundled_sample() if level in d.levels), None)
+            sample = next(
+                (d for d in _bundled_sample(self.context.world) if level in d.levels), None
+            )
             if sample is not None:
                 model.recognize(sample, level=level)
 
     def _ensure_default(self, levels: Sequence[str]) -> None:
-        demos = _bundled_sample()
+        world = self.context.world
+        demos = _bundled_sample(world)
         wanted = [lv for lv in levels if any(eligible(d, lv) for d in demos)]
         # Every worker process (of every replica) runs this; the store's lock makes one
         # train while the others wait and then find the model in the store.
@@ -166,7 +210,8 @@ class Backend:
             if (
                 stored is not None
                 and set(wanted) <= set(stored.recognizers)
-                and stored.training.get("fingerprint") == self._fingerprint(stored.recognizers)
+                and stored.training.get("fingerprint")
+                == self._fingerprint(stored.recognizers, world)
             ):
                 self.default.state = "ready"
                 return
@@ -181,25 +226,30 @@ class Backend:
                 TrainingOptions(
                     model_id=DEFAULT_MODEL,
                     levels=wanted,
-                    description="trained from the bundled CAD-120 sample (Subjects 1 and 3)",
+                    description=f"trained from {world.sample_description or 'its sample'}",
                     method="ahp",
+                    world=world,
                 ),
                 self.default.progress.append,
             )
-            model.training["fingerprint"] = self._fingerprint(model.recognizers)
+            model.training["fingerprint"] = self._fingerprint(model.recognizers, world)
             self.store.save(model)
             self.default.state = "ready"
 
-    def _fingerprint(self, levels: Iterable[str]) -> str:
-        """What the default model was trained with beyond the (fixed) sample: the reward
-        feature space and, when a level below the symbolic one is there, the learned MLNs.
+    def _fingerprint(self, levels: Iterable[str], world: World) -> str:
+        """What a sample's model was trained with beyond the sample: the world's files, the
+        reward feature space and, when a level below the symbolic one is there, the learned
+        MLNs.
         When one changes, the next start retrains the default model instead of serving a
         stale one; so does a change of what a recognizer learns (the salt's version: v2
         learns the key objects, v3 the scene and from labels where relations are missing)."""
         digest = hashlib.sha256(b"default-model/v3")
-        digest.update(repr(FeatureSpace()).encode())
-        if any(lv != "symbolic" for lv in levels) and isinstance(self.advisor, InProcessAdvisor):
-            rules = self.settings.rules_dir or load_world().rules_dir
+        digest.update(repr(FeatureSpace(world=world)).encode())
+        digest.update(world.digest.encode())
+        advisor = self.context.advisors[world.name]
+        if any(lv != "symbolic" for lv in levels) and isinstance(advisor, InProcessAdvisor):
+            first = world == self.context.world
+            rules = (self.settings.rules_dir if first else None) or world.rules_dir
             for name in ("action", "affordance"):
                 with contextlib.suppress(OSError):
                     digest.update((rules / f"{name}.learned.mln").read_bytes())

@@ -17,7 +17,7 @@ from typing import Annotated, Any
 from pydantic import BaseModel, ConfigDict, Field, SecretStr, ValidationError, field_validator
 
 from service.domain import LEVELS
-from service.worlds import DEFAULT_WORLD, WorldError, load_world
+from service.worlds import DEFAULT_WORLD, WorldError, load_world, spec_of
 
 ENV_PREFIX = "AFFIRL_"
 MB = 1024 * 1024
@@ -157,7 +157,13 @@ class Settings(BaseModel):
     worlds: tuple[str, ...] = Field(
         (DEFAULT_WORLD, "breakfast"),
         description="the worlds served (AFFIRL_WORLDS, comma separated): bundled worlds by "
-        "name, or folders with a world.toml; the first is the default model's",
+        "name, or folders with a world.toml (docs/worlds.md); the first is the default "
+        "model's and the Advisor's",
+    )
+    sample_models: bool = Field(
+        True,
+        description="also train, after the default model, a model of each other served world "
+        "from its bundled sample, by the world's name (AFFIRL_SAMPLE_MODELS)",
     )
     rules_dir: Path | None = Field(
         None,
@@ -199,7 +205,7 @@ class Settings(BaseModel):
         if not value:
             raise ValueError("serve at least one world (e.g. cad120)")
         try:
-            return tuple(load_world(v).name for v in value)
+            return tuple(spec_of(load_world(v)) for v in value)
         except WorldError as exc:
             raise ValueError(str(exc)) from None
 

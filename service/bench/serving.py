@@ -47,7 +47,14 @@ class LocalServer:
         self.port = free_port()
         self.url = f"http://127.0.0.1:{self.port}"
         self.log = log
-        environ = {**os.environ, "PYTHONWARNINGS": "ignore", **(env or {})}
+        # no sample models of the other worlds: trained in the background after /ready, they
+        # would weigh on what is measured (a caller that wants them says so in ``env``)
+        environ = {
+            **os.environ,
+            "PYTHONWARNINGS": "ignore",
+            "AFFIRL_SAMPLE_MODELS": "false",
+            **(env or {}),
+        }
         with open(log, "ab") as out:
             self.proc = subprocess.Popen(
                 [

@@ -66,6 +66,14 @@ def add_serve(sub: Any) -> None:
         help="folder of the learned MLNs (AFFIRL_RULES_DIR; default mln_rules/)",
     )
     sv.add_argument(
+        "--world",
+        action="append",
+        metavar="NAME|DIR",
+        help="a world to serve: a bundled world's name or a folder with a world.toml "
+        "(docs/worlds.md); repeat for several, the first the default model's (AFFIRL_WORLDS, "
+        "comma separated; default cad120 and breakfast)",
+    )
+    sv.add_argument(
         "--log-level", choices=LOG_LEVELS, default="info", help="uvicorn's (default: info)"
     )
     sv.add_argument(
@@ -91,6 +99,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
         advisor_url=args.advisor_url,
         default_levels=args.default_levels,
         rules_dir=args.rules_dir,
+        worlds=",".join(args.world) if args.world else None,
     )
     _metrics_folder()  # before prometheus_client is imported, here and in the workers
     log_config = _log_config(args.log_level, args.log_format)
@@ -98,7 +107,8 @@ def cmd_serve(args: argparse.Namespace) -> int:
     where = f"store {_where(settings.store)}" if settings.store else f"models in {settings.models}"
     print(
         f"affirl: serving on http://{settings.host}:{settings.port} (docs at /docs), "
-        f"{where}, Advisor {settings.advisor_url or 'in-process'}",
+        f"{where}, Advisor {settings.advisor_url or 'in-process'}, worlds "
+        f"{', '.join(settings.worlds)}",
         file=sys.stderr,
         flush=True,
     )

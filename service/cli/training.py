@@ -11,7 +11,7 @@ from typing import Any
 
 from service.cli.data import add_data_argument, add_world_argument, load_data
 from service.domain import LEVELS, METHODS, MODEL_ID_PATTERN
-from service.worlds import bundled_worlds, load_world
+from service.worlds import bundled_worlds, load_world, spec_of
 
 
 def add_train(sub: Any) -> None:
@@ -157,8 +157,9 @@ def cmd_train(args: argparse.Namespace) -> int:
     settings = Settings.from_env(
         models=args.models, rules_dir=args.rules_dir, default_levels="none"
     )
-    if report.world not in settings.worlds:  # the data's world, served for this training
-        settings = settings.model_copy(update={"worlds": (*settings.worlds, report.world)})
+    world = load_world(report.world)
+    if world not in map(load_world, settings.worlds):  # served for this training
+        settings = settings.model_copy(update={"worlds": (*settings.worlds, spec_of(world))})
     # the checks and the training of POST /models, with no server: no default model, no
     # HTTP, the store and the Advisor of the settings
     advisor = advisor_from(settings)

@@ -94,6 +94,9 @@ class World:
     # dataset labels -> what they say (``put_egg2plate``), and the labels of no action (SIL)
     labels: Mapping[str, LabelRule] = field(default_factory=dict)
     idle_labels: frozenset[str] = frozenset()
+    # the bundled demonstrations the world's default model is trained from, and what they are
+    sample: Path | None = None
+    sample_description: str = ""
     # a dataset's names of the intents -> the world's (Breakfast's ``salat`` -> ``salad``)
     intent_labels: Mapping[str, str] = field(default_factory=dict)
 
@@ -176,6 +179,14 @@ class World:
         its type offers beyond what every object of the world does (``Offers(movable,
         placeable)`` for a book, a plate and a remote alike)."""
         return f"Offers({','.join(sorted(set(affordances) - self.universal_affordances))})"
+
+    @property
+    def has_learned_rules(self) -> bool:
+        """Whether the world's MLN weights are learned (its levels below the symbolic one can
+        be read: the Action advice infers with them)."""
+        return all(
+            (self.rules_dir / f"{n}.learned.mln").is_file() for n in ("action", "affordance")
+        )
 
     def canonical_affordance(self, action: str) -> str | None:
         return self.actions.get(action)
@@ -309,6 +320,10 @@ def read_world(folder: Path) -> World:
     for owl in ontology:
         if not owl.is_file():
             raise WorldError(f"{path}: ontology file {owl} does not exist")
+    sample_table = _table(data, "sample", path)
+    sample = folder / str(sample_table["path"]) if "path" in sample_table else None
+    if sample is not None and not sample.exists():
+        raise WorldError(f"{path}: [sample] path {sample} does not exist")
     rules_dir = folder / str(data.get("rules", "rules"))
     templates_dir = rules_dir if (rules_dir / "action.mln").is_file() else RULES_DIR
     return World(
@@ -333,6 +348,8 @@ def read_world(folder: Path) -> World:
         templates_dir=templates_dir,
         labels=label_rules,
         idle_labels=frozenset(_names(labels_table, "idle", path, required=False)),
+        sample=sample.resolve() if sample is not None else None,
+        sample_description=str(sample_table.get("description", "")),
         intent_labels=dict(intent_labels),
     )
 
@@ -377,6 +394,12 @@ def load_world(name_or_folder: str | Path | World = DEFAULT_WORLD) -> World:
         f"unknown world {text!r}{did_you_mean} (known: "
         f"{', '.join(sorted({*bundled_worlds(), *_READ}))}; or a folder with a {WORLD_FILE})"
     )
+
+
+def spec_of(world: World) -> str:
+    """What names ``world`` in another process (a setting, the environment): a bundled
+    world's name, else its folder."""
+    return world.name if world.folder == (WORLDS_DIR / world.name).resolve() else str(world.folder)
 
 
 def read_worlds() -> list[World]:

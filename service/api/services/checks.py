@@ -3,7 +3,7 @@ its model's world (422) and object types (404)."""
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 
 from service.api.problems import (
     InvalidInput,
@@ -90,14 +90,26 @@ class RequestChecks:
             )
 
     def in_world(
-        self, demo: Demonstration, world: World, where: Sequence[str | int]
+        self,
+        demo: Demonstration,
+        world: World,
+        where: Sequence[str | int],
+        served: Iterable[World] = (),
     ) -> Demonstration:
         """``demo`` read in the model's ``world`` (its aliases replaced); 422 naming, by
-        field under ``where``, each action, affordance and object type the world lacks."""
+        field under ``where``, each action, affordance and object type the world lacks, and
+        which of the other ``served`` worlds the demonstration is of, if one is."""
         try:
             return world.admit(demo)
         except OutsideWorld as exc:
-            raise outside_world(exc, where) from None
+            problem = outside_world(exc, where)
+            fits = [w.name for w in served if w != world and _admits(w, demo)]
+            if fits:
+                problem.detail = (
+                    f"the demonstration is of the {fits[0]} world, not of {world.name}, the "
+                    f"model's: send the id of a {fits[0]} model (GET /models). {problem.detail}"
+                )
+            raise problem from None
 
     def object_types(self, demo: Demonstration, where: str) -> None:
         self.types(
@@ -120,3 +132,11 @@ class RequestChecks:
                 retry_after=60,
                 title="Advisor unavailable",
             )
+
+
+def _admits(world: World, demo: Demonstration) -> bool:
+    try:
+        world.admit(demo)
+    except OutsideWorld:
+        return False
+    return True

@@ -4,9 +4,11 @@ manager and the open streams."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from service.advisor.in_process import InProcessAdvisor
 from service.api.problems import InvalidInput, Unavailable, is_refusal
 from service.api.services.checks import RequestChecks
 from service.api.services.jobs import JobManager, Runner
@@ -33,12 +35,24 @@ class ServiceContext:
     store and starts the job manager (until then :attr:`store` and :attr:`jobs` answer
     503)."""
 
-    def __init__(self, settings: Settings, advisor: Advisor) -> None:
+    def __init__(
+        self, settings: Settings, advisor: Advisor, others: Mapping[str, Advisor] | None = None
+    ) -> None:
+        """``advisor``: the first served world's (its object types, the Advice endpoints);
+        ``others``: each other served world's by name (default: one in this process each)."""
         self.settings = settings
         self.advisor = advisor
         # the served worlds, the first the default model's and the Advisor's
-        self.worlds: dict[str, World] = {n: load_world(n) for n in settings.worlds}
-        self.world: World = self.worlds[settings.worlds[0]]
+        served = [load_world(spec) for spec in settings.worlds]
+        self.worlds: dict[str, World] = {w.name: w for w in served}
+        self.world: World = served[0]
+        self.advisors: dict[str, Advisor] = {self.world.name: advisor}
+        for world in served[1:]:
+            self.advisors[world.name] = (others or {}).get(world.name) or InProcessAdvisor(
+                world=world,
+                time_limit_s=settings.inference_timeout,
+                cache_size=settings.mln_cache,
+            )
         self.scae = SCAE(advisor)
         self.checks = RequestChecks(settings, advisor, self.world)
         self.default = DefaultState("disabled" if not settings.default_levels else "pending")
@@ -46,6 +60,15 @@ class ServiceContext:
         self._store: Models | None = None
         self._jobs: JobManager | None = None
         self._streams: Streams | None = None
+
+    @property
+    def sample_models(self) -> dict[str, str]:
+        """The ids of the models the service trains from bundled samples, and what from:
+        ``default`` (the first world's) and each other served world's by its name."""
+        first, *others = self.worlds.values()
+        return {DEFAULT_MODEL: first.sample_description or "the bundled sample"} | {
+            w.name: w.sample_description for w in others if w.sample is not None
+        }
 
     def served_world(self, name: str | None, field: str = "world") -> World:
         """The served world ``name`` (None: the default one); 422 naming the served ones."""
@@ -122,5 +145,6 @@ class ServiceContext:
     def _load_model(self, data: dict[str, Any]) -> IntentModel:
         # a model of another world than the Advisor's reads labels only: with no Advisor,
         # SCAE asks no ontology of that world's types
-        same = IntentModel.world_in(data) == self.world.name
-        return IntentModel.from_dict(data, self.advisor if same else None)
+        # read with its world's Advisor (None for a world no longer served: the model then
+        # says so when it is asked to read)
+        return IntentModel.from_dict(data, self.advisors.get(IntentModel.world_in(data)))

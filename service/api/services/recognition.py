@@ -31,7 +31,7 @@ class RecognitionService:
                 f"level: demonstration {demo.id!r} carries no {part}, which the {req.level} "
                 f"level reads; it carries {', '.join(demo.levels)}"
             )
-        demo = ctx.checks.in_world(demo, model.world, req.demonstration_at)
+        demo = ctx.checks.in_world(demo, model.world, req.demonstration_at, ctx.worlds.values())
         if model.world == ctx.world:
             ctx.checks.object_types(demo, "demonstration")  # the features are by O-PrO class
         answer = model.recognize(

@@ -9,7 +9,7 @@ from typing import Any
 from service.api import mappers
 from service.api import schemas as s
 from service.api.problems import Conflict, InvalidInput, NotFound
-from service.api.services.context import ADVISOR_WAIT, DEFAULT_MODEL, ServiceContext
+from service.api.services.context import ADVISOR_WAIT, ServiceContext
 from service.api.services.jobs import JobManager
 from service.domain import LEVELS
 from service.models import Track, eligible
@@ -86,10 +86,10 @@ class TrainingService:
         types. Returns those levels; raises the problem that says what is wrong. ``remedy``
         says how the caller replaces a stored model."""
         ctx = self.context
-        if req.id == DEFAULT_MODEL:
+        if req.id in ctx.sample_models:
             raise Conflict(
-                "the id 'default' is reserved for the model trained from the bundled "
-                "sample; choose another id"
+                f"the id {req.id!r} is reserved for the model trained from "
+                f"{ctx.sample_models[req.id]}; choose another id"
             )
         self._vacant(req, remedy)
         for i, demo in enumerate(req.demonstrations):
@@ -101,15 +101,17 @@ class TrainingService:
             usable = trainable_levels(req.demonstrations, options_of(req, world))
         except ValueError as exc:
             raise InvalidInput(str(exc)) from None
-        if world != ctx.world:
+        if not world.has_learned_rules:
             below = [lv for lv in usable if lv != "symbolic"]
             if below and req.levels:
                 raise InvalidInput(
-                    f"levels: the {world.name} world is served at the symbolic level only "
-                    f"(this service's Advisor reasons the {ctx.world.name} world); "
-                    'ask for "levels": ["symbolic"]'
+                    f"levels: the {world.name} world has no learned MLNs, so its models read "
+                    'labels only: ask for "levels": ["symbolic"] (or learn its MLNs: affirl '
+                    "learn-mln, docs/worlds.md)"
                 )
-            return [lv for lv in usable if lv == "symbolic"] or usable
+            usable = [lv for lv in usable if lv == "symbolic"] or usable
+        if world != ctx.world:
+            return usable
         # the Advisor gives the objects' O-PrO classes at every level
         ctx.checks.advisor_up()
         for i, demo in enumerate(req.demonstrations):
@@ -132,10 +134,10 @@ class TrainingService:
         result. ``evaluate`` also stores each level's cross-validated accuracy. The model of
         a ``job`` is stored only while this replica still holds the job."""
         ctx = self.context
-        ctx.advisor.wait(ADVISOR_WAIT)
         world = ctx.served_world(req.world)
+        advisor = ctx.advisors[world.name]
+        advisor.wait(ADVISOR_WAIT)
         options = replace(options_of(req, world, levels), evaluate=evaluate)
-        advisor = ctx.advisor if world == ctx.world else None
         model = train(req.demonstrations, advisor, options, progress, track)
         if job is not None and not ctx.jobs.holds(job):
             raise Conflict(
