@@ -84,7 +84,8 @@ class Backend:
         self.recognition = RecognitionService(self.context, self.models)
         self.advice = AdviceService(self.context, self.models)
         self.streams = StreamService(self.context, self.models)
-        self.samples = SampleService()
+        worlds = list(self.context.worlds.values())
+        self.samples = SampleService(worlds, [DEFAULT_MODEL, *(w.name for w in worlds[1:])])
         self._ready_thread: threading.Thread | None = None
         self._warm = threading.Event()  # set once the default model is ready and warmed up
 

@@ -21,6 +21,7 @@ from service.episodes import FeatureSpace
 from service.models import IntentModel
 from service.recognizer import IntentRecognizer, Recognition
 from service.store import Entry, Job, Listed
+from service.worlds import World
 
 _Name = TypeVar("_Name", bound=str)
 
@@ -144,7 +145,7 @@ def recognize_response(
 
 
 # -- /samples --------------------------------------------------------------------------------
-def sample_summary(demo: Demonstration, size: int) -> s.SampleSummary:
+def sample_summary(demo: Demonstration, size: int, world: World, model: str) -> s.SampleSummary:
     span = demo.frame_span()
     if span is None:  # labelled segments only: they are in time order
         segments = demo.segments or []
@@ -158,6 +159,8 @@ def sample_summary(demo: Demonstration, size: int) -> s.SampleSummary:
         first_frame=span[0],
         last_frame=span[1],
         bytes=size,
+        world=world.name,
+        model=model,
     )
 
 
@@ -217,6 +220,7 @@ def model_list(listing: Sequence[Listed], default: str) -> s.ModelList:
                     created=m.created,
                     intents=m.intents,
                     levels=sorted(m.recognizers),
+                    world=m.world.name,
                     stored=stored,
                 )
             )
@@ -239,6 +243,7 @@ def model_detail(m: IntentModel, entry: Entry | None) -> s.ModelDetail:
         description=m.description,
         created=m.created,
         intents=m.intents,
+        world=m.world.name,
         levels=levels,
         training=plain(m.training),
         stored=s.StoredInfo(**entry.as_dict()) if entry else None,

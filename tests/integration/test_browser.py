@@ -17,6 +17,7 @@ import re
 import shutil
 import subprocess
 import sys
+import time
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -88,7 +89,8 @@ def server(tmp_path_factory):
         tmp_path_factory.mktemp("store"),
         logs / "server.log",
         key=KEY,
-        env={"AFFIRL_READ_KEY": READ_KEY},
+        # the Breakfast world's model too, learned from its sample after the default model
+        env={"AFFIRL_READ_KEY": READ_KEY, "AFFIRL_SAMPLE_MODELS": "true"},
         levels="symbolic,qualitative",  # a stream is recognised below the symbolic level
     ) as live:
         live.wait_ready()
@@ -223,6 +225,60 @@ def test_the_page_follows_a_stream(browser_path: str, server: Server) -> None:
             " || !document.querySelector('#problem').hidden"
         )
         assert page.locator("#problem").is_hidden(), page.inner_text("#problem")
+        assert page.get_attribute("#verdict .verdict", "data-intent") == answer["intent"]
+        steps = page.eval_on_selector_all(
+            "#timeline g.step", "bands => bands.map(b => b.dataset.action)"
+        )
+        assert steps == [s["action"] for s in answer["trajectory"]["steps"]]
+    assert [e for e in errors if "Failed to load resource" not in e] == []
+
+
+def test_the_page_recognises_and_streams_a_breakfast_sample(
+    browser_path: str, server: Server
+) -> None:
+    """A sample of the second world: choosing it chooses the model learned from that world's
+    sample; recognised, the page shows the API's answer; played as a stream of segments, it
+    ends with the same answer."""
+    headers = {"X-API-Key": READ_KEY}
+    deadline = time.monotonic() + 600  # trained in the background after /ready
+    while httpx.get(f"{server.url}/models/breakfast", headers=headers).status_code != 200:
+        assert time.monotonic() < deadline, "the Breakfast sample's model was not trained"
+        time.sleep(2)
+    samples = httpx.get(f"{server.url}/samples", headers=headers).json()["samples"]
+    sample = next(s for s in samples if s["world"] == "breakfast" and s["intent"] == "juice")
+    assert sample["model"] == "breakfast"
+    demo = httpx.get(f"{server.url}/samples/{sample['id']}", headers=headers).json()
+    answer = httpx.post(
+        f"{server.url}/recognize",
+        json={"demonstration": demo, "model": "breakfast"},
+        headers=headers,
+        timeout=120,
+    ).json()
+    assert answer["model"] == "breakfast"
+    errors: list[str] = []
+    with browser_page(browser_path, errors) as page:
+        page.goto(f"{server.url}/ui")
+        page.wait_for_selector("body[data-ready='true']", state="attached")
+        page.fill("#key", READ_KEY)
+        page.press("#key", "Tab")
+        page.wait_for_selector(f"#sample option[value='{sample['id']}']", state="attached")
+        page.wait_for_selector("#model option[value='breakfast']", state="attached")
+        page.select_option("#sample", sample["id"])
+        assert page.input_value("#model") == "breakfast"
+        page.click("#run")
+        page.wait_for_function(
+            "() => document.querySelector('#ranking .rank-row')"
+            " || !document.querySelector('#problem').hidden"
+        )
+        assert page.locator("#problem").is_hidden(), page.inner_text("#problem")
+        assert page.get_attribute("#verdict .verdict", "data-intent") == answer["intent"]
+        page.click("#stream")
+        page.wait_for_function(
+            "() => document.querySelector('#status').textContent.startsWith('stream ended')"
+            " || !document.querySelector('#problem').hidden"
+        )
+        assert page.locator("#problem").is_hidden(), page.inner_text("#problem")
+        assert "segments" in page.inner_text("#status")
         assert page.get_attribute("#verdict .verdict", "data-intent") == answer["intent"]
         steps = page.eval_on_selector_all(
             "#timeline g.step", "bands => bands.map(b => b.dataset.action)"

@@ -79,6 +79,7 @@ class ModelSummary(Response):
     created: str = ""
     intents: list[str] = []
     levels: list[str] = []
+    world: str | None = Field(None, description="the world it was learned in (GET /worlds)")
     stored: StoredInfo | None = None
 
 
@@ -101,6 +102,7 @@ class ModelDetail(Response):
     description: str
     created: str
     intents: list[str]
+    world: str = Field(description="the world it was learned in (GET /worlds)")
     levels: dict[str, LevelDetail]
     training: dict[str, Any]
     stored: StoredInfo | None = None

@@ -10,7 +10,8 @@ from service.domain import Level
 
 
 class SampleSummary(Response):
-    """One demonstration of the bundled CAD-120 sample (``GET /samples/{id}`` gives it)."""
+    """One demonstration of a served world's bundled sample (``GET /samples/{id}`` gives
+    it)."""
 
     id: str = Field(description="the demonstration's id")
     intent: str | None = Field(description="its intent label (echoed by /recognize, never read)")
@@ -20,6 +21,8 @@ class SampleSummary(Response):
     first_frame: int
     last_frame: int
     bytes: int = Field(description="size of the demonstration/v1 document")
+    world: str = Field(description="the world it is of (GET /worlds)")
+    model: str = Field(description="the model the service trained from this world's sample")
 
 
 class SampleList(Response):

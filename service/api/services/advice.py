@@ -172,6 +172,7 @@ class AdviceService:
         for i, demo in enumerate(demos):
             where = f"demonstrations[{i}]"
             ctx.checks.limits(demo, where)
+            demo = ctx.checks.in_world(demo, ctx.world, ("body", "demonstrations", i))
             level = req.level or SCAE.best_level(demo)
             if level != "symbolic":
                 ctx.checks.object_types(demo, where)

@@ -11,7 +11,7 @@ const $ = (id) => document.getElementById(id);
 
 // What render() draws besides the answer: the per-frame relations of the demonstration that
 // was sent (an answer has its states, not its frames) and the models' weights, read once each.
-const state = { relations: null, models: new Map() };
+const state = { relations: null, models: new Map(), samples: new Map() };
 
 // -- the API ---------------------------------------------------------------------------------
 
@@ -341,13 +341,15 @@ const intentOf = (sample) => sample.intent ?? "unlabelled";
 
 async function loadSamples() {
   const { samples } = await api("/samples");
+  state.samples = new Map(samples.map((s) => [s.id, s]));
   const chosen = $("sample").value;
-  // the activity leads each option too: a closed list shows the chosen option, not its group
-  const byIntent = Map.groupBy(samples, intentOf);
+  // the activity leads each option too: a closed list shows the chosen option, not its group;
+  // grouped by world, then activity
+  const byGroup = Map.groupBy(samples, (s) => `${s.world}: ${intentOf(s)}`);
   const select = $("sample");
   select.replaceChildren(el("option", { value: "" }, "(none: use the file)"));
-  for (const [intent, group] of [...byIntent].sort()) {
-    select.append(el("optgroup", { label: intent }, ...group.map((s) => el("option", { value: s.id },
+  for (const [group, members] of [...byGroup].sort()) {
+    select.append(el("optgroup", { label: group }, ...members.map((s) => el("option", { value: s.id },
       `${intentOf(s)} · ${s.id} · ${s.subject ?? ""} · ${s.levels.join("+")} · ${s.objects.map((o) => o.type).join(", ")}`))));
   }
   // a reload (a key typed) keeps the choice
@@ -361,12 +363,12 @@ async function loadModels() {
   const select = $("model");
   const chosen = select.value;
   const available = models.filter((m) => m.available);
-  select.replaceChildren(...available.map((m) => el("option", { value: m.id }, m.id)));
+  select.replaceChildren(...available.map((m) => el("option", { value: m.id }, `${m.id} (${m.world})`)));
   const keep = available.find((m) => m.id === chosen) ?? available.find((m) => m.id === fallback);
   if (keep) select.value = keep.id;
   const list = models.map((m) => {
     const item = el("li", {}, el("strong", {}, m.id), m.available
-      ? ` · ${m.levels.join(", ")} · ${m.intents.length} intents · ${m.description}`
+      ? ` · ${m.world} · ${m.levels.join(", ")} · ${m.intents.length} intents · ${m.description}`
       : ` · refused: ${m.error}`);
     if (m.available) {
       for (const level of m.levels) {
@@ -431,6 +433,7 @@ async function recognise(event) {
 
 const CHUNK = 30; // frames: one second of CAD-120 video
 const FPS = 30;
+const SEGMENT_MS = 400; // between two segments of a symbolic stream: a segmenter's pace, sped up
 
 async function playStream() {
   $("problem").hidden = true;
@@ -438,11 +441,16 @@ async function playStream() {
   let stream = null;
   try {
     const demonstration = await chosenDemonstration();
-    const part = demonstration.relations?.length ? "relations" : "frames";
-    if (!demonstration[part]?.length) throw new Error("a stream needs per-frame relations or metric frames");
+    // the most concrete part it carries: a segment stream is what an action segmenter sends
+    const part = ["relations", "frames", "segments"].find((p) => demonstration[p]?.length);
+    if (!part) throw new Error("a stream needs per-frame relations, metric frames or labelled segments");
+    const level = { relations: "qualitative", frames: "metric", segments: "symbolic" }[part];
+    // frames leave at the camera's pace, CHUNK at a time; segments one by one, SEGMENT_MS apart
+    const size = part === "segments" ? 1 : CHUNK;
+    const pace = part === "segments" ? SEGMENT_MS : (size * 1000) / FPS;
     const opening = {
       objects: demonstration.objects,
-      level: part === "relations" ? "qualitative" : "metric",
+      level,
       units: demonstration.units || "m",
       id: demonstration.id,
       model: $("model").value || "default",
@@ -452,19 +460,19 @@ async function playStream() {
     const all = await relationsOf(demonstration).catch(() => null);
     const frames = demonstration[part];
     const began = performance.now();
-    for (let i = 0; i < frames.length; i += CHUNK) {
+    for (let i = 0; i < frames.length; i += size) {
       // each chunk leaves when its last frame would have been recorded
-      const due = began + ((i + CHUNK) * 1000) / FPS;
+      const due = began + ((i / size) + 1) * pace;
       await new Promise((done) => setTimeout(done, Math.max(0, due - performance.now())));
-      const chunk = { [part]: frames.slice(i, i + CHUNK), end: i + CHUNK >= frames.length };
+      const chunk = { [part]: frames.slice(i, i + size), end: i + size >= frames.length };
       const answer = await api(`/streams/${stream.id}/frames`, { body: chunk });
-      $("status").textContent = `stream: ${answer.frames_seen} of ${frames.length} frames`;
+      $("status").textContent = `stream: ${answer.frames_seen} of ${frames.length} ${part}`;
       if (answer.recognition) {
         state.relations = all && all.filter((r) => r.frame <= answer.last_frame);
         render(answer.recognition);
       }
     }
-    $("status").textContent = `stream ended: ${frames.length} frames of ${demonstration.id}`;
+    $("status").textContent = `stream ended: ${frames.length} ${part} of ${demonstration.id}`;
   } catch (error) {
     failed(error);
   } finally {
@@ -489,10 +497,19 @@ function wireDrop() {
   });
 }
 
+// A sample of another world is read by the model the service learned from that world's
+// sample: choosing it chooses that model, when it is there.
+function followSample() {
+  const sample = state.samples.get($("sample").value);
+  const select = $("model");
+  if (sample && [...select.options].some((o) => o.value === sample.model)) select.value = sample.model;
+}
+
 // Both reads end before a problem is shown, so the message is the last word on the page.
 async function load() {
   $("problem").hidden = true;
   const results = await Promise.allSettled([loadSamples(), loadModels()]);
+  followSample();
   const failed = results.find((r) => r.status === "rejected");
   if (failed) showProblem(failed.reason);
 }
@@ -504,6 +521,7 @@ async function start() {
   wireDrop();
   $("form").addEventListener("submit", recognise);
   $("stream").addEventListener("click", playStream);
+  $("sample").addEventListener("change", followSample);
   $("key").value = sessionStorage.getItem(KEY_ITEM) ?? "";
   // a key typed after a 401 reloads what the page could not read without it
   $("key").addEventListener("change", () => {
