@@ -209,7 +209,11 @@ def model_list(listing: Sequence[Listed], default: str) -> s.ModelList:
         stored = s.StoredInfo(**item.entry.as_dict())
         m = item.model
         if m is None:
-            out.append(s.ModelSummary(id=item.id, available=False, error=item.error, stored=stored))
+            out.append(
+                s.ModelSummary(
+                    id=item.id, available=False, error=item.error, world=None, stored=stored
+                )
+            )
         else:
             out.append(
                 s.ModelSummary(

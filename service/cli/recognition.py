@@ -10,8 +10,10 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from service.cli.data import add_world_argument
 from service.cli.replay import certainty
 from service.domain import LEVELS, METHODS
+from service.worlds import WorldError, load_world, spec_of
 
 
 def add_recognize(sub: Any) -> None:
@@ -32,6 +34,11 @@ def add_recognize(sub: Any) -> None:
     rc.add_argument("--level", choices=LEVELS, help="default: the most abstract present")
     rc.add_argument(
         "--models", type=Path, metavar="DIR", help="in-process: the model store (AFFIRL_MODELS)"
+    )
+    add_world_argument(
+        rc,
+        "in-process: a world to serve besides the bundled ones, that of a model learned in a "
+        "world of your own (default: AFFIRL_WORLDS)",
     )
     rc.add_argument("--api-key", help="X-API-Key for a keyed server (AFFIRL_READ_KEY)")
     rc.add_argument("--timeout", type=float, default=120.0, help="HTTP timeout in seconds")
@@ -116,6 +123,16 @@ def _recognize_local(
             ),
         }
     settings = Settings.from_env(models=args.models)
+    if args.world:
+        try:
+            spec = spec_of(load_world(args.world))
+        except WorldError as exc:
+            return 422, {"detail": f"--world: {exc}"}
+        if spec not in settings.worlds:
+            settings = settings.model_copy(update={"worlds": (*settings.worlds, spec)})
+    # the sample models of the other worlds only when one is asked for (each costs a training)
+    sample = request.model in {load_world(w).name for w in settings.worlds[1:]}
+    settings = settings.model_copy(update={"sample_models": sample})
     backend = Backend(settings)
     needs_default = (request.model or DEFAULT_MODEL) == DEFAULT_MODEL
     if needs_default and not (settings.models / "manifest.json").exists():
