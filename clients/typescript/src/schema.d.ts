@@ -39,7 +39,8 @@ export interface paths {
         put?: never;
         /**
          * Open a stream
-         * @description Open a stream of frames about ``objects``, recognised with ``model`` and ``method``.
+         * @description Open a stream of frames (or segments) about ``objects``, recognised with ``model``
+         *     and ``method`` at ``level``.
          *     Streams are shared by the service's workers; one expires after AFFIRL_STREAM_IDLE
          *     seconds without a chunk. One client (its API key, else its address) may have
          *     AFFIRL_MAX_STREAMS_PER_CLIENT open at once.
@@ -62,11 +63,11 @@ export interface paths {
         put?: never;
         /**
          * Append frames to a stream and rank its intents
-         * @description Append the next chunk of frames (``relations`` for a qualitative stream, ``frames``
-         *     for a metric one, numbered after the stream's last frame) and answer the ranking of
-         *     all frames so far. A refused chunk leaves the stream as it was; a chunk is answered 200
-         *     once it is on disk (507 when the disk is full: send it again). A stream whose journal
-         *     does not verify is a 409 until it is closed.
+         * @description Append the next chunk (``segments`` for a symbolic stream, ``relations`` for a
+         *     qualitative one, ``frames`` for a metric one, after the stream's last frame) and answer
+         *     the ranking of all the stream has so far. A refused chunk leaves the stream as it was;
+         *     a chunk is answered 200 once it is on disk (507 when the disk is full: send it again).
+         *     A stream whose journal does not verify is a 409 until it is closed.
          */
         post: operations["append_frames_streams__stream_id__frames_post"];
         delete?: never;
@@ -412,6 +413,27 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/worlds": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * The served worlds and their vocabularies
+         * @description Each world's intents, object types, actions and affordances (with their aliases): what
+         *     a demonstration for a model of that world may name.
+         */
+        get: operations["worlds_worlds_get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
 }
 export type webhooks = Record<string, never>;
 export interface components {
@@ -428,7 +450,20 @@ export interface components {
              * Objects
              * @description the objects, in a demonstration's form (a list of {id, type}) or as a map id -> type; an id is not a joint name, a type is one the ontology knows (GET /ontology/objects)
              */
-            objects: components["schemas"]["DemoObject"][] | {
+            objects: {
+                /**
+                 * Id
+                 * @description the object's id in pair keys and frames; not a joint name
+                 * @example o1
+                 */
+                id: string;
+                /**
+                 * Type
+                 * @description an object type the ontology knows (GET /ontology/objects), e.g. bowl, cup
+                 * @enum {string}
+                 */
+                type: "book" | "bowl" | "box" | "cloth" | "cup" | "medcinebox" | "microwave" | "milk" | "plate" | "remote";
+            }[] | {
                 [key: string]: "book" | "bowl" | "box" | "cloth" | "cup" | "medcinebox" | "microwave" | "milk" | "plate" | "remote";
             };
             /** Relations */
@@ -536,7 +571,7 @@ export interface components {
              * @description an object type the ontology knows (GET /ontology/objects), e.g. bowl, cup
              * @enum {string}
              */
-            type: "book" | "bowl" | "box" | "cloth" | "cup" | "medcinebox" | "microwave" | "milk" | "plate" | "remote";
+            type: "book" | "bowl" | "box" | "cloth" | "cup" | "medcinebox" | "microwave" | "milk" | "plate" | "remote" | "bun" | "butter" | "cereals" | "coffee" | "dough" | "egg" | "flour" | "fruit" | "glass" | "juice" | "knife" | "oil" | "orange" | "pan" | "pancake" | "powder" | "saltnpepper" | "squeezer" | "sugar" | "tea" | "teabag" | "topping" | "water";
         };
         /**
          * Demonstration
@@ -824,6 +859,11 @@ export interface components {
             created: string;
             /** Intents */
             intents: string[];
+            /**
+             * World
+             * @description the world it was learned in (GET /worlds)
+             */
+            world: string;
             /** Levels */
             levels: {
                 [key: string]: components["schemas"]["LevelDetail"];
@@ -875,6 +915,11 @@ export interface components {
              * @default []
              */
             levels?: string[];
+            /**
+             * World
+             * @description the world it was learned in (GET /worlds)
+             */
+            world?: string | null;
             stored?: components["schemas"]["StoredInfo"] | null;
         };
         /** ObjectKnowledgeOut */
@@ -1207,7 +1252,8 @@ export interface components {
         };
         /**
          * SampleSummary
-         * @description One demonstration of the bundled CAD-120 sample (``GET /samples/{id}`` gives it).
+         * @description One demonstration of a served world's bundled sample (``GET /samples/{id}`` gives
+         *     it).
          */
         SampleSummary: {
             /**
@@ -1238,6 +1284,16 @@ export interface components {
              * @description size of the demonstration/v1 document
              */
             bytes: number;
+            /**
+             * World
+             * @description the world it is of (GET /worlds)
+             */
+            world: string;
+            /**
+             * Model
+             * @description the model the service trained from this world's sample
+             */
+            model: string;
         };
         /** Segment */
         Segment: {
@@ -1253,16 +1309,17 @@ export interface components {
             end: number;
             /**
              * Action
-             * @description the sub-activity, one of: reaching, moving, pouring, eating, drinking, opening, placing, closing, scrubbing, null
+             * @description the base action done in the segment, one of the world's (GET /worlds)
+             * @example reaching
              * @enum {string}
              */
-            action: "reaching" | "moving" | "pouring" | "eating" | "drinking" | "opening" | "placing" | "closing" | "scrubbing" | "null" | "cleaning";
+            action: "reaching" | "moving" | "pouring" | "eating" | "drinking" | "opening" | "placing" | "closing" | "scrubbing" | "null" | "cleaning" | "taking" | "stirring" | "spooning" | "cracking" | "adding" | "frying" | "stirfrying" | "putting" | "buttering" | "smearing" | "cutting" | "squeezing" | "peeling";
             /**
              * Affordances
-             * @description object id -> its affordance in the segment, one of: reachable, movable, pourable, pourto, containable, drinkable, openable, placeable, closeable, scrubbable, scrubber, stationary
+             * @description object id -> its affordance in the segment, one of the world's
              */
             affordances?: {
-                [key: string]: "reachable" | "movable" | "pourable" | "pourto" | "containable" | "drinkable" | "openable" | "placeable" | "closeable" | "scrubbable" | "scrubber" | "stationary" | "cleanable" | "closable";
+                [key: string]: "reachable" | "movable" | "pourable" | "pourto" | "containable" | "drinkable" | "openable" | "placeable" | "closeable" | "scrubbable" | "scrubber" | "stationary" | "cleanable" | "closable" | "stirrable" | "spoonable" | "crackable" | "addable" | "fryable" | "heatable" | "spreadable" | "cuttable" | "cutter" | "squeezable" | "squeezer" | "peelable";
             };
         };
         /** SegmentSummaryIn */
@@ -1304,7 +1361,20 @@ export interface components {
              * Objects
              * @description the objects, in a demonstration's form (a list of {id, type}) or as a map id -> type; an id is not a joint name, a type is one the ontology knows (GET /ontology/objects)
              */
-            objects: components["schemas"]["DemoObject"][] | {
+            objects: {
+                /**
+                 * Id
+                 * @description the object's id in pair keys and frames; not a joint name
+                 * @example o1
+                 */
+                id: string;
+                /**
+                 * Type
+                 * @description an object type the ontology knows (GET /ontology/objects), e.g. bowl, cup
+                 * @enum {string}
+                 */
+                type: "book" | "bowl" | "box" | "cloth" | "cup" | "medcinebox" | "microwave" | "milk" | "plate" | "remote";
+            }[] | {
                 [key: string]: "book" | "bowl" | "box" | "cloth" | "cup" | "medcinebox" | "microwave" | "milk" | "plate" | "remote";
             };
             /** Frames */
@@ -1370,7 +1440,7 @@ export interface components {
             } | null;
             /**
              * Provisional
-             * @description streams: the last state, still open (later frames may extend it, cut it or change its action); always false for a whole demonstration
+             * @description streams: the last state, still open (later frames may extend it, cut it or change its action); always false for a whole demonstration, and at the symbolic level, whose segments come whole
              * @default false
              */
             provisional?: boolean;
@@ -1388,25 +1458,28 @@ export interface components {
         };
         /**
          * StreamChunk
-         * @description The next frames of a stream: per-frame relations (level qualitative) or metric frames
-         *     (level metric), as in demonstration/v1, numbered after the stream's last frame.
+         * @description The next part of a stream: labelled segments (level symbolic), per-frame relations
+         *     (level qualitative) or metric frames (level metric), as in demonstration/v1, after the
+         *     stream's last frame.
          */
         StreamChunk: {
+            /** Segments */
+            segments?: components["schemas"]["Segment"][] | null;
             /** Relations */
             relations?: components["schemas"]["RelationFrame"][] | null;
             /** Frames */
             frames?: components["schemas"]["MetricFrame"][] | null;
             /**
              * End
-             * @description the demonstration ends with this chunk (which may then carry no frames): the ranking weighs its end as the demonstrator's stopping, as /recognize does, and the stream takes no more frames. Until then its end is only where observing has got to
+             * @description the demonstration ends with this chunk (which may then carry nothing else): the ranking weighs its end as the demonstrator's stopping, as /recognize does, and the stream takes no more chunks. Until then its end is only where observing has got to
              * @default false
              */
             end?: boolean;
         };
         /**
          * StreamOpenRequest
-         * @description What a stream follows: the objects (as in a demonstration/v1) and the kind of frames
-         *     its chunks carry; the model, method and level it is recognised with.
+         * @description What a stream follows: the objects (as in a demonstration/v1) and what its chunks
+         *     carry (its level); the model, method and level it is recognised with.
          */
         StreamOpenRequest: {
             /**
@@ -1424,15 +1497,15 @@ export interface components {
              *     ]
              */
             objects: components["schemas"]["DemoObject"][] | {
-                [key: string]: "book" | "bowl" | "box" | "cloth" | "cup" | "medcinebox" | "microwave" | "milk" | "plate" | "remote";
+                [key: string]: "book" | "bowl" | "box" | "cloth" | "cup" | "medcinebox" | "microwave" | "milk" | "plate" | "remote" | "bun" | "butter" | "cereals" | "coffee" | "dough" | "egg" | "flour" | "fruit" | "glass" | "juice" | "knife" | "oil" | "orange" | "pan" | "pancake" | "powder" | "saltnpepper" | "squeezer" | "sugar" | "tea" | "teabag" | "topping" | "water";
             };
             /**
              * Level
-             * @description qualitative: chunks carry per-frame relations (`relations`); metric: skeleton and object positions (`frames`, in `units`)
+             * @description symbolic: chunks carry labelled segments (`segments`, an action segmenter's); qualitative: per-frame relations (`relations`); metric: skeleton and object positions (`frames`, in `units`)
              * @default qualitative
              * @enum {string}
              */
-            level?: "qualitative" | "metric";
+            level?: "symbolic" | "qualitative" | "metric";
             /**
              * Units
              * @description units of metric frames
@@ -1477,7 +1550,7 @@ export interface components {
              * Level
              * @enum {string}
              */
-            level: "qualitative" | "metric";
+            level: "symbolic" | "qualitative" | "metric";
             /** Objects */
             objects: components["schemas"]["DemoObject"][];
             /**
@@ -1487,7 +1560,7 @@ export interface components {
             units: "m" | "mm" | "px";
             /**
              * Frames Seen
-             * @description frames received so far
+             * @description frames received so far; for a symbolic stream, segments (each counts as a frame)
              */
             frames_seen: number;
             /**
@@ -1497,12 +1570,12 @@ export interface components {
             ended: boolean;
             /**
              * Last Frame
-             * @description number of the last frame received
+             * @description number of the last frame received; for a symbolic stream, the last segment's end
              */
             last_frame: number | null;
             /**
              * Max Frames
-             * @description most frames the stream takes (AFFIRL_MAX_STREAM_FRAMES)
+             * @description most frames the stream takes (AFFIRL_MAX_STREAM_FRAMES); for a symbolic stream, segments, and no more than a demonstration has (AFFIRL_MAX_SEGMENTS)
              */
             max_frames: number;
             /**
@@ -1510,7 +1583,7 @@ export interface components {
              * @description seconds without a chunk after which the stream expires (AFFIRL_STREAM_IDLE)
              */
             idle_timeout: number;
-            /** @description the ranking of the frames so far, as /recognize answers it (its last state marked provisional until the stream has ended; once ended, /recognize's answer on the whole demonstration); null before the first frame */
+            /** @description the ranking of the frames (segments) so far, as /recognize answers it (below the symbolic level its last state marked provisional until the stream has ended; once ended, /recognize's answer on the whole demonstration); null before the first frame */
             recognition: components["schemas"]["RecognizeResponse"] | null;
         };
         /** Timing */
@@ -1570,6 +1643,12 @@ export interface components {
              */
             replace?: boolean;
             /**
+             * World
+             * @description the world the demonstrations are of, one the service serves (GET /worlds); default: its first
+             * @example cad120
+             */
+            world?: string | null;
+            /**
              * Learn Mln
              * @description below the symbolic level, first learn the MLN weights from the demonstrations' labelled segments (with per-frame relations), infer the training trajectories with them and store them in the model, which is then recognised with them (training.mln says from how many); default: the service's MLNs
              * @default false
@@ -1599,6 +1678,70 @@ export interface components {
             untouched: string[];
             /** Steps */
             steps: components["schemas"]["StepOut"][];
+        };
+        /** WorldList */
+        WorldList: {
+            /** Worlds */
+            worlds: components["schemas"]["WorldOut"][];
+        };
+        /**
+         * WorldOut
+         * @description One served world: the names a demonstration of it may give (a model of the world
+         *     refuses any other, 422 naming these) and what its labels and affordances are.
+         */
+        WorldOut: {
+            /**
+             * Name
+             * @description the world's name (a model records it; POST /models takes it)
+             */
+            name: string;
+            /** Title */
+            title: string;
+            /**
+             * Default
+             * @description whether it is the default model's and the Advisor's
+             */
+            default: boolean;
+            /** Intents */
+            intents: string[];
+            /**
+             * Object Types
+             * @description the object types its O-PrO module describes
+             */
+            object_types: string[];
+            /**
+             * Actions
+             * @description its base actions
+             */
+            actions: string[];
+            /**
+             * Action Aliases
+             * @description alias -> the action it stands for
+             */
+            action_aliases: {
+                [key: string]: string;
+            };
+            /**
+             * Idle Action
+             * @description the action of a segment where nothing is done
+             */
+            idle_action: string;
+            /** Affordances */
+            affordances: string[];
+            /** Affordance Aliases */
+            affordance_aliases: {
+                [key: string]: string;
+            };
+            /**
+             * Reward Affordances
+             * @description the affordances the reward counts
+             */
+            reward_affordances: string[];
+            /**
+             * Labels
+             * @description the dataset labels its conventions read (e.g. Breakfast's put_egg2plate)
+             */
+            labels: string[];
         };
     };
     responses: never;
@@ -3250,6 +3393,35 @@ export interface operations {
             };
             /** @description invalid request (field paths in errors) */
             422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/problem+json": components["schemas"]["ProblemDetails"];
+                };
+            };
+        };
+    };
+    worlds_worlds_get: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["WorldList"];
+                };
+            };
+            /** @description API key missing or wrong */
+            401: {
                 headers: {
                     [name: string]: unknown;
                 };

@@ -1,6 +1,8 @@
 """Contains all the data models used in inputs/outputs"""
 
 from .action_advice_request import ActionAdviceRequest
+from .action_advice_request_demo_object import ActionAdviceRequestDemoObject
+from .action_advice_request_demo_object_type import ActionAdviceRequestDemoObjectType
 from .action_advice_request_objects_type_1 import ActionAdviceRequestObjectsType1
 from .action_advice_request_objects_type_1_additional_property import ActionAdviceRequestObjectsType1AdditionalProperty
 from .action_advice_request_previous_action import ActionAdviceRequestPreviousAction
@@ -99,6 +101,8 @@ from .span import Span
 from .state_advice_response import StateAdviceResponse
 from .state_advice_response_units import StateAdviceResponseUnits
 from .state_request import StateRequest
+from .state_request_demo_object import StateRequestDemoObject
+from .state_request_demo_object_type import StateRequestDemoObjectType
 from .state_request_objects_type_1 import StateRequestObjectsType1
 from .state_request_objects_type_1_additional_property import StateRequestObjectsType1AdditionalProperty
 from .state_request_units import StateRequestUnits
@@ -130,9 +134,15 @@ from .train_request_method import TrainRequestMethod
 from .trajectory_out import TrajectoryOut
 from .trajectory_out_level import TrajectoryOutLevel
 from .trajectory_out_objects import TrajectoryOutObjects
+from .world_list import WorldList
+from .world_out import WorldOut
+from .world_out_action_aliases import WorldOutActionAliases
+from .world_out_affordance_aliases import WorldOutAffordanceAliases
 
 __all__ = (
     "ActionAdviceRequest",
+    "ActionAdviceRequestDemoObject",
+    "ActionAdviceRequestDemoObjectType",
     "ActionAdviceRequestObjectsType1",
     "ActionAdviceRequestObjectsType1AdditionalProperty",
     "ActionAdviceRequestPreviousAction",
@@ -227,6 +237,8 @@ __all__ = (
     "StateAdviceResponse",
     "StateAdviceResponseUnits",
     "StateRequest",
+    "StateRequestDemoObject",
+    "StateRequestDemoObjectType",
     "StateRequestObjectsType1",
     "StateRequestObjectsType1AdditionalProperty",
     "StateRequestUnits",
@@ -258,4 +270,8 @@ __all__ = (
     "TrajectoryOut",
     "TrajectoryOutLevel",
     "TrajectoryOutObjects",
+    "WorldList",
+    "WorldOut",
+    "WorldOutActionAliases",
+    "WorldOutAffordanceAliases",
 )

@@ -25,6 +25,7 @@ class ModelDetail:
         description (str):
         created (str):
         intents (list[str]):
+        world (str): the world it was learned in (GET /worlds)
         levels (ModelDetailLevels):
         training (ModelDetailTraining):
         stored (None | StoredInfo | Unset):
@@ -34,6 +35,7 @@ class ModelDetail:
     description: str
     created: str
     intents: list[str]
+    world: str
     levels: ModelDetailLevels
     training: ModelDetailTraining
     stored: None | StoredInfo | Unset = UNSET
@@ -49,6 +51,8 @@ class ModelDetail:
         created = self.created
 
         intents = self.intents
+
+        world = self.world
 
         levels = self.levels.to_dict()
 
@@ -70,6 +74,7 @@ class ModelDetail:
                 "description": description,
                 "created": created,
                 "intents": intents,
+                "world": world,
                 "levels": levels,
                 "training": training,
             }
@@ -93,6 +98,8 @@ class ModelDetail:
         created = d.pop("created")
 
         intents = cast(list[str], d.pop("intents"))
+
+        world = d.pop("world")
 
         levels = ModelDetailLevels.from_dict(d.pop("levels"))
 
@@ -120,6 +127,7 @@ class ModelDetail:
             description=description,
             created=created,
             intents=intents,
+            world=world,
             levels=levels,
             training=training,
             stored=stored,

@@ -26,6 +26,7 @@ class ModelSummary:
         created (str | Unset):  Default: ''.
         intents (list[str] | Unset):
         levels (list[str] | Unset):
+        world (None | str | Unset): the world it was learned in (GET /worlds)
         stored (None | StoredInfo | Unset):
     """
 
@@ -36,6 +37,7 @@ class ModelSummary:
     created: str | Unset = ""
     intents: list[str] | Unset = UNSET
     levels: list[str] | Unset = UNSET
+    world: None | str | Unset = UNSET
     stored: None | StoredInfo | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -64,6 +66,12 @@ class ModelSummary:
         if not isinstance(self.levels, Unset):
             levels = self.levels
 
+        world: None | str | Unset
+        if isinstance(self.world, Unset):
+            world = UNSET
+        else:
+            world = self.world
+
         stored: dict[str, Any] | None | Unset
         if isinstance(self.stored, Unset):
             stored = UNSET
@@ -90,6 +98,8 @@ class ModelSummary:
             field_dict["intents"] = intents
         if levels is not UNSET:
             field_dict["levels"] = levels
+        if world is not UNSET:
+            field_dict["world"] = world
         if stored is not UNSET:
             field_dict["stored"] = stored
 
@@ -121,6 +131,15 @@ class ModelSummary:
 
         levels = cast(list[str], d.pop("levels", UNSET))
 
+        def _parse_world(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        world = _parse_world(d.pop("world", UNSET))
+
         def _parse_stored(data: object) -> None | StoredInfo | Unset:
             if data is None:
                 return data
@@ -146,6 +165,7 @@ class ModelSummary:
             created=created,
             intents=intents,
             levels=levels,
+            world=world,
             stored=stored,
         )
 

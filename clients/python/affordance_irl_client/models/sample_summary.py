@@ -17,17 +17,20 @@ T = TypeVar("T", bound="SampleSummary")
 
 @_attrs_define
 class SampleSummary:
-    """One demonstration of the bundled CAD-120 sample (``GET /samples/{id}`` gives it).
+    """One demonstration of a served world's bundled sample (``GET /samples/{id}`` gives
+    it).
 
-    Attributes:
-        id (str): the demonstration's id
-        intent (None | str): its intent label (echoed by /recognize, never read)
-        subject (None | str):
-        levels (list[SampleSummaryLevelsItem]): the levels it carries, most concrete first
-        objects (list[DemoObject]):
-        first_frame (int):
-        last_frame (int):
-        bytes_ (int): size of the demonstration/v1 document
+        Attributes:
+            id (str): the demonstration's id
+            intent (None | str): its intent label (echoed by /recognize, never read)
+            subject (None | str):
+            levels (list[SampleSummaryLevelsItem]): the levels it carries, most concrete first
+            objects (list[DemoObject]):
+            first_frame (int):
+            last_frame (int):
+            bytes_ (int): size of the demonstration/v1 document
+            world (str): the world it is of (GET /worlds)
+            model (str): the model the service trained from this world's sample
     """
 
     id: str
@@ -38,6 +41,8 @@ class SampleSummary:
     first_frame: int
     last_frame: int
     bytes_: int
+    world: str
+    model: str
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -65,6 +70,10 @@ class SampleSummary:
 
         bytes_ = self.bytes_
 
+        world = self.world
+
+        model = self.model
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -77,6 +86,8 @@ class SampleSummary:
                 "first_frame": first_frame,
                 "last_frame": last_frame,
                 "bytes": bytes_,
+                "world": world,
+                "model": model,
             }
         )
 
@@ -123,6 +134,10 @@ class SampleSummary:
 
         bytes_ = d.pop("bytes")
 
+        world = d.pop("world")
+
+        model = d.pop("model")
+
         sample_summary = cls(
             id=id,
             intent=intent,
@@ -132,6 +147,8 @@ class SampleSummary:
             first_frame=first_frame,
             last_frame=last_frame,
             bytes_=bytes_,
+            world=world,
+            model=model,
         )
 
         sample_summary.additional_properties = d

@@ -21,11 +21,8 @@ class Segment:
     Attributes:
         start (int): first frame, inclusive
         end (int): last frame, inclusive; >= start
-        action (SegmentAction): the sub-activity, one of: reaching, moving, pouring, eating, drinking, opening, placing,
-            closing, scrubbing, null
-        affordances (SegmentAffordances | Unset): object id -> its affordance in the segment, one of: reachable,
-            movable, pourable, pourto, containable, drinkable, openable, placeable, closeable, scrubbable, scrubber,
-            stationary
+        action (SegmentAction): the base action done in the segment, one of the world's (GET /worlds)
+        affordances (SegmentAffordances | Unset): object id -> its affordance in the segment, one of the world's
     """
 
     start: int

@@ -13,10 +13,7 @@ T = TypeVar("T", bound="SegmentAffordances")
 
 @_attrs_define
 class SegmentAffordances:
-    """object id -> its affordance in the segment, one of: reachable, movable, pourable, pourto, containable, drinkable,
-    openable, placeable, closeable, scrubbable, scrubber, stationary
-
-    """
+    """object id -> its affordance in the segment, one of the world's"""
 
     additional_properties: dict[str, SegmentAffordancesAdditionalProperty] = _attrs_field(init=False, factory=dict)
 

@@ -32,7 +32,8 @@ class StepOut:
         affordance_marginals (None | StepOutAffordanceMarginalsType0 | Unset):
         summary (None | StepOutSummaryType0 | Unset): inferred steps: the SCAE summary of each object's relations
         provisional (bool | Unset): streams: the last state, still open (later frames may extend it, cut it or change
-            its action); always false for a whole demonstration Default: False.
+            its action); always false for a whole demonstration, and at the symbolic level, whose segments come whole
+            Default: False.
     """
 
     start: int

@@ -10,6 +10,7 @@ from ..types import UNSET, Unset
 if TYPE_CHECKING:
     from ..models.metric_frame import MetricFrame
     from ..models.relation_frame import RelationFrame
+    from ..models.segment import Segment
 
 
 T = TypeVar("T", bound="StreamChunk")
@@ -17,22 +18,37 @@ T = TypeVar("T", bound="StreamChunk")
 
 @_attrs_define
 class StreamChunk:
-    """The next frames of a stream: per-frame relations (level qualitative) or metric frames
-    (level metric), as in demonstration/v1, numbered after the stream's last frame.
+    """The next part of a stream: labelled segments (level symbolic), per-frame relations
+    (level qualitative) or metric frames (level metric), as in demonstration/v1, after the
+    stream's last frame.
 
         Attributes:
+            segments (list[Segment] | None | Unset):
             relations (list[RelationFrame] | None | Unset):
             frames (list[MetricFrame] | None | Unset):
-            end (bool | Unset): the demonstration ends with this chunk (which may then carry no frames): the ranking weighs
-                its end as the demonstrator's stopping, as /recognize does, and the stream takes no more frames. Until then its
-                end is only where observing has got to Default: False.
+            end (bool | Unset): the demonstration ends with this chunk (which may then carry nothing else): the ranking
+                weighs its end as the demonstrator's stopping, as /recognize does, and the stream takes no more chunks. Until
+                then its end is only where observing has got to Default: False.
     """
 
+    segments: list[Segment] | None | Unset = UNSET
     relations: list[RelationFrame] | None | Unset = UNSET
     frames: list[MetricFrame] | None | Unset = UNSET
     end: bool | Unset = False
 
     def to_dict(self) -> dict[str, Any]:
+        segments: list[dict[str, Any]] | None | Unset
+        if isinstance(self.segments, Unset):
+            segments = UNSET
+        elif isinstance(self.segments, list):
+            segments = []
+            for segments_type_0_item_data in self.segments:
+                segments_type_0_item = segments_type_0_item_data.to_dict()
+                segments.append(segments_type_0_item)
+
+        else:
+            segments = self.segments
+
         relations: list[dict[str, Any]] | None | Unset
         if isinstance(self.relations, Unset):
             relations = UNSET
@@ -62,6 +78,8 @@ class StreamChunk:
         field_dict: dict[str, Any] = {}
 
         field_dict.update({})
+        if segments is not UNSET:
+            field_dict["segments"] = segments
         if relations is not UNSET:
             field_dict["relations"] = relations
         if frames is not UNSET:
@@ -75,8 +93,31 @@ class StreamChunk:
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.metric_frame import MetricFrame  # noqa: PLC0415
         from ..models.relation_frame import RelationFrame  # noqa: PLC0415
+        from ..models.segment import Segment  # noqa: PLC0415
 
         d = dict(src_dict)
+
+        def _parse_segments(data: object) -> list[Segment] | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, list):
+                    raise TypeError()
+                segments_type_0 = []
+                _segments_type_0 = data
+                for segments_type_0_item_data in _segments_type_0:
+                    segments_type_0_item = Segment.from_dict(segments_type_0_item_data)
+
+                    segments_type_0.append(segments_type_0_item)
+
+                return segments_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(list[Segment] | None | Unset, data)
+
+        segments = _parse_segments(d.pop("segments", UNSET))
 
         def _parse_relations(data: object) -> list[RelationFrame] | None | Unset:
             if data is None:
@@ -125,6 +166,7 @@ class StreamChunk:
         end = d.pop("end", UNSET)
 
         stream_chunk = cls(
+            segments=segments,
             relations=relations,
             frames=frames,
             end=end,

@@ -20,14 +20,15 @@ T = TypeVar("T", bound="StreamOpenRequest")
 
 @_attrs_define
 class StreamOpenRequest:
-    """What a stream follows: the objects (as in a demonstration/v1) and the kind of frames
-    its chunks carry; the model, method and level it is recognised with.
+    """What a stream follows: the objects (as in a demonstration/v1) and what its chunks
+    carry (its level); the model, method and level it is recognised with.
 
         Attributes:
             objects (list[DemoObject] | StreamOpenRequestObjectsType1): the objects of the demonstration: its list of {id,
                 type}, as in demonstration/v1, or the map id -> type
-            level (StreamOpenRequestLevel | Unset): qualitative: chunks carry per-frame relations (`relations`); metric:
-                skeleton and object positions (`frames`, in `units`) Default: StreamOpenRequestLevel.QUALITATIVE.
+            level (StreamOpenRequestLevel | Unset): symbolic: chunks carry labelled segments (`segments`, an action
+                segmenter's); qualitative: per-frame relations (`relations`); metric: skeleton and object positions (`frames`,
+                in `units`) Default: StreamOpenRequestLevel.QUALITATIVE.
             units (StreamOpenRequestUnits | Unset): units of metric frames Default: StreamOpenRequestUnits.M.
             model (str | Unset): intent model id Default: 'default'.
             method (None | StreamOpenRequestMethodType0 | Unset): ranking method (default: the model's)

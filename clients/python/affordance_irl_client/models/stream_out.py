@@ -28,14 +28,15 @@ class StreamOut:
         level (StreamOutLevel):
         objects (list[DemoObject]):
         units (StreamOutUnits):
-        frames_seen (int): frames received so far
+        frames_seen (int): frames received so far; for a symbolic stream, segments (each counts as a frame)
         ended (bool): a chunk said the demonstration ended (end: true)
-        last_frame (int | None): number of the last frame received
-        max_frames (int): most frames the stream takes (AFFIRL_MAX_STREAM_FRAMES)
+        last_frame (int | None): number of the last frame received; for a symbolic stream, the last segment's end
+        max_frames (int): most frames the stream takes (AFFIRL_MAX_STREAM_FRAMES); for a symbolic stream, segments, and
+            no more than a demonstration has (AFFIRL_MAX_SEGMENTS)
         idle_timeout (float): seconds without a chunk after which the stream expires (AFFIRL_STREAM_IDLE)
-        recognition (None | RecognizeResponse): the ranking of the frames so far, as /recognize answers it (its last
-            state marked provisional until the stream has ended; once ended, /recognize's answer on the whole
-            demonstration); null before the first frame
+        recognition (None | RecognizeResponse): the ranking of the frames (segments) so far, as /recognize answers it
+            (below the symbolic level its last state marked provisional until the stream has ended; once ended, /recognize's
+            answer on the whole demonstration); null before the first frame
     """
 
     id: str

@@ -30,6 +30,8 @@ class TrainRequest:
             objects made, broken and holding at the end, a hand's grasp and release, an object raised to the head Default:
             True.
         replace (bool | Unset): replace a stored model with the same id Default: False.
+        world (None | str | Unset): the world the demonstrations are of, one the service serves (GET /worlds); default:
+            its first
         learn_mln (bool | Unset): below the symbolic level, first learn the MLN weights from the demonstrations'
             labelled segments (with per-frame relations), infer the training trajectories with them and store them in the
             model, which is then recognised with them (training.mln says from how many); default: the service's MLNs
@@ -43,6 +45,7 @@ class TrainRequest:
     method: TrainRequestMethod | Unset = TrainRequestMethod.AHP
     contact_events: bool | Unset = True
     replace: bool | Unset = False
+    world: None | str | Unset = UNSET
     learn_mln: bool | Unset = False
 
     def to_dict(self) -> dict[str, Any]:
@@ -75,6 +78,12 @@ class TrainRequest:
 
         replace = self.replace
 
+        world: None | str | Unset
+        if isinstance(self.world, Unset):
+            world = UNSET
+        else:
+            world = self.world
+
         learn_mln = self.learn_mln
 
         field_dict: dict[str, Any] = {}
@@ -95,6 +104,8 @@ class TrainRequest:
             field_dict["contact_events"] = contact_events
         if replace is not UNSET:
             field_dict["replace"] = replace
+        if world is not UNSET:
+            field_dict["world"] = world
         if learn_mln is not UNSET:
             field_dict["learn_mln"] = learn_mln
 
@@ -149,6 +160,15 @@ class TrainRequest:
 
         replace = d.pop("replace", UNSET)
 
+        def _parse_world(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        world = _parse_world(d.pop("world", UNSET))
+
         learn_mln = d.pop("learn_mln", UNSET)
 
         train_request = cls(
@@ -159,6 +179,7 @@ class TrainRequest:
             method=method,
             contact_events=contact_events,
             replace=replace,
+            world=world,
             learn_mln=learn_mln,
         )
 

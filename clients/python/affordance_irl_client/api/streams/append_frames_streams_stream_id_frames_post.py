@@ -117,17 +117,18 @@ def sync_detailed(
 ) -> Response[ProblemDetails | StreamOut]:
     """Append frames to a stream and rank its intents
 
-     Append the next chunk of frames (``relations`` for a qualitative stream, ``frames``
-    for a metric one, numbered after the stream's last frame) and answer the ranking of
-    all frames so far. A refused chunk leaves the stream as it was; a chunk is answered 200
-    once it is on disk (507 when the disk is full: send it again). A stream whose journal
-    does not verify is a 409 until it is closed.
+     Append the next chunk (``segments`` for a symbolic stream, ``relations`` for a
+    qualitative one, ``frames`` for a metric one, after the stream's last frame) and answer
+    the ranking of all the stream has so far. A refused chunk leaves the stream as it was;
+    a chunk is answered 200 once it is on disk (507 when the disk is full: send it again).
+    A stream whose journal does not verify is a 409 until it is closed.
 
     Args:
         stream_id (str): the id POST /streams answered
-        body (StreamChunk): The next frames of a stream: per-frame relations (level qualitative)
-            or metric frames
-            (level metric), as in demonstration/v1, numbered after the stream's last frame.
+        body (StreamChunk): The next part of a stream: labelled segments (level symbolic), per-
+            frame relations
+            (level qualitative) or metric frames (level metric), as in demonstration/v1, after the
+            stream's last frame.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -157,17 +158,18 @@ def sync(
 ) -> ProblemDetails | StreamOut | None:
     """Append frames to a stream and rank its intents
 
-     Append the next chunk of frames (``relations`` for a qualitative stream, ``frames``
-    for a metric one, numbered after the stream's last frame) and answer the ranking of
-    all frames so far. A refused chunk leaves the stream as it was; a chunk is answered 200
-    once it is on disk (507 when the disk is full: send it again). A stream whose journal
-    does not verify is a 409 until it is closed.
+     Append the next chunk (``segments`` for a symbolic stream, ``relations`` for a
+    qualitative one, ``frames`` for a metric one, after the stream's last frame) and answer
+    the ranking of all the stream has so far. A refused chunk leaves the stream as it was;
+    a chunk is answered 200 once it is on disk (507 when the disk is full: send it again).
+    A stream whose journal does not verify is a 409 until it is closed.
 
     Args:
         stream_id (str): the id POST /streams answered
-        body (StreamChunk): The next frames of a stream: per-frame relations (level qualitative)
-            or metric frames
-            (level metric), as in demonstration/v1, numbered after the stream's last frame.
+        body (StreamChunk): The next part of a stream: labelled segments (level symbolic), per-
+            frame relations
+            (level qualitative) or metric frames (level metric), as in demonstration/v1, after the
+            stream's last frame.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -192,17 +194,18 @@ async def asyncio_detailed(
 ) -> Response[ProblemDetails | StreamOut]:
     """Append frames to a stream and rank its intents
 
-     Append the next chunk of frames (``relations`` for a qualitative stream, ``frames``
-    for a metric one, numbered after the stream's last frame) and answer the ranking of
-    all frames so far. A refused chunk leaves the stream as it was; a chunk is answered 200
-    once it is on disk (507 when the disk is full: send it again). A stream whose journal
-    does not verify is a 409 until it is closed.
+     Append the next chunk (``segments`` for a symbolic stream, ``relations`` for a
+    qualitative one, ``frames`` for a metric one, after the stream's last frame) and answer
+    the ranking of all the stream has so far. A refused chunk leaves the stream as it was;
+    a chunk is answered 200 once it is on disk (507 when the disk is full: send it again).
+    A stream whose journal does not verify is a 409 until it is closed.
 
     Args:
         stream_id (str): the id POST /streams answered
-        body (StreamChunk): The next frames of a stream: per-frame relations (level qualitative)
-            or metric frames
-            (level metric), as in demonstration/v1, numbered after the stream's last frame.
+        body (StreamChunk): The next part of a stream: labelled segments (level symbolic), per-
+            frame relations
+            (level qualitative) or metric frames (level metric), as in demonstration/v1, after the
+            stream's last frame.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -230,17 +233,18 @@ async def asyncio(
 ) -> ProblemDetails | StreamOut | None:
     """Append frames to a stream and rank its intents
 
-     Append the next chunk of frames (``relations`` for a qualitative stream, ``frames``
-    for a metric one, numbered after the stream's last frame) and answer the ranking of
-    all frames so far. A refused chunk leaves the stream as it was; a chunk is answered 200
-    once it is on disk (507 when the disk is full: send it again). A stream whose journal
-    does not verify is a 409 until it is closed.
+     Append the next chunk (``segments`` for a symbolic stream, ``relations`` for a
+    qualitative one, ``frames`` for a metric one, after the stream's last frame) and answer
+    the ranking of all the stream has so far. A refused chunk leaves the stream as it was;
+    a chunk is answered 200 once it is on disk (507 when the disk is full: send it again).
+    A stream whose journal does not verify is a 409 until it is closed.
 
     Args:
         stream_id (str): the id POST /streams answered
-        body (StreamChunk): The next frames of a stream: per-frame relations (level qualitative)
-            or metric frames
-            (level metric), as in demonstration/v1, numbered after the stream's last frame.
+        body (StreamChunk): The next part of a stream: labelled segments (level symbolic), per-
+            frame relations
+            (level qualitative) or metric frames (level metric), as in demonstration/v1, after the
+            stream's last frame.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.

@@ -107,15 +107,16 @@ def sync_detailed(
 ) -> Response[ProblemDetails | StreamOut]:
     """Open a stream
 
-     Open a stream of frames about ``objects``, recognised with ``model`` and ``method``.
+     Open a stream of frames (or segments) about ``objects``, recognised with ``model``
+    and ``method`` at ``level``.
     Streams are shared by the service's workers; one expires after AFFIRL_STREAM_IDLE
     seconds without a chunk. One client (its API key, else its address) may have
     AFFIRL_MAX_STREAMS_PER_CLIENT open at once.
 
     Args:
         body (StreamOpenRequest): What a stream follows: the objects (as in a demonstration/v1)
-            and the kind of frames
-            its chunks carry; the model, method and level it is recognised with.
+            and what its chunks
+            carry (its level); the model, method and level it is recognised with.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -143,15 +144,16 @@ def sync(
 ) -> ProblemDetails | StreamOut | None:
     """Open a stream
 
-     Open a stream of frames about ``objects``, recognised with ``model`` and ``method``.
+     Open a stream of frames (or segments) about ``objects``, recognised with ``model``
+    and ``method`` at ``level``.
     Streams are shared by the service's workers; one expires after AFFIRL_STREAM_IDLE
     seconds without a chunk. One client (its API key, else its address) may have
     AFFIRL_MAX_STREAMS_PER_CLIENT open at once.
 
     Args:
         body (StreamOpenRequest): What a stream follows: the objects (as in a demonstration/v1)
-            and the kind of frames
-            its chunks carry; the model, method and level it is recognised with.
+            and what its chunks
+            carry (its level); the model, method and level it is recognised with.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -174,15 +176,16 @@ async def asyncio_detailed(
 ) -> Response[ProblemDetails | StreamOut]:
     """Open a stream
 
-     Open a stream of frames about ``objects``, recognised with ``model`` and ``method``.
+     Open a stream of frames (or segments) about ``objects``, recognised with ``model``
+    and ``method`` at ``level``.
     Streams are shared by the service's workers; one expires after AFFIRL_STREAM_IDLE
     seconds without a chunk. One client (its API key, else its address) may have
     AFFIRL_MAX_STREAMS_PER_CLIENT open at once.
 
     Args:
         body (StreamOpenRequest): What a stream follows: the objects (as in a demonstration/v1)
-            and the kind of frames
-            its chunks carry; the model, method and level it is recognised with.
+            and what its chunks
+            carry (its level); the model, method and level it is recognised with.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -208,15 +211,16 @@ async def asyncio(
 ) -> ProblemDetails | StreamOut | None:
     """Open a stream
 
-     Open a stream of frames about ``objects``, recognised with ``model`` and ``method``.
+     Open a stream of frames (or segments) about ``objects``, recognised with ``model``
+    and ``method`` at ``level``.
     Streams are shared by the service's workers; one expires after AFFIRL_STREAM_IDLE
     seconds without a chunk. One client (its API key, else its address) may have
     AFFIRL_MAX_STREAMS_PER_CLIENT open at once.
 
     Args:
         body (StreamOpenRequest): What a stream follows: the objects (as in a demonstration/v1)
-            and the kind of frames
-            its chunks carry; the model, method and level it is recognised with.
+            and what its chunks
+            carry (its level); the model, method and level it is recognised with.
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
