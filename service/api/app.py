@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import base64
 import hashlib
-import json
 import logging
 import re
 from collections.abc import AsyncIterator, Callable, Iterable, Sequence
@@ -266,6 +265,7 @@ def _world_names(document: dict[str, Any], worlds: Sequence[World]) -> None:
         ("DemoObject", "type"): union(lambda w: w.object_types),
         ("Segment", "action"): union(lambda w: w.action_names),
         ("ActionAdviceRequest", "previous_action"): [*own.action_names, None],
+        ("TrainRequest", "world"): [*(w.name for w in worlds), None],
     }
     for (name, field), enum in enums.items():
         if name in schemas:
@@ -276,22 +276,13 @@ def _world_names(document: dict[str, Any], worlds: Sequence[World]) -> None:
             **affordances.get("additionalProperties", {}),
             "enum": union(lambda w: w.affordance_names),
         }
-    # a request's objects in either form: of any served world's types for a stream (its
-    # model's world), of the Advisor's own for what the Advisor is asked
-    for name, types in (
-        ("StreamOpenRequest", union(lambda w: w.object_types)),
-        ("StateRequest", list(own.object_types)),
-        ("ActionAdviceRequest", list(own.object_types)),
-    ):
-        if name not in schemas:
-            continue
-        for form in schemas[name]["properties"]["objects"]["anyOf"]:
+    # a request's objects in their map form, of the served worlds' types as in the list form
+    # (which world's a request may name: x-affirl-rules, WORLD_RULE)
+    for name in ("StreamOpenRequest", "StateRequest", "ActionAdviceRequest"):
+        for form in schemas.get(name, {}).get("properties", {}).get("objects", {}).get("anyOf", []):
             if form.get("type") == "object":
+                types = enums[("DemoObject", "type")]
                 form["additionalProperties"] = {**form["additionalProperties"], "enum": types}
-            elif types != enums[("DemoObject", "type")] and "DemoObject" in schemas:
-                item = json.loads(json.dumps(schemas["DemoObject"]))
-                item["properties"]["type"]["enum"] = types
-                form["items"] = item
 
 
 def _request_schemas(document: dict[str, Any]) -> set[str]:

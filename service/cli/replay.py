@@ -23,7 +23,8 @@ def add_replay(sub: Any) -> None:
         "replay",
         help="play a demonstration file to a service as a stream",
         description="Open a stream on a running service (POST /streams), send the file's "
-        "per-frame relations (or metric frames) in chunks at --fps, and print the top "
+        "per-frame relations (or metric frames, or labelled segments) in chunks at --fps, and "
+        "print the top "
         "intent, its score, whether it is decided and the frames seen each time the ranking "
         "changes; the stream is closed at the end. One HTTP connection carries it all: the "
         "worker it reaches follows the stream without re-reading it.",
@@ -35,13 +36,19 @@ def add_replay(sub: Any) -> None:
         help="base URL of an affirl service (AFFIRL_SERVER; default http://127.0.0.1:8000)",
     )
     rp.add_argument("--fps", type=float, default=30.0, help="frames per second (30; 0: at once)")
-    rp.add_argument("--chunk", type=int, default=30, help="frames per chunk (30)")
+    rp.add_argument(
+        "--chunk",
+        type=int,
+        help="frames per chunk (default 30), or labelled segments per chunk at the symbolic "
+        "level (default 1, each sent when its last frame would have been recorded)",
+    )
     rp.add_argument("--model", default="default", help="intent model id (default)")
     rp.add_argument("--method", choices=METHODS, help="default: the model's")
     rp.add_argument(
         "--level",
-        choices=("qualitative", "metric"),
-        help="what the chunks carry (default: relations when the file has them, else frames)",
+        choices=("qualitative", "metric", "symbolic"),
+        help="what the chunks carry (default: relations when the file has them, else frames, "
+        "else labelled segments, as an action segmenter sends them)",
     )
     rp.add_argument("--api-key", help="X-API-Key for a keyed server (AFFIRL_READ_KEY)")
     rp.add_argument("--timeout", type=float, default=30.0, help="HTTP timeout in seconds")
@@ -49,27 +56,32 @@ def add_replay(sub: Any) -> None:
     rp.set_defaults(func=cmd_replay)
 
 
+# what a stream of each level takes, most concrete first (the default is the first a file has)
+STREAMED = {"qualitative": "relations", "metric": "frames", "symbolic": "segments"}
+
+
 class ReplayError(Exception):
     """What stops a replay, said for the user."""
 
 
 def cmd_replay(args: argparse.Namespace) -> int:
-    if args.chunk < 1 or args.fps < 0:
+    if (args.chunk is not None and args.chunk < 1) or args.fps < 0:
         print("error: --chunk must be at least 1 and --fps at least 0", file=sys.stderr)
         return 2
     try:
         document = json.loads(args.file.read_text(encoding="utf-8"))
-        level = args.level or ("qualitative" if document.get("relations") else "metric")
-        part = "relations" if level == "qualitative" else "frames"
+        carried = [lv for lv, p in STREAMED.items() if document.get(p)]
+        level = args.level or (carried[0] if carried else "qualitative")
+        part = STREAMED[level]
         frames = document.get(part) or []
         if not frames:
             raise ReplayError(
                 f"{args.file} has no {part} to stream at the {level} level (--level {level})"
                 if args.level
-                else f"{args.file} has neither relations nor frames: a stream needs per-frame "
-                "relations or metric frames (labelled segments alone are recognised whole: "
-                f"affirl recognize {args.file})"
+                else f"{args.file} has neither relations, frames nor segments: nothing to stream"
             )
+        if args.chunk is None:
+            args.chunk = 1 if part == "segments" else 30
         server = (args.server or os.environ.get("AFFIRL_SERVER") or "http://127.0.0.1:8000").rstrip(
             "/"
         )
@@ -106,9 +118,11 @@ def _replay(
     began = time.monotonic()
     shown: tuple[Any, ...] | None = None
     try:
+        first = _frame(frames[0], part, "start")
         for i in range(0, len(frames), args.chunk):
             if args.fps:  # each chunk leaves when its last frame would have been recorded
-                time.sleep(max(0.0, began + (i + args.chunk) / args.fps - time.monotonic()))
+                last = _frame(frames[min(i + args.chunk, len(frames)) - 1], part, "end")
+                time.sleep(max(0.0, began + (last - first + 1) / args.fps - time.monotonic()))
             answer = _answer(
                 http.post(
                     f"{url}/frames",
@@ -128,6 +142,11 @@ def _replay(
     if not args.json and answer["recognition"]:
         print(_line(answer, len(frames), time.monotonic() - began, final=True))
     return 0
+
+
+def _frame(item: dict[str, Any], part: str, edge: str) -> int:
+    """The frame number of a chunk's item: a frame's own, a segment's first or last."""
+    return int(item[edge] if part == "segments" else item["frame"])
 
 
 def _line(answer: dict[str, Any], total: int, seconds: float, final: bool = False) -> str:

@@ -23,6 +23,7 @@ from schemathesis import Case, HookContext, Response
 
 from service.demonstration import LEVEL_PARTS, MAX_FRAME
 from service.vocabulary import JOINTS
+from service.worlds import World, load_world
 
 # -- what the hooks share -------------------------------------------------------------------
 
@@ -179,6 +180,42 @@ def _keep_known_affordances(segments: list[Any], ids: list[str]) -> None:
             for key in list(affordances):
                 if key not in ids:
                     del affordances[key]
+
+
+def _world_of(context: HookContext, case: Case) -> World:
+    """The world whose names a case's request must give: the Breakfast world's for a
+    request that names it (its model, its world, its stream's model), else the first
+    world's (the default model's and the Advisor's)."""
+    stream = _stream(context, case) or {}
+    body = case.body if isinstance(case.body, dict) else {}
+    named = {body.get("world"), body.get("model"), stream.get("model")}
+    return load_world("breakfast" if "breakfast" in named else "cad120")
+
+
+@rule()
+def the_models_world(context: HookContext, case: Case) -> Case:
+    """Every request's "the model's world": each object type, action and affordance it
+    names is one of its world's. Puts the world's first name where the case has another."""
+    world = _world_of(context, case)
+    types, actions, affordances = world.object_types, world.action_names, world.affordance_names
+    for node in _dicts(case.body):
+        kind = node.get("type")
+        if isinstance(node.get("id"), str) and isinstance(kind, str) and kind not in types:
+            node["type"] = types[0]  # a demonstration's object
+        objects = node.get("objects")
+        if isinstance(objects, dict) and "frame" not in node:  # the map form of objects
+            for key, value in objects.items():
+                if isinstance(value, str) and value not in types:
+                    objects[key] = types[0]
+        if "start" in node and isinstance(node.get("action"), str):  # a segment
+            if node["action"] not in actions:
+                node["action"] = actions[0]
+            for key, value in (node.get("affordances") or {}).items():
+                if isinstance(value, str) and value not in affordances:
+                    node["affordances"][key] = affordances[0]
+        if isinstance(node.get("previous_action"), str) and node["previous_action"] not in actions:
+            node["previous_action"] = actions[0]
+    return case
 
 
 @rule()

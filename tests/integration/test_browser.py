@@ -339,14 +339,14 @@ def test_the_api_docs_render_every_operation(
     assert errors == []
 
 
-# The README's WebSocket examples, run as written against the server above (keyed reads).
-README = Path(__file__).resolve().parents[2] / "README.md"
+# The streams page's WebSocket examples, run as written against the server above (keyed reads).
+STREAMS = Path(__file__).resolve().parents[2] / "docs" / "streams.md"
 STREAMED = "0510182019"  # the demonstration the examples follow
 
 
 def _readme_block(language: str, marker: str) -> str:
-    """The README's ``language`` block that contains ``marker``."""
-    blocks = re.findall(rf"^```{language}\n(.*?)^```$", README.read_text(), re.S | re.M)
+    """docs/streams.md's ``language`` block that contains ``marker``."""
+    blocks = re.findall(rf"^```{language}\n(.*?)^```$", STREAMS.read_text(), re.S | re.M)
     (block,) = [b for b in blocks if marker in b]
     return block
 
@@ -362,11 +362,11 @@ def _streamed_intent(server: Server) -> str:
     return r.json()["intent"]
 
 
-def test_the_readmes_python_websocket_example_follows_a_stream(server: Server) -> None:
+def test_the_python_websocket_example_follows_a_stream(server: Server) -> None:
     code = _readme_block("python", "websockets.sync.client")
     run = subprocess.run(
         [sys.executable, "-c", code],
-        cwd=README.parent,
+        cwd=STREAMS.parents[1],
         env={
             **os.environ,
             "AFFIRL_SERVICE": server.url.removeprefix("http://"),
@@ -383,9 +383,7 @@ def test_the_readmes_python_websocket_example_follows_a_stream(server: Server) -
     assert intent == _streamed_intent(server)  # the stream's end is /recognize's answer
 
 
-def test_the_readmes_browser_websocket_example_follows_a_stream(
-    browser_path: str, server: Server
-) -> None:
+def test_the_browser_websocket_example_follows_a_stream(browser_path: str, server: Server) -> None:
     from playwright.sync_api import sync_playwright
 
     code = _readme_block("js", "new WebSocket(")

@@ -450,21 +450,8 @@ export interface components {
              * Objects
              * @description the objects, in a demonstration's form (a list of {id, type}) or as a map id -> type; an id is not a joint name, a type is one the ontology knows (GET /ontology/objects)
              */
-            objects: {
-                /**
-                 * Id
-                 * @description the object's id in pair keys and frames; not a joint name
-                 * @example o1
-                 */
-                id: string;
-                /**
-                 * Type
-                 * @description an object type the ontology knows (GET /ontology/objects), e.g. bowl, cup
-                 * @enum {string}
-                 */
-                type: "book" | "bowl" | "box" | "cloth" | "cup" | "medcinebox" | "microwave" | "milk" | "plate" | "remote";
-            }[] | {
-                [key: string]: "book" | "bowl" | "box" | "cloth" | "cup" | "medcinebox" | "microwave" | "milk" | "plate" | "remote";
+            objects: components["schemas"]["DemoObject"][] | {
+                [key: string]: "book" | "bowl" | "box" | "cloth" | "cup" | "medcinebox" | "microwave" | "milk" | "plate" | "remote" | "bun" | "butter" | "cereals" | "coffee" | "dough" | "egg" | "flour" | "fruit" | "glass" | "juice" | "knife" | "oil" | "orange" | "pan" | "pancake" | "powder" | "saltnpepper" | "squeezer" | "sugar" | "tea" | "teabag" | "topping" | "water";
             };
             /** Relations */
             relations?: components["schemas"]["RelationFrame"][] | null;
@@ -1361,21 +1348,8 @@ export interface components {
              * Objects
              * @description the objects, in a demonstration's form (a list of {id, type}) or as a map id -> type; an id is not a joint name, a type is one the ontology knows (GET /ontology/objects)
              */
-            objects: {
-                /**
-                 * Id
-                 * @description the object's id in pair keys and frames; not a joint name
-                 * @example o1
-                 */
-                id: string;
-                /**
-                 * Type
-                 * @description an object type the ontology knows (GET /ontology/objects), e.g. bowl, cup
-                 * @enum {string}
-                 */
-                type: "book" | "bowl" | "box" | "cloth" | "cup" | "medcinebox" | "microwave" | "milk" | "plate" | "remote";
-            }[] | {
-                [key: string]: "book" | "bowl" | "box" | "cloth" | "cup" | "medcinebox" | "microwave" | "milk" | "plate" | "remote";
+            objects: components["schemas"]["DemoObject"][] | {
+                [key: string]: "book" | "bowl" | "box" | "cloth" | "cup" | "medcinebox" | "microwave" | "milk" | "plate" | "remote" | "bun" | "butter" | "cereals" | "coffee" | "dough" | "egg" | "flour" | "fruit" | "glass" | "juice" | "knife" | "oil" | "orange" | "pan" | "pancake" | "powder" | "saltnpepper" | "squeezer" | "sugar" | "tea" | "teabag" | "topping" | "water";
             };
             /** Frames */
             frames: components["schemas"]["MetricFrame"][];
@@ -1646,8 +1620,9 @@ export interface components {
              * World
              * @description the world the demonstrations are of, one the service serves (GET /worlds); default: its first
              * @example cad120
+             * @enum {unknown}
              */
-            world?: string | null;
+            world?: "cad120" | "breakfast" | null;
             /**
              * Learn Mln
              * @description below the symbolic level, first learn the MLN weights from the demonstrations' labelled segments (with per-frame relations), infer the training trajectories with them and store them in the model, which is then recognised with them (training.mln says from how many); default: the service's MLNs

@@ -6,7 +6,15 @@ from typing import Annotated, Any
 
 from pydantic import ConfigDict, Field, model_validator
 
-from service.api.schemas.base import FiniteFloat, Objects, QDCLabel, Request, Response, Units
+from service.api.schemas.base import (
+    WORLD_RULE,
+    FiniteFloat,
+    Objects,
+    QDCLabel,
+    Request,
+    Response,
+    Units,
+)
 from service.demonstration import (
     NOT_A_BOOLEAN,
     Demonstration,
@@ -75,6 +83,7 @@ class ActionAdviceRequest(Request):
                 "the frame before: previous_relations' (previous_frame's) frame number is "
                 "before the segment's first frame",
                 "a summary's objects: summary.objects summarises exactly the objects",
+                WORLD_RULE,
             ],
         }
     )
@@ -159,7 +168,8 @@ class StateRequest(Request):
         json_schema_extra={
             "x-affirl-rules": [
                 "as a demonstration's: the frames name only the objects' ids, and their frame "
-                "numbers increase"
+                "numbers increase",
+                WORLD_RULE,
             ]
         }
     )

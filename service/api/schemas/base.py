@@ -41,6 +41,16 @@ ModelId = Annotated[
 ObjectType = Annotated[str, Field(min_length=1, max_length=64, examples=["bowl"])]
 
 
+# What JSON Schema cannot say of a request's names (the document's enums are every served
+# world's): they are the world of the model the request names, or the Advisor's.
+WORLD_RULE = (
+    "the model's world: every object type, action and affordance a request names is one of "
+    "the world of the model it names (GET /worlds; the default model's is the first world), "
+    "or of the first world for what the Advisor is asked (/advice/*, a training request's "
+    "world when it names one)"
+)
+
+
 def _object_ids(schema: dict[str, Any]) -> None:
     """The map form's keys are object ids: an id's pattern, and not a joint name."""
     keys_matching(schema)

@@ -6,7 +6,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import ConfigDict, Field
 
-from service.api.schemas.base import ModelId, Request, Response
+from service.api.schemas.base import WORLD_RULE, ModelId, Request, Response
 from service.demonstration import Demonstration
 from service.domain import Level, Method
 
@@ -19,6 +19,7 @@ class TrainRequest(Request):
                 "asked for (levels; all when none are named)",
                 "learnable: learn_mln needs demonstrations with labelled segments and "
                 "per-frame relations, unless only the symbolic level is trained",
+                WORLD_RULE,
             ]
         }
     )

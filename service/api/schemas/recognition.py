@@ -6,7 +6,7 @@ from typing import Any, Literal
 
 from pydantic import ConfigDict, Field, ModelWrapValidatorHandler, PrivateAttr, model_validator
 
-from service.api.schemas.base import ModelId, Request, Response
+from service.api.schemas.base import WORLD_RULE, ModelId, Request, Response
 from service.demonstration import Demonstration, carries_level
 from service.domain import Level, Method
 
@@ -23,7 +23,8 @@ class RecognizeRequest(Request):
             "x-affirl-rules": [
                 "carried level: the level asked for, in the body or the query, is one the "
                 "demonstration carries (symbolic: segments, qualitative: relations, metric: "
-                "frames)"
+                "frames)",
+                WORLD_RULE,
             ],
         }
     )

@@ -7,7 +7,7 @@ from typing import Any, Literal
 
 from pydantic import ConfigDict, Field
 
-from service.api.schemas.base import ModelId, Request, RequestObjects, Response, Units
+from service.api.schemas.base import WORLD_RULE, ModelId, Request, RequestObjects, Response, Units
 from service.api.schemas.recognition import RecognizeResponse
 from service.demonstration import (
     ABSENT,
@@ -73,6 +73,7 @@ class StreamChunk(Request):
                 "after a chunk with some",
                 "the stream's objects: the object ids a chunk's pair keys, frames and "
                 "segments' affordances name are the stream's",
+                WORLD_RULE,
                 "increasing frames: a chunk's frame numbers increase and follow the stream's "
                 "last frame (a 409 otherwise)",
                 "ordered segments: a chunk's segments are in time order and do not overlap, "

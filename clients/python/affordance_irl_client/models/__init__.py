@@ -1,8 +1,6 @@
 """Contains all the data models used in inputs/outputs"""
 
 from .action_advice_request import ActionAdviceRequest
-from .action_advice_request_demo_object import ActionAdviceRequestDemoObject
-from .action_advice_request_demo_object_type import ActionAdviceRequestDemoObjectType
 from .action_advice_request_objects_type_1 import ActionAdviceRequestObjectsType1
 from .action_advice_request_objects_type_1_additional_property import ActionAdviceRequestObjectsType1AdditionalProperty
 from .action_advice_request_previous_action import ActionAdviceRequestPreviousAction
@@ -101,8 +99,6 @@ from .span import Span
 from .state_advice_response import StateAdviceResponse
 from .state_advice_response_units import StateAdviceResponseUnits
 from .state_request import StateRequest
-from .state_request_demo_object import StateRequestDemoObject
-from .state_request_demo_object_type import StateRequestDemoObjectType
 from .state_request_objects_type_1 import StateRequestObjectsType1
 from .state_request_objects_type_1_additional_property import StateRequestObjectsType1AdditionalProperty
 from .state_request_units import StateRequestUnits
@@ -131,6 +127,7 @@ from .timing import Timing
 from .train_request import TrainRequest
 from .train_request_levels_type_0_item import TrainRequestLevelsType0Item
 from .train_request_method import TrainRequestMethod
+from .train_request_world import TrainRequestWorld
 from .trajectory_out import TrajectoryOut
 from .trajectory_out_level import TrajectoryOutLevel
 from .trajectory_out_objects import TrajectoryOutObjects
@@ -141,8 +138,6 @@ from .world_out_affordance_aliases import WorldOutAffordanceAliases
 
 __all__ = (
     "ActionAdviceRequest",
-    "ActionAdviceRequestDemoObject",
-    "ActionAdviceRequestDemoObjectType",
     "ActionAdviceRequestObjectsType1",
     "ActionAdviceRequestObjectsType1AdditionalProperty",
     "ActionAdviceRequestPreviousAction",
@@ -237,8 +232,6 @@ __all__ = (
     "StateAdviceResponse",
     "StateAdviceResponseUnits",
     "StateRequest",
-    "StateRequestDemoObject",
-    "StateRequestDemoObjectType",
     "StateRequestObjectsType1",
     "StateRequestObjectsType1AdditionalProperty",
     "StateRequestUnits",
@@ -267,6 +260,7 @@ __all__ = (
     "TrainRequest",
     "TrainRequestLevelsType0Item",
     "TrainRequestMethod",
+    "TrainRequestWorld",
     "TrajectoryOut",
     "TrajectoryOutLevel",
     "TrajectoryOutObjects",

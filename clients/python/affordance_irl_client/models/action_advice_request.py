@@ -10,8 +10,8 @@ from ..models.action_advice_request_units import ActionAdviceRequestUnits
 from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
-    from ..models.action_advice_request_demo_object import ActionAdviceRequestDemoObject
     from ..models.action_advice_request_objects_type_1 import ActionAdviceRequestObjectsType1
+    from ..models.demo_object import DemoObject
     from ..models.metric_frame import MetricFrame
     from ..models.relation_frame import RelationFrame
     from ..models.segment_summary_in import SegmentSummaryIn
@@ -28,9 +28,9 @@ class ActionAdviceRequest:
     before.
 
         Attributes:
-            objects (ActionAdviceRequestObjectsType1 | list[ActionAdviceRequestDemoObject]): the objects, in a
-                demonstration's form (a list of {id, type}) or as a map id -> type; an id is not a joint name, a type is one the
-                ontology knows (GET /ontology/objects)
+            objects (ActionAdviceRequestObjectsType1 | list[DemoObject]): the objects, in a demonstration's form (a list of
+                {id, type}) or as a map id -> type; an id is not a joint name, a type is one the ontology knows (GET
+                /ontology/objects)
             relations (list[RelationFrame] | None | Unset):
             frames (list[MetricFrame] | None | Unset):
             units (ActionAdviceRequestUnits | Unset):  Default: ActionAdviceRequestUnits.M.
@@ -48,7 +48,7 @@ class ActionAdviceRequest:
                 the recogniser gives it the MLN (none: the segment is read as the first state of its activity)
     """
 
-    objects: ActionAdviceRequestObjectsType1 | list[ActionAdviceRequestDemoObject]
+    objects: ActionAdviceRequestObjectsType1 | list[DemoObject]
     relations: list[RelationFrame] | None | Unset = UNSET
     frames: list[MetricFrame] | None | Unset = UNSET
     units: ActionAdviceRequestUnits | Unset = ActionAdviceRequestUnits.M
@@ -158,22 +158,22 @@ class ActionAdviceRequest:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
-        from ..models.action_advice_request_demo_object import ActionAdviceRequestDemoObject  # noqa: PLC0415
         from ..models.action_advice_request_objects_type_1 import ActionAdviceRequestObjectsType1  # noqa: PLC0415
+        from ..models.demo_object import DemoObject  # noqa: PLC0415
         from ..models.metric_frame import MetricFrame  # noqa: PLC0415
         from ..models.relation_frame import RelationFrame  # noqa: PLC0415
         from ..models.segment_summary_in import SegmentSummaryIn  # noqa: PLC0415
 
         d = dict(src_dict)
 
-        def _parse_objects(data: object) -> ActionAdviceRequestObjectsType1 | list[ActionAdviceRequestDemoObject]:
+        def _parse_objects(data: object) -> ActionAdviceRequestObjectsType1 | list[DemoObject]:
             try:
                 if not isinstance(data, list):
                     raise TypeError()
                 objects_type_0 = []
                 _objects_type_0 = data
                 for objects_type_0_item_data in _objects_type_0:
-                    objects_type_0_item = ActionAdviceRequestDemoObject.from_dict(objects_type_0_item_data)
+                    objects_type_0_item = DemoObject.from_dict(objects_type_0_item_data)
 
                     objects_type_0.append(objects_type_0_item)
 

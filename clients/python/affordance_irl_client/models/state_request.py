@@ -9,8 +9,8 @@ from ..models.state_request_units import StateRequestUnits
 from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
+    from ..models.demo_object import DemoObject
     from ..models.metric_frame import MetricFrame
-    from ..models.state_request_demo_object import StateRequestDemoObject
     from ..models.state_request_objects_type_1 import StateRequestObjectsType1
 
 
@@ -21,15 +21,15 @@ T = TypeVar("T", bound="StateRequest")
 class StateRequest:
     """
     Attributes:
-        objects (list[StateRequestDemoObject] | StateRequestObjectsType1): the objects, in a demonstration's form (a
-            list of {id, type}) or as a map id -> type; an id is not a joint name, a type is one the ontology knows (GET
+        objects (list[DemoObject] | StateRequestObjectsType1): the objects, in a demonstration's form (a list of {id,
+            type}) or as a map id -> type; an id is not a joint name, a type is one the ontology knows (GET
             /ontology/objects)
         frames (list[MetricFrame]):
         units (StateRequestUnits | Unset):  Default: StateRequestUnits.M.
         min_duration (int | Unset): shortest symbolic state, in frames Default: 10.
     """
 
-    objects: list[StateRequestDemoObject] | StateRequestObjectsType1
+    objects: list[DemoObject] | StateRequestObjectsType1
     frames: list[MetricFrame]
     units: StateRequestUnits | Unset = StateRequestUnits.M
     min_duration: int | Unset = 10
@@ -73,20 +73,20 @@ class StateRequest:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.demo_object import DemoObject  # noqa: PLC0415
         from ..models.metric_frame import MetricFrame  # noqa: PLC0415
-        from ..models.state_request_demo_object import StateRequestDemoObject  # noqa: PLC0415
         from ..models.state_request_objects_type_1 import StateRequestObjectsType1  # noqa: PLC0415
 
         d = dict(src_dict)
 
-        def _parse_objects(data: object) -> list[StateRequestDemoObject] | StateRequestObjectsType1:
+        def _parse_objects(data: object) -> list[DemoObject] | StateRequestObjectsType1:
             try:
                 if not isinstance(data, list):
                     raise TypeError()
                 objects_type_0 = []
                 _objects_type_0 = data
                 for objects_type_0_item_data in _objects_type_0:
-                    objects_type_0_item = StateRequestDemoObject.from_dict(objects_type_0_item_data)
+                    objects_type_0_item = DemoObject.from_dict(objects_type_0_item_data)
 
                     objects_type_0.append(objects_type_0_item)
 

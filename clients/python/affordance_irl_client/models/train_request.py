@@ -7,6 +7,7 @@ from attrs import define as _attrs_define
 
 from ..models.train_request_levels_type_0_item import TrainRequestLevelsType0Item
 from ..models.train_request_method import TrainRequestMethod
+from ..models.train_request_world import TrainRequestWorld
 from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
@@ -30,8 +31,8 @@ class TrainRequest:
             objects made, broken and holding at the end, a hand's grasp and release, an object raised to the head Default:
             True.
         replace (bool | Unset): replace a stored model with the same id Default: False.
-        world (None | str | Unset): the world the demonstrations are of, one the service serves (GET /worlds); default:
-            its first
+        world (None | str | TrainRequestWorld | Unset): the world the demonstrations are of, one the service serves (GET
+            /worlds); default: its first
         learn_mln (bool | Unset): below the symbolic level, first learn the MLN weights from the demonstrations'
             labelled segments (with per-frame relations), infer the training trajectories with them and store them in the
             model, which is then recognised with them (training.mln says from how many); default: the service's MLNs
@@ -45,7 +46,7 @@ class TrainRequest:
     method: TrainRequestMethod | Unset = TrainRequestMethod.AHP
     contact_events: bool | Unset = True
     replace: bool | Unset = False
-    world: None | str | Unset = UNSET
+    world: None | str | TrainRequestWorld | Unset = UNSET
     learn_mln: bool | Unset = False
 
     def to_dict(self) -> dict[str, Any]:
@@ -81,6 +82,8 @@ class TrainRequest:
         world: None | str | Unset
         if isinstance(self.world, Unset):
             world = UNSET
+        elif isinstance(self.world, TrainRequestWorld):
+            world = self.world.value
         else:
             world = self.world
 
@@ -160,12 +163,20 @@ class TrainRequest:
 
         replace = d.pop("replace", UNSET)
 
-        def _parse_world(data: object) -> None | str | Unset:
+        def _parse_world(data: object) -> None | str | TrainRequestWorld | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
                 return data
-            return cast(None | str | Unset, data)
+            try:
+                if not isinstance(data, str):
+                    raise TypeError()
+                world_type_3 = TrainRequestWorld(data)
+
+                return world_type_3
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(None | str | TrainRequestWorld | Unset, data)
 
         world = _parse_world(d.pop("world", UNSET))
 
