@@ -21,6 +21,7 @@ def test_help_explains_every_command(capsys):
         ["learn-mln"],
         ["trajectory"],
         ["synth"],
+        ["convert"],
         ["bench"],
         ["serve"],
         ["recognize"],

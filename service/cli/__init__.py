@@ -1,9 +1,10 @@
 """``affirl``: the command line of affordance-irl, a module per group of commands:
 :mod:`~service.cli.evaluation` (``evaluate``), :mod:`~service.cli.training` (``learn-mln``,
 ``train``), :mod:`~service.cli.data` (``trajectory``, ``synth``, and how the commands read
-DATA), :mod:`~service.cli.bench` (``bench``), :mod:`~service.cli.serving` (``serve``,
-``openapi``), :mod:`~service.cli.recognition` (``recognize``) and :mod:`~service.cli.replay`
-(``replay``). The top layer: it may use every part of the system, and nothing imports it."""
+DATA), :mod:`~service.cli.convert` (``convert``), :mod:`~service.cli.bench` (``bench``),
+:mod:`~service.cli.serving` (``serve``, ``openapi``), :mod:`~service.cli.recognition`
+(``recognize``) and :mod:`~service.cli.replay` (``replay``). The top layer: it may use every
+part of the system, and nothing imports it."""
 
 from __future__ import annotations
 
@@ -12,7 +13,16 @@ import sys
 import warnings
 from collections.abc import Sequence
 
-from service.cli import bench, data, evaluation, recognition, replay, serving, training
+from service.cli import (
+    bench,
+    convert,
+    data,
+    evaluation,
+    recognition,
+    replay,
+    serving,
+    training,
+)
 
 DESCRIPTION = """\
 affordance-irl: recognise the intent behind a human-object demonstration.
@@ -29,6 +39,7 @@ COMMANDS = (
     training.add_learn_mln,
     data.add_trajectory,
     data.add_synth,
+    convert.add_convert,
     bench.add_bench,
     serving.add_serve,
     recognition.add_recognize,
