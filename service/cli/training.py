@@ -214,8 +214,12 @@ def cmd_train(args: argparse.Namespace) -> int:
             f"  {level}: {ev['accuracy']:.1%} of {ev['n']} correct under {ev['protocol']} "
             f"({ev['method']}; baseline {ev['baseline']['accuracy']:.1%}{fallback})"
         )
+    # a world read from a folder is served only by a service given that folder: without it,
+    # the service would list the model as refused (unknown world)
+    world = load_world(report.world)
+    served = "" if world.name in bundled_worlds() else f"AFFIRL_WORLDS=cad120,{world.folder} "
     print(
-        f"serve it: affirl serve --models {settings.models}, then POST /recognize with "
+        f"serve it: {served}affirl serve --models {settings.models}, then POST /recognize with "
         f'"model": "{result["model"]}"'
     )
     return 0

@@ -1,0 +1,70 @@
+"""docs/worlds.md's worked example, docs/examples/worlds/warehouse: the vocabulary the doc
+states is what read_world reads, and HermiT reasons its O-PrO module into the affordances its
+labels say."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from service.worlds import World, read_world
+
+EXAMPLE = Path(__file__).resolve().parents[1] / "docs" / "examples" / "worlds" / "warehouse"
+
+
+@pytest.fixture(scope="module")
+def world() -> World:
+    return read_world(EXAMPLE)
+
+
+def test_the_example_reads_as_the_doc_states(world: World) -> None:
+    assert world.name == "warehouse"
+    assert world.intents == ("count_stock", "pack_order", "receive_goods")
+    assert world.object_types == ("box", "cart", "item", "pallet", "scanner", "shelf")
+    assert dict(world.actions) == {
+        "reaching": "reachable",
+        "picking": "movable",
+        "carrying": "movable",
+        "placing": "placeable",
+        "opening": "openable",
+        "sealing": "closeable",
+        "scanning": "scannable",
+        "pushing": "pushable",
+        "null": None,
+    }
+    assert world.normalise_action("taping") == "sealing"
+    assert world.normalise_affordance("closable") == "closeable"
+    assert world.reward_affordances == (
+        "movable", "placeable", "containable", "openable", "closeable", "scannable", "pushable",
+    )  # fmt: skip
+    assert world.complements == {"scannable": "scanner", "scanner": "scannable"}
+    assert (world.idle_action, world.idle_labels, world.names_every_object) == (
+        "null",
+        {"background"},
+        True,
+    )
+    assert len(world.labels) == 13
+    assert world.labels["scan_box"].objects == {"box": "scannable", "scanner": "scanner"}
+    # a labels-only world: no rules/ folder, so the core templates of mln_rules/ stand in
+    assert not world.rules_dir.exists() and world.templates_dir.name == "mln_rules"
+    assert [p.name for p in world.ontology] == ["warehouse.owl"]
+
+
+@pytest.mark.java
+def test_hermit_reasons_the_example_into_what_its_labels_say(world: World) -> None:
+    from service.advisor.ontology import OntologyKB
+
+    kb = OntologyKB.load(world=EXAMPLE)
+    assert kb.reasoned and kb.known_types == list(world.object_types)
+    for label, rule in world.labels.items():
+        for kind, affordance in rule.objects.items():
+            assert affordance in kb.object(kind).affordances, (label, kind)
+    # the module's own defined classes, inferred from the parts, never asserted
+    assert "ScannableThing" in kb.object("item").inferred_classes
+    assert "BarcodeScanner" in kb.object("scanner").inferred_classes
+    assert "WheeledThing" in kb.object("cart").inferred_classes
+    # and the core's: a cardboard box with a hinged flap opens, closes, holds and is carried
+    assert {"openable", "closeable", "containable", "movable"} <= kb.object("box").affordances
+    assert "movable" not in kb.object("cart").affordances  # heavy: pushed, not lifted
+    assert world.use_of(kb.object("pallet").affordances) == "Offers(scrubbable)"
