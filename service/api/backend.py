@@ -275,7 +275,16 @@ class Backend:
         if self.default.state != "disabled" and not self._warm.is_set():
             default["warming_up"] = True  # a first recognition of each level, before ready
         default_ok = default["state"] in ("ready", "disabled") and self._warm.is_set()
-        ready = bool(advisor.get("ready")) and default_ok and bool(store.get("reachable"))
-        return s.Ready(
-            ready=ready, checks={"advisor": advisor, "default_model": default, "store": store}
+        # the other served worlds' Advisors: until each is done loading, a model of its world
+        # answers 503; one that failed is told here and does not hold up the other worlds
+        worlds = {
+            name: other.status()
+            for name, other in self.context.advisors.items()
+            if other is not self.advisor
+        }
+        loaded = all(w["state"] != "loading" for w in worlds.values())
+        ready = (
+            bool(advisor.get("ready")) and loaded and default_ok and bool(store.get("reachable"))
         )
+        checks = {"advisor": advisor, "default_model": default, "store": store}
+        return s.Ready(ready=ready, checks=checks | ({"world_advisors": worlds} if worlds else {}))

@@ -175,8 +175,11 @@ def cmd_train(args: argparse.Namespace) -> int:
     try:
         single_threaded_blas()
         context.open()
-        advisor.start()
-        advisor.wait(ADVISOR_WAIT)  # the checks read the objects' O-PrO classes
+        # every served world's Advisor (the data's world may be another than the first's)
+        for each in context.advisors.values():
+            each.start()
+        for each in context.advisors.values():
+            each.wait(ADVISOR_WAIT)  # the checks read the objects' O-PrO classes
         levels = training.prepare(request, remedy="--replace replaces it")
         say(
             f"training model {args.name!r} ({', '.join(levels)}) from "
@@ -196,7 +199,8 @@ def cmd_train(args: argparse.Namespace) -> int:
         return 1
     finally:
         context.close()
-        advisor.close()
+        for each in context.advisors.values():
+            each.close()
     print(
         f"stored model {result['model']} ({', '.join(result['levels'])}; intents "
         f"{', '.join(result['intents'])}) in {settings.models}"
@@ -216,8 +220,8 @@ def cmd_train(args: argparse.Namespace) -> int:
         )
     # a world read from a folder is served only by a service given that folder: without it,
     # the service would list the model as refused (unknown world)
-    world = load_world(report.world)
-    served = "" if world.name in bundled_worlds() else f"AFFIRL_WORLDS=cad120,{world.folder} "
+    spec = spec_of(world)
+    served = "" if spec in bundled_worlds() else f"AFFIRL_WORLDS=cad120,{spec} "
     print(
         f"serve it: {served}affirl serve --models {settings.models}, then POST /recognize with "
         f'"model": "{result["model"]}"'
