@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from service.data.loaders import detect_and_load
 from service.worlds import World, read_world
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "docs" / "examples" / "worlds" / "warehouse"
@@ -49,6 +50,21 @@ def test_the_example_reads_as_the_doc_states(world: World) -> None:
     # a labels-only world: no rules/ folder, so the core templates of mln_rules/ stand in
     assert not world.rules_dir.exists() and world.templates_dir.name == "mln_rules"
     assert [p.name for p in world.ontology] == ["warehouse.owl"]
+    assert world.intent_labels == {
+        "countstock": "count_stock", "packorder": "pack_order", "receivegoods": "receive_goods",
+    }  # fmt: skip
+    assert world.sample == EXAMPLE / "labels"
+
+
+def test_the_example_label_files_load_as_its_demonstrations(world: World) -> None:
+    report = detect_and_load(EXAMPLE / "labels", strict=True, world=world)
+    assert report.world == "warehouse" and not report.issues
+    demos = report.demonstrations
+    assert sorted({d.subject for d in demos}) == ["P1", "P2", "P3", "P4"]
+    assert sorted(d.intent for d in demos) == sorted(world.intents * 4)
+    packing = next(d for d in demos if d.id == "P1_packorder.cam01")
+    assert [s.action for s in packing.segments][:3] == ["null", "picking", "opening"]
+    assert packing.segments[1].affordances == {"scanner": "movable"}
 
 
 @pytest.mark.java

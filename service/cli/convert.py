@@ -11,6 +11,14 @@ from typing import Any
 
 from service.cli.data import add_data_argument, load_data
 
+# what a loader's source says, for the user (any world's label files read as Breakfast's are)
+LAYOUTS = {
+    "breakfast": "label files in the Breakfast layouts",
+    "cad120": "CAD-120 annotations",
+    "demonstration/v1": "demonstration/v1 files",
+    "cad120+demonstration/v1": "CAD-120 annotations joined with demonstration/v1 files",
+}
+
 EXAMPLES = """\
 examples:
   # the bundled Breakfast sample (coarse segmentations), one file per person's breakfast
@@ -19,7 +27,11 @@ examples:
   # CAD-120 annotations (SubjectN_annotations folders), read in the cad120 world
   affirl convert ~/CAD-120/annotations/ cad120-json/
 
-  # demonstration/v1 files of a world of one's own, checked and with its aliases resolved
+  # label files of a world of one's own (docs/worlds.md), read with its [labels.map]
+  affirl convert docs/examples/worlds/warehouse/labels/ warehouse-json/ \
+      --world docs/examples/worlds/warehouse
+
+  # demonstration/v1 files of that world, checked and with its aliases resolved
   affirl convert recordings/ checked/ --world ./warehouse --strict
 
   # then, e.g.: curl -X POST localhost:8000/recognize -H 'content-type: application/json' \\
@@ -63,9 +75,10 @@ def cmd_convert(args: argparse.Namespace) -> int:
     for demo, path in targets:
         text = demo.model_dump_json(by_alias=True, exclude_none=True, indent=2) + "\n"
         _write_atomically(path, text)
+    layout = LAYOUTS.get(report.source, report.source)
     print(
         f"wrote {len(targets)} demonstration/v1 files to {out} (world {report.world!r}, "
-        f"read as {report.source})"
+        f"from {layout})"
     )
     return 0
 

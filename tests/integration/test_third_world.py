@@ -138,6 +138,11 @@ def test_the_served_worlds_list_the_folders_vocabulary(server: Server, world: Wo
     assert served["intents"] == ["count_stock", "pack_order", "receive_goods"]
     assert "scanning" in served["actions"] and served["action_aliases"]["taping"] == "sealing"
 
+    # ready once the folder's own Advisor has reasoned its module too (HermiT, no MLN weights)
+    advisors = server.http.get("/ready").json()["checks"]["world_advisors"]
+    assert advisors["warehouse"]["ready"], advisors
+    assert advisors["warehouse"]["ontology"]["reasoned"], advisors
+
     model = server.http.get(f"/models/{MODEL}").json()
     assert model["training"]["world"] == {"name": "warehouse", "digest": world.digest}
     assert model["intents"] == list(world.intents)
