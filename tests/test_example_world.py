@@ -4,12 +4,13 @@ labels say."""
 
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
 
 import pytest
 
 from service.data.loaders import detect_and_load
-from service.worlds import World, read_world
+from service.worlds import World, WorldError, read_world
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "docs" / "examples" / "worlds" / "warehouse"
 
@@ -84,3 +85,31 @@ def test_hermit_reasons_the_example_into_what_its_labels_say(world: World) -> No
     assert {"openable", "closeable", "containable", "movable"} <= kb.object("box").affordances
     assert "movable" not in kb.object("cart").affordances  # heavy: pushed, not lifted
     assert world.use_of(kb.object("pallet").affordances) == "Offers(scrubbable)"
+
+
+@pytest.mark.parametrize(
+    "line, edited, said",
+    [
+        (
+            'pushing = "pushable"',
+            'pushing = "pushabel"',
+            "[actions]: unknown affordance 'pushabel'; did you mean 'pushable'?",
+        ),
+        (
+            'taping = "sealing"',
+            'taping = "seal"',
+            "[action_aliases]: unknown action 'seal'; did you mean 'sealing'?",
+        ),
+    ],
+)
+def test_a_typo_in_the_example_names_its_table_and_the_nearest_name(
+    tmp_path: Path, line: str, edited: str, said: str
+) -> None:
+    """As docs/worlds.md says: the file, the table, and the name meant."""
+    shutil.copytree(EXAMPLE, tmp_path / "warehouse")
+    toml = tmp_path / "warehouse" / "world.toml"
+    assert line in toml.read_text()
+    toml.write_text(toml.read_text().replace(line, edited))
+    with pytest.raises(WorldError) as exc:
+        read_world(tmp_path / "warehouse")
+    assert str(exc.value).startswith(f"{toml} {said}")

@@ -48,12 +48,14 @@ def nearest(name: str, known: Iterable[str]) -> str | None:
     return lowered[found[0]] if found else None
 
 
-def unknown_name(kind: str, name: str, known: Iterable[str], world: str) -> str:
-    """The reason an unknown name is refused: the world's names and the nearest one."""
+def unknown_name(kind: str, name: str, known: Iterable[str], world: str | None) -> str:
+    """The reason an unknown name is refused: the world's names and the nearest one (None:
+    the world is the file being read, which the reason's caller names)."""
     known = list(known)
     hint = nearest(name, known)
     did_you_mean = f"; did you mean {hint!r}?" if hint else ""
-    return f"unknown {kind} {name!r} in world {world!r}{did_you_mean} (known: {', '.join(known)})"
+    of = f" in world {world!r}" if world is not None else ""
+    return f"unknown {kind} {name!r}{of}{did_you_mean} (known: {', '.join(known)})"
 
 
 @dataclass(frozen=True)
@@ -254,7 +256,7 @@ def _known(values: Iterable[str], known: Iterable[str], what: str, where: str) -
     known = list(known)
     for value in values:
         if value not in known:
-            raise WorldError(f"{where}: {unknown_name(what, value, known, '?')}")
+            raise WorldError(f"{where}: {unknown_name(what, value, known, None)}")
 
 
 def read_world(folder: Path) -> World:
@@ -316,6 +318,12 @@ def read_world(folder: Path) -> World:
     object_types = _names(data, "object_types", path)
     for label, rule in label_rules.items():
         _known(rule.objects, object_types, "object type", f"{path} [labels.map] {label}")
+    # an alias stands for one of the world's names: one that does not would pass every check
+    # and then be refused where the name it was read as is looked up
+    action_aliases = _table(data, "action_aliases", path)
+    affordance_aliases = _table(data, "affordance_aliases", path)
+    _known(action_aliases.values(), actions, "action", f"{path} [action_aliases]")
+    _known(affordance_aliases.values(), affordances, "affordance", f"{path} [affordance_aliases]")
     ontology = tuple(folder / p for p in _names_or_paths(data, "ontology", path))
     for owl in ontology:
         if not owl.is_file():
@@ -333,14 +341,14 @@ def read_world(folder: Path) -> World:
         intents=tuple(intents),
         object_types=tuple(sorted(object_types)),
         actions=actions,
-        action_aliases=dict(_table(data, "action_aliases", path)),
+        action_aliases=dict(action_aliases),
         affordances=tuple(affordances),
         reward_affordances=tuple(reward),
         universal_affordances=frozenset(universal),
         idle_affordance=idle_affordance,
         placed_affordance=placed,
         complements=dict(complements),
-        affordance_aliases=dict(_table(data, "affordance_aliases", path)),
+        affordance_aliases=dict(affordance_aliases),
         idle_action=idle_action,
         names_every_object=bool(labels_table.get("names_every_object", False)),
         ontology=ontology,
