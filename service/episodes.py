@@ -196,15 +196,15 @@ def transition_name(before: str, action: str) -> str:
 
 @dataclass(frozen=True)
 class KeyObjects:
-    """Which of a demonstration's objects is its key object, by object type.
+    """Which of a demonstration's objects is its key object, by object use (type without one).
 
     CAD-120 lists the object an activity is about (the one it labels) first: the microwave
     before the food, the bowl before the cereal box and the milk. ``strengths`` are that
     convention learned from training demonstrations with several objects, as Bradley-Terry
-    log-strengths of the object types (each such demonstration: its first object's type
-    beats each other's). A demonstration's key object is its object of the strongest type;
-    ties, and types never seen (strength 0, where a type seen as often first as later is),
-    keep the order the demonstration lists them in; with no strengths, its first object."""
+    log-strengths of the object uses (each such demonstration: its first object's use beats
+    each other's). A demonstration's key object is its object of the strongest use; ties, and
+    uses never seen (strength 0, where a use seen as often first as later is), keep the order
+    the demonstration lists them in; with no strengths, its first object."""
 
     strengths: Mapping[str, float] = field(default_factory=dict)
 
@@ -213,10 +213,10 @@ class KeyObjects:
         cls, trajectories: Iterable[SymbolicTrajectory], *, tol: float = 1e-10, max_iter: int = 1000
     ) -> KeyObjects:
         comparisons = [
-            (types[0], other)
-            for types in (list(t.objects.values()) for t in trajectories if len(t.objects) > 1)
-            for other in types[1:]
-            if other != types[0]
+            (kinds[0], other)
+            for kinds in (_kinds(t) for t in trajectories if len(t.objects) > 1)
+            for other in kinds[1:]
+            if other != kinds[0]
         ]
         names = sorted({t for pair in comparisons for t in pair})
         if not names:
@@ -240,11 +240,42 @@ class KeyObjects:
                 break
         return cls({t: round(float(np.log(v)), 9) for t, v in zip(names, strength, strict=True)})
 
-    def of(self, trajectory: SymbolicTrajectory) -> str | None:
-        objects = list(trajectory.objects.items())
+    def of(self, trajectory: SymbolicTrajectory, idle: str) -> str | None:
+        """The key object of ``trajectory`` (``idle``: the affordance of an object nothing is
+        done to, its world's)."""
+        objects = list(trajectory.objects)
         if not objects:
             return None
-        return max(objects, key=lambda item: self.strengths.get(item[1], 0.0))[0]
+        kinds = dict(zip(objects, _kinds(trajectory), strict=True))
+        acted = _first_acted(trajectory, idle)
+        # of the strongest use, the one acted on first: what is done, not the order the
+        # objects are listed in (nor their ids), decides between objects of one use
+        return max(
+            objects,
+            key=lambda o: (
+                self.strengths.get(kinds[o], 0.0),
+                -acted.get(o, len(trajectory.steps)),
+                kinds[o],
+                trajectory.objects[o],
+            ),
+        )
+
+
+def _first_acted(trajectory: SymbolicTrajectory, idle: str) -> dict[str, int]:
+    """Each object's first step that gives it an affordance (its label's or its inferred
+    most probable one) other than the ``idle`` one."""
+    first: dict[str, int] = {}
+    for i, step in enumerate(trajectory.steps):
+        for obj, affordance in step.affordances.items():
+            if affordance != idle and obj not in first:
+                first[obj] = i
+    return first
+
+
+def _kinds(trajectory: SymbolicTrajectory) -> list[str]:
+    """What the key-object convention is learned over, object by object: its use when the
+    trajectory says it (so a cup and a glass, of the same use, are one to it), else its type."""
+    return [trajectory.classes.get(o, kind) for o, kind in trajectory.objects.items()]
 
 
 @dataclass(frozen=True)
@@ -278,6 +309,26 @@ def step_activations(step: SymbolicStep, world: World) -> list[tuple[str, str]]:
     if canonical and canonical not in present:
         pairs.append((ANONYMOUS, canonical))
     return pairs
+
+
+def acting(steps: Sequence[SymbolicStep], world: World) -> Sequence[SymbolicStep]:
+    """``steps`` without the idle ones at either end (the world's idle action, activating
+    nothing) in a world whose labels say they are no choice of the demonstrator's
+    (``World.trim_idle_ends``: nothing done yet, or any more), so the answer does not change
+    with how long a camera ran before or after the act, or whether its annotator labelled
+    that time. A trajectory idle throughout keeps its steps."""
+    if not world.trim_idle_ends:
+        return steps
+    start, end = 0, len(steps)
+    while start < end and _idle(steps[start], world):
+        start += 1
+    while end > start and _idle(steps[end - 1], world):
+        end -= 1
+    return steps[start:end] or steps
+
+
+def _idle(step: SymbolicStep, world: World) -> bool:
+    return step.action == world.idle_action and not step_activations(step, world)
 
 
 def _activations(
@@ -373,7 +424,8 @@ def _steps(
     def roles(objects: Iterable[str]) -> tuple[str, ...]:
         return space.roles_of(objects, key_object, trajectory.classes)
 
-    for step in trajectory.steps:
+    steps = acting(trajectory.steps, world)
+    for step in steps:
         focus_after = bool(placed - {focus})
         situation = (
             step.summary.key() if step.summary else None,
@@ -413,7 +465,7 @@ def _steps(
         # more) where another intent would go on, e.g. arranging vs unstacking.
         focus_after = bool(placed - {focus})
         end = EpisodeState(None, previous, tuple(sorted(progress)), 0, roles({focus}), focus_after)
-        last = trajectory.steps[-1].summary
+        last = steps[-1].summary
         at_end = contact_events(last, roles, contact_made, at_end=True) if space.events else []
         out.append(
             (end, world.idle_action, space.with_transition(space.vector(at_end), previous, END))
@@ -489,7 +541,7 @@ def build_episodes(
     observed: dict[tuple[EpisodeState, str], np.ndarray] = {}
     steps_of: list[list[tuple]] = []
     for trajectory in trajectories:
-        steps = _steps(trajectory, space, keys.of(trajectory))
+        steps = _steps(trajectory, space, keys.of(trajectory, world.idle_affordance))
         for state, action, phi in steps:
             observed.setdefault((state, action), phi)
         next_states = [s for s, _, _ in steps[1:]] + [None]

@@ -333,7 +333,7 @@ class IntentRecognizer:
             trajectory,
             weights,
             time.perf_counter() - began,
-            self.key_objects_.of(trajectory),
+            self.key_objects_.of(trajectory, self.space_.world.idle_affordance),
             _undecided(
                 ranking, trajectory, episodes, confidence, decide_at, none_of_these, fit, novelty
             ),

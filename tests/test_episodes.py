@@ -16,6 +16,7 @@ from service.scae.engine import SCAE
 from service.worlds import load_world
 
 WORLD = load_world()
+IDLE = WORLD.idle_affordance
 REWARD_AFFORDANCES = WORLD.reward_affordances
 
 
@@ -208,16 +209,39 @@ def test_key_objects_are_learned_by_type_from_the_order_demonstrations_list_them
     assert strength["microwave"] > strength["bowl"] > 0 > strength["box"] > strength["milk"]
     # lost once, like the box, but to a stronger type: a smaller loss of strength
     assert strength["box"] < strength["cup"] < 0
-    assert keys.of(listing("cup", "microwave")) == "o2"
-    assert keys.of(listing("milk", "box", "bowl")) == "o3"
+    assert keys.of(listing("cup", "microwave"), IDLE) == "o2"
+    assert keys.of(listing("milk", "box", "bowl"), IDLE) == "o3"
     # one comparison against many: the types it never met are ordered through the others
-    assert keys.of(listing("box", "microwave")) == "o2"
-    # ties (objects of one type) and types never seen keep the order they are listed in
-    assert keys.of(listing("plate", "bowl")) == "o2" and keys.of(listing("plate", "milk")) == "o1"
-    assert keys.of(listing("bowl", "bowl")) == "o1"
-    assert KeyObjects().of(listing("cup", "microwave")) == "o1"
-    assert KeyObjects().of(SymbolicTrajectory("t", "symbolic", {}, ())) is None
+    assert keys.of(listing("box", "microwave"), IDLE) == "o2"
+    # a type never seen is below one seen first more often than not
+    assert (
+        keys.of(listing("plate", "bowl"), IDLE) == "o2"
+        and keys.of(listing("plate", "milk"), IDLE) == "o1"
+    )
+    assert keys.of(listing("bowl", "bowl"), IDLE) == "o1"
+    # with no strengths, not the order listed either (nor the ids): by what the objects are
+    assert KeyObjects().of(listing("cup", "microwave"), IDLE) == "o2"
+    assert KeyObjects().of(listing("microwave", "cup"), IDLE) == "o1"
+    assert KeyObjects().of(SymbolicTrajectory("t", "symbolic", {}, ()), IDLE) is None
     assert KeyObjects.learn([listing("cup")]) == KeyObjects()
+
+
+def test_among_objects_of_one_use_the_key_is_the_first_acted_on_whatever_the_order():
+    """Objects of one use (a cup and a glass) are one to the convention; which is the key
+    is what the demonstration does first with one of them, not the list's order or ids."""
+    use = "Offers(containable,pourto)"
+
+    def poured(objects: dict[str, str], first: str) -> SymbolicTrajectory:
+        steps = (SymbolicStep(0, 5, "pouring", {first: "pourto"}, "label"),)
+        return SymbolicTrajectory(
+            "t", "symbolic", objects, steps, classes=dict.fromkeys(objects, use)
+        )
+
+    keys = KeyObjects.learn([poured({"a": "cup", "b": "glass"}, "a")])
+    assert keys.strengths == {}  # one use: nothing to order
+    for objects in ({"a": "cup", "b": "glass"}, {"b": "glass", "a": "cup"}):
+        assert keys.of(poured(objects, "b"), IDLE) == "b"
+        assert keys.of(poured(objects, "a"), IDLE) == "a"
 
 
 def test_the_key_object_decides_the_role_of_its_features(sample):

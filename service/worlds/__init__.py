@@ -90,6 +90,9 @@ class World:
     affordance_aliases: Mapping[str, str]
     idle_action: str
     names_every_object: bool
+    # whether an idle segment at either end of a demonstration says nothing of its intent
+    # (the camera ran before or after the act) and is left out of its episode
+    trim_idle_ends: bool
     ontology: tuple[Path, ...]
     rules_dir: Path
     templates_dir: Path
@@ -351,6 +354,7 @@ def read_world(folder: Path) -> World:
         affordance_aliases=dict(affordance_aliases),
         idle_action=idle_action,
         names_every_object=bool(labels_table.get("names_every_object", False)),
+        trim_idle_ends=bool(labels_table.get("trim_idle_ends", False)),
         ontology=ontology,
         rules_dir=rules_dir,
         templates_dir=templates_dir,
