@@ -1,5 +1,5 @@
-"""``/samples``: the bundled sample's demonstrations, listed and served as bundled (what the
-recognition page offers to recognise)."""
+"""``/samples``: the served worlds' bundled samples, listed and served (what the recognition
+page offers to recognise)."""
 
 from __future__ import annotations
 
@@ -12,6 +12,7 @@ from service.api.app import create_app
 from service.api.settings import Settings
 from service.data import SAMPLE_DEMOS
 from service.demonstration import Demonstration
+from service.worlds import load_world
 
 FILES = sorted(SAMPLE_DEMOS.glob("*.json"))
 
@@ -25,8 +26,15 @@ def client(tmp_path: Path) -> TestClient:
 def test_every_bundled_demonstration_is_listed_with_what_it_carries(client: TestClient) -> None:
     r = client.get("/samples")
     assert r.status_code == 200
-    listed = {s["id"]: s for s in r.json()["samples"]}
+    samples = r.json()["samples"]
+    listed = {s["id"]: s for s in samples if s["world"] == "cad120"}
     assert sorted(listed) == [p.stem for p in FILES]
+    assert {s["model"] for s in listed.values()} == {"default"}
+    # the other served world's sample, each demonstration once (its cameras merged), read by
+    # the model the service learns from it
+    breakfast = [s for s in samples if s["world"] == "breakfast"]
+    assert len(breakfast) == 183 and {s["model"] for s in breakfast} == {"breakfast"}
+    assert len({s["subject"] for s in breakfast}) == 19
     for path in FILES:
         demo = Demonstration.model_validate_json(path.read_bytes())
         summary = listed[path.stem]
@@ -52,6 +60,16 @@ def test_a_sample_is_served_as_bundled(client: TestClient) -> None:
     r = client.get(f"/samples/{path.stem}")
     assert r.status_code == 200 and r.headers["content-type"] == "application/json"
     assert r.content == path.read_bytes()
+
+
+def test_a_sample_of_another_layout_is_served_as_demonstration_v1(client: TestClient) -> None:
+    """A Breakfast demonstration (read from its label files) is served as the demonstration
+    /recognize takes, in its world's names."""
+    listed = client.get("/samples").json()["samples"]
+    sample = next(s for s in listed if s["world"] == "breakfast")
+    demo = Demonstration.model_validate_json(client.get(f"/samples/{sample['id']}").content)
+    assert demo.id == sample["id"] and demo.intent == sample["intent"]
+    assert {s.action for s in demo.segments or []} <= set(load_world("breakfast").actions)
 
 
 def test_an_unknown_sample_is_a_404_naming_the_known_ones(client: TestClient) -> None:
