@@ -470,6 +470,9 @@ def the_streams_objects(context: HookContext, case: Case) -> Case:
     within the chunk): its pair keys, frames and segments' affordances name the stream's
     objects; its frame numbers increase, its segments are in order. Drops the keys that name
     others, renumbers."""
+    if isinstance(case.body, dict) and isinstance(case.body.get("segments"), list):
+        # in order within the chunk even for a stream these hooks did not see opened
+        case.body["segments"] = _in_order(case.body["segments"], 0, None)
     stream = _stream(context, case)
     if stream is None:
         return case
@@ -484,7 +487,6 @@ def the_streams_objects(context: HookContext, case: Case) -> Case:
             _increasing(case.body[part])
     if isinstance(case.body.get("segments"), list):
         _keep_known_affordances(case.body["segments"], ids)
-        case.body["segments"] = _in_order(case.body["segments"], 0, None)
     return case
 
 

@@ -326,8 +326,8 @@ BAD = [
         "post",
         "/recognize",
         {"json": _spoon()},
-        404,
-        "unknown object type 'spoon'; known: book, bowl",
+        422,
+        "unknown object type 'spoon' in world 'cad120' (known: book, bowl",
     ),
     (
         "body over the limit",
@@ -562,7 +562,7 @@ def test_a_separate_advisor_service_gives_the_same_answers(
                 recognize(local, SYMBOLIC["making_cereal"])
             )
             spoon = learner.http.post("/recognize", json=_spoon())
-            assert spoon.status_code == 404 and "bowl" in spoon.json()["detail"]
+            assert spoon.status_code == 422 and "bowl" in spoon.json()["detail"]
         finally:
             learner.stop()
     finally:
