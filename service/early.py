@@ -16,8 +16,10 @@ from dataclasses import dataclass, replace
 from service.baselines import NearestNeighbour
 from service.demonstration import Demonstration
 from service.domain import SymbolicTrajectory
+from service.episodes import observed_part
 from service.recognizer import IntentRecognizer
 from service.scae.engine import SCAE, LevelUnavailable
+from service.worlds import World
 
 EARLY_FRACTIONS = (0.1, 0.25, 0.5, 0.75, 1.0)
 
@@ -47,18 +49,19 @@ def prefix_trajectories(
     level: str,
     scae: SCAE | None,
     fractions: Sequence[float],
+    world: World,
 ) -> list[SymbolicTrajectory | None]:
     """The trajectory after each fraction of ``demo``: at the symbolic level its first
-    labelled segments, below it the prefix's frames through the fold's SCAE and MLN (None
-    where nothing can be inferred from so few frames). The whole demonstration is ``full``,
-    the trajectory the plain evaluation ranks."""
+    labelled segments (:func:`~service.episodes.observed_part` in ``world``), below it the
+    prefix's frames through the fold's SCAE and MLN (None where nothing can be inferred from
+    so few frames). The whole demonstration is ``full``, the trajectory the plain evaluation
+    ranks."""
     out: list[SymbolicTrajectory | None] = []
     for fraction in fractions:
         if fraction >= 1:
             out.append(full)
         elif level == "symbolic":
-            steps = full.steps[: head_count(full.steps, fraction)]
-            out.append(replace(full, steps=steps, complete=False))
+            out.append(observed_part(full, head_count(full.steps, fraction), world))
         else:
             assert scae is not None  # _trajectories keeps one per fold below the symbolic level
             try:

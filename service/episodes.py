@@ -473,6 +473,25 @@ def _steps(
     return out
 
 
+def observed_part(trajectory: SymbolicTrajectory, n_steps: int, world: World) -> SymbolicTrajectory:
+    """What is seen of ``trajectory`` after its first ``n_steps`` steps, as a demonstration
+    still going on. In a world whose labels name every object a step acts on
+    (``World.names_every_object``, Breakfast's) the labels are also all that makes its
+    objects known, so a labelled part has only the objects its steps have named so far: the
+    milk a breakfast pours at its end is not in sight at its start."""
+    steps = trajectory.steps[:n_steps]
+    if not (world.names_every_object and trajectory.level == "symbolic"):
+        return replace(trajectory, steps=steps, complete=False)
+    named = {o for step in steps for o in step.affordances}
+    return replace(
+        trajectory,
+        steps=steps,
+        complete=False,
+        objects={o: t for o, t in trajectory.objects.items() if o in named},
+        classes={o: c for o, c in trajectory.classes.items() if o in named},
+    )
+
+
 def reads_labels(trajectories: Sequence[SymbolicTrajectory]) -> bool:
     """Whether every trajectory is read from labelled segments (the symbolic level)."""
     return all(t.level == "symbolic" for t in trajectories)
@@ -547,14 +566,25 @@ def build_episodes(
         next_states = [s for s, _, _ in steps[1:]] + [None]
         steps_of.append([(s, a, n) for (s, a, _), n in zip(steps, next_states, strict=True)])
 
+    # what an action not taken would activate depends on these of its state alone, and
+    # states share them (every state after the same action on the same object)
+    unobserved: dict[tuple[tuple[str, ...], bool, str | None, str], np.ndarray] = {}
+
     def feature_fn(state: EpisodeState, action: str) -> np.ndarray:
         if (state, action) in observed:
             return observed[(state, action)]
-        canonical = world.canonical_affordance(action)
-        activations = (
-            [Activation(r, canonical, state.focus_after) for r in state.focus] if canonical else []
-        )
-        return space.with_transition(space.vector(activations), state.previous_action, action)
+        key = (state.focus, state.focus_after, state.previous_action, action)
+        if key not in unobserved:
+            canonical = world.canonical_affordance(action)
+            activations = (
+                [Activation(r, canonical, state.focus_after) for r in state.focus]
+                if canonical
+                else []
+            )
+            unobserved[key] = space.with_transition(
+                space.vector(activations), state.previous_action, action
+            )
+        return unobserved[key]
 
     with warnings.catch_warnings():
         # With base actions as the action set, the same action in the same state can

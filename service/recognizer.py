@@ -10,22 +10,24 @@ ranking judges the intents under the demonstration's own decisions, :mod:`irl.hi
 
 from __future__ import annotations
 
+import hashlib
 import math
 import time
 from collections import defaultdict
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from irl import advice
+from irl.camdp import CAMDP
 from irl.discriminative import Problem, fit_jointly
 from irl.hir.calibration import calibrated, fit_temperature, log_scores, novelty_threshold
 from irl.hir.ranking import Ranking, rank_by_ahp, rank_by_likelihood
 from irl.hir.scene import SceneModel
 from irl.mlirl import MLIRL
-from irl.solver import Backup
+from irl.solver import Backup, log_policies
 from service.domain import METHODS, Advisor, SymbolicTrajectory
 from service.episodes import (
     Episodes,
@@ -33,10 +35,16 @@ from service.episodes import (
     KeyObjects,
     build_episodes,
     fit_layout,
+    observed_part,
     reads_labels,
 )
-from service.worlds import DEFAULT_WORLD, load_world
+from service.worlds import DEFAULT_WORLD, World, load_world
 
+# How many MLIRL fits a process remembers (IntentRecognizer._fit_weights): an evaluation's
+# folds, their calibration folds and open-set models share most of theirs; a fit of ~1000
+# features is 8 kB.
+MAX_REMEMBERED_FITS = 4096
+_FITS: dict[str, np.ndarray] = {}
 # The confidence from which an answer is decided, unless the caller says otherwise
 # (AFFIRL_DECIDE_AT in the service).
 DECIDE_AT = 0.9
@@ -127,8 +135,9 @@ class IntentRecognizer:
         scene: whether the ranking weighs in how likely each intent makes the
             demonstration's scene, the O-PrO classes of the objects it handles
             (:mod:`irl.hir.scene`, ``scene_``; only where the trajectories say their objects'
-            classes); None: below the symbolic level only, for the reason the symbolic
-            features count objects by role only (:func:`service.episodes.space_for`).
+            classes); None: below the symbolic level, and from labels in a world whose
+            labels name every object a step acts on, for the reason the symbolic features
+            count objects by role only elsewhere (:func:`service.episodes.space_for`).
         discriminative: when given, the ridge of a joint refinement of the intents'
             weights after MLIRL, so that each training demonstration's own intent ranks it
             first (:mod:`irl.discriminative`); None: each intent's MLIRL weights as they are.
@@ -186,22 +195,44 @@ class IntentRecognizer:
             backup=self.backup,
         )
 
-    def _fit_weights(self, episodes: Episodes, *, met_only: bool = False) -> np.ndarray:
-        """MLIRL's weights for the episodes, from the Reward advice. ``met_only``: solved over
-        the features the episodes' CA-MDP has, the same optimum at a fraction of the cost (the
-        ridge holds a feature the likelihood does not see at its advised value)."""
+    def _fit_weights(self, episodes: Episodes) -> np.ndarray:
+        """MLIRL's weights for the episodes, from the Reward advice, solved over the features
+        the episodes' CA-MDP has: a feature no state-action pair activates has no gradient
+        but the ridge's, which holds it at its advised value, so this is the optimum over
+        every feature at a fraction of the cost.
+
+        Those weights are a function of the CA-MDP's transitions and met features, the
+        demonstrations, their advice and the learner's parameters alone, and the same intent
+        is learned from the same demonstrations many times over (each calibration fold's
+        model and, in an evaluation, each model with another intent left out, for either
+        ranking method; a feature space with more object classes only adds features the
+        intent does not meet): a fit is remembered by a digest of those (:data:`_FITS`)."""
         demos = [d for d in episodes.demos if d]
         advise = self.advisor.reward_advice if self.advisor else advice.reward_advice
-        mdp = episodes.mdp
-        w0 = advise(mdp, demos[0])
-        if not met_only:
-            return self._learner().fit(mdp, demos, w0=w0).weights_
-        met = np.flatnonzero(mdp.features.any(axis=(0, 1)))
+        w0 = advise(episodes.mdp, demos[0])
         weights = w0.copy()
-        if met.size:
-            fitted = self._learner().fit(mdp.restricted(met), demos, w0=w0[met])
-            weights[met] = fitted.weights_
+        met = np.flatnonzero(episodes.mdp.features.any(axis=(0, 1)))
+        if not met.size:
+            return weights
+        mdp = episodes.mdp.restricted(met)
+        key = self._fit_digest(mdp, demos, w0[met])
+        if key not in _FITS:
+            if len(_FITS) >= MAX_REMEMBERED_FITS:
+                del _FITS[next(iter(_FITS))]  # the oldest
+            _FITS[key] = self._learner().fit(mdp, demos, w0=w0[met]).weights_
+        weights[met] = _FITS[key]
         return weights
+
+    def _fit_digest(self, mdp: CAMDP, demos: list[list[tuple[int, int]]], w0: np.ndarray) -> str:
+        """What determines MLIRL's weights on ``mdp`` from ``w0``, as a digest."""
+        h = hashlib.sha256()
+        learner = (self.beta, self.gamma, self.l2, self.tol, self.max_iter, self.random_state)
+        h.update(repr((learner, self.backup, mdp.gamma, mdp.features.shape)).encode())
+        for array in (mdp.features, mdp.next_state, w0):
+            h.update(np.ascontiguousarray(array).tobytes())
+        for demo in demos:
+            h.update(np.asarray(demo, dtype=np.int64).tobytes() + b"|")
+        return h.hexdigest()
 
     def fit(
         self,
@@ -259,7 +290,14 @@ class IntentRecognizer:
             }
         self.feature_names_ = self.space_.names
         self.scene_: SceneModel | None = None
-        weigh_scene = self.scene if self.scene is not None else not reads_labels(fitted_on)
+        # Labels that name every object a step acts on (World.names_every_object) say which
+        # objects a demonstration handles as surely as SCAE's tracks do, so its scene is
+        # evidence there too
+        weigh_scene = (
+            self.scene
+            if self.scene is not None
+            else not reads_labels(fitted_on) or self.space_.world.names_every_object
+        )
         if weigh_scene and self.space_.classes:
             fitted = [(t, intent) for intent, ts in by_intent.items() for t in ts]
             self.scene_ = SceneModel.fit(
@@ -313,20 +351,15 @@ class IntentRecognizer:
         if not trajectory.steps:
             raise ValueError(f"trajectory of {trajectory.demonstration_id!r} has no steps")
         began = time.perf_counter()
-        # The reward is over features, so the MDP this demonstration needs is built on the fly.
-        episodes = build_episodes([trajectory], self.space_, self.gamma, keys=self.key_objects_)
-        scene = self.scene_.log_likelihood(_scene(trajectory)) if self.scene_ else None
-        rank_by = rank_by_likelihood if method == "likelihood" else rank_by_ahp
-        ranking = rank_by(
-            episodes.mdp, episodes.demos[0], self.weights_, self.beta, self.backup, scene
-        )
+        episodes, rankings = self._rankings(trajectory, (method,))
+        ranking = rankings[method]
         fit = max(_fits(ranking).values())
         confidence = self._confidence(ranking, trajectory.complete)
         novelty = self.calibration_.novelty if self.calibration_ else None
         none_of_these = novelty is not None and fit < novelty
         weights = None
         if explain:
-            own = self._fit_weights(episodes, met_only=True)
+            own = self._fit_weights(episodes)
             weights = dict(zip(self.feature_names_, own.round(6).tolist(), strict=True))
         return Recognition(
             ranking,
@@ -341,6 +374,22 @@ class IntentRecognizer:
             fit,
             none_of_these,
         )
+
+    def _rankings(
+        self, trajectory: SymbolicTrajectory, methods: Sequence[str]
+    ) -> tuple[Episodes, dict[str, Ranking]]:
+        """The CA-MDP of ``trajectory`` and its ranking by each of ``methods``, from the same
+        log-policies of the intents."""
+        # The reward is over features, so the MDP this demonstration needs is built on the fly.
+        episodes = build_episodes([trajectory], self.space_, self.gamma, keys=self.key_objects_)
+        scene = self.scene_.log_likelihood(_scene(trajectory)) if self.scene_ else None
+        mdp, demo = episodes.mdp, episodes.demos[0]
+        log_pis = log_policies(mdp, list(self.weights_.values()), self.beta, backup=self.backup)
+        rank_by = {"likelihood": rank_by_likelihood, "ahp": rank_by_ahp}
+        return episodes, {
+            m: rank_by[m](mdp, demo, self.weights_, self.beta, self.backup, scene, log_pis=log_pis)
+            for m in methods
+        }
 
     def _confidence(self, ranking: Ranking, complete: bool) -> float | None:
         """The calibrated probability that the ranking's top intent is right."""
@@ -382,10 +431,10 @@ class IntentRecognizer:
                 trajectory, intent = labelled[i]
                 if intent not in model.weights_:
                     continue
-                for part in (trajectory, *_parts(trajectory)):
+                for part in (trajectory, *_parts(trajectory, self.space_.world)):
                     kind = "whole" if part.complete else "partial"
-                    for method in METHODS:
-                        ranking = model.rank(part, method).ranking
+                    _, rankings = model._rankings(part, METHODS)
+                    for method, ranking in rankings.items():
                         ranked = [name for name, _ in ranking.ranked]
                         rows[(method, kind)].append((_log_scores(ranking), ranked.index(intent)))
                         if kind == "whole" and method == "likelihood":
@@ -526,12 +575,12 @@ def _held_out_folds(ids: list[str], groups: list[str] | None) -> tuple[list[set[
     return [f for f in folds if f], f"{CALIBRATION_FOLDS} folds of demonstrations (one subject)"
 
 
-def _parts(trajectory: SymbolicTrajectory) -> list[SymbolicTrajectory]:
+def _parts(trajectory: SymbolicTrajectory, world: World) -> list[SymbolicTrajectory]:
     """What is seen of ``trajectory`` after each of PART_FRACTIONS of its states, as a
-    demonstration still going on."""
+    demonstration still going on (:func:`~service.episodes.observed_part`)."""
     n = len(trajectory.steps)
     cuts = sorted({max(1, math.ceil(f * n)) for f in PART_FRACTIONS})
-    return [replace(trajectory, steps=trajectory.steps[:k], complete=False) for k in cuts]
+    return [observed_part(trajectory, k, world) for k in cuts]
 
 
 def _unzip(pairs: Sequence[tuple[Any, Any]]) -> tuple[list[Any], list[Any]]:

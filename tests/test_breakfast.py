@@ -170,3 +170,40 @@ def test_the_sample_loads_as_demonstrations_of_its_world(sample: list[dict]) -> 
     assert [d.model_dump(by_alias=True, exclude_none=True) for d in report.demonstrations] == [
         Demonstration.model_validate(d).model_dump(by_alias=True, exclude_none=True) for d in sample
     ]
+
+
+@pytest.mark.java
+def test_what_each_drink_and_ingredient_is_for_tells_them_apart(world: World, kb) -> None:
+    def use(kind: str) -> str:
+        return world.use_of(kb.object(kind).affordances)
+
+    # all flow alike (pourable, stirrable); what they are for differs: a hot drink, milk (a
+    # drink added to others), a cold drink, a cooking fat
+    assert len({use("coffee"), use("milk"), use("juice"), use("oil")}) == 4
+    assert use("coffee") == use("tea") and use("juice") == use("water")
+    assert use("oil") != use("water")
+    # sugar and cocoa powder are added for their taste, as salt and pepper are; flour is not
+    assert "addable" in kb.object("sugar").affordances
+    assert "addable" in kb.object("powder").affordances
+    assert "addable" not in kb.object("flour").affordances
+
+
+@pytest.mark.java
+def test_a_model_of_breakfast_labels_weighs_the_scene(world: World, kb, sample: list[dict]) -> None:
+    from service.advisor.in_process import InProcessAdvisor
+    from service.recognizer import IntentRecognizer
+    from service.scae.engine import SCAE
+
+    reader = SCAE(InProcessAdvisor.load(ontology=kb))
+    demos = [
+        Demonstration.model_validate(d)
+        for d in sample
+        if d["intent"] in ("coffee", "milk") and d["subject"] in ("P16", "P17", "P18")
+    ]
+    trajectories = [reader.trajectory(d, "symbolic") for d in demos]
+    model = IntentRecognizer(world="breakfast", calibrate=False).fit(
+        trajectories, [d.intent for d in demos]
+    )
+    # its labels name every object a step acts on, so which objects it handles is evidence
+    assert model.scene_ is not None
+    assert world.use_of(kb.object("coffee").affordances) in model.scene_.kinds

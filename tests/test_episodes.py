@@ -9,6 +9,7 @@ from service.episodes import (
     FeatureSpace,
     KeyObjects,
     build_episodes,
+    observed_part,
     space_for,
     step_activations,
 )
@@ -259,3 +260,30 @@ def _visited_pairs(trajectory, space, keys):
     s, a = np.array(episodes.demos[0]).T
     visited = episodes.mdp.features[s, a].sum(axis=0)
     return {n for n, v in zip(space.names, visited, strict=True) if v}
+
+
+def _breakfast_trajectory() -> SymbolicTrajectory:
+    return SymbolicTrajectory(
+        "P01_cereals",
+        "symbolic",
+        {"bowl": "bowl", "cereals": "cereals", "milk": "milk"},
+        (
+            step("taking", bowl="movable"),
+            step("pouring", cereals="pourable"),
+            step("pouring", milk="pourable"),
+        ),
+        classes={"bowl": "Offers(a)", "cereals": "Offers(b)", "milk": "Offers(c)"},
+    )
+
+
+def test_a_labelled_part_has_only_the_objects_its_labels_named_where_labels_name_them_all():
+    # Breakfast's objects are known from its labels alone: the milk poured last is not in
+    # sight after the first step
+    full = _breakfast_trajectory()
+    part = observed_part(full, 2, load_world("breakfast"))
+    assert not part.complete and part.steps == full.steps[:2]
+    assert part.objects == {"bowl": "bowl", "cereals": "cereals"}
+    assert set(part.classes) == {"bowl", "cereals"}
+    # CAD-120 lists a demonstration's objects apart from its labels: a part keeps them all
+    kept = observed_part(full, 2, WORLD)
+    assert kept.objects == full.objects and kept.classes == full.classes and not kept.complete

@@ -19,6 +19,7 @@ from service.plots import (
 )
 from service.recognizer import IntentRecognizer
 from service.scae.engine import SCAE, LevelUnavailable
+from service.worlds import load_world
 
 
 @pytest.fixture(scope="module")
@@ -200,13 +201,13 @@ def test_a_training_set_of_its_own_is_the_cross_subject_fold(sample, ontology, r
 def test_early_ranks_every_fraction_and_the_whole_one_as_the_plain_evaluation(result):
     early = result.early
     assert early["fractions"] == list(EARLY_FRACTIONS) and early["n"] == result.n
-    assert len(early["accuracy"]) == len(early["correct"]) == len(EARLY_FRACTIONS)
+    assert len(early["accuracy"]) == len(early["correct"]) == len(EARLY_FRACTIONS, load_world())
     assert early["accuracy"][-1] == result.accuracy
     assert early["correct"] == [round(a * result.n) for a in early["accuracy"]]
     assert set(early["per_demonstration"]) == {p.id for p in result.predictions}
     for p in result.predictions:
         tops = early["per_demonstration"][p.id]
-        assert len(tops) == len(EARLY_FRACTIONS)
+        assert len(tops) == len(EARLY_FRACTIONS, load_world())
         assert (tops[-1]["top"] == p.intent) == p.correct
         # the whole demonstration's answer is the plain evaluation's, confidence and all
         assert (tops[-1]["confidence"], tops[-1]["decided"]) == (p.confidence, p.decided)
@@ -217,7 +218,7 @@ def test_early_ranks_every_fraction_and_the_whole_one_as_the_plain_evaluation(re
 def test_a_symbolic_prefix_is_the_first_labelled_segments(sample):
     demo = next(d for d in sample if d.segments and len(d.segments) >= 10)
     full = SCAE(None).trajectory(demo, "symbolic")
-    parts = early.prefix_trajectories(full, demo, "symbolic", None, EARLY_FRACTIONS)
+    parts = early.prefix_trajectories(full, demo, "symbolic", None, EARLY_FRACTIONS, load_world())
     n = len(demo.segments)
     assert [len(t.steps) for t in parts] == [math.ceil(round(f * n, 6)) for f in EARLY_FRACTIONS]
     assert parts[-1] is full and parts[0].steps == full.steps[: len(parts[0].steps)]
@@ -239,7 +240,9 @@ def test_below_the_symbolic_level_a_prefix_is_the_first_frames_without_labels(sa
             return SCAE(None).trajectory(demo, "symbolic")
 
     full = SCAE(None).trajectory(demo, "symbolic")
-    parts = early.prefix_trajectories(full, demo, "qualitative", FewFrames(), EARLY_FRACTIONS)
+    parts = early.prefix_trajectories(
+        full, demo, "qualitative", FewFrames(), EARLY_FRACTIONS, load_world()
+    )
     assert parts[:2] == [None, None] and parts[-1] is full
     assert early.top_of(None, "likelihood", None).top is None  # counted wrong, not ranked
 

@@ -199,3 +199,28 @@ def test_the_model_does_not_depend_on_the_order_of_its_demonstrations(sample):
     assert forward.feature_names_ == backward.feature_names_
     for intent, weights in forward.weights_.items():
         np.testing.assert_array_equal(weights, backward.weights_[intent])
+
+
+def test_a_fit_is_remembered_and_both_rankings_share_one_build(labelled, monkeypatch):
+    from irl.mlirl import MLIRL
+    from service import recognizer
+
+    trajectories, intents = labelled
+    first = IntentRecognizer(calibrate=False).fit(trajectories, intents)
+    fits = []
+    original = MLIRL.fit
+    monkeypatch.setattr(
+        MLIRL, "fit", lambda self, *a, **k: fits.append(1) or original(self, *a, **k)
+    )
+    again = IntentRecognizer(calibrate=False).fit(trajectories, intents)
+    assert not fits  # the same intents from the same demonstrations: nothing solved again
+    for intent in first.weights_:
+        np.testing.assert_array_equal(first.weights_[intent], again.weights_[intent])
+    recognizer._FITS.clear()
+    solved = IntentRecognizer(calibrate=False).fit(trajectories, intents)
+    assert len(fits) == len(solved.weights_)
+    for intent in first.weights_:
+        np.testing.assert_array_equal(first.weights_[intent], solved.weights_[intent])
+    _, both = first._rankings(trajectories[0], ("likelihood", "ahp"))
+    for method, ranking in both.items():
+        assert ranking == first.rank(trajectories[0], method).ranking

@@ -87,6 +87,20 @@ def _top_drivers(
     return tuple((names[i], float(contributions[i])) for i in order if contributions[i] != 0)
 
 
+def _log_policies(
+    mdp: CAMDP,
+    weights: Mapping[str, np.ndarray],
+    beta: float,
+    backup: Backup,
+    given: np.ndarray | None,
+) -> np.ndarray:
+    """Each intent's log-policy on ``mdp`` in the order of ``weights``: ``given`` when the
+    caller has them (both rankings of one demonstration need the same ones)."""
+    if given is not None:
+        return given
+    return log_policies(mdp, list(weights.values()), beta, backup=backup)
+
+
 def rank_by_likelihood(
     mdp: CAMDP,
     demo: Sequence[tuple[int, int]],
@@ -94,13 +108,15 @@ def rank_by_likelihood(
     beta: float,
     backup: Backup = "boltzmann",
     scene: Mapping[str, float] | None = None,
+    *,
+    log_pis: np.ndarray | None = None,
 ) -> Ranking:
     """Posterior over intents (with ``scene``, the log-likelihood of the demonstration's
     scene under each intent, beside its actions'); drivers are the features whose reward
     under the winning intent most separates it from the runner-up along the demonstration."""
     intents = list(weights)
     counts = demo_counts(mdp, [demo])
-    logpis = log_policies(mdp, [weights[i] for i in intents], beta, backup=backup)
+    logpis = _log_policies(mdp, weights, beta, backup, log_pis)
     actions = np.array([float(np.sum(counts * log_pi)) for log_pi in logpis])
     ll = actions + (np.array([scene[i] for i in intents]) if scene else 0.0)
     posterior = np.exp(ll - ll.max())
@@ -127,6 +143,8 @@ def rank_by_ahp(
     beta: float,
     backup: Backup = "boltzmann",
     scene: Mapping[str, float] | None = None,
+    *,
+    log_pis: np.ndarray | None = None,
 ) -> Ranking:
     """The paper's section 5.4, ``R_i = sum_j a_ij w_j``, with the demonstration's decisions
     as the criteria: on each demonstrated (state, action) the intents are compared pairwise
@@ -138,7 +156,7 @@ def rank_by_ahp(
     decisions, each weighed by its decision's share of the top score."""
     intents = list(weights)
     s, a = np.asarray(demo, dtype=np.int64).reshape(-1, 2).T
-    exact = log_policies(mdp, [weights[i] for i in intents], beta, backup=backup)[:, s, a]
+    exact = _log_policies(mdp, weights, beta, backup, log_pis)[:, s, a]
     # compared on the scale of probabilities a float holds
     chosen = np.maximum(exact, np.log(PROBABILITY_FLOOR))
     spread = chosen.max(axis=0) - chosen.min(axis=0)

@@ -145,7 +145,12 @@ def fit_fold(inputs: FoldInputs, fold: int, options: EvaluationOptions, bar: tqd
                 outcome.swaps.append((prediction.correct, swapped))
         if options.early:
             prefixes = prefix_trajectories(
-                trajectories[i], demo, options.level, inputs.readers[fold], EARLY_FRACTIONS
+                trajectories[i],
+                demo,
+                options.level,
+                inputs.readers[fold],
+                EARLY_FRACTIONS,
+                options.world,
             )
             outcome.early[demo.id] = [top_of(model, options.method, t) for t in prefixes]
         baseline_correct += baseline.predict(inputs.bags[i]) == demo.intent
