@@ -41,8 +41,8 @@ from service.episodes import (
 from service.worlds import DEFAULT_WORLD, World, load_world
 
 # How many MLIRL fits a process remembers (IntentRecognizer._fit_weights): an evaluation's
-# folds, their calibration folds and open-set models share most of theirs; a fit of ~1000
-# features is 8 kB.
+# folds, their calibration folds and open-set models share most of theirs; a fit is the
+# weights of the features its intent meets, a few hundred floats.
 MAX_REMEMBERED_FITS = 4096
 _FITS: dict[str, np.ndarray] = {}
 # The confidence from which an answer is decided, unless the caller says otherwise
@@ -218,7 +218,7 @@ class IntentRecognizer:
         key = self._fit_digest(mdp, demos, w0[met])
         if key not in _FITS:
             if len(_FITS) >= MAX_REMEMBERED_FITS:
-                del _FITS[next(iter(_FITS))]  # the oldest
+                _FITS.pop(next(iter(_FITS)), None)  # the oldest (None: another thread's)
             _FITS[key] = self._learner().fit(mdp, demos, w0=w0[met]).weights_
         weights[met] = _FITS[key]
         return weights

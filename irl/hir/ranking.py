@@ -11,7 +11,10 @@ Two rankings over the same learned reward weights:
 
 Either may weigh in how likely each intent makes the demonstration's scene (which kinds of
 object it handles, :mod:`irl.hir.scene`): added to the log-likelihood, or multiplying the AHP
-priorities (then renormalised).
+priorities (then renormalised). Both are of the intents' log-policies on the demonstration's
+CA-MDP; ``log_pis`` gives them when the caller has already computed them
+(:func:`irl.solver.log_policies`, in the order of ``weights``), as ranking one demonstration
+both ways does.
 """
 
 from __future__ import annotations
