@@ -201,13 +201,13 @@ def test_a_training_set_of_its_own_is_the_cross_subject_fold(sample, ontology, r
 def test_early_ranks_every_fraction_and_the_whole_one_as_the_plain_evaluation(result):
     early = result.early
     assert early["fractions"] == list(EARLY_FRACTIONS) and early["n"] == result.n
-    assert len(early["accuracy"]) == len(early["correct"]) == len(EARLY_FRACTIONS, load_world())
+    assert len(early["accuracy"]) == len(early["correct"]) == len(EARLY_FRACTIONS)
     assert early["accuracy"][-1] == result.accuracy
     assert early["correct"] == [round(a * result.n) for a in early["accuracy"]]
     assert set(early["per_demonstration"]) == {p.id for p in result.predictions}
     for p in result.predictions:
         tops = early["per_demonstration"][p.id]
-        assert len(tops) == len(EARLY_FRACTIONS, load_world())
+        assert len(tops) == len(EARLY_FRACTIONS)
         assert (tops[-1]["top"] == p.intent) == p.correct
         # the whole demonstration's answer is the plain evaluation's, confidence and all
         assert (tops[-1]["confidence"], tops[-1]["decided"]) == (p.confidence, p.decided)
