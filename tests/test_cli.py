@@ -307,18 +307,23 @@ def test_recognize_says_where_it_stores_the_default_model(tmp_path, capsys, monk
     assert "training" not in capsys.readouterr().err
 
 
-def test_replay_of_segments_only_says_what_a_stream_needs(tmp_path, capsys):
+def test_replay_of_segments_only_streams_them_and_says_what_is_missing(tmp_path, capsys):
+    """Labelled segments alone are streamed at the symbolic level (as an action segmenter
+    sends them); a level the file has nothing for is said, and a file with nothing to
+    stream too."""
     demo = json.loads((SAMPLE_DEMOS / "1204144410.json").read_text())
     demo = {k: v for k, v in demo.items() if k not in ("relations", "frames")}
     path = tmp_path / "labels.json"
     path.write_text(json.dumps(demo))
+    # no service there: the stream is opened at the symbolic level, and that is refused
     assert main(["replay", str(path), "--server", "http://127.0.0.1:9"]) == 1
-    err = capsys.readouterr().err
-    assert "a stream needs per-frame relations or metric frames" in err
-    assert "level" not in err  # no level was asked for
-    assert f"affirl recognize {path}" in err
+    assert "cannot reach" in capsys.readouterr().err
     assert main(["replay", str(path), "--level", "metric", "--server", "http://127.0.0.1:9"]) == 1
     assert "no frames to stream at the metric level (--level metric)" in capsys.readouterr().err
+    empty = tmp_path / "objects.json"
+    empty.write_text(json.dumps({k: v for k, v in demo.items() if k != "segments"}))
+    assert main(["replay", str(empty), "--server", "http://127.0.0.1:9"]) == 1
+    assert "neither relations, frames nor segments" in capsys.readouterr().err
 
 
 def test_cli_openapi_and_help(tmp_path: Path, capsys) -> None:

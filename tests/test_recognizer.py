@@ -9,6 +9,9 @@ from service.domain import ObjectSummary, SegmentSummary
 from service.episodes import CONTACT_EVENTS, FeatureSpace
 from service.recognizer import IntentRecognizer
 from service.scae.engine import SCAE
+from service.worlds import load_world
+
+IDLE = load_world("cad120").idle_affordance
 
 
 @pytest.fixture(scope="module")
@@ -151,17 +154,15 @@ def test_the_order_a_demonstration_lists_its_objects_in_does_not_matter(labelled
         given, listed_otherwise = model.rank(trajectory), model.rank(_reversed_objects(trajectory))
         assert listed_otherwise.ranking.scores == pytest.approx(given.ranking.scores)
         assert listed_otherwise.key_object == given.key_object == next(iter(trajectory.objects))
-    # the key objects are what a stored model keeps; one stored before them had none and took
-    # each demonstration's first object, as it still does
+    # the key objects are what a stored model keeps; one stored before them has none, and
+    # takes the object acted on first, whatever the order it is listed in
     restored = IntentRecognizer.from_dict(model.to_dict())
     assert restored.key_objects_ == model.key_objects_
     stored = model.to_dict()
     del stored["key_objects"]
     old = IntentRecognizer.from_dict(stored)
-    microwave_last = next(
-        _reversed_objects(t) for t in several if "microwave" in t.objects.values()
-    )
-    assert old.rank(microwave_last).key_object == next(iter(microwave_last.objects))
+    microwave = next(t for t in several if "microwave" in t.objects.values())
+    assert old.rank(_reversed_objects(microwave)).key_object == old.rank(microwave).key_object
 
 
 def test_training_demonstrations_listed_in_another_order_teach_the_same(labelled):
@@ -175,7 +176,7 @@ def test_training_demonstrations_listed_in_another_order_teach_the_same(labelled
         otherwise.append(_reversed_objects(trajectory) if reverse else trajectory)
     assert len(first_of) >= 5
     again = IntentRecognizer().fit(otherwise, intents)
-    assert all(again.key_objects_.of(t) == model.key_objects_.of(t) for t in otherwise)
+    assert all(again.key_objects_.of(t, IDLE) == model.key_objects_.of(t, IDLE) for t in otherwise)
     for intent in model.weights_:
         np.testing.assert_allclose(again.weights_[intent], model.weights_[intent])
 
