@@ -412,8 +412,3 @@ def spec_of(world: World) -> str:
     """What names ``world`` in another process (a setting, the environment): a bundled
     world's name, else its folder."""
     return world.name if world.folder == (WORLDS_DIR / world.name).resolve() else str(world.folder)
-
-
-def read_worlds() -> list[World]:
-    """The worlds read in this process so far, by name."""
-    return [_READ[n] for n in sorted(_READ)]

@@ -185,13 +185,16 @@ def learn(
     demos: Sequence[Demonstration],
     properties: Callable[[str], list[str]],
     out_dir: str | Path,
-    templates_dir: str | Path = RULES_DIR,
+    templates_dir: str | Path | None = None,
     prior_stdev: float = 2.0,
     max_iter: int = 150,
     world: World | None = None,
 ) -> dict[str, Path]:
     """Learn both networks and write ``action.learned.mln`` and ``affordance.learned.mln``
-    (over the names of ``world``, default CAD-120's)."""
+    (over the names of ``world``, default CAD-120's; the formulas of ``templates_dir``,
+    default the world's)."""
+    world = world or load_world()
+    templates_dir = templates_dir or world.templates_dir
     data = training_set(demos, properties, world=world)
     if not data.action:
         raise ValueError(
