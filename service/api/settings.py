@@ -168,7 +168,7 @@ class Settings(BaseModel):
     rules_dir: Path | None = Field(
         None,
         description="folder with action.learned.mln and affordance.learned.mln "
-        "(AFFIRL_RULES_DIR); unset: the package's mln_rules/",
+        "(AFFIRL_RULES_DIR); unset: the first world's rules/",
     )
     decide_at: Annotated[float, Field(ge=0, le=1)] = Field(
         0.9,

@@ -63,7 +63,7 @@ def add_serve(sub: Any) -> None:
         "--rules-dir",
         type=Path,
         metavar="DIR",
-        help="folder of the learned MLNs (AFFIRL_RULES_DIR; default mln_rules/)",
+        help="folder of the learned MLNs (AFFIRL_RULES_DIR; default: the first world's rules/)",
     )
     sv.add_argument(
         "--world",

@@ -89,7 +89,7 @@ def add_train(sub: Any) -> None:
         "--rules-dir",
         type=Path,
         metavar="DIR",
-        help="folder of the learned MLNs (AFFIRL_RULES_DIR; default mln_rules/): "
+        help="folder of the learned MLNs (AFFIRL_RULES_DIR; default: the world's rules/): "
         "the one the service will serve with",
     )
     tn.add_argument(
@@ -242,8 +242,9 @@ def add_learn_mln(sub: Any) -> None:
         "--out",
         type=Path,
         required=True,
-        help="output folder (required, and never the package's mln_rules/, whose weights the "
-        "service uses); then AFFIRL_RULES_DIR=DIR affirl serve (or --rules-dir DIR) uses them",
+        help="output folder (required, and never a bundled world's rules/, whose weights the "
+        "service uses); then AFFIRL_RULES_DIR=DIR affirl serve (or --rules-dir DIR) uses "
+        "them, or a world of your own keeps them in its rules/ (docs/worlds.md)",
     )
     lm.add_argument(
         "--owl",
