@@ -1,8 +1,9 @@
 """The Markov Logic Network rules in pracmln's ``.mln`` syntax.
 
-``action.mln`` and ``affordance.mln`` are the hand-written templates (formula structure);
-``*.learned.mln`` are the same formulas with the weights pracmln learned from the labelled
-segments of the bundled CAD-120 sample (``affirl learn-mln``).
+``action.mln`` and ``affordance.mln`` are the hand-written templates (formula structure) over
+SCAE's qualitative relations, which every world with relations shares (a world may bring its
+own in its ``rules/``); the learned weights are each world's, in ``service/worlds/<world>/rules/``
+(``*.learned.mln``, written by ``affirl learn-mln``).
 """
 
 from pathlib import Path
