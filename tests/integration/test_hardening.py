@@ -499,8 +499,15 @@ def test_concurrent_large_requests_stay_in_bounded_memory(tmp_path: Path) -> Non
     one worker turns into about 200 MB while it recognises it) for a few seconds: the worker
     takes what fits, answers the rest 503 with Retry-After at once, stays under 600 MB, and
     answers /health and /ready meanwhile."""
+    # the default world only: what is bounded is what large requests cost a worker, not the
+    # other served worlds' Advisors (each holds its reasoned ontology: Breakfast's raises the
+    # worker's resident memory before any request)
     server = Server(
-        tmp_path / "store", tmp_path / "serve.log", key=KEY, levels="symbolic,qualitative"
+        tmp_path / "store",
+        tmp_path / "serve.log",
+        key=KEY,
+        levels="symbolic,qualitative",
+        env={"AFFIRL_WORLDS": "cad120"},
     )
     body = _metric_demonstration()
     try:
